@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)            # Debian 12 ships 3.25
+project(inswb VERSION 0.1.0 LANGUAGES C CXX)    # VTK's config needs C
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)                   # -std=c++17: no FMA contraction, see docs/simulator.md
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INSWB_BUILD_TESTS "Build unit tests" ON)
+option(INSWB_WITH_VTK "Build the VTK report renderer" ON)
+option(INSWB_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+if(INSWB_WITH_VTK)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
+    RenderingCore RenderingOpenGL2 RenderingFreeType IOImage IOExport IOExportPDF)
+endif()
+
+# Debian's GeographicLib ships only a Find module (share/cmake/geographiclib): wrap it once.
+foreach(prefix IN LISTS CMAKE_SYSTEM_PREFIX_PATH)
+  list(APPEND CMAKE_MODULE_PATH "${prefix}/share/cmake/geographiclib")
+endforeach()
+find_package(GeographicLib REQUIRED)
+add_library(inswb_geographiclib INTERFACE)
+target_include_directories(inswb_geographiclib SYSTEM INTERFACE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(inswb_geographiclib INTERFACE ${GeographicLib_LIBRARIES})
+add_library(inswb::geographiclib ALIAS inswb_geographiclib)
+
+add_library(inswb_warnings INTERFACE)           # one place for flags
+target_compile_options(inswb_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${INSWB_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_subdirectory(devices)
+add_subdirectory(rotation_table)
+add_subdirectory(app)
+if(INSWB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,22 @@
+add_library(inswb_devices
+  src/atomic_file.cpp
+  src/binary_log.cpp
+  src/csv_reader.cpp
+  src/det_math.cpp
+  src/error.cpp
+  src/error_model.cpp
+  src/frames.cpp
+  src/imu_log.cpp
+  src/log_writer.cpp
+  src/motion.cpp
+  src/simulator.cpp
+  src/psins_reader.cpp
+  src/read_imu_log.cpp
+  src/site.cpp
+  src/text_scan.cpp
+  src/whitespace_readers.cpp)
+add_library(inswb::devices ALIAS inswb_devices)
+target_include_directories(inswb_devices PUBLIC include PRIVATE src)
+target_link_libraries(inswb_devices
+  PUBLIC Eigen3::Eigen
+  PRIVATE inswb::geographiclib inswb_warnings)

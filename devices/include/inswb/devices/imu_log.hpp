@@ -1,0 +1,62 @@
+#pragma once
+// Samples and logs. A log is stored column-wise (one vector per channel) so that 24 h at 600 Hz
+// stays at 8 bytes per value and per-axis work (Allan variance) streams through memory.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <inswb/devices/site.hpp>
+
+namespace inswb {
+
+enum class Channel : int { kGx = 0, kGy, kGz, kAx, kAy, kAz };
+inline constexpr int kChannelCount = 6;
+/// "gx", "gy", ... "az": the generic CSV column names.
+const char* channel_name(Channel c);
+
+/// What a triad's values are.
+///  kRate:      mean rate over the sample interval (t_{k-1}, t_k]: rad/s or m/s².
+///  kIncrement: integral over (t_{k-1}, t_k]: rad or m/s.
+///  kCounts:    raw, uncalibrated rate output in counts (DeviceProfile gives the nominal scale).
+enum class Signal { kRate, kIncrement, kCounts };
+const char* signal_name(Signal s);
+
+struct ImuSample {
+  std::int64_t t_ns = 0;
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   // in the log's gyro Signal units
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  // in the log's accel Signal units
+};
+
+struct ImuLog {
+  std::vector<std::int64_t> t_ns;                         // strictly increasing, any epoch
+  std::array<std::vector<double>, kChannelCount> channel; // an empty vector: channel absent
+  Signal gyro_signal = Signal::kRate;
+  Signal accel_signal = Signal::kRate;
+  std::optional<Geodetic> site;    // when the file format carries it (PSINS header)
+  std::string source;              // file the log came from, for messages
+
+  std::size_t size() const { return t_ns.size(); }
+  bool has(Channel c) const { return !channel[static_cast<int>(c)].empty(); }
+  bool has_gyro() const { return has(Channel::kGx) && has(Channel::kGy) && has(Channel::kGz); }
+  bool has_accel() const { return has(Channel::kAx) && has(Channel::kAy) && has(Channel::kAz); }
+  const std::vector<double>& operator[](Channel c) const { return channel[static_cast<int>(c)]; }
+  std::vector<double>& operator[](Channel c) { return channel[static_cast<int>(c)]; }
+  /// Sample i; absent channels read as 0.
+  ImuSample sample(std::size_t i) const;
+};
+
+/// Median of t_{k} − t_{k−1} [s]; throws std::invalid_argument for fewer than two samples.
+double median_dt_s(const ImuLog& log);
+/// The samples with first_t + start_s ≤ t ≤ first_t + end_s (times relative to the first sample).
+ImuLog slice_relative(const ImuLog& log, double start_s, double end_s);
+/// Applies a signed permutation C_s_b to both triads (v_b = C_s_b · v_s).
+void remap_axes(ImuLog& log, const Eigen::Matrix3d& C_s_b);
+/// Increments divided by their interval (the first sample uses the median interval);
+/// rates and counts are returned unchanged.
+ImuLog to_rates(const ImuLog& log);
+
+}  // namespace inswb

@@ -1,0 +1,87 @@
+#pragma once
+// Readers and writers of IMU logs (docs/formats.md). Every reader reports bad input as an
+// InputError "file:line:column: reason"; the lenient entry point returns data anomalies (NaN,
+// time going backwards) as a list instead, for `inswb inspect`.
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <inswb/devices/imu_log.hpp>
+
+namespace inswb {
+
+enum class LogFormat { kCsv, kColumns, kKfGins, kPsins, kBinary };
+enum class Field { kTime, kGx, kGy, kGz, kAx, kAy, kAz, kSkip };
+enum class GyroUnit { kRadS, kDegS, kDegH, kRad, kDeg, kCounts };
+enum class AccelUnit { kMps2, kG, kMg, kMps, kCounts };
+
+/// --columns: for a `columns` file the ordered fields ("t,ax,ay,az,_,gx,gy,gz", `_` skips);
+/// for a CSV with foreign headers the map field <- header name ("ax=acc_x,gx=gyr_x").
+struct ColumnSpec {
+  std::vector<Field> order;
+  std::vector<std::pair<Field, std::string>> header_map;
+};
+
+struct ReadOptions {
+  std::optional<LogFormat> format;          // guessed from the file when absent
+  ColumnSpec columns;
+  std::optional<double> rate_hz;            // time = row index / rate when there is no time column
+  std::optional<double> start_s;            // window, seconds from the first sample
+  std::optional<double> end_s;
+  std::optional<GyroUnit> gyro_unit;
+  std::optional<AccelUnit> accel_unit;
+  std::optional<Eigen::Matrix3d> C_s_b;     // from the device profile: remap sensor -> body axes
+};
+
+struct LogAnomaly {
+  enum class Kind { kNonFinite, kTimeNotIncreasing, kTimeDuplicated };
+  Kind kind = Kind::kNonFinite;
+  std::size_t index = 0;   // sample index in the file's data
+  long line = 0;           // 1-based line (record number for binary files)
+  long column = 0;         // 1-based character column, 0 when not known
+  std::int64_t t_ns = 0;            // the sample's time
+  std::int64_t previous_t_ns = 0;   // the time before it (time anomalies)
+};
+const char* anomaly_name(LogAnomaly::Kind kind);
+
+struct ReadResult {
+  ImuLog log;
+  std::vector<LogAnomaly> anomalies;
+  LogFormat format = LogFormat::kCsv;
+};
+
+const char* format_name(LogFormat f);
+/// Parsers of the command-line words; InputError names the valid ones.
+LogFormat parse_log_format(const std::string& word);
+GyroUnit parse_gyro_unit(const std::string& word);
+AccelUnit parse_accel_unit(const std::string& word);
+ColumnSpec parse_column_spec(const std::string& text);
+
+/// Looks at the extension and the first lines; InputError when it cannot tell.
+LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options);
+/// Reads a log; data anomalies are returned, not thrown.
+ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOptions& options);
+/// Reads a log; the first data anomaly is an InputError, and so is an empty log.
+ImuLog read_imu_log(const std::filesystem::path& path, const ReadOptions& options);
+
+/// Time of sample k at a constant rate [ns], exact for integer rates.
+std::int64_t sample_time_ns(std::int64_t k, double rate_hz);
+
+struct WriteOptions {
+  // PSINS SIMU text: scale factors of the integer counts.
+  double psins_gyro_arcsec_per_count = 0.01;
+  double psins_accel_ug_s_per_count = 1.0;
+  double psins_g_mps2 = 9.780327;   // the header g that scales accelerometer counts
+  Geodetic psins_site;              // written into the header
+};
+/// Writes `log` in `format`, converting rates and increments as the format needs (KF-GINS and
+/// PSINS hold increments; CSV and columns keep the log's signal, named in the CSV header).
+/// The file is written to a temporary name and renamed into place.
+void write_imu_log(const ImuLog& log, const std::filesystem::path& path, LogFormat format,
+                   const WriteOptions& options = {});
+
+}  // namespace inswb

@@ -1,0 +1,91 @@
+#pragma once
+// The IMU simulator: true specific force and angular rate of an IMU rotating in place at a site
+// (docs/simulator.md), passed through the sensor error model and noise processes. Deterministic
+// for a seed and bit-identical across compilers and libms (det_math.hpp).
+//
+// Sample k (k = 0..N−1) is stamped t0 + (k+1)/rate and covers (t0 + k/rate, t0 + (k+1)/rate]:
+// increments are the exact integrals over that interval, rates the interval means.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <inswb/devices/error_model.hpp>
+#include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/motion.hpp>
+#include <inswb/devices/site.hpp>
+
+namespace inswb {
+
+/// Stochastic errors of one triad, SI, the IEEE Std 952 terms.
+struct TriadNoise {
+  double white = 0.0;             // N: rad/s/√Hz (ARW) or m/s²/√Hz (VRW)
+  double bias_instability = 0.0;  // B: rad/s or m/s²; Allan floor 0.664 B
+  double flicker_tau_min_s = 0.1; // band of the flicker (1/f) process
+  double flicker_tau_max_s = 3000.0;
+  double random_walk = 0.0;       // K: rad/s²/√Hz or m/s³/√Hz
+  double quantization = 0.0;      // Q: rad or m/s; increment step Q·√12 (Allan 3Q²/τ²)
+};
+
+/// Engine-like vibration: harmonics of a fundamental with random phases, per axis.
+struct Vibration {
+  double fundamental_hz = 0.0;             // 0: none
+  std::vector<double> harmonics = {1.0};   // relative amplitude of harmonic 1, 2, ...
+  Eigen::Vector3d gyro_amplitude = Eigen::Vector3d::Zero();   // rad/s (harmonic 1)
+  Eigen::Vector3d accel_amplitude = Eigen::Vector3d::Zero();  // m/s²
+};
+
+/// Impulsive outliers: each sample of each channel is hit with this probability.
+struct Outliers {
+  double probability = 0.0;
+  double gyro_amplitude = 0.0;   // rad/s, random sign
+  double accel_amplitude = 0.0;  // m/s²
+};
+
+struct SimulationConfig {
+  std::uint64_t seed = 1;
+  double rate_hz = 100.0;
+  std::int64_t t0_ns = 0;
+  Geodetic site;
+  Motion motion;
+  double duration_s = 0.0;                 // 0: the motion's duration
+  ImuCalibration errors;                   // bias (output units), scale factor, misalignment, sensitivity
+  TriadNoise gyro_noise;
+  TriadNoise accel_noise;
+  Vibration vibration;
+  Outliers outliers;
+  Signal gyro_output = Signal::kRate;      // kCounts: N·y + b rounded to whole counts
+  Signal accel_output = Signal::kRate;
+};
+
+struct SegmentTruth {
+  MotionSegment::Kind kind = MotionSegment::Kind::kHold;
+  double t_begin_s = 0.0, t_end_s = 0.0;   // log time (t0 + τ)
+  Eigen::Matrix3d C_b_n_begin = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d C_b_n_end = Eigen::Matrix3d::Identity();
+  double angle_rad = 0.0;                  // signed rotation about axis_n
+  Eigen::Vector3d axis_n = Eigen::Vector3d::Zero();
+};
+
+struct SimulationTruth {
+  SiteReference reference;
+  std::size_t n_samples = 0;
+  std::vector<SegmentTruth> segments;
+  std::array<std::size_t, kChannelCount> outliers_per_channel{};
+  std::vector<std::size_t> outlier_samples;   // sample indices hit (any channel), at most 10000
+  std::array<double, kChannelCount> vibration_phase_turns_h1{};
+};
+
+struct Simulation {
+  ImuLog log;
+  SimulationTruth truth;
+};
+
+/// Throws std::invalid_argument for an inconsistent configuration.
+Simulation simulate(const SimulationConfig& config);
+
+/// What a static IMU senses (DESIGN "Conventions"): f_ib_b = −C_n_b g_n, ω_ib_b = C_n_b ω_ie_n.
+Eigen::Vector3d static_f_ib_b(const Eigen::Matrix3d& C_b_n, const SiteReference& ref);
+Eigen::Vector3d static_omega_ib_b(const Eigen::Matrix3d& C_b_n, const SiteReference& ref);
+
+}  // namespace inswb

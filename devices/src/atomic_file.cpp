@@ -1,0 +1,33 @@
+#include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <unistd.h>
+
+namespace inswb {
+
+AtomicFile::AtomicFile(std::filesystem::path final_path, bool binary)
+    : final_(std::move(final_path)),
+      temp_(final_.parent_path() /
+            ("." + final_.filename().string() + ".inswb-tmp-" + std::to_string(::getpid()))) {
+  out_.open(temp_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
+  if (!out_) throw InputError(final_.string(), 0, 0, "cannot create the output file (does the folder exist?)");
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);
+}
+
+void AtomicFile::commit() {
+  out_.flush();
+  if (!out_) throw InputError(final_.string(), 0, 0, "write failed (disk full?)");
+  out_.close();
+  std::error_code ec;
+  std::filesystem::rename(temp_, final_, ec);
+  if (ec) throw InputError(final_.string(), 0, 0, "cannot rename the finished file into place: " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace inswb

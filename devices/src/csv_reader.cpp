@@ -1,0 +1,192 @@
+// Generic CSV (DESIGN "Generic CSV"): '#' comments, a header naming t,gx,gy,gz,ax,ay,az in any
+// order with optional [unit], extra columns ignored, one sample per line.
+#include <inswb/devices/error.hpp>
+
+#include <algorithm>
+#include <cctype>
+
+#include "text_readers.hpp"
+#include "text_scan.hpp"
+
+namespace inswb::detail {
+namespace {
+
+struct HeaderColumn {
+  Field field = Field::kSkip;
+  std::string unit;  // text inside [...], empty when absent
+  long column = 0;
+};
+
+std::string lower(std::string_view s) {
+  std::string r(s);
+  std::transform(r.begin(), r.end(), r.begin(), [](unsigned char c) { return std::tolower(c); });
+  return r;
+}
+
+Field default_field(const std::string& name) {
+  static const std::pair<const char*, Field> kNames[] = {
+      {"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy}, {"gz", Field::kGz},
+      {"ax", Field::kAx},  {"ay", Field::kAy}, {"az", Field::kAz}};
+  for (const auto& [n, f] : kNames) {
+    if (lower(name) == n) return f;
+  }
+  return Field::kSkip;
+}
+
+std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line,
+                                       const ReadOptions& options) {
+  std::vector<FieldRef> fields;
+  split_csv(line.text, fields);
+  std::vector<HeaderColumn> cols;
+  std::vector<bool> map_used(options.columns.header_map.size(), false);
+  std::string names;
+  for (const auto& f : fields) {
+    std::string_view text = trim(f.text);
+    HeaderColumn hc;
+    hc.column = f.column;
+    const std::size_t open = text.find('[');
+    std::string name(trim(text.substr(0, open)));
+    if (open != std::string_view::npos) {
+      const std::size_t close = text.find(']', open);
+      if (close == std::string_view::npos || close + 1 != text.size())
+        fail(path, line.number, f.column, "header '" + std::string(text) + "': unit needs a closing ']'");
+      hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
+    }
+    names += (names.empty() ? "" : ", ") + name;
+    for (std::size_t m = 0; m < options.columns.header_map.size(); ++m) {
+      if (options.columns.header_map[m].second == name) {
+        hc.field = options.columns.header_map[m].first;
+        map_used[m] = true;
+      }
+    }
+    if (hc.field == Field::kSkip) hc.field = default_field(name);
+    for (const auto& prev : cols) {
+      if (prev.field == hc.field && hc.field != Field::kSkip)
+        fail(path, line.number, f.column, "header names the column '" + name + "' twice");
+    }
+    cols.push_back(hc);
+  }
+  for (std::size_t m = 0; m < map_used.size(); ++m) {
+    if (!map_used[m])
+      fail(path, line.number, 0, "--columns maps to '" + options.columns.header_map[m].second +
+                                     "' but the header has no such column (it has: " + names + ")");
+  }
+  const bool any_channel = std::any_of(cols.begin(), cols.end(), [](const HeaderColumn& c) {
+    return c.field != Field::kSkip && c.field != Field::kTime;
+  });
+  if (!any_channel)
+    fail(path, line.number, 0, "header names none of gx,gy,gz,ax,ay,az (it has: " + names +
+                                   "); map foreign names with --columns gx=NAME,...");
+  return cols;
+}
+
+double time_ns_per_unit(const std::filesystem::path& path, long line, const HeaderColumn& c) {
+  if (c.unit.empty() || c.unit == "s") return 1e9;
+  if (c.unit == "ms") return 1e6;
+  if (c.unit == "us") return 1e3;
+  if (c.unit == "ns") return 1.0;
+  fail(path, line, c.column, "time unit '" + c.unit + "' is not one of s, ms, us, ns");
+}
+
+}  // namespace
+
+void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
+              ReadResult& out) {
+  LineReader reader(data);
+  Line line;
+  bool have_header = false;
+  while (reader.next(line)) {
+    if (!is_blank_or_comment(line.text, "#")) {
+      have_header = true;
+      break;
+    }
+  }
+  if (!have_header) fail(path, line.number, 0, "no header line: expected e.g. t,gx,gy,gz,ax,ay,az");
+  const long header_line = line.number;
+  const auto cols = parse_header(path, line, options);
+
+  std::array<int, 7> index_of{};  // Field -> header column index, -1 when absent
+  index_of.fill(-1);
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i].field != Field::kSkip) index_of[static_cast<int>(cols[i].field)] = static_cast<int>(i);
+  }
+  const int t_index = index_of[static_cast<int>(Field::kTime)];
+  if (t_index < 0 && !options.rate_hz)
+    fail(path, header_line, 0, "no time column 't' in the header: give --rate HZ");
+  if (t_index >= 0 && options.rate_hz)
+    fail(path, header_line, cols[t_index].column,
+         "the file has a time column 't' and --rate was given: use one or the other");
+  const double ns_per_unit = t_index >= 0 ? time_ns_per_unit(path, header_line, cols[t_index]) : 1e9;
+
+  std::array<bool, kChannelCount> present{};
+  std::array<double, kChannelCount> factor{};
+  Signal signal[2] = {Signal::kRate, Signal::kRate};
+  bool triad_seen[2] = {false, false};
+  for (int c = 0; c < kChannelCount; ++c) {
+    const int i = index_of[c + 1];
+    present[c] = i >= 0;
+    factor[c] = 1.0;
+    if (!present[c]) continue;
+    const bool gyro = c < 3;
+    std::optional<UnitFactor> uf;
+    if (!cols[i].unit.empty()) {
+      try {
+        uf = gyro ? gyro_unit_factor(parse_gyro_unit(cols[i].unit))
+                  : accel_unit_factor(parse_accel_unit(cols[i].unit));
+      } catch (const InputError& e) {
+        fail(path, header_line, cols[i].column, e.what());
+      }
+    }
+    const std::optional<UnitFactor> from_option =
+        gyro ? (options.gyro_unit ? std::optional(gyro_unit_factor(*options.gyro_unit)) : std::nullopt)
+             : (options.accel_unit ? std::optional(accel_unit_factor(*options.accel_unit)) : std::nullopt);
+    if (uf && from_option && (uf->factor != from_option->factor || uf->signal != from_option->signal))
+      fail(path, header_line, cols[i].column,
+           std::string("the header gives the unit [") + cols[i].unit + "] and " +
+               (gyro ? "--gyro-unit" : "--accel-unit") + " says otherwise");
+    const UnitFactor u = uf ? *uf : from_option.value_or(UnitFactor{});
+    factor[c] = u.factor;
+    const int triad = gyro ? 0 : 1;
+    if (!triad_seen[triad]) {
+      signal[triad] = u.signal;
+      triad_seen[triad] = true;
+    } else if (signal[triad] != u.signal) {
+      fail(path, header_line, cols[i].column, "the columns of one triad mix rates, increments and counts");
+    }
+  }
+
+  LogBuilder builder(out, present, data.size() / std::max<std::size_t>(16, cols.size() * 8));
+  std::vector<FieldRef> fields;
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  std::int64_t row = 0;
+  while (reader.next(line)) {
+    if (is_blank_or_comment(line.text, "#")) continue;
+    split_csv(line.text, fields);
+    if (fields.size() != cols.size())
+      fail(path, line.number, 0, "expected " + std::to_string(cols.size()) + " fields as in the header, found " +
+                                     std::to_string(fields.size()) + (fields.size() < cols.size() ? " (truncated line?)" : ""));
+    std::int64_t t_ns = 0;
+    long t_col = 0;
+    if (t_index >= 0) {
+      t_col = fields[t_index].column;
+      if (!parse_time_ns(fields[t_index].text, ns_per_unit, t_ns))
+        fail(path, line.number, t_col, "time '" + std::string(trim(fields[t_index].text)) + "' is not a finite number");
+    } else {
+      t_ns = sample_time_ns(row, *options.rate_hz);
+    }
+    for (int c = 0; c < kChannelCount; ++c) {
+      if (!present[c]) continue;
+      const FieldRef& f = fields[index_of[c + 1]];
+      columns[c] = f.column;
+      if (!parse_double(f.text, values[c]))
+        fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) +
+                                              "': '" + std::string(trim(f.text)) + "' is not a number");
+    }
+    builder.add(line.number, t_ns, t_col, values, columns);
+    ++row;
+  }
+  finish_log(out, options, factor, signal[0], signal[1]);
+}
+
+}  // namespace inswb::detail

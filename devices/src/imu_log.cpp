@@ -1,0 +1,91 @@
+#include <inswb/devices/imu_log.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace inswb {
+
+const char* channel_name(Channel c) {
+  static constexpr const char* kNames[] = {"gx", "gy", "gz", "ax", "ay", "az"};
+  return kNames[static_cast<int>(c)];
+}
+
+const char* signal_name(Signal s) {
+  switch (s) {
+    case Signal::kRate: return "rate";
+    case Signal::kIncrement: return "increment";
+    case Signal::kCounts: return "counts";
+  }
+  return "?";
+}
+
+ImuSample ImuLog::sample(std::size_t i) const {
+  ImuSample s;
+  s.t_ns = t_ns[i];
+  for (int a = 0; a < 3; ++a) {
+    s.gyro[a] = channel[a].empty() ? 0.0 : channel[a][i];
+    s.accel[a] = channel[3 + a].empty() ? 0.0 : channel[3 + a][i];
+  }
+  return s;
+}
+
+double median_dt_s(const ImuLog& log) {
+  if (log.size() < 2) throw std::invalid_argument("median_dt_s: log has fewer than two samples");
+  std::vector<std::int64_t> dt(log.size() - 1);
+  for (std::size_t k = 1; k < log.size(); ++k) dt[k - 1] = log.t_ns[k] - log.t_ns[k - 1];
+  auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), mid, dt.end());
+  return static_cast<double>(*mid) * 1e-9;
+}
+
+ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
+  ImuLog out;
+  out.gyro_signal = log.gyro_signal;
+  out.accel_signal = log.accel_signal;
+  out.site = log.site;
+  out.source = log.source;
+  if (log.size() == 0) return out;
+  const auto t0 = log.t_ns.front();
+  const auto lo = t0 + static_cast<std::int64_t>(start_s * 1e9);
+  const auto hi = t0 + static_cast<std::int64_t>(std::min(end_s, 1e12) * 1e9);
+  const auto b = std::lower_bound(log.t_ns.begin(), log.t_ns.end(), lo) - log.t_ns.begin();
+  const auto e = std::upper_bound(log.t_ns.begin(), log.t_ns.end(), hi) - log.t_ns.begin();
+  if (e <= b) return out;
+  out.t_ns.assign(log.t_ns.begin() + b, log.t_ns.begin() + e);
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (!log.channel[c].empty())
+      out.channel[c].assign(log.channel[c].begin() + b, log.channel[c].begin() + e);
+  }
+  return out;
+}
+
+void remap_axes(ImuLog& log, const Eigen::Matrix3d& C_s_b) {
+  for (int triad = 0; triad < 2; ++triad) {
+    auto& ch = log.channel;
+    const int o = 3 * triad;
+    if (ch[o].empty() || ch[o + 1].empty() || ch[o + 2].empty()) continue;
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const Eigen::Vector3d v_s(ch[o][i], ch[o + 1][i], ch[o + 2][i]);
+      const Eigen::Vector3d v_b = C_s_b * v_s;
+      for (int a = 0; a < 3; ++a) ch[o + a][i] = v_b[a];
+    }
+  }
+}
+
+ImuLog to_rates(const ImuLog& log) {
+  ImuLog out = log;
+  const double dt_first = log.size() >= 2 ? median_dt_s(log) : 1.0;
+  for (int c = 0; c < kChannelCount; ++c) {
+    const Signal s = c < 3 ? log.gyro_signal : log.accel_signal;
+    if (s != Signal::kIncrement || out.channel[c].empty()) continue;
+    auto& v = out.channel[c];
+    v[0] /= dt_first;
+    for (std::size_t k = 1; k < v.size(); ++k)
+      v[k] /= static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
+  }
+  if (out.gyro_signal == Signal::kIncrement) out.gyro_signal = Signal::kRate;
+  if (out.accel_signal == Signal::kIncrement) out.accel_signal = Signal::kRate;
+  return out;
+}
+
+}  // namespace inswb

@@ -1,0 +1,197 @@
+// Entry points of the readers: the words of the command line, format guessing, and the strict
+// and lenient reads.
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "binary_log.hpp"
+#include "text_readers.hpp"
+#include "text_scan.hpp"
+
+namespace inswb {
+namespace {
+
+template <typename E, std::size_t N>
+E parse_word(const std::string& word, const std::pair<const char*, E> (&table)[N], const char* what) {
+  for (const auto& [w, e] : table) {
+    if (word == w) return e;
+  }
+  std::string valid;
+  for (const auto& [w, e] : table) valid += (valid.empty() ? "" : ", ") + std::string(w);
+  throw InputError(std::string(what) + " '" + word + "' is not one of: " + valid);
+}
+
+std::string head_of(const std::filesystem::path& path, std::size_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
+  std::string s(bytes, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(bytes));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  return s;
+}
+
+std::string describe(const LogAnomaly& a) {
+  switch (a.kind) {
+    case LogAnomaly::Kind::kNonFinite: return "value is NaN or infinite";
+    case LogAnomaly::Kind::kTimeDuplicated: return "duplicated time: the same timestamp as the previous sample";
+    case LogAnomaly::Kind::kTimeNotIncreasing: {
+      return "time goes backwards (" + std::to_string(a.t_ns * 1e-9) + " s after " +
+             std::to_string(a.previous_t_ns * 1e-9) + " s)";
+    }
+  }
+  return "bad sample";
+}
+
+}  // namespace
+
+const char* format_name(LogFormat f) {
+  switch (f) {
+    case LogFormat::kCsv: return "csv";
+    case LogFormat::kColumns: return "columns";
+    case LogFormat::kKfGins: return "kfgins";
+    case LogFormat::kPsins: return "psins";
+    case LogFormat::kBinary: return "bin";
+  }
+  return "?";
+}
+
+const char* anomaly_name(LogAnomaly::Kind kind) {
+  switch (kind) {
+    case LogAnomaly::Kind::kNonFinite: return "non_finite";
+    case LogAnomaly::Kind::kTimeNotIncreasing: return "time_not_increasing";
+    case LogAnomaly::Kind::kTimeDuplicated: return "time_duplicated";
+  }
+  return "?";
+}
+
+LogFormat parse_log_format(const std::string& word) {
+  static const std::pair<const char*, LogFormat> kTable[] = {
+      {"csv", LogFormat::kCsv}, {"columns", LogFormat::kColumns}, {"kfgins", LogFormat::kKfGins},
+      {"psins", LogFormat::kPsins}, {"bin", LogFormat::kBinary}};
+  if (word == "novatel")
+    throw InputError("--format novatel: the NovAtel RAWIMU reader is not implemented yet");
+  return parse_word(word, kTable, "--format");
+}
+
+GyroUnit parse_gyro_unit(const std::string& word) {
+  static const std::pair<const char*, GyroUnit> kTable[] = {
+      {"rad/s", GyroUnit::kRadS}, {"deg/s", GyroUnit::kDegS}, {"deg/h", GyroUnit::kDegH},
+      {"rad", GyroUnit::kRad},    {"deg", GyroUnit::kDeg},    {"counts", GyroUnit::kCounts}};
+  return parse_word(word, kTable, "gyro unit");
+}
+
+AccelUnit parse_accel_unit(const std::string& word) {
+  static const std::pair<const char*, AccelUnit> kTable[] = {
+      {"m/s^2", AccelUnit::kMps2}, {"m/s2", AccelUnit::kMps2}, {"g", AccelUnit::kG},
+      {"mg", AccelUnit::kMg},      {"m/s", AccelUnit::kMps},   {"counts", AccelUnit::kCounts}};
+  return parse_word(word, kTable, "accelerometer unit");
+}
+
+ColumnSpec parse_column_spec(const std::string& text) {
+  static const std::pair<const char*, Field> kFields[] = {
+      {"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy}, {"gz", Field::kGz}, {"ax", Field::kAx},
+      {"ay", Field::kAy},  {"az", Field::kAz}, {"_", Field::kSkip}, {"-", Field::kSkip}, {"skip", Field::kSkip}};
+  ColumnSpec spec;
+  std::vector<detail::FieldRef> items;
+  detail::split_csv(text, items);
+  const bool is_map = text.find('=') != std::string::npos;
+  for (const auto& item : items) {
+    const std::string entry(detail::trim(item.text));
+    if (entry.empty()) throw InputError("--columns '" + text + "': empty entry");
+    if (is_map) {
+      const auto eq = entry.find('=');
+      if (eq == std::string::npos)
+        throw InputError("--columns '" + text + "': a map needs FIELD=HEADER in every entry ('" + entry + "')");
+      const Field f = parse_word(std::string(detail::trim(entry.substr(0, eq))), kFields, "--columns field");
+      spec.header_map.emplace_back(f, std::string(detail::trim(entry.substr(eq + 1))));
+    } else {
+      spec.order.push_back(parse_word(entry, kFields, "--columns field"));
+    }
+  }
+  for (std::size_t i = 0; i < spec.order.size(); ++i) {
+    for (std::size_t j = i + 1; j < spec.order.size(); ++j) {
+      if (spec.order[i] == spec.order[j] && spec.order[i] != Field::kSkip)
+        throw InputError("--columns '" + text + "': a field appears twice");
+    }
+  }
+  return spec;
+}
+
+std::int64_t sample_time_ns(std::int64_t k, double rate_hz) {
+  const double r = std::round(rate_hz);
+  if (r == rate_hz && r >= 1.0 && r < 1e9) {  // exact integer arithmetic
+    const auto R = static_cast<std::int64_t>(r);
+    return (k / R) * 1'000'000'000LL + ((k % R) * 1'000'000'000LL + R / 2) / R;
+  }
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(k) * (1e9 / rate_hz)));
+}
+
+LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
+  const std::string head = head_of(path, 1 << 16);
+  if (head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) return LogFormat::kBinary;
+  const std::string ext = path.extension().string();
+  if (ext == ".bin") return LogFormat::kBinary;
+  if (ext == ".csv") return LogFormat::kCsv;
+  if (!head.empty() && head.front() == '%') return LogFormat::kPsins;
+  if (head.find('\0') != std::string::npos)
+    throw InputError(path.string(), 0, 0, "binary file that is not an inswb binary log: cannot read it");
+  detail::LineReader reader(head);
+  detail::Line line;
+  while (reader.next(line)) {
+    if (detail::is_blank_or_comment(line.text, "#")) continue;
+    if (line.text.find(',') != std::string_view::npos) return LogFormat::kCsv;
+    if (!options.columns.order.empty()) return LogFormat::kColumns;
+    std::vector<detail::FieldRef> f;
+    detail::split_whitespace(line.text, f);
+    if (f.size() == 7) return LogFormat::kKfGins;
+    throw InputError(path.string(), line.number, 0,
+                     "cannot tell the format of a whitespace-separated file with " + std::to_string(f.size()) +
+                         " columns: give --columns with the ordered list (e.g. t,ax,ay,az)");
+  }
+  throw InputError(path.string(), 0, 0, "the file holds no data lines");
+}
+
+ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOptions& options) {
+  ReadResult result;
+  result.format = options.format ? *options.format : guess_format(path, options);
+  result.log.source = path.string();
+  if (options.rate_hz && !(*options.rate_hz > 0.0 && std::isfinite(*options.rate_hz)))
+    throw InputError("--rate must be a positive number of Hz");
+  if (options.start_s && options.end_s && *options.end_s <= *options.start_s)
+    throw InputError("--end must be later than --start");
+  if (result.format == LogFormat::kBinary) {
+    detail::read_binary(path, options, result);
+  } else {
+    const std::string data = detail::read_whole_file(path);
+    switch (result.format) {
+      case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
+      case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
+      case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
+      case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;
+      case LogFormat::kBinary: break;
+    }
+  }
+  result.log.source = path.string();
+  return result;
+}
+
+ImuLog read_imu_log(const std::filesystem::path& path, const ReadOptions& options) {
+  ReadResult r = read_imu_log_lenient(path, options);
+  if (!r.anomalies.empty()) {
+    const LogAnomaly& a = r.anomalies.front();
+    std::string reason = describe(a);
+    if (r.anomalies.size() > 1) reason += " (and " + std::to_string(r.anomalies.size() - 1) + " more such problems)";
+    throw InputError(path.string(), a.line, a.column, reason);
+  }
+  if (r.log.size() == 0)
+    throw InputError(path.string(), 0, 0, options.start_s || options.end_s
+                                              ? "no samples inside the --start/--end window"
+                                              : "the file holds no samples");
+  return std::move(r.log);
+}
+
+}  // namespace inswb

@@ -1,0 +1,206 @@
+#include "text_scan.hpp"
+
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+
+namespace inswb::detail {
+
+void fail(const std::filesystem::path& path, long line, long column, const std::string& reason) {
+  throw InputError(path.string(), line, column, reason);
+}
+
+std::string read_whole_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path, 0, 0, "is a directory, not a log file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, 0, 0, "cannot open for reading");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  in.seekg(0);
+  std::string data(size, '\0');
+  if (size > 0 && !in.read(data.data(), static_cast<std::streamsize>(size)))
+    fail(path, 0, 0, "read error");
+  return data;
+}
+
+bool LineReader::next(Line& line) {
+  if (pos_ >= data_.size()) return false;
+  std::size_t end = data_.find('\n', pos_);
+  if (end == std::string_view::npos) end = data_.size();
+  std::size_t stop = end;
+  if (stop > pos_ && data_[stop - 1] == '\r') --stop;
+  line.text = data_.substr(pos_, stop - pos_);
+  line.number = ++number_;
+  pos_ = end + 1;
+  return true;
+}
+
+std::string_view trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t')) --e;
+  return s.substr(b, e - b);
+}
+
+bool is_blank_or_comment(std::string_view line, std::string_view comment_chars) {
+  const std::string_view t = trim(line);
+  return t.empty() || comment_chars.find(t.front()) != std::string_view::npos;
+}
+
+void split_csv(std::string_view line, std::vector<FieldRef>& out) {
+  out.clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+    out.push_back({line.substr(start, end - start), static_cast<long>(start) + 1});
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+}
+
+void split_whitespace(std::string_view line, std::vector<FieldRef>& out) {
+  out.clear();
+  std::size_t i = 0;
+  const std::size_t n = line.size();
+  while (i < n) {
+    while (i < n && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i >= n) break;
+    const std::size_t b = i;
+    while (i < n && line[i] != ' ' && line[i] != '\t') ++i;
+    out.push_back({line.substr(b, i - b), static_cast<long>(b) + 1});
+  }
+}
+
+bool parse_double(std::string_view field, double& value) {
+  const std::string_view t = trim(field);
+  if (t.empty()) return false;
+  const char* b = t.data();
+  if (*b == '+') ++b;  // from_chars rejects a leading '+'
+  const char* e = t.data() + t.size();
+  const auto r = std::from_chars(b, e, value);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+bool parse_integer(std::string_view field, long long& value) {
+  const std::string_view t = trim(field);
+  if (t.empty()) return false;
+  const char* b = t.data();
+  if (*b == '+') ++b;
+  const char* e = t.data() + t.size();
+  const auto r = std::from_chars(b, e, value);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns) {
+  const std::string_view t = trim(field);
+  const bool plain_seconds = ns_per_unit == 1e9 &&
+                             t.find_first_of("eEnNiI") == std::string_view::npos;
+  if (plain_seconds) {
+    const std::size_t dot = t.find('.');
+    const std::string_view whole = t.substr(0, dot);
+    long long sec = 0;
+    const bool negative = !whole.empty() && whole.front() == '-';
+    if (whole.empty() || whole == "-" || whole == "+") {
+      sec = 0;
+    } else if (!parse_integer(whole, sec)) {
+      return false;
+    }
+    long long frac_ns = 0;
+    if (dot != std::string_view::npos) {
+      const std::string_view frac = t.substr(dot + 1);
+      long long scale = 100000000;
+      for (std::size_t i = 0; i < frac.size(); ++i) {
+        const char c = frac[i];
+        if (c < '0' || c > '9') return false;
+        if (scale > 0) {
+          frac_ns += (c - '0') * scale;
+          scale /= 10;
+        } else if (i == 9 && c >= '5') {
+          ++frac_ns;  // round the tenth digit
+        }
+      }
+      if (whole.empty() && frac.empty()) return false;
+    }
+    if (sec > 9'000'000'000LL || sec < -9'000'000'000LL) return false;
+    t_ns = sec * 1'000'000'000LL + (negative ? -frac_ns : frac_ns);
+    return true;
+  }
+  double v = 0.0;
+  if (!parse_double(t, v) || !std::isfinite(v)) return false;
+  const double ns = v * ns_per_unit;
+  if (std::abs(ns) > 9.0e18) return false;
+  t_ns = static_cast<std::int64_t>(std::llround(ns));
+  return true;
+}
+
+UnitFactor gyro_unit_factor(GyroUnit unit) {
+  switch (unit) {
+    case GyroUnit::kRadS: return {Signal::kRate, 1.0};
+    case GyroUnit::kDegS: return {Signal::kRate, units::kDegToRad};
+    case GyroUnit::kDegH: return {Signal::kRate, units::deg_h_to_rad_s(1.0)};
+    case GyroUnit::kRad: return {Signal::kIncrement, 1.0};
+    case GyroUnit::kDeg: return {Signal::kIncrement, units::kDegToRad};
+    case GyroUnit::kCounts: return {Signal::kCounts, 1.0};
+  }
+  return {};
+}
+
+UnitFactor accel_unit_factor(AccelUnit unit) {
+  switch (unit) {
+    case AccelUnit::kMps2: return {Signal::kRate, 1.0};
+    case AccelUnit::kG: return {Signal::kRate, units::kStandardGravity};
+    case AccelUnit::kMg: return {Signal::kRate, 1e-3 * units::kStandardGravity};
+    case AccelUnit::kMps: return {Signal::kIncrement, 1.0};
+    case AccelUnit::kCounts: return {Signal::kCounts, 1.0};
+  }
+  return {};
+}
+
+LogBuilder::LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
+                       std::size_t expected_rows)
+    : out_(out), present_(present) {
+  out_.log.t_ns.reserve(expected_rows);
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (present_[c]) out_.log.channel[c].reserve(expected_rows);
+  }
+}
+
+void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const double* values,
+                     const long* columns) {
+  auto& log = out_.log;
+  const std::size_t index = log.t_ns.size();
+  if (index > 0 && t_ns <= log.t_ns.back()) {
+    const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
+                                              : LogAnomaly::Kind::kTimeNotIncreasing;
+    out_.anomalies.push_back({kind, index, line, t_column, t_ns, log.t_ns.back()});
+  }
+  log.t_ns.push_back(t_ns);
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (!present_[c]) continue;
+    if (!std::isfinite(values[c]))
+      out_.anomalies.push_back({LogAnomaly::Kind::kNonFinite, index, line, columns[c], t_ns, 0});
+    log.channel[c].push_back(values[c]);
+  }
+}
+
+void finish_log(ReadResult& result, const ReadOptions& options,
+                const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel) {
+  auto& log = result.log;
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (factor[c] == 1.0) continue;
+    for (double& v : log.channel[c]) v *= factor[c];
+  }
+  log.gyro_signal = gyro;
+  log.accel_signal = accel;
+  if (options.C_s_b) remap_axes(log, *options.C_s_b);
+  if (options.start_s || options.end_s) {
+    log = slice_relative(log, options.start_s.value_or(0.0), options.end_s.value_or(1e12));
+  }
+}
+
+}  // namespace inswb::detail

@@ -1,0 +1,76 @@
+#pragma once
+// Private helpers shared by the text readers: whole-file reading, line and field splitting,
+// allocation-free number parsing (std::from_chars), and the builder that checks each sample.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <inswb/devices/log_io.hpp>
+
+namespace inswb::detail {
+
+std::string read_whole_file(const std::filesystem::path& path);
+
+struct Line {
+  std::string_view text;
+  long number = 0;  // 1-based
+};
+
+class LineReader {
+ public:
+  explicit LineReader(std::string_view data) : data_(data) {}
+  bool next(Line& line);
+
+ private:
+  std::string_view data_;
+  std::size_t pos_ = 0;
+  long number_ = 0;
+};
+
+struct FieldRef {
+  std::string_view text;
+  long column = 0;  // 1-based character column in the line
+};
+
+std::string_view trim(std::string_view s);
+bool is_blank_or_comment(std::string_view line, std::string_view comment_chars);
+void split_csv(std::string_view line, std::vector<FieldRef>& out);
+void split_whitespace(std::string_view line, std::vector<FieldRef>& out);
+/// The whole (trimmed) field must be a number; "nan" and "inf" parse (and are flagged later).
+bool parse_double(std::string_view field, double& value);
+bool parse_integer(std::string_view field, long long& value);
+/// Seconds (or ms/us/ns via `ns_per_unit`) to integer nanoseconds without losing digits at
+/// large epochs: the integer and fraction parts are parsed separately.
+bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns);
+
+/// Unit word -> (signal, factor to SI).
+struct UnitFactor {
+  Signal signal = Signal::kRate;
+  double factor = 1.0;
+};
+UnitFactor gyro_unit_factor(GyroUnit unit);
+UnitFactor accel_unit_factor(AccelUnit unit);
+
+/// Collects samples, flags anomalies (non-finite values, time not increasing).
+class LogBuilder {
+ public:
+  LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
+             std::size_t expected_rows);
+  void add(long line, std::int64_t t_ns, long t_column, const double* values, const long* columns);
+
+ private:
+  ReadResult& out_;
+  std::array<bool, kChannelCount> present_;
+};
+
+/// Applies unit factors, the axis map and the time window; sets the signals.
+void finish_log(ReadResult& result, const ReadOptions& options,
+                const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel);
+
+[[noreturn]] void fail(const std::filesystem::path& path, long line, long column,
+                       const std::string& reason);
+
+}  // namespace inswb::detail

@@ -1,0 +1,100 @@
+// Whitespace-separated text formats: headerless column files (--columns order) and KF-GINS /
+// OB-GINS IMU text (time, Δθ xyz [rad], Δv xyz [m/s]).
+#include <algorithm>
+
+#include "text_readers.hpp"
+#include "text_scan.hpp"
+
+namespace inswb::detail {
+namespace {
+
+struct Layout {
+  std::vector<Field> order;
+  std::array<double, kChannelCount> factor{};
+  Signal gyro = Signal::kRate;
+  Signal accel = Signal::kRate;
+};
+
+void read_whitespace(const std::filesystem::path& path, std::string_view data, const Layout& layout,
+                     const ReadOptions& options, ReadResult& out) {
+  int index_of[7];
+  std::fill(std::begin(index_of), std::end(index_of), -1);
+  for (std::size_t i = 0; i < layout.order.size(); ++i) {
+    if (layout.order[i] != Field::kSkip) index_of[static_cast<int>(layout.order[i])] = static_cast<int>(i);
+  }
+  const int t_index = index_of[static_cast<int>(Field::kTime)];
+  if (t_index < 0 && !options.rate_hz)
+    fail(path, 0, 0, "the column list has no time column 't': give --rate HZ");
+  if (t_index >= 0 && options.rate_hz)
+    fail(path, 0, 0, "the column list has a time column 't' and --rate was given: use one or the other");
+  std::array<bool, kChannelCount> present{};
+  for (int c = 0; c < kChannelCount; ++c) present[c] = index_of[c + 1] >= 0;
+
+  LogBuilder builder(out, present, data.size() / std::max<std::size_t>(16, layout.order.size() * 8));
+  LineReader reader(data);
+  Line line;
+  std::vector<FieldRef> fields;
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  std::int64_t row = 0;
+  while (reader.next(line)) {
+    if (is_blank_or_comment(line.text, "#%")) continue;
+    split_whitespace(line.text, fields);
+    if (fields.size() != layout.order.size())
+      fail(path, line.number, 0, "expected " + std::to_string(layout.order.size()) + " columns, found " +
+                                     std::to_string(fields.size()) +
+                                     (fields.size() < layout.order.size() ? " (truncated line?)" : ""));
+    std::int64_t t_ns = 0;
+    long t_col = 0;
+    if (t_index >= 0) {
+      t_col = fields[t_index].column;
+      if (!parse_time_ns(fields[t_index].text, 1e9, t_ns))
+        fail(path, line.number, t_col, "time '" + std::string(fields[t_index].text) + "' is not a finite number");
+    } else {
+      t_ns = sample_time_ns(row, *options.rate_hz);
+    }
+    for (int c = 0; c < kChannelCount; ++c) {
+      if (!present[c]) continue;
+      const FieldRef& f = fields[index_of[c + 1]];
+      columns[c] = f.column;
+      if (!parse_double(f.text, values[c]))
+        fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) +
+                                              "': '" + std::string(f.text) + "' is not a number");
+    }
+    builder.add(line.number, t_ns, t_col, values, columns);
+    ++row;
+  }
+  finish_log(out, options, layout.factor, layout.gyro, layout.accel);
+}
+
+}  // namespace
+
+void read_columns(const std::filesystem::path& path, std::string_view data,
+                  const ReadOptions& options, ReadResult& out) {
+  if (options.columns.order.empty())
+    fail(path, 0, 0, "a columns file has no header: give --columns with the ordered list, e.g. t,ax,ay,az");
+  Layout layout;
+  layout.order = options.columns.order;
+  const UnitFactor g = gyro_unit_factor(options.gyro_unit.value_or(GyroUnit::kRadS));
+  const UnitFactor a = accel_unit_factor(options.accel_unit.value_or(AccelUnit::kMps2));
+  for (int c = 0; c < kChannelCount; ++c) layout.factor[c] = c < 3 ? g.factor : a.factor;
+  layout.gyro = g.signal;
+  layout.accel = a.signal;
+  read_whitespace(path, data, layout, options, out);
+}
+
+void read_kfgins(const std::filesystem::path& path, std::string_view data,
+                 const ReadOptions& options, ReadResult& out) {
+  if ((options.gyro_unit && *options.gyro_unit != GyroUnit::kRad) ||
+      (options.accel_unit && *options.accel_unit != AccelUnit::kMps))
+    fail(path, 0, 0, "KF-GINS files hold increments in rad and m/s: drop --gyro-unit/--accel-unit");
+  if (options.rate_hz) fail(path, 0, 0, "KF-GINS files carry their own time column: drop --rate");
+  Layout layout;
+  layout.order = {Field::kTime, Field::kGx, Field::kGy, Field::kGz, Field::kAx, Field::kAy, Field::kAz};
+  layout.factor.fill(1.0);
+  layout.gyro = Signal::kIncrement;
+  layout.accel = Signal::kIncrement;
+  read_whitespace(path, data, layout, options, out);
+}
+
+}  // namespace inswb::detail

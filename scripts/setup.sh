@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package inswb needs to build, test and render reports.
+# Non-interactive and idempotent: when everything is present it only checks and returns.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config ccache git ca-certificates
+  # numerics and geodesy
+  libeigen3-dev libceres-dev libgeographiclib-dev
+  # command line, configuration, results
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libssl-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools
+  libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+# The man-db trigger costs seconds on every install and nobody reads man pages in CI.
+echo 'man-db man-db/auto-update boolean false' | $SUDO debconf-set-selections 2>/dev/null || true
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "setup: done"

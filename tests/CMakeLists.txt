@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(inswb_testsupport STATIC support/shared_data.cpp support/allan_reference.cpp)
+add_library(inswb::testsupport ALIAS inswb_testsupport)
+target_include_directories(inswb_testsupport PUBLIC support)
+target_link_libraries(inswb_testsupport PUBLIC inswb::devices GTest::gtest PRIVATE inswb_warnings)
+target_compile_definitions(inswb_testsupport PUBLIC
+  INSWB_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(inswb_add_test name)                   # cf. Ceres' CERES_TEST macro
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE inswb::testsupport GTest::gmock_main inswb_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+inswb_add_test(test_devices
+  devices/test_frames.cpp
+  devices/test_site.cpp
+  devices/test_error_model.cpp
+  devices/test_det_math.cpp
+  devices/test_simulator.cpp
+)
+target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
