@@ -21,5 +21,7 @@ inswb_add_test(test_devices
   devices/test_error_model.cpp
   devices/test_det_math.cpp
   devices/test_simulator.cpp
+  devices/test_readers.cpp
+  devices/test_writers.cpp
 )
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)

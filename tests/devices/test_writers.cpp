@@ -1,0 +1,126 @@
+// Every writer round-trips through its reader; the binary layout is pinned byte by byte.
+#include <gtest/gtest.h>
+
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <fstream>
+
+#include "shared_data.hpp"
+
+namespace inswb {
+namespace {
+
+ImuLog example_log(Signal s) {
+  SimulationConfig c;
+  c.rate_hz = 100.0;
+  c.t0_ns = 1'234'567'890'000'000'000LL;  // a GPS-like epoch: nanoseconds must survive
+  c.site = {units::deg_to_rad(34.0), units::deg_to_rad(108.0), 380.0};
+  c.duration_s = 3.0;
+  c.gyro_noise.white = 1e-4;
+  c.accel_noise.white = 1e-3;
+  c.gyro_output = c.accel_output = s;
+  return simulate(c).log;
+}
+
+class Writers : public ::testing::Test {
+ protected:
+  std::filesystem::path dir_ = testsupport::temp_dir("writers");
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+};
+
+TEST_F(Writers, CsvBinaryAndColumnsRoundTripExactly) {
+  for (Signal s : {Signal::kRate, Signal::kIncrement}) {
+    const ImuLog log = example_log(s);
+    for (LogFormat f : {LogFormat::kCsv, LogFormat::kBinary}) {
+      const auto p = dir_ / (std::string("x.") + (f == LogFormat::kCsv ? "csv" : "bin"));
+      write_imu_log(log, p, f);
+      const ImuLog back = read_imu_log(p, {});
+      EXPECT_EQ(back.t_ns, log.t_ns);
+      EXPECT_EQ(back.gyro_signal, s);
+      for (int c = 0; c < kChannelCount; ++c) EXPECT_EQ(back.channel[c], log.channel[c]);  // shortest round-trip digits
+    }
+  }
+  const ImuLog log = example_log(Signal::kRate);
+  write_imu_log(log, dir_ / "x.txt", LogFormat::kColumns);
+  ReadOptions o;
+  o.columns = parse_column_spec("t,gx,gy,gz,ax,ay,az");
+  EXPECT_EQ(read_imu_log(dir_ / "x.txt", o).channel[4], log.channel[4]);
+}
+
+TEST_F(Writers, KfGinsHoldsIncrements) {
+  const ImuLog log = example_log(Signal::kRate);
+  write_imu_log(log, dir_ / "k.txt", LogFormat::kKfGins);
+  const ImuLog back = read_imu_log(dir_ / "k.txt", {});
+  EXPECT_EQ(back.gyro_signal, Signal::kIncrement);
+  for (std::size_t k = 0; k < log.size(); k += 50)
+    EXPECT_NEAR(back[Channel::kAz][k], log[Channel::kAz][k] * 0.01, 1e-15);
+}
+
+TEST_F(Writers, PsinsCarriesTheQuantizationResidue) {
+  const ImuLog log = example_log(Signal::kIncrement);
+  WriteOptions o;
+  o.psins_site = *log.site;
+  write_imu_log(log, dir_ / "p.imu", LogFormat::kPsins, o);
+  const ImuLog back = read_imu_log(dir_ / "p.imu", {});
+  ASSERT_EQ(back.size(), log.size());
+  EXPECT_EQ(back.t_ns, log.t_ns);
+  // With the residue carried, the running sums never differ by more than one count.
+  const double step = o.psins_accel_ug_s_per_count * 1e-6 * o.psins_g_mps2;
+  double sum_true = 0, sum_back = 0, worst = 0;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    sum_true += log[Channel::kAz][k];
+    sum_back += back[Channel::kAz][k];
+    worst = std::max(worst, std::abs(sum_true - sum_back));
+  }
+  EXPECT_LE(worst, 0.5 * step * (1 + 1e-9));
+  EXPECT_NEAR(units::rad_to_deg(back.site->lat_rad), 34.0, 1e-8);
+}
+
+TEST_F(Writers, BinaryLayoutIsAsDocumented) {
+  ImuLog log;
+  log.t_ns = {10, 20};
+  log[Channel::kGy] = {1.5, -2.0};
+  log.gyro_signal = Signal::kIncrement;
+  write_imu_log(log, dir_ / "b.bin", LogFormat::kBinary);
+  std::ifstream in(dir_ / "b.bin", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(bytes.size(), 64u + 2 * 8 + 2 * 8);
+  EXPECT_EQ(bytes.substr(0, 8), "INSWBLOG");
+  EXPECT_EQ(bytes[8], 1);                    // version, little-endian uint32
+  EXPECT_EQ(bytes[12], 2);                   // channel mask: bit 1 = gy
+  EXPECT_EQ(bytes[16], 1);                   // gyro signal: increment
+  EXPECT_EQ(bytes[24], 2);                   // sample count
+  EXPECT_EQ(bytes[64], 10);                  // t_ns[0]
+  double v = 0;
+  std::memcpy(&v, bytes.data() + 80 + 8, 8);
+  EXPECT_EQ(v, -2.0);
+}
+
+TEST_F(Writers, TruncatedAndCorruptBinaryLogsAreRejected) {
+  write_imu_log(example_log(Signal::kRate), dir_ / "t.bin", LogFormat::kBinary);
+  std::filesystem::resize_file(dir_ / "t.bin", std::filesystem::file_size(dir_ / "t.bin") - 8);
+  try {
+    read_imu_log(dir_ / "t.bin", {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(truncated)"), std::string::npos) << e.what();
+  }
+  testsupport::write_text(dir_ / "bad.bin", std::string(80, '\0'));
+  EXPECT_THROW(read_imu_log(dir_ / "bad.bin", {}), InputError);
+}
+
+TEST_F(Writers, AFailedWriteLeavesNothingBehind) {
+  ImuLog empty;
+  EXPECT_THROW(write_imu_log(empty, dir_ / "e.csv", LogFormat::kCsv), std::invalid_argument);
+  ImuLog no_accel = example_log(Signal::kRate);
+  no_accel[Channel::kAx].clear();
+  EXPECT_THROW(write_imu_log(no_accel, dir_ / "e.txt", LogFormat::kKfGins), std::invalid_argument);
+  EXPECT_TRUE(std::filesystem::is_empty(dir_));
+  EXPECT_THROW(write_imu_log(example_log(Signal::kRate), dir_ / "no/such/dir/x.csv", LogFormat::kCsv), InputError);
+}
+
+}  // namespace
+}  // namespace inswb
