@@ -7,6 +7,9 @@ add_library(inswb_devices
   src/error_model.cpp
   src/frames.cpp
   src/imu_log.cpp
+  src/inspect.cpp
+  src/inspect_rest.cpp
+  src/inspect_timing.cpp
   src/log_writer.cpp
   src/motion.cpp
   src/simulator.cpp

@@ -25,3 +25,6 @@ inswb_add_test(test_devices
   devices/test_writers.cpp
 )
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
+
+inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
+target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)

@@ -1,0 +1,92 @@
+#pragma once
+// Input checks of one log (`inswb inspect`): timing, gaps, anomalies, saturation and flat lines,
+// static and moving stretches, and the magnitudes at rest against physics, which catch wrong
+// units (docs/inspect.md). The findings are data; nothing here prints.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <inswb/devices/device_profile.hpp>
+#include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/site.hpp>
+
+namespace inswb {
+
+struct InspectOptions {
+  std::optional<Geodetic> site;            // default: the log's own (PSINS header), else 45° N, 0 m
+  std::optional<DeviceProfile> profile;    // ranges, bias bounds, nominal scale of raw counts
+  double window_s = 1.0;                   // analysis window of the static/moving detector
+  double gap_factor = 1.5;                 // Δt > gap_factor · median Δt is a gap
+  double motion_factor = 5.0;              // window std > factor · quiet-window std is motion
+};
+
+enum class Verdict { kPass, kWarn, kFail, kSkipped };
+const char* verdict_name(Verdict v);
+
+struct Finding {
+  std::string check;       // "time", "gaps", "accel_units", ...
+  Verdict verdict = Verdict::kPass;
+  std::string message;     // one line for a human
+};
+
+struct DtStats {
+  double median_s = 0.0, mean_s = 0.0, min_s = 0.0, max_s = 0.0, std_s = 0.0;
+};
+
+struct DtHistogram {
+  std::vector<double> edges_s;         // bins [edges[i], edges[i+1]); size = counts + 1
+  std::vector<std::size_t> counts;
+  std::size_t above = 0;               // Δt beyond the last edge (gaps)
+};
+
+struct Gap {
+  double t_s = 0.0;                    // start, seconds from the first sample
+  double length_s = 0.0;               // Δt of the gap
+  std::size_t index = 0;               // sample after the gap
+};
+
+struct ChannelSummary {
+  Channel channel = Channel::kGx;
+  double min = 0.0, max = 0.0, mean = 0.0, std = 0.0;  // in the log's units (finite values)
+  std::size_t saturated = 0;           // samples at the profile's range, or clipped at an extreme
+  double longest_flat_s = 0.0;         // longest run of identical consecutive values
+};
+
+struct Stretch {
+  double t_begin_s = 0.0, t_end_s = 0.0;  // seconds from the first sample
+  bool moving = false;
+};
+
+struct RestSummary {
+  bool available = false;
+  double duration_s = 0.0;             // of the longest static stretch, used for ω
+  double f_mps2 = 0.0;                 // median |mean f| over static windows (SI)
+  double g_mps2 = 0.0;                 // local normal gravity
+  double omega_rad_s = 0.0;            // |mean ω| over the longest static stretch (SI)
+  double omega_lo_rad_s = 0.0;         // plausible band at rest for this device
+  double omega_hi_rad_s = 0.0;
+  bool site_assumed = false;
+};
+
+struct InspectReport {
+  std::size_t n_samples = 0;
+  double rate_hz = 0.0;
+  double duration_s = 0.0;
+  DtStats dt;
+  DtHistogram histogram;
+  std::vector<Gap> gaps;
+  std::size_t time_not_increasing = 0, time_duplicated = 0, non_finite = 0;
+  std::vector<ChannelSummary> channels;
+  std::vector<Stretch> stretches;
+  double static_fraction = 0.0;
+  RestSummary rest;
+  std::vector<Finding> findings;
+
+  bool has_failures() const;
+};
+
+/// Checks `log`; `anomalies` are those of read_imu_log_lenient. The log needs ≥ 2 samples.
+InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options);
+
+}  // namespace inswb

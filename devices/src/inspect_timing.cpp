@@ -1,0 +1,161 @@
+// Timing and per-channel checks of `inspect`.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "inspect_parts.hpp"
+
+namespace inswb::detail {
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+DtHistogram histogram_of(const std::vector<double>& dt, double median) {
+  DtHistogram h;
+  const double lo = std::max(0.0, *std::min_element(dt.begin(), dt.end()));
+  const double hi = std::min(*std::max_element(dt.begin(), dt.end()), 3.0 * median);
+  const int bins = hi - lo < 1e-9 * median ? 1 : 20;
+  const double width = bins == 1 ? std::max(1e-9, 0.02 * median) : (hi - lo) / bins;
+  const double start = bins == 1 ? median - 0.5 * width : lo;
+  for (int i = 0; i <= bins; ++i) h.edges_s.push_back(start + i * width);
+  h.counts.assign(bins, 0);
+  for (double d : dt) {
+    const double pos = (d - start) / width;
+    if (pos >= bins) {
+      if (d <= hi) ++h.counts.back(); else ++h.above;
+    } else {
+      ++h.counts[static_cast<std::size_t>(std::max(0.0, pos))];
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
+void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o,
+                  InspectReport& r) {
+  std::vector<double> dt(log.size() - 1);
+  for (std::size_t k = 1; k < log.size(); ++k) dt[k - 1] = static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
+  std::vector<double> sorted = dt;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  double sum = 0.0, sum2 = 0.0;
+  for (double d : dt) sum += d;
+  const double mean = sum / dt.size();
+  for (double d : dt) sum2 += (d - mean) * (d - mean);
+  r.dt = {median, mean, *std::min_element(dt.begin(), dt.end()), *std::max_element(dt.begin(), dt.end()),
+          std::sqrt(sum2 / dt.size())};
+  r.rate_hz = median > 0.0 ? 1.0 / median : 0.0;
+  r.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + std::max(0.0, median);
+  r.histogram = histogram_of(dt, median);
+  for (std::size_t k = 0; k < dt.size(); ++k) {
+    if (dt[k] > o.gap_factor * median)
+      r.gaps.push_back({static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9, dt[k], k + 1});
+  }
+  long first_time_line = 0, first_nan_line = 0;
+  for (const auto& a : anomalies) {
+    if (a.kind == LogAnomaly::Kind::kNonFinite) {
+      ++r.non_finite;
+      if (!first_nan_line) first_nan_line = a.line;
+    } else {
+      ++(a.kind == LogAnomaly::Kind::kTimeDuplicated ? r.time_duplicated : r.time_not_increasing);
+      if (!first_time_line) first_time_line = a.line;
+    }
+  }
+  if (!(median > 0.0)) {
+    r.findings.push_back({"time", Verdict::kFail, "the median time step is not positive: time does not advance"});
+  } else if (r.time_not_increasing + r.time_duplicated > 0) {
+    r.findings.push_back({"time", Verdict::kFail,
+                          fmt("%.0f samples go backwards in time and %.0f repeat a timestamp (first at line %.0f)",
+                              double(r.time_not_increasing), double(r.time_duplicated), double(first_time_line))});
+  } else {
+    r.findings.push_back({"time", Verdict::kPass, fmt("strictly increasing; rate %.6g Hz, dt jitter (std) %.3g us",
+                                                      r.rate_hz, r.dt.std_s * 1e6)});
+  }
+  if (r.gaps.empty()) {
+    r.findings.push_back({"gaps", Verdict::kPass, fmt("no gaps (largest dt %.4g ms, %.3g x the median)", r.dt.max_s * 1e3,
+                                                      r.dt.max_s / median)});
+  } else {
+    double missing = 0.0;
+    for (const auto& g : r.gaps) missing += g.length_s / median - 1.0;
+    const auto& worst = *std::max_element(r.gaps.begin(), r.gaps.end(),
+                                          [](const Gap& a, const Gap& b) { return a.length_s < b.length_s; });
+    r.findings.push_back({"gaps", Verdict::kWarn,
+                          fmt("%.0f gaps, about %.0f samples missing; the longest lasts %.4g s", double(r.gaps.size()),
+                              missing, worst.length_s) + fmt(" at t = %.3f s", worst.t_s)});
+  }
+  if (r.non_finite > 0) {
+    r.findings.push_back({"non_finite", Verdict::kFail, fmt("%.0f NaN or infinite values (first at line %.0f)",
+                                                            double(r.non_finite), double(first_nan_line))});
+  } else {
+    r.findings.push_back({"non_finite", Verdict::kPass, "no NaN or infinite values"});
+  }
+  if (o.profile && o.profile->rate_hz > 0.0 && std::abs(r.rate_hz / o.profile->rate_hz - 1.0) > 0.01) {
+    r.findings.push_back({"profile_rate", Verdict::kWarn, fmt("the profile says %.6g Hz but the log runs at %.6g Hz",
+                                                              o.profile->rate_hz, r.rate_hz)});
+  }
+}
+
+void check_channels(const ImuLog& log, const InspectOptions& o, double median_dt, InspectReport& r) {
+  std::size_t saturated_total = 0;
+  std::string saturated_names, flat_names;
+  const double flat_limit_s = std::max(2.0, 200.0 * median_dt);
+  for (int c = 0; c < kChannelCount; ++c) {
+    const auto& v = log.channel[c];
+    if (v.empty()) continue;
+    ChannelSummary s;
+    s.channel = static_cast<Channel>(c);
+    double sum = 0.0, sum2 = 0.0, lo = INFINITY, hi = -INFINITY;
+    std::size_t n = 0;
+    for (double x : v) {
+      if (!std::isfinite(x)) continue;
+      sum += x;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+      ++n;
+    }
+    if (n == 0) continue;
+    s.mean = sum / n;
+    for (double x : v) if (std::isfinite(x)) sum2 += (x - s.mean) * (x - s.mean);
+    s.std = std::sqrt(sum2 / n);
+    s.min = lo;
+    s.max = hi;
+    // Saturation: at the profile's full scale, or (no range known) runs of ≥ 3 at an extreme.
+    const bool gyro = c < 3;
+    const Signal sig = gyro ? log.gyro_signal : log.accel_signal;
+    const double range = o.profile ? (gyro ? o.profile->gyro.range : o.profile->accel.range) : 0.0;
+    std::size_t run = 1, longest = 1;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (k > 0 && v[k] == v[k - 1]) {
+        longest = std::max(longest, ++run);
+      } else {
+        run = 1;
+      }
+      const double si = sig == Signal::kIncrement ? v[k] / median_dt : v[k];
+      const bool at_range = range > 0.0 && sig != Signal::kCounts && std::abs(si) >= 0.999 * range;
+      const bool clipped = range == 0.0 && hi > lo && (v[k] == hi || v[k] == lo) && k >= 2 && v[k - 1] == v[k] && v[k - 2] == v[k];
+      s.saturated += at_range || clipped;
+    }
+    s.longest_flat_s = static_cast<double>(longest) * median_dt;
+    if (s.saturated > 0) saturated_names += std::string(saturated_names.empty() ? "" : ", ") + channel_name(s.channel) +
+                                            " (" + std::to_string(s.saturated) + ")";
+    if (s.longest_flat_s >= flat_limit_s)
+      flat_names += std::string(flat_names.empty() ? "" : ", ") + channel_name(s.channel) +
+                    fmt(" (%.3g s)", s.longest_flat_s);
+    saturated_total += s.saturated;
+    r.channels.push_back(s);
+  }
+  r.findings.push_back(saturated_total == 0
+                           ? Finding{"saturation", Verdict::kPass, "no samples at full scale or clipped"}
+                           : Finding{"saturation", Verdict::kWarn, "saturated or clipped samples: " + saturated_names});
+  r.findings.push_back(flat_names.empty()
+                           ? Finding{"flat_line", Verdict::kPass, fmt("no channel repeats one value for %.3g s or longer", flat_limit_s)}
+                           : Finding{"flat_line", Verdict::kWarn, "a channel repeats one value for a long time (stuck "
+                                                                  "sensor, or a very coarse quantization): " + flat_names});
+}
+
+}  // namespace inswb::detail
