@@ -34,12 +34,29 @@ double percentile(std::vector<double> v, double p) {
 struct SiTriads {
   std::array<std::vector<double>, kChannelCount> v;
   bool gyro_si = true, accel_si = true;
+  bool gyro_whole = false, accel_whole = false;  // every value a whole number: raw counts
+  Signal gyro_signal = Signal::kRate, accel_signal = Signal::kRate;
 };
+
+bool whole_numbers(const ImuLog& log, int first) {
+  bool any = false;
+  for (int c = first; c < first + 3; ++c) {
+    for (double x : log.channel[c]) {
+      if (std::isfinite(x) && x != std::floor(x)) return false;
+      any = any || x != 0.0;
+    }
+  }
+  return any;
+}
 
 SiTriads si_rates(const ImuLog& log, const InspectOptions& o) {
   const ImuLog rates = to_rates(log);
   SiTriads out;
   out.v = rates.channel;
+  out.gyro_whole = log.gyro_signal != Signal::kCounts && whole_numbers(log, 0);
+  out.accel_whole = log.accel_signal != Signal::kCounts && whole_numbers(log, 3);
+  out.gyro_signal = log.gyro_signal;
+  out.accel_signal = log.accel_signal;
   for (int triad = 0; triad < 2; ++triad) {
     const Signal s = triad == 0 ? log.gyro_signal : log.accel_signal;
     bool& si = triad == 0 ? out.gyro_si : out.accel_si;
@@ -108,14 +125,26 @@ void classify(std::vector<Window>& w, const InspectOptions& o, const SiTriads& d
 
 // The gyro bias bound at rest: 3σ of the profile's turn-on bias, else typical of the grade.
 double gyro_bias_bound(const InspectOptions& o) {
-  if (!o.profile) return units::deg_s_to_rad_s(5.0);
+  if (!o.profile) return units::deg_s_to_rad_s(20.0);  // the worst consumer MEMS zero-rate offsets
   const NoiseSpec& s = o.profile->spec;
   if (s.gyro_bias_repeatability > 0.0) return 3.0 * s.gyro_bias_repeatability + 3.0 * s.gyro_bias_instability;
   const std::string& g = o.profile->grade;
   if (g == "navigation") return units::deg_h_to_rad_s(0.05);
   if (g == "tactical") return units::deg_h_to_rad_s(10.0);
   if (g == "industrial") return units::deg_s_to_rad_s(0.5);
-  return units::deg_s_to_rad_s(5.0);
+  return units::deg_s_to_rad_s(20.0);
+}
+
+// Relative tolerance of |f| = g at rest: 3σ of the turn-on bias (or typical of the grade) plus 3 %
+// of scale factor; raw counts add 10 % for the nominal sensitivity. Unit mix-ups are factors of
+// 9.8, 1000, or the sample rate, far outside any of these.
+double accel_tolerance(const InspectOptions& o, double g) {
+  if (!o.profile) return 0.10;
+  const std::string& grade = o.profile->grade;
+  double bias = 3.0 * o.profile->spec.accel_bias_repeatability / g;
+  if (o.profile->spec.accel_bias_repeatability == 0.0)
+    bias = grade == "navigation" ? 0.01 : grade == "tactical" ? 0.02 : grade == "industrial" ? 0.05 : 0.10;
+  return 0.03 + bias + (o.profile->accel.output == Signal::kCounts ? 0.10 : 0.0);
 }
 
 struct Candidate {
@@ -124,8 +153,15 @@ struct Candidate {
 };
 
 Finding unit_verdict(const char* check, double value, double lo, double hi, const std::vector<Candidate>& cands,
-                     const std::string& ok_text, const std::string& value_text) {
+                     const std::string& ok_text, const std::string& value_text, bool whole, const char* counts_hint) {
   if (value >= lo && value <= hi) return {check, Verdict::kPass, ok_text};
+  // Unit mix-ups are factors of 57, 1000, 9.8 or the sample rate; a smaller miss is a device
+  // outside its profile (a larger bias) or a log that was not quite at rest.
+  if (value >= lo / 3.0 && value <= 3.0 * hi)
+    return {check, Verdict::kWarn, value_text + ": outside the plausible band but within a factor 3 of it: a bias beyond the "
+                                                "profile's, or not at rest (not a unit mix-up)"};
+  if (whole) return {check, Verdict::kFail, value_text + ": every value is a whole number, so these look like raw counts read as SI (" +
+                                               counts_hint + " and a --profile with the sensitivity)"};
   for (const auto& c : cands) {
     const double v = value * c.factor;
     if (v >= lo && v <= hi) return {check, Verdict::kFail, value_text + ": " + c.what};
@@ -140,19 +176,19 @@ void accel_check(const InspectOptions& o, const SiTriads& d, double dt, InspectR
     return;
   }
   const double ratio = rest.f_mps2 / rest.g_mps2;
-  const double tol = (o.profile && o.profile->accel.output == Signal::kCounts) ? 0.15 : 0.05;
+  const double tol = accel_tolerance(o, rest.g_mps2);
   const double g0 = units::kStandardGravity;
-  const std::vector<Candidate> cands = {
+  std::vector<Candidate> cands = {
       {g0, "looks like g read as m/s^2 (use --accel-unit g)"},
       {g0 * 1e-3, "looks like mg read as m/s^2 (use --accel-unit mg)"},
-      {1.0 / g0, "looks like m/s^2 read as g (use --accel-unit m/s^2)"},
-      {1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"},
-      {dt, "looks like rates read as increments (use --accel-unit m/s^2)"}};
+      {1.0 / g0, "looks like m/s^2 read as g (use --accel-unit m/s^2)"}};
+  if (d.accel_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"});
+  if (d.accel_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --accel-unit m/s^2)"});
   const std::string value_text = fmt("|f| at rest is %.6g m/s^2 against local gravity %.6g m/s^2 (ratio %.4g)",
                                      rest.f_mps2, rest.g_mps2, ratio);
   Finding f = unit_verdict("accel_units", ratio, 1.0 - tol, 1.0 + tol, cands,
-                           value_text + fmt(", within %.0f %%", 100 * tol), value_text);
-  if (f.verdict == Verdict::kFail && ratio > 20.0 && f.message.find("looks like") == std::string::npos)
+                           value_text + fmt(", within %.0f %%", 100 * tol), value_text, d.accel_whole, "use --accel-unit counts");
+  if (f.verdict == Verdict::kFail && ratio > 20.0 && f.message.find("look") == std::string::npos)
     f.message += "; large values suggest raw counts read as SI (use --accel-unit counts and a --profile)";
   if (rest.site_assumed) f.message += " [site unknown: 45 deg N assumed; give --lat/--height]";
   r.findings.push_back(f);
@@ -170,18 +206,18 @@ void gyro_check(const InspectOptions& o, const SiTriads& d, double dt, InspectRe
   const double b = gyro_bias_bound(o);
   rest.omega_lo_rad_s = std::max(0.0, W - b - noise);
   rest.omega_hi_rad_s = W + b + noise;
-  const std::vector<Candidate> cands = {
+  std::vector<Candidate> cands = {
       {units::kDegToRad, "looks like deg/s read as rad/s (use --gyro-unit deg/s)"},
       {units::kRadToDeg, "looks like rad/s read as deg/s (use --gyro-unit rad/s)"},
-      {units::deg_h_to_rad_s(1.0), "looks like deg/h read as rad/s (use --gyro-unit deg/h)"},
-      {1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"},
-      {dt, "looks like rates read as increments (use --gyro-unit rad/s)"}};
+      {units::deg_h_to_rad_s(1.0), "looks like deg/h read as rad/s (use --gyro-unit deg/h)"}};
+  if (d.gyro_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"});
+  if (d.gyro_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --gyro-unit rad/s)"});
   const double to_deg_h = units::rad_s_to_deg_h(1.0);
   const std::string value_text = fmt("|omega| at rest is %.4g deg/h (%.4g rad/s)", rest.omega_rad_s * to_deg_h, rest.omega_rad_s);
   const std::string band = fmt("; plausible band [%.4g, %.4g] deg/h = Earth rate %.4g deg/h -/+ bias bound", rest.omega_lo_rad_s * to_deg_h,
                                rest.omega_hi_rad_s * to_deg_h, W * to_deg_h);
   Finding f = unit_verdict("gyro_units", rest.omega_rad_s, rest.omega_lo_rad_s, rest.omega_hi_rad_s, cands,
-                           value_text + band, value_text + band);
+                           value_text + band, value_text + band, d.gyro_whole, "use --gyro-unit counts");
   if (!o.profile) f.message += " [no --profile: only a loose upper bound is checked]";
   r.findings.push_back(f);
 }
@@ -224,9 +260,9 @@ void check_rest(const ImuLog& log, const InspectOptions& o, double dt, InspectRe
   r.findings.push_back({"motion", Verdict::kPass,
                         fmt("static %.1f %% of the time; %.0f moving stretches; longest rest %.4g s", 100.0 * r.static_fraction,
                             double(n_moving_stretches), double(best_e - best_b) * width * dt)});
-  if (n_static == 0 || !log.has_accel() || !log.has_gyro()) {
-    if (n_static == 0) r.findings.push_back({"units", Verdict::kSkipped, "no static stretch: the magnitudes at rest cannot be checked"});
-    if (n_static == 0 || !log.has_accel()) return;
+  if (n_static == 0) {
+    r.findings.push_back({"units", Verdict::kSkipped, "no static stretch: the magnitudes at rest cannot be checked"});
+    return;
   }
   RestSummary& rest = r.rest;
   rest.available = true;
@@ -238,6 +274,8 @@ void check_rest(const ImuLog& log, const InspectOptions& o, double dt, InspectRe
   if (log.has_accel()) {
     rest.f_mps2 = percentile(f_norms, 0.5);
     accel_check(o, d, dt, r);
+  } else {
+    r.findings.push_back({"accel_units", Verdict::kSkipped, "the log has no complete accelerometer triad"});
   }
   if (log.has_gyro()) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -245,6 +283,8 @@ void check_rest(const ImuLog& log, const InspectOptions& o, double dt, InspectRe
     rest.omega_rad_s = (mean / static_cast<double>(best_e - best_b)).norm();
     rest.duration_s = static_cast<double>((best_e - best_b) * width) * dt;
     gyro_check(o, d, dt, r);
+  } else {
+    r.findings.push_back({"gyro_units", Verdict::kSkipped, "the log has no complete gyro triad"});
   }
 }
 

@@ -1,0 +1,29 @@
+#pragma once
+// Human-written YAML -> typed structs (docs/profiles.md, docs/scenarios.md). Keys carry their
+// units and are converted to SI here; unknown keys are errors that list the valid ones.
+#include <filesystem>
+#include <string>
+
+#include <inswb/devices/device_profile.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/simulator.hpp>
+
+namespace inswb::app {
+
+DeviceProfile load_profile(const std::filesystem::path& path);
+
+struct SimulationOutput {
+  LogFormat format = LogFormat::kCsv;
+  std::string file = "imu.csv";      // relative to the output folder
+};
+
+struct Scenario {
+  SimulationConfig config;
+  SimulationOutput output;
+  std::string kind;                  // static | multi_position | table
+  std::filesystem::path profile_path;  // empty when none
+};
+
+Scenario load_scenario(const std::filesystem::path& path);
+
+}  // namespace inswb::app

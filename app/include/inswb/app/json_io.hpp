@@ -1,0 +1,28 @@
+#pragma once
+// Machine output: JSON beside the types (nlohmann), the provenance block every result carries,
+// and atomic writing.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <vector>
+
+#include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/inspect.hpp>
+#include <inswb/devices/simulator.hpp>
+
+namespace inswb::app {
+
+const char* version();
+/// Lower-case hex SHA-256 of a file's bytes; InputError when it cannot be read.
+std::string sha256_file(const std::filesystem::path& path);
+/// {"inswb_version", "command", "inputs": [{"path", "sha256"}], "options": ...}.
+nlohmann::json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs,
+                          const nlohmann::json& options);
+
+nlohmann::json to_json(const InspectReport& report, const ImuLog& log);
+nlohmann::json truth_json(const Scenario& scenario, const Simulation& sim);
+
+/// Pretty JSON to a temporary file, renamed into place.
+void write_json(const std::filesystem::path& path, const nlohmann::json& j);
+
+}  // namespace inswb::app

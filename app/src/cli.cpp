@@ -1,0 +1,49 @@
+#include <inswb/app/cli.hpp>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <ostream>
+
+#include "commands.hpp"
+
+namespace inswb::app {
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"inswb: INS calibration and characterization workbench", "inswb"};
+  app.set_version_flag("--version", std::string("inswb ") + version());
+  app.require_subcommand(1);
+  const detail::Runner inspect = detail::add_inspect_command(app);
+  const detail::Runner simulate = detail::add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = e.get_exit_code();
+    if (code == 0) {  // --help, --version
+      out << (dynamic_cast<const CLI::CallForVersion*>(&e) ? std::string(e.what()) + "\n" : app.help());
+      return kExitOk;
+    }
+    err << "inswb: " << e.what() << "\n" << "run 'inswb --help' for usage\n";
+    return kExitUsage;
+  }
+  try {
+    if (app.got_subcommand("inspect")) return inspect(out, err);
+    if (app.got_subcommand("simulate")) return simulate(out, err);
+    err << "inswb: no subcommand\n";
+    return kExitUsage;
+  } catch (const InputError& e) {
+    err << "inswb: error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const InsufficientDataError& e) {
+    err << "inswb: not enough data: " << e.what() << '\n';
+    return kExitNotEnoughData;
+  } catch (const std::filesystem::filesystem_error& e) {
+    err << "inswb: error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "inswb: internal error (please report): " << e.what() << '\n';
+    return kExitInternal;
+  }
+}
+
+}  // namespace inswb::app

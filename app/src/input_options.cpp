@@ -1,0 +1,76 @@
+#include <nlohmann/json.hpp>
+
+#include "input_options.hpp"
+
+#include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/units.hpp>
+
+namespace inswb::app::detail {
+
+void add_input_options(CLI::App& cmd, InputArgs& a) {
+  cmd.add_option("LOG", a.log, "IMU log file")->required();
+  cmd.add_option("--format", a.format, "csv|columns|kfgins|psins|bin (guessed when absent)");
+  cmd.add_option("--columns", a.columns, "columns file: ordered list t,ax,ay,az,...; CSV: map ax=acc_x,...");
+  cmd.add_option("--rate", a.rate_hz, "sample rate [Hz] when the file has no time column");
+  cmd.add_option("--start", a.start_s, "window start [s from the first sample]");
+  cmd.add_option("--end", a.end_s, "window end [s from the first sample]");
+  cmd.add_option("--gyro-unit", a.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
+  cmd.add_option("--accel-unit", a.accel_unit, "m/s^2|g|mg|m/s|counts");
+  cmd.add_option("--profile", a.profile, "device profile YAML");
+}
+
+void add_site_options(CLI::App& cmd, SiteArgs& s) {
+  cmd.add_option("--lat", s.lat_deg, "site latitude [deg]");
+  cmd.add_option("--lon", s.lon_deg, "site longitude [deg]");
+  cmd.add_option("--height", s.height_m, "site height above the WGS84 ellipsoid [m]");
+}
+
+ResolvedInput resolve_input(const InputArgs& a) {
+  ResolvedInput r;
+  if (!a.format.empty()) r.read.format = parse_log_format(a.format);
+  if (!a.columns.empty()) r.read.columns = parse_column_spec(a.columns);
+  r.read.rate_hz = a.rate_hz;
+  r.read.start_s = a.start_s;
+  r.read.end_s = a.end_s;
+  if (!a.gyro_unit.empty()) r.read.gyro_unit = parse_gyro_unit(a.gyro_unit);
+  if (!a.accel_unit.empty()) r.read.accel_unit = parse_accel_unit(a.accel_unit);
+  if (!a.profile.empty()) {
+    r.profile = load_profile(a.profile);
+    r.read.C_s_b = r.profile->C_s_b;
+    const bool own_units = r.read.format == LogFormat::kPsins || r.read.format == LogFormat::kKfGins || r.read.format == LogFormat::kBinary;
+    if (!own_units && !r.read.gyro_unit && r.profile->gyro.output == Signal::kCounts) r.read.gyro_unit = GyroUnit::kCounts;
+    if (!own_units && !r.read.accel_unit && r.profile->accel.output == Signal::kCounts) r.read.accel_unit = AccelUnit::kCounts;
+  }
+  return r;
+}
+
+std::optional<Geodetic> resolve_site(const SiteArgs& s) {
+  if (!s.lat_deg) {
+    if (s.lon_deg || s.height_m) throw InputError("--lon/--height need --lat");
+    return std::nullopt;
+  }
+  Geodetic g{units::deg_to_rad(*s.lat_deg), units::deg_to_rad(s.lon_deg.value_or(0.0)), s.height_m.value_or(0.0)};
+  validate_site(g, "--lat/--lon/--height");
+  return g;
+}
+
+nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
+  nlohmann::json j = {{"log", a.log}};
+  auto put = [&](const char* k, const std::string& v) { if (!v.empty()) j[k] = v; };
+  auto put_num = [&](const char* k, const std::optional<double>& v) { if (v) j[k] = *v; };
+  put("format", a.format);
+  put("columns", a.columns);
+  put("gyro_unit", a.gyro_unit);
+  put("accel_unit", a.accel_unit);
+  put("profile", a.profile);
+  put_num("rate_hz", a.rate_hz);
+  put_num("start_s", a.start_s);
+  put_num("end_s", a.end_s);
+  put_num("lat_deg", s.lat_deg);
+  put_num("lon_deg", s.lon_deg);
+  put_num("height_m", s.height_m);
+  return j;
+}
+
+}  // namespace inswb::app::detail

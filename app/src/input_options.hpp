@@ -1,0 +1,38 @@
+#pragma once
+// Private: the input options every LOG takes (DESIGN "Command line and files"), as CLI11 strings,
+// turned into typed ReadOptions once.
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include <inswb/devices/device_profile.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/site.hpp>
+
+namespace inswb::app::detail {
+
+struct InputArgs {
+  std::string log;
+  std::string format, columns, gyro_unit, accel_unit, profile;
+  std::optional<double> rate_hz, start_s, end_s;
+};
+
+struct SiteArgs {
+  std::optional<double> lat_deg, lon_deg, height_m;
+};
+
+void add_input_options(CLI::App& cmd, InputArgs& args);
+void add_site_options(CLI::App& cmd, SiteArgs& args);
+
+struct ResolvedInput {
+  ReadOptions read;
+  std::optional<DeviceProfile> profile;
+};
+/// Parses the words; a profile's counts output makes counts the default unit.
+ResolvedInput resolve_input(const InputArgs& args);
+std::optional<Geodetic> resolve_site(const SiteArgs& args);
+/// The options as given, for provenance.
+nlohmann::json input_options_json(const InputArgs& args, const SiteArgs& site);
+
+}  // namespace inswb::app::detail

@@ -1,0 +1,127 @@
+// `inswb inspect LOG`: checks one log and says what is wrong with it, for humans or as JSON.
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/inspect.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <ostream>
+
+#include "commands.hpp"
+#include "input_options.hpp"
+
+namespace inswb::app::detail {
+namespace {
+
+struct InspectArgs {
+  InputArgs input;
+  SiteArgs site;
+  bool json = false;
+  std::string out_dir;
+  double window_s = 1.0;
+};
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+const char* unit_of(Signal s, bool gyro) {
+  switch (s) {
+    case Signal::kRate: return gyro ? "rad/s" : "m/s^2";
+    case Signal::kIncrement: return gyro ? "rad" : "m/s";
+    case Signal::kCounts: return "counts";
+  }
+  return "";
+}
+
+void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, const char* format) {
+  out << "inspect " << log.source << " (" << format << ")\n";
+  out << fmt("  samples    %.0f over %.6g s at %.6g Hz\n", double(r.n_samples), r.duration_s, r.rate_hz);
+  out << fmt("  dt         median %.6g ms, mean %.6g ms, min %.6g ms, max %.6g ms", r.dt.median_s * 1e3, r.dt.mean_s * 1e3,
+             r.dt.min_s * 1e3, r.dt.max_s * 1e3)
+      << fmt(", std %.3g us\n", r.dt.std_s * 1e6);
+  out << "  dt histogram [ms]\n";
+  std::size_t peak = 1;
+  for (auto c : r.histogram.counts) peak = std::max(peak, c);
+  for (std::size_t i = 0; i < r.histogram.counts.size(); ++i) {
+    if (r.histogram.counts[i] == 0) continue;
+    out << fmt("    %9.4f - %9.4f %10.0f ", r.histogram.edges_s[i] * 1e3, r.histogram.edges_s[i + 1] * 1e3, double(r.histogram.counts[i]))
+        << std::string(1 + 40 * r.histogram.counts[i] / peak, '#') << '\n';
+  }
+  if (r.histogram.above) out << fmt("    longer (gaps)         %10.0f\n", double(r.histogram.above));
+  out << "  channel          min            max           mean            std  saturated  longest flat [s]\n";
+  for (const auto& c : r.channels) {
+    const bool gyro = static_cast<int>(c.channel) < 3;
+    out << "  " << channel_name(c.channel) << "    "
+        << fmt(" %14.7g %14.7g %14.7g", c.min, c.max, c.mean) << fmt(" %14.7g %10.0f %17.4g", c.std, double(c.saturated), c.longest_flat_s)
+        << "  " << unit_of(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
+  }
+  if (!r.stretches.empty()) {
+    out << "  stretches ";
+    const std::size_t shown = std::min<std::size_t>(r.stretches.size(), 12);
+    for (std::size_t i = 0; i < shown; ++i) {
+      const auto& s = r.stretches[i];
+      out << fmt(" %.1f-%.1f s ", s.t_begin_s, s.t_end_s) << (s.moving ? "moving" : "static") << (i + 1 < shown ? ";" : "");
+    }
+    if (shown < r.stretches.size()) out << " ... (" << r.stretches.size() << " in all)";
+    out << '\n';
+  }
+  for (const auto& f : r.findings) out << "  " << verdict_name(f.verdict) << "  " << f.check << ": " << f.message << '\n';
+  std::size_t fails = 0, warns = 0;
+  for (const auto& f : r.findings) {
+    fails += f.verdict == Verdict::kFail;
+    warns += f.verdict == Verdict::kWarn;
+  }
+  out << (fails ? "verdict: FAILED (" + std::to_string(fails) + " failed checks" : "verdict: OK (" + std::to_string(warns) + " warnings")
+      << (fails && warns ? ", " + std::to_string(warns) + " warnings" : "") << ")\n";
+}
+
+int run(const InspectArgs& a, std::ostream& out) {
+  const ResolvedInput in = resolve_input(a.input);
+  InspectOptions opts;
+  opts.site = resolve_site(a.site);
+  opts.profile = in.profile;
+  if (!(a.window_s > 0.0)) throw InputError("--window must be positive");
+  opts.window_s = a.window_s;
+  const ReadResult read = read_imu_log_lenient(a.input.log, in.read);
+  if (read.log.size() < 2)
+    throw InputError(a.input.log, 0, 0, read.log.size() == 0 ? "the log holds no samples" : "the log holds a single sample");
+  const InspectReport report = inspect(read.log, read.anomalies, opts);
+  nlohmann::json j = to_json(report, read.log);
+  j["format"] = format_name(read.format);
+  j["source"] = a.input.log;
+  std::vector<std::filesystem::path> inputs = {a.input.log};
+  if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
+  nlohmann::json options = input_options_json(a.input, a.site);
+  options["window_s"] = a.window_s;
+  j["provenance"] = provenance("inspect", inputs, options);
+  if (!a.out_dir.empty()) {
+    std::filesystem::create_directories(a.out_dir);
+    write_json(std::filesystem::path(a.out_dir) / "inspect.json", j);
+  }
+  if (a.json) {
+    out << j.dump(2) << '\n';
+  } else {
+    print_text(out, report, read.log, format_name(read.format));
+  }
+  return report.has_failures() ? kExitBadInput : kExitOk;
+}
+
+}  // namespace
+
+Runner add_inspect_command(CLI::App& app) {
+  auto a = std::make_shared<InspectArgs>();
+  CLI::App* cmd = app.add_subcommand("inspect", "rate, dt, gaps, anomalies, saturation, units at rest, static/moving");
+  add_input_options(*cmd, a->input);
+  add_site_options(*cmd, a->site);
+  cmd->add_flag("--json", a->json, "print inspect.json on stdout instead of text");
+  cmd->add_option("-o,--output", a->out_dir, "also write DIR/inspect.json");
+  cmd->add_option("--window", a->window_s, "static/moving analysis window [s] (default 1)");
+  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+}
+
+}  // namespace inswb::app::detail

@@ -1,0 +1,157 @@
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <openssl/evp.h>
+
+#include <fstream>
+#include <memory>
+
+namespace inswb::app {
+namespace {
+using nlohmann::json;
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json mat(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
+  return rows;
+}
+json euler_deg(const Eigen::Matrix3d& C) {
+  const EulerZyx e = euler_from_C_b_n(C);
+  return {{"roll_deg", units::rad_to_deg(e.roll_rad)}, {"pitch_deg", units::rad_to_deg(e.pitch_rad)},
+          {"yaw_deg", units::rad_to_deg(wrap_two_pi(e.yaw_rad))}};
+}
+
+json triad_model(const TriadModel& m) {
+  return {{"bias", vec(m.bias)}, {"scale_factor", vec(m.scale_factor)}, {"misalignment_rad", mat(m.misalignment)},
+          {"sensitivity_counts_per_si", m.sensitivity}, {"correction_matrix", mat(m.correction_matrix())}};
+}
+
+json triad_noise(const TriadNoise& n, bool gyro) {
+  return {{"white", n.white}, {"bias_instability", n.bias_instability}, {"flicker_band_s", {n.flicker_tau_min_s, n.flicker_tau_max_s}},
+          {"random_walk", n.random_walk}, {"quantization", n.quantization},
+          {"units", gyro ? "white rad/s/sqrt(Hz), bias_instability rad/s, random_walk rad/s^2/sqrt(Hz), quantization rad"
+                         : "white m/s^2/sqrt(Hz), bias_instability m/s^2, random_walk m/s^3/sqrt(Hz), quantization m/s"}};
+}
+
+const char* kind_name(MotionSegment::Kind k) {
+  switch (k) {
+    case MotionSegment::Kind::kHold: return "hold";
+    case MotionSegment::Kind::kRotate: return "rotate";
+    case MotionSegment::Kind::kSpin: return "spin";
+  }
+  return "?";
+}
+
+}  // namespace
+
+const char* version() { return INSWB_VERSION; }
+
+std::string sha256_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
+  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(ctx.get(), digest, &len);
+  static const char* kHex = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) {
+    hex += kHex[digest[i] >> 4];
+    hex += kHex[digest[i] & 15];
+  }
+  return hex;
+}
+
+json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs, const json& options) {
+  json in = json::array();
+  for (const auto& p : inputs) in.push_back({{"path", p.string()}, {"sha256", sha256_file(p)}});
+  return {{"inswb_version", version()}, {"command", command}, {"inputs", in}, {"options", options}};
+}
+
+json to_json(const InspectReport& r, const ImuLog& log) {
+  json findings = json::array();
+  for (const auto& f : r.findings) findings.push_back({{"check", f.check}, {"verdict", verdict_name(f.verdict)}, {"message", f.message}});
+  json channels = json::array();
+  for (const auto& c : r.channels)
+    channels.push_back({{"channel", channel_name(c.channel)}, {"min", c.min}, {"max", c.max}, {"mean", c.mean}, {"std", c.std},
+                        {"saturated", c.saturated}, {"longest_flat_s", c.longest_flat_s}});
+  json gaps = json::array();
+  for (const auto& g : r.gaps) gaps.push_back({{"t_s", g.t_s}, {"length_s", g.length_s}, {"index", g.index}});
+  json stretches = json::array();
+  for (const auto& s : r.stretches) stretches.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"moving", s.moving}});
+  return {{"schema_version", 1},
+          {"n_samples", r.n_samples},
+          {"rate_hz", r.rate_hz},
+          {"duration_s", r.duration_s},
+          {"signals", {{"gyro", signal_name(log.gyro_signal)}, {"accel", signal_name(log.accel_signal)}}},
+          {"dt_s", {{"median", r.dt.median_s}, {"mean", r.dt.mean_s}, {"min", r.dt.min_s}, {"max", r.dt.max_s}, {"std", r.dt.std_s}}},
+          {"dt_histogram", {{"edges_s", r.histogram.edges_s}, {"counts", r.histogram.counts}, {"above_last_edge", r.histogram.above}}},
+          {"gaps", gaps},
+          {"time_not_increasing", r.time_not_increasing},
+          {"time_duplicated", r.time_duplicated},
+          {"non_finite", r.non_finite},
+          {"channels", channels},
+          {"stretches", stretches},
+          {"static_fraction", r.static_fraction},
+          {"rest", {{"available", r.rest.available}, {"f_mps2", r.rest.f_mps2}, {"g_mps2", r.rest.g_mps2},
+                    {"omega_rad_s", r.rest.omega_rad_s}, {"omega_band_rad_s", {r.rest.omega_lo_rad_s, r.rest.omega_hi_rad_s}},
+                    {"static_stretch_s", r.rest.duration_s}, {"site_assumed", r.rest.site_assumed}}},
+          {"findings", findings},
+          {"ok", !r.has_failures()}};
+}
+
+json truth_json(const Scenario& s, const Simulation& sim) {
+  const SimulationConfig& c = s.config;
+  const SiteReference& ref = sim.truth.reference;
+  json segments = json::array();
+  for (const auto& seg : sim.truth.segments) {
+    json j = {{"kind", kind_name(seg.kind)}, {"t_begin_s", seg.t_begin_s}, {"t_end_s", seg.t_end_s},
+              {"C_b_n_begin", mat(seg.C_b_n_begin)}, {"C_b_n_end", mat(seg.C_b_n_end)}, {"attitude_begin", euler_deg(seg.C_b_n_begin)},
+              {"angle_rad", seg.angle_rad}, {"axis_n", vec(seg.axis_n)}};
+    if (seg.kind == MotionSegment::Kind::kHold) {  // what an error-free IMU senses there
+      j["f_ib_b_true"] = vec(static_f_ib_b(seg.C_b_n_begin, ref));
+      j["omega_ib_b_true"] = vec(static_omega_ib_b(seg.C_b_n_begin, ref));
+    }
+    segments.push_back(j);
+  }
+  json outliers_per_channel = json::object();
+  for (int ch = 0; ch < kChannelCount; ++ch) outliers_per_channel[channel_name(static_cast<Channel>(ch))] = sim.truth.outliers_per_channel[ch];
+  return {{"schema_version", 1},
+          {"kind", s.kind},
+          {"seed", c.seed},
+          {"rate_hz", c.rate_hz},
+          {"t0_s", static_cast<double>(c.t0_ns) * 1e-9},
+          {"n_samples", sim.truth.n_samples},
+          {"duration_s", static_cast<double>(sim.truth.n_samples) / c.rate_hz},
+          {"site", {{"lat_deg", units::rad_to_deg(c.site.lat_rad)}, {"lon_deg", units::rad_to_deg(c.site.lon_rad)}, {"h_m", c.site.h_m}}},
+          {"reference", {{"g_n_mps2", vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", vec(ref.omega_ie_n)}}},
+          {"output", {{"file", s.output.file}, {"format", format_name(s.output.format)}, {"gyro", signal_name(c.gyro_output)},
+                      {"accel", signal_name(c.accel_output)}}},
+          {"errors", {{"model", "u = N (I + S)(I + M) x + b + w; x = K (u - b), K = correction_matrix"},
+                      {"gyro", triad_model(c.errors.gyro)}, {"accel", triad_model(c.errors.accel)}}},
+          {"noise", {{"gyro", triad_noise(c.gyro_noise, true)}, {"accel", triad_noise(c.accel_noise, false)}}},
+          {"vibration", {{"fundamental_hz", c.vibration.fundamental_hz}, {"harmonics", c.vibration.harmonics},
+                         {"gyro_amplitude_rad_s", vec(c.vibration.gyro_amplitude)}, {"accel_amplitude_mps2", vec(c.vibration.accel_amplitude)}}},
+          {"outliers", {{"probability", c.outliers.probability}, {"gyro_amplitude_rad_s", c.outliers.gyro_amplitude},
+                        {"accel_amplitude_mps2", c.outliers.accel_amplitude}, {"per_channel", outliers_per_channel},
+                        {"samples", sim.truth.outlier_samples}}},
+          {"segments", segments}};
+}
+
+void write_json(const std::filesystem::path& path, const json& j) {
+  AtomicFile f(path);
+  f.stream() << j.dump(2) << '\n';
+  f.commit();
+}
+
+}  // namespace inswb::app

@@ -1,0 +1,63 @@
+// `inswb simulate SCENARIO.yaml -o DIR`: a deterministic log and truth.json.
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+
+#include <memory>
+#include <ostream>
+
+#include "commands.hpp"
+
+namespace inswb::app::detail {
+namespace {
+
+struct SimulateArgs {
+  std::string scenario;
+  std::string out_dir;
+};
+
+int run(const SimulateArgs& a, std::ostream& out) {
+  const Scenario s = load_scenario(a.scenario);
+  Simulation sim;
+  try {
+    sim = simulate(s.config);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(a.scenario, 0, 0, e.what());
+  }
+  const std::filesystem::path dir(a.out_dir);
+  std::filesystem::create_directories(dir);
+  nlohmann::json truth = truth_json(s, sim);
+  std::vector<std::filesystem::path> inputs = {a.scenario};
+  if (!s.profile_path.empty()) inputs.push_back(s.profile_path);
+  truth["provenance"] = provenance("simulate", inputs, {{"scenario", a.scenario}, {"output", a.out_dir}});
+  // The log first, under a temporary name; truth.json last: a failure leaves neither.
+  const std::filesystem::path log_path = dir / s.output.file;
+  const std::filesystem::path staged = dir / ("." + s.output.file + ".inswb-staged");
+  WriteOptions w;
+  w.psins_site = s.config.site;
+  write_imu_log(sim.log, staged, s.output.format, w);
+  try {
+    write_json(dir / "truth.json", truth);
+  } catch (...) {
+    std::filesystem::remove(staged);
+    throw;
+  }
+  std::filesystem::rename(staged, log_path);
+  out << "simulated " << sim.truth.n_samples << " samples (" << s.kind << ", " << s.config.rate_hz << " Hz, seed " << s.config.seed
+      << ") -> " << log_path.string() << " and " << (dir / "truth.json").string() << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_simulate_command(CLI::App& app) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "deterministic IMU logs and truth.json from a scenario");
+  cmd->add_option("SCENARIO", a->scenario, "scenario YAML (docs/scenarios.md)")->required();
+  cmd->add_option("-o,--output", a->out_dir, "output folder")->required();
+  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+}
+
+}  // namespace inswb::app::detail
