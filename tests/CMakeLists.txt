@@ -23,8 +23,21 @@ inswb_add_test(test_devices
   devices/test_simulator.cpp
   devices/test_readers.cpp
   devices/test_writers.cpp
+  devices/test_inspect.cpp
 )
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
+
+inswb_add_test(test_app app/test_cli.cpp)
+target_link_libraries(test_app PRIVATE inswb::app)
+
+# The executable itself, as a user runs it (GeographicLib's tool-test style).
+add_test(NAME cli.version COMMAND inswb --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^inswb ${PROJECT_VERSION}")
+add_test(NAME cli.unknown_subcommand COMMAND inswb frobnicate)
+set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.demo_scenario_simulates
+  COMMAND inswb simulate ${PROJECT_SOURCE_DIR}/datasets/demo/imu500_static.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
+set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESSION "simulated 360000 samples")

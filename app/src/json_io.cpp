@@ -132,6 +132,7 @@ json truth_json(const Scenario& s, const Simulation& sim) {
           {"rate_hz", c.rate_hz},
           {"t0_s", static_cast<double>(c.t0_ns) * 1e-9},
           {"n_samples", sim.truth.n_samples},
+          {"initial_attitude", {{"C_b_n", mat(c.motion.C_b_n0)}, {"euler", euler_deg(c.motion.C_b_n0)}}},
           {"duration_s", static_cast<double>(sim.truth.n_samples) / c.rate_hz},
           {"site", {{"lat_deg", units::rad_to_deg(c.site.lat_rad)}, {"lon_deg", units::rad_to_deg(c.site.lon_rad)}, {"h_m", c.site.h_m}}},
           {"reference", {{"g_n_mps2", vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", vec(ref.omega_ie_n)}}},

@@ -21,11 +21,13 @@ EulerZyx euler_deg(const StrictMap& m, const char* r, const char* p, const char*
           deg_to_rad(m.number_opt(y).value_or(0.0))};
 }
 
-Motion static_motion(const StrictMap& m, SimulationConfig& c) {
+Motion static_motion(const StrictMap& m) {
   Motion motion;
   if (const auto att = m.map_opt("attitude_deg", {"roll", "pitch", "yaw"})) motion.C_b_n0 = C_b_n_from_euler(euler_deg(*att, "roll", "pitch", "yaw"));
-  c.duration_s = m.number("duration_s");
-  if (!(c.duration_s > 0.0)) m.fail(m.node("duration_s"), "'motion.duration_s' must be positive");
+  MotionSegment hold;  // one hold, so that truth.json lists the pose with what it senses
+  hold.duration_s = m.number("duration_s");
+  if (!(hold.duration_s > 0.0)) m.fail(m.node("duration_s"), "'motion.duration_s' must be positive");
+  motion.segments.push_back(hold);
   return motion;
 }
 
@@ -242,11 +244,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
                                               "mounting", "segments"});
   if (!motion) root.fail(doc, "missing key 'motion'");
   s.kind = motion->text("kind");
-  if (s.kind == "static") c.motion = static_motion(*motion, c);
+  if (s.kind == "static") c.motion = static_motion(*motion);
   else if (s.kind == "multi_position") c.motion = multi_position_motion(*motion);
   else if (s.kind == "table") c.motion = table_run_motion(*motion);
   else motion->fail(motion->node("kind"), "'motion.kind' must be one of: static, multi_position, table");
-  if (s.kind != "static" && motion->has("duration_s")) c.duration_s = motion->number("duration_s");
+  if (s.kind != "static" && motion->has("duration_s")) motion->fail(motion->node("duration_s"), "'motion.duration_s' is for static motions; the others last as long as their poses or segments");
 
   const auto errors = root.map_opt("errors", {"gyro", "accel"});
   const double gyro_sens = profile && profile->gyro.output == Signal::kCounts ? profile->gyro.sensitivity : 1.0;

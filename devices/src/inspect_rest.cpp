@@ -153,19 +153,23 @@ struct Candidate {
 };
 
 Finding unit_verdict(const char* check, double value, double lo, double hi, const std::vector<Candidate>& cands,
-                     const std::string& ok_text, const std::string& value_text, bool whole, const char* counts_hint) {
+                     const std::string& ok_text, const std::string& value_text, bool whole, const char* counts_hint,
+                     bool profile_band) {
   if (value >= lo && value <= hi) return {check, Verdict::kPass, ok_text};
-  // Unit mix-ups are factors of 57, 1000, 9.8 or the sample rate; a smaller miss is a device
-  // outside its profile (a larger bias) or a log that was not quite at rest.
-  if (value >= lo / 3.0 && value <= 3.0 * hi)
+  // Unit mix-ups are factors of 57, 1000, 9.8 or the sample rate; with a device profile, a
+  // smaller miss is a device outside its profile (a larger bias) or a log not quite at rest.
+  // Without one the band is already the widest plausible, so there is no such margin.
+  if (profile_band && value >= lo / 3.0 && value <= 3.0 * hi)
     return {check, Verdict::kWarn, value_text + ": outside the plausible band but within a factor 3 of it: a bias beyond the "
                                                 "profile's, or not at rest (not a unit mix-up)"};
   if (whole) return {check, Verdict::kFail, value_text + ": every value is a whole number, so these look like raw counts read as SI (" +
                                                counts_hint + " and a --profile with the sensitivity)"};
-  for (const auto& c : cands) {
+  std::string explained;
+  for (const auto& c : cands) {  // every explanation that fits, the most likely first
     const double v = value * c.factor;
-    if (v >= lo && v <= hi) return {check, Verdict::kFail, value_text + ": " + c.what};
+    if (v >= lo && v <= hi) explained += (explained.empty() ? "" : "; or ") + std::string(c.what);
   }
+  if (!explained.empty()) return {check, Verdict::kFail, value_text + ": " + explained};
   return {check, Verdict::kFail, value_text + ": implausible at rest for this device (wrong unit or scale, or not at rest)"};
 }
 
@@ -178,16 +182,17 @@ void accel_check(const InspectOptions& o, const SiTriads& d, double dt, InspectR
   const double ratio = rest.f_mps2 / rest.g_mps2;
   const double tol = accel_tolerance(o, rest.g_mps2);
   const double g0 = units::kStandardGravity;
-  std::vector<Candidate> cands = {
-      {g0, "looks like g read as m/s^2 (use --accel-unit g)"},
-      {g0 * 1e-3, "looks like mg read as m/s^2 (use --accel-unit mg)"},
-      {1.0 / g0, "looks like m/s^2 read as g (use --accel-unit m/s^2)"}};
-  if (d.accel_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"});
+  std::vector<Candidate> cands;
   if (d.accel_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --accel-unit m/s^2)"});
+  cands.insert(cands.end(), {{g0, "looks like g read as m/s^2 (use --accel-unit g)"},
+                             {g0 * 1e-3, "looks like mg read as m/s^2 (use --accel-unit mg)"},
+                             {1.0 / g0, "looks like m/s^2 read as g (use --accel-unit m/s^2)"}});
+  if (d.accel_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"});
   const std::string value_text = fmt("|f| at rest is %.6g m/s^2 against local gravity %.6g m/s^2 (ratio %.4g)",
                                      rest.f_mps2, rest.g_mps2, ratio);
   Finding f = unit_verdict("accel_units", ratio, 1.0 - tol, 1.0 + tol, cands,
-                           value_text + fmt(", within %.0f %%", 100 * tol), value_text, d.accel_whole, "use --accel-unit counts");
+                           value_text + fmt(", within %.0f %%", 100 * tol), value_text, d.accel_whole, "use --accel-unit counts",
+                           o.profile.has_value());
   if (f.verdict == Verdict::kFail && ratio > 20.0 && f.message.find("look") == std::string::npos)
     f.message += "; large values suggest raw counts read as SI (use --accel-unit counts and a --profile)";
   if (rest.site_assumed) f.message += " [site unknown: 45 deg N assumed; give --lat/--height]";
@@ -206,18 +211,19 @@ void gyro_check(const InspectOptions& o, const SiTriads& d, double dt, InspectRe
   const double b = gyro_bias_bound(o);
   rest.omega_lo_rad_s = std::max(0.0, W - b - noise);
   rest.omega_hi_rad_s = W + b + noise;
-  std::vector<Candidate> cands = {
-      {units::kDegToRad, "looks like deg/s read as rad/s (use --gyro-unit deg/s)"},
-      {units::kRadToDeg, "looks like rad/s read as deg/s (use --gyro-unit rad/s)"},
-      {units::deg_h_to_rad_s(1.0), "looks like deg/h read as rad/s (use --gyro-unit deg/h)"}};
-  if (d.gyro_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"});
+  std::vector<Candidate> cands;
   if (d.gyro_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --gyro-unit rad/s)"});
+  cands.insert(cands.end(), {{units::kDegToRad, "looks like deg/s read as rad/s (use --gyro-unit deg/s)"},
+                             {units::kRadToDeg, "looks like rad/s read as deg/s (use --gyro-unit rad/s)"},
+                             {units::deg_h_to_rad_s(1.0), "looks like deg/h read as rad/s (use --gyro-unit deg/h)"}});
+  if (d.gyro_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"});
   const double to_deg_h = units::rad_s_to_deg_h(1.0);
   const std::string value_text = fmt("|omega| at rest is %.4g deg/h (%.4g rad/s)", rest.omega_rad_s * to_deg_h, rest.omega_rad_s);
   const std::string band = fmt("; plausible band [%.4g, %.4g] deg/h = Earth rate %.4g deg/h -/+ bias bound", rest.omega_lo_rad_s * to_deg_h,
                                rest.omega_hi_rad_s * to_deg_h, W * to_deg_h);
   Finding f = unit_verdict("gyro_units", rest.omega_rad_s, rest.omega_lo_rad_s, rest.omega_hi_rad_s, cands,
-                           value_text + band, value_text + band, d.gyro_whole, "use --gyro-unit counts");
+                           value_text + band, value_text + band, d.gyro_whole, "use --gyro-unit counts",
+                           o.profile.has_value());
   if (!o.profile) f.message += " [no --profile: only a loose upper bound is checked]";
   r.findings.push_back(f);
 }

@@ -1,5 +1,6 @@
 // Timing and per-channel checks of `inspect`.
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 
@@ -49,8 +50,18 @@ void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, c
   for (double d : dt) sum2 += (d - mean) * (d - mean);
   r.dt = {median, mean, *std::min_element(dt.begin(), dt.end()), *std::max_element(dt.begin(), dt.end()),
           std::sqrt(sum2 / dt.size())};
-  r.rate_hz = median > 0.0 ? 1.0 / median : 0.0;
-  r.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + std::max(0.0, median);
+  // The rate from the mean of the ordinary intervals: the median of integer nanoseconds is off by
+  // up to 0.5 ns (0.3 ppm at 600 Hz), the mean of the intervals between gaps is not.
+  std::int64_t ordinary_ns = 0;  // whole nanoseconds: the sum is exact
+  std::size_t ordinary = 0;
+  for (std::size_t k = 0; k < dt.size(); ++k) {
+    if (dt[k] > 0.0 && dt[k] <= o.gap_factor * median) {
+      ordinary_ns += log.t_ns[k + 1] - log.t_ns[k];
+      ++ordinary;
+    }
+  }
+  r.rate_hz = ordinary > 0 && ordinary_ns > 0 ? static_cast<double>(ordinary) * 1e9 / static_cast<double>(ordinary_ns) : 0.0;
+  r.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + (r.rate_hz > 0.0 ? 1.0 / r.rate_hz : 0.0);
   r.histogram = histogram_of(dt, median);
   for (std::size_t k = 0; k < dt.size(); ++k) {
     if (dt[k] > o.gap_factor * median)

@@ -1,0 +1,15 @@
+# The bundled demo: the paper's IMU500 (Table 1 noise) static for 10 minutes at Tainan
+# (the paper's test site, North Dist., Tainan City), tilted slightly and facing 75 deg.
+schema_version: 1
+description: IMU500 static alignment log, 600 Hz, 600 s
+seed: 20240601
+profile: ../../devices/profiles/imu500.yaml      # rate 600 Hz, noise from the spec sheet
+site: {lat_deg: 23.0293, lon_deg: 120.2203, h_m: 30.0}
+output: {format: csv, file: imu500_static.csv}
+motion:
+  kind: static
+  duration_s: 600
+  attitude_deg: {roll: 1.5, pitch: -0.8, yaw: 75.0}
+errors:
+  gyro: {bias_deg_h: [0.8, -0.5, 0.3], scale_factor_ppm: [120, -80, 50]}
+  accel: {bias_ug: [150, -90, 60], scale_factor_ppm: [200, 150, -100]}
