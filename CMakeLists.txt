@@ -18,6 +18,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(ZLIB REQUIRED)
 if(INSWB_WITH_VTK)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
@@ -40,6 +41,7 @@ target_compile_options(inswb_warnings INTERFACE -Wall -Wextra -Wpedantic
 
 add_subdirectory(devices)
 add_subdirectory(rotation_table)
+add_subdirectory(calib)
 add_subdirectory(app)
 if(INSWB_BUILD_TESTS)
   enable_testing()

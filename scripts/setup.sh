@@ -9,7 +9,7 @@ packages=(
   # numerics and geodesy
   libeigen3-dev libceres-dev libgeographiclib-dev
   # command line, configuration, results
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libssl-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libssl-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools

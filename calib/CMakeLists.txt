@@ -1,0 +1,9 @@
+add_library(inswb_calib
+  src/allan_deviation.cpp
+  src/edf.cpp)
+add_library(inswb::calib ALIAS inswb_calib)
+target_include_directories(inswb_calib PUBLIC include PRIVATE src)
+find_package(Threads REQUIRED)
+target_link_libraries(inswb_calib
+  PUBLIC  inswb::rotation_table inswb::devices Eigen3::Eigen
+  PRIVATE Ceres::ceres Threads::Threads inswb_warnings)

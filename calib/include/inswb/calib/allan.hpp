@@ -1,0 +1,47 @@
+#pragma once
+// Frequency-stability statistics of inertial rate data (IEEE Std 952-1997 Annex C; NIST SP 1065,
+// Riley 2008, §5.2). Everything works on the phase (integrated rate) x, the form in which the
+// estimators are exact differences:  x_0 = 0, x_{k+1} = x_k + (y_k − ȳ)·τ0.
+// For a gyro, y is the rate [rad/s] and x the angle [rad]; for an accelerometer m/s² and m/s.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace inswb::calib {
+
+enum class Statistic { kAdev, kOadev, kMdev, kTdev, kHdev, kOhdev };
+const char* statistic_name(Statistic s);
+/// Order of the phase difference: 2 for the Allan family, 3 for Hadamard.
+int difference_order(Statistic s);
+bool is_overlapping(Statistic s);
+bool is_modified(Statistic s);
+
+enum class TauGrid { kLog, kOctave, kDecade, kAll };
+struct TauGridOptions {
+  TauGrid grid = TauGrid::kLog;
+  int per_decade = 10;   // kLog: averaging factors rounded from 10^(i/per_decade), duplicates removed
+};
+
+/// The averaging factors m with at least one term of `s` for N phase points.
+std::vector<std::size_t> averaging_factors(std::size_t n_phase, Statistic s, const TauGridOptions& grid);
+
+/// Σ of the squared differences and their count, before normalization: logs with gaps are
+/// split into contiguous stretches whose sums add (DESIGN "Bad input": never average over gaps).
+struct VarianceSum {
+  long double sum = 0.0L;
+  std::size_t terms = 0;
+};
+
+/// Raw sums of `s` at each m for one contiguous phase series (N = x.size() points).
+/// Work is split over `threads` (≥ 1); `progress(done, total)` is called between averaging
+/// factors and may throw to cancel.
+std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
+                                       int threads = 1, const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// The deviation from summed terms at τ = m·τ0 (NIST SP 1065 eqs. 10, 14, 15, 17, 18, 20).
+double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0_s);
+
+/// x from rate samples: mean removed, accumulated in long double (safe for 24 h logs).
+std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0_s);
+
+}  // namespace inswb::calib

@@ -1,0 +1,223 @@
+// The estimators as sums of squared phase differences (NIST SP 1065 §5.2):
+//   OADEV: Σ_{i=0}^{N−2m−1} (x_{i+2m} − 2x_{i+m} + x_i)²          / (2 τ² (N − 2m))
+//   ADEV:  the same over i = 0, m, 2m, ...                          / (2 τ² n)
+//   MDEV:  Σ_{j=0}^{N−3m} (Σ_{i=j}^{j+m−1} x_{i+2m} − 2x_{i+m} + x_i)² / (2 m² τ² (N − 3m + 1))
+//   TDEV:  τ/√3 · MDEV
+//   OHDEV: Σ_{i=0}^{N−3m−1} (x_{i+3m} − 3x_{i+2m} + 3x_{i+m} − x_i)² / (6 τ² (N − 3m))
+//   HDEV:  the same over i = 0, m, 2m, ...
+#include <inswb/calib/allan.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace inswb::calib {
+namespace {
+
+// Four independent accumulators let the compiler vectorize without reassociating one sum; each
+// block of 4096 terms goes into a long double total, so 52 M terms keep full precision.
+VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m, std::size_t stride) {
+  VarianceSum out;
+  if (n < 2 * m + 1) return out;
+  const std::size_t K = n - 2 * m;
+  const double* a = x;
+  const double* b = x + m;
+  const double* c = x + 2 * m;
+  if (stride != 1) {
+    for (std::size_t k = 0; k < K; k += stride) {
+      const double d = c[k] - 2.0 * b[k] + a[k];
+      out.sum += static_cast<long double>(d) * d;
+      ++out.terms;
+    }
+    return out;
+  }
+  constexpr std::size_t kBlock = 4096;
+  for (std::size_t base = 0; base < K; base += kBlock) {
+    const std::size_t end = std::min(K, base + kBlock);
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    std::size_t k = base;
+    for (; k + 4 <= end; k += 4) {
+      const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
+      const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
+      s0 += d0 * d0;
+      s1 += d1 * d1;
+      s2 += d2 * d2;
+      s3 += d3 * d3;
+    }
+    for (; k < end; ++k) {
+      const double d = c[k] - 2.0 * b[k] + a[k];
+      s0 += d * d;
+    }
+    out.sum += static_cast<long double>((s0 + s1) + (s2 + s3));
+  }
+  out.terms = K;
+  return out;
+}
+
+VarianceSum third_difference_sum(const double* x, std::size_t n, std::size_t m, std::size_t stride) {
+  VarianceSum out;
+  if (n < 3 * m + 1) return out;
+  const std::size_t K = n - 3 * m;
+  for (std::size_t k = 0; k < K; k += stride) {
+    const double d = x[k + 3 * m] - 3.0 * x[k + 2 * m] + 3.0 * x[k + m] - x[k];
+    out.sum += static_cast<long double>(d) * d;
+    ++out.terms;
+  }
+  return out;
+}
+
+// Modified Allan: a running sum of m consecutive second differences, kept in long double.
+VarianceSum modified_sum(const double* x, std::size_t n, std::size_t m) {
+  VarianceSum out;
+  if (n < 3 * m) return out;
+  auto d = [&](std::size_t i) { return static_cast<long double>(x[i + 2 * m]) - 2.0L * x[i + m] + x[i]; };
+  long double window = 0.0L;
+  for (std::size_t i = 0; i < m; ++i) window += d(i);
+  const std::size_t J = n - 3 * m + 1;
+  for (std::size_t j = 0; j < J; ++j) {
+    out.sum += window * window;
+    if (j + 1 < J) window += d(j + m) - d(j);
+  }
+  out.terms = J;
+  return out;
+}
+
+VarianceSum one_sum(const std::vector<double>& x, Statistic s, std::size_t m) {
+  const std::size_t n = x.size();
+  switch (s) {
+    case Statistic::kOadev: return second_difference_sum(x.data(), n, m, 1);
+    case Statistic::kAdev: return second_difference_sum(x.data(), n, m, m);
+    case Statistic::kMdev:
+    case Statistic::kTdev: return modified_sum(x.data(), n, m);
+    case Statistic::kOhdev: return third_difference_sum(x.data(), n, m, 1);
+    case Statistic::kHdev: return third_difference_sum(x.data(), n, m, m);
+  }
+  return {};
+}
+
+std::size_t max_factor(std::size_t n_phase, Statistic s) {
+  if (n_phase < 3) return 0;
+  switch (s) {
+    case Statistic::kMdev:
+    case Statistic::kTdev: return n_phase / 3;
+    case Statistic::kOhdev:
+    case Statistic::kHdev: return (n_phase - 1) / 3;
+    default: return (n_phase - 1) / 2;
+  }
+}
+
+}  // namespace
+
+const char* statistic_name(Statistic s) {
+  switch (s) {
+    case Statistic::kAdev: return "adev";
+    case Statistic::kOadev: return "oadev";
+    case Statistic::kMdev: return "mdev";
+    case Statistic::kTdev: return "tdev";
+    case Statistic::kHdev: return "hdev";
+    case Statistic::kOhdev: return "ohdev";
+  }
+  return "?";
+}
+
+int difference_order(Statistic s) { return s == Statistic::kHdev || s == Statistic::kOhdev ? 3 : 2; }
+bool is_overlapping(Statistic s) { return s != Statistic::kAdev && s != Statistic::kHdev; }
+bool is_modified(Statistic s) { return s == Statistic::kMdev || s == Statistic::kTdev; }
+
+std::vector<std::size_t> averaging_factors(std::size_t n_phase, Statistic s, const TauGridOptions& g) {
+  const std::size_t top = max_factor(n_phase, s);
+  std::vector<std::size_t> ms;
+  if (top == 0) return ms;
+  switch (g.grid) {
+    case TauGrid::kAll:
+      for (std::size_t m = 1; m <= top; ++m) ms.push_back(m);
+      break;
+    case TauGrid::kOctave:
+      for (std::size_t m = 1; m <= top; m *= 2) ms.push_back(m);
+      break;
+    case TauGrid::kDecade:
+      for (std::size_t d = 1; d <= top; d *= 10) {
+        for (std::size_t k : {1u, 2u, 4u}) {
+          if (d * k <= top) ms.push_back(d * k);
+        }
+      }
+      break;
+    case TauGrid::kLog: {
+      if (g.per_decade < 1) throw std::invalid_argument("averaging_factors: per_decade must be >= 1");
+      for (int i = 0;; ++i) {
+        const auto m = static_cast<std::size_t>(std::llround(std::pow(10.0, static_cast<double>(i) / g.per_decade)));
+        if (m > top) break;
+        if (ms.empty() || m != ms.back()) ms.push_back(m);
+      }
+      break;
+    }
+  }
+  return ms;
+}
+
+std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
+                                       int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<VarianceSum> out(ms.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex report;
+  std::exception_ptr failure;
+  // The largest averaging factors first: they cost the same per term but balance the threads.
+  auto work = [&] {
+    try {
+      for (std::size_t i = next++; i < ms.size(); i = next++) {
+        const std::size_t idx = ms.size() - 1 - i;
+        out[idx] = one_sum(x, s, ms[idx]);
+        const std::size_t d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(report);
+          if (!failure) progress(d, ms.size());
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(report);
+      if (!failure) failure = std::current_exception();
+      next = ms.size();
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(ms.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0) {
+  if (v.terms == 0) return 0.0;
+  const long double tau = static_cast<long double>(m) * tau0;
+  const long double mean = v.sum / static_cast<long double>(v.terms);
+  switch (s) {
+    case Statistic::kAdev:
+    case Statistic::kOadev: return static_cast<double>(std::sqrt(mean / (2.0L * tau * tau)));
+    case Statistic::kMdev: return static_cast<double>(std::sqrt(mean / (2.0L * m * m * tau * tau)));
+    case Statistic::kTdev: return static_cast<double>(tau / std::sqrt(3.0L) * std::sqrt(mean / (2.0L * m * m * tau * tau)));
+    case Statistic::kHdev:
+    case Statistic::kOhdev: return static_cast<double>(std::sqrt(mean / (6.0L * tau * tau)));
+  }
+  return 0.0;
+}
+
+std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0) {
+  long double mean = 0.0L;
+  for (std::size_t k = 0; k < n; ++k) mean += y[k];
+  mean /= static_cast<long double>(std::max<std::size_t>(n, 1));
+  std::vector<double> x(n + 1);
+  long double acc = 0.0L;
+  x[0] = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    acc += (static_cast<long double>(y[k]) - mean) * tau0;
+    x[k + 1] = static_cast<double>(acc);
+  }
+  return x;
+}
+
+}  // namespace inswb::calib
