@@ -1,6 +1,8 @@
 add_library(inswb_calib
   src/allan_deviation.cpp
-  src/edf.cpp)
+  src/characterize.cpp
+  src/edf.cpp
+  src/noise_fit.cpp)
 add_library(inswb::calib ALIAS inswb_calib)
 target_include_directories(inswb_calib PUBLIC include PRIVATE src)
 find_package(Threads REQUIRED)

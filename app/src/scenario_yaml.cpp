@@ -138,8 +138,8 @@ void parse_accel_errors(const StrictMap& a, TriadModel& t, double nominal_sensit
 
 void parse_band(const StrictMap& m, TriadNoise& n) {
   if (const auto band = m.list_opt("flicker_band_s")) {
-    if (band->size() != 2 || !((*band)[0] > 0.0 && (*band)[1] >= (*band)[0]))
-      m.fail(m.node("flicker_band_s"), "'flicker_band_s' is [tau_min, tau_max] with 0 < tau_min <= tau_max");
+    if (band->size() != 2 || !((*band)[0] >= 0.0 && (*band)[1] > (*band)[0]))
+      m.fail(m.node("flicker_band_s"), "'flicker_band_s' is [tau_min, tau_max] with 0 <= tau_min < tau_max (0: half the sample interval)");
     n.flicker_tau_min_s = (*band)[0];
     n.flicker_tau_max_s = (*band)[1];
   }

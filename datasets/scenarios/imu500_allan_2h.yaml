@@ -10,5 +10,5 @@ motion:
   kind: static
   duration_s: 7200
 noise:
-  gyro: {rrw_deg_h_rth: 0.05, flicker_band_s: [1, 5000]}
-  accel: {rrw_ug_rth: 2, flicker_band_s: [1, 5000]}
+  gyro: {rrw_deg_h_rth: 0.05, flicker_band_s: [0, 5000]}
+  accel: {rrw_ug_rth: 2, flicker_band_s: [0, 5000]}

@@ -11,7 +11,7 @@ namespace {
 // Flicker (1/f) noise as a sum of first-order Gauss–Markov processes with log-spaced correlation
 // times τ_j = τ_min r^j: Σ_j 4 q² τ_j / (1 + (2πfτ_j)²) ≈ q² / (f ln r) inside the band, and
 // the IEEE 952 bias instability has one-sided S(f) = B²/(π f), so q² = B² ln r / π.
-// Slow processes are stepped every m_j samples (m_j Δt ≤ τ_j / 20) and linearly interpolated.
+// Slow processes are stepped every m_j samples (m_j Δt ≤ τ_j / 100) and linearly interpolated.
 class FlickerProcess {
  public:
   FlickerProcess(double B, double tau_min, double tau_max, double dt, det::Rng& rng) {
@@ -20,7 +20,7 @@ class FlickerProcess {
     const double q = B * std::sqrt(det::log(r) / 3.14159265358979323846);
     for (double tau = tau_min; tau <= tau_max * 1.0001; tau *= r) {
       Gm g;
-      g.stride = std::max<long>(1, static_cast<long>(tau / (20.0 * dt)));
+      g.stride = std::max<long>(1, static_cast<long>(tau / (100.0 * dt)));
       const double phi = det::exp(-static_cast<double>(g.stride) * dt / tau);
       g.phi = phi;
       g.drive = q * std::sqrt(1.0 - phi * phi);
@@ -56,7 +56,7 @@ struct ChannelNoise {
   ChannelNoise(const TriadNoise& n, double dt, std::uint64_t& seeder)
       : white_rng(det::splitmix64(seeder)), flicker_rng(det::splitmix64(seeder)),
         walk_rng(det::splitmix64(seeder)),
-        flicker(n.bias_instability, n.flicker_tau_min_s, n.flicker_tau_max_s, dt, flicker_rng),
+        flicker(n.bias_instability, n.flicker_tau_min_s > 0.0 ? n.flicker_tau_min_s : 0.5 * dt, n.flicker_tau_max_s, dt, flicker_rng),
         white_sigma(n.white / std::sqrt(dt)), walk_sigma(n.random_walk * std::sqrt(dt)) {}
   double next() {
     double e = white_sigma > 0.0 ? white_sigma * white_rng.gaussian() : 0.0;
@@ -77,8 +77,8 @@ void validate(const SimulationConfig& c) {
   for (const TriadNoise* n : {&c.gyro_noise, &c.accel_noise}) {
     if (n->white < 0 || n->bias_instability < 0 || n->random_walk < 0 || n->quantization < 0)
       throw std::invalid_argument("simulate: noise terms must be non-negative");
-    if (n->bias_instability > 0 && !(n->flicker_tau_min_s > 0 && n->flicker_tau_max_s >= n->flicker_tau_min_s))
-      throw std::invalid_argument("simulate: the flicker band needs 0 < tau_min <= tau_max");
+    if (n->bias_instability > 0 && !(n->flicker_tau_min_s >= 0 && n->flicker_tau_max_s > n->flicker_tau_min_s))
+      throw std::invalid_argument("simulate: the flicker band needs 0 <= tau_min < tau_max");
   }
   if (!(c.outliers.probability >= 0.0 && c.outliers.probability <= 1.0))
     throw std::invalid_argument("simulate: outlier probability must lie in [0, 1]");

@@ -1,0 +1,74 @@
+#pragma once
+// `inswb allan`: Allan characterization of every axis present in a log (docs/allan.md).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <inswb/calib/allan.hpp>
+#include <inswb/calib/noise_model.hpp>
+#include <inswb/devices/device_profile.hpp>
+#include <inswb/devices/imu_log.hpp>
+
+namespace inswb::calib {
+
+struct AllanOptions {
+  Statistic statistic = Statistic::kOadev;
+  TauGridOptions grid;
+  int threads = 2;
+  double gap_factor = 1.5;                 // Δt > factor · median splits the log into stretches
+  std::optional<int> fixed_alpha;          // else identified per τ (lag-1 ACF)
+  NoiseFitOptions fit;
+  std::vector<Term> required;              // terms that must be identifiable, else InsufficientDataError
+  /// Called with the fraction done (0..1); may throw to cancel.
+  std::function<void(double)> progress;
+};
+
+struct AxisResult {
+  Channel channel = Channel::kGx;
+  std::vector<AllanPoint> points;
+  NoiseFit fit;
+  ReadOffs read_offs;
+};
+
+struct Stretch {
+  std::size_t begin = 0, end = 0;          // sample indices [begin, end)
+};
+
+struct DataCheck {
+  double tau0_s = 0.0;
+  double duration_s = 0.0;
+  double tau_min_s = 0.0, tau_max_s = 0.0; // the range computed (≥ 1 term)
+  std::vector<Stretch> stretches;          // more than one: the log had gaps, combined per stretch
+  std::optional<double> warmup_end_s;      // a transient at the start, seconds from the first sample
+  std::vector<std::string> notes;          // for humans: what the recording can and cannot support
+};
+
+struct AllanResult {
+  Statistic statistic = Statistic::kOadev;
+  double sample_rate_hz = 0.0;
+  std::vector<AxisResult> axes;
+  DataCheck check;
+};
+
+/// Rates (increments are divided by their interval; raw counts are refused) of every present axis.
+/// Throws InsufficientDataError for a log too short to give three τ values, or when a required
+/// term is not identifiable (the message says how long to record).
+AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
+
+struct SpecLine {
+  std::string axis;       // "gyro_x" …
+  Term term = kWhite;
+  double measured = 0.0;  // SI
+  double measured_hi = 0.0;
+  double limit = 0.0;     // SI, from the profile
+  bool pass = false;      // measured ≤ limit
+  bool identifiable = false;
+};
+/// Per axis and term with a limit in the spec sheet (white, bias instability, random walk).
+std::vector<SpecLine> spec_check(const AllanResult& result, const NoiseSpec& spec);
+
+/// "gyro_x", ..., "accel_z".
+std::string axis_name(Channel c);
+
+}  // namespace inswb::calib

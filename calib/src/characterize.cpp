@@ -1,0 +1,200 @@
+#include <inswb/calib/characterize.hpp>
+#include <inswb/calib/confidence.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace inswb::calib {
+namespace {
+
+std::vector<Stretch> contiguous_stretches(const ImuLog& log, double median_dt, double gap_factor) {
+  std::vector<Stretch> s;
+  std::size_t begin = 0;
+  const auto limit = static_cast<std::int64_t>(gap_factor * median_dt * 1e9);
+  for (std::size_t k = 1; k < log.size(); ++k) {
+    if (log.t_ns[k] - log.t_ns[k - 1] > limit) {
+      s.push_back({begin, k});
+      begin = k;
+    }
+  }
+  s.push_back({begin, log.size()});
+  return s;
+}
+
+// A warm-up transient: the first blocks' means stand out from the rest by far more than the
+// blocks scatter among themselves, and the excess decays.
+std::optional<double> warmup_end(const std::vector<double>& y, double dt) {
+  const std::size_t n = y.size();
+  const std::size_t block = std::max<std::size_t>(static_cast<std::size_t>(10.0 / dt), n / 100);
+  if (block == 0 || n / block < 20) return std::nullopt;
+  std::vector<double> means;
+  for (std::size_t b = 0; b + block <= n; b += block) {
+    double s = 0.0;
+    for (std::size_t k = b; k < b + block; ++k) s += y[k];
+    means.push_back(s / static_cast<double>(block));
+  }
+  std::vector<double> later(means.begin() + static_cast<std::ptrdiff_t>(means.size() / 2), means.end());
+  std::nth_element(later.begin(), later.begin() + static_cast<std::ptrdiff_t>(later.size() / 2), later.end());
+  const double centre = later[later.size() / 2];
+  std::vector<double> dev;
+  for (std::size_t i = means.size() / 2; i < means.size(); ++i) dev.push_back(std::abs(means[i] - centre));
+  std::nth_element(dev.begin(), dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2), dev.end());
+  const double spread = 1.4826 * dev[dev.size() / 2];  // MAD -> σ
+  if (!(spread > 0.0) || std::abs(means[0] - centre) < 6.0 * spread) return std::nullopt;
+  std::size_t i = 0;
+  while (i < means.size() && std::abs(means[i] - centre) > 3.0 * spread) ++i;
+  return static_cast<double>(i * block) * dt;
+}
+
+std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases, const AllanOptions& o, double tau0,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::size_t longest = 0;
+  for (const auto& x : phases) longest = std::max(longest, x.size());
+  const auto ms = averaging_factors(longest, o.statistic, o.grid);
+  std::vector<VarianceSum> total(ms.size());
+  std::vector<double> edf(ms.size(), 0.0);
+  std::vector<int> alpha(ms.size(), 0);
+  const auto& x_main = *std::max_element(phases.begin(), phases.end(),
+                                         [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    const NoiseType id = identify_noise(x_main, ms[i]);
+    alpha[i] = o.fixed_alpha ? *o.fixed_alpha : id.alpha;
+    if (!o.fixed_alpha && !id.identified && i > 0) alpha[i] = alpha[i - 1];  // too few points: inherit
+    alpha[i] = std::max(alpha[i], 2 - 2 * difference_order(o.statistic));  // the EDF domain: α + 2d > 1
+  }
+  for (const auto& x : phases) {
+    const auto sums = variance_sums(x, o.statistic, ms, o.threads, progress);
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      total[i].sum += sums[i].sum;
+      total[i].terms += sums[i].terms;
+      if (sums[i].terms > 0) edf[i] += edf_of(o.statistic, alpha[i], ms[i], x.size());  // independent stretches add
+    }
+  }
+  std::vector<AllanPoint> pts;
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    if (total[i].terms == 0) continue;
+    AllanPoint p;
+    p.m = ms[i];
+    p.tau_s = static_cast<double>(ms[i]) * tau0;
+    p.dev = deviation(total[i], o.statistic, ms[i], tau0);
+    p.edf = edf[i];
+    p.alpha = alpha[i];
+    p.terms = total[i].terms;
+    const Interval ci = chi2_interval(p.dev, p.edf);
+    p.lo = ci.lo;
+    p.hi = ci.hi;
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+std::string seconds(double s) {
+  char buf[64];
+  if (s >= 7200) std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
+  else std::snprintf(buf, sizeof buf, "%.3g s", s);
+  return buf;
+}
+
+// How long to record so that term t dominates at τ ≤ T/10 given the others as measured.
+std::string how_long_for(const NoiseFit& fit, Term t, double tau_max) {
+  for (double tau = tau_max; tau < tau_max * 1e6; tau *= 1.25) {
+    NoiseFit probe = fit;
+    const double total = model_deviation(fit, tau);
+    TermEstimate only = fit.terms[t];
+    for (int j = 0; j < kTermCount; ++j) probe.terms[j].value = j == t ? std::max(only.hi, only.value) : 0.0;
+    if (model_deviation(probe, tau) >= 0.7 * total && t != kQuantization) return "record at least " + seconds(10.0 * tau);
+  }
+  return t == kQuantization ? "record at a higher rate (quantization shows at the shortest tau)" : "record much longer";
+}
+
+}  // namespace
+
+std::string axis_name(Channel c) {
+  static const char* kNames[] = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+  return kNames[static_cast<int>(c)];
+}
+
+AllanResult characterize_noise(const ImuLog& log_in, const AllanOptions& o) {
+  if (log_in.gyro_signal == Signal::kCounts || log_in.accel_signal == Signal::kCounts)
+    throw InputError(log_in.source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
+  if (log_in.size() < 32) throw InsufficientDataError("the log holds " + std::to_string(log_in.size()) + " samples; Allan analysis needs thousands");
+  const ImuLog log = to_rates(log_in);
+  AllanResult r;
+  r.statistic = o.statistic;
+  DataCheck& c = r.check;
+  c.tau0_s = median_dt_s(log);
+  r.sample_rate_hz = 1.0 / c.tau0_s;
+  c.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + c.tau0_s;
+  c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
+  if (c.stretches.size() > 1)
+    c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
+  std::vector<Channel> axes;
+  for (int ch = 0; ch < kChannelCount; ++ch) {
+    if (log.has(static_cast<Channel>(ch))) axes.push_back(static_cast<Channel>(ch));
+  }
+  std::size_t done_axes = 0;
+  for (Channel ch : axes) {
+    const auto& y = log[ch];
+    if (const auto w = warmup_end(y, c.tau0_s)) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *w);
+    std::vector<std::vector<double>> phases;
+    for (const auto& s : c.stretches) {
+      if (s.end - s.begin >= 8) phases.push_back(phase_from_rate(y.data() + s.begin, s.end - s.begin, c.tau0_s));
+    }
+    auto progress = [&](std::size_t d, std::size_t n) {
+      if (o.progress) o.progress((static_cast<double>(done_axes) + static_cast<double>(d) / n) / static_cast<double>(axes.size()));
+    };
+    AxisResult a;
+    a.channel = ch;
+    a.points = curve_of(phases, o, c.tau0_s, progress);
+    if (a.points.size() < 3)
+      throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
+                                  ": record at least " + seconds(1000.0 * c.tau0_s));
+    a.fit = fit_noise_terms(a.points, o.fit);
+    a.read_offs = ieee_read_offs(a.points);
+    for (Term t : o.required) {
+      if (!a.fit.terms[t].identifiable)
+        throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
+                                    " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
+    }
+    r.axes.push_back(std::move(a));
+    ++done_axes;
+  }
+  c.tau_min_s = r.axes.front().points.front().tau_s;
+  c.tau_max_s = r.axes.front().points.back().tau_s;
+  c.notes.push_back("tau from " + seconds(c.tau_min_s) + " to " + seconds(c.tau_max_s) + " (" +
+                    std::to_string(r.axes.front().points.size()) + " values)");
+  if (c.warmup_end_s)
+    c.notes.push_back("warm-up transient in the first " + seconds(*c.warmup_end_s) + ": trim it with --start " +
+                      std::to_string(static_cast<long>(std::ceil(*c.warmup_end_s))));
+  for (const auto& a : r.axes) {
+    for (int t = 0; t < kTermCount; ++t) {
+      if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
+        c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +
+                          how_long_for(a.fit, static_cast<Term>(t), a.points.back().tau_s));
+    }
+  }
+  return r;
+}
+
+std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
+  std::vector<SpecLine> out;
+  for (const auto& a : r.axes) {
+    const bool gyro = static_cast<int>(a.channel) < 3;
+    const std::pair<Term, double> limits[] = {
+        {kWhite, gyro ? spec.gyro_arw : spec.accel_vrw},
+        {kBiasInstability, gyro ? spec.gyro_bias_instability : spec.accel_bias_instability},
+        {kRandomWalk, gyro ? spec.gyro_rate_random_walk : spec.accel_rate_random_walk}};
+    for (const auto& [term, limit] : limits) {
+      if (!(limit > 0.0)) continue;
+      const TermEstimate& t = a.fit.terms[term];
+      // An unresolved term is checked through its upper bound: it passes only if even that is within spec.
+      const double measured = t.identifiable ? t.value : t.hi;
+      out.push_back({axis_name(a.channel), term, measured, t.hi, limit, measured <= limit, t.identifiable});
+    }
+  }
+  return out;
+}
+
+}  // namespace inswb::calib

@@ -1,0 +1,207 @@
+// Noise terms recovered from simulated logs of known truth, and the honesty of their bounds.
+#include <gtest/gtest.h>
+
+#include <inswb/calib/characterize.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <cmath>
+
+namespace inswb::calib {
+namespace {
+
+using units::deg_h_to_rad_s;
+using units::deg_rth_to_rad_s_rthz;
+
+struct Truth {
+  double N, B, K;
+};
+
+SimulationConfig gyro_log(const Truth& t, double duration_s, double rate_hz, std::uint64_t seed) {
+  SimulationConfig c;
+  c.rate_hz = rate_hz;
+  c.duration_s = duration_s;
+  c.site = {units::deg_to_rad(23.0), 0.0, 0.0};
+  c.gyro_noise.white = t.N;
+  c.gyro_noise.bias_instability = t.B;
+  c.gyro_noise.flicker_tau_max_s = 1e5;
+  c.gyro_noise.random_walk = t.K;
+  c.seed = seed;
+  return c;
+}
+
+AllanResult characterize(const ImuLog& log) {
+  AllanOptions o;
+  return characterize_noise(log, o);
+}
+
+TEST(NoiseFit, WhiteNoiseAloneGivesNAndFlagsTheRest) {
+  const double N = deg_rth_to_rad_s_rthz(0.007);
+  const auto sim = simulate(gyro_log({N, 0.0, 0.0}, 3600.0, 100.0, 3));
+  ImuLog log = sim.log;
+  for (int c = 1; c < 6; ++c) log.channel[c].clear();
+  const AllanResult r = characterize(log);
+  ASSERT_EQ(r.axes.size(), 1u);
+  const auto& w = r.axes[0].fit.terms[kWhite];
+  EXPECT_TRUE(w.identifiable);
+  EXPECT_NEAR(w.value / N, 1.0, 3.0 * (w.hi - w.lo) / 2.0 / N);  // within 3σ of its own bounds
+  EXPECT_LT(std::abs(w.value / N - 1.0), 0.02);                   // and within 2 %: 360 000 samples
+  EXPECT_FALSE(r.axes[0].fit.terms[kRateRamp].identifiable);
+  EXPECT_FALSE(r.axes[0].fit.terms[kRateRamp].note.empty());
+  ASSERT_TRUE(r.axes[0].read_offs.white.has_value());
+  EXPECT_NEAR(*r.axes[0].read_offs.white / N, 1.0, 0.03);  // IEEE read-off on the −½ line at 1 s
+}
+
+TEST(NoiseFit, PointBoundsCoverTheTruthAcrossSeeds) {
+  // The 68 % bounds of single deviations (Greenhall EDF, χ²): across seeds, at fixed τ, the
+  // truth N/√τ lies inside about 68 % of the time (40 runs: ±3σ band [0.45, 0.90]).
+  const double N = 1e-3;
+  const std::size_t taus[] = {1, 32, 1024};  // τ0, mid, long (τ0 = 0.1 s); octave grid
+  int inside[3] = {};
+  const int runs = 40;
+  for (int s = 0; s < runs; ++s) {
+    ImuLog log = simulate(gyro_log({N, 0.0, 0.0}, 2000.0, 10.0, 500 + s)).log;
+    for (int c = 1; c < 6; ++c) log.channel[c].clear();
+    AllanOptions o;
+    o.grid.grid = TauGrid::kOctave;
+    const auto r = characterize_noise(log, o);
+    for (int i = 0; i < 3; ++i) {
+      const auto& p = r.axes[0].points[i == 0 ? 0 : i == 1 ? 5 : 10];
+      ASSERT_EQ(p.m, taus[i]);
+      inside[i] += p.lo <= N / std::sqrt(p.tau_s) && N / std::sqrt(p.tau_s) <= p.hi;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(inside[i] / double(runs), 0.45) << "m " << taus[i];
+    EXPECT_LE(inside[i] / double(runs), 0.90) << "m " << taus[i];
+  }
+}
+
+TEST(NoiseFit, Imu500RecoversArwBiasInstabilityAndRandomWalk) {
+  // Paper Table 1: ARW 0.007 °/√h, bias instability 0.3 °/h; with a rate random walk of
+  // 1 °/h/√h, which overtakes the flicker floor at 3·0.44 B²/K² ≈ 430 s, so that a 10 h log
+  // shows it over 1.5 decades.
+  const Truth t{deg_rth_to_rad_s_rthz(0.007), deg_h_to_rad_s(0.3), units::deg_h_rth_to_rad_s2_rthz(1.0)};
+  const auto sim = simulate(gyro_log(t, 10.0 * 3600.0, 10.0, 11));
+  ImuLog log = sim.log;
+  for (int c = 1; c < 6; ++c) log.channel[c].clear();
+  const AllanResult r = characterize(log);
+  const auto& f = r.axes[0].fit;
+  const double truth[] = {0.0, t.N, t.B, t.K};
+  for (Term term : {kWhite, kBiasInstability, kRandomWalk}) {
+    const auto& e = f.terms[term];
+    EXPECT_TRUE(e.identifiable) << term_name(term) << " " << e.note;
+    const double sigma = 0.5 * (e.hi - e.lo);
+    EXPECT_NEAR(e.value, truth[term], 3.0 * sigma) << term_name(term) << " value " << e.value << " truth " << truth[term];
+  }
+}
+
+// The correlation span and the model-accuracy floor of noise_fit.cpp were calibrated on the
+// gyro mix below (white + flicker + rate random walk); the accelerometer mix validates them on a
+// different rate, duration and set of terms.
+TEST(NoiseFit, BoundsAreHonestOverSeededRuns) {
+  // The truth must fall inside the reported 68 % bounds about 68 % of the time. 40 seeds;
+  // a binomial fraction of 40 has σ = 0.074, so [0.45, 0.90] is a ±3σ band around 0.68.
+  const Truth t{deg_rth_to_rad_s_rthz(0.007), deg_h_to_rad_s(0.3), units::deg_h_rth_to_rad_s2_rthz(0.5)};
+  const int runs = 40;
+  int inside[kTermCount] = {};
+  for (int s = 0; s < runs; ++s) {
+    const auto sim = simulate(gyro_log(t, 4.0 * 3600.0, 10.0, 1000 + s));
+    ImuLog log = sim.log;
+    for (int c = 1; c < 6; ++c) log.channel[c].clear();
+    const auto& f = characterize(log).axes[0].fit;
+    inside[kWhite] += f.terms[kWhite].lo <= t.N && t.N <= f.terms[kWhite].hi;
+    inside[kBiasInstability] += f.terms[kBiasInstability].lo <= t.B && t.B <= f.terms[kBiasInstability].hi;
+    inside[kRandomWalk] += f.terms[kRandomWalk].lo <= t.K && t.K <= f.terms[kRandomWalk].hi;
+  }
+  for (Term term : {kWhite, kBiasInstability, kRandomWalk}) {
+    const double coverage = static_cast<double>(inside[term]) / runs;
+    RecordProperty(std::string("coverage_") + term_name(term), std::to_string(coverage));
+    EXPECT_GE(coverage, 0.45) << term_name(term);
+    EXPECT_LE(coverage, 0.90) << term_name(term);
+  }
+}
+
+TEST(NoiseFit, BoundsStayHonestOnAnAccelerometerMix) {
+  // IMU500 accelerometer (paper Table 1): VRW 0.0288 (m/s)/√h, bias instability 20 µg; 100 Hz, 1 h.
+  const double N = units::mps_rth_to_mps2_rthz(0.0288), B = units::ug_to_mps2(20.0);
+  const int runs = 40;
+  int inside_n = 0, inside_b = 0;
+  for (int s = 0; s < runs; ++s) {
+    SimulationConfig c;
+    c.rate_hz = 100.0;
+    c.duration_s = 3600.0;
+    c.accel_noise.white = N;
+    c.accel_noise.bias_instability = B;
+    c.accel_noise.flicker_tau_max_s = 1e5;
+    c.seed = 7000 + s;
+    ImuLog log = simulate(c).log;
+    for (int ch : {0, 1, 2, 3, 4}) log.channel[ch].clear();
+    const auto& f = characterize(log).axes[0].fit;
+    inside_n += f.terms[kWhite].lo <= N && N <= f.terms[kWhite].hi;
+    inside_b += f.terms[kBiasInstability].lo <= B && B <= f.terms[kBiasInstability].hi;
+  }
+  RecordProperty("coverage_vrw", std::to_string(inside_n / double(runs)));
+  RecordProperty("coverage_accel_bias_instability", std::to_string(inside_b / double(runs)));
+  EXPECT_GE(inside_n / double(runs), 0.45);
+  EXPECT_LE(inside_n / double(runs), 0.95);
+  EXPECT_GE(inside_b / double(runs), 0.45);
+  EXPECT_LE(inside_b / double(runs), 0.90);
+}
+
+TEST(Characterize, GapsAreComputedPerStretchAndCombined) {
+  const double N = 1e-3;
+  auto sim = simulate(gyro_log({N, 0.0, 0.0}, 2000.0, 50.0, 8));
+  ImuLog log = sim.log;
+  for (int c = 1; c < 6; ++c) log.channel[c].clear();
+  // A 30 s hole in the middle, and a constant offset after it that averaging over the gap
+  // would turn into a spurious step.
+  const std::size_t cut = 50000, hole = 1500;
+  log.t_ns.erase(log.t_ns.begin() + cut, log.t_ns.begin() + cut + hole);
+  log[Channel::kGx].erase(log[Channel::kGx].begin() + cut, log[Channel::kGx].begin() + cut + hole);
+  for (std::size_t k = cut; k < log.size(); ++k) log[Channel::kGx][k] += 0.05;
+  const AllanResult r = characterize(log);
+  EXPECT_EQ(r.check.stretches.size(), 2u);
+  const auto& pts = r.axes[0].points;
+  // White noise everywhere: each stretch's own mean is removed, so no step appears.
+  for (const auto& p : pts) {
+    if (p.tau_s > 200.0) break;
+    EXPECT_NEAR(p.dev / (N / std::sqrt(p.tau_s)), 1.0, 5.0 * (p.hi - p.lo) / 2.0 / p.dev) << p.tau_s;
+  }
+}
+
+TEST(Characterize, WarmUpTransientIsDetected) {
+  auto sim = simulate(gyro_log({1e-4, 0.0, 0.0}, 3000.0, 20.0, 9));
+  ImuLog log = sim.log;
+  for (int c = 1; c < 6; ++c) log.channel[c].clear();
+  for (std::size_t k = 0; k < log.size(); ++k) log[Channel::kGx][k] += 2e-4 * std::exp(-static_cast<double>(k) / 20.0 / 60.0);
+  const AllanResult r = characterize(log);
+  ASSERT_TRUE(r.check.warmup_end_s.has_value());
+  EXPECT_GT(*r.check.warmup_end_s, 60.0);
+  EXPECT_LT(*r.check.warmup_end_s, 600.0);
+  const auto clean = simulate(gyro_log({1e-4, 0.0, 0.0}, 3000.0, 20.0, 9));
+  ImuLog c = clean.log;
+  for (int ch = 1; ch < 6; ++ch) c.channel[ch].clear();
+  EXPECT_FALSE(characterize(c).check.warmup_end_s.has_value());
+}
+
+TEST(Characterize, TooShortOrUnresolvableIsRefusedWithARecordingLength) {
+  auto sim = simulate(gyro_log({1e-4, 0.0, 0.0}, 0.2, 100.0, 1));
+  EXPECT_THROW(characterize(sim.log), InsufficientDataError);
+  // B overtakes white noise at τ ≈ N²/(0.44 B²) = 4.5 s: a 10 s log (τ ≤ 3.3 s) cannot see it.
+  const auto medium = simulate(gyro_log({deg_rth_to_rad_s_rthz(0.007), deg_h_to_rad_s(0.3), 0.0}, 10.0, 100.0, 2));
+  ImuLog log = medium.log;
+  for (int c = 1; c < 6; ++c) log.channel[c].clear();
+  AllanOptions o;
+  o.required = {kBiasInstability};
+  try {
+    characterize_noise(log, o);
+    FAIL() << "a 10 s log cannot resolve a 0.3 deg/h bias instability under 0.007 deg/rt-h";
+  } catch (const InsufficientDataError& e) {
+    EXPECT_NE(std::string(e.what()).find("record at least"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace inswb::calib
