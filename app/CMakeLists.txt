@@ -1,4 +1,7 @@
 add_library(inswb_app
+  src/allan_command.cpp
+  src/allan_output.cpp
+  src/interrupt.cpp
   src/cli.cpp
   src/input_options.cpp
   src/inspect_command.cpp
@@ -11,8 +14,8 @@ add_library(inswb::app ALIAS inswb_app)
 target_include_directories(inswb_app PUBLIC include PRIVATE src)
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inswb_app
-  PUBLIC inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PUBLIC inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto inswb_warnings)
 
 add_executable(inswb src/main.cpp)
-target_link_libraries(inswb PRIVATE inswb::app inswb_warnings)
+target_link_libraries(inswb PRIVATE inswb::app Ceres::ceres inswb_warnings)   # glog comes with Ceres

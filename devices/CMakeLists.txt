@@ -1,3 +1,4 @@
+find_package(Threads REQUIRED)
 add_library(inswb_devices
   src/atomic_file.cpp
   src/binary_log.cpp
@@ -11,6 +12,7 @@ add_library(inswb_devices
   src/inspect_rest.cpp
   src/inspect_timing.cpp
   src/log_writer.cpp
+  src/mapped_log.cpp
   src/motion.cpp
   src/simulator.cpp
   src/psins_reader.cpp
@@ -22,4 +24,4 @@ add_library(inswb::devices ALIAS inswb_devices)
 target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices
   PUBLIC Eigen3::Eigen
-  PRIVATE inswb::geographiclib inswb_warnings)
+  PRIVATE inswb::geographiclib Threads::Threads inswb_warnings)

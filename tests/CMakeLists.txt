@@ -30,7 +30,7 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_cli.cpp)
+inswb_add_test(test_app app/test_cli.cpp app/test_allan_cli.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 
 # The executable itself, as a user runs it (GeographicLib's tool-test style).
@@ -44,3 +44,7 @@ set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESS
 
 inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_noise_fit.cpp)
 target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
+
+# Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
+add_executable(inswb_bench EXCLUDE_FROM_ALL bench/allan_bench.cpp)
+target_link_libraries(inswb_bench PRIVATE inswb::app inswb::calib Ceres::ceres inswb_warnings)

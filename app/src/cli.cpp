@@ -15,6 +15,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.require_subcommand(1);
   const detail::Runner inspect = detail::add_inspect_command(app);
   const detail::Runner simulate = detail::add_simulate_command(app);
+  const detail::Runner allan = detail::add_allan_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -29,6 +30,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     if (app.got_subcommand("inspect")) return inspect(out, err);
     if (app.got_subcommand("simulate")) return simulate(out, err);
+    if (app.got_subcommand("allan")) return allan(out, err);
     err << "inswb: no subcommand\n";
     return kExitUsage;
   } catch (const InputError& e) {

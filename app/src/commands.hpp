@@ -12,5 +12,6 @@ using Runner = std::function<int(std::ostream& out, std::ostream& err)>;
 /// Registers the subcommand on `app` and returns what runs it once parsed.
 Runner add_inspect_command(CLI::App& app);
 Runner add_simulate_command(CLI::App& app);
+Runner add_allan_command(CLI::App& app);
 
 }  // namespace inswb::app::detail

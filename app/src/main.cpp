@@ -1,5 +1,12 @@
 #include <inswb/app/cli.hpp>
 
+#include <glog/logging.h>
+
 #include <iostream>
 
-int main(int argc, char** argv) { return inswb::app::run_cli(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  // Ceres reports line-search retries through glog; they are not for the user (SolveStatus is).
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  google::InitGoogleLogging(argv[0]);
+  return inswb::app::run_cli(argc, argv, std::cout, std::cerr);
+}

@@ -85,6 +85,43 @@ VarianceSum modified_sum(const double* x, std::size_t n, std::size_t m) {
   return out;
 }
 
+// OADEV for every small averaging factor at once, block by block: the three windows of a block
+// lie within B + 2m elements, so one pass through memory serves all of them from the cache.
+constexpr std::size_t kSharedBlock = 16384;
+constexpr std::size_t kSmallFactor = 32768;
+
+void oadev_small_factors(const std::vector<double>& x, const std::vector<std::size_t>& ms, std::size_t block_begin,
+                         std::size_t block_end, std::vector<long double>& sums) {
+  const std::size_t n = x.size();
+  for (std::size_t base = block_begin; base < block_end; base += kSharedBlock) {
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      const std::size_t m = ms[i];
+      if (n < 2 * m + 1) continue;
+      const std::size_t K = n - 2 * m;
+      if (base >= K) continue;
+      const std::size_t end = std::min(K, base + kSharedBlock);
+      const double* a = x.data();
+      const double* b = a + m;
+      const double* c = a + 2 * m;
+      double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+      std::size_t k = base;
+      for (; k + 4 <= end; k += 4) {
+        const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
+        const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
+        s0 += d0 * d0;
+        s1 += d1 * d1;
+        s2 += d2 * d2;
+        s3 += d3 * d3;
+      }
+      for (; k < end; ++k) {
+        const double d = c[k] - 2.0 * b[k] + a[k];
+        s0 += d * d;
+      }
+      sums[i] += static_cast<long double>((s0 + s1) + (s2 + s3));
+    }
+  }
+}
+
 VarianceSum one_sum(const std::vector<double>& x, Statistic s, std::size_t m) {
   const std::size_t n = x.size();
   switch (s) {
@@ -161,16 +198,46 @@ std::vector<std::size_t> averaging_factors(std::size_t n_phase, Statistic s, con
 std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
                                        int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<VarianceSum> out(ms.size());
-  std::atomic<std::size_t> next{0}, done{0};
+  const int n_threads = std::max(1, threads);
+  // OADEV's small factors together (the blocked pass, split over the threads by blocks); the
+  // others one by one, split over the threads by factor.
+  std::vector<std::size_t> small_idx, large_idx;
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    (s == Statistic::kOadev && ms[i] <= kSmallFactor ? small_idx : large_idx).push_back(i);
+  }
+  std::size_t done = 0;
+  if (!small_idx.empty()) {
+    std::vector<std::size_t> small_ms;
+    for (std::size_t i : small_idx) small_ms.push_back(ms[i]);
+    const std::size_t n = x.size();
+    const std::size_t blocks = (n + kSharedBlock - 1) / kSharedBlock;
+    std::vector<std::vector<long double>> partial(static_cast<std::size_t>(n_threads), std::vector<long double>(small_ms.size(), 0.0L));
+    std::vector<std::thread> pool;
+    for (int t = 0; t < n_threads; ++t) {
+      const std::size_t b0 = blocks * static_cast<std::size_t>(t) / n_threads * kSharedBlock;
+      const std::size_t b1 = blocks * static_cast<std::size_t>(t + 1) / n_threads * kSharedBlock;
+      auto job = [&, t, b0, b1] { oadev_small_factors(x, small_ms, b0, b1, partial[static_cast<std::size_t>(t)]); };
+      if (t + 1 < n_threads) pool.emplace_back(job); else job();
+    }
+    for (auto& th : pool) th.join();
+    for (std::size_t j = 0; j < small_idx.size(); ++j) {
+      VarianceSum& v = out[small_idx[j]];
+      for (const auto& p : partial) v.sum += p[j];
+      v.terms = x.size() >= 2 * small_ms[j] + 1 ? x.size() - 2 * small_ms[j] : 0;
+    }
+    done = small_idx.size();
+    if (progress) progress(done, ms.size());
+  }
+  std::atomic<std::size_t> next{0}, finished{done};
   std::mutex report;
   std::exception_ptr failure;
   // The largest averaging factors first: they cost the same per term but balance the threads.
   auto work = [&] {
     try {
-      for (std::size_t i = next++; i < ms.size(); i = next++) {
-        const std::size_t idx = ms.size() - 1 - i;
+      for (std::size_t i = next++; i < large_idx.size(); i = next++) {
+        const std::size_t idx = large_idx[large_idx.size() - 1 - i];
         out[idx] = one_sum(x, s, ms[idx]);
-        const std::size_t d = ++done;
+        const std::size_t d = ++finished;
         if (progress) {
           std::lock_guard<std::mutex> lock(report);
           if (!failure) progress(d, ms.size());
@@ -179,12 +246,11 @@ std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s
     } catch (...) {
       std::lock_guard<std::mutex> lock(report);
       if (!failure) failure = std::current_exception();
-      next = ms.size();
+      next = large_idx.size();
     }
   };
-  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(ms.size())));
   std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
+  for (int t = 1; t < std::min<int>(n_threads, static_cast<int>(large_idx.size())); ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
@@ -206,17 +272,47 @@ double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0) 
   return 0.0;
 }
 
-std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0) {
-  long double mean = 0.0L;
-  for (std::size_t k = 0; k < n; ++k) mean += y[k];
-  mean /= static_cast<long double>(std::max<std::size_t>(n, 1));
-  std::vector<double> x(n + 1);
-  long double acc = 0.0L;
-  x[0] = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    acc += (static_cast<long double>(y[k]) - mean) * tau0;
-    x[k + 1] = static_cast<double>(acc);
+namespace {
+// Neumaier (1974): a compensated running sum, as accurate as long double here and vectorizable.
+struct CompensatedSum {
+  double sum = 0.0, carry = 0.0;
+  void add(double v) {
+    const double t = sum + v;
+    carry += std::abs(sum) >= std::abs(v) ? (sum - t) + v : (v - t) + sum;
+    sum = t;
   }
+  double value() const { return sum + carry; }
+};
+}  // namespace
+
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x) {
+  // Blocks of 4096: a plain double sum inside a block (its rounding grows with 4096, not with N),
+  // the block totals carried in a compensated sum. One addition per sample, as safe as long double.
+  constexpr std::size_t kBlock = 4096;
+  CompensatedSum total;
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    double local = 0.0;
+    for (std::size_t k = b, e = std::min(n, b + kBlock); k < e; ++k) local += y[k];
+    total.add(local);
+  }
+  const double mean = n ? total.value() / static_cast<double>(n) : 0.0;
+  x.resize(n + 1);
+  x[0] = 0.0;
+  CompensatedSum offset;
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    const double base = offset.value();
+    double local = 0.0;
+    for (std::size_t k = b, e = std::min(n, b + kBlock); k < e; ++k) {
+      local += (y[k] - mean) * scale;
+      x[k + 1] = base + local;
+    }
+    offset.add(local);
+  }
+}
+
+std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0) {
+  std::vector<double> x;
+  phase_into(y, n, tau0, x);
   return x;
 }
 

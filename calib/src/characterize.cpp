@@ -9,24 +9,32 @@
 namespace inswb::calib {
 namespace {
 
-std::vector<Stretch> contiguous_stretches(const ImuLog& log, double median_dt, double gap_factor) {
+std::vector<Stretch> contiguous_stretches(const LogView& log, double median_dt, double gap_factor) {
   std::vector<Stretch> s;
   std::size_t begin = 0;
   const auto limit = static_cast<std::int64_t>(gap_factor * median_dt * 1e9);
-  for (std::size_t k = 1; k < log.size(); ++k) {
+  for (std::size_t k = 1; k < log.size; ++k) {
     if (log.t_ns[k] - log.t_ns[k - 1] > limit) {
       s.push_back({begin, k});
       begin = k;
     }
   }
-  s.push_back({begin, log.size()});
+  s.push_back({begin, log.size});
   return s;
+}
+
+double median_interval_s(const LogView& log) {
+  // The median of a strided sample of intervals: exact for uniform logs, cheap for 52 M samples.
+  std::vector<std::int64_t> dt;
+  const std::size_t step = std::max<std::size_t>(1, log.size / 100000);
+  for (std::size_t k = 1; k < log.size; k += step) dt.push_back(log.t_ns[k] - log.t_ns[k - 1]);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return static_cast<double>(dt[dt.size() / 2]) * 1e-9;
 }
 
 // A warm-up transient: the first blocks' means stand out from the rest by far more than the
 // blocks scatter among themselves, and the excess decays.
-std::optional<double> warmup_end(const std::vector<double>& y, double dt) {
-  const std::size_t n = y.size();
+std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
   const std::size_t block = std::max<std::size_t>(static_cast<std::size_t>(10.0 / dt), n / 100);
   if (block == 0 || n / block < 20) return std::nullopt;
   std::vector<double> means;
@@ -90,6 +98,10 @@ std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases,
   return pts;
 }
 
+// The fit's residuals are normalised to their spread, so a well-described curve has a reduced χ²
+// near 1; the correlation inflation makes it smaller. Ten times that is a misfit.
+constexpr double kPoorFitChi2 = 10.0;
+
 std::string seconds(double s) {
   char buf[64];
   if (s >= 7200) std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
@@ -116,17 +128,18 @@ std::string axis_name(Channel c) {
   return kNames[static_cast<int>(c)];
 }
 
-AllanResult characterize_noise(const ImuLog& log_in, const AllanOptions& o) {
-  if (log_in.gyro_signal == Signal::kCounts || log_in.accel_signal == Signal::kCounts)
-    throw InputError(log_in.source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
-  if (log_in.size() < 32) throw InsufficientDataError("the log holds " + std::to_string(log_in.size()) + " samples; Allan analysis needs thousands");
-  const ImuLog log = to_rates(log_in);
+AllanResult characterize_noise(const ImuLog& log, const AllanOptions& o) { return characterize_noise(view_of(log), o, log.source); }
+
+AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const std::string& source) {
+  if (log.gyro_signal == Signal::kCounts || log.accel_signal == Signal::kCounts)
+    throw InputError(source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
+  if (log.size < 32) throw InsufficientDataError("the log holds " + std::to_string(log.size) + " samples; Allan analysis needs thousands");
   AllanResult r;
   r.statistic = o.statistic;
   DataCheck& c = r.check;
-  c.tau0_s = median_dt_s(log);
+  c.tau0_s = median_interval_s(log);
   r.sample_rate_hz = 1.0 / c.tau0_s;
-  c.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + c.tau0_s;
+  c.duration_s = static_cast<double>(log.t_ns[log.size - 1] - log.t_ns[0]) * 1e-9 + c.tau0_s;
   c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
   if (c.stretches.size() > 1)
     c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
@@ -135,19 +148,31 @@ AllanResult characterize_noise(const ImuLog& log_in, const AllanOptions& o) {
     if (log.has(static_cast<Channel>(ch))) axes.push_back(static_cast<Channel>(ch));
   }
   std::size_t done_axes = 0;
+  std::vector<std::vector<double>> phases(c.stretches.size());  // reused across axes
   for (Channel ch : axes) {
-    const auto& y = log[ch];
-    if (const auto w = warmup_end(y, c.tau0_s)) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *w);
-    std::vector<std::vector<double>> phases;
-    for (const auto& s : c.stretches) {
-      if (s.end - s.begin >= 8) phases.push_back(phase_from_rate(y.data() + s.begin, s.end - s.begin, c.tau0_s));
+    const double* y = log.channel[static_cast<int>(ch)];
+    const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
+    // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
+    const double scale = increments ? 1.0 : c.tau0_s;
+    if (!increments) {
+      if (const auto w = warmup_end(y, log.size, c.tau0_s)) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *w);
+    }
+    std::vector<std::vector<double>> used;
+    for (std::size_t i = 0; i < c.stretches.size(); ++i) {
+      const auto& s = c.stretches[i];
+      if (s.end - s.begin < 8) continue;
+      phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
+      used.push_back(std::move(phases[i]));
     }
     auto progress = [&](std::size_t d, std::size_t n) {
       if (o.progress) o.progress((static_cast<double>(done_axes) + static_cast<double>(d) / n) / static_cast<double>(axes.size()));
     };
     AxisResult a;
     a.channel = ch;
-    a.points = curve_of(phases, o, c.tau0_s, progress);
+    a.points = curve_of(used, o, c.tau0_s, progress);
+    for (std::size_t i = 0, j = 0; i < c.stretches.size(); ++i) {  // hand the buffers back for the next axis
+      if (c.stretches[i].end - c.stretches[i].begin >= 8) phases[i] = std::move(used[j++]);
+    }
     if (a.points.size() < 3)
       throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
                                   ": record at least " + seconds(1000.0 * c.tau0_s));
@@ -169,6 +194,12 @@ AllanResult characterize_noise(const ImuLog& log_in, const AllanOptions& o) {
     c.notes.push_back("warm-up transient in the first " + seconds(*c.warmup_end_s) + ": trim it with --start " +
                       std::to_string(static_cast<long>(std::ceil(*c.warmup_end_s))));
   for (const auto& a : r.axes) {
+    // A curve the five IEEE terms cannot follow (a hump from periodic motion, a disturbed base)
+    // must not pass for a sensor's noise model.
+    if (a.fit.reduced_chi2 > kPoorFitChi2)
+      c.notes.push_back(axis_name(a.channel) + ": the IEEE 952 model does not describe this curve (reduced chi2 " +
+                        std::to_string(static_cast<long>(a.fit.reduced_chi2)) +
+                        "): periodic motion, vibration or a disturbed base; the terms are not the sensor's alone");
     for (int t = 0; t < kTermCount; ++t) {
       if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
         c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +

@@ -178,8 +178,13 @@ Interval chi2_interval(double dev, double edf, double confidence) {
 NoiseType identify_noise(const std::vector<double>& x, std::size_t m) {
   NoiseType out;
   if (m == 0 || x.size() < 2 * m + 1) return out;
-  std::vector<double> z;  // frequency averages over m: (x_{(j+1)m} − x_{jm}) / m
-  for (std::size_t j = 0; (j + 1) * m < x.size(); ++j) z.push_back((x[(j + 1) * m] - x[j * m]) / static_cast<double>(m));
+  // Frequency averages over m: (x_{(j+1)m} − x_{jm}) / m. The lag-1 ACF of 2^20 of them is
+  // known to ±0.001, far finer than the ±0.25 steps between noise types, so longer series are
+  // cut there (a 24 h, 600 Hz log would otherwise cost seconds per axis).
+  constexpr std::size_t kMaxPoints = std::size_t{1} << 20;
+  const std::size_t count = std::min(kMaxPoints, (x.size() - 1) / m);
+  std::vector<double> z(count);
+  for (std::size_t j = 0; j < count; ++j) z[j] = (x[(j + 1) * m] - x[j * m]) / static_cast<double>(m);
   out.identified = z.size() > 30;
   for (int d = 0;; ++d) {
     if (z.size() < 3) break;

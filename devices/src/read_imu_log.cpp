@@ -166,7 +166,8 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   if (result.format == LogFormat::kBinary) {
     detail::read_binary(path, options, result);
   } else {
-    const std::string data = detail::read_whole_file(path);
+    const detail::MappedText text(path);
+    const std::string_view data = text.view();
     switch (result.format) {
       case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
       case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;

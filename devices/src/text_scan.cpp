@@ -3,6 +3,10 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -13,18 +17,27 @@ void fail(const std::filesystem::path& path, long line, long column, const std::
   throw InputError(path.string(), line, column, reason);
 }
 
-std::string read_whole_file(const std::filesystem::path& path) {
+MappedText::MappedText(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, 0, 0, "is a directory, not a log file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, 0, 0, "cannot open for reading");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  in.seekg(0);
-  std::string data(size, '\0');
-  if (size > 0 && !in.read(data.data(), static_cast<std::streamsize>(size)))
-    fail(path, 0, 0, "read error");
-  return data;
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) fail(path, 0, 0, "cannot open for reading");
+  const off_t size = ::lseek(fd, 0, SEEK_END);
+  if (size > 0) {
+    base_ = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (base_ == MAP_FAILED) {
+      base_ = nullptr;
+      ::close(fd);
+      fail(path, 0, 0, "cannot memory-map the file");
+    }
+    data_ = static_cast<const char*>(base_);
+    size_ = static_cast<std::size_t>(size);
+  }
+  ::close(fd);
+}
+
+MappedText::~MappedText() {
+  if (base_) ::munmap(base_, size_);
 }
 
 bool LineReader::next(Line& line) {

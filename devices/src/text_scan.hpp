@@ -12,7 +12,20 @@
 
 namespace inswb::detail {
 
-std::string read_whole_file(const std::filesystem::path& path);
+/// A whole text file, memory-mapped read-only (no zero-filled copy).
+class MappedText {
+ public:
+  explicit MappedText(const std::filesystem::path& path);
+  ~MappedText();
+  MappedText(const MappedText&) = delete;
+  MappedText& operator=(const MappedText&) = delete;
+  std::string_view view() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = "";
+  std::size_t size_ = 0;
+  void* base_ = nullptr;
+};
 
 struct Line {
   std::string_view text;

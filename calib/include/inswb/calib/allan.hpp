@@ -41,7 +41,10 @@ std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s
 /// The deviation from summed terms at τ = m·τ0 (NIST SP 1065 eqs. 10, 14, 15, 17, 18, 20).
 double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0_s);
 
-/// x from rate samples: mean removed, accumulated in long double (safe for 24 h logs).
+/// x from rate samples: x_0 = 0, x_{k+1} = x_k + (y_k − ȳ)·τ0, mean removed and accumulated with
+/// Neumaier's compensated summation (safe for 24 h logs).
 std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0_s);
+/// The same into a reused buffer; `scale` is τ0 for rates and 1 for per-sample increments.
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x);
 
 }  // namespace inswb::calib

@@ -9,6 +9,7 @@
 #include <inswb/calib/noise_model.hpp>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/mapped_log.hpp>
 
 namespace inswb::calib {
 
@@ -54,6 +55,7 @@ struct AllanResult {
 /// Rates (increments are divided by their interval; raw counts are refused) of every present axis.
 /// Throws InsufficientDataError for a log too short to give three τ values, or when a required
 /// term is not identifiable (the message says how long to record).
+AllanResult characterize_noise(const LogView& log, const AllanOptions& options, const std::string& source = "");
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
 
 struct SpecLine {

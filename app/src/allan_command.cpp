@@ -1,0 +1,181 @@
+// `inswb allan LOG -o DIR`: noise.json, allan.csv and imu.yaml (DESIGN), a console summary and
+// the spec check against the profile.
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/calib/characterize.hpp>
+#include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/mapped_log.hpp>
+
+#include <memory>
+#include <ostream>
+
+#include "allan_output.hpp"
+#include "commands.hpp"
+#include "input_options.hpp"
+#include "interrupt.hpp"
+
+namespace inswb::app::detail {
+namespace {
+
+struct AllanArgs {
+  InputArgs input;
+  std::string out_dir, statistic = "oadev", grid = "log", axes, require;
+  int per_decade = 10, threads = 2;
+  std::optional<int> alpha;
+  bool fail_on_spec = false, progress = false;
+};
+
+template <typename E, std::size_t N>
+E pick(const std::string& word, const std::pair<const char*, E> (&table)[N], const char* option) {
+  std::string valid;
+  for (const auto& [w, e] : table) {
+    if (word == w) return e;
+    valid += (valid.empty() ? "" : ", ") + std::string(w);
+  }
+  throw InputError(std::string(option) + " '" + word + "' is not one of: " + valid);
+}
+
+calib::AllanOptions options_of(const AllanArgs& a) {
+  static const std::pair<const char*, calib::Statistic> kStats[] = {
+      {"oadev", calib::Statistic::kOadev}, {"adev", calib::Statistic::kAdev}, {"mdev", calib::Statistic::kMdev},
+      {"tdev", calib::Statistic::kTdev},   {"hdev", calib::Statistic::kHdev}, {"ohdev", calib::Statistic::kOhdev}};
+  static const std::pair<const char*, calib::TauGrid> kGrids[] = {
+      {"log", calib::TauGrid::kLog}, {"octave", calib::TauGrid::kOctave}, {"decade", calib::TauGrid::kDecade}, {"all", calib::TauGrid::kAll}};
+  static const std::pair<const char*, calib::Term> kTerms[] = {
+      {"quantization", calib::kQuantization}, {"white", calib::kWhite}, {"bias_instability", calib::kBiasInstability},
+      {"random_walk", calib::kRandomWalk}, {"rate_ramp", calib::kRateRamp}};
+  calib::AllanOptions o;
+  o.statistic = pick(a.statistic, kStats, "--statistic");
+  o.grid.grid = pick(a.grid, kGrids, "--grid");
+  if (a.per_decade < 1 || a.per_decade > 100) throw InputError("--per-decade must lie in 1..100");
+  o.grid.per_decade = a.per_decade;
+  if (a.threads < 1 || a.threads > 64) throw InputError("--threads must lie in 1..64");
+  o.threads = a.threads;
+  if (a.alpha && (*a.alpha < -2 || *a.alpha > 2)) throw InputError("--alpha must lie in -2..2");
+  o.fixed_alpha = a.alpha;
+  std::size_t start = 0;
+  while (!a.require.empty() && start <= a.require.size()) {
+    const std::size_t comma = a.require.find(',', start);
+    o.required.push_back(pick(a.require.substr(start, comma - start), kTerms, "--require"));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return o;
+}
+
+// Raw counts become nominal SI through the profile; the axis subset is applied.
+ImuLog prepare(ImuLog log, const std::optional<DeviceProfile>& profile, const std::string& axes) {
+  for (int triad = 0; triad < 2; ++triad) {
+    Signal& sig = triad == 0 ? log.gyro_signal : log.accel_signal;
+    if (sig != Signal::kCounts) continue;
+    if (!profile) throw InputError(log.source, 0, 0, "raw counts: give a --profile with the nominal sensitivity");
+    const TriadNominal& nom = triad == 0 ? profile->gyro : profile->accel;
+    const Eigen::Vector3d offset_b = profile->C_s_b * nom.offset_counts;
+    for (int a = 0; a < 3; ++a)
+      for (double& v : log.channel[3 * triad + a]) v = (v - offset_b[a]) / nom.sensitivity;
+    sig = Signal::kRate;
+  }
+  if (!axes.empty()) {
+    std::array<bool, kChannelCount> keep{};
+    std::size_t start = 0;
+    while (start <= axes.size()) {
+      const std::size_t comma = axes.find(',', start);
+      const std::string w = axes.substr(start, comma - start);
+      bool found = false;
+      for (int c = 0; c < kChannelCount; ++c) {
+        if (w == channel_name(static_cast<Channel>(c))) keep[c] = found = true;
+      }
+      if (!found) throw InputError("--axes '" + w + "' is not one of gx, gy, gz, ax, ay, az");
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    for (int c = 0; c < kChannelCount; ++c) {
+      if (!keep[c]) log.channel[c].clear();
+    }
+  }
+  bool any = false;
+  for (const auto& ch : log.channel) any = any || !ch.empty();
+  if (!any) throw InputError(log.source, 0, 0, "no channel left to analyse");
+  return log;
+}
+
+int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
+  const ResolvedInput in = resolve_input(a.input);
+  const calib::AllanOptions base = options_of(a);
+  InterruptGuard guard;
+  ProgressLine progress("allan", a.progress);
+  calib::AllanOptions o = base;
+  o.progress = [&](double f) { progress.update(f, ""); };
+  calib::AllanResult result;
+  try {
+    // A binary log that needs no conversion is memory-mapped: no copy of its data.
+    const LogFormat format = in.read.format ? *in.read.format : guess_format(a.input.log, in.read);
+    const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
+    if (format == LogFormat::kBinary && identity_axes && !in.read.start_s && !in.read.end_s && a.axes.empty()) {
+      const MappedBinaryLog mapped(a.input.log);
+      if (mapped.view().gyro_signal == Signal::kCounts || mapped.view().accel_signal == Signal::kCounts) {
+        result = calib::characterize_noise(prepare(read_imu_log(a.input.log, in.read), in.profile, a.axes), o);
+      } else {
+        result = calib::characterize_noise(mapped.view(), o, a.input.log);
+      }
+    } else {
+      result = calib::characterize_noise(prepare(read_imu_log(a.input.log, in.read), in.profile, a.axes), o);
+    }
+  } catch (const Interrupted&) {
+    err << "inswb: interrupted: nothing written\n";
+    return 130;
+  }
+  progress.finish();
+  const std::vector<calib::SpecLine> spec = in.profile ? calib::spec_check(result, in.profile->spec) : std::vector<calib::SpecLine>{};
+  nlohmann::json j = noise_json(result, spec);
+  std::vector<std::filesystem::path> inputs = {a.input.log};
+  if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
+  nlohmann::json options = input_options_json(a.input, {});
+  options.update({{"statistic", a.statistic}, {"grid", a.grid}, {"per_decade", a.per_decade}, {"threads", a.threads},
+                  {"axes", a.axes}, {"require", a.require}, {"fail_on_spec", a.fail_on_spec}});
+  if (a.alpha) options["alpha"] = *a.alpha;
+  j["provenance"] = provenance("allan", inputs, options);
+  const std::filesystem::path dir(a.out_dir);
+  std::filesystem::create_directories(dir);
+  {  // all three files or none
+    AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
+    noise.stream() << j.dump(2) << '\n';
+    csv.stream() << allan_csv(result);
+    yaml.stream() << kalibr_yaml(result);
+    try {
+      InterruptGuard::check();
+    } catch (const Interrupted&) {
+      err << "inswb: interrupted: nothing written\n";
+      return 130;
+    }
+    noise.commit();
+    csv.commit();
+    yaml.commit();
+  }
+  print_summary(out, result, spec);
+  out << "wrote " << (dir / "noise.json").string() << ", allan.csv, imu.yaml\n";
+  const bool failed = std::any_of(spec.begin(), spec.end(), [](const calib::SpecLine& s) { return !s.pass; });
+  return a.fail_on_spec && failed ? kExitSpecFailed : kExitOk;
+}
+
+}  // namespace
+
+Runner add_allan_command(CLI::App& app) {
+  auto a = std::make_shared<AllanArgs>();
+  CLI::App* cmd = app.add_subcommand("allan", "Allan deviation with confidence, IEEE 952 noise terms, spec check");
+  add_input_options(*cmd, a->input);
+  cmd->add_option("-o,--output", a->out_dir, "output folder (noise.json, allan.csv, imu.yaml)")->required();
+  cmd->add_flag("--fail-on-spec", a->fail_on_spec, "exit with 4 when a term is outside the profile's spec sheet");
+  cmd->add_option("--statistic", a->statistic, "oadev (default), adev, mdev, tdev, hdev, ohdev");
+  cmd->add_option("--grid", a->grid, "log (default), octave, decade, all");
+  cmd->add_option("--per-decade", a->per_decade, "tau values per decade of the log grid (default 10)");
+  cmd->add_option("--alpha", a->alpha, "assume this power-law noise type for the confidence (-2..2) instead of identifying it");
+  cmd->add_option("--axes", a->axes, "subset of gx,gy,gz,ax,ay,az (default: every axis present)");
+  cmd->add_option("--require", a->require, "terms that must be resolved, else exit 3 with how long to record");
+  cmd->add_option("--threads", a->threads, "worker threads (default 2)");
+  cmd->add_flag("--progress", a->progress, "show progress even when stderr is not a terminal");
+  return [a](std::ostream& out, std::ostream& err) { return run(*a, out, err); };
+}
+
+}  // namespace inswb::app::detail

@@ -1,0 +1,187 @@
+#include "allan_output.hpp"
+
+#include <inswb/devices/units.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+
+namespace inswb::app::detail {
+namespace {
+using calib::Term;
+using nlohmann::json;
+
+bool is_gyro(Channel c) { return static_cast<int>(c) < 3; }
+
+const char* si_unit(Term t, bool gyro) {
+  static const char* kGyro[] = {"rad", "rad/s/sqrt(Hz)", "rad/s", "rad/s^2/sqrt(Hz)", "rad/s^2"};
+  static const char* kAccel[] = {"m/s", "m/s^2/sqrt(Hz)", "m/s^2", "m/s^3/sqrt(Hz)", "m/s^3"};
+  return gyro ? kGyro[t] : kAccel[t];
+}
+
+// A term in the units labs quote: deg/√h, deg/h, deg/h/√h, arcsec; (m/s)/√h, µg, µg/√h, m/s.
+struct Edge {
+  double factor;
+  const char* unit;
+};
+Edge edge_unit(Term t, bool gyro) {
+  using namespace units;
+  if (gyro) {
+    switch (t) {
+      case calib::kQuantization: return {1.0 / kArcsecToRad, "arcsec"};
+      case calib::kWhite: return {rad_s_rthz_to_deg_rth(1.0), "deg/rt-h"};
+      case calib::kBiasInstability: return {rad_s_to_deg_h(1.0), "deg/h"};
+      case calib::kRandomWalk: return {1.0 / deg_h_rth_to_rad_s2_rthz(1.0), "deg/h/rt-h"};
+      default: return {rad_s_to_deg_h(1.0) * 3600.0, "deg/h^2"};
+    }
+  }
+  switch (t) {
+    case calib::kQuantization: return {1.0, "m/s"};
+    case calib::kWhite: return {mps2_rthz_to_mps_rth(1.0), "(m/s)/rt-h"};
+    case calib::kBiasInstability: return {mps2_to_ug(1.0), "ug"};
+    case calib::kRandomWalk: return {mps2_to_ug(1.0) * 60.0, "ug/rt-h"};
+    default: return {mps2_to_ug(1.0) * 3600.0, "ug/h"};
+  }
+}
+
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec) {
+  json axes = json::object();
+  for (const auto& a : r.axes) {
+    const bool gyro = is_gyro(a.channel);
+    json tau = json::array(), dev = json::array(), lo = json::array(), hi = json::array(), clusters = json::array(),
+         edf = json::array(), alpha = json::array();
+    for (const auto& p : a.points) {
+      tau.push_back(p.tau_s);
+      dev.push_back(p.dev);
+      lo.push_back(p.lo);
+      hi.push_back(p.hi);
+      clusters.push_back(p.terms);
+      edf.push_back(p.edf);
+      alpha.push_back(p.alpha);
+    }
+    json terms = json::object();
+    for (int t = 0; t < calib::kTermCount; ++t) {
+      const auto& e = a.fit.terms[t];
+      terms[calib::term_name(static_cast<Term>(t))] = {{"value", e.value}, {"lo", e.lo}, {"hi", e.hi},
+                                                       {"identifiable", e.identifiable}, {"unit", si_unit(static_cast<Term>(t), gyro)},
+                                                       {"note", e.note}};
+    }
+    json read_offs = {{"tau_at_minimum_s", a.read_offs.tau_at_minimum_s}, {"minimum_is_interior", a.read_offs.minimum_is_interior}};
+    if (a.read_offs.white) read_offs["white"] = *a.read_offs.white;
+    if (a.read_offs.bias_instability) read_offs["bias_instability"] = *a.read_offs.bias_instability;
+    if (a.read_offs.random_walk) read_offs["random_walk"] = *a.read_offs.random_walk;
+    axes[calib::axis_name(a.channel)] = {{"unit", gyro ? "rad/s" : "m/s^2"}, {"tau_s", tau}, {"adev", dev}, {"adev_lo", lo},
+                                          {"adev_hi", hi}, {"clusters", clusters}, {"edf", edf}, {"alpha", alpha},
+                                          {"terms", terms}, {"ieee_read_offs", read_offs},
+                                          {"fit", {{"reduced_chi2", a.fit.reduced_chi2}, {"converged", a.fit.converged},
+                                                   {"iterations", a.fit.iterations}, {"solver", a.fit.solver}}}};
+  }
+  json spec_lines = json::array();
+  for (const auto& s : spec)
+    spec_lines.push_back({{"axis", s.axis}, {"term", calib::term_name(s.term)}, {"measured", s.measured}, {"measured_hi", s.measured_hi},
+                          {"limit", s.limit}, {"margin", s.limit > 0 ? s.limit / std::max(s.measured, 1e-300) - 1.0 : 0.0},
+                          {"pass", s.pass}, {"identifiable", s.identifiable}});
+  json stretches = json::array();
+  for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
+  json check = {{"tau0_s", r.check.tau0_s}, {"tau_min_s", r.check.tau_min_s}, {"tau_max_s", r.check.tau_max_s},
+                {"stretches", stretches}, {"notes", r.check.notes}};
+  if (r.check.warmup_end_s) check["warmup_end_s"] = *r.check.warmup_end_s;
+  json j = {{"schema_version", 1}, {"sample_rate_hz", r.sample_rate_hz}, {"duration_s", r.check.duration_s},
+            {"statistic", calib::statistic_name(r.statistic)}, {"confidence", 0.682689492137086}, {"axes", axes},
+            {"data_check", check}};
+  if (!spec.empty()) j["spec_check"] = spec_lines;
+  return j;
+}
+
+std::string allan_csv(const calib::AllanResult& r) {
+  std::string s = "tau_s";
+  for (const auto& a : r.axes) {
+    const std::string n = calib::axis_name(a.channel);
+    s += "," + n + "_adev," + n + "_lo," + n + "_hi";
+  }
+  s += '\n';
+  const auto& ref = r.axes.front().points;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    s += num(ref[i].tau_s);
+    for (const auto& a : r.axes) {
+      const auto& p = a.points[i];
+      s += "," + num(p.dev) + "," + num(p.lo) + "," + num(p.hi);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+std::string kalibr_yaml(const calib::AllanResult& r) {
+  double wn[2] = {0, 0}, rw[2] = {0, 0};
+  bool rw_bound[2] = {false, false}, have[2] = {false, false};
+  for (const auto& a : r.axes) {
+    const int i = is_gyro(a.channel) ? 0 : 1;
+    have[i] = true;
+    wn[i] = std::max(wn[i], a.fit.terms[calib::kWhite].value);
+    const auto& k = a.fit.terms[calib::kRandomWalk];
+    rw[i] = std::max(rw[i], k.identifiable ? k.value : k.hi);
+    rw_bound[i] = rw_bound[i] || !k.identifiable;
+  }
+  std::string s = "# Kalibr IMU noise model written by inswb allan: continuous-time densities, the largest of the\n"
+                  "# three axes of each triad, for the sample rate below (" + num(r.sample_rate_hz) + " Hz).\n";
+  if (have[1]) {
+    s += "accelerometer_noise_density: " + num(wn[1]) + "   # [m/s^2/sqrt(Hz)] white noise (VRW)\n";
+    s += "accelerometer_random_walk: " + num(rw[1]) + "   # [m/s^3/sqrt(Hz)] rate random walk" +
+         (rw_bound[1] ? " (upper bound: not resolved by the log)" : "") + "\n";
+  }
+  if (have[0]) {
+    s += "gyroscope_noise_density: " + num(wn[0]) + "   # [rad/s/sqrt(Hz)] white noise (ARW)\n";
+    s += "gyroscope_random_walk: " + num(rw[0]) + "   # [rad/s^2/sqrt(Hz)] rate random walk" +
+         (rw_bound[0] ? " (upper bound: not resolved by the log)" : "") + "\n";
+  }
+  s += "update_rate: " + num(r.sample_rate_hz) + "   # [Hz]\n";
+  return s;
+}
+
+void print_summary(std::ostream& out, const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec) {
+  out << fmt("allan: %.6g Hz, %.6g s, ", r.sample_rate_hz, r.check.duration_s) << calib::statistic_name(r.statistic)
+      << fmt(" from %.4g s to %.4g s\n", r.check.tau_min_s, r.check.tau_max_s);
+  const Term shown[] = {calib::kWhite, calib::kBiasInstability, calib::kRandomWalk, calib::kQuantization};
+  out << "  axis     " << "white (ARW/VRW)                bias instability               rate random walk              quantization\n";
+  for (const auto& a : r.axes) {
+    const bool gyro = is_gyro(a.channel);
+    out << "  " << calib::axis_name(a.channel) << (gyro ? " " : "");
+    for (Term t : shown) {
+      const auto& e = a.fit.terms[t];
+      const Edge u = edge_unit(t, gyro);
+      std::string cell = e.identifiable ? fmt("%.4g [%.3g, %.3g] ", e.value * u.factor, e.lo * u.factor, e.hi * u.factor)
+                                        : fmt("< %.3g (unresolved) ", e.hi * u.factor);
+      cell += u.unit;
+      cell.resize(std::max<std::size_t>(cell.size(), 31), ' ');
+      out << cell;
+    }
+    out << '\n';
+  }
+  for (const auto& n : r.check.notes) out << "  note: " << n << '\n';
+  if (spec.empty()) return;
+  out << "  spec check (spec sheet against Allan result):\n";
+  for (const auto& s : spec) {
+    const Edge u = edge_unit(s.term, s.axis.rfind("gyro", 0) == 0);
+    out << "    " << (s.pass ? "PASS " : "FAIL ") << s.axis << " " << calib::term_name(s.term)
+        << fmt(": measured %.4g, limit %.4g ", s.measured * u.factor, s.limit * u.factor) << u.unit
+        << fmt(", margin %+.0f %%", 100.0 * (s.limit / std::max(s.measured, 1e-300) - 1.0))
+        << (s.identifiable ? "" : " (upper bound)") << '\n';
+  }
+}
+
+}  // namespace inswb::app::detail

@@ -1,0 +1,43 @@
+#pragma once
+// Zero-copy access to a binary log (docs/formats.md): the file is memory-mapped read-only, and
+// LogView points into it. A 24 h, 600 Hz, six-axis log (2.9 GB) opens in milliseconds when it is
+// in the page cache, and costs no copy of its data.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+
+#include <inswb/devices/imu_log.hpp>
+
+namespace inswb {
+
+/// A read-only view of a log's arrays (absent channels are nullptr).
+struct LogView {
+  const std::int64_t* t_ns = nullptr;
+  std::array<const double*, kChannelCount> channel{};
+  std::size_t size = 0;
+  Signal gyro_signal = Signal::kRate;
+  Signal accel_signal = Signal::kRate;
+  bool has(Channel c) const { return channel[static_cast<int>(c)] != nullptr; }
+};
+
+/// The view of an in-memory log.
+LogView view_of(const ImuLog& log);
+
+/// A memory-mapped binary log; checks as read_imu_log does (InputError for a bad header, a
+/// truncated file, time not increasing or NaN/Inf).
+class MappedBinaryLog {
+ public:
+  explicit MappedBinaryLog(const std::filesystem::path& path);
+  ~MappedBinaryLog();
+  MappedBinaryLog(const MappedBinaryLog&) = delete;
+  MappedBinaryLog& operator=(const MappedBinaryLog&) = delete;
+  const LogView& view() const { return view_; }
+
+ private:
+  void* base_ = nullptr;
+  std::size_t bytes_ = 0;
+  LogView view_;
+};
+
+}  // namespace inswb

@@ -1,0 +1,151 @@
+// `inswb allan` end to end: the files DESIGN specifies, the values against truth.json, the exit
+// codes of the spec check and of a log too short for what was asked.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <inswb/app/cli.hpp>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "shared_data.hpp"
+
+namespace inswb::app {
+namespace {
+
+using ::testing::HasSubstr;
+using testsupport::write_text;
+
+struct Out {
+  int code;
+  std::string out, err;
+};
+Out inswb(std::vector<std::string> args) {
+  args.insert(args.begin(), "inswb");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream o, e;
+  const int code = run_cli(static_cast<int>(argv.size()), argv.data(), o, e);
+  return {code, o.str(), e.str()};
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+class AllanCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = testsupport::temp_dir("allan_cli");
+    // 40 minutes of the paper's IMU500 at 100 Hz (Table 1 noise from the profile).
+    write_text(dir_ / "s.yaml", "schema_version: 1\nseed: 5\nrate_hz: 100\nprofile: " +
+                                    (testsupport::source_dir() / "devices/profiles/imu500.yaml").string() +
+                                    "\nsite: {lat_deg: 23.0}\noutput: {format: bin, file: imu.bin}\n"
+                                    "motion: {kind: static, duration_s: 2400}\n");
+    ASSERT_EQ(inswb({"simulate", (dir_ / "s.yaml").string(), "-o", (dir_ / "sim").string()}).code, kExitOk);
+  }
+  static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
+  static std::filesystem::path dir_;
+};
+std::filesystem::path AllanCli::dir_;
+
+TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
+  const auto out = dir_ / "a";
+  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile",
+                       (testsupport::source_dir() / "devices/profiles/imu500.yaml").string(), "-o", out.string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("deg/rt-h"));
+  EXPECT_THAT(r.out, HasSubstr("spec check"));
+  const auto j = nlohmann::json::parse(read(out / "noise.json"));
+  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_DOUBLE_EQ(j["sample_rate_hz"].get<double>(), 100.0);
+  EXPECT_NEAR(j["duration_s"].get<double>(), 2400.0, 1e-6);
+  for (const char* axis : {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"}) {
+    const auto& a = j["axes"][axis];
+    ASSERT_TRUE(a.is_object()) << axis;
+    for (const char* key : {"unit", "tau_s", "adev", "adev_lo", "adev_hi", "clusters", "terms"}) EXPECT_TRUE(a.contains(key)) << key;
+    for (const char* term : {"white", "bias_instability", "random_walk", "quantization", "rate_ramp"}) {
+      for (const char* key : {"value", "lo", "hi", "identifiable"}) EXPECT_TRUE(a["terms"][term].contains(key)) << term << key;
+      EXPECT_FALSE(a["terms"][term]["value"].is_null());  // never NaN, never missing
+    }
+    EXPECT_EQ(a["tau_s"].size(), a["adev"].size());
+  }
+  // The white terms against the truth: ARW 0.007 deg/rt-h, VRW 0.0288 (m/s)/rt-h (paper Table 1),
+  // within 3 of their own 1σ.
+  const auto& w = j["axes"]["gyro_x"]["terms"]["white"];
+  const double arw = units::deg_rth_to_rad_s_rthz(0.007);
+  EXPECT_TRUE(w["identifiable"].get<bool>());
+  EXPECT_NEAR(w["value"].get<double>(), arw, 3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
+  const auto& v = j["axes"]["accel_z"]["terms"]["white"];
+  EXPECT_NEAR(v["value"].get<double>(), units::mps_rth_to_mps2_rthz(0.0288), 3.0 * 0.5 * (v["hi"].get<double>() - v["lo"].get<double>()));
+  EXPECT_EQ(j["spec_check"].size(), 12u);  // 6 axes x (white, bias instability)
+  EXPECT_EQ(j["provenance"]["inputs"][0]["sha256"].get<std::string>().size(), 64u);
+  const std::string csv = read(out / "allan.csv");
+  EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("tau_s,gyro_x_adev,gyro_x_lo,gyro_x_hi,gyro_y_adev"));
+  const std::string yaml = read(out / "imu.yaml");
+  for (const char* key : {"accelerometer_noise_density:", "accelerometer_random_walk:", "gyroscope_noise_density:",
+                          "gyroscope_random_walk:", "update_rate: 100"})
+    EXPECT_THAT(yaml, HasSubstr(key));
+}
+
+TEST_F(AllanCli, FailOnSpecExitsWithFour) {
+  write_text(dir_ / "tight.yaml", "schema_version: 1\nname: tight\ngrade: navigation\ngyro: {arw_deg_rth: 0.001}\n");
+  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile", (dir_ / "tight.yaml").string(), "--fail-on-spec", "--axes",
+                       "gx", "-o", (dir_ / "b").string()});
+  EXPECT_EQ(r.code, kExitSpecFailed) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("FAIL gyro_x white"));
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "b/noise.json"));  // the results are still written
+}
+
+TEST_F(AllanCli, TooShortForWhatWasAskedExitsWithThreeAndSaysHowLongToRecord) {
+  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require", "random_walk", "-o",
+                       (dir_ / "c").string()});
+  EXPECT_EQ(r.code, kExitNotEnoughData);
+  EXPECT_THAT(r.err, HasSubstr("record"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "c/noise.json"));
+}
+
+TEST_F(AllanCli, BadInputWritesNothing) {
+  write_text(dir_ / "counts.csv", "t,gx[counts],gy[counts],gz[counts]\n0,1,2,3\n0.01,1,2,3\n");
+  Out r = inswb({"allan", (dir_ / "counts.csv").string(), "-o", (dir_ / "d").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("raw counts"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "d/noise.json"));
+  r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--statistic", "bogus", "-o", (dir_ / "d").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("--statistic 'bogus' is not one of"));
+  r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--require", "colour", "-o", (dir_ / "d").string()});
+  EXPECT_THAT(r.err, HasSubstr("--require 'colour'"));
+}
+
+TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
+  // The PSINS navigation-grade log was recorded in a vehicle that never leaves its spot, with
+  // people moving (data README). Its gyro deviations show the sway, not the sensor: a hump at
+  // short tau that the IEEE model cannot follow (said in the notes), then, because the angle
+  // excursions of a base that stays put are bounded, a slope of -1 at long tau.
+  INSWB_SHARED_DATA_OR_SKIP(log, "align/psins_lasergyro.imu");
+  const Out r = inswb({"allan", log.string(), "--profile", (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(),
+                       "--axes", "gx,gy,gz", "-o", (dir_ / "laser").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("does not describe this curve"));
+  const auto j = nlohmann::json::parse(read(dir_ / "laser/noise.json"));
+  for (const char* axis : {"gyro_x", "gyro_z"}) {
+    const auto& tau = j["axes"][axis]["tau_s"];
+    const auto& dev = j["axes"][axis]["adev"];
+    std::size_t i200 = 0, i600 = 0;
+    for (std::size_t i = 0; i < tau.size(); ++i) {
+      if (tau[i].get<double>() <= 200.0) i200 = i;
+      if (tau[i].get<double>() <= 631.0) i600 = i;
+    }
+    const double slope = std::log(dev[i600].get<double>() / dev[i200].get<double>()) /
+                         std::log(tau[i600].get<double>() / tau[i200].get<double>());
+    EXPECT_NEAR(slope, -1.0, 0.2) << axis;
+  }
+}
+
+}  // namespace
+}  // namespace inswb::app
