@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the bundled demo session, until `inswb demo` runs every stage: simulate the
-# IMU500 static log and inspect it. Output in out/demo (or the folder given as $1).
+# IMU500 static log, inspect it, and characterize its noise against the spec sheet (paper
+# Tables 3 and 4). Output in out/demo (or the folder given as $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-out/demo}"
@@ -8,4 +9,5 @@ inswb=build/app/inswb
 "$inswb" simulate datasets/demo/imu500_static.yaml -o "$out"
 "$inswb" inspect "$out/imu500_static.csv" --profile devices/profiles/imu500.yaml \
   --lat 23.0293 --lon 120.2203 --height 30 -o "$out"
-echo "demo: results in $out (imu500_static.csv, truth.json, inspect.json)"
+"$inswb" allan "$out/imu500_static.csv" --profile devices/profiles/imu500.yaml -o "$out"
+echo "demo: results in $out (imu500_static.csv, truth.json, inspect.json, noise.json, allan.csv, imu.yaml)"

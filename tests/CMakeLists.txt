@@ -48,3 +48,5 @@ target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
 add_executable(inswb_bench EXCLUDE_FROM_ALL bench/allan_bench.cpp)
 target_link_libraries(inswb_bench PRIVATE inswb::app inswb::calib Ceres::ceres inswb_warnings)
+add_test(NAME cli.allan_ctrl_c_leaves_nothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)

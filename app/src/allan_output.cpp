@@ -93,7 +93,7 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
   json spec_lines = json::array();
   for (const auto& s : spec)
     spec_lines.push_back({{"axis", s.axis}, {"term", calib::term_name(s.term)}, {"measured", s.measured}, {"measured_hi", s.measured_hi},
-                          {"limit", s.limit}, {"margin", s.limit > 0 ? s.limit / std::max(s.measured, 1e-300) - 1.0 : 0.0},
+                          {"measured_lo", s.lo}, {"limit", s.limit}, {"margin", s.limit > 0 ? s.limit / std::max(s.measured, 1e-300) - 1.0 : 0.0},
                           {"pass", s.pass}, {"identifiable", s.identifiable}});
   json stretches = json::array();
   for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
@@ -157,17 +157,17 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
   out << fmt("allan: %.6g Hz, %.6g s, ", r.sample_rate_hz, r.check.duration_s) << calib::statistic_name(r.statistic)
       << fmt(" from %.4g s to %.4g s\n", r.check.tau_min_s, r.check.tau_max_s);
   const Term shown[] = {calib::kWhite, calib::kBiasInstability, calib::kRandomWalk, calib::kQuantization};
-  out << "  axis     " << "white (ARW/VRW)                bias instability               rate random walk              quantization\n";
+  out << "  axis     " << "white (ARW/VRW)                       bias instability                      rate random walk                      quantization\n";
   for (const auto& a : r.axes) {
     const bool gyro = is_gyro(a.channel);
-    out << "  " << calib::axis_name(a.channel) << (gyro ? " " : "");
+    out << "  " << calib::axis_name(a.channel) << (gyro ? "   " : "  ");
     for (Term t : shown) {
       const auto& e = a.fit.terms[t];
       const Edge u = edge_unit(t, gyro);
       std::string cell = e.identifiable ? fmt("%.4g [%.3g, %.3g] ", e.value * u.factor, e.lo * u.factor, e.hi * u.factor)
                                         : fmt("< %.3g (unresolved) ", e.hi * u.factor);
       cell += u.unit;
-      cell.resize(std::max<std::size_t>(cell.size(), 31), ' ');
+      cell.resize(std::max<std::size_t>(cell.size() + 2, 38), ' ');
       out << cell;
     }
     out << '\n';
@@ -180,7 +180,8 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
     out << "    " << (s.pass ? "PASS " : "FAIL ") << s.axis << " " << calib::term_name(s.term)
         << fmt(": measured %.4g, limit %.4g ", s.measured * u.factor, s.limit * u.factor) << u.unit
         << fmt(", margin %+.0f %%", 100.0 * (s.limit / std::max(s.measured, 1e-300) - 1.0))
-        << (s.identifiable ? "" : " (upper bound)") << '\n';
+        << (s.identifiable ? "" : " (upper bound)")
+        << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi ? " (the limit lies within the 68 % bounds)" : "") << '\n';
   }
 }
 

@@ -105,6 +105,7 @@ constexpr double kPoorFitChi2 = 10.0;
 std::string seconds(double s) {
   char buf[64];
   if (s >= 7200) std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
+  else if (s >= 100) std::snprintf(buf, sizeof buf, "%.0f s", s);
   else std::snprintf(buf, sizeof buf, "%.3g s", s);
   return buf;
 }
@@ -222,7 +223,7 @@ std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
       const TermEstimate& t = a.fit.terms[term];
       // An unresolved term is checked through its upper bound: it passes only if even that is within spec.
       const double measured = t.identifiable ? t.value : t.hi;
-      out.push_back({axis_name(a.channel), term, measured, t.hi, limit, measured <= limit, t.identifiable});
+      out.push_back({axis_name(a.channel), term, measured, t.identifiable ? t.lo : 0.0, t.hi, limit, measured <= limit, t.identifiable});
     }
   }
   return out;

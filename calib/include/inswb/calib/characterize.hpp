@@ -62,6 +62,7 @@ struct SpecLine {
   std::string axis;       // "gyro_x" …
   Term term = kWhite;
   double measured = 0.0;  // SI
+  double lo = 0.0;         // 68 % bounds of the measurement
   double measured_hi = 0.0;
   double limit = 0.0;     // SI, from the profile
   bool pass = false;      // measured ≤ limit
