@@ -42,6 +42,7 @@ target_compile_options(inswb_warnings INTERFACE -Wall -Wextra -Wpedantic
 add_subdirectory(devices)
 add_subdirectory(rotation_table)
 add_subdirectory(calib)
+add_subdirectory(align)
 add_subdirectory(app)
 if(INSWB_BUILD_TESTS)
   enable_testing()

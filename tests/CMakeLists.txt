@@ -50,3 +50,6 @@ add_executable(inswb_bench EXCLUDE_FROM_ALL bench/allan_bench.cpp)
 target_link_libraries(inswb_bench PRIVATE inswb::app inswb::calib Ceres::ceres inswb_warnings)
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
+
+inswb_add_test(test_align align/test_coarse.cpp)
+target_link_libraries(test_align PRIVATE inswb::align)

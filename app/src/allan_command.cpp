@@ -141,8 +141,12 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   {  // all three files or none
     AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
     noise.stream() << j.dump(2) << '\n';
-    csv.stream() << allan_csv(result);
-    yaml.stream() << kalibr_yaml(result);
+    // The plain files carry their provenance as comment lines (DESIGN: every result file does).
+    std::string header = std::string("# inswb ") + version() + " allan; statistic " + a.statistic + "\n";
+    for (const auto& in_file : j["provenance"]["inputs"])
+      header += "# input " + in_file["path"].get<std::string>() + " sha256 " + in_file["sha256"].get<std::string>() + "\n";
+    csv.stream() << header << allan_csv(result);
+    yaml.stream() << header << kalibr_yaml(result);
     try {
       InterruptGuard::check();
     } catch (const Interrupted&) {

@@ -82,10 +82,17 @@ TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
   EXPECT_NEAR(w["value"].get<double>(), arw, 3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
   const auto& v = j["axes"]["accel_z"]["terms"]["white"];
   EXPECT_NEAR(v["value"].get<double>(), units::mps_rth_to_mps2_rthz(0.0288), 3.0 * 0.5 * (v["hi"].get<double>() - v["lo"].get<double>()));
+  // Bias instability, 0.3 deg/h and 20 ug in Table 1, where the 40 min log resolves it.
+  for (const auto& [axis, truth] : {std::pair<const char*, double>{"gyro_y", units::deg_h_to_rad_s(0.3)}, {"accel_y", units::ug_to_mps2(20.0)}}) {
+    const auto& b = j["axes"][axis]["terms"]["bias_instability"];
+    if (!b["identifiable"].get<bool>()) continue;
+    EXPECT_NEAR(b["value"].get<double>(), truth, 3.0 * 0.5 * (b["hi"].get<double>() - b["lo"].get<double>())) << axis;
+  }
   EXPECT_EQ(j["spec_check"].size(), 12u);  // 6 axes x (white, bias instability)
   EXPECT_EQ(j["provenance"]["inputs"][0]["sha256"].get<std::string>().size(), 64u);
   const std::string csv = read(out / "allan.csv");
-  EXPECT_THAT(csv.substr(0, csv.find('\n')), HasSubstr("tau_s,gyro_x_adev,gyro_x_lo,gyro_x_hi,gyro_y_adev"));
+  EXPECT_THAT(csv, HasSubstr("# inswb 0.1.0 allan"));
+  EXPECT_THAT(csv, HasSubstr("\ntau_s,gyro_x_adev,gyro_x_lo,gyro_x_hi,gyro_y_adev"));
   const std::string yaml = read(out / "imu.yaml");
   for (const char* key : {"accelerometer_noise_density:", "accelerometer_random_walk:", "gyroscope_noise_density:",
                           "gyroscope_random_walk:", "update_rate: 100"})
