@@ -23,7 +23,7 @@ struct TriadNoise {
   double bias_instability = 0.0;  // B: rad/s or m/s²; Allan floor 0.664 B
   double flicker_tau_min_s = 0.0; // band of the flicker (1/f) process; 0: half the sample interval,
                                   // which keeps the Allan floor flat (±1.3 %) from 2 τ0 up
-  double flicker_tau_max_s = 3000.0;
+  double flicker_tau_max_s = 1e6;  // far beyond any log: the floor stays flat at long τ
   double random_walk = 0.0;       // K: rad/s²/√Hz or m/s³/√Hz
   double quantization = 0.0;      // Q: rad or m/s; increment step Q·√12 (Allan 3Q²/τ²)
 };
