@@ -17,8 +17,30 @@
 namespace inswb::calib {
 namespace {
 
-// Four independent accumulators let the compiler vectorize without reassociating one sum; each
-// block of 4096 terms goes into a long double total, so 52 M terms keep full precision.
+// Σ_{k=begin}^{end−1} (x_{k+2m} − 2x_{k+m} + x_k)². Four independent accumulators let the compiler
+// vectorize without reassociating one sum.
+double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end) {
+  const double* a = x;
+  const double* b = x + m;
+  const double* c = x + 2 * m;
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  std::size_t k = begin;
+  for (; k + 4 <= end; k += 4) {
+    const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
+    const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+  }
+  for (; k < end; ++k) {
+    const double d = c[k] - 2.0 * b[k] + a[k];
+    s0 += d * d;
+  }
+  return (s0 + s1) + (s2 + s3);
+}
+
+// Blocks of 4096 terms go into a long double total, so 52 M terms keep full precision.
 VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m, std::size_t stride) {
   VarianceSum out;
   if (n < 2 * m + 1) return out;
@@ -35,24 +57,8 @@ VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m,
     return out;
   }
   constexpr std::size_t kBlock = 4096;
-  for (std::size_t base = 0; base < K; base += kBlock) {
-    const std::size_t end = std::min(K, base + kBlock);
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    std::size_t k = base;
-    for (; k + 4 <= end; k += 4) {
-      const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
-      const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
-      s0 += d0 * d0;
-      s1 += d1 * d1;
-      s2 += d2 * d2;
-      s3 += d3 * d3;
-    }
-    for (; k < end; ++k) {
-      const double d = c[k] - 2.0 * b[k] + a[k];
-      s0 += d * d;
-    }
-    out.sum += static_cast<long double>((s0 + s1) + (s2 + s3));
-  }
+  for (std::size_t base = 0; base < K; base += kBlock)
+    out.sum += static_cast<long double>(second_difference_block(x, m, base, std::min(K, base + kBlock)));
   out.terms = K;
   return out;
 }
@@ -100,24 +106,7 @@ void oadev_small_factors(const std::vector<double>& x, const std::vector<std::si
       const std::size_t K = n - 2 * m;
       if (base >= K) continue;
       const std::size_t end = std::min(K, base + kSharedBlock);
-      const double* a = x.data();
-      const double* b = a + m;
-      const double* c = a + 2 * m;
-      double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-      std::size_t k = base;
-      for (; k + 4 <= end; k += 4) {
-        const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
-        const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
-        s0 += d0 * d0;
-        s1 += d1 * d1;
-        s2 += d2 * d2;
-        s3 += d3 * d3;
-      }
-      for (; k < end; ++k) {
-        const double d = c[k] - 2.0 * b[k] + a[k];
-        s0 += d * d;
-      }
-      sums[i] += static_cast<long double>((s0 + s1) + (s2 + s3));
+      sums[i] += static_cast<long double>(second_difference_block(x.data(), m, base, end));
     }
   }
 }

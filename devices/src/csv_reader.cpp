@@ -156,9 +156,12 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   }
 
   LogBuilder builder(out, present, data.size() / std::max<std::size_t>(16, cols.size() * 8));
+  RowLayout layout;
+  layout.time_index = t_index;
+  layout.ns_per_unit = ns_per_unit;
+  layout.rate_hz = options.rate_hz.value_or(0.0);
+  for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
   std::vector<FieldRef> fields;
-  double values[kChannelCount] = {};
-  long columns[kChannelCount] = {};
   std::int64_t row = 0;
   while (reader.next(line)) {
     if (is_blank_or_comment(line.text, "#")) continue;
@@ -166,25 +169,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     if (fields.size() != cols.size())
       fail(path, line.number, 0, "expected " + std::to_string(cols.size()) + " fields as in the header, found " +
                                      std::to_string(fields.size()) + (fields.size() < cols.size() ? " (truncated line?)" : ""));
-    std::int64_t t_ns = 0;
-    long t_col = 0;
-    if (t_index >= 0) {
-      t_col = fields[t_index].column;
-      if (!parse_time_ns(fields[t_index].text, ns_per_unit, t_ns))
-        fail(path, line.number, t_col, "time '" + std::string(trim(fields[t_index].text)) + "' is not a finite number");
-    } else {
-      t_ns = sample_time_ns(row, *options.rate_hz);
-    }
-    for (int c = 0; c < kChannelCount; ++c) {
-      if (!present[c]) continue;
-      const FieldRef& f = fields[index_of[c + 1]];
-      columns[c] = f.column;
-      if (!parse_double(f.text, values[c]))
-        fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) +
-                                              "': '" + std::string(trim(f.text)) + "' is not a number");
-    }
-    builder.add(line.number, t_ns, t_col, values, columns);
-    ++row;
+    parse_row(path, line, fields, layout, row++, builder);
   }
   finish_log(out, options, factor, signal[0], signal[1]);
 }

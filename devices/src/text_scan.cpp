@@ -201,6 +201,31 @@ void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const double* 
   }
 }
 
+void parse_row(const std::filesystem::path& path, const Line& line, const std::vector<FieldRef>& fields,
+               const RowLayout& layout, std::int64_t row, LogBuilder& builder) {
+  std::int64_t t_ns = 0;
+  long t_col = 0;
+  if (layout.time_index >= 0) {
+    const FieldRef& f = fields[layout.time_index];
+    t_col = f.column;
+    if (!parse_time_ns(f.text, layout.ns_per_unit, t_ns))
+      fail(path, line.number, t_col, "time '" + std::string(trim(f.text)) + "' is not a finite number");
+  } else {
+    t_ns = sample_time_ns(row, layout.rate_hz);
+  }
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (layout.channel_index[c] < 0) continue;
+    const FieldRef& f = fields[layout.channel_index[c]];
+    columns[c] = f.column;
+    if (!parse_double(f.text, values[c]))
+      fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" +
+                                            std::string(trim(f.text)) + "' is not a number");
+  }
+  builder.add(line.number, t_ns, t_col, values, columns);
+}
+
 void finish_log(ReadResult& result, const ReadOptions& options,
                 const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel) {
   auto& log = result.log;

@@ -79,6 +79,18 @@ class LogBuilder {
   std::array<bool, kChannelCount> present_;
 };
 
+/// Where each field of a row goes: the time column (−1: the row index at `rate_hz`) and each
+/// channel's column (−1: absent).
+struct RowLayout {
+  int time_index = -1;
+  double ns_per_unit = 1e9;
+  double rate_hz = 0.0;
+  std::array<int, kChannelCount> channel_index{};
+};
+/// Parses one split row into the builder; InputError names the line, column and field.
+void parse_row(const std::filesystem::path& path, const Line& line, const std::vector<FieldRef>& fields,
+               const RowLayout& layout, std::int64_t row, LogBuilder& builder);
+
 /// Applies unit factors, the axis map and the time window; sets the signals.
 void finish_log(ReadResult& result, const ReadOptions& options,
                 const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel);

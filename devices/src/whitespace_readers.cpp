@@ -31,11 +31,13 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
   for (int c = 0; c < kChannelCount; ++c) present[c] = index_of[c + 1] >= 0;
 
   LogBuilder builder(out, present, data.size() / std::max<std::size_t>(16, layout.order.size() * 8));
+  RowLayout rows;
+  rows.time_index = t_index;
+  rows.rate_hz = options.rate_hz.value_or(0.0);
+  for (int c = 0; c < kChannelCount; ++c) rows.channel_index[c] = index_of[c + 1];
   LineReader reader(data);
   Line line;
   std::vector<FieldRef> fields;
-  double values[kChannelCount] = {};
-  long columns[kChannelCount] = {};
   std::int64_t row = 0;
   while (reader.next(line)) {
     if (is_blank_or_comment(line.text, "#%")) continue;
@@ -44,25 +46,7 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
       fail(path, line.number, 0, "expected " + std::to_string(layout.order.size()) + " columns, found " +
                                      std::to_string(fields.size()) +
                                      (fields.size() < layout.order.size() ? " (truncated line?)" : ""));
-    std::int64_t t_ns = 0;
-    long t_col = 0;
-    if (t_index >= 0) {
-      t_col = fields[t_index].column;
-      if (!parse_time_ns(fields[t_index].text, 1e9, t_ns))
-        fail(path, line.number, t_col, "time '" + std::string(fields[t_index].text) + "' is not a finite number");
-    } else {
-      t_ns = sample_time_ns(row, *options.rate_hz);
-    }
-    for (int c = 0; c < kChannelCount; ++c) {
-      if (!present[c]) continue;
-      const FieldRef& f = fields[index_of[c + 1]];
-      columns[c] = f.column;
-      if (!parse_double(f.text, values[c]))
-        fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) +
-                                              "': '" + std::string(f.text) + "' is not a number");
-    }
-    builder.add(line.number, t_ns, t_col, values, columns);
-    ++row;
+    parse_row(path, line, fields, rows, row++, builder);
   }
   finish_log(out, options, layout.factor, layout.gyro, layout.accel);
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "shared_data.hpp"
 
 namespace inswb::app {
@@ -18,19 +19,6 @@ namespace {
 
 using ::testing::HasSubstr;
 using testsupport::write_text;
-
-struct Out {
-  int code;
-  std::string out, err;
-};
-Out inswb(std::vector<std::string> args) {
-  args.insert(args.begin(), "inswb");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream o, e;
-  const int code = run_cli(static_cast<int>(argv.size()), argv.data(), o, e);
-  return {code, o.str(), e.str()};
-}
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -55,7 +43,7 @@ std::filesystem::path AllanCli::dir_;
 
 TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
   const auto out = dir_ / "a";
-  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile",
+  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile",
                        (testsupport::source_dir() / "devices/profiles/imu500.yaml").string(), "-o", out.string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("deg/rt-h"));
@@ -101,7 +89,7 @@ TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
 
 TEST_F(AllanCli, FailOnSpecExitsWithFour) {
   write_text(dir_ / "tight.yaml", "schema_version: 1\nname: tight\ngrade: navigation\ngyro: {arw_deg_rth: 0.001}\n");
-  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile", (dir_ / "tight.yaml").string(), "--fail-on-spec", "--axes",
+  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile", (dir_ / "tight.yaml").string(), "--fail-on-spec", "--axes",
                        "gx", "-o", (dir_ / "b").string()});
   EXPECT_EQ(r.code, kExitSpecFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("FAIL gyro_x white"));
@@ -109,7 +97,7 @@ TEST_F(AllanCli, FailOnSpecExitsWithFour) {
 }
 
 TEST_F(AllanCli, TooShortForWhatWasAskedExitsWithThreeAndSaysHowLongToRecord) {
-  const Out r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require", "random_walk", "-o",
+  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require", "random_walk", "-o",
                        (dir_ / "c").string()});
   EXPECT_EQ(r.code, kExitNotEnoughData);
   EXPECT_THAT(r.err, HasSubstr("record"));
@@ -118,7 +106,7 @@ TEST_F(AllanCli, TooShortForWhatWasAskedExitsWithThreeAndSaysHowLongToRecord) {
 
 TEST_F(AllanCli, BadInputWritesNothing) {
   write_text(dir_ / "counts.csv", "t,gx[counts],gy[counts],gz[counts]\n0,1,2,3\n0.01,1,2,3\n");
-  Out r = inswb({"allan", (dir_ / "counts.csv").string(), "-o", (dir_ / "d").string()});
+  CliRun r = inswb({"allan", (dir_ / "counts.csv").string(), "-o", (dir_ / "d").string()});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("raw counts"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "d/noise.json"));
@@ -135,7 +123,7 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
   // short tau that the IEEE model cannot follow (said in the notes), then, because the angle
   // excursions of a base that stays put are bounded, a slope of -1 at long tau.
   INSWB_SHARED_DATA_OR_SKIP(log, "align/psins_lasergyro.imu");
-  const Out r = inswb({"allan", log.string(), "--profile", (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(),
+  const CliRun r = inswb({"allan", log.string(), "--profile", (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(),
                        "--axes", "gx,gy,gz", "-o", (dir_ / "laser").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("does not describe this curve"));

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "shared_data.hpp"
 
 namespace inswb::app {
@@ -21,23 +22,6 @@ namespace {
 using ::testing::HasSubstr;
 using testsupport::source_dir;
 using testsupport::write_text;
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun inswb(std::vector<std::string> args) {
-  args.insert(args.begin(), "inswb");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  CliRun r;
-  r.code = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
 
 nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
