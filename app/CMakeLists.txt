@@ -1,6 +1,7 @@
 add_library(inswb_app
   src/allan_command.cpp
   src/allan_output.cpp
+  src/calibrate_command.cpp
   src/interrupt.cpp
   src/cli.cpp
   src/input_options.cpp

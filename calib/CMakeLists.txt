@@ -1,8 +1,10 @@
 add_library(inswb_calib
   src/allan_deviation.cpp
+  src/accel_calibration.cpp
   src/characterize.cpp
   src/edf.cpp
-  src/noise_fit.cpp)
+  src/noise_fit.cpp
+  src/static_detection.cpp)
 add_library(inswb::calib ALIAS inswb_calib)
 target_include_directories(inswb_calib PUBLIC include PRIVATE src)
 find_package(Threads REQUIRED)

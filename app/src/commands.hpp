@@ -13,5 +13,6 @@ using Runner = std::function<int(std::ostream& out, std::ostream& err)>;
 Runner add_inspect_command(CLI::App& app);
 Runner add_simulate_command(CLI::App& app);
 Runner add_allan_command(CLI::App& app);
+Runner add_calibrate_command(CLI::App& app);
 
 }  // namespace inswb::app::detail

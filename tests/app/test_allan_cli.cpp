@@ -144,3 +144,49 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
 
 }  // namespace
 }  // namespace inswb::app
+
+namespace inswb::app {
+namespace {
+
+TEST(CalibrateAccelCli, TwelvePoseSessionWritesTheCalibrationFile) {
+  const auto dir = testsupport::temp_dir("calibrate_cli");
+  // The dataset's session, white noise only, so that the truth is the constant bias.
+  write_text(dir / "s.yaml", "schema_version: 1\nseed: 4\nrate_hz: 200\nsite: {lat_deg: 23.0293, h_m: 30}\noutput: {file: acc.csv}\n"
+                             "motion:\n  kind: multi_position\n  poses:\n"
+                             "    - {roll_deg: 0, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 180, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n"
+                             "    - {roll_deg: 90, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: -90, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n"
+                             "    - {roll_deg: 0, pitch_deg: 89, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 0, pitch_deg: -89, yaw_deg: 0, hold_s: 15}\n"
+                             "    - {roll_deg: 45, pitch_deg: 30, yaw_deg: 10, hold_s: 15}\n    - {roll_deg: -45, pitch_deg: 30, yaw_deg: 100, hold_s: 15}\n"
+                             "    - {roll_deg: 135, pitch_deg: -30, yaw_deg: 200, hold_s: 15}\n    - {roll_deg: -135, pitch_deg: -30, yaw_deg: 300, hold_s: 15}\n"
+                             "    - {roll_deg: 60, pitch_deg: 60, yaw_deg: 45, hold_s: 15}\n    - {roll_deg: -60, pitch_deg: -60, yaw_deg: 135, hold_s: 15}\n"
+                             "errors: {accel: {bias_ug: [350, -210, 480], scale_factor_ppm: [800, -650, 300],\n"
+                             "  misalignment_arcsec: [[0, 0, 0], [45, 0, 0], [-30, 60, 0]]}}\n"
+                             "noise: {accel: {vrw_mps_rth: 0.0288}}\n");
+  ASSERT_EQ(inswb({"simulate", (dir / "s.yaml").string(), "-o", (dir / "sim").string()}).code, kExitOk);
+  const CliRun r = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23.0293", "--height", "30", "-o",
+                          (dir / "out").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("12 static poses"));
+  const auto j = nlohmann::json::parse(read(dir / "out/accel_calibration.json"));
+  for (const char* key : {"bias", "scale_factor", "misalignment", "correction_matrix", "sigma", "covariance", "residual_rms_mps2",
+                          "segments_used", "solver", "provenance"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["segments_used"].size(), 12u);
+  EXPECT_EQ(j["covariance"]["order"].size(), 9u);
+  const double truth[3] = {350, -210, 480};
+  for (int a = 0; a < 3; ++a) {
+    const double b = j["bias"][a].get<double>(), s = j["sigma"]["bias"][a].get<double>();
+    EXPECT_NEAR(b, units::ug_to_mps2(truth[a]), 4.0 * s) << a;
+  }
+  EXPECT_NEAR(j["scale_factor"][0].get<double>(), 800e-6, 4.0 * j["sigma"]["scale_factor"][0].get<double>());
+  // Too few poses: exit 3 with the reason; and no site: exit 2.
+  const CliRun few = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23", "--end", "60", "-o", (dir / "few").string()});
+  EXPECT_EQ(few.code, kExitNotEnoughData);
+  EXPECT_THAT(few.err, HasSubstr("static poses"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "few/accel_calibration.json"));
+  EXPECT_EQ(inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "-o", (dir / "x").string()}).code, kExitBadInput);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace inswb::app

@@ -1,0 +1,155 @@
+// `inswb calibrate accel LOG -o DIR`: accelerometer calibration from static poses of unknown
+// orientation (docs/calibration.md); accel_calibration.json as DESIGN specifies.
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/calib/accel_calibration.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <ostream>
+
+#include "commands.hpp"
+#include "input_options.hpp"
+
+namespace inswb::app::detail {
+namespace {
+
+struct CalibrateArgs {
+  InputArgs input;
+  SiteArgs site;
+  std::string out_dir;
+  std::optional<double> threshold, min_rest_s;
+  bool robust = false;
+};
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json mat(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+
+nlohmann::json calibration_json(const calib::AccelSession& s, const calib::AccelCalibrationOptions& o, bool counts) {
+  const auto& c = s.calibration;
+  nlohmann::json order = nlohmann::json::array();
+  for (int i = 0; i < calib::kAccelParams; ++i) order.push_back(calib::accel_parameter_name(i));
+  nlohmann::json cov = nlohmann::json::array();
+  for (int i = 0; i < calib::kAccelParams; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < calib::kAccelParams; ++j) row.push_back(c.covariance(i, j));
+    cov.push_back(row);
+  }
+  nlohmann::json segments = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.detection.intervals.size(); ++i) {
+    const auto& iv = s.detection.intervals[i];
+    segments.push_back({{"t_begin_s", iv.t_begin_s}, {"t_end_s", iv.t_end_s}, {"samples", iv.end - iv.begin},
+                        {"accel_mean", vec(iv.accel_mean)}, {"residual_mps2", c.poses[i].residual_mps2},
+                        {"residual_before_mps2", c.poses[i].before_mps2}, {"sigma_mps2", c.poses[i].sigma_mps2}});
+  }
+  const Eigen::Matrix3d M = c.model.misalignment;
+  return {{"schema_version", 1},
+          {"sensor", "accelerometer"},
+          {"model", "u = N (I + S)(I + M) x + b; x = K (u - b); M lower triangular (the triad defines the body frame)"},
+          {"input_unit", counts ? "counts" : "m/s^2"},
+          {"sensitivity_counts_per_mps2", o.sensitivity},
+          {"bias", vec(c.model.bias)},
+          {"bias_unit", counts ? "counts" : "m/s^2"},
+          {"scale_factor", vec(c.model.scale_factor)},
+          {"misalignment", mat(M)},
+          {"correction_matrix", mat(c.model.correction_matrix())},
+          {"sigma", {{"bias", vec(c.sigma.segment<3>(0))}, {"scale_factor", vec(c.sigma.segment<3>(3))},
+                     {"misalignment", {{"yx", c.sigma[6]}, {"zx", c.sigma[7]}, {"zy", c.sigma[8]}}}}},
+          {"covariance", {{"order", order}, {"matrix", cov}}},
+          {"residual_rms_mps2", c.residual_rms_mps2},
+          {"residual_rms_before_mps2", c.residual_rms_before_mps2},
+          {"reduced_chi2", c.reduced_chi2},
+          {"condition_number", c.condition_number},
+          {"g_mps2", o.g_mps2},
+          {"segments_used", segments},
+          {"static_detection", {{"threshold_factor", s.detection.threshold_factor}, {"base_variance", s.detection.base_variance}}},
+          {"solver", c.solver}};
+}
+
+void print_summary(std::ostream& out, const calib::AccelSession& s, bool counts) {
+  const auto& c = s.calibration;
+  char buf[256];
+  out << "calibrate accel: " << s.detection.intervals.size() << " static poses (threshold " << s.detection.threshold_factor
+      << " x the quietest decile)\n";
+  for (int a = 0; a < 3; ++a) {
+    const double b = c.model.bias[a], sb = c.sigma[a];
+    if (counts) {
+      std::snprintf(buf, sizeof buf, "  %c: bias %.2f +- %.2f counts, scale factor %.0f +- %.0f ppm\n", "xyz"[a], b, sb,
+                    c.model.scale_factor[a] * 1e6, c.sigma[3 + a] * 1e6);
+    } else {
+      std::snprintf(buf, sizeof buf, "  %c: bias %.1f +- %.1f ug, scale factor %.0f +- %.0f ppm\n", "xyz"[a], units::mps2_to_ug(b),
+                    units::mps2_to_ug(sb), c.model.scale_factor[a] * 1e6, c.sigma[3 + a] * 1e6);
+    }
+    out << buf;
+  }
+  std::snprintf(buf, sizeof buf, "  misalignment yx %.1f +- %.1f, zx %.1f +- %.1f, zy %.1f +- %.1f arcsec\n",
+                units::rad_to_arcsec(c.model.misalignment(1, 0)), units::rad_to_arcsec(c.sigma[6]),
+                units::rad_to_arcsec(c.model.misalignment(2, 0)), units::rad_to_arcsec(c.sigma[7]),
+                units::rad_to_arcsec(c.model.misalignment(2, 1)), units::rad_to_arcsec(c.sigma[8]));
+  out << buf;
+  std::snprintf(buf, sizeof buf, "  |f| - g at the poses: rms %.1f ug before, %.1f ug after calibration\n",
+                units::mps2_to_ug(c.residual_rms_before_mps2), units::mps2_to_ug(c.residual_rms_mps2));
+  out << buf;
+}
+
+int run(const CalibrateArgs& a, std::ostream& out) {
+  const ResolvedInput in = resolve_input(a.input);
+  const ImuLog log = read_imu_log(a.input.log, in.read);
+  std::optional<Geodetic> site = resolve_site(a.site);
+  if (!site) site = log.site;
+  if (!site) throw InputError("give --lat and --height: the local gravity sets the scale (it varies by 0.5 % over latitude)");
+  calib::AccelCalibrationOptions o;
+  o.g_mps2 = site_reference(*site).g_mps2;
+  o.robust = a.robust;
+  const bool counts = log.accel_signal == Signal::kCounts;
+  if (counts) {
+    if (!in.profile || in.profile->accel.output != Signal::kCounts)
+      throw InputError(a.input.log, 0, 0, "raw counts: give a --profile with the accelerometer's nominal sensitivity");
+    o.sensitivity = in.profile->accel.sensitivity;
+    o.initial_bias = in.profile->C_s_b * in.profile->accel.offset_counts;
+  }
+  if (log.accel_signal == Signal::kIncrement) throw InputError(a.input.log, 0, 0, "accelerometer increments: give rates (or counts)");
+  calib::StaticDetectionOptions d;
+  if (a.threshold) d.threshold_factor = *a.threshold;
+  if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
+  const calib::AccelSession s = calib::calibrate_accel_auto(log, o, d);
+  if (!s.calibration.status.usable()) throw InsufficientDataError(s.calibration.status.message);
+  nlohmann::json j = calibration_json(s, o, counts);
+  std::vector<std::filesystem::path> inputs = {a.input.log};
+  if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
+  nlohmann::json options = input_options_json(a.input, a.site);
+  options["robust"] = a.robust;
+  if (a.threshold) options["threshold"] = *a.threshold;
+  if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
+  j["provenance"] = provenance("calibrate accel", inputs, options);
+  std::filesystem::create_directories(a.out_dir);
+  write_json(std::filesystem::path(a.out_dir) / "accel_calibration.json", j);
+  print_summary(out, s, counts);
+  out << "wrote " << (std::filesystem::path(a.out_dir) / "accel_calibration.json").string() << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_calibrate_command(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand("calibrate", "sensor calibration (accel now; gyro arrives with its issue)");
+  cmd->require_subcommand(1);
+  CLI::App* acc = cmd->add_subcommand("accel", "accelerometer bias, scale factor and non-orthogonality from static poses");
+  add_input_options(*acc, a->input);
+  add_site_options(*acc, a->site);
+  acc->add_option("-o,--output", a->out_dir, "output folder (accel_calibration.json)")->required();
+  acc->add_flag("--robust", a->robust, "Huber loss on the pose residuals");
+  acc->add_option("--threshold", a->threshold, "static threshold, x the quietest decile's window variance (default: searched)");
+  acc->add_option("--min-rest", a->min_rest_s, "shortest rest that counts as a pose [s] (default 3)");
+  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+}
+
+}  // namespace inswb::app::detail

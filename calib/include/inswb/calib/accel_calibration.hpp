@@ -1,0 +1,63 @@
+#pragma once
+// Accelerometer calibration from static poses of unknown orientation (docs/calibration.md):
+// |K (u − b)| = g at every pose, K = (N (I + S)(I + M))⁻¹ with M lower triangular (the body frame
+// is defined by the triad: x_b along the x input axis, y_b in the x–y plane), 9 parameters.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include <inswb/calib/static_detection.hpp>
+#include <inswb/devices/error_model.hpp>
+
+namespace inswb::calib {
+
+/// Parameter order of the covariance: bias x y z, scale factor x y z, M(1,0), M(2,0), M(2,1).
+inline constexpr int kAccelParams = 9;
+const char* accel_parameter_name(int i);
+
+struct AccelCalibrationOptions {
+  double g_mps2 = 9.80665;       // local gravity at the site
+  double sensitivity = 1.0;      // nominal counts per m/s² (1 for SI logs)
+  Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();  // e.g. the profile's mid-scale offset
+  bool robust = false;           // Huber loss on the pose residuals
+};
+
+struct SolveStatus {
+  enum class Code { kOk, kNotConverged, kInsufficientData, kNumericalFailure };
+  Code code = Code::kOk;
+  std::string message;
+  bool usable() const { return code == Code::kOk || code == Code::kNotConverged; }
+};
+
+struct PoseFit {
+  double residual_mps2 = 0.0;    // |K(u − b)| − g after calibration
+  double before_mps2 = 0.0;      // |(u − b0)/N| − g with the nominal model
+  double sigma_mps2 = 0.0;       // the noise of the pose mean
+};
+
+struct AccelCalibration {
+  TriadModel model;              // bias in log units, scale factor and misalignment dimensionless
+  Eigen::Matrix<double, kAccelParams, kAccelParams> covariance = Eigen::Matrix<double, kAccelParams, kAccelParams>::Zero();
+  Eigen::Matrix<double, kAccelParams, 1> sigma = Eigen::Matrix<double, kAccelParams, 1>::Zero();
+  std::vector<PoseFit> poses;
+  double residual_rms_mps2 = 0.0;
+  double residual_rms_before_mps2 = 0.0;
+  double reduced_chi2 = 0.0;
+  double condition_number = 0.0;  // of the weighted Jacobian
+  std::string solver;
+  SolveStatus status;
+};
+
+/// Fits the 9 parameters to the pose means. Status kInsufficientData when fewer than 9 poses or
+/// when the poses do not determine every parameter (with the axis or parameter named).
+AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const AccelCalibrationOptions& options);
+
+/// Detection and calibration together, the threshold chosen among factors 2…32 by the smallest
+/// standard error of fit sqrt(SSR/(n − 9)) with at least 12 poses (cf. imu_tk's search).
+struct AccelSession {
+  StaticDetection detection;
+  AccelCalibration calibration;
+};
+AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& options, const StaticDetectionOptions& detection);
+
+}  // namespace inswb::calib

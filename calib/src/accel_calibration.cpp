@@ -1,0 +1,175 @@
+#include <inswb/calib/accel_calibration.hpp>
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+
+#include "accel_residual.hpp"
+
+namespace inswb::calib {
+namespace {
+
+TriadModel model_of(const double* p, double sensitivity) {
+  TriadModel m;
+  m.bias = Eigen::Vector3d(p[0], p[1], p[2]);
+  m.scale_factor = Eigen::Vector3d(p[3], p[4], p[5]);
+  m.misalignment.setZero();
+  m.misalignment(1, 0) = p[6];
+  m.misalignment(2, 0) = p[7];
+  m.misalignment(2, 1) = p[8];
+  m.sensitivity = sensitivity;
+  return m;
+}
+
+double pose_sigma(const StaticInterval& iv, double sensitivity, double g) {
+  const double n = static_cast<double>(std::max<std::size_t>(1, iv.end - iv.begin));
+  const double s = std::sqrt(iv.accel_std.squaredNorm() / 3.0 / n) / sensitivity;
+  return std::max(s, 1e-9 * g);  // noise-free data: a floor keeps the weights finite
+}
+
+// Each axis must see gravity along a good part of ±g to separate its bias from its scale factor.
+std::string coverage_problem(const std::vector<StaticInterval>& poses) {
+  static const char* kAxes = "xyz";
+  for (int a = 0; a < 3; ++a) {
+    double lo = 1.0, hi = -1.0;
+    for (const auto& p : poses) {
+      const double c = p.accel_mean[a] / std::max(p.accel_mean.norm(), 1e-300);
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
+    }
+    if (hi - lo < 1.0)
+      return std::string("the poses put gravity on the ") + kAxes[a] + " axis only between " + std::to_string(lo) + " g and " +
+             std::to_string(hi) + " g: add poses with " + kAxes[a] + " up and " + kAxes[a] + " down";
+  }
+  return "";
+}
+
+}  // namespace
+
+const char* accel_parameter_name(int i) {
+  static const char* kNames[] = {"bias_x", "bias_y", "bias_z", "scale_factor_x", "scale_factor_y", "scale_factor_z",
+                                 "misalignment_yx", "misalignment_zx", "misalignment_zy"};
+  return kNames[i];
+}
+
+AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const AccelCalibrationOptions& o) {
+  AccelCalibration out;
+  if (poses.size() < static_cast<std::size_t>(kAccelParams)) {
+    out.status = {SolveStatus::Code::kInsufficientData,
+                  std::to_string(poses.size()) + " static poses; 9 unknowns need at least 9 (12 or more recommended)"};
+    return out;
+  }
+  if (const std::string why = coverage_problem(poses); !why.empty()) {
+    out.status = {SolveStatus::Code::kInsufficientData, why};
+    return out;
+  }
+  double p[kAccelParams] = {o.initial_bias.x(), o.initial_bias.y(), o.initial_bias.z(), 0, 0, 0, 0, 0, 0};
+  ceres::Problem problem;
+  std::vector<double> sigmas;
+  for (const auto& iv : poses) {
+    const double s = pose_sigma(iv, o.sensitivity, o.g_mps2);
+    sigmas.push_back(s);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<detail::AccelPoseResidual, 1, kAccelParams>(
+                                 new detail::AccelPoseResidual(iv.accel_mean, o.g_mps2, 1.0 / s, 1.0 / o.sensitivity)),
+                             o.robust ? new ceres::HuberLoss(3.0) : nullptr, p);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  so.function_tolerance = 1e-15;
+  so.gradient_tolerance = 1e-15;
+  so.parameter_tolerance = 1e-15;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.solver = summary.BriefReport();
+  out.model = model_of(p, o.sensitivity);
+  const double dof = static_cast<double>(poses.size()) - kAccelParams;
+  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+
+  // Conditioning of the weighted Jacobian, columns scaled to unit norm (unit-independent).
+  ceres::CRSMatrix J;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &J);
+  Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
+  for (int r = 0; r < J.num_rows; ++r)
+    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) Jd(r, J.cols[k]) = J.values[k];
+  for (int c = 0; c < Jd.cols(); ++c) {
+    const double n = Jd.col(c).norm();
+    if (n > 0) Jd.col(c) /= n;
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
+  out.condition_number = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
+  if (!(out.condition_number < 1e8)) {
+    out.status = {SolveStatus::Code::kInsufficientData,
+                  "the poses do not determine all nine parameters (condition number " + std::to_string(out.condition_number) +
+                      "): add poses with every axis up, down and tilted"};
+    return out;
+  }
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
+  double C[kAccelParams * kAccelParams];
+  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) {
+    out.status = {SolveStatus::Code::kNumericalFailure, "the covariance could not be computed"};
+    return out;
+  }
+  // σ of the pose means is estimated from the data; where the fit is worse than that (model
+  // error, drift), the covariance grows with the reduced χ² instead of claiming the noise floor.
+  const double inflate = std::max(1.0, out.reduced_chi2);
+  for (int i = 0; i < kAccelParams; ++i)
+    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
+  out.sigma = out.covariance.diagonal().cwiseSqrt();
+
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    PoseFit f;
+    f.residual_mps2 = correct(out.model, poses[i].accel_mean).norm() - o.g_mps2;
+    f.before_mps2 = ((poses[i].accel_mean - o.initial_bias) / o.sensitivity).norm() - o.g_mps2;
+    f.sigma_mps2 = sigmas[i];
+    ss += f.residual_mps2 * f.residual_mps2;
+    ss0 += f.before_mps2 * f.before_mps2;
+    out.poses.push_back(f);
+  }
+  out.residual_rms_mps2 = std::sqrt(ss / static_cast<double>(poses.size()));
+  out.residual_rms_before_mps2 = std::sqrt(ss0 / static_cast<double>(poses.size()));
+  out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{}
+                                                              : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
+  return out;
+}
+
+AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& o, const StaticDetectionOptions& d) {
+  std::vector<double> factors = {2, 3, 4, 6, 8, 12, 16, 24, 32};
+  if (d.threshold_factor) factors = {*d.threshold_factor};
+  AccelSession best;
+  double best_se = INFINITY;
+  bool have = false;
+  for (double f : factors) {
+    StaticDetection det = detect_static(log, f, d);
+    if (det.intervals.size() < 12 && factors.size() > 1) continue;
+    AccelCalibration cal = calibrate_accel(det.intervals, o);
+    if (!cal.status.usable()) {
+      if (!have) best = {std::move(det), std::move(cal)};
+      continue;
+    }
+    double ssr = 0.0;
+    for (const auto& p : cal.poses) ssr += p.residual_mps2 * p.residual_mps2;
+    const double se = std::sqrt(ssr / static_cast<double>(cal.poses.size() - kAccelParams));
+    if (!have || !best.calibration.status.usable() || se < best_se) {
+      best_se = se;
+      best = {std::move(det), std::move(cal)};
+      have = true;
+    }
+  }
+  if (!have && best.detection.intervals.empty()) {
+    best.detection = detect_static(log, factors.back(), d);
+    best.calibration = calibrate_accel(best.detection.intervals, o);
+  }
+  return best;
+}
+
+}  // namespace inswb::calib

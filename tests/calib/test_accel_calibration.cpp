@@ -1,0 +1,177 @@
+// Accelerometer calibration against simulated sessions of known truth, and on real logs.
+#include <gtest/gtest.h>
+
+#include <inswb/calib/accel_calibration.hpp>
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <Eigen/Geometry>
+
+#include "shared_data.hpp"
+
+namespace inswb::calib {
+namespace {
+
+using units::deg_to_rad;
+
+// Twelve poses: each axis up and down, and six tilted (datasets/scenarios/imu500_accel_12pos.yaml).
+Motion twelve_poses() {
+  const double poses[12][3] = {{0, 0, 0},     {180, 0, 0},   {90, 0, 0},     {-90, 0, 0},    {0, 89, 0},   {0, -89, 0},
+                               {45, 30, 10},  {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}};
+  Motion m;
+  Eigen::Matrix3d prev;
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Matrix3d C = C_b_n_from_euler({deg_to_rad(poses[i][0]), deg_to_rad(poses[i][1]), deg_to_rad(poses[i][2])});
+    if (i == 0) {
+      m.C_b_n0 = C;
+    } else {
+      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C * prev.transpose()));
+      MotionSegment rot;
+      rot.kind = MotionSegment::Kind::kRotate;
+      rot.axis_n = aa.axis();
+      rot.angle_rad = aa.angle();
+      rot.rate_rad_s = deg_to_rad(30);
+      rot.accel_rad_s2 = deg_to_rad(90);
+      m.segments.push_back(rot);
+    }
+    MotionSegment hold;
+    hold.duration_s = 20;
+    m.segments.push_back(hold);
+    prev = C;
+  }
+  return m;
+}
+
+TriadModel truth_model(double sensitivity) {
+  TriadModel t;
+  t.bias = Eigen::Vector3d(350, -210, 480) * units::ug_to_mps2(1.0) * sensitivity;
+  t.scale_factor = Eigen::Vector3d(800e-6, -650e-6, 300e-6);
+  t.misalignment(1, 0) = units::arcsec_to_rad(45);
+  t.misalignment(2, 0) = units::arcsec_to_rad(-30);
+  t.misalignment(2, 1) = units::arcsec_to_rad(60);
+  t.sensitivity = sensitivity;
+  return t;
+}
+
+SimulationConfig session(double vrw_mps_rth, std::uint64_t seed) {
+  SimulationConfig c;
+  c.rate_hz = 200;
+  c.site = {deg_to_rad(23.0), deg_to_rad(120.2), 30.0};
+  c.motion = twelve_poses();
+  c.errors.accel = truth_model(1.0);
+  c.accel_noise.white = units::mps_rth_to_mps2_rthz(vrw_mps_rth);
+  c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);
+  c.seed = seed;
+  return c;
+}
+
+AccelCalibrationOptions options_for(const Simulation& sim) {
+  AccelCalibrationOptions o;
+  o.g_mps2 = sim.truth.reference.g_mps2;
+  return o;
+}
+
+Eigen::Matrix<double, 9, 1> params(const TriadModel& m) {
+  Eigen::Matrix<double, 9, 1> p;
+  p << m.bias, m.scale_factor, m.misalignment(1, 0), m.misalignment(2, 0), m.misalignment(2, 1);
+  return p;
+}
+
+TEST(AccelCalibration, NoiseFreeSessionGivesTheTruthToSolverPrecision) {
+  const Simulation sim = simulate(session(0.0, 1));
+  const AccelSession s = calibrate_accel_auto(sim.log, options_for(sim), {});
+  ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
+  EXPECT_EQ(s.detection.intervals.size(), 12u);
+  const auto est = params(s.calibration.model), truth = params(sim.log.size() ? truth_model(1.0) : TriadModel{});
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);          // m/s²
+  for (int i = 3; i < 9; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);          // dimensionless
+  EXPECT_LT(s.calibration.residual_rms_mps2, 1e-9);
+  EXPECT_GT(s.calibration.residual_rms_before_mps2, 1e-3);  // uncalibrated, the poses disagree by mg
+}
+
+TEST(AccelCalibration, NoisySessionWithinSigmaAndSigmaHonestOverSeeds) {
+  // IMU500 VRW 0.0288 (m/s)/√h. Over 20 seeds the normalised errors (estimate − truth)/σ must have
+  // an RMS near 1: [0.6, 1.5] holds with margin for 20 × 9 values (σ of the RMS ≈ 0.05).
+  double sum2 = 0.0;
+  int count = 0;
+  for (int seed = 0; seed < 20; ++seed) {
+    const Simulation sim = simulate(session(0.0288, 100 + seed));
+    const AccelSession s = calibrate_accel_auto(sim.log, options_for(sim), {});
+    ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
+    const auto est = params(s.calibration.model), truth = params(truth_model(1.0));
+    for (int i = 0; i < 9; ++i) {
+      const double z = (est[i] - truth[i]) / s.calibration.sigma[i];
+      EXPECT_LT(std::abs(z), 5.0) << accel_parameter_name(i) << " seed " << seed;
+      sum2 += z * z;
+      ++count;
+    }
+  }
+  const double rms = std::sqrt(sum2 / count);
+  RecordProperty("normalised_error_rms", std::to_string(rms));
+  EXPECT_GT(rms, 0.6);
+  EXPECT_LT(rms, 1.5);
+}
+
+TEST(AccelCalibration, RawCountsAreCalibratedAgainstTheNominalSensitivity) {
+  SimulationConfig c = session(0.0, 2);
+  const double N = 2048.0 / units::kStandardGravity;  // 2048 LSB/g
+  c.errors.accel = truth_model(N);
+  c.errors.accel.bias += Eigen::Vector3d(30, -12, 7);  // counts of offset
+  c.accel_output = Signal::kCounts;
+  const Simulation sim = simulate(c);
+  AccelCalibrationOptions o = options_for(sim);
+  o.sensitivity = N;
+  const AccelSession s = calibrate_accel_auto(sim.log, o, {});
+  ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
+  // Whole counts quantize each pose mean to about 1/(2048·√4000) g: the scale factors come back
+  // to a few ppm, the biases to a fraction of a count.
+  EXPECT_NEAR(s.calibration.model.scale_factor.x(), 800e-6, 20e-6);
+  EXPECT_NEAR(s.calibration.model.bias.x(), c.errors.accel.bias.x(), 0.5);
+  EXPECT_LT(s.calibration.residual_rms_mps2, 1e-3);
+}
+
+TEST(AccelCalibration, TooFewOrDegeneratePosesAreRefusedWithTheReason) {
+  const Simulation sim = simulate(session(0.0288, 3));
+  StaticDetection d = detect_static(sim.log, 8.0, {});
+  ASSERT_EQ(d.intervals.size(), 12u);
+  std::vector<StaticInterval> few(d.intervals.begin(), d.intervals.begin() + 6);
+  EXPECT_EQ(calibrate_accel(few, options_for(sim)).status.code, SolveStatus::Code::kInsufficientData);
+  // Only the z-up/z-down and x-up/x-down... poses 0 and 1 (z), 4 and 5 (x): y never sees gravity.
+  std::vector<StaticInterval> flat;
+  for (int rep = 0; rep < 3; ++rep)
+    for (int i : {0, 1, 4, 5}) flat.push_back(d.intervals[i]);
+  const auto cal = calibrate_accel(flat, options_for(sim));
+  EXPECT_EQ(cal.status.code, SolveStatus::Code::kInsufficientData);
+  EXPECT_NE(cal.status.message.find("y axis"), std::string::npos) << cal.status.message;
+}
+
+TEST(AccelCalibrationRealData, FiveMpu9150SensorsGivePlausibleConsistentParameters) {
+  INSWB_SHARED_DATA_OR_SKIP(first, "calib/mikoff_mpu9150/imu0.log");
+  ReadOptions r;
+  r.columns = parse_column_spec("ax,ay,az,gx,gy,gz");
+  r.rate_hz = 100.0;
+  for (int i = 0; i < 5; ++i) {
+    const auto path = testsupport::shared_data_dir() / ("calib/mikoff_mpu9150/imu" + std::to_string(i) + ".log");
+    const ImuLog log = read_imu_log(path, r);
+    AccelCalibrationOptions o;
+    o.g_mps2 = site_reference({deg_to_rad(55.75), 0.0, 150.0}).g_mps2;  // site not given; 55.75° N assumed (±0.2 % g)
+    StaticDetectionOptions d;
+    d.min_duration_s = 1.0;  // hand-held poses of 1–3 s (data README)
+    const AccelSession s = calibrate_accel_auto(log, o, d);
+    ASSERT_TRUE(s.calibration.status.usable()) << path << ": " << s.calibration.status.message;
+    const auto& m = s.calibration.model;
+    RecordProperty("imu" + std::to_string(i), "poses " + std::to_string(s.detection.intervals.size()) + " rms before " +
+                                                    std::to_string(s.calibration.residual_rms_before_mps2) + " after " +
+                                                    std::to_string(s.calibration.residual_rms_mps2));
+    EXPECT_GE(s.detection.intervals.size(), 15u) << path;      // 22–26 rotations, each followed by a rest
+    EXPECT_LT(m.scale_factor.cwiseAbs().maxCoeff(), 0.02) << path;   // MEMS: a few tenths of a percent to 1 %
+    EXPECT_LT(units::rad_to_deg(m.misalignment.cwiseAbs().maxCoeff()), 1.0) << path;
+    EXPECT_LT(m.bias.cwiseAbs().maxCoeff(), 1.0) << path;      // under 0.1 g
+    EXPECT_LT(s.calibration.residual_rms_mps2, 0.5 * s.calibration.residual_rms_before_mps2) << path;
+  }
+}
+
+}  // namespace
+}  // namespace inswb::calib
