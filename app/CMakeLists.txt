@@ -1,6 +1,8 @@
 add_library(inswb_app
   src/allan_command.cpp
   src/allan_output.cpp
+  src/apply_command.cpp
+  src/calibration_io.cpp
   src/calibrate_command.cpp
   src/interrupt.cpp
   src/cli.cpp

@@ -14,5 +14,6 @@ Runner add_inspect_command(CLI::App& app);
 Runner add_simulate_command(CLI::App& app);
 Runner add_allan_command(CLI::App& app);
 Runner add_calibrate_command(CLI::App& app);
+Runner add_apply_command(CLI::App& app);
 
 }  // namespace inswb::app::detail

@@ -2,6 +2,7 @@
 // Private: the input options every LOG takes (DESIGN "Command line and files"), as CLI11 strings,
 // turned into typed ReadOptions once.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <optional>
 #include <string>

@@ -185,6 +185,25 @@ TEST(CalibrateAccelCli, TwelvePoseSessionWritesTheCalibrationFile) {
   EXPECT_THAT(few.err, HasSubstr("static poses"));
   EXPECT_FALSE(std::filesystem::exists(dir / "few/accel_calibration.json"));
   EXPECT_EQ(inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "-o", (dir / "x").string()}).code, kExitBadInput);
+  // inswb apply: after correction every pose has |f| = g to the noise of its mean.
+  const CliRun ap = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration", (dir / "out/accel_calibration.json").string(), "-o",
+                           (dir / "corrected.csv").string()});
+  ASSERT_EQ(ap.code, kExitOk) << ap.err;
+  const CliRun again = inswb({"calibrate", "accel", (dir / "corrected.csv").string(), "--lat", "23.0293", "--height", "30", "-o",
+                              (dir / "again").string()});
+  ASSERT_EQ(again.code, kExitOk) << again.err;
+  const auto j2 = nlohmann::json::parse(read(dir / "again/accel_calibration.json"));
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(j2["bias"][a].get<double>(), 0.0, 4.0 * j2["sigma"]["bias"][a].get<double>()) << a;  // nothing left to correct
+    EXPECT_NEAR(j2["scale_factor"][a].get<double>(), 0.0, 4.0 * j2["sigma"]["scale_factor"][a].get<double>()) << a;
+  }
+  EXPECT_LT(j2["residual_rms_before_mps2"].get<double>(), 2.0 * j["residual_rms_mps2"].get<double>());
+  // A calibration made from SI data does not apply to counts, and a broken file is named.
+  write_text(dir / "bad.json", "{\"schema_version\": 1, \"sensor\": \"accelerometer\"}");
+  const CliRun bad = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration", (dir / "bad.json").string(), "-o", (dir / "b.csv").string()});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_THAT(bad.err, HasSubstr("bad.json: not an inswb calibration file"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "b.csv"));
   std::filesystem::remove_all(dir);
 }
 

@@ -1,0 +1,52 @@
+#include <inswb/app/calibration_io.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace inswb::app {
+namespace {
+
+Eigen::Vector3d vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Matrix3d mat3(const nlohmann::json& j) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) m(i, k) = j.at(i).at(k).get<double>();
+  return m;
+}
+
+}  // namespace
+
+LoadedCalibration load_calibration(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), 0, 0, std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    if (j.at("schema_version").get<int>() != 1) throw InputError(path.string(), 0, 0, "schema_version must be 1");
+    LoadedCalibration c;
+    const std::string sensor = j.at("sensor").get<std::string>();
+    if (sensor != "accelerometer" && sensor != "gyro")
+      throw InputError(path.string(), 0, 0, "'sensor' must be accelerometer or gyro, not '" + sensor + "'");
+    c.accelerometer = sensor == "accelerometer";
+    c.counts_input = j.at("input_unit").get<std::string>() == "counts";
+    c.model.bias = vec3(j.at("bias"));
+    c.model.scale_factor = vec3(j.at("scale_factor"));
+    c.model.misalignment = mat3(j.at("misalignment"));
+    c.model.sensitivity = c.counts_input ? j.at(c.accelerometer ? "sensitivity_counts_per_mps2" : "sensitivity_counts_per_rad_s").get<double>() : 1.0;
+    c.correction = mat3(j.at("correction_matrix"));
+    // The parameters and the matrix must agree: a hand-edited file is caught here.
+    if ((c.correction - c.model.correction_matrix()).norm() > 1e-9 * c.correction.norm())
+      throw InputError(path.string(), 0, 0, "correction_matrix disagrees with scale_factor, misalignment and sensitivity");
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), 0, 0, std::string("not an inswb calibration file: ") + e.what());
+  }
+}
+
+}  // namespace inswb::app
