@@ -31,12 +31,14 @@ double pose_sigma(const StaticInterval& iv, double sensitivity, double g) {
 }
 
 // Each axis must see gravity along a good part of ±g to separate its bias from its scale factor.
-std::string coverage_problem(const std::vector<StaticInterval>& poses) {
+// Directions from the nominal model (offset-binary counts are meaningless until the offset goes).
+std::string coverage_problem(const std::vector<StaticInterval>& poses, const AccelCalibrationOptions& o) {
   static const char* kAxes = "xyz";
   for (int a = 0; a < 3; ++a) {
     double lo = 1.0, hi = -1.0;
     for (const auto& p : poses) {
-      const double c = p.accel_mean[a] / std::max(p.accel_mean.norm(), 1e-300);
+      const Eigen::Vector3d f = (p.accel_mean - o.initial_bias) / o.sensitivity;
+      const double c = f[a] / std::max(f.norm(), 1e-300);
       lo = std::min(lo, c);
       hi = std::max(hi, c);
     }
@@ -62,7 +64,7 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
                   std::to_string(poses.size()) + " static poses; 9 unknowns need at least 9 (12 or more recommended)"};
     return out;
   }
-  if (const std::string why = coverage_problem(poses); !why.empty()) {
+  if (const std::string why = coverage_problem(poses, o); !why.empty()) {
     out.status = {SolveStatus::Code::kInsufficientData, why};
     return out;
   }

@@ -175,3 +175,52 @@ TEST(AccelCalibrationRealData, FiveMpu9150SensorsGivePlausibleConsistentParamete
 
 }  // namespace
 }  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+TEST(AccelCalibrationRealData, XsensRawCountsOfImuTk) {
+  // shared/data/calib/imu_tk_xsens: 16-bit counts, mid-scale 32768, about 415 counts per m/s²,
+  // about 37 hand-placed poses (data README). Site unknown: 45° N assumed (±0.3 % of g).
+  INSWB_SHARED_DATA_OR_SKIP(file, "calib/imu_tk_xsens/xsens_acc.mat");
+  ReadOptions r;
+  r.columns = parse_column_spec("t,ax,ay,az");
+  r.accel_unit = AccelUnit::kCounts;
+  const ImuLog log = read_imu_log(file, r);
+  AccelCalibrationOptions o;
+  o.g_mps2 = site_reference({deg_to_rad(45.0), 0.0, 0.0}).g_mps2;
+  o.sensitivity = 415.0;
+  o.initial_bias = Eigen::Vector3d::Constant(32768.0);
+  const AccelSession s = calibrate_accel_auto(log, o, {});
+  ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
+  EXPECT_GE(s.detection.intervals.size(), 30u);
+  EXPECT_LT(s.calibration.model.scale_factor.cwiseAbs().maxCoeff(), 0.01);                       // within 1 % of 415
+  EXPECT_LT((s.calibration.model.bias - o.initial_bias).cwiseAbs().maxCoeff(), 0.05 * 32768.0);   // near mid-scale
+  EXPECT_LT(s.calibration.residual_rms_mps2, units::ug_to_mps2(300.0));
+  EXPECT_GT(s.calibration.residual_rms_before_mps2, 100.0 * s.calibration.residual_rms_mps2);
+  // A 0.3 % error in the assumed g moves only the common scale, not the pose residuals.
+  o.g_mps2 *= 1.003;
+  EXPECT_NEAR(calibrate_accel_auto(log, o, {}).calibration.residual_rms_mps2, s.calibration.residual_rms_mps2,
+              0.2 * s.calibration.residual_rms_mps2);
+}
+
+TEST(AccelCalibrationRealData, SixPoseFerrarisSessionNeedsKnownOrientations) {
+  // imucal's annotated session has the six Ferraris poses: six equations cannot fix nine
+  // unknowns without the orientations, and the refusal says so.
+  INSWB_SHARED_DATA_OR_SKIP(file, "calib/imucal/annotated_session.csv");
+  ReadOptions r;
+  r.columns = parse_column_spec("ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z");
+  r.rate_hz = 204.8;
+  r.accel_unit = AccelUnit::kCounts;
+  r.gyro_unit = GyroUnit::kCounts;
+  AccelCalibrationOptions o;
+  o.sensitivity = 2048.0 / units::kStandardGravity;
+  StaticDetectionOptions d;
+  d.min_duration_s = 1.0;
+  const AccelSession s = calibrate_accel_auto(read_imu_log(file, r), o, d);
+  EXPECT_EQ(s.calibration.status.code, SolveStatus::Code::kInsufficientData);
+  EXPECT_NE(s.calibration.status.message.find("9 unknowns"), std::string::npos) << s.calibration.status.message;
+}
+
+}  // namespace
+}  // namespace inswb::calib
