@@ -50,9 +50,9 @@ bool whole_numbers(const ImuLog& log, int first) {
 }
 
 SiTriads si_rates(const ImuLog& log, const InspectOptions& o) {
-  const ImuLog rates = to_rates(log);
+  ImuLog rates = to_rates(log);
   SiTriads out;
-  out.v = rates.channel;
+  out.v = std::move(rates.channel);  // a 24 h log is 2.9 GB: one copy, not two
   out.gyro_whole = log.gyro_signal != Signal::kCounts && whole_numbers(log, 0);
   out.accel_whole = log.accel_signal != Signal::kCounts && whole_numbers(log, 3);
   out.gyro_signal = log.gyro_signal;
