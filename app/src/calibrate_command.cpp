@@ -20,7 +20,7 @@ namespace {
 struct CalibrateArgs {
   InputArgs input;
   SiteArgs site;
-  std::string out_dir;
+  std::string out_dir, plan;
   std::optional<double> threshold, min_rest_s;
   bool robust = false;
 };
@@ -99,6 +99,28 @@ void print_summary(std::ostream& out, const calib::AccelSession& s, bool counts)
   out << buf;
 }
 
+// With a plan: every rest matched to its planned pose; mismatches are named, poses that match none
+// are left out.
+calib::AccelSession planned_session(const ImuLog& log, const std::vector<calib::PlannedPose>& plan, const calib::AccelCalibrationOptions& o,
+                                    const calib::StaticDetectionOptions& d, std::optional<Eigen::Vector3d>& fixture, std::ostream& out) {
+  calib::AccelSession s;
+  s.detection = calib::detect_static(log, d.threshold_factor.value_or(8.0), d);
+  const calib::PlannedMatch m = calib::match_plan(s.detection.intervals, plan, o);
+  for (const auto& p : m.problems) out << "  plan: " << p << '\n';
+  std::vector<calib::StaticInterval> used;
+  std::vector<Eigen::Vector3d> ups;
+  for (std::size_t i = 0; i < s.detection.intervals.size(); ++i) {
+    if (m.pose_of_interval[i] >= plan.size()) continue;
+    used.push_back(s.detection.intervals[i]);
+    ups.push_back(plan[m.pose_of_interval[i]].up_b);
+  }
+  s.detection.intervals = used;
+  Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+  s.calibration = calib::calibrate_accel_planned(used, ups, o, &delta);
+  fixture = delta;
+  return s;
+}
+
 int run(const CalibrateArgs& a, std::ostream& out) {
   const ResolvedInput in = resolve_input(a.input);
   const ImuLog log = read_imu_log(a.input.log, in.read);
@@ -119,13 +141,24 @@ int run(const CalibrateArgs& a, std::ostream& out) {
   calib::StaticDetectionOptions d;
   if (a.threshold) d.threshold_factor = *a.threshold;
   if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
-  const calib::AccelSession s = calib::calibrate_accel_auto(log, o, d);
+  calib::AccelSession s;
+  std::optional<Eigen::Vector3d> fixture;
+  if (a.plan.empty()) {
+    s = calib::calibrate_accel_auto(log, o, d);
+  } else {
+    s = planned_session(log, load_pose_plan(a.plan), o, d, fixture, out);
+  }
   if (!s.calibration.status.usable()) throw InsufficientDataError(s.calibration.status.message);
   nlohmann::json j = calibration_json(s, o, counts);
+  if (fixture) j["fixture_rotation_rad"] = vec(*fixture);
   std::vector<std::filesystem::path> inputs = {a.input.log};
   if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
   nlohmann::json options = input_options_json(a.input, a.site);
   options["robust"] = a.robust;
+  if (!a.plan.empty()) {
+    options["plan"] = a.plan;
+    inputs.emplace_back(a.plan);
+  }
   if (a.threshold) options["threshold"] = *a.threshold;
   if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
   j["provenance"] = provenance("calibrate accel", inputs, options);
@@ -147,6 +180,7 @@ Runner add_calibrate_command(CLI::App& app) {
   add_site_options(*acc, a->site);
   acc->add_option("-o,--output", a->out_dir, "output folder (accel_calibration.json)")->required();
   acc->add_flag("--robust", a->robust, "Huber loss on the pose residuals");
+  acc->add_option("--plan", a->plan, "pose plan YAML with the orientations (e.g. datasets/plans/ferraris_6pose.yaml)");
   acc->add_option("--threshold", a->threshold, "static threshold, x the quietest decile's window variance (default: searched)");
   acc->add_option("--min-rest", a->min_rest_s, "shortest rest that counts as a pose [s] (default 3)");
   return [a](std::ostream& out, std::ostream&) { return run(*a, out); };

@@ -116,4 +116,27 @@ DeviceProfile load_profile(const std::filesystem::path& path) {
   return p;
 }
 
+std::vector<calib::PlannedPose> load_pose_plan(const std::filesystem::path& path) {
+  const YAML::Node doc = detail::load_yaml(path);
+  const StrictMap root(doc, path.string(), "", {"schema_version", "description", "poses"});
+  if (root.number_opt("schema_version").value_or(1.0) != 1.0) root.fail(root.node("schema_version"), "schema_version must be 1");
+  const YAML::Node poses = root.node("poses");
+  if (!poses || !poses.IsSequence() || poses.size() < 6) root.fail(doc, "'poses' must list at least six poses (name, up)");
+  std::vector<calib::PlannedPose> plan;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const StrictMap p(poses[i], path.string(), "poses[" + std::to_string(i) + "]", {"name", "up"});
+    calib::PlannedPose pose;
+    pose.name = p.text("name");
+    try {
+      const auto a = rotation_table::parse_signed_axis(p.text("up"));
+      pose.up_b = Eigen::Vector3d::Zero();
+      pose.up_b[a.axis] = a.sign;
+    } catch (const InputError& e) {
+      p.fail(p.node("up"), e.what());
+    }
+    plan.push_back(pose);
+  }
+  return plan;
+}
+
 }  // namespace inswb::app

@@ -144,6 +144,97 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
   return out;
 }
 
+PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std::vector<PlannedPose>& plan,
+                        const AccelCalibrationOptions& o) {
+  PlannedMatch m;
+  std::vector<int> hits(plan.size(), 0);
+  const double min_cos = std::cos(30.0 * 3.14159265358979323846 / 180.0);
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    const Eigen::Vector3d f = ((intervals[i].accel_mean - o.initial_bias) / o.sensitivity).normalized();  // points up
+    std::size_t best = 0;
+    double best_cos = -2.0;
+    for (std::size_t j = 0; j < plan.size(); ++j) {
+      const double c = f.dot(plan[j].up_b);
+      if (c > best_cos) {
+        best_cos = c;
+        best = j;
+      }
+    }
+    if (best_cos < min_cos) {
+      m.problems.push_back("the rest at " + std::to_string(intervals[i].t_begin_s) + " s matches no planned pose (nearest " +
+                           plan[best].name + ", " + std::to_string(std::acos(std::max(-1.0, best_cos)) * 180.0 / 3.14159265358979) +
+                           " deg away)");
+      m.pose_of_interval.push_back(plan.size());
+      continue;
+    }
+    m.pose_of_interval.push_back(best);
+    ++hits[best];
+  }
+  for (std::size_t j = 0; j < plan.size(); ++j) {
+    if (!hits[j]) m.problems.push_back("planned pose " + plan[j].name + " was not found in the log");
+  }
+  return m;
+}
+
+AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses, const std::vector<Eigen::Vector3d>& up_b,
+                                         const AccelCalibrationOptions& o, Eigen::Vector3d* fixture_rotation) {
+  AccelCalibration out;
+  if (poses.size() < 6 || up_b.size() != poses.size()) {
+    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " planned poses found; 12 unknowns need at least 6"};
+    return out;
+  }
+  double p[kAccelParams] = {o.initial_bias.x(), o.initial_bias.y(), o.initial_bias.z(), 0, 0, 0, 0, 0, 0};
+  double delta[3] = {0, 0, 0};
+  ceres::Problem problem;
+  std::vector<double> sigmas;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double s = pose_sigma(poses[i], o.sensitivity, o.g_mps2);
+    sigmas.push_back(s);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<detail::AccelPlannedResidual, 3, kAccelParams, 3>(
+                                 new detail::AccelPlannedResidual(poses[i].accel_mean, up_b[i], o.g_mps2, 1.0 / s, 1.0 / o.sensitivity)),
+                             o.robust ? new ceres::HuberLoss(3.0) : nullptr, p, delta);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  so.function_tolerance = so.gradient_tolerance = so.parameter_tolerance = 1e-15;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.solver = summary.BriefReport();
+  out.model = model_of(p, o.sensitivity);
+  const double dof = 3.0 * static_cast<double>(poses.size()) - kAccelParams - 3;
+  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
+  double C[kAccelParams * kAccelParams];
+  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) {
+    out.status = {SolveStatus::Code::kInsufficientData, "the planned poses do not determine all parameters"};
+    return out;
+  }
+  const double inflate = std::max(1.0, out.reduced_chi2);
+  for (int i = 0; i < kAccelParams; ++i)
+    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
+  out.sigma = out.covariance.diagonal().cwiseSqrt();
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    PoseFit f;
+    f.residual_mps2 = correct(out.model, poses[i].accel_mean).norm() - o.g_mps2;
+    f.before_mps2 = ((poses[i].accel_mean - o.initial_bias) / o.sensitivity).norm() - o.g_mps2;
+    f.sigma_mps2 = sigmas[i];
+    ss += f.residual_mps2 * f.residual_mps2;
+    ss0 += f.before_mps2 * f.before_mps2;
+    out.poses.push_back(f);
+  }
+  out.residual_rms_mps2 = std::sqrt(ss / static_cast<double>(poses.size()));
+  out.residual_rms_before_mps2 = std::sqrt(ss0 / static_cast<double>(poses.size()));
+  if (fixture_rotation) *fixture_rotation = Eigen::Vector3d(delta[0], delta[1], delta[2]);
+  out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{} : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
+  return out;
+}
+
 AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& o, const StaticDetectionOptions& d) {
   std::vector<double> factors = {2, 3, 4, 6, 8, 12, 16, 24, 32};
   if (d.threshold_factor) factors = {*d.threshold_factor};

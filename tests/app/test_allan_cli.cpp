@@ -209,3 +209,30 @@ TEST(CalibrateAccelCli, TwelvePoseSessionWritesTheCalibrationFile) {
 
 }  // namespace
 }  // namespace inswb::app
+
+namespace inswb::app {
+namespace {
+
+TEST(CalibrateAccelCli, ImucalSixPoseSessionNeedsAndUsesItsPlan) {
+  INSWB_SHARED_DATA_OR_SKIP(log, "calib/imucal/annotated_session.csv");
+  const auto dir = testsupport::temp_dir("plan_cli");
+  const std::vector<std::string> base = {"calibrate", "accel", log.string(), "--columns", "ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z",
+                                         "--rate", "204.8", "--profile", (testsupport::source_dir() / "devices/profiles/imucal_mems.yaml").string(),
+                                         "--lat", "49.6", "--height", "300", "--min-rest", "1", "-o", dir.string()};
+  EXPECT_EQ(inswb(base).code, kExitNotEnoughData);  // six poses, nine unknowns
+  std::vector<std::string> planned = base;
+  planned.insert(planned.end(), {"--plan", (testsupport::source_dir() / "datasets/plans/ferraris_6pose.yaml").string()});
+  const CliRun r = inswb(planned);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto j = nlohmann::json::parse(read(dir / "accel_calibration.json"));
+  EXPECT_EQ(j["segments_used"].size(), 6u);
+  EXPECT_TRUE(j.contains("fixture_rotation_rad"));
+  EXPECT_LT(j["residual_rms_mps2"].get<double>(), 0.2 * j["residual_rms_before_mps2"].get<double>());
+  write_text(dir / "bad_plan.yaml", "schema_version: 1\nposes: [{name: a, up: q}]\n");
+  planned.back() = (dir / "bad_plan.yaml").string();
+  EXPECT_EQ(inswb(planned).code, kExitBadInput);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace inswb::app

@@ -224,3 +224,125 @@ TEST(AccelCalibrationRealData, SixPoseFerrarisSessionNeedsKnownOrientations) {
 
 }  // namespace
 }  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+// The six Ferraris poses: each body axis up, then down (f_b = g·up_b).
+const Eigen::Vector3d kUps[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                 -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+
+// Fixture attitudes that put each up_b up (pitch +90° lifts x; roll −90° lifts y; roll 180° lifts z),
+// and the body rotated in the fixture by δ: C_b_n = C_fixture_n · R(δ)ᵀ.
+SimulationConfig six_pose_session(const Eigen::Vector3d& delta) {
+  const EulerZyx fixture[6] = {{0, deg_to_rad(90), 0}, {0, deg_to_rad(-90), 0}, {deg_to_rad(-90), 0, 0},
+                               {deg_to_rad(90), 0, 0}, {deg_to_rad(180), 0, 0}, {0, 0, 0}};
+  const Eigen::Matrix3d R = delta.norm() > 0 ? rotation_about(delta.normalized(), delta.norm()) : Eigen::Matrix3d::Identity();
+  SimulationConfig c;
+  c.rate_hz = 100;
+  // At h = 0 normal gravity is normal to the ellipsoid; above it, it tilts north (1.7e-6 m/s² at
+  // 300 m), while these poses are set against the ellipsoid normal: a lab levels to the plumb line.
+  c.site = {deg_to_rad(49.6), deg_to_rad(11.0), 0.0};
+  Eigen::Matrix3d prev;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Matrix3d C = C_b_n_from_euler(fixture[i]) * R.transpose();
+    if (i == 0) {
+      c.motion.C_b_n0 = C;
+    } else {
+      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C * prev.transpose()));
+      MotionSegment rot;
+      rot.kind = MotionSegment::Kind::kRotate;
+      rot.axis_n = aa.axis();
+      rot.angle_rad = aa.angle();
+      rot.rate_rad_s = deg_to_rad(45);
+      c.motion.segments.push_back(rot);
+    }
+    MotionSegment hold;
+    hold.duration_s = 10;
+    c.motion.segments.push_back(hold);
+    prev = C;
+  }
+  c.errors.accel = truth_model(1.0);
+  return c;
+}
+
+std::vector<PlannedPose> ferraris_plan() {
+  const char* names[6] = {"x_up", "x_down", "y_up", "y_down", "z_up", "z_down"};
+  std::vector<PlannedPose> plan;
+  for (int i = 0; i < 6; ++i) plan.push_back({names[i], kUps[i]});
+  return plan;
+}
+
+AccelCalibration planned_fit(const ImuLog& log, const AccelCalibrationOptions& o, const StaticDetectionOptions& d,
+                             Eigen::Vector3d* delta, std::vector<std::string>* problems = nullptr) {
+  const StaticDetection det = detect_static(log, 8.0, d);
+  const PlannedMatch m = match_plan(det.intervals, ferraris_plan(), o);
+  if (problems) *problems = m.problems;
+  std::vector<StaticInterval> used;
+  std::vector<Eigen::Vector3d> ups;
+  for (std::size_t i = 0; i < det.intervals.size(); ++i) {
+    if (m.pose_of_interval[i] >= 6) continue;
+    used.push_back(det.intervals[i]);
+    ups.push_back(kUps[m.pose_of_interval[i]]);
+  }
+  return calibrate_accel_planned(used, ups, o, delta);
+}
+
+TEST(AccelPlanned, SixFerrarisPosesGiveTheTruthAndTheFixtureRotation) {
+  for (const Eigen::Vector3d& delta_true : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.004, -0.007, 0.009)}) {
+    const Simulation sim = simulate(six_pose_session(delta_true));
+    AccelCalibrationOptions o;
+    o.g_mps2 = sim.truth.reference.g_mps2;
+    Eigen::Vector3d delta;
+    std::vector<std::string> problems;
+    const AccelCalibration cal = planned_fit(sim.log, o, {}, &delta, &problems);
+    ASSERT_TRUE(cal.status.usable()) << cal.status.message;
+    EXPECT_TRUE(problems.empty());
+    const auto est = params(cal.model), truth = params(truth_model(1.0));
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);
+    EXPECT_LT((delta - delta_true).norm(), 1e-9);  // the fixture's rotation against the triad, rad
+  }
+}
+
+TEST(AccelPlanned, MissingPoseIsReported) {
+  const Simulation sim = simulate(six_pose_session(Eigen::Vector3d::Zero()));
+  ImuLog cut = slice_relative(sim.log, 0.0, 40.0);  // the z poses are beyond 40 s
+  AccelCalibrationOptions o;
+  o.g_mps2 = sim.truth.reference.g_mps2;
+  Eigen::Vector3d delta;
+  std::vector<std::string> problems;
+  planned_fit(cut, o, {}, &delta, &problems);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.back().find("z_down"), std::string::npos) << problems.back();
+}
+
+TEST(AccelPlannedRealData, ImucalFerrarisSessionCalibratesWithItsPlan) {
+  INSWB_SHARED_DATA_OR_SKIP(file, "calib/imucal/annotated_session.csv");
+  ReadOptions r;
+  r.columns = parse_column_spec("ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z");
+  r.rate_hz = 204.8;
+  r.accel_unit = AccelUnit::kCounts;
+  r.gyro_unit = GyroUnit::kCounts;
+  AccelCalibrationOptions o;
+  o.sensitivity = 2048.0 / units::kStandardGravity;  // 2048 LSB/g (data README)
+  o.g_mps2 = site_reference({deg_to_rad(49.6), 0.0, 300.0}).g_mps2;  // Erlangen, the data's lab
+  StaticDetectionOptions d;
+  d.min_duration_s = 1.0;
+  Eigen::Vector3d delta;
+  std::vector<std::string> problems;
+  const AccelCalibration cal = planned_fit(read_imu_log(file, r), o, d, &delta, &problems);
+  ASSERT_TRUE(cal.status.usable()) << cal.status.message;
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_LT(cal.model.scale_factor.cwiseAbs().maxCoeff(), 0.05);              // MEMS: within a few percent of 2048 LSB/g
+  EXPECT_LT(cal.model.bias.cwiseAbs().maxCoeff(), 0.1 * 2048.0);             // under 100 mg
+  EXPECT_LT(units::rad_to_deg(delta.norm()), 10.0);                            // a hand-held cube, not askew by much
+  EXPECT_LT(cal.residual_rms_mps2, 0.2 * cal.residual_rms_before_mps2);
+  RecordProperty("imucal", "sf " + std::to_string(cal.model.scale_factor.x()) + " " + std::to_string(cal.model.scale_factor.y()) + " " +
+                               std::to_string(cal.model.scale_factor.z()) + " bias " + std::to_string(cal.model.bias.x()) + " " +
+                               std::to_string(cal.model.bias.y()) + " " + std::to_string(cal.model.bias.z()) + " rms " +
+                               std::to_string(cal.residual_rms_before_mps2) + " -> " + std::to_string(cal.residual_rms_mps2) +
+                               " delta_deg " + std::to_string(units::rad_to_deg(delta.norm())));
+}
+
+}  // namespace
+}  // namespace inswb::calib

@@ -6,6 +6,7 @@
 
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <inswb/calib/accel_calibration.hpp>
 #include <inswb/devices/simulator.hpp>
 
 namespace inswb::app {
@@ -25,5 +26,8 @@ struct Scenario {
 };
 
 Scenario load_scenario(const std::filesystem::path& path);
+
+/// A static pose plan (docs/calibration.md): each pose's name and the body axis that points up.
+std::vector<calib::PlannedPose> load_pose_plan(const std::filesystem::path& path);
 
 }  // namespace inswb::app

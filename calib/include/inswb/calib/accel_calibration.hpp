@@ -52,6 +52,23 @@ struct AccelCalibration {
 /// when the poses do not determine every parameter (with the axis or parameter named).
 AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const AccelCalibrationOptions& options);
 
+/// With known orientations (a plan, e.g. the six Ferraris poses): K (u_i − b) = g R(δ) up_i, with
+/// up_i the planned up direction in b and δ the small rotation of the fixture against the triad's
+/// frame (3 more parameters, reported in `fixture_rotation_rad`), three equations per pose.
+struct PlannedPose {
+  std::string name;
+  Eigen::Vector3d up_b = Eigen::Vector3d::UnitZ();  // unit, body frame
+};
+struct PlannedMatch {
+  std::vector<std::size_t> pose_of_interval;  // plan index for each interval used
+  std::vector<std::string> problems;          // plan poses not found, intervals matching none
+};
+/// Matches each rest to the planned pose nearest its nominal gravity direction (within 30°).
+PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std::vector<PlannedPose>& plan,
+                        const AccelCalibrationOptions& options);
+AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses, const std::vector<Eigen::Vector3d>& up_b,
+                                         const AccelCalibrationOptions& options, Eigen::Vector3d* fixture_rotation_rad);
+
 /// Detection and calibration together, the threshold chosen among factors 2…32 by the smallest
 /// standard error of fit sqrt(SSR/(n − 9)) with at least 12 poses (cf. imu_tk's search).
 struct AccelSession {
