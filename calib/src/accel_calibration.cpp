@@ -49,6 +49,39 @@ std::string coverage_problem(const std::vector<StaticInterval>& poses, const Acc
   return "";
 }
 
+// The 9×9 covariance of the parameters (scaled by max(1, χ²/dof): a fit worse than the noise
+// widens the σ instead of claiming the noise floor) into `out`; false when it cannot be computed.
+bool fill_covariance(ceres::Problem& problem, double* p, AccelCalibration& out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
+  double C[kAccelParams * kAccelParams];
+  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) return false;
+  const double inflate = std::max(1.0, out.reduced_chi2);
+  for (int i = 0; i < kAccelParams; ++i)
+    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
+  out.sigma = out.covariance.diagonal().cwiseSqrt();
+  return true;
+}
+
+// |f| − g at every pose after calibration and with the nominal model, and their rms.
+void fill_pose_fits(const std::vector<StaticInterval>& poses, const std::vector<double>& sigmas, const AccelCalibrationOptions& o,
+                    AccelCalibration& out) {
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    PoseFit f;
+    f.residual_mps2 = correct(out.model, poses[i].accel_mean).norm() - o.g_mps2;
+    f.before_mps2 = ((poses[i].accel_mean - o.initial_bias) / o.sensitivity).norm() - o.g_mps2;
+    f.sigma_mps2 = sigmas[i];
+    ss += f.residual_mps2 * f.residual_mps2;
+    ss0 += f.before_mps2 * f.before_mps2;
+    out.poses.push_back(f);
+  }
+  out.residual_rms_mps2 = std::sqrt(ss / static_cast<double>(poses.size()));
+  out.residual_rms_before_mps2 = std::sqrt(ss0 / static_cast<double>(poses.size()));
+}
+
 }  // namespace
 
 const char* accel_parameter_name(int i) {
@@ -111,34 +144,11 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
     return out;
   }
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  double C[kAccelParams * kAccelParams];
-  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) {
+  if (!fill_covariance(problem, p, out)) {
     out.status = {SolveStatus::Code::kNumericalFailure, "the covariance could not be computed"};
     return out;
   }
-  // σ of the pose means is estimated from the data; where the fit is worse than that (model
-  // error, drift), the covariance grows with the reduced χ² instead of claiming the noise floor.
-  const double inflate = std::max(1.0, out.reduced_chi2);
-  for (int i = 0; i < kAccelParams; ++i)
-    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
-  out.sigma = out.covariance.diagonal().cwiseSqrt();
-
-  double ss = 0.0, ss0 = 0.0;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    PoseFit f;
-    f.residual_mps2 = correct(out.model, poses[i].accel_mean).norm() - o.g_mps2;
-    f.before_mps2 = ((poses[i].accel_mean - o.initial_bias) / o.sensitivity).norm() - o.g_mps2;
-    f.sigma_mps2 = sigmas[i];
-    ss += f.residual_mps2 * f.residual_mps2;
-    ss0 += f.before_mps2 * f.before_mps2;
-    out.poses.push_back(f);
-  }
-  out.residual_rms_mps2 = std::sqrt(ss / static_cast<double>(poses.size()));
-  out.residual_rms_before_mps2 = std::sqrt(ss0 / static_cast<double>(poses.size()));
+  fill_pose_fits(poses, sigmas, o, out);
   out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{}
                                                               : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
   return out;
@@ -205,31 +215,11 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
   out.model = model_of(p, o.sensitivity);
   const double dof = 3.0 * static_cast<double>(poses.size()) - kAccelParams - 3;
   out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  double C[kAccelParams * kAccelParams];
-  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) {
+  if (!fill_covariance(problem, p, out)) {
     out.status = {SolveStatus::Code::kInsufficientData, "the planned poses do not determine all parameters"};
     return out;
   }
-  const double inflate = std::max(1.0, out.reduced_chi2);
-  for (int i = 0; i < kAccelParams; ++i)
-    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
-  out.sigma = out.covariance.diagonal().cwiseSqrt();
-  double ss = 0.0, ss0 = 0.0;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    PoseFit f;
-    f.residual_mps2 = correct(out.model, poses[i].accel_mean).norm() - o.g_mps2;
-    f.before_mps2 = ((poses[i].accel_mean - o.initial_bias) / o.sensitivity).norm() - o.g_mps2;
-    f.sigma_mps2 = sigmas[i];
-    ss += f.residual_mps2 * f.residual_mps2;
-    ss0 += f.before_mps2 * f.before_mps2;
-    out.poses.push_back(f);
-  }
-  out.residual_rms_mps2 = std::sqrt(ss / static_cast<double>(poses.size()));
-  out.residual_rms_before_mps2 = std::sqrt(ss0 / static_cast<double>(poses.size()));
+  fill_pose_fits(poses, sigmas, o, out);
   if (fixture_rotation) *fixture_rotation = Eigen::Vector3d(delta[0], delta[1], delta[2]);
   out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{} : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
   return out;

@@ -44,6 +44,16 @@ Motion twelve_poses() {
   return m;
 }
 
+// imucal's annotated session (data README): raw counts at 204.8 Hz, foreign column names.
+ReadOptions imucal_read_options() {
+  ReadOptions r;
+  r.columns = parse_column_spec("ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z");
+  r.rate_hz = 204.8;
+  r.accel_unit = AccelUnit::kCounts;
+  r.gyro_unit = GyroUnit::kCounts;
+  return r;
+}
+
 TriadModel truth_model(double sensitivity) {
   TriadModel t;
   t.bias = Eigen::Vector3d(350, -210, 480) * units::ug_to_mps2(1.0) * sensitivity;
@@ -208,11 +218,7 @@ TEST(AccelCalibrationRealData, SixPoseFerrarisSessionNeedsKnownOrientations) {
   // imucal's annotated session has the six Ferraris poses: six equations cannot fix nine
   // unknowns without the orientations, and the refusal says so.
   INSWB_SHARED_DATA_OR_SKIP(file, "calib/imucal/annotated_session.csv");
-  ReadOptions r;
-  r.columns = parse_column_spec("ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z");
-  r.rate_hz = 204.8;
-  r.accel_unit = AccelUnit::kCounts;
-  r.gyro_unit = GyroUnit::kCounts;
+  const ReadOptions r = imucal_read_options();
   AccelCalibrationOptions o;
   o.sensitivity = 2048.0 / units::kStandardGravity;
   StaticDetectionOptions d;
@@ -318,11 +324,7 @@ TEST(AccelPlanned, MissingPoseIsReported) {
 
 TEST(AccelPlannedRealData, ImucalFerrarisSessionCalibratesWithItsPlan) {
   INSWB_SHARED_DATA_OR_SKIP(file, "calib/imucal/annotated_session.csv");
-  ReadOptions r;
-  r.columns = parse_column_spec("ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z");
-  r.rate_hz = 204.8;
-  r.accel_unit = AccelUnit::kCounts;
-  r.gyro_unit = GyroUnit::kCounts;
+  const ReadOptions r = imucal_read_options();
   AccelCalibrationOptions o;
   o.sensitivity = 2048.0 / units::kStandardGravity;  // 2048 LSB/g (data README)
   o.g_mps2 = site_reference({deg_to_rad(49.6), 0.0, 300.0}).g_mps2;  // Erlangen, the data's lab
