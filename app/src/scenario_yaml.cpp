@@ -37,33 +37,15 @@ Motion multi_position_motion(const StrictMap& m) {
   const double rate = deg_to_rad(m.number_opt("rotation_rate_deg_s").value_or(30.0));
   const double accel = deg_to_rad(m.number_opt("rotation_accel_deg_s2").value_or(90.0));
   if (!(rate > 0.0) || accel < 0.0) m.fail(m.node("rotation_rate_deg_s"), "rotation rate must be positive, acceleration non-negative");
-  Motion motion;
-  Eigen::Matrix3d previous = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Matrix3d> attitudes;
+  std::vector<double> holds;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const StrictMap p(poses[i], m.file(), m.where("poses") + "[" + std::to_string(i) + "]", {"roll_deg", "pitch_deg", "yaw_deg", "hold_s"});
-    const Eigen::Matrix3d C = C_b_n_from_euler(euler_deg(p, "roll_deg", "pitch_deg", "yaw_deg"));
-    if (i == 0) {
-      motion.C_b_n0 = C;
-    } else {
-      // The rotation between poses about one axis fixed in n: C_next = R C_prev.
-      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C * previous.transpose()));
-      if (aa.angle() > 1e-9) {
-        MotionSegment rot;
-        rot.kind = MotionSegment::Kind::kRotate;
-        rot.axis_n = aa.axis().normalized();
-        rot.angle_rad = aa.angle();
-        rot.rate_rad_s = rate;
-        rot.accel_rad_s2 = accel;
-        motion.segments.push_back(rot);
-      }
-    }
-    MotionSegment hold;
-    hold.duration_s = p.number("hold_s");
-    if (!(hold.duration_s > 0.0)) p.fail(p.node("hold_s"), "'hold_s' must be positive");
-    motion.segments.push_back(hold);
-    previous = C;
+    attitudes.push_back(C_b_n_from_euler(euler_deg(p, "roll_deg", "pitch_deg", "yaw_deg")));
+    holds.push_back(p.number("hold_s"));
+    if (!(holds.back() > 0.0)) p.fail(p.node("hold_s"), "'hold_s' must be positive");
   }
-  return motion;
+  return multi_position(attitudes, holds, rate, accel);
 }
 
 Motion table_run_motion(const StrictMap& m) {

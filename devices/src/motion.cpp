@@ -1,6 +1,8 @@
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/motion.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -45,6 +47,30 @@ void resolve_timing(Trajectory::Piece& p) {
 }
 
 }  // namespace
+
+Motion multi_position(const std::vector<Eigen::Matrix3d>& C_b_n, const std::vector<double>& hold_s, double rate, double accel) {
+  if (C_b_n.empty() || C_b_n.size() != hold_s.size()) throw std::invalid_argument("multi_position: one hold per attitude");
+  Motion m;
+  m.C_b_n0 = C_b_n.front();
+  for (std::size_t i = 0; i < C_b_n.size(); ++i) {
+    if (i > 0) {
+      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C_b_n[i] * C_b_n[i - 1].transpose()));
+      if (aa.angle() > 1e-9) {
+        MotionSegment rot;
+        rot.kind = MotionSegment::Kind::kRotate;
+        rot.axis_n = aa.axis().normalized();
+        rot.angle_rad = aa.angle();
+        rot.rate_rad_s = rate;
+        rot.accel_rad_s2 = accel;
+        m.segments.push_back(rot);
+      }
+    }
+    MotionSegment hold;
+    hold.duration_s = hold_s[i];
+    m.segments.push_back(hold);
+  }
+  return m;
+}
 
 Trajectory::Trajectory(const Motion& motion) {
   Eigen::Matrix3d C = motion.C_b_n0;

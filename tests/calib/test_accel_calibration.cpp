@@ -20,28 +20,9 @@ using units::deg_to_rad;
 Motion twelve_poses() {
   const double poses[12][3] = {{0, 0, 0},     {180, 0, 0},   {90, 0, 0},     {-90, 0, 0},    {0, 89, 0},   {0, -89, 0},
                                {45, 30, 10},  {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}};
-  Motion m;
-  Eigen::Matrix3d prev;
-  for (int i = 0; i < 12; ++i) {
-    const Eigen::Matrix3d C = C_b_n_from_euler({deg_to_rad(poses[i][0]), deg_to_rad(poses[i][1]), deg_to_rad(poses[i][2])});
-    if (i == 0) {
-      m.C_b_n0 = C;
-    } else {
-      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C * prev.transpose()));
-      MotionSegment rot;
-      rot.kind = MotionSegment::Kind::kRotate;
-      rot.axis_n = aa.axis();
-      rot.angle_rad = aa.angle();
-      rot.rate_rad_s = deg_to_rad(30);
-      rot.accel_rad_s2 = deg_to_rad(90);
-      m.segments.push_back(rot);
-    }
-    MotionSegment hold;
-    hold.duration_s = 20;
-    m.segments.push_back(hold);
-    prev = C;
-  }
-  return m;
+  std::vector<Eigen::Matrix3d> C;
+  for (const auto& p : poses) C.push_back(C_b_n_from_euler({deg_to_rad(p[0]), deg_to_rad(p[1]), deg_to_rad(p[2])}));
+  return multi_position(C, std::vector<double>(12, 20.0), deg_to_rad(30), deg_to_rad(90));
 }
 
 // imucal's annotated session (data README): raw counts at 204.8 Hz, foreign column names.
@@ -249,25 +230,9 @@ SimulationConfig six_pose_session(const Eigen::Vector3d& delta) {
   // At h = 0 normal gravity is normal to the ellipsoid; above it, it tilts north (1.7e-6 m/s² at
   // 300 m), while these poses are set against the ellipsoid normal: a lab levels to the plumb line.
   c.site = {deg_to_rad(49.6), deg_to_rad(11.0), 0.0};
-  Eigen::Matrix3d prev;
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Matrix3d C = C_b_n_from_euler(fixture[i]) * R.transpose();
-    if (i == 0) {
-      c.motion.C_b_n0 = C;
-    } else {
-      const Eigen::AngleAxisd aa(Eigen::Matrix3d(C * prev.transpose()));
-      MotionSegment rot;
-      rot.kind = MotionSegment::Kind::kRotate;
-      rot.axis_n = aa.axis();
-      rot.angle_rad = aa.angle();
-      rot.rate_rad_s = deg_to_rad(45);
-      c.motion.segments.push_back(rot);
-    }
-    MotionSegment hold;
-    hold.duration_s = 10;
-    c.motion.segments.push_back(hold);
-    prev = C;
-  }
+  std::vector<Eigen::Matrix3d> C;
+  for (const auto& f : fixture) C.push_back(C_b_n_from_euler(f) * R.transpose());
+  c.motion = multi_position(C, std::vector<double>(6, 10.0), deg_to_rad(45), 0.0);
   c.errors.accel = truth_model(1.0);
   return c;
 }

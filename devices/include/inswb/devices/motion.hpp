@@ -23,6 +23,12 @@ struct Motion {
   std::vector<MotionSegment> segments;
 };
 
+/// A multi-position session: a hold at each attitude, consecutive attitudes joined by the single
+/// rotation about an n-fixed axis that takes one to the next (C_next = R C_prev), at `rate_rad_s`
+/// with ramps of `accel_rad_s2`. Throws std::invalid_argument for mismatched sizes.
+Motion multi_position(const std::vector<Eigen::Matrix3d>& C_b_n, const std::vector<double>& hold_s, double rate_rad_s,
+                      double accel_rad_s2);
+
 /// A Motion with each segment's timing and start attitude resolved.
 class Trajectory {
  public:
