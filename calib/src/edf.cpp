@@ -109,6 +109,20 @@ double greenhall_edf(int alpha, int d, std::size_t m_in, std::size_t n_phase, bo
   if (!(M >= 1.0)) throw std::invalid_argument("greenhall_edf: no term at this averaging factor");
   const double J = std::min(M, (d + 1) * S);
   const bool exact_only = !modified && alpha >= 1;
+  // Beyond 10^6 terms (past every reference table; a 24 h log's long τ), the exact sum is
+  // evaluated for m and N scaled down together and scaled back by M: for white and flicker PM
+  // the EDF grows with the number of terms M at a fixed ratio r = M/S.
+  constexpr double kExactMax = 1e6;
+  if (exact_only && J > kExactMax) {
+    const double c = kExactMax / J;
+    const auto m_small = static_cast<std::size_t>(std::max(1.0, std::floor(m * c)));
+    const auto n_small = static_cast<std::size_t>(std::ceil(N * static_cast<double>(m_small) / m));
+    const double e_small = greenhall_edf(alpha, d, m_small, n_small, overlapping, modified);
+    const double M_small = 1.0 + std::floor((overlapping ? static_cast<double>(m_small) : 1.0) *
+                                            (static_cast<double>(n_small) - 1.0 - static_cast<double>(m_small) * d) /
+                                            static_cast<double>(m_small));
+    return e_small * M / M_small;
+  }
   if (J <= kJmax || exact_only) {
     const double z0 = sz(0.0, F, alpha, d);
     return (z0 * z0 * M) / basic_sum(J, M, S, F, alpha, d);

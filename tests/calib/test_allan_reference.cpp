@@ -199,3 +199,20 @@ TEST(Confidence, Chi2QuantilesAndGreenhallLimits) {
 
 }  // namespace
 }  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+TEST(Confidence, LongTauOfWhitePhaseNoiseStaysCheapAndContinuous) {
+  // 24 h at 600 Hz: 51.84 M phase points. At m = 10^6 the exact sum would need 3·10^6 terms; the
+  // scaled evaluation must agree with the exact one where both are affordable and be quick here.
+  const double exact = greenhall_edf(2, 2, 300000, 15000000, true, false);     // 9·10^5 terms: exact
+  const double scaled = greenhall_edf(2, 2, 400000, 20000000, true, false);    // 1.2·10^6 terms: scaled
+  EXPECT_NEAR(scaled / exact, 20000000.0 / 15000000.0, 0.01 * 4.0 / 3.0);      // white PM: EDF ∝ M
+  const double big = greenhall_edf(2, 2, 10000000, 51840000, true, false);
+  EXPECT_GT(big, 0.0);
+  EXPECT_TRUE(std::isfinite(big));
+}
+
+}  // namespace
+}  // namespace inswb::calib
