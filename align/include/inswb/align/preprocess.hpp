@@ -1,0 +1,36 @@
+#pragma once
+// Preprocessing of the alignment window (paper §2.3; docs/alignment.md): 3σ outlier removal and a
+// windowed-sinc low-pass.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include <inswb/devices/imu_log.hpp>
+
+namespace inswb::align {
+
+struct OutlierOptions {
+  double k_sigma = 3.0;  // the paper's three standard deviations
+};
+
+struct OutlierResult {
+  std::array<std::size_t, kChannelCount> removed{};  // per channel
+  std::vector<std::size_t> samples;                  // indices with any channel replaced
+};
+
+/// Per channel: samples farther than k·σ from the median are outliers, with σ = 1.4826·MAD, so
+/// that the outliers cannot inflate their own threshold (the paper uses the plain standard
+/// deviation). A zero spread (noise-free or constant data) removes nothing. Removed samples are
+/// replaced by linear interpolation between their good neighbours, so sampling stays uniform.
+OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& options = {});
+
+enum class Window { kHamming, kBlackman };
+
+/// Windowed-sinc low-pass taps (odd length, symmetric), normalized to unit DC gain.
+/// Throws std::invalid_argument unless 0 < cutoff < rate/2 and taps ≥ 3.
+std::vector<double> sinc_lowpass(double cutoff_hz, double rate_hz, std::size_t taps, Window window = Window::kBlackman);
+
+/// Applies symmetric taps centred on each sample (zero phase, batch), the ends reflected.
+void filter_zero_phase(std::vector<double>& y, const std::vector<double>& taps);
+
+}  // namespace inswb::align

@@ -1,0 +1,109 @@
+#include <inswb/align/preprocess.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace inswb::align {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double median_of(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Replaces the flagged samples by linear interpolation between the nearest good ones.
+void interpolate_over(std::vector<double>& y, const std::vector<bool>& bad) {
+  const std::size_t n = y.size();
+  std::size_t k = 0;
+  while (k < n) {
+    if (!bad[k]) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e < n && bad[e]) ++e;
+    const bool has_left = k > 0, has_right = e < n;
+    for (std::size_t i = k; i < e; ++i) {
+      if (has_left && has_right) {
+        const double u = static_cast<double>(i - k + 1) / static_cast<double>(e - k + 1);
+        y[i] = y[k - 1] + u * (y[e] - y[k - 1]);
+      } else {
+        y[i] = has_left ? y[k - 1] : (has_right ? y[e] : y[i]);
+      }
+    }
+    k = e;
+  }
+}
+
+}  // namespace
+
+OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
+  OutlierResult r;
+  std::vector<bool> any(log.size(), false);
+  for (int c = 0; c < kChannelCount; ++c) {
+    auto& y = log.channel[c];
+    if (y.size() < 3) continue;
+    const double med = median_of(y);
+    std::vector<double> dev(y.size());
+    for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - med);
+    const double sigma = 1.4826 * median_of(dev);
+    if (!(sigma > 0.0)) continue;  // constant or noise-free: nothing stands out
+    std::vector<bool> bad(y.size(), false);
+    for (std::size_t k = 0; k < y.size(); ++k) {
+      if (dev[k] > o.k_sigma * sigma) {
+        bad[k] = any[k] = true;
+        ++r.removed[c];
+      }
+    }
+    interpolate_over(y, bad);
+  }
+  for (std::size_t k = 0; k < any.size(); ++k) {
+    if (any[k]) r.samples.push_back(k);
+  }
+  return r;
+}
+
+std::vector<double> sinc_lowpass(double cutoff_hz, double rate_hz, std::size_t taps, Window window) {
+  if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * rate_hz)) throw std::invalid_argument("sinc_lowpass: need 0 < cutoff < rate/2");
+  if (taps < 3) throw std::invalid_argument("sinc_lowpass: at least 3 taps");
+  if (taps % 2 == 0) ++taps;  // odd: a centre tap, exactly symmetric
+  const double fc = cutoff_hz / rate_hz;  // cycles per sample
+  const auto half = static_cast<long>(taps / 2);
+  std::vector<double> h(taps);
+  // One half computed, the other mirrored: exactly symmetric taps, exactly zero phase.
+  for (long i = 0; i <= half; ++i) {
+    const double x = static_cast<double>(i);
+    const double ideal = i == 0 ? 2.0 * fc : std::sin(2.0 * kPi * fc * x) / (kPi * x);  // ideal low-pass impulse response
+    const double u = 2.0 * kPi * static_cast<double>(i + half) / static_cast<double>(taps - 1);
+    const double w = window == Window::kHamming ? 0.54 - 0.46 * std::cos(u) : 0.42 - 0.5 * std::cos(u) + 0.08 * std::cos(2.0 * u);
+    h[static_cast<std::size_t>(half + i)] = h[static_cast<std::size_t>(half - i)] = ideal * w;
+  }
+  double sum = 0.0;
+  for (double v : h) sum += v;
+  for (double& v : h) v /= sum;  // unit DC gain: a long mean passes unchanged
+  return h;
+}
+
+void filter_zero_phase(std::vector<double>& y, const std::vector<double>& h) {
+  const std::size_t n = y.size();
+  if (n < 2) return;  // nothing to smooth (and no end to reflect about)
+  const auto half = static_cast<long>(h.size() / 2);
+  auto at = [&](long k) {  // reflection about the ends
+    const long N = static_cast<long>(n);
+    while (k < 0 || k >= N) k = k < 0 ? -k : 2 * (N - 1) - k;
+    return y[static_cast<std::size_t>(k)];
+  };
+  std::vector<double> out(n);
+  for (long k = 0; k < static_cast<long>(n); ++k) {
+    double s = 0.0;
+    for (long i = -half; i <= half; ++i) s += h[static_cast<std::size_t>(i + half)] * at(k + i);
+    out[static_cast<std::size_t>(k)] = s;
+  }
+  y = std::move(out);
+}
+
+}  // namespace inswb::align
