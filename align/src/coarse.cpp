@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace inswb::align {
@@ -22,6 +23,63 @@ CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d
   s.euler_nb = euler_from_C_b_n(s.C_b_n);
   s.heading_leverage = omega_ib_b.norm() > 0.0 ? e_norm / omega_ib_b.norm() : 0.0;
   return s;
+}
+
+namespace {
+
+// Standard deviation of angles about their circular mean, wrapped: yaw near ±180° stays continuous.
+double wrapped_std(const std::vector<CoarseSample>& h, std::size_t begin) {
+  double s = 0.0, c = 0.0;
+  for (std::size_t i = begin; i < h.size(); ++i) {
+    s += std::sin(h[i].euler_nb.yaw_rad);
+    c += std::cos(h[i].euler_nb.yaw_rad);
+  }
+  const double mean = std::atan2(s, c);
+  double v = 0.0;
+  for (std::size_t i = begin; i < h.size(); ++i) {
+    const double d = wrap_pi(h[i].euler_nb.yaw_rad - mean);
+    v += d * d;
+  }
+  return std::sqrt(v / static_cast<double>(h.size() - begin));
+}
+
+}  // namespace
+
+CoarseRun run_coarse(const ImuLog& in, const CoarseOptions& o) {
+  if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("run_coarse: needs both triads");
+  if (in.gyro_signal == Signal::kCounts || in.accel_signal == Signal::kCounts)
+    throw std::invalid_argument("run_coarse: calibrate raw counts first");
+  const ImuLog log = to_rates(in);
+  const double t0 = static_cast<double>(log.t_ns.front()) * 1e-9;
+  const double step = 1.0 / o.output_rate_hz;
+  const auto window = static_cast<std::size_t>(std::llround(o.window_s * o.output_rate_hz));
+  CoarseRun run;
+  Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), w_sum = Eigen::Vector3d::Zero();
+  double next = step;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const ImuSample s = log.sample(k);
+    f_sum += s.accel;
+    w_sum += s.gyro;
+    const double t = static_cast<double>(log.t_ns[k]) * 1e-9 - t0;
+    if (t + 1e-9 < next) continue;
+    next += step;
+    CoarseSample cs;
+    cs.t_s = t;
+    const double n = static_cast<double>(k + 1);
+    run.solution = coarse_align(f_sum / n, w_sum / n);  // cumulative means since the start
+    cs.euler_nb = run.solution.euler_nb;
+    run.history.push_back(cs);
+    if (run.history.size() >= window) run.history.back().yaw_window_std_rad = wrapped_std(run.history, run.history.size() - window);
+    run.stop_time_s = t;
+    if (o.fixed_duration_s > 0.0) {
+      if (t >= o.fixed_duration_s) return run;
+    } else if (run.history.back().yaw_window_std_rad >= 0.0 && run.history.back().yaw_window_std_rad < o.threshold_rad) {
+      run.stopped_by_rule = true;
+      return run;
+    }
+  }
+  if (run.history.empty()) throw std::invalid_argument("run_coarse: the log is shorter than one output interval");
+  return run;
 }
 
 }  // namespace inswb::align

@@ -4,6 +4,7 @@
 
 #include <inswb/align/coarse.hpp>
 #include <inswb/devices/simulator.hpp>
+#include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
 
 namespace inswb::align {
@@ -82,6 +83,65 @@ TEST(Coarse, PoleAndDegenerateInputsAreRefused) {
   const SiteReference pole = site(89.999);
   EXPECT_LT(coarse_align(static_f_ib_b(Eigen::Matrix3d::Identity(), pole), static_omega_ib_b(Eigen::Matrix3d::Identity(), pole))
                 .heading_leverage, 1e-4);
+}
+
+}  // namespace
+}  // namespace inswb::align
+
+namespace inswb::align {
+namespace {
+
+SimulationConfig imu500_static(double yaw_deg, double duration_s, std::uint64_t seed, bool noisy) {
+  SimulationConfig c;
+  c.rate_hz = 600;
+  c.duration_s = duration_s;
+  c.site = {units::deg_to_rad(23.0), units::deg_to_rad(120.2), 0.0};
+  c.motion.C_b_n0 = C_b_n_from_euler({units::deg_to_rad(1.5), units::deg_to_rad(-0.8), units::deg_to_rad(yaw_deg)});
+  if (noisy) {
+    c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);   // paper Table 1
+    c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.0288);
+  }
+  c.seed = seed;
+  return c;
+}
+
+TEST(CoarseRun, NoiseFreeIsExactThroughoutAndStopsWhenTheFirstWindowFills) {
+  for (double yaw : {75.0, 179.99, -179.99}) {
+    const CoarseRun r = run_coarse(simulate(imu500_static(yaw, 30.0, 1, false)).log);
+    ASSERT_FALSE(r.history.empty());
+    for (const auto& s : r.history) EXPECT_NEAR(wrap_pi(s.euler_nb.yaw_rad - units::deg_to_rad(yaw)), 0.0, 1e-9) << yaw;
+    EXPECT_TRUE(r.stopped_by_rule);
+    EXPECT_NEAR(r.stop_time_s, 10.0 - 0.1, 0.11);  // 100 outputs at 10 Hz: the first full window, across ±180° too
+  }
+}
+
+TEST(CoarseRun, Imu500StopsByTheRuleWithTheHeadingNoiseOfTheTextbook) {
+  // Heading noise of the cumulative mean: ARW / (Ω cos L √T) = 0.0303 rad/√s / √T at 23° N
+  // (notes/alignment-limits.md); the rule fires when the 10 s yaw std falls below 0.1°.
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    const CoarseRun r = run_coarse(simulate(imu500_static(75.0, 120.0, seed, true)).log);
+    ASSERT_TRUE(r.stopped_by_rule) << seed;
+    RecordProperty("stop_seed" + std::to_string(seed), std::to_string(r.stop_time_s) + " s, yaw error " +
+                                                          std::to_string(units::rad_to_deg(wrap_pi(r.solution.euler_nb.yaw_rad - units::deg_to_rad(75.0)))) + " deg");
+    EXPECT_GT(r.stop_time_s, 5.0);
+    EXPECT_LT(r.stop_time_s, 90.0);
+    EXPECT_LT(r.history.back().yaw_window_std_rad, units::deg_to_rad(0.1));
+    const double sigma = units::deg_rth_to_rad_s_rthz(0.007) / (7.292115e-5 * std::cos(units::deg_to_rad(23.0)) * std::sqrt(r.stop_time_s));
+    EXPECT_NEAR(wrap_pi(r.solution.euler_nb.yaw_rad - units::deg_to_rad(75.0)), 0.0, 4.0 * sigma) << "seed " << seed;
+    // Levelling from f alone: VRW / (g √T) per axis.
+    const double tilt = units::mps_rth_to_mps2_rthz(0.0288) / (9.788 * std::sqrt(r.stop_time_s));
+    EXPECT_NEAR(r.solution.euler_nb.roll_rad, units::deg_to_rad(1.5), 5.0 * tilt);
+    EXPECT_NEAR(r.solution.euler_nb.pitch_rad, units::deg_to_rad(-0.8), 5.0 * tilt);
+  }
+}
+
+TEST(CoarseRun, FixedDurationModeIgnoresTheRule) {
+  CoarseOptions o;
+  o.fixed_duration_s = 25.0;
+  const CoarseRun r = run_coarse(simulate(imu500_static(75.0, 40.0, 2, true)).log, o);
+  EXPECT_FALSE(r.stopped_by_rule);
+  EXPECT_NEAR(r.stop_time_s, 25.0, 0.11);
+  EXPECT_THROW(run_coarse(ImuLog{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,6 +9,9 @@
 // Roll and pitch come from f alone, so gyro noise cannot leak into the levelling; the gyros set
 // the heading only. The result is orthonormal by construction.
 #include <Eigen/Core>
+#include <vector>
+
+#include <inswb/devices/imu_log.hpp>
 
 #include <inswb/devices/frames.hpp>
 
@@ -25,5 +28,33 @@ struct CoarseSolution {
 /// Coarse alignment from mean specific force [m/s²] and mean angular rate [rad/s], body frame.
 /// Throws std::invalid_argument when f is zero or f and ω are parallel.
 CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b);
+
+/// The running coarse estimate (DESIGN "alignment.json"): the solution from the cumulative means
+/// since the start of the log, evaluated at `output_rate_hz`; the paper's automatic stop ends the
+/// coarse stage when the standard deviation of those yaw values over the last `window_s` falls
+/// below `threshold_rad` (paper §2.4, Fig. 11), or after `fixed_duration_s` when that is set.
+struct CoarseOptions {
+  double output_rate_hz = 10.0;
+  double window_s = 10.0;
+  double threshold_rad = 0.0017453292519943296;  // 0.1°
+  double fixed_duration_s = 0.0;                 // > 0: stop there, no rule
+};
+
+struct CoarseSample {
+  double t_s = 0.0;             // seconds from the first sample
+  EulerZyx euler_nb;
+  double yaw_window_std_rad = -1.0;  // −1 until a full window exists
+};
+
+struct CoarseRun {
+  std::vector<CoarseSample> history;  // the paper's Figs. 11 and 14–16
+  CoarseSolution solution;            // at the stop
+  double stop_time_s = 0.0;
+  bool stopped_by_rule = false;       // false: the log ended (or fixed duration) before the rule fired
+};
+
+/// Needs rates (increments are divided by their interval) of both triads; throws
+/// std::invalid_argument for a log without them or shorter than one output interval.
+CoarseRun run_coarse(const ImuLog& log, const CoarseOptions& options = {});
 
 }  // namespace inswb::align
