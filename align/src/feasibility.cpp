@@ -1,0 +1,32 @@
+#include <inswb/align/feasibility.hpp>
+
+#include <cmath>
+
+namespace inswb::align {
+
+Feasibility predict_alignment(const FeasibilityInput& in, const std::vector<double>& times) {
+  constexpr double kOmega = 7.292115e-5;  // WGS84 (GeographicLib::Constants::WGS84_omega())
+  constexpr double kUnobservable = 10.0 * 3.14159265358979323846 / 180.0;
+  constexpr double kPoleLat = 89.0 * 3.14159265358979323846 / 180.0;
+  Feasibility f;
+  f.time_s = times;
+  const double horizontal = kOmega * std::cos(in.lat_rad);
+  const double tilt_bias = in.accel_bias / in.g_mps2;
+  f.heading_bias_floor_rad = horizontal > 0.0 ? std::hypot(in.gyro_bias / horizontal, tilt_bias * std::tan(in.lat_rad)) : INFINITY;
+  f.crossover_s = in.gyro_bias > 0.0 ? (in.arw / in.gyro_bias) * (in.arw / in.gyro_bias) : INFINITY;
+  for (double T : times) {
+    f.level_sigma_rad.push_back(std::hypot(tilt_bias, in.vrw / (in.g_mps2 * std::sqrt(T))));
+    f.heading_sigma_rad.push_back(horizontal > 0.0 ? std::hypot(f.heading_bias_floor_rad, in.arw / (horizontal * std::sqrt(T))) : INFINITY);
+  }
+  if (std::abs(in.lat_rad) > kPoleLat) {
+    f.heading_observable = false;
+    f.reason = "latitude beyond 89 deg: the horizontal Earth rate (Omega cos L) is too small to define north";
+  } else if (horizontal > 0.0 && in.gyro_bias / horizontal > kUnobservable) {
+    f.heading_observable = false;
+    f.reason = "the gyro bias alone gives a heading error of " + std::to_string(in.gyro_bias / horizontal * 57.29577951308232) +
+               " deg: these gyros cannot find north (use a magnetometer, GNSS or a dual antenna)";
+  }
+  return f;
+}
+
+}  // namespace inswb::align
