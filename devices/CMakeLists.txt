@@ -17,6 +17,7 @@ add_library(inswb_devices
   src/simulator.cpp
   src/psins_reader.cpp
   src/read_imu_log.cpp
+  src/reference_io.cpp
   src/site.cpp
   src/text_scan.cpp
   src/whitespace_readers.cpp)

@@ -1,0 +1,28 @@
+#pragma once
+// Alignment accuracy against a reference (the paper's Tables 6–8; DESIGN "errors_vs_reference").
+#include <vector>
+
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/reference_io.hpp>
+
+namespace inswb::align {
+
+struct AngleStats {
+  double mean_rad = 0.0;
+  double max_rad = 0.0;   // the signed error of largest magnitude (as the paper's Table 6 prints it)
+  double std_rad = 0.0;
+  double rmse_rad = 0.0;  // √(mean² + std²): a constant mounting offset shows as the mean
+};
+
+struct AttitudeErrors {
+  AngleStats roll, pitch, yaw;
+  std::size_t samples = 0;
+};
+
+/// Errors estimate − reference (wrapped to (−π, π]) at the estimate's times; the reference is
+/// interpolated linearly (yaw across ±π by its wrapped difference), or constant when it has one
+/// row. Estimates outside the reference's time span are skipped. Times in the reference's clock.
+AttitudeErrors evaluate_attitude(const std::vector<double>& t_s, const std::vector<EulerZyx>& estimate,
+                                 const ReferenceAttitude& reference);
+
+}  // namespace inswb::align

@@ -1,0 +1,19 @@
+#pragma once
+// The reference attitude CSV (DESIGN "Reference CSV"): `t,roll,pitch,yaw` in seconds and degrees,
+// '#' comments; a single row is a constant reference.
+#include <filesystem>
+#include <vector>
+
+#include <inswb/devices/frames.hpp>
+
+namespace inswb {
+
+struct ReferenceAttitude {
+  std::vector<double> t_s;          // strictly increasing
+  std::vector<EulerZyx> euler_nb;   // radians
+};
+
+/// InputError "file:line:column: reason" for a bad header, a non-number, time not increasing.
+ReferenceAttitude read_reference_attitude(const std::filesystem::path& path);
+
+}  // namespace inswb
