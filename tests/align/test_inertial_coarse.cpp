@@ -1,0 +1,73 @@
+// The inertial-frame (i0) coarse alignment: exact on noise-free data, and stable on the real
+// disturbed-base PSINS log where the analytic solution wanders by degrees.
+#include <gtest/gtest.h>
+
+#include <inswb/align/coarse.hpp>
+#include <inswb/align/inertial_coarse.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+#include "shared_data.hpp"
+
+namespace inswb::align {
+namespace {
+
+using units::deg_to_rad;
+using units::rad_to_deg;
+
+TEST(InertialCoarse, NoiseFreeStaticIsExactAtAnyAttitudeAndLatitude) {
+  for (double lat : {-45.0, 23.0, 60.0}) {
+    for (const EulerZyx& e : {EulerZyx{deg_to_rad(20), deg_to_rad(-15), deg_to_rad(179.5)}, EulerZyx{0, 0, deg_to_rad(-60)}}) {
+      SimulationConfig c;
+      c.rate_hz = 100;
+      c.duration_s = 120;
+      c.site = {deg_to_rad(lat), 0.0, 0.0};
+      c.motion.C_b_n0 = C_b_n_from_euler(e);
+      c.gyro_output = c.accel_output = Signal::kIncrement;
+      const InertialCoarseSolution s = inertial_coarse_align(simulate(c).log, c.site);
+      // Heading comes from 120 s of Earth rotation (0.5°): 1e-6 rad is the integration's level.
+      EXPECT_LT((s.C_b_n - c.motion.C_b_n0).norm(), 1e-6) << "lat " << lat;
+      EXPECT_LT(s.fit_residual, 1e-6);
+    }
+  }
+}
+
+TEST(InertialCoarseRealData, LaserGyroOnADisturbedBaseGivesAStableHeading) {
+  // shared/data/align/psins_lasergyro.imu: a navigation-grade IMU in a vehicle with people moving
+  // (data README). Consecutive 300 s windows must agree within 0.05° in heading (issue 5), at the
+  // heading of the file's own header (yaw0 = −90.6° in PSINS's ENU, i.e. 90.6° clockwise from north).
+  INSWB_SHARED_DATA_OR_SKIP(file, "align/psins_lasergyro.imu");
+  ReadOptions r;
+  Eigen::Matrix3d rfu_to_frd;
+  rfu_to_frd << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  r.C_s_b = rfu_to_frd;
+  const ImuLog log = read_imu_log(file, r);
+  ASSERT_TRUE(log.site.has_value());
+  std::vector<double> heading_deg, analytic_deg;
+  for (double w0 = 0.0; w0 + 300.0 <= 1847.0; w0 += 300.0) {
+    const ImuLog window = slice_relative(log, w0, w0 + 300.0);
+    heading_deg.push_back(rad_to_deg(wrap_two_pi(inertial_coarse_align(window, *log.site).euler_nb.yaw_rad)));
+    const ImuLog rates = to_rates(window);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < rates.size(); ++k) {
+      f += rates.sample(k).accel;
+      w += rates.sample(k).gyro;
+    }
+    analytic_deg.push_back(rad_to_deg(wrap_two_pi(coarse_align(f, w).euler_nb.yaw_rad)));
+  }
+  ASSERT_EQ(heading_deg.size(), 6u);
+  double analytic_spread = 0.0;
+  for (std::size_t i = 0; i < heading_deg.size(); ++i) {
+    RecordProperty("window" + std::to_string(i), std::to_string(heading_deg[i]) + " deg (analytic " + std::to_string(analytic_deg[i]) + ")");
+    EXPECT_NEAR(heading_deg[i], 90.6, 0.1) << i;
+    if (i > 0) {
+      EXPECT_LT(std::abs(heading_deg[i] - heading_deg[i - 1]), 0.05) << "windows " << i - 1 << " and " << i;
+    }
+    analytic_spread = std::max(analytic_spread, std::abs(analytic_deg[i] - analytic_deg[0]));
+  }
+  EXPECT_GT(analytic_spread, 1.0);  // why the inertial-frame method exists (data README: several degrees)
+}
+
+}  // namespace
+}  // namespace inswb::align
