@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <inswb/align/coarse.hpp>
+#include <inswb/align/disturbance.hpp>
 #include <inswb/align/inertial_coarse.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
@@ -67,6 +68,41 @@ TEST(InertialCoarseRealData, LaserGyroOnADisturbedBaseGivesAStableHeading) {
     analytic_spread = std::max(analytic_spread, std::abs(analytic_deg[i] - analytic_deg[0]));
   }
   EXPECT_GT(analytic_spread, 1.0);  // why the inertial-frame method exists (data README: several degrees)
+}
+
+}  // namespace
+}  // namespace inswb::align
+
+namespace inswb::align {
+namespace {
+
+TEST(Disturbance, QuietSimulationAndEngineVibrationAndTheRealDisturbedLog) {
+  SimulationConfig c;
+  c.rate_hz = 600;
+  c.duration_s = 120;
+  c.site = {deg_to_rad(23.0), 0.0, 0.0};
+  c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);
+  c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.0288);
+  DisturbanceOptions o;
+  o.gyro_arw = c.gyro_noise.white;
+  o.accel_vrw = c.accel_noise.white;
+  const DisturbanceReport quiet = detect_disturbance(simulate(c).log, o);
+  EXPECT_FALSE(quiet.disturbed) << quiet.summary;
+  EXPECT_NEAR(quiet.gyro_ratio, 1.0, 0.3);   // white noise alone: the expectation itself (119 means: ±13 %)
+  EXPECT_NEAR(quiet.accel_ratio, 1.0, 0.3);
+  // A 25 Hz engine averages out within a second: still quiet, which is right for the analytic method.
+  c.vibration.fundamental_hz = 25.0;
+  c.vibration.accel_amplitude = Eigen::Vector3d(0.05, 0.05, 0.2);
+  EXPECT_FALSE(detect_disturbance(simulate(c).log, o).disturbed);
+  // The PSINS vehicle with people moving: far beyond a navigation-grade sensor's own noise.
+  INSWB_SHARED_DATA_OR_SKIP(file, "align/psins_lasergyro.imu");
+  DisturbanceOptions laser;
+  laser.gyro_arw = units::deg_rth_to_rad_s_rthz(0.002);  // devices/profiles/psins_lasergyro.yaml
+  laser.accel_vrw = units::ug_rthz_to_mps2_rthz(20.0);
+  const DisturbanceReport r = detect_disturbance(read_imu_log(file, {}), laser);
+  EXPECT_TRUE(r.disturbed) << r.summary;
+  EXPECT_GT(r.gyro_ratio, 20.0) << r.summary;
+  RecordProperty("laser", r.summary);
 }
 
 }  // namespace
