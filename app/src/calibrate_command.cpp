@@ -25,13 +25,6 @@ struct CalibrateArgs {
   bool robust = false;
 };
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-nlohmann::json mat(const Eigen::Matrix3d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
-
 nlohmann::json calibration_json(const calib::AccelSession& s, const calib::AccelCalibrationOptions& o, bool counts) {
   const auto& c = s.calibration;
   nlohmann::json order = nlohmann::json::array();
@@ -46,7 +39,7 @@ nlohmann::json calibration_json(const calib::AccelSession& s, const calib::Accel
   for (std::size_t i = 0; i < s.detection.intervals.size(); ++i) {
     const auto& iv = s.detection.intervals[i];
     segments.push_back({{"t_begin_s", iv.t_begin_s}, {"t_end_s", iv.t_end_s}, {"samples", iv.end - iv.begin},
-                        {"accel_mean", vec(iv.accel_mean)}, {"residual_mps2", c.poses[i].residual_mps2},
+                        {"accel_mean", json_vec(iv.accel_mean)}, {"residual_mps2", c.poses[i].residual_mps2},
                         {"residual_before_mps2", c.poses[i].before_mps2}, {"sigma_mps2", c.poses[i].sigma_mps2}});
   }
   const Eigen::Matrix3d M = c.model.misalignment;
@@ -55,12 +48,12 @@ nlohmann::json calibration_json(const calib::AccelSession& s, const calib::Accel
           {"model", "u = N (I + S)(I + M) x + b; x = K (u - b); M lower triangular (the triad defines the body frame)"},
           {"input_unit", counts ? "counts" : "m/s^2"},
           {"sensitivity_counts_per_mps2", o.sensitivity},
-          {"bias", vec(c.model.bias)},
+          {"bias", json_vec(c.model.bias)},
           {"bias_unit", counts ? "counts" : "m/s^2"},
-          {"scale_factor", vec(c.model.scale_factor)},
-          {"misalignment", mat(M)},
-          {"correction_matrix", mat(c.model.correction_matrix())},
-          {"sigma", {{"bias", vec(c.sigma.segment<3>(0))}, {"scale_factor", vec(c.sigma.segment<3>(3))},
+          {"scale_factor", json_vec(c.model.scale_factor)},
+          {"misalignment", json_mat(M)},
+          {"correction_matrix", json_mat(c.model.correction_matrix())},
+          {"sigma", {{"bias", json_vec(c.sigma.segment<3>(0))}, {"scale_factor", json_vec(c.sigma.segment<3>(3))},
                      {"misalignment", {{"yx", c.sigma[6]}, {"zx", c.sigma[7]}, {"zy", c.sigma[8]}}}}},
           {"covariance", {{"order", order}, {"matrix", cov}}},
           {"residual_rms_mps2", c.residual_rms_mps2},
@@ -150,7 +143,7 @@ int run(const CalibrateArgs& a, std::ostream& out) {
   }
   if (!s.calibration.status.usable()) throw InsufficientDataError(s.calibration.status.message);
   nlohmann::json j = calibration_json(s, o, counts);
-  if (fixture) j["fixture_rotation_rad"] = vec(*fixture);
+  if (fixture) j["fixture_rotation_rad"] = json_vec(*fixture);
   std::vector<std::filesystem::path> inputs = {a.input.log};
   if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
   nlohmann::json options = input_options_json(a.input, a.site);

@@ -13,12 +13,6 @@ namespace inswb::app {
 namespace {
 using nlohmann::json;
 
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json mat(const Eigen::Matrix3d& m) {
-  json rows = json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
-  return rows;
-}
 json euler_deg(const Eigen::Matrix3d& C) {
   const EulerZyx e = euler_from_C_b_n(C);
   return {{"roll_deg", units::rad_to_deg(e.roll_rad)}, {"pitch_deg", units::rad_to_deg(e.pitch_rad)},
@@ -26,8 +20,8 @@ json euler_deg(const Eigen::Matrix3d& C) {
 }
 
 json triad_model(const TriadModel& m) {
-  return {{"bias", vec(m.bias)}, {"scale_factor", vec(m.scale_factor)}, {"misalignment_rad", mat(m.misalignment)},
-          {"sensitivity_counts_per_si", m.sensitivity}, {"correction_matrix", mat(m.correction_matrix())}};
+  return {{"bias", json_vec(m.bias)}, {"scale_factor", json_vec(m.scale_factor)}, {"misalignment_rad", json_mat(m.misalignment)},
+          {"sensitivity_counts_per_si", m.sensitivity}, {"correction_matrix", json_mat(m.correction_matrix())}};
 }
 
 json triad_noise(const TriadNoise& n, bool gyro) {
@@ -49,6 +43,14 @@ const char* kind_name(MotionSegment::Kind k) {
 }  // namespace
 
 const char* version() { return INSWB_VERSION; }
+
+json json_vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json json_mat(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(json::array({m(i, 0), m(i, 1), m(i, 2)}));
+  return rows;
+}
 
 std::string sha256_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -116,11 +118,11 @@ json truth_json(const Scenario& s, const Simulation& sim) {
   json segments = json::array();
   for (const auto& seg : sim.truth.segments) {
     json j = {{"kind", kind_name(seg.kind)}, {"t_begin_s", seg.t_begin_s}, {"t_end_s", seg.t_end_s},
-              {"C_b_n_begin", mat(seg.C_b_n_begin)}, {"C_b_n_end", mat(seg.C_b_n_end)}, {"attitude_begin", euler_deg(seg.C_b_n_begin)},
-              {"angle_rad", seg.angle_rad}, {"axis_n", vec(seg.axis_n)}};
+              {"C_b_n_begin", json_mat(seg.C_b_n_begin)}, {"C_b_n_end", json_mat(seg.C_b_n_end)}, {"attitude_begin", euler_deg(seg.C_b_n_begin)},
+              {"angle_rad", seg.angle_rad}, {"axis_n", json_vec(seg.axis_n)}};
     if (seg.kind == MotionSegment::Kind::kHold) {  // what an error-free IMU senses there
-      j["f_ib_b_true"] = vec(static_f_ib_b(seg.C_b_n_begin, ref));
-      j["omega_ib_b_true"] = vec(static_omega_ib_b(seg.C_b_n_begin, ref));
+      j["f_ib_b_true"] = json_vec(static_f_ib_b(seg.C_b_n_begin, ref));
+      j["omega_ib_b_true"] = json_vec(static_omega_ib_b(seg.C_b_n_begin, ref));
     }
     segments.push_back(j);
   }
@@ -132,17 +134,17 @@ json truth_json(const Scenario& s, const Simulation& sim) {
           {"rate_hz", c.rate_hz},
           {"t0_s", static_cast<double>(c.t0_ns) * 1e-9},
           {"n_samples", sim.truth.n_samples},
-          {"initial_attitude", {{"C_b_n", mat(c.motion.C_b_n0)}, {"euler", euler_deg(c.motion.C_b_n0)}}},
+          {"initial_attitude", {{"C_b_n", json_mat(c.motion.C_b_n0)}, {"euler", euler_deg(c.motion.C_b_n0)}}},
           {"duration_s", static_cast<double>(sim.truth.n_samples) / c.rate_hz},
           {"site", {{"lat_deg", units::rad_to_deg(c.site.lat_rad)}, {"lon_deg", units::rad_to_deg(c.site.lon_rad)}, {"h_m", c.site.h_m}}},
-          {"reference", {{"g_n_mps2", vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", vec(ref.omega_ie_n)}}},
+          {"reference", {{"g_n_mps2", json_vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", json_vec(ref.omega_ie_n)}}},
           {"output", {{"file", s.output.file}, {"format", format_name(s.output.format)}, {"gyro", signal_name(c.gyro_output)},
                       {"accel", signal_name(c.accel_output)}}},
           {"errors", {{"model", "u = N (I + S)(I + M) x + b + w; x = K (u - b), K = correction_matrix"},
                       {"gyro", triad_model(c.errors.gyro)}, {"accel", triad_model(c.errors.accel)}}},
           {"noise", {{"gyro", triad_noise(c.gyro_noise, true)}, {"accel", triad_noise(c.accel_noise, false)}}},
           {"vibration", {{"fundamental_hz", c.vibration.fundamental_hz}, {"harmonics", c.vibration.harmonics},
-                         {"gyro_amplitude_rad_s", vec(c.vibration.gyro_amplitude)}, {"accel_amplitude_mps2", vec(c.vibration.accel_amplitude)}}},
+                         {"gyro_amplitude_rad_s", json_vec(c.vibration.gyro_amplitude)}, {"accel_amplitude_mps2", json_vec(c.vibration.accel_amplitude)}}},
           {"outliers", {{"probability", c.outliers.probability}, {"gyro_amplitude_rad_s", c.outliers.gyro_amplitude},
                         {"accel_amplitude_mps2", c.outliers.accel_amplitude}, {"per_channel", outliers_per_channel},
                         {"samples", sim.truth.outlier_samples}}},

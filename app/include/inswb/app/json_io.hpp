@@ -13,6 +13,9 @@
 namespace inswb::app {
 
 const char* version();
+/// [x, y, z] and [[row], [row], [row]]: how every result file writes vectors and matrices.
+nlohmann::json json_vec(const Eigen::Vector3d& v);
+nlohmann::json json_mat(const Eigen::Matrix3d& m);
 /// Lower-case hex SHA-256 of a file's bytes; InputError when it cannot be read.
 std::string sha256_file(const std::filesystem::path& path);
 /// {"inswb_version", "command", "inputs": [{"path", "sha256"}], "options": ...}.
