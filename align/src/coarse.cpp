@@ -7,7 +7,7 @@
 
 namespace inswb::align {
 
-CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b) {
+CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b, const Eigen::Vector3d& down_n) {
   const double f_norm = f_ib_b.norm();
   if (!(f_norm > 0.0)) throw std::invalid_argument("coarse_align: zero specific force");
   const Eigen::Vector3d d_b = -f_ib_b / f_norm;                 // down, resolved in b
@@ -17,9 +17,14 @@ CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d
   const Eigen::Vector3d e_b = east / e_norm;
   const Eigen::Vector3d n_b = e_b.cross(d_b);
   CoarseSolution s;
-  s.C_b_n.row(0) = n_b.transpose();
-  s.C_b_n.row(1) = e_b.transpose();
-  s.C_b_n.row(2) = d_b.transpose();
+  Eigen::Matrix3d T_b;  // the triad resolved in b, as rows
+  T_b.row(0) = n_b.transpose();
+  T_b.row(1) = e_b.transpose();
+  T_b.row(2) = d_b.transpose();
+  const Eigen::Vector3d d_n = down_n.normalized(), e_n = d_n.cross(Eigen::Vector3d::UnitX()).normalized();
+  Eigen::Matrix3d T_n;  // the same triad resolved in n, as columns
+  T_n << e_n.cross(d_n), e_n, d_n;
+  s.C_b_n = T_n * T_b;
   s.euler_nb = euler_from_C_b_n(s.C_b_n);
   s.heading_leverage = omega_ib_b.norm() > 0.0 ? e_norm / omega_ib_b.norm() : 0.0;
   return s;
@@ -66,7 +71,7 @@ CoarseRun run_coarse(const ImuLog& in, const CoarseOptions& o) {
     CoarseSample cs;
     cs.t_s = t;
     const double n = static_cast<double>(k + 1);
-    run.solution = coarse_align(f_sum / n, w_sum / n);  // cumulative means since the start
+    run.solution = coarse_align(f_sum / n, w_sum / n, o.down_n);  // cumulative means since the start
     cs.euler_nb = run.solution.euler_nb;
     run.history.push_back(cs);
     if (run.history.size() >= window) run.history.back().yaw_window_std_rad = wrapped_std(run.history, run.history.size() - window);

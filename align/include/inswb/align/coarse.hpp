@@ -26,8 +26,12 @@ struct CoarseSolution {
 };
 
 /// Coarse alignment from mean specific force [m/s²] and mean angular rate [rad/s], body frame.
+/// `down_n` is the plumb line in n: normal gravity above the ellipsoid leans north–south off the
+/// ellipsoid normal (1e-8 rad at 50 m, 60°), and that lean is the levelling's reference
+/// (it has no east component; n_n = e_n × down_n, e_n = east).
 /// Throws std::invalid_argument when f is zero or f and ω are parallel.
-CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b);
+CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b,
+                            const Eigen::Vector3d& down_n = Eigen::Vector3d::UnitZ());
 
 /// The running coarse estimate (DESIGN "alignment.json"): the solution from the cumulative means
 /// since the start of the log, evaluated at `output_rate_hz`; the paper's automatic stop ends the
@@ -38,6 +42,7 @@ struct CoarseOptions {
   double window_s = 10.0;
   double threshold_rad = 0.0017453292519943296;  // 0.1°
   double fixed_duration_s = 0.0;                 // > 0: stop there, no rule
+  Eigen::Vector3d down_n = Eigen::Vector3d::UnitZ();  // g_n / |g_n| of the site
 };
 
 struct CoarseSample {

@@ -1,0 +1,107 @@
+#pragma once
+// Fine alignment: a 21-state error-state EKF on a static base (paper §2.4, eqs. 5–8;
+// docs/alignment.md "Fine alignment"). States, in the paper's order:
+//   x = [δr (3, NED m), δv (3, NED m/s), φ (3, rad), δb_g (3), δb_a (3), δs_g (3), δs_a (3)]
+// with the attitude error defined by Ĉ_b_n = (I − [φ×]) C_b_n and sensor errors
+// δω = ω̂ − ω = δb_g + diag(ω) δs_g, δf = f̂ − f = δb_a + diag(f) δs_a (Groves 2013 §14.2 for the
+// psi-angle model):
+//   δṙ = δv,  δv̇ = (Ĉ f) × φ + Ĉ δf − 2 ω_ie × δv,  φ̇ = −ω_ie × φ − Ĉ δω,
+//   biases a random constant (the residual turn-on bias) driven by the bias-instability
+//   Gauss–Markov noise, scale factors constant.
+// Updates: ZUPT z = v̂ (eqs. 5–6) and the east-channel Earth-rotation update z = (Ĉ ω̄)_E (eqs. 7–8,
+// in rad/s, not degrees per sample), with H_φ = (ω_D, 0, −ω_N) and H_bg = Ĉ row E. The ECERU rate
+// is the block mean of the very gyro samples that propagated φ over the block, so its noise is
+// correlated with the process noise; the update uses the correlated-noise gain (Simon 2006, §7.1).
+#include <Eigen/Core>
+#include <vector>
+
+#include <inswb/align/coarse.hpp>
+#include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/site.hpp>
+
+namespace inswb::align {
+
+inline constexpr int kFineStates = 21;
+using FineVector = Eigen::Matrix<double, kFineStates, 1>;
+using FineMatrix = Eigen::Matrix<double, kFineStates, kFineStates>;
+
+/// Stochastic model of one triad, SI, after calibration (1σ).
+struct TriadErrorModel {
+  double white = 0.0;               // ARW [rad/s/√Hz] or VRW [m/s²/√Hz]
+  double bias_sigma = 0.0;          // residual turn-on bias, the prior [rad/s, m/s²]
+  /// Bias instability B as a Gauss–Markov process of σ = B and correlation time τ: its driving
+  /// noise 2B²/τ enters, its decay does not, because the same state carries the constant turn-on
+  /// bias; a decaying bias would let the filter believe the unobservable east gyro bias forgets
+  /// itself and report a heading below the ε_E/(Ω cos L) floor (docs/alignment.md).
+  double bias_instability = 0.0;
+  double bias_tau_s = 1000.0;
+  double scale_sigma = 1e-3;        // residual scale factor (1000 ppm when nothing better is known)
+};
+
+struct FineModel {
+  TriadErrorModel gyro;
+  TriadErrorModel accel;
+};
+
+struct FineOptions {
+  double update_rate_hz = 10.0;  // covariance propagation, updates and history (mechanization: every sample)
+  double zupt_sigma_mps = 1e-3;  // velocity of the "static" base: sway, settling
+  bool zupt = true;
+  bool eceru = true;
+  /// Extra rate noise on the ECERU beyond the gyro's white noise (sway seen by the gyros) [rad/s/√Hz].
+  double eceru_extra_white = 0.0;
+};
+
+/// Where the fine stage starts: the coarse attitude and what the coarse stage averaged.
+struct FineStart {
+  Eigen::Matrix3d C_b_n = Eigen::Matrix3d::Identity();
+  double coarse_duration_s = 0.0;              // averaging time T of the coarse solution
+  Eigen::Vector3d mean_f_ib_b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_omega_ib_b = Eigen::Vector3d::Zero();
+  double noise_inflation = 1.0;                // ≥ 1 on a disturbed base
+};
+
+struct FineSample {
+  double t_s = 0.0;  // from the first sample of the log passed in
+  EulerZyx euler_nb;
+  Eigen::Vector3d euler_sigma_rad = Eigen::Vector3d::Zero();
+};
+
+/// Prior and posterior 1σ of a combination of states the static base cannot observe.
+struct StateObservability {
+  const char* name = "";
+  double prior_sigma = 0.0;
+  double posterior_sigma = 0.0;
+};
+
+struct FineResult {
+  Eigen::Matrix3d C_b_n = Eigen::Matrix3d::Identity();
+  EulerZyx euler_nb;
+  Eigen::Vector3d euler_sigma_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), gyro_bias_sigma = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero(), accel_bias_sigma = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero(), accel_scale = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_n = Eigen::Vector3d::Zero();
+  FineMatrix P0 = FineMatrix::Zero(), P = FineMatrix::Zero();
+  std::vector<FineSample> history;
+  std::vector<StateObservability> unobservable;  // east gyro bias, north and east accel bias (n frame)
+  double duration_s = 0.0;
+  std::size_t updates = 0;
+};
+
+/// The initial covariance the coarse stage leaves (docs/alignment.md): the attitude error is
+/// a function of the very sensor errors the filter estimates, φ_E = −δf_N/g, φ_N = δf_E/g,
+/// φ_D = δω_E/(Ω cos L) − tan L δf_E/g (δf, δω resolved in n), plus the white-noise averages over T.
+/// Leaving out that correlation would let the ECERU "observe" the east gyro bias and report an
+/// overconfident heading.
+FineMatrix initial_covariance(const FineStart& start, const FineModel& model, const SiteReference& ref, double lat_rad);
+
+/// Runs the filter over log samples [first, end) (rates; both triads), calibration already applied.
+/// Throws std::invalid_argument for a log without both triads, counts, or less than one update interval.
+FineResult run_fine(const ImuLog& log, std::size_t first, const Geodetic& site, const FineStart& start,
+                    const FineModel& model, const FineOptions& options = {});
+
+/// The 1σ of (roll, pitch, yaw) from the covariance of φ at the attitude C_b_n.
+Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d& P_phi);
+
+}  // namespace inswb::align

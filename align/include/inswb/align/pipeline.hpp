@@ -1,0 +1,59 @@
+#pragma once
+// The static alignment of the paper end to end (§2.3–2.4; docs/alignment.md): 3σ outliers, sinc
+// low-pass, disturbance check, coarse alignment (analytic with the automatic stop, or inertial-frame
+// on a disturbed base), then the 21-state EKF from the coarse stop to the end of the log.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <inswb/align/coarse.hpp>
+#include <inswb/align/disturbance.hpp>
+#include <inswb/align/fine.hpp>
+#include <inswb/align/inertial_coarse.hpp>
+#include <inswb/align/preprocess.hpp>
+
+namespace inswb::align {
+
+enum class CoarseMethod { kAuto, kAnalytic, kInertial };
+
+struct AlignmentOptions {
+  bool remove_outliers = true;
+  OutlierOptions outliers;
+  double cutoff_hz = 5.0;        // 0: no low-pass
+  std::size_t taps = 601;
+  Window window = Window::kBlackman;
+  CoarseMethod method = CoarseMethod::kAuto;
+  CoarseOptions coarse;
+  double inertial_duration_s = 60.0;  // i0 averaging when the coarse stage has no fixed duration
+  double disturbance_factor = 5.0;
+  FineOptions fine;
+  double fine_duration_s = 0.0;       // > 0: stop the EKF this long after the coarse stop
+  std::size_t trace_points = 20000;   // rows of the preprocessing trace (decimated for plotting)
+};
+
+/// The signals of the paper's Figs. 6–9, decimated: every `step`-th sample.
+struct PreprocessTrace {
+  std::vector<double> t_s;
+  std::array<std::vector<double>, kChannelCount> raw, cleaned, lowpassed;
+};
+
+struct AlignmentResult {
+  OutlierResult outliers;
+  PreprocessTrace trace;
+  std::optional<DisturbanceReport> disturbance;  // judged when the model has noise densities
+  CoarseMethod method = CoarseMethod::kAnalytic;
+  CoarseRun coarse;                               // always run: its history is the paper's Fig. 11
+  std::optional<InertialCoarseSolution> inertial;
+  CoarseSolution coarse_used;                     // what the fine stage started from
+  double coarse_end_s = 0.0;                      // time of the last sample the coarse stage used
+  FineResult fine;
+};
+
+const char* method_name(CoarseMethod m);
+
+/// `log`: rates, both triads, calibration applied. Throws std::invalid_argument when the log is too
+/// short for the coarse stage plus one fine update, or the coarse stage leaves nothing to the EKF.
+AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& model, const AlignmentOptions& options = {});
+
+}  // namespace inswb::align

@@ -1,0 +1,237 @@
+#include <inswb/align/fine.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace inswb::align {
+namespace {
+
+constexpr int kR = 0, kV = 3, kPhi = 6, kBg = 9, kBa = 12, kSg = 15, kSa = 18;
+
+Eigen::Matrix3d exp_so3(const Eigen::Vector3d& phi) {
+  const double a = phi.norm();
+  if (a == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
+}
+
+// Continuous-time error dynamics (fine.hpp) at the block means of corrected f and ω.
+FineMatrix dynamics(const Eigen::Matrix3d& C, const Eigen::Vector3d& f_b, const Eigen::Vector3d& w_b,
+                    const Eigen::Vector3d& w_ie_n) {
+  FineMatrix F = FineMatrix::Zero();
+  F.block<3, 3>(kR, kV).setIdentity();
+  F.block<3, 3>(kV, kV) = -2.0 * skew(w_ie_n);
+  F.block<3, 3>(kV, kPhi) = skew(C * f_b);
+  F.block<3, 3>(kV, kBa) = C;
+  F.block<3, 3>(kV, kSa) = C * f_b.asDiagonal();
+  F.block<3, 3>(kPhi, kPhi) = -skew(w_ie_n);
+  F.block<3, 3>(kPhi, kBg) = -C;
+  F.block<3, 3>(kPhi, kSg) = -C * w_b.asDiagonal();
+  return F;
+}
+
+// Continuous process-noise spectral density: white f into δv, white ω into φ, the bias-instability
+// Gauss–Markov driving noise into the biases.
+FineVector process_psd(const FineModel& m) {
+  FineVector q = FineVector::Zero();
+  q.segment<3>(kV).setConstant(m.accel.white * m.accel.white);
+  q.segment<3>(kPhi).setConstant(m.gyro.white * m.gyro.white);
+  q.segment<3>(kBg).setConstant(2.0 * m.gyro.bias_instability * m.gyro.bias_instability / m.gyro.bias_tau_s);
+  q.segment<3>(kBa).setConstant(2.0 * m.accel.bias_instability * m.accel.bias_instability / m.accel.bias_tau_s);
+  return q;
+}
+
+struct Filter {
+  Eigen::Matrix3d C;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero(), ba = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sg = Eigen::Vector3d::Zero(), sa = Eigen::Vector3d::Zero();
+  FineMatrix P;
+
+  // Closed loop: the estimated errors go into the navigation solution and the states return to 0.
+  void reset(const FineVector& x) {
+    r -= x.segment<3>(kR);
+    v -= x.segment<3>(kV);
+    C = exp_so3(x.segment<3>(kPhi)) * C;  // C = (I + [φ×]) Ĉ
+    bg += x.segment<3>(kBg);
+    ba += x.segment<3>(kBa);
+    sg += x.segment<3>(kSg);
+    sa += x.segment<3>(kSa);
+  }
+};
+
+// Correlated process/measurement noise update (Simon 2006, §7.1): M = E[w_{k−1} v_kᵀ].
+template <int Rows>
+FineVector correlated_update(FineMatrix& P, const Eigen::Matrix<double, Rows, kFineStates>& H,
+                             const Eigen::Matrix<double, Rows, 1>& z, const Eigen::Matrix<double, Rows, Rows>& R,
+                             const Eigen::Matrix<double, kFineStates, Rows>& M) {
+  const Eigen::Matrix<double, kFineStates, Rows> PHt = P * H.transpose() + M;
+  const Eigen::Matrix<double, Rows, Rows> HM = H * M;
+  const Eigen::Matrix<double, Rows, Rows> S = H * P * H.transpose() + HM + HM.transpose() + R;
+  const Eigen::LDLT<Eigen::Matrix<double, Rows, Rows>> ldlt(S);
+  const Eigen::Matrix<double, kFineStates, Rows> K = ldlt.solve(PHt.transpose()).transpose();
+  P -= K * S * K.transpose();
+  P = 0.5 * (P + P.transpose());
+  return K * z;
+}
+
+}  // namespace
+
+Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d& P_phi) {
+  // Jacobian of the Euler angles of (I + [φ×]) Ĉ with respect to φ, by central differences.
+  constexpr double h = 1e-6;
+  Eigen::Matrix3d J;
+  for (int i = 0; i < 3; ++i) {
+    const EulerZyx p = euler_from_C_b_n(exp_so3(h * Eigen::Vector3d::Unit(i)) * C_b_n);
+    const EulerZyx m = euler_from_C_b_n(exp_so3(-h * Eigen::Vector3d::Unit(i)) * C_b_n);
+    J.col(i) << wrap_pi(p.roll_rad - m.roll_rad), wrap_pi(p.pitch_rad - m.pitch_rad), wrap_pi(p.yaw_rad - m.yaw_rad);
+    J.col(i) /= 2.0 * h;
+  }
+  return (J * P_phi * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const SiteReference& ref, double lat_rad) {
+  const double g = ref.g_mps2, W_cos = earth_rate_rad_s() * std::cos(lat_rad), tan_L = std::tan(lat_rad);
+  const Eigen::Matrix3d& C = s.C_b_n;
+  FineMatrix P = FineMatrix::Zero();
+  P.block<3, 3>(kR, kR) = Eigen::Matrix3d::Identity() * 1e-6;  // the start defines the origin
+  P.block<3, 3>(kV, kV) = Eigen::Matrix3d::Identity() * 1e-6;
+  P.block<3, 3>(kBg, kBg) = Eigen::Matrix3d::Identity() * m.gyro.bias_sigma * m.gyro.bias_sigma;
+  P.block<3, 3>(kBa, kBa) = Eigen::Matrix3d::Identity() * m.accel.bias_sigma * m.accel.bias_sigma;
+  P.block<3, 3>(kSg, kSg) = Eigen::Matrix3d::Identity() * m.gyro.scale_sigma * m.gyro.scale_sigma;
+  P.block<3, 3>(kSa, kSa) = Eigen::Matrix3d::Identity() * m.accel.scale_sigma * m.accel.scale_sigma;
+  // φ = A_f δf_n + A_w δω_n (notes/alignment-limits.md, derived for our φ in docs/alignment.md).
+  Eigen::Matrix3d A_f = Eigen::Matrix3d::Zero(), A_w = Eigen::Matrix3d::Zero();
+  A_f(1, 0) = -1.0 / g;      // φ_E = −δf_N / g
+  A_f(0, 1) = 1.0 / g;       // φ_N = δf_E / g
+  A_f(2, 1) = -tan_L / g;    // φ_D gets −tan L δf_E / g through the levelling
+  A_w(2, 1) = 1.0 / W_cos;   // φ_D = δω_E / (Ω cos L)
+  // δf_n = C (δb_a + diag(f) δs_a), δω_n = C (δb_g + diag(ω) δs_g): the Jacobian on all 21 states.
+  Eigen::Matrix<double, 3, kFineStates> J = Eigen::Matrix<double, 3, kFineStates>::Zero();
+  J.block<3, 3>(0, kBa) = A_f * C;
+  J.block<3, 3>(0, kSa) = A_f * C * s.mean_f_ib_b.asDiagonal();
+  J.block<3, 3>(0, kBg) = A_w * C;
+  J.block<3, 3>(0, kSg) = A_w * C * s.mean_omega_ib_b.asDiagonal();
+  P.block<3, kFineStates>(kPhi, 0) = J * P;
+  P.block<kFineStates, 3>(0, kPhi) = P.block<3, kFineStates>(kPhi, 0).transpose();
+  P.block<3, 3>(kPhi, kPhi) = J * P * J.transpose();
+  // The white noise averaged over the coarse window T.
+  const double T = std::max(s.coarse_duration_s, 1e-3), k2 = s.noise_inflation * s.noise_inflation;
+  const Eigen::Matrix3d N_f = Eigen::Matrix3d::Identity() * k2 * m.accel.white * m.accel.white / T;
+  const Eigen::Matrix3d N_w = Eigen::Matrix3d::Identity() * k2 * m.gyro.white * m.gyro.white / T;
+  P.block<3, 3>(kPhi, kPhi) += A_f * N_f * A_f.transpose() + A_w * N_w * A_w.transpose();
+  return P;
+}
+
+FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, const FineStart& start,
+                    const FineModel& model, const FineOptions& o) {
+  if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("run_fine: needs both triads");
+  if (in.gyro_signal == Signal::kCounts || in.accel_signal == Signal::kCounts)
+    throw std::invalid_argument("run_fine: calibrate raw counts first");
+  if (in.gyro_signal != Signal::kRate || in.accel_signal != Signal::kRate)
+    throw std::invalid_argument("run_fine: pass rates (to_rates)");
+  if (first + 2 > in.size()) throw std::invalid_argument("run_fine: no samples after the coarse stage");
+  const SiteReference ref = site_reference(site);
+  const Eigen::Vector3d& w_ie = ref.omega_ie_n;
+  const double block_s = 1.0 / o.update_rate_hz, dt_nominal = median_dt_s(in);
+  const double t_first = static_cast<double>(in.t_ns.front()) * 1e-9;
+
+  Filter flt;
+  flt.C = start.C_b_n;
+  flt.P = initial_covariance(start, model, ref, site.lat_rad);
+  FineResult res;
+  res.P0 = flt.P;
+  const FineVector q = process_psd(model);
+  const double eceru_q = model.gyro.white * model.gyro.white;
+  const double eceru_r_psd = eceru_q + o.eceru_extra_white * o.eceru_extra_white;
+
+  Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), w_sum = Eigen::Vector3d::Zero();
+  double block_t = 0.0;
+  std::size_t block_n = 0;
+  for (std::size_t k = first; k < in.size(); ++k) {
+    const double dt = k == 0 ? dt_nominal : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
+    const ImuSample s = in.sample(k);
+    const Eigen::Vector3d w = (s.gyro - flt.bg).cwiseQuotient(Eigen::Vector3d::Ones() + flt.sg);
+    const Eigen::Vector3d f = (s.accel - flt.ba).cwiseQuotient(Eigen::Vector3d::Ones() + flt.sa);
+    // NED strapdown at rest (Groves 2013 §5.4, ω_en = 0 for a static base).
+    flt.C = exp_so3(-w_ie * dt) * flt.C * exp_so3(w * dt);
+    flt.v += (flt.C * f + ref.g_n - 2.0 * w_ie.cross(flt.v)) * dt;
+    flt.r += flt.v * dt;
+    f_sum += f;
+    w_sum += w;
+    block_t += dt;
+    ++block_n;
+    if (block_t + 1e-9 < block_s && k + 1 < in.size()) continue;
+
+    const Eigen::Vector3d f_mean = f_sum / static_cast<double>(block_n), w_mean = w_sum / static_cast<double>(block_n);
+    const FineMatrix F = dynamics(flt.C, f_mean, w_mean, w_ie) * block_t;
+    const FineMatrix Phi = FineMatrix::Identity() + F + 0.5 * F * F;
+    const FineMatrix Qc = q.asDiagonal();
+    const FineMatrix Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
+    flt.P = Phi * flt.P * Phi.transpose() + Qd;
+
+    Eigen::Matrix<double, 4, kFineStates> H = Eigen::Matrix<double, 4, kFineStates>::Zero();
+    Eigen::Matrix<double, 4, 1> z = Eigen::Matrix<double, 4, 1>::Zero();
+    Eigen::Matrix<double, 4, 4> R = Eigen::Matrix<double, 4, 4>::Identity();
+    Eigen::Matrix<double, kFineStates, 4> M = Eigen::Matrix<double, kFineStates, 4>::Zero();
+    if (o.zupt) {  // eqs. 5–6
+      H.block<3, 3>(0, kV).setIdentity();
+      z.head<3>() = flt.v;
+      R.block<3, 3>(0, 0) *= o.zupt_sigma_mps * o.zupt_sigma_mps;
+    } else {
+      R.block<3, 3>(0, 0) *= 1e12;  // no information
+    }
+    if (o.eceru) {  // eqs. 7–8: the true east rate of a static base is 0
+      H(3, kPhi + 0) = w_ie.z();
+      H(3, kPhi + 2) = -w_ie.x();
+      H.block<1, 3>(3, kBg) = flt.C.row(1);
+      H.block<1, 3>(3, kSg) = flt.C.row(1).cwiseProduct(w_mean.transpose());
+      z(3) = flt.C.row(1).dot(w_mean);
+      R(3, 3) = eceru_r_psd / block_t;
+      M(kPhi + 1, 3) = -eceru_q;  // w_φ = −Ĉ ∫n dt and v = Ĉ_E n̄ share the white rate noise
+    } else {
+      R(3, 3) = 1e12;
+    }
+    flt.reset(correlated_update<4>(flt.P, H, z, R, M));
+    ++res.updates;
+
+    FineSample hs;
+    hs.t_s = static_cast<double>(in.t_ns[k]) * 1e-9 - t_first;
+    hs.euler_nb = euler_from_C_b_n(flt.C);
+    hs.euler_sigma_rad = euler_sigma(flt.C, flt.P.block<3, 3>(kPhi, kPhi));
+    res.history.push_back(hs);
+    f_sum.setZero();
+    w_sum.setZero();
+    block_t = 0.0;
+    block_n = 0;
+    // Keep Ĉ orthonormal against rounding.
+    flt.C = Eigen::Quaterniond(flt.C).normalized().toRotationMatrix();
+  }
+  if (res.history.empty()) throw std::invalid_argument("run_fine: shorter than one update interval");
+
+  res.C_b_n = flt.C;
+  res.euler_nb = res.history.back().euler_nb;
+  res.euler_sigma_rad = res.history.back().euler_sigma_rad;
+  res.gyro_bias = flt.bg;
+  res.accel_bias = flt.ba;
+  res.gyro_scale = flt.sg;
+  res.accel_scale = flt.sa;
+  res.gyro_bias_sigma = flt.P.block<3, 3>(kBg, kBg).diagonal().cwiseSqrt();
+  res.accel_bias_sigma = flt.P.block<3, 3>(kBa, kBa).diagonal().cwiseSqrt();
+  res.velocity_n = flt.v;
+  res.P = flt.P;
+  res.duration_s = static_cast<double>(in.t_ns.back() - in.t_ns[first]) * 1e-9;
+  const auto combo = [&](const char* name, int block, int row) {
+    FineVector h = FineVector::Zero();
+    h.segment<3>(block) = flt.C.row(row).transpose();
+    res.unobservable.push_back({name, std::sqrt(h.dot(res.P0 * h)), std::sqrt(h.dot(res.P * h))});
+  };
+  combo("gyro_bias_east", kBg, 1);
+  combo("accel_bias_north", kBa, 0);
+  combo("accel_bias_east", kBa, 1);
+  return res;
+}
+
+}  // namespace inswb::align

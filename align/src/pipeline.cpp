@@ -1,0 +1,113 @@
+#include <inswb/align/pipeline.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace inswb::align {
+namespace {
+
+void trace_into(const ImuLog& log, std::size_t step, std::array<std::vector<double>, kChannelCount>& out) {
+  for (int c = 0; c < kChannelCount; ++c)
+    for (std::size_t k = 0; k < log.size(); k += step) out[c].push_back(log.channel[c][k]);
+}
+
+void lowpass(ImuLog& log, const AlignmentOptions& o) {
+  const double rate = 1.0 / median_dt_s(log);
+  std::size_t taps = std::min(o.taps, log.size() % 2 == 1 ? log.size() : log.size() - 1);
+  if (taps % 2 == 0) --taps;
+  const std::vector<double> h = sinc_lowpass(o.cutoff_hz, rate, taps, o.window);
+  for (auto& y : log.channel) filter_zero_phase(y, h);
+}
+
+std::size_t first_after(const ImuLog& log, double t_rel_s) {
+  const auto t_end = log.t_ns.front() + static_cast<std::int64_t>(std::llround(t_rel_s * 1e9));
+  return static_cast<std::size_t>(std::upper_bound(log.t_ns.begin(), log.t_ns.end(), t_end) - log.t_ns.begin());
+}
+
+void truncate(ImuLog& log, std::size_t n) {
+  log.t_ns.resize(n);
+  for (auto& y : log.channel) y.resize(n);
+}
+
+}  // namespace
+
+const char* method_name(CoarseMethod m) {
+  switch (m) {
+    case CoarseMethod::kAuto: return "auto";
+    case CoarseMethod::kAnalytic: return "analytic";
+    case CoarseMethod::kInertial: return "inertial";
+  }
+  return "?";
+}
+
+AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& model, const AlignmentOptions& o) {
+  if (!log.has_gyro() || !log.has_accel()) throw std::invalid_argument("alignment needs both triads");
+  if (log.size() < 3) throw std::invalid_argument("alignment needs more than two samples");
+  log = to_rates(log);
+  AlignmentResult r;
+  const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
+  for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
+  trace_into(log, step, r.trace.raw);
+  if (o.remove_outliers) r.outliers = remove_outliers(log, o.outliers);  // paper §2.3
+  trace_into(log, step, r.trace.cleaned);
+  if (o.cutoff_hz > 0.0) lowpass(log, o);
+  trace_into(log, step, r.trace.lowpassed);
+
+  const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
+  DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
+  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && duration >= 10.0) r.disturbance = detect_disturbance(log, dopt);
+  const bool disturbed = r.disturbance && r.disturbance->disturbed;
+  r.method = o.method == CoarseMethod::kAuto ? (disturbed ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
+
+  CoarseOptions co = o.coarse;
+  co.down_n = site_reference(site).g_n.normalized();
+  r.coarse = run_coarse(log, co);
+  if (o.coarse.fixed_duration_s > 0.0 && r.coarse.stop_time_s + 2.0 / o.coarse.output_rate_hz < o.coarse.fixed_duration_s)
+    throw std::invalid_argument("the log is shorter than the fixed coarse duration");
+  if (r.method == CoarseMethod::kAnalytic) {
+    r.coarse_used = r.coarse.solution;
+    r.coarse_end_s = r.coarse.stop_time_s;
+    if (!r.coarse.stopped_by_rule && o.coarse.fixed_duration_s <= 0.0) {
+      // The rule never fired: the coarse stage hands over at half the log, so that the EKF has
+      // the other half (the result says stopped_by_rule: false).
+      const auto it = std::lower_bound(r.coarse.history.begin(), r.coarse.history.end(), 0.5 * duration,
+                                       [](const CoarseSample& s, double t) { return s.t_s < t; });
+      const CoarseSample& at = it == r.coarse.history.end() ? r.coarse.history.back() : *it;
+      r.coarse_used.C_b_n = C_b_n_from_euler(at.euler_nb);
+      r.coarse_used.euler_nb = at.euler_nb;
+      r.coarse_end_s = at.t_s;
+    }
+  } else {
+    r.coarse_end_s = std::min(o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s : o.inertial_duration_s, 0.5 * duration);
+    r.inertial = inertial_coarse_align(slice_relative(log, 0.0, r.coarse_end_s), site);
+    r.coarse_used.C_b_n = r.inertial->C_b_n;
+    r.coarse_used.euler_nb = r.inertial->euler_nb;
+  }
+
+  const std::size_t first = first_after(log, r.coarse_end_s);
+  if (duration - r.coarse_end_s < 10.0 / o.fine.update_rate_hz)
+    throw std::invalid_argument("less than ten filter updates are left after the coarse stage: record a longer log");
+  FineStart start;
+  start.C_b_n = r.coarse_used.C_b_n;
+  start.coarse_duration_s = r.coarse_end_s;
+  for (std::size_t k = 0; k < first; ++k) {
+    const ImuSample s = log.sample(k);
+    start.mean_f_ib_b += s.accel / static_cast<double>(first);
+    start.mean_omega_ib_b += s.gyro / static_cast<double>(first);
+  }
+  FineOptions fo = o.fine;
+  if (disturbed) {
+    // Sway is real motion, not sensor noise: it loosens the zero-velocity and east-rate
+    // measurements and the coarse prior, but does not correlate with the propagation noise.
+    const DisturbanceReport& d = *r.disturbance;
+    start.noise_inflation = std::max({1.0, d.gyro_ratio, d.accel_ratio});
+    fo.eceru_extra_white = std::max(fo.eceru_extra_white, d.gyro_ratio * model.gyro.white);
+    fo.zupt_sigma_mps = std::max(fo.zupt_sigma_mps, d.accel_ratio * model.accel.white);
+  }
+  if (o.fine_duration_s > 0.0) truncate(log, std::max(first + 2, first_after(log, r.coarse_end_s + o.fine_duration_s)));
+  r.fine = run_fine(log, first, site, start, model, fo);
+  return r;
+}
+
+}  // namespace inswb::align

@@ -1,0 +1,179 @@
+// Fine alignment (21-state EKF): exact on noise-free data, the textbook bias limits with the signs
+// of our conventions, unobservable states keeping their priors, and σ honest over Monte Carlo runs.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include <inswb/align/pipeline.hpp>
+#include <inswb/devices/det_math.hpp>
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+namespace inswb::align {
+namespace {
+
+using units::deg_to_rad;
+using units::rad_to_deg;
+
+const double kArw = units::deg_rth_to_rad_s_rthz(0.007);  // paper Table 1 (IMU500)
+const double kVrw = units::mps_rth_to_mps2_rthz(0.0288);
+const double kGyroBias = units::deg_h_to_rad_s(0.3);
+const double kAccelBias = units::ug_to_mps2(20.0);
+
+FineModel imu500_model() {
+  FineModel m;
+  m.gyro = {kArw, kGyroBias, kGyroBias, 1000.0, 1e-3};
+  m.accel = {kVrw, kAccelBias, kAccelBias, 1000.0, 1e-3};
+  return m;
+}
+
+Geodetic site_of(double lat_deg) { return {deg_to_rad(lat_deg), deg_to_rad(120.2), 50.0}; }
+
+SimulationConfig session(const EulerZyx& e, double lat_deg, double duration_s, double rate_hz) {
+  SimulationConfig c;
+  c.rate_hz = rate_hz;
+  c.duration_s = duration_s;
+  c.site = site_of(lat_deg);
+  c.motion.C_b_n0 = C_b_n_from_euler(e);
+  return c;
+}
+
+AlignmentOptions fast_options() {
+  AlignmentOptions o;
+  o.taps = 201;
+  return o;
+}
+
+double yaw_error(const FineResult& f, double yaw_true) { return wrap_pi(f.euler_nb.yaw_rad - yaw_true); }
+
+TEST(Fine, NoiseFreeKeepsTheTruthAtLargeTiltsYawNear180AndSouthernLatitudes) {
+  for (double lat : {-45.0, 23.0, 60.0}) {
+    for (const EulerZyx& e : {EulerZyx{deg_to_rad(30), deg_to_rad(-20), deg_to_rad(179.9)},
+                              EulerZyx{deg_to_rad(-40), deg_to_rad(35), deg_to_rad(-179.9)},
+                              EulerZyx{deg_to_rad(1), deg_to_rad(2), deg_to_rad(45)}}) {
+      const Simulation sim = simulate(session(e, lat, 60.0, 100.0));
+      const AlignmentResult r = align_static(sim.log, site_of(lat), imu500_model(), fast_options());
+      const Eigen::Matrix3d C_true = C_b_n_from_euler(e);
+      // Attitude to 1e-6° (issue 5). What remains is the 1e-8 rad by which normal gravity at 50 m
+      // leans off the ellipsoid normal: the coarse levelling takes f for the vertical.
+      EXPECT_LT(Eigen::AngleAxisd(r.fine.C_b_n * C_true.transpose()).angle(), deg_to_rad(1e-6)) << "lat " << lat << " yaw " << rad_to_deg(e.yaw_rad);
+      EXPECT_LT(r.fine.velocity_n.norm(), 1e-6);
+      EXPECT_GT(r.fine.updates, 400u);
+    }
+  }
+}
+
+TEST(Fine, EceruPullsAKnownHeadingErrorBackWithTheRightSign) {
+  // Noise-free, level, facing 30°, at 23° N; the filter starts 0.5° off in heading. Only the
+  // sign convention Ĉ = (I − [φ×]) C with H_φ = (ω_D, 0, −ω_N) brings it back.
+  const EulerZyx e{0.0, 0.0, deg_to_rad(30.0)};
+  const Simulation sim = simulate(session(e, 23.0, 300.0, 100.0));
+  const Geodetic site = site_of(23.0);
+  FineStart start;
+  start.C_b_n = C_b_n_from_euler({0.0, 0.0, deg_to_rad(30.5)});
+  start.coarse_duration_s = 1.0;  // a loose prior: the noise term dominates the initial heading σ
+  start.mean_f_ib_b = static_f_ib_b(C_b_n_from_euler(e), sim.truth.reference);
+  start.mean_omega_ib_b = static_omega_ib_b(C_b_n_from_euler(e), sim.truth.reference);
+  FineModel m = imu500_model();
+  m.gyro.bias_sigma = units::deg_h_to_rad_s(0.01);  // so that the heading is recoverable
+  const FineResult f = run_fine(to_rates(sim.log), 0, site, start, m);
+  EXPECT_NEAR(rad_to_deg(yaw_error(f, e.yaw_rad)), 0.0, 0.05);
+  // And the history shows a monotone approach from the 0.5° start.
+  EXPECT_GT(std::abs(rad_to_deg(wrap_pi(f.history.front().euler_nb.yaw_rad - e.yaw_rad))), 0.3);
+}
+
+TEST(Fine, EastGyroBiasMovesTheHeadingByMinusEpsilonOverOmegaCosLAndTheFilterKnowsItCannotSeeIt) {
+  // Level and facing north: body y is east. An east bias ε is indistinguishable from a heading
+  // error of −ε/(Ω cos L) (notes/alignment-limits.md); the EKF can neither remove it nor claim to.
+  const double lat = deg_to_rad(23.0);
+  SimulationConfig c = session({0.0, 0.0, 0.0}, 23.0, 300.0, 100.0);
+  c.errors.gyro.bias = Eigen::Vector3d(0.0, kGyroBias, 0.0);
+  const Simulation sim = simulate(c);
+  const AlignmentResult r = align_static(sim.log, site_of(23.0), imu500_model(), fast_options());
+  const double expected = -std::atan(kGyroBias / (earth_rate_rad_s() * std::cos(lat)));  // −1.2415°
+  EXPECT_NEAR(yaw_error(r.fine, 0.0), expected, 0.01 * std::abs(expected));
+  EXPECT_NEAR(rad_to_deg(expected), -1.2415, 5e-4);
+  // Reported heading σ ≥ the bias floor σ_ε/(Ω cos L) = 1.2415° for the 0.3 °/h prior.
+  EXPECT_GT(r.fine.euler_sigma_rad.z(), 0.98 * std::abs(expected));
+  EXPECT_LT(r.fine.euler_sigma_rad.z(), 1.1 * std::abs(expected));
+  ASSERT_EQ(r.fine.unobservable.size(), 3u);
+  for (const auto& s : r.fine.unobservable) EXPECT_GT(s.posterior_sigma, s.prior_sigma * (1.0 - 1e-9)) << s.name;
+}
+
+TEST(Fine, NorthAccelBiasTiltsByNablaOverGAndTheLevellingSigmaIsTheBiasFloor) {
+  SimulationConfig c = session({0.0, 0.0, 0.0}, 23.0, 200.0, 100.0);
+  c.errors.accel.bias = Eigen::Vector3d(kAccelBias, 0.0, 0.0);
+  const Simulation sim = simulate(c);
+  const AlignmentResult r = align_static(sim.log, site_of(23.0), imu500_model(), fast_options());
+  const double g = sim.truth.reference.g_mps2;
+  EXPECT_NEAR(r.fine.euler_nb.pitch_rad, std::atan(kAccelBias / g), 1e-7);  // 4.13″ nose up
+  EXPECT_NEAR(r.fine.euler_sigma_rad.y(), kAccelBias / g, 0.05 * kAccelBias / g);
+}
+
+struct McOutcome {
+  Eigen::Vector3d z_rms = Eigen::Vector3d::Zero();
+  Eigen::Vector3d z_max = Eigen::Vector3d::Zero();
+  int runs = 0;
+};
+
+// IMU500 noise (white and flicker bias instability) with turn-on biases drawn from the priors the
+// filter is told, random attitudes and outliers: the normalized final errors must be N(0, 1).
+McOutcome monte_carlo(double lat_deg, int runs) {
+  McOutcome out;
+  for (int i = 0; i < runs; ++i) {
+    det::Rng rng(1000 + i);
+    const EulerZyx e{deg_to_rad(40.0 * (rng.uniform() - 0.5)), deg_to_rad(40.0 * (rng.uniform() - 0.5)),
+                     deg_to_rad(360.0 * rng.uniform() - 180.0)};
+    SimulationConfig c = session(e, lat_deg, 240.0, 200.0);
+    c.seed = 77 + i;
+    c.gyro_noise.white = kArw;
+    c.accel_noise.white = kVrw;
+    c.gyro_noise.bias_instability = 0.2 * kGyroBias;  // drift over the run, within the GM model
+    c.accel_noise.bias_instability = 0.2 * kAccelBias;
+    for (int a = 0; a < 3; ++a) {
+      c.errors.gyro.bias[a] = kGyroBias * rng.gaussian();
+      c.errors.accel.bias[a] = kAccelBias * rng.gaussian();
+      c.errors.gyro.scale_factor[a] = 1e-3 * rng.gaussian();   // the 1000 ppm prior: at 20° of tilt
+      c.errors.accel.scale_factor[a] = 1e-3 * rng.gaussian();  // it outweighs the 20 µg bias
+    }
+    c.outliers = {1e-4, 0.05, 2.0};
+    const Simulation sim = simulate(c);
+    const AlignmentResult r = align_static(sim.log, site_of(lat_deg), imu500_model(), fast_options());
+    const EulerZyx& est = r.fine.euler_nb;
+    const Eigen::Vector3d err(wrap_pi(est.roll_rad - e.roll_rad), wrap_pi(est.pitch_rad - e.pitch_rad), wrap_pi(est.yaw_rad - e.yaw_rad));
+    const Eigen::Vector3d z = err.cwiseQuotient(r.fine.euler_sigma_rad);
+    out.z_rms += z.cwiseAbs2();
+    out.z_max = out.z_max.cwiseMax(z.cwiseAbs());
+    ++out.runs;
+  }
+  out.z_rms = (out.z_rms / out.runs).cwiseSqrt();
+  return out;
+}
+
+TEST(Fine, SigmaIsHonestOverMonteCarloRunsNorthAndSouth) {
+  // 24 runs: the RMS of N(0, 1) values lies in [0.66, 1.31] with 99 % probability (χ²₂₄).
+  for (double lat : {23.0, -35.0}) {
+    const McOutcome mc = monte_carlo(lat, 24);
+    for (int a = 0; a < 3; ++a) {
+      RecordProperty("z_rms_lat" + std::to_string(static_cast<int>(lat)) + "_axis" + std::to_string(a), std::to_string(mc.z_rms[a]));
+      EXPECT_GT(mc.z_rms[a], 0.66) << "lat " << lat << " axis " << a;
+      EXPECT_LT(mc.z_rms[a], 1.31) << "lat " << lat << " axis " << a;
+      EXPECT_LT(mc.z_max[a], 4.0) << "lat " << lat << " axis " << a;
+    }
+  }
+}
+
+TEST(Fine, RefusesWhatItCannotUse) {
+  const Simulation sim = simulate(session({0, 0, 0}, 23.0, 20.0, 100.0));
+  FineStart start;
+  EXPECT_THROW(run_fine(ImuLog{}, 0, site_of(23.0), start, imu500_model()), std::invalid_argument);
+  EXPECT_THROW(run_fine(sim.log, sim.log.size() - 1, site_of(23.0), start, imu500_model()), std::invalid_argument);
+  AlignmentOptions o = fast_options();
+  o.coarse.fixed_duration_s = 30.0;  // longer than the log
+  EXPECT_THROW(align_static(sim.log, site_of(23.0), imu500_model(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace inswb::align
