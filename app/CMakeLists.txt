@@ -1,4 +1,7 @@
 add_library(inswb_app
+  src/align_command.cpp
+  src/align_model.cpp
+  src/align_output.cpp
   src/allan_command.cpp
   src/allan_output.cpp
   src/apply_command.cpp
@@ -17,7 +20,7 @@ add_library(inswb::app ALIAS inswb_app)
 target_include_directories(inswb_app PUBLIC include PRIVATE src)
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inswb_app
-  PUBLIC inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PUBLIC inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto inswb_warnings)
 
 add_executable(inswb src/main.cpp)

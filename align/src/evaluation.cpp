@@ -7,18 +7,6 @@
 namespace inswb::align {
 namespace {
 
-EulerZyx reference_at(const ReferenceAttitude& ref, double t) {
-  if (ref.t_s.size() == 1) return ref.euler_nb.front();
-  const auto it = std::upper_bound(ref.t_s.begin(), ref.t_s.end(), t);
-  const std::size_t i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - ref.t_s.begin(), 1,
-                                                                            static_cast<std::ptrdiff_t>(ref.t_s.size()) - 1));
-  const double u = (t - ref.t_s[i - 1]) / (ref.t_s[i] - ref.t_s[i - 1]);
-  const EulerZyx& a = ref.euler_nb[i - 1];
-  const EulerZyx& b = ref.euler_nb[i];
-  return {a.roll_rad + u * wrap_pi(b.roll_rad - a.roll_rad), a.pitch_rad + u * (b.pitch_rad - a.pitch_rad),
-          a.yaw_rad + u * wrap_pi(b.yaw_rad - a.yaw_rad)};
-}
-
 AngleStats stats_of(const std::vector<double>& e) {
   AngleStats s;
   if (e.empty()) return s;
@@ -37,13 +25,28 @@ AngleStats stats_of(const std::vector<double>& e) {
 
 }  // namespace
 
+std::optional<EulerZyx> reference_at(const ReferenceAttitude& ref, double t) {
+  if (ref.t_s.empty()) return std::nullopt;
+  if (ref.t_s.size() == 1) return ref.euler_nb.front();
+  if (t < ref.t_s.front() || t > ref.t_s.back()) return std::nullopt;
+  const auto it = std::upper_bound(ref.t_s.begin(), ref.t_s.end(), t);
+  const std::size_t i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - ref.t_s.begin(), 1,
+                                                                            static_cast<std::ptrdiff_t>(ref.t_s.size()) - 1));
+  const double u = (t - ref.t_s[i - 1]) / (ref.t_s[i] - ref.t_s[i - 1]);
+  const EulerZyx& a = ref.euler_nb[i - 1];
+  const EulerZyx& b = ref.euler_nb[i];
+  return EulerZyx{a.roll_rad + u * wrap_pi(b.roll_rad - a.roll_rad), a.pitch_rad + u * (b.pitch_rad - a.pitch_rad),
+          a.yaw_rad + u * wrap_pi(b.yaw_rad - a.yaw_rad)};
+}
+
 AttitudeErrors evaluate_attitude(const std::vector<double>& t, const std::vector<EulerZyx>& est, const ReferenceAttitude& ref) {
   if (t.size() != est.size()) throw std::invalid_argument("evaluate_attitude: one time per estimate");
   if (ref.t_s.empty()) throw std::invalid_argument("evaluate_attitude: empty reference");
   std::vector<double> er, ep, ey;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    if (ref.t_s.size() > 1 && (t[k] < ref.t_s.front() || t[k] > ref.t_s.back())) continue;
-    const EulerZyx r = reference_at(ref, t[k]);
+    const std::optional<EulerZyx> at = reference_at(ref, t[k]);
+    if (!at) continue;
+    const EulerZyx& r = *at;
     er.push_back(wrap_pi(est[k].roll_rad - r.roll_rad));
     ep.push_back(wrap_pi(est[k].pitch_rad - r.pitch_rad));
     ey.push_back(wrap_pi(est[k].yaw_rad - r.yaw_rad));

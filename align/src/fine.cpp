@@ -148,6 +148,13 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
   const double eceru_r_psd = eceru_q + o.eceru_extra_white * o.eceru_extra_white;
 
   Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), w_sum = Eigen::Vector3d::Zero();
+  // The Jacobians take f and ω from long means (coarse window plus all fine samples so far), not
+  // from the block means: a block mean carries the very noise the ECERU measures, and a
+  // regressor built from the measurement noise (H_sg = Ĉ_E diag(ω̄)) feeds the filter fictitious
+  // information (measured: heading σ 20 % below the bias floor on IMU500 noise).
+  const double n0 = std::max(1.0, start.coarse_duration_s / dt_nominal);
+  Eigen::Vector3d f_long = start.mean_f_ib_b * n0, w_long = start.mean_omega_ib_b * n0;
+  double n_long = n0;
   double block_t = 0.0;
   std::size_t block_n = 0;
   for (std::size_t k = first; k < in.size(); ++k) {
@@ -165,8 +172,12 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
     ++block_n;
     if (block_t + 1e-9 < block_s && k + 1 < in.size()) continue;
 
-    const Eigen::Vector3d f_mean = f_sum / static_cast<double>(block_n), w_mean = w_sum / static_cast<double>(block_n);
-    const FineMatrix F = dynamics(flt.C, f_mean, w_mean, w_ie) * block_t;
+    const Eigen::Vector3d w_mean = w_sum / static_cast<double>(block_n);
+    f_long += f_sum;
+    w_long += w_sum;
+    n_long += static_cast<double>(block_n);
+    const Eigen::Vector3d f_lin = f_long / n_long, w_lin = w_long / n_long;
+    const FineMatrix F = dynamics(flt.C, f_lin, w_lin, w_ie) * block_t;
     const FineMatrix Phi = FineMatrix::Identity() + F + 0.5 * F * F;
     const FineMatrix Qc = q.asDiagonal();
     const FineMatrix Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
@@ -187,7 +198,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
       H(3, kPhi + 0) = w_ie.z();
       H(3, kPhi + 2) = -w_ie.x();
       H.block<1, 3>(3, kBg) = flt.C.row(1);
-      H.block<1, 3>(3, kSg) = flt.C.row(1).cwiseProduct(w_mean.transpose());
+      H.block<1, 3>(3, kSg) = flt.C.row(1).cwiseProduct(w_lin.transpose());
       z(3) = flt.C.row(1).dot(w_mean);
       R(3, 3) = eceru_r_psd / block_t;
       M(kPhi + 1, 3) = -eceru_q;  // w_φ = −Ĉ ∫n dt and v = Ĉ_E n̄ share the white rate noise

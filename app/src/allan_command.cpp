@@ -66,16 +66,7 @@ calib::AllanOptions options_of(const AllanArgs& a) {
 
 // Raw counts become nominal SI through the profile; the axis subset is applied.
 ImuLog prepare(ImuLog log, const std::optional<DeviceProfile>& profile, const std::string& axes) {
-  for (int triad = 0; triad < 2; ++triad) {
-    Signal& sig = triad == 0 ? log.gyro_signal : log.accel_signal;
-    if (sig != Signal::kCounts) continue;
-    if (!profile) throw InputError(log.source, 0, 0, "raw counts: give a --profile with the nominal sensitivity");
-    const TriadNominal& nom = triad == 0 ? profile->gyro : profile->accel;
-    const Eigen::Vector3d offset_b = profile->C_s_b * nom.offset_counts;
-    for (int a = 0; a < 3; ++a)
-      for (double& v : log.channel[3 * triad + a]) v = (v - offset_b[a]) / nom.sensitivity;
-    sig = Signal::kRate;
-  }
+  counts_to_nominal_si(log, profile);
   if (!axes.empty()) {
     std::array<bool, kChannelCount> keep{};
     std::size_t start = 0;

@@ -23,27 +23,7 @@ struct ApplyArgs {
 int run(const ApplyArgs& a, std::ostream& out) {
   const ResolvedInput in = resolve_input(a.input);
   ImuLog log = read_imu_log(a.input.log, in.read);
-  bool done[2] = {false, false};
-  for (const auto& file : a.calibrations) {
-    const LoadedCalibration c = load_calibration(file);
-    const int triad = c.accelerometer ? 1 : 0;
-    if (done[triad]) throw InputError(file, 0, 0, std::string("a second ") + (c.accelerometer ? "accelerometer" : "gyro") + " calibration");
-    Signal& sig = triad == 0 ? log.gyro_signal : log.accel_signal;
-    if (!(triad == 0 ? log.has_gyro() : log.has_accel()))
-      throw InputError(a.input.log, 0, 0, std::string("the log has no ") + (c.accelerometer ? "accelerometer" : "gyro") + " triad to correct");
-    if (c.counts_input != (sig == Signal::kCounts))
-      throw InputError(file, 0, 0, std::string("the calibration maps ") + (c.counts_input ? "raw counts" : "SI rates") +
-                                       " but the log holds " + signal_name(sig) + ": read it with the unit the calibration was made from");
-    if (sig == Signal::kIncrement) throw InputError(a.input.log, 0, 0, "increments: apply calibrations to rates or counts");
-    for (std::size_t k = 0; k < log.size(); ++k) {
-      const int o = 3 * triad;
-      const Eigen::Vector3d u(log.channel[o][k], log.channel[o + 1][k], log.channel[o + 2][k]);
-      const Eigen::Vector3d x = c.correction * (u - c.model.bias);
-      for (int i = 0; i < 3; ++i) log.channel[o + i][k] = x[i];
-    }
-    sig = Signal::kRate;
-    done[triad] = true;
-  }
+  apply_calibrations(log, a.calibrations);
   write_imu_log(log, a.out, LogFormat::kCsv);
   out << "applied " << a.calibrations.size() << " calibration(s) to " << log.size() << " samples -> " << a.out << '\n';
   return kExitOk;

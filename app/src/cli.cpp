@@ -18,6 +18,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   const detail::Runner allan = detail::add_allan_command(app);
   const detail::Runner calibrate = detail::add_calibrate_command(app);
   const detail::Runner apply = detail::add_apply_command(app);
+  const detail::Runner align = detail::add_align_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,6 +36,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (app.got_subcommand("allan")) return allan(out, err);
     if (app.got_subcommand("calibrate")) return calibrate(out, err);
     if (app.got_subcommand("apply")) return apply(out, err);
+    if (app.got_subcommand("align")) return align(out, err);
     err << "inswb: no subcommand\n";
     return kExitUsage;
   } catch (const InputError& e) {

@@ -73,4 +73,17 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   return j;
 }
 
+void counts_to_nominal_si(ImuLog& log, const std::optional<DeviceProfile>& profile) {
+  for (int triad = 0; triad < 2; ++triad) {
+    Signal& sig = triad == 0 ? log.gyro_signal : log.accel_signal;
+    if (sig != Signal::kCounts) continue;
+    if (!profile) throw InputError(log.source, 0, 0, "raw counts: give a --profile with the nominal sensitivity");
+    const TriadNominal& nom = triad == 0 ? profile->gyro : profile->accel;
+    const Eigen::Vector3d offset_b = profile->C_s_b * nom.offset_counts;
+    for (int a = 0; a < 3; ++a)
+      for (double& v : log.channel[3 * triad + a]) v = (v - offset_b[a]) / nom.sensitivity;
+    sig = Signal::kRate;
+  }
+}
+
 }  // namespace inswb::app::detail

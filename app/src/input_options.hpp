@@ -33,6 +33,9 @@ struct ResolvedInput {
 /// Parses the words; a profile's counts output makes counts the default unit.
 ResolvedInput resolve_input(const InputArgs& args);
 std::optional<Geodetic> resolve_site(const SiteArgs& args);
+/// Raw counts become nominal SI rates through the profile's offset and sensitivity; InputError
+/// when a triad is in counts and there is no profile.
+void counts_to_nominal_si(ImuLog& log, const std::optional<DeviceProfile>& profile);
 /// The options as given, for provenance.
 nlohmann::json input_options_json(const InputArgs& args, const SiteArgs& site);
 

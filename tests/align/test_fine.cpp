@@ -177,3 +177,35 @@ TEST(Fine, RefusesWhatItCannotUse) {
 
 }  // namespace
 }  // namespace inswb::align
+
+namespace inswb::align {
+namespace {
+
+TEST(Fine, ObservableBiasesConvergeOnNoiseFreeData) {
+  // The north gyro bias and the vertical accelerometer error are observable on a static base
+  // (Jiang & Lin 1992): the filter must find them; the east gyro bias it must leave alone.
+  SimulationConfig c;
+  c.rate_hz = 100;
+  c.duration_s = 600;
+  c.site = {deg_to_rad(23.0), 0.0, 30.0};
+  c.errors.gyro.bias = Eigen::Vector3d(units::deg_h_to_rad_s(0.8), 0.0, units::deg_h_to_rad_s(0.3));
+  c.errors.accel.bias = Eigen::Vector3d(0.0, 0.0, units::ug_to_mps2(60.0));
+  const Simulation sim = simulate(c);
+  FineModel m;
+  m.gyro = {kArw, kGyroBias, kGyroBias, 1000.0, 1e-3};
+  m.accel = {kVrw, kAccelBias, kAccelBias, 1000.0, 1e-3};
+  AlignmentOptions o;
+  o.taps = 201;
+  const AlignmentResult r = align_static(sim.log, c.site, m, o);
+  EXPECT_NEAR(units::rad_s_to_deg_h(r.fine.gyro_bias.x()), 0.8, 0.02);
+  EXPECT_NEAR(units::rad_s_to_deg_h(r.fine.gyro_bias.y()), 0.0, 0.02);
+  // The down gyro bias shows only as a heading drift, ε_D T = 0.05° over 600 s: too slow to be
+  // learnt here, but it must stay within the heading σ the filter reports, and the vertical
+  // accelerometer error is absorbed by bias and scale factor together (f_z s_az + ∇_z).
+  EXPECT_LT(std::abs(rad_to_deg(r.fine.euler_nb.yaw_rad)), 0.3 * 600.0 / 3600.0 + 1e-3);  // ε_D [deg/h] · T [h]
+  EXPECT_GT(r.fine.euler_sigma_rad.z(), std::abs(r.fine.euler_nb.yaw_rad));
+  EXPECT_NEAR(r.fine.accel_bias.z() - r.fine.accel_scale.z() * sim.truth.reference.g_mps2, units::ug_to_mps2(60.0), units::ug_to_mps2(1.0));
+}
+
+}  // namespace
+}  // namespace inswb::align

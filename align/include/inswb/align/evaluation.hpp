@@ -1,5 +1,6 @@
 #pragma once
 // Alignment accuracy against a reference (the paper's Tables 6–8; DESIGN "errors_vs_reference").
+#include <optional>
 #include <vector>
 
 #include <inswb/devices/frames.hpp>
@@ -18,6 +19,10 @@ struct AttitudeErrors {
   AngleStats roll, pitch, yaw;
   std::size_t samples = 0;
 };
+
+/// The reference at time t: interpolated linearly (yaw and roll by their wrapped difference), the
+/// single row of a constant reference, or nothing outside the reference's time span.
+std::optional<EulerZyx> reference_at(const ReferenceAttitude& reference, double t_s);
 
 /// Errors estimate − reference (wrapped to (−π, π]) at the estimate's times; the reference is
 /// interpolated linearly (yaw across ±π by its wrapped difference), or constant when it has one

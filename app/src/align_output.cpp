@@ -1,0 +1,225 @@
+#include "align_output.hpp"
+
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace inswb::app::detail {
+namespace {
+
+using nlohmann::json;
+using units::rad_to_deg;
+
+double heading_deg(double yaw_rad) { return rad_to_deg(wrap_two_pi(yaw_rad)); }
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+json euler_json(const EulerZyx& e) {
+  return {{"roll_deg", rad_to_deg(e.roll_rad)}, {"pitch_deg", rad_to_deg(e.pitch_rad)}, {"yaw_deg", heading_deg(e.yaw_rad)}};
+}
+
+json stats_json(const align::AttitudeErrors& e) {
+  const auto one = [](const align::AngleStats& s) {
+    return json{{"mean", rad_to_deg(s.mean_rad)}, {"max", rad_to_deg(s.max_rad)}, {"std", rad_to_deg(s.std_rad)}, {"rmse", rad_to_deg(s.rmse_rad)}};
+  };
+  return {{"unit", "deg"}, {"samples", e.samples}, {"roll", one(e.roll)}, {"pitch", one(e.pitch)}, {"yaw", one(e.yaw)}};
+}
+
+std::vector<EulerZyx> errors_of(const std::vector<double>& t, const std::vector<EulerZyx>& est, double t0, const ReferenceAttitude& ref) {
+  std::vector<EulerZyx> out;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const std::optional<EulerZyx> r = align::reference_at(ref, t0 + t[k]);
+    if (!r) {
+      out.push_back({NAN, NAN, NAN});
+      continue;
+    }
+    out.push_back({wrap_pi(est[k].roll_rad - r->roll_rad), wrap_pi(est[k].pitch_rad - r->pitch_rad), wrap_pi(est[k].yaw_rad - r->yaw_rad)});
+  }
+  return out;
+}
+
+// A constant offset between the IMU and the reference (boresight) is a mean with little spread.
+bool looks_like_boresight(const align::AngleStats& s) { return std::abs(s.mean_rad) > 3.0 * s.std_rad && std::abs(s.mean_rad) > 1e-4; }
+
+}  // namespace
+
+ReferenceEvaluation evaluate(const align::AlignmentResult& r, double t0, const ReferenceAttitude& ref) {
+  ReferenceEvaluation e;
+  std::vector<double> tc, tf;
+  std::vector<EulerZyx> ec, ef;
+  for (const auto& s : r.coarse.history) {
+    tc.push_back(s.t_s);
+    ec.push_back(s.euler_nb);
+  }
+  for (const auto& s : r.fine.history) {
+    tf.push_back(s.t_s);
+    ef.push_back(s.euler_nb);
+  }
+  const auto shift = [t0](std::vector<double> t) {
+    for (double& v : t) v += t0;
+    return t;
+  };
+  e.coarse = align::evaluate_attitude(shift(tc), ec, ref);
+  e.fine = align::evaluate_attitude(shift(tf), ef, ref);
+  e.coarse_errors = errors_of(tc, ec, t0, ref);
+  e.fine_errors = errors_of(tf, ef, t0, ref);
+  e.final_error = e.fine_errors.empty() ? EulerZyx{NAN, NAN, NAN} : e.fine_errors.back();
+  return e;
+}
+
+json alignment_json(const AlignmentReportInputs& in) {
+  const align::AlignmentResult& r = in.result;
+  const align::FineResult& f = r.fine;
+  json j = {{"schema_version", 1}};
+  j.update(euler_json(f.euler_nb));
+  j["sigma_deg"] = {{"roll", rad_to_deg(f.euler_sigma_rad.x())}, {"pitch", rad_to_deg(f.euler_sigma_rad.y())}, {"yaw", rad_to_deg(f.euler_sigma_rad.z())}};
+  j["C_b_n"] = json_mat(f.C_b_n);
+  j["method"] = std::string(align::method_name(r.method)) + " coarse + 21-state EKF (ZUPT, ECERU)";
+  j["heading_observable"] = in.heading_observable;
+  const align::Feasibility& p = in.final_prediction;
+  j["predicted_sigma_deg"] = {{"roll", rad_to_deg(p.level_sigma_rad.back())}, {"pitch", rad_to_deg(p.level_sigma_rad.back())},
+                              {"yaw", rad_to_deg(p.heading_sigma_rad.back())}, {"at_s", p.time_s.back()},
+                              {"heading_bias_floor", rad_to_deg(p.heading_bias_floor_rad)}, {"crossover_s", p.crossover_s}};
+  if (!p.reason.empty()) j["heading_unobservable_reason"] = p.reason;
+  json coarse = euler_json(r.coarse_used.euler_nb);
+  coarse.update({{"stop_time_s", r.coarse_end_s}, {"window_s", in.options.coarse.window_s},
+                 {"threshold_deg", rad_to_deg(in.options.coarse.threshold_rad)}, {"fixed_duration_s", in.options.coarse.fixed_duration_s}, {"stopped_by_rule", r.coarse.stopped_by_rule},
+                 {"method", align::method_name(r.method)}, {"rule_time_s", r.coarse.stop_time_s}});
+  if (r.disturbance) {
+    coarse["disturbance"] = {{"disturbed", r.disturbance->disturbed}, {"gyro_ratio", r.disturbance->gyro_ratio},
+                             {"accel_ratio", r.disturbance->accel_ratio}, {"summary", r.disturbance->summary}};
+  }
+  if (r.inertial) coarse["inertial_fit_residual"] = r.inertial->fit_residual;
+  j["coarse"] = coarse;
+  json unobs = json::object();
+  for (const auto& s : f.unobservable) unobs[s.name] = {{"prior_sigma", s.prior_sigma}, {"posterior_sigma", s.posterior_sigma}};
+  j["fine"] = {{"duration_s", f.duration_s}, {"updates", f.updates}, {"gyro_bias", json_vec(f.gyro_bias)}, {"gyro_bias_sigma", json_vec(f.gyro_bias_sigma)},
+               {"accel_bias", json_vec(f.accel_bias)}, {"accel_bias_sigma", json_vec(f.accel_bias_sigma)},
+               {"gyro_scale_factor", json_vec(f.gyro_scale)}, {"accel_scale_factor", json_vec(f.accel_scale)},
+               {"velocity_n", json_vec(f.velocity_n)}, {"unobservable", unobs}, {"model", in.model_sources}};
+  json removed = json::object();
+  for (int c = 0; c < kChannelCount; ++c) removed[channel_name(static_cast<Channel>(c))] = r.outliers.removed[c];
+  j["preprocessing"] = {{"outliers_removed", removed}, {"samples_replaced", r.outliers.samples.size()},
+                       {"outlier_k_sigma", in.options.remove_outliers ? in.options.outliers.k_sigma : 0.0},
+                       {"cutoff_hz", in.options.cutoff_hz}, {"taps", in.options.taps},
+                       {"window", in.options.window == align::Window::kBlackman ? "blackman" : "hamming"}};
+  if (in.reference) {
+    const ReferenceEvaluation& e = *in.reference;
+    json fin = {{"unit", "deg"}, {"roll", rad_to_deg(e.final_error.roll_rad)}, {"pitch", rad_to_deg(e.final_error.pitch_rad)},
+                {"yaw", rad_to_deg(e.final_error.yaw_rad)}};
+    j["errors_vs_reference"] = {{"coarse", stats_json(e.coarse)}, {"fine", stats_json(e.fine)}, {"final", fin}};
+  }
+  return j;
+}
+
+std::string alignment_csv(const AlignmentReportInputs& in) {
+  const align::AlignmentResult& r = in.result;
+  std::string s = "t_s,coarse_roll_deg,coarse_pitch_deg,coarse_yaw_deg,coarse_roll_sigma_deg,coarse_pitch_sigma_deg,coarse_yaw_sigma_deg,"
+                  "yaw_window_std_deg,fine_roll_deg,fine_pitch_deg,fine_yaw_deg,fine_roll_sigma_deg,fine_pitch_sigma_deg,fine_yaw_sigma_deg";
+  const bool ref = in.reference.has_value();
+  if (ref) s += ",roll_error_deg,pitch_error_deg,yaw_error_deg";
+  s += '\n';
+  const auto errors = [&](const EulerZyx& e) {
+    return "," + num(rad_to_deg(e.roll_rad)) + "," + num(rad_to_deg(e.pitch_rad)) + "," + num(rad_to_deg(e.yaw_rad));
+  };
+  for (std::size_t k = 0; k < r.coarse.history.size(); ++k) {
+    const align::CoarseSample& c = r.coarse.history[k];
+    const double level = in.coarse_prediction.level_sigma_rad[k], head = in.coarse_prediction.heading_sigma_rad[k];
+    s += num(c.t_s) + "," + num(rad_to_deg(c.euler_nb.roll_rad)) + "," + num(rad_to_deg(c.euler_nb.pitch_rad)) + "," +
+         num(heading_deg(c.euler_nb.yaw_rad)) + "," + num(rad_to_deg(level)) + "," + num(rad_to_deg(level)) + "," + num(rad_to_deg(head)) + "," +
+         (c.yaw_window_std_rad >= 0.0 ? num(rad_to_deg(c.yaw_window_std_rad)) : "") + ",,,,,,";
+    if (ref) s += errors(in.reference->coarse_errors[k]);
+    s += '\n';
+  }
+  for (std::size_t k = 0; k < r.fine.history.size(); ++k) {
+    const align::FineSample& f = r.fine.history[k];
+    s += num(f.t_s) + ",,,,,,,," + num(rad_to_deg(f.euler_nb.roll_rad)) + "," + num(rad_to_deg(f.euler_nb.pitch_rad)) + "," +
+         num(heading_deg(f.euler_nb.yaw_rad)) + "," + num(rad_to_deg(f.euler_sigma_rad.x())) + "," + num(rad_to_deg(f.euler_sigma_rad.y())) + "," +
+         num(rad_to_deg(f.euler_sigma_rad.z()));
+    if (ref) s += errors(in.reference->fine_errors[k]);
+    s += '\n';
+  }
+  return s;
+}
+
+std::string preprocessing_csv(const align::AlignmentResult& r) {
+  std::string s = "t_s";
+  for (const char* stage : {"raw", "cleaned", "lowpassed"})
+    for (int c = 0; c < kChannelCount; ++c) s += std::string(",") + channel_name(static_cast<Channel>(c)) + "_" + stage;
+  s += '\n';
+  const align::PreprocessTrace& t = r.trace;
+  for (std::size_t k = 0; k < t.t_s.size(); ++k) {
+    s += num(t.t_s[k]);
+    for (const auto* stage : {&t.raw, &t.cleaned, &t.lowpassed})
+      for (int c = 0; c < kChannelCount; ++c) s += "," + num((*stage)[c][k]);
+    s += '\n';
+  }
+  return s;
+}
+
+void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in) {
+  const align::AlignmentResult& r = in.result;
+  const align::FineResult& f = r.fine;
+  char b[256];
+  if (r.disturbance) out << r.disturbance->summary << '\n';
+  std::size_t removed = 0;
+  for (std::size_t n : r.outliers.removed) removed += n;
+  std::snprintf(b, sizeof b, "preprocessing: %zu outlier values replaced in %zu samples\n", removed, r.outliers.samples.size());
+  out << b;
+  std::snprintf(b, sizeof b, "coarse (%s): %s at %.1f s: roll %.4f  pitch %.4f  yaw %.4f deg\n", align::method_name(r.method),
+                r.coarse.stopped_by_rule ? "stopped by the rule" : "rule did not fire, handed over", r.coarse_end_s,
+                rad_to_deg(r.coarse_used.euler_nb.roll_rad), rad_to_deg(r.coarse_used.euler_nb.pitch_rad), heading_deg(r.coarse_used.euler_nb.yaw_rad));
+  out << b;
+  std::snprintf(b, sizeof b, "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f  yaw %.4f +- %.4f deg (1 sigma)\n", f.duration_s,
+                rad_to_deg(f.euler_nb.roll_rad), rad_to_deg(f.euler_sigma_rad.x()), rad_to_deg(f.euler_nb.pitch_rad), rad_to_deg(f.euler_sigma_rad.y()),
+                heading_deg(f.euler_nb.yaw_rad), rad_to_deg(f.euler_sigma_rad.z()));
+  out << b;
+  const align::Feasibility& p = in.final_prediction;
+  std::snprintf(b, sizeof b, "predicted (textbook limits): level %.4f, heading %.4f deg; heading floor %.4f deg%s\n",
+                rad_to_deg(p.level_sigma_rad.back()), rad_to_deg(p.heading_sigma_rad.back()), rad_to_deg(p.heading_bias_floor_rad),
+                in.heading_observable ? "" : "  [heading NOT observable: forced]");
+  out << b;
+  std::snprintf(b, sizeof b, "estimated biases: gyro %.3f %.3f %.3f deg/h, accel %.1f %.1f %.1f ug\n", units::rad_s_to_deg_h(f.gyro_bias.x()),
+                units::rad_s_to_deg_h(f.gyro_bias.y()), units::rad_s_to_deg_h(f.gyro_bias.z()), units::mps2_to_ug(f.accel_bias.x()),
+                units::mps2_to_ug(f.accel_bias.y()), units::mps2_to_ug(f.accel_bias.z()));
+  out << b << "not observable on a static base (they keep their priors):";
+  for (const auto& s : f.unobservable) {
+    std::snprintf(b, sizeof b, " %s %.3g->%.3g", s.name, s.prior_sigma, s.posterior_sigma);
+    out << b;
+  }
+  out << '\n';
+  if (!in.reference) return;
+  const ReferenceEvaluation& e = *in.reference;
+  out << "errors against the reference [deg]     mean       max       std      rmse\n";
+  const auto row = [&](const char* stage, const char* angle, const align::AngleStats& s) {
+    std::snprintf(b, sizeof b, "  %-6s %-5s %25.4f %9.4f %9.4f %9.4f\n", stage, angle, rad_to_deg(s.mean_rad), rad_to_deg(s.max_rad),
+                  rad_to_deg(s.std_rad), rad_to_deg(s.rmse_rad));
+    out << b;
+  };
+  for (const auto* st : {&e.coarse, &e.fine}) {
+    const char* name = st == &e.coarse ? "coarse" : "fine";
+    row(name, "roll", st->roll);
+    row(name, "pitch", st->pitch);
+    row(name, "yaw", st->yaw);
+  }
+  std::snprintf(b, sizeof b, "  final: roll %.4f  pitch %.4f  yaw %.4f deg\n", rad_to_deg(e.final_error.roll_rad), rad_to_deg(e.final_error.pitch_rad),
+                rad_to_deg(e.final_error.yaw_rad));
+  out << b;
+  for (const auto* s : {&e.fine.roll, &e.fine.pitch, &e.fine.yaw}) {
+    if (looks_like_boresight(*s)) {
+      out << "note: a constant mean with little spread is a mounting offset (boresight) between the IMU and the reference, not an alignment error\n";
+      break;
+    }
+  }
+}
+
+}  // namespace inswb::app::detail
