@@ -30,7 +30,7 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_cli.cpp app/test_allan_cli.cpp)
+inswb_add_test(test_app app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 
 # The executable itself, as a user runs it (GeographicLib's tool-test style).
@@ -48,6 +48,9 @@ target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
 add_executable(inswb_bench EXCLUDE_FROM_ALL bench/allan_bench.cpp)
 target_link_libraries(inswb_bench PRIVATE inswb::app inswb::calib Ceres::ceres inswb_warnings)
+find_package(benchmark REQUIRED)
+add_executable(inswb_align_bench EXCLUDE_FROM_ALL bench/align_bench.cpp)
+target_link_libraries(inswb_align_bench PRIVATE inswb::align benchmark::benchmark inswb_warnings)
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
 

@@ -1,6 +1,8 @@
 #include <inswb/align/feasibility.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace inswb::align {
 
@@ -23,8 +25,10 @@ Feasibility predict_alignment(const FeasibilityInput& in, const std::vector<doub
     f.reason = "latitude beyond 89 deg: the horizontal Earth rate (Omega cos L) is too small to define north";
   } else if (horizontal > 0.0 && in.gyro_bias / horizontal > kUnobservable) {
     f.heading_observable = false;
-    f.reason = "the gyro bias alone gives a heading error of " + std::to_string(in.gyro_bias / horizontal * 57.29577951308232) +
-               " deg: these gyros cannot find north (use a magnetometer, GNSS or a dual antenna)";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", in.gyro_bias / horizontal * 57.29577951308232);
+    f.reason = std::string("the gyro bias alone gives a heading error of ") + buf +
+               " deg (more than 10 deg): these gyros cannot find north (use a magnetometer, GNSS or a dual antenna)";
   }
   return f;
 }

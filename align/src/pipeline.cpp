@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace inswb::align {
 namespace {
@@ -49,15 +50,29 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
   const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
   for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
   trace_into(log, step, r.trace.raw);
-  if (o.remove_outliers) r.outliers = remove_outliers(log, o.outliers);  // paper §2.3
+  const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
+  // The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
+  // beyond the noise), cleaned by the running-median rule, which keeps real motion.
+  OutlierOptions local = o.outliers;
+  local.local_window = local.local_window > 0 ? local.local_window : 11;
+  DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
+  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && duration >= 10.0) {
+    ImuLog probe = log;
+    if (o.remove_outliers) remove_outliers(probe, local);
+    r.disturbance = detect_disturbance(probe, dopt);
+  }
+  const bool disturbed = r.disturbance && r.disturbance->disturbed;
+  r.outlier_rule = o.outlier_rule == OutlierRule::kAuto ? (disturbed ? OutlierRule::kNone : OutlierRule::kGlobal) : o.outlier_rule;
+  if (!o.remove_outliers) r.outlier_rule = OutlierRule::kNone;
+  if (r.outlier_rule != OutlierRule::kNone) {  // paper §2.3
+    OutlierOptions chosen = o.outliers;
+    chosen.local_window = r.outlier_rule == OutlierRule::kLocal ? local.local_window : 0;
+    r.outliers = remove_outliers(log, chosen);
+  }
   trace_into(log, step, r.trace.cleaned);
   if (o.cutoff_hz > 0.0) lowpass(log, o);
   trace_into(log, step, r.trace.lowpassed);
 
-  const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
-  DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
-  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && duration >= 10.0) r.disturbance = detect_disturbance(log, dopt);
-  const bool disturbed = r.disturbance && r.disturbance->disturbed;
   r.method = o.method == CoarseMethod::kAuto ? (disturbed ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
 
   CoarseOptions co = o.coarse;
@@ -69,6 +84,9 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
     r.coarse_used = r.coarse.solution;
     r.coarse_end_s = r.coarse.stop_time_s;
     if (!r.coarse.stopped_by_rule && o.coarse.fixed_duration_s <= 0.0) {
+      if (duration < 2.0 * o.coarse.window_s)
+        throw std::invalid_argument("the log is shorter than two windows of the coarse stop rule (" + std::to_string(std::lround(2.0 * o.coarse.window_s)) +
+                                    " s): record longer or give a fixed coarse duration");
       // The rule never fired: the coarse stage hands over at half the log, so that the EKF has
       // the other half (the result says stopped_by_rule: false).
       const auto it = std::lower_bound(r.coarse.history.begin(), r.coarse.history.end(), 0.5 * duration,
@@ -79,7 +97,10 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
       r.coarse_end_s = at.t_s;
     }
   } else {
-    r.coarse_end_s = std::min(o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s : o.inertial_duration_s, 0.5 * duration);
+    const double wanted = o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s
+                          : o.inertial_duration_s > 0.0  ? o.inertial_duration_s
+                                                         : 0.9 * duration;
+    r.coarse_end_s = std::min(wanted, duration - 20.0 / o.fine.update_rate_hz);
     r.inertial = inertial_coarse_align(slice_relative(log, 0.0, r.coarse_end_s), site);
     r.coarse_used.C_b_n = r.inertial->C_b_n;
     r.coarse_used.euler_nb = r.inertial->euler_nb;
@@ -101,7 +122,7 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
     // Sway is real motion, not sensor noise: it loosens the zero-velocity and east-rate
     // measurements and the coarse prior, but does not correlate with the propagation noise.
     const DisturbanceReport& d = *r.disturbance;
-    start.noise_inflation = std::max({1.0, d.gyro_ratio, d.accel_ratio});
+    if (r.method == CoarseMethod::kAnalytic) start.noise_inflation = std::max({1.0, d.gyro_ratio, d.accel_ratio});
     fo.eceru_extra_white = std::max(fo.eceru_extra_white, d.gyro_ratio * model.gyro.white);
     fo.zupt_sigma_mps = std::max(fo.zupt_sigma_mps, d.accel_ratio * model.accel.white);
   }

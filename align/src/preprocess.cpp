@@ -39,6 +39,20 @@ void interpolate_over(std::vector<double>& y, const std::vector<bool>& bad) {
   }
 }
 
+// Per sample, the median of the `window` samples centred on it (shrunk at the ends).
+std::vector<double> running_median(const std::vector<double>& y, std::size_t window) {
+  const std::size_t h = window / 2, n = y.size();
+  std::vector<double> out(n), buf;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k >= h ? k - h : 0, b = std::min(n, k + h + 1);
+    buf.assign(y.begin() + static_cast<std::ptrdiff_t>(a), y.begin() + static_cast<std::ptrdiff_t>(b));
+    const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
+    std::nth_element(buf.begin(), mid, buf.end());
+    out[k] = *mid;
+  }
+  return out;
+}
+
 }  // namespace
 
 OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
@@ -47,9 +61,14 @@ OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
   for (int c = 0; c < kChannelCount; ++c) {
     auto& y = log.channel[c];
     if (y.size() < 3) continue;
-    const double med = median_of(y);
     std::vector<double> dev(y.size());
-    for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - med);
+    if (o.local_window > 0) {
+      const std::vector<double> base = running_median(y, o.local_window);
+      for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - base[k]);
+    } else {
+      const double med = median_of(y);
+      for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - med);
+    }
     const double sigma = 1.4826 * median_of(dev);
     if (!(sigma > 0.0)) continue;  // constant or noise-free: nothing stands out
     std::vector<bool> bad(y.size(), false);
@@ -91,19 +110,22 @@ std::vector<double> sinc_lowpass(double cutoff_hz, double rate_hz, std::size_t t
 void filter_zero_phase(std::vector<double>& y, const std::vector<double>& h) {
   const std::size_t n = y.size();
   if (n < 2) return;  // nothing to smooth (and no end to reflect about)
-  const auto half = static_cast<long>(h.size() / 2);
-  auto at = [&](long k) {  // reflection about the ends
-    const long N = static_cast<long>(n);
+  const std::size_t half = h.size() / 2;
+  // Reflected about the ends once, so that the inner loop has no branch; the taps are symmetric
+  // (sinc_lowpass mirrors one half), so each pair of samples shares one multiplication.
+  std::vector<double> p(n + 2 * half);
+  const auto N = static_cast<long>(n);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    long k = static_cast<long>(j) - static_cast<long>(half);
     while (k < 0 || k >= N) k = k < 0 ? -k : 2 * (N - 1) - k;
-    return y[static_cast<std::size_t>(k)];
-  };
-  std::vector<double> out(n);
-  for (long k = 0; k < static_cast<long>(n); ++k) {
-    double s = 0.0;
-    for (long i = -half; i <= half; ++i) s += h[static_cast<std::size_t>(i + half)] * at(k + i);
-    out[static_cast<std::size_t>(k)] = s;
+    p[j] = y[static_cast<std::size_t>(k)];
   }
-  y = std::move(out);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* c = p.data() + k + half;
+    double s = h[half] * c[0];
+    for (std::size_t i = 1; i <= half; ++i) s += h[half + i] * (c[-static_cast<std::ptrdiff_t>(i)] + c[i]);
+    y[k] = s;
+  }
 }
 
 }  // namespace inswb::align

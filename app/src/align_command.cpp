@@ -27,8 +27,8 @@ struct AlignArgs {
   InputArgs input;
   SiteArgs site;
   std::vector<std::string> calibrations;
-  std::string noise, reference, out_dir, method = "auto", window = "blackman";
-  double coarse_window_s = 10.0, coarse_threshold_deg = 0.1, coarse_duration_s = 0.0, inertial_duration_s = 60.0;
+  std::string noise, reference, out_dir, method = "auto", window = "blackman", outlier_rule = "auto";
+  double coarse_window_s = 10.0, coarse_threshold_deg = 0.1, coarse_duration_s = 0.0, inertial_duration_s = 0.0;
   double cutoff_hz = 5.0, fine_duration_s = 0.0, update_rate_hz = 10.0, zupt_sigma_mps = 1e-3;
   std::size_t taps = 601;
   bool no_outliers = false, force_heading = false;
@@ -40,6 +40,11 @@ align::AlignmentOptions options_of(const AlignArgs& a) {
   else if (a.method == "analytic") o.method = align::CoarseMethod::kAnalytic;
   else if (a.method == "inertial") o.method = align::CoarseMethod::kInertial;
   else throw InputError("--method '" + a.method + "' is not one of: auto, analytic, inertial");
+  if (a.outlier_rule == "auto") o.outlier_rule = align::OutlierRule::kAuto;
+  else if (a.outlier_rule == "global") o.outlier_rule = align::OutlierRule::kGlobal;
+  else if (a.outlier_rule == "local") o.outlier_rule = align::OutlierRule::kLocal;
+  else if (a.outlier_rule == "none") o.outlier_rule = align::OutlierRule::kNone;
+  else throw InputError("--outlier-rule '" + a.outlier_rule + "' is not one of: auto, global, local, none");
   if (a.window == "blackman") o.window = align::Window::kBlackman;
   else if (a.window == "hamming") o.window = align::Window::kHamming;
   else throw InputError("--window '" + a.window + "' is not one of: blackman, hamming");
@@ -74,7 +79,7 @@ nlohmann::json options_json(const AlignArgs& a) {
   o.update({{"calibration", a.calibrations}, {"noise", a.noise}, {"reference", a.reference}, {"method", a.method},
             {"coarse_window_s", a.coarse_window_s}, {"coarse_threshold_deg", a.coarse_threshold_deg},
             {"coarse_duration_s", a.coarse_duration_s}, {"inertial_duration_s", a.inertial_duration_s}, {"cutoff_hz", a.cutoff_hz},
-            {"taps", a.taps}, {"window", a.window}, {"outliers", !a.no_outliers}, {"fine_duration_s", a.fine_duration_s},
+            {"taps", a.taps}, {"window", a.window}, {"outliers", !a.no_outliers}, {"outlier_rule", a.outlier_rule}, {"fine_duration_s", a.fine_duration_s},
             {"update_rate_hz", a.update_rate_hz}, {"zupt_sigma_mps", a.zupt_sigma_mps}, {"force_heading", a.force_heading}});
   return o;
 }
@@ -168,7 +173,8 @@ Runner add_align_command(CLI::App& app) {
   cmd->add_option("--coarse-window", a->coarse_window_s, "sliding window of the stop rule [s] (default 10)");
   cmd->add_option("--coarse-threshold", a->coarse_threshold_deg, "yaw standard deviation that stops the coarse stage [deg] (default 0.1)");
   cmd->add_option("--coarse-duration", a->coarse_duration_s, "fixed coarse duration [s] instead of the rule");
-  cmd->add_option("--inertial-duration", a->inertial_duration_s, "averaging of the inertial-frame coarse method [s] (default 60)");
+  cmd->add_option("--inertial-duration", a->inertial_duration_s, "averaging of the inertial-frame coarse method [s] (default: 90 % of the log)");
+  cmd->add_option("--outlier-rule", a->outlier_rule, "auto (default: global 3-sigma on a quiet base, none on a disturbed one), global, local (running median), none");
   cmd->add_option("--cutoff", a->cutoff_hz, "sinc low-pass cutoff [Hz] (default 5; 0: none)");
   cmd->add_option("--taps", a->taps, "sinc filter length, odd (default 601)");
   cmd->add_option("--window", a->window, "sinc window: blackman (default) or hamming");

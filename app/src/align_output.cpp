@@ -47,8 +47,6 @@ std::vector<EulerZyx> errors_of(const std::vector<double>& t, const std::vector<
   return out;
 }
 
-// A constant offset between the IMU and the reference (boresight) is a mean with little spread.
-bool looks_like_boresight(const align::AngleStats& s) { return std::abs(s.mean_rad) > 3.0 * s.std_rad && std::abs(s.mean_rad) > 1e-4; }
 
 }  // namespace
 
@@ -109,6 +107,7 @@ json alignment_json(const AlignmentReportInputs& in) {
   json removed = json::object();
   for (int c = 0; c < kChannelCount; ++c) removed[channel_name(static_cast<Channel>(c))] = r.outliers.removed[c];
   j["preprocessing"] = {{"outliers_removed", removed}, {"samples_replaced", r.outliers.samples.size()},
+                       {"outlier_rule", r.outlier_rule == align::OutlierRule::kLocal ? "running_median" : r.outlier_rule == align::OutlierRule::kNone ? "none" : "global"},
                        {"outlier_k_sigma", in.options.remove_outliers ? in.options.outliers.k_sigma : 0.0},
                        {"cutoff_hz", in.options.cutoff_hz}, {"taps", in.options.taps},
                        {"window", in.options.window == align::Window::kBlackman ? "blackman" : "hamming"}};
@@ -173,10 +172,17 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   if (r.disturbance) out << r.disturbance->summary << '\n';
   std::size_t removed = 0;
   for (std::size_t n : r.outliers.removed) removed += n;
-  std::snprintf(b, sizeof b, "preprocessing: %zu outlier values replaced in %zu samples\n", removed, r.outliers.samples.size());
-  out << b;
-  std::snprintf(b, sizeof b, "coarse (%s): %s at %.1f s: roll %.4f  pitch %.4f  yaw %.4f deg\n", align::method_name(r.method),
-                r.coarse.stopped_by_rule ? "stopped by the rule" : "rule did not fire, handed over", r.coarse_end_s,
+  if (r.outlier_rule == align::OutlierRule::kNone) {
+    out << "preprocessing: no outlier removal" << (r.method == align::CoarseMethod::kInertial ? " (disturbed base: it would cut real motion out of the strapdown integration)" : "") << '\n';
+  } else {
+    std::snprintf(b, sizeof b, "preprocessing: %zu outlier values replaced in %zu samples (%s rule)\n", removed, r.outliers.samples.size(),
+                  r.outlier_rule == align::OutlierRule::kLocal ? "running-median" : "global 3-sigma");
+    out << b;
+  }
+  const char* how = r.method == align::CoarseMethod::kInertial ? "inertial-frame fit up to"
+                    : r.coarse.stopped_by_rule                 ? "stopped by the rule at"
+                                                               : "rule did not fire, handed over at";
+  std::snprintf(b, sizeof b, "coarse (%s): %s %.1f s: roll %.4f  pitch %.4f  yaw %.4f deg\n", align::method_name(r.method), how, r.coarse_end_s,
                 rad_to_deg(r.coarse_used.euler_nb.roll_rad), rad_to_deg(r.coarse_used.euler_nb.pitch_rad), heading_deg(r.coarse_used.euler_nb.yaw_rad));
   out << b;
   std::snprintf(b, sizeof b, "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f  yaw %.4f +- %.4f deg (1 sigma)\n", f.duration_s,
@@ -214,10 +220,16 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   std::snprintf(b, sizeof b, "  final: roll %.4f  pitch %.4f  yaw %.4f deg\n", rad_to_deg(e.final_error.roll_rad), rad_to_deg(e.final_error.pitch_rad),
                 rad_to_deg(e.final_error.yaw_rad));
   out << b;
-  for (const auto* s : {&e.fine.roll, &e.fine.pitch, &e.fine.yaw}) {
-    if (looks_like_boresight(*s)) {
-      out << "note: a constant mean with little spread is a mounting offset (boresight) between the IMU and the reference, not an alignment error\n";
-      break;
+  out << "note: a constant offset between the IMU case and the reference (mounting boresight) shows as the mean with no std;\n"
+         "      the std is what the alignment itself scatters\n";
+  const Eigen::Vector3d sigma = r.fine.euler_sigma_rad;
+  const double final_e[3] = {e.final_error.roll_rad, e.final_error.pitch_rad, e.final_error.yaw_rad};
+  const char* names[3] = {"roll", "pitch", "yaw"};
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(final_e[a]) > 3.0 * sigma[a]) {
+      std::snprintf(b, sizeof b, "note: the final %s error is %.1f reported sigma: a boresight, or sensor errors beyond the model's priors "
+                    "(calibrate, or give --noise / a profile with the bias repeatability)\n", names[a], std::abs(final_e[a]) / sigma[a]);
+      out << b;
     }
   }
 }

@@ -17,15 +17,24 @@ namespace inswb::align {
 
 enum class CoarseMethod { kAuto, kAnalytic, kInertial };
 
+enum class OutlierRule { kAuto, kGlobal, kLocal, kNone };
+
 struct AlignmentOptions {
   bool remove_outliers = true;
   OutlierOptions outliers;
+  /// kAuto: the paper's global rule on a quiet base, none on a disturbed one: there the inertial-
+  /// frame method integrates the rotation, and replacing real motion by interpolation corrupts it
+  /// (PSINS vehicle log: the global rule replaces 4.6 % of the values and turns the heading by up
+  /// to 27°, the running-median rule 2 % and 3.7°; docs/alignment.md).
+  OutlierRule outlier_rule = OutlierRule::kAuto;
   double cutoff_hz = 5.0;        // 0: no low-pass
   std::size_t taps = 601;
   Window window = Window::kBlackman;
   CoarseMethod method = CoarseMethod::kAuto;
   CoarseOptions coarse;
-  double inertial_duration_s = 60.0;  // i0 averaging when the coarse stage has no fixed duration
+  /// i0 averaging when the coarse stage has no fixed duration; 0: 90 % of the log (the i0 fit is
+  /// the better estimator on a swaying base, the EKF then refines and gives the biases and σ).
+  double inertial_duration_s = 0.0;
   double disturbance_factor = 5.0;
   FineOptions fine;
   double fine_duration_s = 0.0;       // > 0: stop the EKF this long after the coarse stop
@@ -40,6 +49,7 @@ struct PreprocessTrace {
 
 struct AlignmentResult {
   OutlierResult outliers;
+  OutlierRule outlier_rule = OutlierRule::kGlobal;  // the one applied
   PreprocessTrace trace;
   std::optional<DisturbanceReport> disturbance;  // judged when the model has noise densities
   CoarseMethod method = CoarseMethod::kAnalytic;
