@@ -153,6 +153,12 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
   // regressor built from the measurement noise (H_sg = Ĉ_E diag(ω̄)) feeds the filter fictitious
   // information (measured: heading σ 20 % below the bias floor on IMU500 noise).
   const double n0 = std::max(1.0, start.coarse_duration_s / dt_nominal);
+  // First-estimate Jacobians (Huang, Mourikis & Roumeliotis 2008): F and H are evaluated at the
+  // attitude the filter started from, not at each corrected estimate. As the heading estimate
+  // moves by a fraction of a degree, a re-linearized "east" row of Ĉ sweeps over the observable
+  // north direction and lends the unobservable east gyro bias information it does not have
+  // (measured: its σ 5–9 % below the prior under flicker noise, the heading σ below the floor).
+  const Eigen::Matrix3d C_lin = start.C_b_n;
   Eigen::Vector3d f_long = start.mean_f_ib_b * n0, w_long = start.mean_omega_ib_b * n0;
   double n_long = n0;
   double block_t = 0.0;
@@ -177,7 +183,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
     w_long += w_sum;
     n_long += static_cast<double>(block_n);
     const Eigen::Vector3d f_lin = f_long / n_long, w_lin = w_long / n_long;
-    const FineMatrix F = dynamics(flt.C, f_lin, w_lin, w_ie) * block_t;
+    const FineMatrix F = dynamics(C_lin, f_lin, w_lin, w_ie) * block_t;
     const FineMatrix Phi = FineMatrix::Identity() + F + 0.5 * F * F;
     const FineMatrix Qc = q.asDiagonal();
     const FineMatrix Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
@@ -197,8 +203,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
     if (o.eceru) {  // eqs. 7–8: the true east rate of a static base is 0
       H(3, kPhi + 0) = w_ie.z();
       H(3, kPhi + 2) = -w_ie.x();
-      H.block<1, 3>(3, kBg) = flt.C.row(1);
-      H.block<1, 3>(3, kSg) = flt.C.row(1).cwiseProduct(w_lin.transpose());
+      H.block<1, 3>(3, kBg) = C_lin.row(1);
+      H.block<1, 3>(3, kSg) = C_lin.row(1).cwiseProduct(w_lin.transpose());
       z(3) = flt.C.row(1).dot(w_mean);
       R(3, 3) = eceru_r_psd / block_t;
       M(kPhi + 1, 3) = -eceru_q;  // w_φ = −Ĉ ∫n dt and v = Ĉ_E n̄ share the white rate noise

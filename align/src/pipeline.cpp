@@ -13,12 +13,30 @@ void trace_into(const ImuLog& log, std::size_t step, std::array<std::vector<doub
     for (std::size_t k = 0; k < log.size(); k += step) out[c].push_back(log.channel[c][k]);
 }
 
-void lowpass(ImuLog& log, const AlignmentOptions& o) {
+// Filters, then drops the (taps − 1)/2 samples at each end, whose output leans on the reflected
+// signal: the reflection has a kink for any signal with a slope (vibration), and its low-passed
+// transient moved a cumulative-mean heading by 1.7° under 25 Hz engine vibration. Returns how many
+// samples were dropped at the start.
+std::size_t lowpass(ImuLog& log, const AlignmentOptions& o) {
   const double rate = 1.0 / median_dt_s(log);
   std::size_t taps = std::min(o.taps, log.size() % 2 == 1 ? log.size() : log.size() - 1);
   if (taps % 2 == 0) --taps;
   const std::vector<double> h = sinc_lowpass(o.cutoff_hz, rate, taps, o.window);
   for (auto& y : log.channel) filter_zero_phase(y, h);
+  const std::size_t half = taps / 2;
+  if (log.size() <= 4 * half + 3) return 0;  // too short to spare the edges: keep them
+  const auto trim = [half](auto& v) { v.erase(v.end() - static_cast<std::ptrdiff_t>(half), v.end()); v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half)); };
+  trim(log.t_ns);
+  for (auto& y : log.channel) trim(y);
+  return half;
+}
+
+// The trace of a log that lost `shift` samples at the start (and as many at the end): NaN there.
+void trace_shifted(const ImuLog& log, std::size_t step, std::size_t n_original, std::size_t shift,
+                   std::array<std::vector<double>, kChannelCount>& out) {
+  for (int c = 0; c < kChannelCount; ++c)
+    for (std::size_t k = 0; k < n_original; k += step)
+      out[c].push_back(k >= shift && k - shift < log.size() ? log.channel[c][k - shift] : std::nan(""));
 }
 
 std::size_t first_after(const ImuLog& log, double t_rel_s) {
@@ -50,13 +68,13 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
   const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
   for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
   trace_into(log, step, r.trace.raw);
-  const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
+  const double raw_duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
   // The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
   // beyond the noise), cleaned by the running-median rule, which keeps real motion.
   OutlierOptions local = o.outliers;
   local.local_window = local.local_window > 0 ? local.local_window : 11;
   DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
-  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && duration >= 10.0) {
+  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && raw_duration >= 10.0) {
     ImuLog probe = log;
     if (o.remove_outliers) remove_outliers(probe, local);
     r.disturbance = detect_disturbance(probe, dopt);
@@ -70,8 +88,11 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
     r.outliers = remove_outliers(log, chosen);
   }
   trace_into(log, step, r.trace.cleaned);
-  if (o.cutoff_hz > 0.0) lowpass(log, o);
-  trace_into(log, step, r.trace.lowpassed);
+  const std::size_t n_original = log.size();
+  const std::int64_t t_origin_ns = log.t_ns.front();
+  const std::size_t shift = o.cutoff_hz > 0.0 ? lowpass(log, o) : 0;
+  trace_shifted(log, step, n_original, shift, r.trace.lowpassed);
+  const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
 
   r.method = o.method == CoarseMethod::kAuto ? (disturbed ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
 
@@ -128,6 +149,12 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
   }
   if (o.fine_duration_s > 0.0) truncate(log, std::max(first + 2, first_after(log, r.coarse_end_s + o.fine_duration_s)));
   r.fine = run_fine(log, first, site, start, model, fo);
+  // Every time in the result counts from the first sample of the log as given.
+  const double offset = static_cast<double>(log.t_ns.front() - t_origin_ns) * 1e-9;
+  for (auto& h : r.coarse.history) h.t_s += offset;
+  for (auto& h : r.fine.history) h.t_s += offset;
+  r.coarse.stop_time_s += offset;
+  r.coarse_end_s += offset;
   return r;
 }
 

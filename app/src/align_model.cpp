@@ -62,12 +62,18 @@ align::FineModel fine_model(const ModelSources& s) {
     for (const auto& c : s.calibrations)
       if (c.accelerometer != gyro) cal = &c;
     const double repeat = gyro ? spec.gyro_bias_repeatability : spec.accel_bias_repeatability;
+    // A flicker floor B leaves the bias, at any moment, about 1.75 B off its long-run value
+    // (measured on the simulator's flicker: 0.52 deg/h RMS over 240 s for B = 0.3 deg/h), and it
+    // wanders within the alignment; a calibration made at another time cannot remove either.
+    // 2.5 B, with the GM driving noise at τ = 300 s, made the heading σ honest over Monte Carlo
+    // runs of that flicker (docs/alignment.md); B alone left it 2.2× too confident.
+    const double flicker = 2.5 * t.bias_instability;
     if (cal) {
       const double sigma_cal = rms(cal->bias_sigma) / cal->model.sensitivity;
-      t.bias_sigma = std::hypot(sigma_cal, t.bias_instability);
+      t.bias_sigma = std::hypot(sigma_cal, flicker);
       t.scale_sigma = std::max(rms(cal->scale_factor_sigma), 1e-6);
     } else {
-      t.bias_sigma = repeat > 0.0 ? repeat : t.bias_instability;
+      t.bias_sigma = std::hypot(repeat, flicker);
     }
     if (!(t.bias_sigma > 0.0))
       throw InputError(std::string("no ") + what + " bias figure: give --noise noise.json, a calibration, or a --profile with bias_instability");

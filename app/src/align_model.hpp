@@ -25,9 +25,10 @@ struct ModelSources {
   std::vector<LoadedCalibration> calibrations;
 };
 
-/// White noise and bias instability from noise.json, else the profile. The prior of the residual
-/// turn-on bias: with a calibration √(σ_cal² + B²), else the profile's repeatability, else B. The
-/// scale-factor prior: the calibration's σ, else 1000 ppm. InputError when a density is unknown.
+/// White noise and bias instability B from noise.json, else the profile. The prior of the
+/// residual bias: √(σ² + (2.5 B)²) with σ the calibration's bias σ, else the profile's
+/// repeatability (0 when not stated). The scale-factor prior: the calibration's σ, else 1000 ppm.
+/// InputError when a density or every bias figure is unknown.
 align::FineModel fine_model(const ModelSources& sources);
 /// Where each number came from, for the result file.
 std::string model_source_summary(const ModelSources& sources);

@@ -24,8 +24,8 @@ const double kAccelBias = units::ug_to_mps2(20.0);
 
 FineModel imu500_model() {
   FineModel m;
-  m.gyro = {kArw, kGyroBias, kGyroBias, 1000.0, 1e-3};
-  m.accel = {kVrw, kAccelBias, kAccelBias, 1000.0, 1e-3};
+  m.gyro = {kArw, kGyroBias, kGyroBias, 300.0, 1e-3};
+  m.accel = {kVrw, kAccelBias, kAccelBias, 300.0, 1e-3};
   return m;
 }
 
@@ -109,7 +109,9 @@ TEST(Fine, NorthAccelBiasTiltsByNablaOverGAndTheLevellingSigmaIsTheBiasFloor) {
   const AlignmentResult r = align_static(sim.log, site_of(23.0), imu500_model(), fast_options());
   const double g = sim.truth.reference.g_mps2;
   EXPECT_NEAR(r.fine.euler_nb.pitch_rad, std::atan(kAccelBias / g), 1e-7);  // 4.13″ nose up
-  EXPECT_NEAR(r.fine.euler_sigma_rad.y(), kAccelBias / g, 0.05 * kAccelBias / g);
+  // σ ≥ the bias floor ∇/g, grown a little by the bias-instability drive over the run.
+  EXPECT_GT(r.fine.euler_sigma_rad.y(), kAccelBias / g);
+  EXPECT_LT(r.fine.euler_sigma_rad.y(), 1.5 * kAccelBias / g);
 }
 
 struct McOutcome {
@@ -192,8 +194,8 @@ TEST(Fine, ObservableBiasesConvergeOnNoiseFreeData) {
   c.errors.accel.bias = Eigen::Vector3d(0.0, 0.0, units::ug_to_mps2(60.0));
   const Simulation sim = simulate(c);
   FineModel m;
-  m.gyro = {kArw, kGyroBias, kGyroBias, 1000.0, 1e-3};
-  m.accel = {kVrw, kAccelBias, kAccelBias, 1000.0, 1e-3};
+  m.gyro = {kArw, kGyroBias, kGyroBias, 300.0, 1e-3};
+  m.accel = {kVrw, kAccelBias, kAccelBias, 300.0, 1e-3};
   AlignmentOptions o;
   o.taps = 201;
   const AlignmentResult r = align_static(sim.log, c.site, m, o);
@@ -205,6 +207,71 @@ TEST(Fine, ObservableBiasesConvergeOnNoiseFreeData) {
   EXPECT_LT(std::abs(rad_to_deg(r.fine.euler_nb.yaw_rad)), 0.3 * 600.0 / 3600.0 + 1e-3);  // ε_D [deg/h] · T [h]
   EXPECT_GT(r.fine.euler_sigma_rad.z(), std::abs(r.fine.euler_nb.yaw_rad));
   EXPECT_NEAR(r.fine.accel_bias.z() - r.fine.accel_scale.z() * sim.truth.reference.g_mps2, units::ug_to_mps2(60.0), units::ug_to_mps2(1.0));
+}
+
+}  // namespace
+}  // namespace inswb::align
+
+namespace inswb::align {
+namespace {
+
+TEST(Fine, EngineVibrationIsFilteredAndTheAttitudeStaysInsideItsSigma) {
+  // An idling engine (25 Hz and its harmonic) on the IMU500, as the paper's car: the 5 Hz sinc
+  // removes it, the base stays "quiet" for the disturbance check, and the errors stay within 3σ.
+  const EulerZyx e{deg_to_rad(5.0), deg_to_rad(-3.0), deg_to_rad(120.0)};
+  SimulationConfig c = session(e, 23.0, 240.0, 200.0);
+  c.seed = 3;
+  c.gyro_noise.white = kArw;
+  c.accel_noise.white = kVrw;
+  c.vibration.fundamental_hz = 25.0;
+  c.vibration.harmonics = {1.0, 0.4};
+  c.vibration.gyro_amplitude = Eigen::Vector3d(0.02, 0.02, 0.01);  // rad/s
+  c.vibration.accel_amplitude = Eigen::Vector3d(0.5, 0.5, 1.0);   // m/s²
+  const Simulation sim = simulate(c);
+  const AlignmentResult r = align_static(sim.log, site_of(23.0), imu500_model(), fast_options());
+  ASSERT_TRUE(r.disturbance.has_value());
+  EXPECT_FALSE(r.disturbance->disturbed);
+  EXPECT_EQ(r.method, CoarseMethod::kAnalytic);
+  const EulerZyx& est = r.fine.euler_nb;
+  EXPECT_NEAR(est.roll_rad, e.roll_rad, 3.0 * r.fine.euler_sigma_rad.x());
+  EXPECT_NEAR(est.pitch_rad, e.pitch_rad, 3.0 * r.fine.euler_sigma_rad.y());
+  EXPECT_NEAR(wrap_pi(est.yaw_rad - e.yaw_rad), 0.0, 3.0 * r.fine.euler_sigma_rad.z());
+  // Without biases the heading error is the noise term alone, far inside the bias floor.
+  EXPECT_LT(std::abs(wrap_pi(est.yaw_rad - e.yaw_rad)), deg_to_rad(0.2));
+}
+
+}  // namespace
+}  // namespace inswb::align
+
+namespace inswb::align {
+namespace {
+
+TEST(Fine, SigmaIsHonestUnderTheSimulatorsFullBandFlickerWithThe2Point5BPrior) {
+  // The flicker of the simulator (band to 1e6 s) leaves each run's bias about 1.75 B off zero and
+  // wandering; with no turn-on bias at all, the prior app/ uses without a stated repeatability,
+  // 2.5 B (docs/alignment.md), must make the heading σ honest. 16 runs: the RMS of N(0, 1) values
+  // lies in [0.57, 1.46] with 99 % probability (χ²₁₆); a prior of B gave 2.2.
+  double z2 = 0.0;
+  const int runs = 16;
+  for (int i = 0; i < runs; ++i) {
+    det::Rng rng(500 + i);
+    const double yaw = deg_to_rad(360.0 * rng.uniform());
+    SimulationConfig c = session({0.02, -0.01, yaw}, 23.0, 300.0, 200.0);
+    c.seed = 900 + i;
+    c.gyro_noise.white = kArw;
+    c.gyro_noise.bias_instability = kGyroBias;
+    c.accel_noise.white = kVrw;
+    c.accel_noise.bias_instability = kAccelBias;
+    FineModel m = imu500_model();
+    m.gyro.bias_sigma = 2.5 * kGyroBias;
+    m.accel.bias_sigma = 2.5 * kAccelBias;
+    const AlignmentResult r = align_static(simulate(c).log, site_of(23.0), m, fast_options());
+    z2 += std::pow(wrap_pi(r.fine.euler_nb.yaw_rad - yaw) / r.fine.euler_sigma_rad.z(), 2);
+  }
+  const double z_rms = std::sqrt(z2 / runs);
+  RecordProperty("z_rms_yaw_flicker", std::to_string(z_rms));
+  EXPECT_GT(z_rms, 0.57);
+  EXPECT_LT(z_rms, 1.46);
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
     }
     ++rows;
   }
-  EXPECT_NEAR(rows, 3000, 5);  // 300 s at 10 Hz
+  EXPECT_NEAR(rows, 10 * (300 - 600 / 200), 5);  // 10 Hz over 300 s less the 601-tap filter's edges (1.5 s each)
   EXPECT_TRUE(std::filesystem::exists(out / "preprocessing.csv"));
 }
 

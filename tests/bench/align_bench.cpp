@@ -31,8 +31,8 @@ const Simulation& session() {
 
 align::FineModel model() {
   align::FineModel m;
-  m.gyro = {units::deg_rth_to_rad_s_rthz(0.007), units::deg_h_to_rad_s(0.3), units::deg_h_to_rad_s(0.3), 1000.0, 1e-3};
-  m.accel = {units::mps_rth_to_mps2_rthz(0.0288), units::ug_to_mps2(20.0), units::ug_to_mps2(20.0), 1000.0, 1e-3};
+  m.gyro = {units::deg_rth_to_rad_s_rthz(0.007), units::deg_h_to_rad_s(0.3), units::deg_h_to_rad_s(0.3), 300.0, 1e-3};
+  m.accel = {units::mps_rth_to_mps2_rthz(0.0288), units::ug_to_mps2(20.0), units::ug_to_mps2(20.0), 300.0, 1e-3};
   return m;
 }
 

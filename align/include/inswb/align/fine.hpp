@@ -34,7 +34,7 @@ struct TriadErrorModel {
   /// bias; a decaying bias would let the filter believe the unobservable east gyro bias forgets
   /// itself and report a heading below the ε_E/(Ω cos L) floor (docs/alignment.md).
   double bias_instability = 0.0;
-  double bias_tau_s = 1000.0;
+  double bias_tau_s = 300.0;
   double scale_sigma = 1e-3;        // residual scale factor (1000 ppm when nothing better is known)
 };
 

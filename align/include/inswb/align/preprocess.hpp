@@ -24,9 +24,9 @@ struct OutlierResult {
 };
 
 /// Per channel: samples farther than k·σ from the median (or the running median) are outliers,
-/// with σ = 1.4826·MAD of those deviations, so
-/// that the outliers cannot inflate their own threshold (the paper uses the plain standard
-/// deviation). A zero spread (noise-free or constant data) removes nothing. Removed samples are
+/// with σ the RMS deviation of the samples within 10·1.4826·MAD, so that gross outliers cannot
+/// inflate their own threshold while a non-Gaussian real signal (vibration) keeps its spread.
+/// A zero spread (noise-free or constant data) removes nothing. Removed samples are
 /// replaced by linear interpolation between their good neighbours, so sampling stays uniform.
 OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& options = {});
 
