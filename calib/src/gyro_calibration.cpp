@@ -1,0 +1,257 @@
+#include <inswb/calib/gyro_calibration.hpp>
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <inswb/devices/error.hpp>
+
+namespace inswb::calib {
+namespace {
+
+using rotation_table::TableSegment;
+constexpr double kPi = 3.14159265358979323846;
+
+// One window: ū = N (I + S)(I + M) ω̄ + b, ω̄ = ω_nb + (∫C_n_b/T) Rz(δα)ᵀ ω_ie (header).
+struct WindowResidual {
+  Eigen::Vector3d u_mean, w_nb, w_ie, inv_sigma;
+  Eigen::Matrix3d IC;
+  double N = 1.0;
+
+  template <typename T>
+  bool operator()(const T* p, const T* dalpha, T* r) const {
+    using std::cos;
+    using std::sin;
+    const T c = cos(dalpha[0]), s = sin(dalpha[0]);
+    const T e[3] = {c * w_ie.x() + s * w_ie.y(), -s * w_ie.x() + c * w_ie.y(), T(w_ie.z())};
+    T om[3];
+    for (int i = 0; i < 3; ++i) om[i] = T(w_nb[i]) + T(IC(i, 0)) * e[0] + T(IC(i, 1)) * e[1] + T(IC(i, 2)) * e[2];
+    const T v[3] = {om[0] + p[6] * om[1] + p[7] * om[2], p[8] * om[0] + om[1] + p[9] * om[2], p[10] * om[0] + p[11] * om[1] + om[2]};
+    for (int i = 0; i < 3; ++i) r[i] = (T(u_mean[i]) - (T(N) * (T(1.0) + p[3 + i]) * v[i] + p[i])) * T(inv_sigma[i]);
+    return true;
+  }
+};
+
+TriadModel model_of(const double* p, double sensitivity) {
+  TriadModel m;
+  m.bias = Eigen::Vector3d(p[0], p[1], p[2]);
+  m.scale_factor = Eigen::Vector3d(p[3], p[4], p[5]);
+  m.misalignment << 0.0, p[6], p[7], p[8], 0.0, p[9], p[10], p[11], 0.0;
+  m.sensitivity = sensitivity;
+  return m;
+}
+
+std::string fmt(const char* f, double a, double b = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+// The run's mounting turned so that the table axis lies where the calibrated accelerometers see
+// the vertical in its static windows (DESIGN: the body frame is the accelerometers').
+rotation_table::TableRun refined_plan(const GyroRun& run, const GyroTableOptions& o, Eigen::Vector3d* axis_b) {
+  rotation_table::TableRun plan = run.plan;
+  const Eigen::Vector3d nominal = plan.mounting.C_b_t.row(2).transpose();
+  *axis_b = nominal;
+  if (!o.accel) return plan;
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const auto& w : run.segmentation.windows) {
+    if (w.kind != TableSegment::Kind::kStatic) continue;
+    f += correct(*o.accel, w.accel_mean);
+    ++n;
+  }
+  if (n == 0) return plan;
+  const Eigen::Vector3d up = f.normalized();  // at rest f points up
+  const double angle = std::acos(std::clamp(up.dot(nominal), -1.0, 1.0));
+  if (angle > 5.0 * kPi / 180.0)
+    throw InputError(run.name, 0, 0, fmt("the accelerometers see the table axis %.1f deg away from the planned mounting: check the plan's 'mounting'", angle * 180.0 / kPi));
+  const Eigen::Matrix3d R_fix = Eigen::Quaterniond::FromTwoVectors(up, nominal).toRotationMatrix();
+  plan.mounting.C_b_t = plan.mounting.C_b_t * R_fix;
+  *axis_b = up;
+  return plan;
+}
+
+// Each axis must be turned about, both ways, to separate its scale factor and misalignments.
+std::string coverage_problem(const std::vector<Eigen::Vector3d>& axes, const std::vector<GyroRun>& runs) {
+  static const char* kAxes = "xyz";
+  for (int a = 0; a < 3; ++a) {
+    double best = 0.0;
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      for (const auto& w : runs[r].segmentation.windows)
+        if (w.kind == TableSegment::Kind::kRate) best = std::max(best, std::abs(w.rate_rad_s * axes[r][a]));
+    if (best < 1.0 * kPi / 180.0)
+      return std::string("no rate plateau turns the ") + kAxes[a] + " gyro about its axis: add a run with " + kAxes[a] +
+             " along the table axis";
+  }
+  return "";
+}
+
+void fill_sf_linearity(const std::vector<Eigen::Vector3d>& axes, GyroCalibration& out, const std::vector<Eigen::Vector3d>& omegas) {
+  for (int a = 0; a < 3; ++a) {
+    double worst = 0.0, pos = 0.0, neg = 0.0;
+    int n = 0, np = 0, nn = 0;
+    for (std::size_t i = 0; i < out.windows.size(); ++i) {
+      const GyroWindowFit& w = out.windows[i];
+      if (w.kind != TableSegment::Kind::kRate || std::abs(axes[static_cast<std::size_t>(w.run)][a]) < 0.99) continue;
+      const double e = w.residual_rad_s[a] / omegas[i][a];
+      worst = std::max(worst, std::abs(e));
+      ++n;
+      if (omegas[i][a] > 0) {
+        pos += e;
+        ++np;
+      } else {
+        neg += e;
+        ++nn;
+      }
+    }
+    if (n >= 2) out.sf_nonlinearity_ppm[a] = worst * 1e6;
+    if (np > 0 && nn > 0) out.sf_asymmetry_ppm[a] = (pos / np - neg / nn) * 1e6;
+  }
+}
+
+}  // namespace
+
+const char* gyro_parameter_name(int i) {
+  static const char* kNames[] = {"bias_x", "bias_y", "bias_z", "scale_factor_x", "scale_factor_y", "scale_factor_z",
+                                 "misalignment_xy", "misalignment_xz", "misalignment_yx", "misalignment_yz", "misalignment_zx",
+                                 "misalignment_zy"};
+  return kNames[i];
+}
+
+GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const GyroTableOptions& o) {
+  GyroCalibration out;
+  const SiteReference ref = site_reference(o.site);
+  std::vector<rotation_table::TableRun> plans;
+  for (const auto& run : runs) {
+    Eigen::Vector3d axis;
+    plans.push_back(refined_plan(run, o, &axis));
+    out.table_axis_b.push_back(axis);
+  }
+  if (const std::string why = coverage_problem(out.table_axis_b, runs); !why.empty()) {
+    out.status = {SolveStatus::Code::kInsufficientData, why};
+    return out;
+  }
+  double p[kGyroParams] = {o.initial_bias.x(), o.initial_bias.y(), o.initial_bias.z(), 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double dalpha = 0.0;
+  ceres::Problem problem;
+  std::vector<WindowResidual> data;
+  std::vector<Eigen::Vector3d> omegas;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    // Per-sample noise from the static windows: a turn window's spread is its changing rate, not
+    // noise, and must not set its weight.
+    Eigen::Vector3d noise2 = Eigen::Vector3d::Zero();
+    double n_static = 0.0;
+    for (const auto& w : runs[r].segmentation.windows) {
+      if (w.kind != TableSegment::Kind::kStatic) continue;
+      noise2 += w.gyro_sigma_mean.cwiseAbs2() * static_cast<double>(w.end - w.begin);
+      n_static += 1.0;
+    }
+    const Eigen::Vector3d sample_sigma = n_static > 0 ? Eigen::Vector3d((noise2 / n_static).cwiseSqrt()) : Eigen::Vector3d::Zero();
+    for (const auto& w : runs[r].segmentation.windows) {
+      const double T = w.plan_end_s - w.plan_begin_s;
+      const Eigen::Vector3d sigma_mean =
+          w.kind == TableSegment::Kind::kTurn ? Eigen::Vector3d(sample_sigma / std::sqrt(static_cast<double>(w.end - w.begin))) : w.gyro_sigma_mean;
+      const rotation_table::WindowKinematics k = rotation_table::window_kinematics(plans[r], w.plan_begin_s, w.plan_end_s);
+      WindowResidual d;
+      d.u_mean = w.gyro_mean;
+      d.w_nb = k.dtheta_nb_b / T;
+      d.IC = k.int_C_n_b / T;
+      d.w_ie = ref.omega_ie_n;
+      d.N = o.sensitivity;
+      // The noise of a window mean, with a floor so that noise-free data keep finite weights.
+      d.inv_sigma = sigma_mean.cwiseMax(1e-12 * o.sensitivity).cwiseInverse();
+      data.push_back(d);
+      omegas.push_back(d.w_nb + d.IC * ref.omega_ie_n);
+      GyroWindowFit f;
+      f.run = static_cast<int>(r);
+      f.segment = w.segment;
+      f.kind = w.kind;
+      f.rate_rad_s = w.rate_rad_s;
+      f.angle_rad = w.angle_rad;
+      f.duration_s = T;
+      f.sigma_rad_s = sigma_mean / o.sensitivity;
+      f.before_rad_s = (w.gyro_mean - o.initial_bias) / o.sensitivity - omegas.back();
+      out.windows.push_back(f);
+    }
+  }
+  if (data.size() * 3 < static_cast<std::size_t>(kGyroParams) + 3) {
+    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(data.size()) + " matched windows: too few for 12 parameters"};
+    return out;
+  }
+  for (const auto& d : data)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(d)),
+                             o.robust ? new ceres::HuberLoss(3.0) : nullptr, p, &dalpha);
+  if (!o.estimate_azimuth) problem.SetParameterBlockConstant(&dalpha);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  so.function_tolerance = so.gradient_tolerance = so.parameter_tolerance = 1e-16;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.solver = summary.BriefReport();
+  const int n_par = kGyroParams + (o.estimate_azimuth ? 1 : 0);
+  const double dof = static_cast<double>(3 * data.size()) - n_par;
+  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+  out.model = model_of(p, o.sensitivity);
+  out.azimuth_rad = runs.front().plan.zero_azimuth_rad + dalpha;
+  out.azimuth_estimated = o.estimate_azimuth;
+
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    double r[3];
+    const double* params[2] = {p, &dalpha};
+    ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(data[i])).Evaluate(params, r, nullptr);
+    for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / data[i].inv_sigma[a] / o.sensitivity;
+    ss += out.windows[i].residual_rad_s.squaredNorm();
+    ss0 += out.windows[i].before_rad_s.squaredNorm();
+  }
+  out.residual_rms_rad_s = std::sqrt(ss / (3.0 * static_cast<double>(data.size())));
+  out.residual_rms_before_rad_s = std::sqrt(ss0 / (3.0 * static_cast<double>(data.size())));
+  fill_sf_linearity(out.table_axis_b, out, omegas);
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
+  if (o.estimate_azimuth) blocks.push_back({&dalpha, &dalpha});
+  double C[kGyroParams * kGyroParams];
+  double Ca = 0.0;
+  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C) || (o.estimate_azimuth && !cov.GetCovarianceBlock(&dalpha, &dalpha, &Ca))) {
+    out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the windows do not determine every parameter"};
+    return out;
+  }
+  const double inflate = std::max(1.0, out.reduced_chi2);
+  for (int i = 0; i < kGyroParams; ++i)
+    for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = C[i * kGyroParams + j] * inflate;
+  out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.azimuth_sigma_rad = std::sqrt(std::max(0.0, Ca * inflate));
+  // Conditioning of the weighted Jacobian (columns scaled): a plan that cannot separate the
+  // parameters shows here before it shows as nonsense.
+  ceres::CRSMatrix J;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &J);
+  Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, n_par);  // the columns of the free parameters
+  for (int r = 0; r < J.num_rows; ++r)
+    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k)
+      if (J.cols[k] < n_par) Jd(r, J.cols[k]) = J.values[k];
+  for (int c = 0; c < Jd.cols(); ++c)
+    if (const double n = Jd.col(c).norm(); n > 0) Jd.col(c) /= n;
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
+  out.condition_number = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
+  if (!(out.condition_number < 1e8)) {
+    out.status = {SolveStatus::Code::kInsufficientData, fmt("the plan does not determine every parameter (condition number %.3g)", out.condition_number) +
+                                                            (o.estimate_azimuth ? ": give the table's zero azimuth in the plan" : "")};
+    return out;
+  }
+  if (summary.termination_type != ceres::CONVERGENCE) out.status = {SolveStatus::Code::kNotConverged, summary.message};
+  return out;
+}
+
+}  // namespace inswb::calib
