@@ -7,6 +7,8 @@ add_library(inswb_app
   src/apply_command.cpp
   src/calibration_io.cpp
   src/calibrate_command.cpp
+  src/gyro_command.cpp
+  src/gyro_output.cpp
   src/interrupt.cpp
   src/cli.cpp
   src/input_options.cpp
@@ -15,7 +17,8 @@ add_library(inswb_app
   src/profile_yaml.cpp
   src/scenario_yaml.cpp
   src/simulate_command.cpp
-  src/strict_yaml.cpp)
+  src/strict_yaml.cpp
+  src/table_plan_yaml.cpp)
 add_library(inswb::app ALIAS inswb_app)
 target_include_directories(inswb_app PUBLIC include PRIVATE src)
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}")

@@ -12,6 +12,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "gyro_command.hpp"
 #include "input_options.hpp"
 
 namespace inswb::app::detail {
@@ -166,7 +167,8 @@ int run(const CalibrateArgs& a, std::ostream& out) {
 
 Runner add_calibrate_command(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "sensor calibration (accel now; gyro arrives with its issue)");
+  auto g = std::make_shared<GyroArgs>();
+  CLI::App* cmd = app.add_subcommand("calibrate", "sensor calibration: accelerometers from static poses, gyros on the EVO-20M or from poses");
   cmd->require_subcommand(1);
   CLI::App* acc = cmd->add_subcommand("accel", "accelerometer bias, scale factor and non-orthogonality from static poses");
   add_input_options(*acc, a->input);
@@ -176,7 +178,21 @@ Runner add_calibrate_command(CLI::App& app) {
   acc->add_option("--plan", a->plan, "pose plan YAML with the orientations (e.g. datasets/plans/ferraris_6pose.yaml)");
   acc->add_option("--threshold", a->threshold, "static threshold, x the quietest decile's window variance (default: searched)");
   acc->add_option("--min-rest", a->min_rest_s, "shortest rest that counts as a pose [s] (default 3)");
-  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+  CLI::App* gyro = cmd->add_subcommand("gyro", "gyro bias, scale factor and misalignment: EVO-20M runs (--plan) or imu_tk-style poses");
+  gyro->add_option("LOG", g->logs, "one log per planned run (with --plan), or one pose session")->required();
+  add_input_options(*gyro, g->input, false);
+  add_site_options(*gyro, g->site);
+  gyro->add_option("-o,--output", g->out_dir, "output folder (gyro_calibration.json)")->required();
+  gyro->add_option("--plan", g->plan, "EVO-20M session plan YAML (docs/table.md)");
+  gyro->add_option("--accel-calibration", g->accel_calibration, "accel_calibration.json: defines the body frame (table axis, gravity)");
+  gyro->add_option("--guard", g->guard_s, "seconds trimmed off each plateau and static window (default 1)");
+  gyro->add_option("--threshold", g->threshold, "no plan: static threshold, x the quietest decile (default 8)");
+  gyro->add_option("--min-rest", g->min_rest_s, "no plan: shortest rest that counts as a pose [s] (default 3)");
+  gyro->add_flag("--robust", g->robust, "Huber loss on the residuals");
+  return [a, g, gyro](std::ostream& out, std::ostream&) {
+    if (gyro->parsed()) return g->plan.empty() ? run_gyro_poses(*g, out) : run_gyro_table(*g, out);
+    return run(*a, out);
+  };
 }
 
 }  // namespace inswb::app::detail

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include <inswb/devices/imu_log.hpp>
+#include <inswb/rotation_table/table.hpp>
 
 #include "strict_yaml.hpp"
 
@@ -14,5 +15,9 @@ Signal parse_signal(const StrictMap& m, const char* key, Signal fallback);
 /// The value of whichever one of the keys is present, times its factor to SI; two present is
 /// an error, none gives `fallback`. Negative values are errors.
 double one_of(const StrictMap& m, std::initializer_list<std::pair<const char*, double>> keys_and_factors, double fallback);
+
+/// A table run (docs/scenarios.md, docs/table.md): zero_azimuth_deg, start_angle_deg,
+/// accel_deg_s2, mounting {up, toward_zero} or {C_b_t}, segments; checked against the EVO-20M.
+rotation_table::TableRun parse_table_run(const StrictMap& m);
 
 }  // namespace inswb::app::detail

@@ -8,8 +8,8 @@
 
 namespace inswb::app::detail {
 
-void add_input_options(CLI::App& cmd, InputArgs& a) {
-  cmd.add_option("LOG", a.log, "IMU log file")->required();
+void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
+  if (with_log) cmd.add_option("LOG", a.log, "IMU log file")->required();
   cmd.add_option("--format", a.format, "csv|columns|kfgins|psins|bin (guessed when absent)");
   cmd.add_option("--columns", a.columns, "columns file: ordered list t,ax,ay,az,...; CSV: map ax=acc_x,...");
   cmd.add_option("--rate", a.rate_hz, "sample rate [Hz] when the file has no time column");

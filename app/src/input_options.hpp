@@ -23,7 +23,8 @@ struct SiteArgs {
   std::optional<double> lat_deg, lon_deg, height_m;
 };
 
-void add_input_options(CLI::App& cmd, InputArgs& args);
+/// `with_log` false: the caller adds its own LOG positional (several logs).
+void add_input_options(CLI::App& cmd, InputArgs& args, bool with_log = true);
 void add_site_options(CLI::App& cmd, SiteArgs& args);
 
 struct ResolvedInput {

@@ -48,7 +48,13 @@ Motion multi_position_motion(const StrictMap& m) {
   return multi_position(attitudes, holds, rate, accel);
 }
 
-Motion table_run_motion(const StrictMap& m) {
+}  // namespace
+
+}  // namespace inswb::app
+
+namespace inswb::app::detail {
+
+rotation_table::TableRun parse_table_run(const StrictMap& m) {
   rotation_table::TableRun run;
   run.zero_azimuth_rad = deg_to_rad(m.number_opt("zero_azimuth_deg").value_or(0.0));
   run.start_angle_rad = deg_to_rad(m.number_opt("start_angle_deg").value_or(0.0));
@@ -87,10 +93,23 @@ Motion table_run_motion(const StrictMap& m) {
     run.segments.push_back(t);
   }
   try {
-    return rotation_table::table_motion(run);
+    rotation_table::table_motion(run);  // the table's limits
   } catch (const std::invalid_argument& e) {
     m.fail(segs, e.what());
   }
+  return run;
+}
+
+}  // namespace inswb::app::detail
+
+namespace inswb::app {
+namespace {
+using detail::one_of;
+using detail::StrictMap;
+using units::deg_to_rad;
+
+Motion table_run_motion(const StrictMap& m) {
+  return rotation_table::table_motion(detail::parse_table_run(m));
 }
 
 Eigen::Matrix3d misalignment_arcsec(const StrictMap& m) {

@@ -53,7 +53,7 @@ TEST_F(Cli, VersionHelpAndUsageErrors) {
 
 TEST_F(Cli, EveryBundledScenarioSimulatesAndInspectsClean) {
   for (const char* scenario : {"datasets/demo/imu500_static.yaml", "datasets/scenarios/imu500_accel_12pos.yaml",
-                               "datasets/scenarios/evo20m_gyro_run.yaml", "datasets/scenarios/vehicle_engine_on.yaml"}) {
+                               "datasets/scenarios/evo20m_gyro_run_z.yaml", "datasets/scenarios/evo20m_gyro_run_x.yaml", "datasets/scenarios/vehicle_engine_on.yaml"}) {
     const std::string out = path(std::filesystem::path(scenario).stem().string());
     CliRun r = inswb({"simulate", (source_dir() / scenario).string(), "-o", out});
     ASSERT_EQ(r.code, kExitOk) << scenario << ": " << r.err;

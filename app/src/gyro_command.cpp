@@ -1,0 +1,114 @@
+// `inswb calibrate gyro LOG... --plan PLAN.yaml -o DIR`: gyro calibration on the EVO-20M from one
+// log per planned run (docs/calibration.md "Gyroscope"); gyro_calibration.json as DESIGN specifies.
+#include <inswb/app/calibration_io.hpp>
+#include <inswb/app/config_yaml.hpp>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/calib/gyro_calibration.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <cstdio>
+#include <ostream>
+
+#include "gyro_command.hpp"
+#include "gyro_output.hpp"
+
+namespace inswb::app::detail {
+namespace {
+
+// Plan runs matched to the logs: by the plan's `log` names when every run has one, else in order.
+std::vector<std::size_t> match_logs(const TablePlan& plan, const std::vector<std::string>& logs, const std::string& plan_file) {
+  if (logs.size() != plan.runs.size())
+    throw InputError(plan_file, 0, 0, "the plan has " + std::to_string(plan.runs.size()) + " runs but " + std::to_string(logs.size()) + " logs were given");
+  std::vector<std::size_t> run_of_log(logs.size());
+  const bool named = std::all_of(plan.runs.begin(), plan.runs.end(), [](const TablePlanRun& r) { return !r.log.empty(); });
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    run_of_log[i] = i;
+    if (!named) continue;
+    const std::string base = std::filesystem::path(logs[i]).filename().string();
+    const auto it = std::find_if(plan.runs.begin(), plan.runs.end(), [&](const TablePlanRun& r) { return std::filesystem::path(r.log).filename() == base; });
+    if (it == plan.runs.end()) throw InputError(logs[i], 0, 0, "no run of the plan names this log");
+    run_of_log[i] = static_cast<std::size_t>(it - plan.runs.begin());
+  }
+  return run_of_log;
+}
+
+}  // namespace
+
+int run_gyro_table(const GyroArgs& a, std::ostream& out) {
+  const TablePlan plan = load_table_plan(a.plan);
+  const std::vector<std::size_t> run_of_log = match_logs(plan, a.logs, a.plan);
+  std::optional<Geodetic> site = resolve_site(a.site);
+  calib::GyroTableOptions o;
+  std::optional<LoadedCalibration> accel;
+  if (!a.accel_calibration.empty()) {
+    accel = load_calibration(a.accel_calibration);
+    if (!accel->accelerometer) throw InputError(a.accel_calibration, 0, 0, "--accel-calibration needs an accelerometer calibration");
+    o.accel = accel->model;
+  }
+  std::vector<calib::GyroRun> runs(plan.runs.size());
+  std::vector<std::string> log_of_run(plan.runs.size());
+  bool counts = false;
+  for (std::size_t i = 0; i < a.logs.size(); ++i) {
+    InputArgs in_args = a.input;
+    in_args.log = a.logs[i];
+    const ResolvedInput in = resolve_input(in_args);
+    const ImuLog log = read_imu_log(a.logs[i], in.read);
+    if (!site) site = log.site;
+    if (!log.has_gyro()) throw InputError(a.logs[i], 0, 0, "no gyro triad in this log");
+    counts = log.gyro_signal == Signal::kCounts;
+    if (counts) {
+      if (!in.profile || in.profile->gyro.output != Signal::kCounts)
+        throw InputError(a.logs[i], 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
+      o.sensitivity = in.profile->gyro.sensitivity;
+      o.initial_bias = in.profile->C_s_b * in.profile->gyro.offset_counts;
+    }
+    if (accel && accel->counts_input != (log.accel_signal == Signal::kCounts))
+      throw InputError(a.accel_calibration, 0, 0, "the accelerometer calibration and the log's accelerometer units differ");
+    const TablePlanRun& pr = plan.runs[run_of_log[i]];
+    calib::GyroRun& run = runs[run_of_log[i]];
+    run.name = pr.name;
+    run.plan = pr.run;
+    rotation_table::SegmentationOptions so;
+    so.sensitivity = o.sensitivity;
+    if (a.guard_s) so.guard_s = *a.guard_s;
+    run.segmentation = rotation_table::segment_run(log, pr.run, so);
+    if (!run.segmentation.mismatches.empty()) {
+      std::string why = "the log does not match run '" + pr.name + "' of " + a.plan + ":";
+      for (const auto& m : run.segmentation.mismatches) why += "\n  " + m;
+      throw InputError(a.logs[i], 0, 0, why);
+    }
+    log_of_run[run_of_log[i]] = a.logs[i];
+  }
+  if (!site) throw InputError("give --lat and --height: the Earth rate seen at rest depends on the latitude");
+  o.site = *site;
+  o.estimate_azimuth = !plan.azimuth_known;
+  o.robust = a.robust;
+  const calib::GyroCalibration g = calib::calibrate_gyro_table(runs, o);
+  if (!g.status.usable()) throw InsufficientDataError(g.status.message);
+
+  nlohmann::json j = gyro_table_json(g, runs, log_of_run, o, counts);
+  std::vector<std::filesystem::path> inputs(a.logs.begin(), a.logs.end());
+  inputs.emplace_back(a.plan);
+  for (const std::string* f : {&a.accel_calibration, &a.input.profile})
+    if (!f->empty()) inputs.emplace_back(*f);
+  nlohmann::json options = input_options_json(a.input, a.site);
+  options.update({{"plan", a.plan}, {"logs", a.logs}, {"accel_calibration", a.accel_calibration}, {"robust", a.robust}});
+  if (a.guard_s) options["guard_s"] = *a.guard_s;
+  j["provenance"] = provenance("calibrate gyro", inputs, options);
+  std::filesystem::create_directories(a.out_dir);
+  write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
+  print_gyro_summary(out, g, runs, counts);
+  out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
+  return kExitOk;
+}
+
+}  // namespace inswb::app::detail
+
+namespace inswb::app::detail {
+
+int run_gyro_poses(const GyroArgs&, std::ostream&) { throw InputError("calibrate gyro without --plan: arrives in the next commit"); }
+
+}  // namespace inswb::app::detail

@@ -1,0 +1,26 @@
+#pragma once
+// Private: `inswb calibrate gyro` (docs/calibration.md "Gyroscope").
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "input_options.hpp"
+
+namespace inswb::app::detail {
+
+struct GyroArgs {
+  InputArgs input;                   // every option but LOG, shared by all logs
+  SiteArgs site;
+  std::vector<std::string> logs;
+  std::string plan, accel_calibration, out_dir;
+  std::optional<double> guard_s, threshold, min_rest_s;
+  bool robust = false;
+};
+
+/// With a plan: the EVO-20M runs.
+int run_gyro_table(const GyroArgs& a, std::ostream& out);
+/// Without a plan: imu_tk-style static poses and the rotations between them.
+int run_gyro_poses(const GyroArgs& a, std::ostream& out);
+
+}  // namespace inswb::app::detail

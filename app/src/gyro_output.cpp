@@ -1,0 +1,126 @@
+#include "gyro_output.hpp"
+
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace inswb::app::detail {
+namespace {
+
+using nlohmann::json;
+using rotation_table::TableSegment;
+
+const char* kind_name(TableSegment::Kind k) {
+  return k == TableSegment::Kind::kStatic ? "static" : k == TableSegment::Kind::kRate ? "rate" : "turn";
+}
+
+json ppm_or_null(const Eigen::Vector3d& v) {
+  json a = json::array();
+  for (int i = 0; i < 3; ++i) a.push_back(std::isfinite(v[i]) ? json(v[i]) : json(nullptr));
+  return a;
+}
+
+}  // namespace
+
+json gyro_model_json(const TriadModel& m, const Eigen::Matrix<double, calib::kGyroParams, calib::kGyroParams>& cov, bool counts) {
+  json order = json::array();
+  for (int i = 0; i < calib::kGyroParams; ++i) order.push_back(calib::gyro_parameter_name(i));
+  json matrix = json::array();
+  for (int i = 0; i < calib::kGyroParams; ++i) {
+    json row = json::array();
+    for (int k = 0; k < calib::kGyroParams; ++k) row.push_back(cov(i, k));
+    matrix.push_back(row);
+  }
+  const Eigen::Matrix<double, calib::kGyroParams, 1> s = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  Eigen::Matrix3d sm;
+  sm << 0.0, s[6], s[7], s[8], 0.0, s[9], s[10], s[11], 0.0;
+  return {{"schema_version", 1},
+          {"sensor", "gyro"},
+          {"model", "u = N (I + S)(I + M) x + b; x = K (u - b); M full (6 angles) in the accelerometer-defined body frame"},
+          {"input_unit", counts ? "counts" : "rad/s"},
+          {"sensitivity_counts_per_rad_s", m.sensitivity},
+          {"bias", json_vec(m.bias)},
+          {"bias_unit", counts ? "counts" : "rad/s"},
+          {"scale_factor", json_vec(m.scale_factor)},
+          {"misalignment", json_mat(m.misalignment)},
+          {"correction_matrix", json_mat(m.correction_matrix())},
+          {"sigma", {{"bias", json_vec(s.segment<3>(0))}, {"scale_factor", json_vec(s.segment<3>(3))}, {"misalignment", json_mat(sm)}}},
+          {"covariance", {{"order", order}, {"matrix", matrix}}}};
+}
+
+json gyro_table_json(const calib::GyroCalibration& g, const std::vector<calib::GyroRun>& runs, const std::vector<std::string>& logs,
+                     const calib::GyroTableOptions& o, bool counts) {
+  json j = gyro_model_json(g.model, g.covariance, counts);
+  json segments = json::array();
+  for (const auto& w : g.windows) {
+    segments.push_back({{"run", runs[static_cast<std::size_t>(w.run)].name}, {"segment", w.segment}, {"kind", kind_name(w.kind)},
+                        {"rate_deg_s", units::rad_to_deg(w.rate_rad_s)}, {"angle_deg", units::rad_to_deg(w.angle_rad)},
+                        {"duration_s", w.duration_s}, {"residual_rad_s", json_vec(w.residual_rad_s)},
+                        {"residual_before_rad_s", json_vec(w.before_rad_s)}, {"sigma_rad_s", json_vec(w.sigma_rad_s)}});
+  }
+  json run_list = json::array();
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    run_list.push_back({{"name", runs[r].name}, {"log", logs[r]}, {"offset_s", runs[r].segmentation.offset_s},
+                        {"table_axis_b", json_vec(g.table_axis_b[r])}, {"windows", runs[r].segmentation.windows.size()}});
+  j.update({{"method", "EVO-20M rate table: window means against the plan, Earth rate per mounting, azimuth and latitude"},
+            {"residual_rms_rad_s", g.residual_rms_rad_s},
+            {"residual_rms_before_rad_s", g.residual_rms_before_rad_s},
+            {"reduced_chi2", g.reduced_chi2},
+            {"condition_number", g.condition_number},
+            {"scale_factor_nonlinearity_ppm", ppm_or_null(g.sf_nonlinearity_ppm)},
+            {"scale_factor_asymmetry_ppm", ppm_or_null(g.sf_asymmetry_ppm)},
+            {"table", {{"zero_azimuth_deg", units::rad_to_deg(g.azimuth_rad)}, {"zero_azimuth_sigma_deg", units::rad_to_deg(g.azimuth_sigma_rad)},
+                       {"azimuth_estimated", g.azimuth_estimated}}},
+            {"site", {{"lat_deg", units::rad_to_deg(o.site.lat_rad)}, {"h_m", o.site.h_m}}},
+            {"runs", run_list},
+            {"segments_used", segments},
+            {"solver", g.solver}});
+  return j;
+}
+
+void print_gyro_model(std::ostream& out, const TriadModel& m, const Eigen::Matrix<double, calib::kGyroParams, 1>& s, bool counts) {
+  char b[256];
+  for (int a = 0; a < 3; ++a) {
+    if (counts) {
+      std::snprintf(b, sizeof b, "  %c: bias %.3f +- %.3f counts, scale factor %.0f +- %.0f ppm\n", "xyz"[a], m.bias[a], s[a],
+                    m.scale_factor[a] * 1e6, s[3 + a] * 1e6);
+    } else {
+      std::snprintf(b, sizeof b, "  %c: bias %.3f +- %.3f deg/h, scale factor %.1f +- %.1f ppm\n", "xyz"[a], units::rad_s_to_deg_h(m.bias[a]),
+                    units::rad_s_to_deg_h(s[a]), m.scale_factor[a] * 1e6, s[3 + a] * 1e6);
+    }
+    out << b;
+  }
+  const auto as = [](double r) { return units::rad_to_arcsec(r); };
+  std::snprintf(b, sizeof b, "  misalignment [arcsec]: xy %.1f +- %.1f  xz %.1f +- %.1f  yx %.1f +- %.1f\n", as(m.misalignment(0, 1)), as(s[6]),
+                as(m.misalignment(0, 2)), as(s[7]), as(m.misalignment(1, 0)), as(s[8]));
+  out << b;
+  std::snprintf(b, sizeof b, "                         yz %.1f +- %.1f  zx %.1f +- %.1f  zy %.1f +- %.1f\n", as(m.misalignment(1, 2)), as(s[9]),
+                as(m.misalignment(2, 0)), as(s[10]), as(m.misalignment(2, 1)), as(s[11]));
+  out << b;
+}
+
+void print_gyro_summary(std::ostream& out, const calib::GyroCalibration& g, const std::vector<calib::GyroRun>& runs, bool counts) {
+  char b[256];
+  out << "calibrate gyro: " << runs.size() << " table runs, " << g.windows.size() << " windows\n";
+  for (const auto& r : runs) {
+    std::snprintf(b, sizeof b, "  run %s: plan found at %.3f s in its log, %zu windows\n", r.name.c_str(), r.segmentation.offset_s, r.segmentation.windows.size());
+    out << b;
+  }
+  print_gyro_model(out, g.model, g.sigma, counts);
+  std::snprintf(b, sizeof b, "  table zero azimuth %.4f +- %.4f deg (%s)\n", units::rad_to_deg(g.azimuth_rad), units::rad_to_deg(g.azimuth_sigma_rad),
+                g.azimuth_estimated ? "fitted" : "from the plan");
+  out << b;
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(g.sf_nonlinearity_ppm[a]) && !std::isfinite(g.sf_asymmetry_ppm[a])) continue;
+    std::snprintf(b, sizeof b, "  %c: scale-factor nonlinearity %.1f ppm, asymmetry %.1f ppm\n", "xyz"[a], g.sf_nonlinearity_ppm[a], g.sf_asymmetry_ppm[a]);
+    out << b;
+  }
+  std::snprintf(b, sizeof b, "  window residual rms: %.4f deg/h after, %.2f deg/h with the nominal model\n", units::rad_s_to_deg_h(g.residual_rms_rad_s),
+                units::rad_s_to_deg_h(g.residual_rms_before_rad_s));
+  out << b;
+}
+
+}  // namespace inswb::app::detail
