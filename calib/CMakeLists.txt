@@ -3,6 +3,7 @@ add_library(inswb_calib
   src/accel_calibration.cpp
   src/characterize.cpp
   src/gyro_calibration.cpp
+  src/gyro_poses.cpp
   src/edf.cpp
   src/noise_fit.cpp
   src/static_detection.cpp)

@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include <inswb/calib/gyro_calibration.hpp>
+#include <inswb/calib/gyro_poses.hpp>
+#include <inswb/devices/frames.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
@@ -160,6 +162,86 @@ TEST(GyroCalibrationTable, OneAxisTurnedOnlyIsRefusedWithTheAxisNamed) {
   const GyroCalibration g = calibrate_gyro_table(runs, o);
   EXPECT_EQ(g.status.code, SolveStatus::Code::kInsufficientData);
   EXPECT_THAT(g.status.message, HasSubstr("x gyro"));
+}
+
+}  // namespace
+}  // namespace inswb::calib
+
+
+namespace inswb::calib {
+namespace {
+
+// A hand-held multi-position session: a 20 s rest, then 15 poses joined by rotations about
+// every axis, as imu_tk records it.
+Simulation pose_session(double lat_deg, bool noisy, std::uint64_t seed) {
+  std::vector<Eigen::Matrix3d> att;
+  std::vector<double> hold;
+  const double poses[15][3] = {{0, 0, 0},     {90, 0, 0},    {180, 0, 30},  {-90, 0, 60}, {0, 90 - 1, 0}, {0, -89, 45}, {45, 30, 10},
+                               {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}, {30, -45, 250},
+                               {170, 20, 80}, {10, 10, 10}};
+  for (int i = 0; i < 15; ++i) {
+    att.push_back(C_b_n_from_euler({deg_to_rad(poses[i][0]), deg_to_rad(poses[i][1]), deg_to_rad(poses[i][2])}));
+    hold.push_back(i == 0 ? 20.0 : 6.0);
+  }
+  SimulationConfig c;
+  c.rate_hz = 200;
+  c.seed = seed;
+  c.site = {deg_to_rad(lat_deg), 0.0, 0.0};
+  c.motion = multi_position(att, hold, deg_to_rad(90.0), deg_to_rad(200.0));
+  c.errors = truth_errors();
+  if (noisy) {
+    c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.15);
+    c.accel_noise.white = units::ug_rthz_to_mps2_rthz(60.0);
+  }
+  return simulate(c);
+}
+
+GyroPoseCalibration fit_poses(const Simulation& sim, double lat_deg) {
+  StaticDetectionOptions d;
+  const StaticDetection det = detect_static(sim.log, 8.0, d);
+  GyroPosesOptions o;
+  o.lat_rad = deg_to_rad(lat_deg);
+  return calibrate_gyro_poses(sim.log, det.intervals, o);
+}
+
+TEST(GyroCalibrationPoses, NoiseFreeAtThePoleGivesTheTruth) {
+  // At the pole the Earth rate is vertical, so the rest gives the bias exactly and the motions
+  // carry the whole Earth rate. What remains is the integration itself: each sample's mean rate
+  // taken as one rotation vector does not commute with the Earth rate turning in b, ≈ 1e-7 rad
+  // over a motion.
+  const GyroPoseCalibration g = fit_poses(pose_session(90.0, false, 1), 90.0);
+  ASSERT_TRUE(g.status.usable()) << g.status.message;
+  const ImuCalibration t = truth_errors();
+  EXPECT_EQ(g.motions.size(), 14u);
+  EXPECT_LT((g.model.bias - t.gyro.bias).norm(), 1e-10);  // (A − I) Ω with A good to 1e-7
+  EXPECT_LT((g.model.scale_factor - t.gyro.scale_factor).norm(), 1e-6);
+  EXPECT_LT((g.model.misalignment - t.gyro.misalignment).norm(), 1e-6);
+}
+
+TEST(GyroCalibrationPoses, NoisyMemsSessionsAreWithinAnHonestSigma) {
+  // MEMS noise at 45°: the horizontal Earth rate (10.6 °/h) stays in the bias, inside its σ.
+  const ImuCalibration t = truth_errors();
+  double z2 = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const GyroPoseCalibration g = fit_poses(pose_session(45.0, true, seed * 13), 45.0);
+    ASSERT_TRUE(g.status.usable()) << g.status.message;
+    Eigen::Matrix<double, kGyroParams, 1> truth, est;
+    truth << t.gyro.bias, t.gyro.scale_factor, t.gyro.misalignment(0, 1), t.gyro.misalignment(0, 2), t.gyro.misalignment(1, 0),
+        t.gyro.misalignment(1, 2), t.gyro.misalignment(2, 0), t.gyro.misalignment(2, 1);
+    est << g.model.bias, g.model.scale_factor, g.model.misalignment(0, 1), g.model.misalignment(0, 2), g.model.misalignment(1, 0),
+        g.model.misalignment(1, 2), g.model.misalignment(2, 0), g.model.misalignment(2, 1);
+    for (int i = 3; i < kGyroParams; ++i) {  // S and M; the bias σ is mostly the unknown Earth rate
+      const double z = (est[i] - truth[i]) / g.sigma[i];
+      z2 += z * z;
+      ++n;
+    }
+    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(est[i] - truth[i]), 3.0 * g.sigma[i]) << "bias " << i;
+  }
+  const double rms = std::sqrt(z2 / n);
+  RecordProperty("z_rms_poses", std::to_string(rms));
+  EXPECT_GT(rms, 0.6);   // 72 values: 99 % band about [0.78, 1.21]; the model floor widens it
+  EXPECT_LT(rms, 1.35);
 }
 
 }  // namespace
