@@ -189,6 +189,8 @@ Runner add_calibrate_command(CLI::App& app) {
   gyro->add_option("--threshold", g->threshold, "no plan: static threshold, x the quietest decile (default 8)");
   gyro->add_option("--min-rest", g->min_rest_s, "no plan: shortest rest that counts as a pose [s] (default 3)");
   gyro->add_flag("--robust", g->robust, "Huber loss on the residuals");
+  gyro->add_option("--accel-log", g->accel_log, "no plan: the accelerometer triad from this second file, same time stamps (imu_tk's Xsens)");
+  gyro->add_option("--accel-columns", g->accel_columns, "--columns of the --accel-log file (e.g. t,ax,ay,az)");
   return [a, g, gyro](std::ostream& out, std::ostream&) {
     if (gyro->parsed()) return g->plan.empty() ? run_gyro_poses(*g, out) : run_gyro_table(*g, out);
     return run(*a, out);

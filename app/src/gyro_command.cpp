@@ -5,6 +5,7 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/gyro_calibration.hpp>
+#include <inswb/calib/gyro_poses.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -109,6 +110,80 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
 
 namespace inswb::app::detail {
 
-int run_gyro_poses(const GyroArgs&, std::ostream&) { throw InputError("calibrate gyro without --plan: arrives in the next commit"); }
+int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
+  if (a.logs.size() != 1) throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
+  if (a.accel_calibration.empty())
+    throw InputError("without a table the gravity direction is the reference: give --accel-calibration (inswb calibrate accel first)");
+  const LoadedCalibration accel = load_calibration(a.accel_calibration);
+  if (!accel.accelerometer) throw InputError(a.accel_calibration, 0, 0, "--accel-calibration needs an accelerometer calibration");
+  InputArgs in_args = a.input;
+  in_args.log = a.logs.front();
+  const ResolvedInput in = resolve_input(in_args);
+  ImuLog log = read_imu_log(a.logs.front(), in.read);
+  if (!a.accel_log.empty()) {
+    InputArgs acc_args = a.input;
+    acc_args.log = a.accel_log;
+    acc_args.columns = a.accel_columns;
+    const ResolvedInput acc_in = resolve_input(acc_args);
+    log = merge_triads(log, read_imu_log(a.accel_log, acc_in.read));
+  }
+  if (!log.has_gyro() || !log.has_accel()) throw InputError(log.source, 0, 0, "needs both triads (use --accel-log for a separate accelerometer file)");
+  if (accel.counts_input != (log.accel_signal == Signal::kCounts))
+    throw InputError(a.accel_calibration, 0, 0, "the accelerometer calibration and the log's accelerometer units differ");
+  std::optional<Geodetic> site = resolve_site(a.site);
+  if (!site) site = log.site;
+  if (!site) throw InputError("give --lat: the Earth rate's vertical part is taken out of the initial rest");
+  calib::GyroPosesOptions o;
+  o.accel = accel.model;
+  o.lat_rad = site->lat_rad;
+  o.robust = a.robust;
+  const bool counts = log.gyro_signal == Signal::kCounts;
+  if (counts) {
+    if (!in.profile || in.profile->gyro.output != Signal::kCounts)
+      throw InputError(a.logs.front(), 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
+    o.sensitivity = in.profile->gyro.sensitivity;
+  }
+  calib::StaticDetectionOptions d;
+  if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
+  const calib::StaticDetection det = calib::detect_static(log, a.threshold.value_or(8.0), d);
+  const calib::GyroPoseCalibration g = calib::calibrate_gyro_poses(log, det.intervals, o);
+  if (!g.status.usable()) throw InsufficientDataError(g.status.message);
+
+  nlohmann::json j = gyro_model_json(g.model, g.covariance, counts);
+  nlohmann::json motions = nlohmann::json::array();
+  for (const auto& m : g.motions) {
+    motions.push_back({{"from_pose", m.from}, {"to_pose", m.to}, {"t_begin_s", det.intervals[m.from].t_end_s}, {"t_end_s", det.intervals[m.to].t_begin_s},
+                       {"gravity_turned_deg", units::rad_to_deg(m.rotation_rad)}, {"residual_rad", m.residual_rad},
+                       {"residual_before_rad", m.before_rad}, {"sigma_rad", m.sigma_rad}});
+  }
+  j.update({{"method", "static poses: rotations between them integrated and matched to the change of the gravity direction (imu_tk style)"},
+            {"initial_rest_s", g.initial_rest_s},
+            {"earth_rate_vertical_removed_rad_s", g.earth_rate_removed_rad_s},
+            {"residual_rms_rad", g.residual_rms_rad},
+            {"residual_rms_before_rad", g.residual_rms_before_rad},
+            {"reduced_chi2", g.reduced_chi2},
+            {"condition_number", g.condition_number},
+            {"poses", det.intervals.size()},
+            {"segments_used", motions},
+            {"solver", g.solver}});
+  std::vector<std::filesystem::path> inputs = {a.logs.front(), a.accel_calibration};
+  for (const std::string* f : {&a.accel_log, &a.input.profile})
+    if (!f->empty()) inputs.emplace_back(*f);
+  nlohmann::json options = input_options_json(in_args, a.site);
+  options.update({{"accel_calibration", a.accel_calibration}, {"accel_log", a.accel_log}, {"accel_columns", a.accel_columns}, {"robust", a.robust},
+                  {"threshold", a.threshold.value_or(8.0)}});
+  j["provenance"] = provenance("calibrate gyro", inputs, options);
+  std::filesystem::create_directories(a.out_dir);
+  write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
+  char b[256];
+  std::snprintf(b, sizeof b, "calibrate gyro: %zu static poses (initial rest %.1f s), %zu motions\n", det.intervals.size(), g.initial_rest_s, g.motions.size());
+  out << b;
+  print_gyro_model(out, g.model, g.sigma, counts);
+  std::snprintf(b, sizeof b, "  gravity direction after each motion: rms %.3f deg before, %.3f deg after calibration\n", units::rad_to_deg(g.residual_rms_before_rad),
+                units::rad_to_deg(g.residual_rms_rad));
+  out << b;
+  out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
+  return kExitOk;
+}
 
 }  // namespace inswb::app::detail

@@ -14,6 +14,7 @@ struct GyroArgs {
   SiteArgs site;
   std::vector<std::string> logs;
   std::string plan, accel_calibration, out_dir;
+  std::string accel_log, accel_columns;  // no plan: the accelerometer triad from a second file
   std::optional<double> guard_s, threshold, min_rest_s;
   bool robust = false;
 };

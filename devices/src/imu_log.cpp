@@ -1,4 +1,7 @@
 #include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <stdexcept>
@@ -86,6 +89,23 @@ ImuLog to_rates(const ImuLog& log) {
   if (out.gyro_signal == Signal::kIncrement) out.gyro_signal = Signal::kRate;
   if (out.accel_signal == Signal::kIncrement) out.accel_signal = Signal::kRate;
   return out;
+}
+
+ImuLog merge_triads(const ImuLog& gyro, const ImuLog& accel) {
+  const std::string both = gyro.source + " and " + accel.source;
+  if (!gyro.has_gyro()) throw InputError(gyro.source, 0, 0, "no gyro triad to merge");
+  if (!accel.has_accel()) throw InputError(accel.source, 0, 0, "no accelerometer triad to merge");
+  if (gyro.size() != accel.size())
+    throw InputError(both + ": " + std::to_string(gyro.size()) + " and " + std::to_string(accel.size()) + " samples: the files must share their time stamps");
+  for (std::size_t k = 0; k < gyro.size(); ++k) {
+    if (std::llabs(gyro.t_ns[k] - accel.t_ns[k]) > 1000)
+      throw InputError(accel.source, static_cast<long>(k + 1), 0, "time differs from " + gyro.source + " at sample " + std::to_string(k + 1) + ": the files must share their time stamps");
+  }
+  ImuLog m = gyro;
+  for (int c = 3; c < kChannelCount; ++c) m.channel[c] = accel.channel[c];
+  m.accel_signal = accel.accel_signal;
+  m.source = both;
+  return m;
 }
 
 }  // namespace inswb

@@ -55,6 +55,10 @@ double median_dt_s(const ImuLog& log);
 ImuLog slice_relative(const ImuLog& log, double start_s, double end_s);
 /// Applies a signed permutation C_s_b to both triads (v_b = C_s_b · v_s).
 void remap_axes(ImuLog& log, const Eigen::Matrix3d& C_s_b);
+/// One log from two files that share their time stamps (imu_tk's Xsens layout): the gyro triad of
+/// `gyro` and the accelerometer triad of `accel`. InputError naming both files when the times
+/// differ (by more than 1 µs) or a triad is missing.
+ImuLog merge_triads(const ImuLog& gyro, const ImuLog& accel);
 /// Increments divided by their interval (the first sample uses the median interval);
 /// rates and counts are returned unchanged.
 ImuLog to_rates(const ImuLog& log);
