@@ -30,7 +30,7 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp)
+inswb_add_test(test_app app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 
 # The executable itself, as a user runs it (GeographicLib's tool-test style).

@@ -188,6 +188,7 @@ Runner add_calibrate_command(CLI::App& app) {
   gyro->add_option("--guard", g->guard_s, "seconds trimmed off each plateau and static window (default 1)");
   gyro->add_option("--threshold", g->threshold, "no plan: static threshold, x the quietest decile (default 8)");
   gyro->add_option("--min-rest", g->min_rest_s, "no plan: shortest rest that counts as a pose [s] (default 3)");
+  gyro->add_option("--min-initial-rest", g->min_initial_rest_s, "no plan: shortest first rest, for the bias [s] (default 5)");
   gyro->add_flag("--robust", g->robust, "Huber loss on the residuals");
   gyro->add_option("--accel-log", g->accel_log, "no plan: the accelerometer triad from this second file, same time stamps (imu_tk's Xsens)");
   gyro->add_option("--accel-columns", g->accel_columns, "--columns of the --accel-log file (e.g. t,ax,ay,az)");

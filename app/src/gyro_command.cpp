@@ -137,6 +137,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
   o.accel = accel.model;
   o.lat_rad = site->lat_rad;
   o.robust = a.robust;
+  if (a.min_initial_rest_s) o.min_initial_rest_s = *a.min_initial_rest_s;
   const bool counts = log.gyro_signal == Signal::kCounts;
   if (counts) {
     if (!in.profile || in.profile->gyro.output != Signal::kCounts)
@@ -171,7 +172,8 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
     if (!f->empty()) inputs.emplace_back(*f);
   nlohmann::json options = input_options_json(in_args, a.site);
   options.update({{"accel_calibration", a.accel_calibration}, {"accel_log", a.accel_log}, {"accel_columns", a.accel_columns}, {"robust", a.robust},
-                  {"threshold", a.threshold.value_or(8.0)}});
+                  {"threshold", a.threshold.value_or(8.0)}, {"min_initial_rest_s", o.min_initial_rest_s}});
+  if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
   j["provenance"] = provenance("calibrate gyro", inputs, options);
   std::filesystem::create_directories(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);

@@ -15,7 +15,7 @@ struct GyroArgs {
   std::vector<std::string> logs;
   std::string plan, accel_calibration, out_dir;
   std::string accel_log, accel_columns;  // no plan: the accelerometer triad from a second file
-  std::optional<double> guard_s, threshold, min_rest_s;
+  std::optional<double> guard_s, threshold, min_rest_s, min_initial_rest_s;
   bool robust = false;
 };
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <inswb/devices/site.hpp>
 
@@ -75,8 +76,9 @@ GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<Sta
   const StaticInterval& rest = poses.front();
   out.initial_rest_s = rest.t_end_s - rest.t_begin_s;
   if (out.initial_rest_s < o.min_initial_rest_s) {
-    out.status = {SolveStatus::Code::kInsufficientData, "the first rest lasts " + std::to_string(out.initial_rest_s) + " s: the gyro bias needs at least " +
-                                                            std::to_string(o.min_initial_rest_s) + " s of rest at the start"};
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the first rest lasts %.1f s: the gyro bias needs at least %.1f s of rest at the start", out.initial_rest_s, o.min_initial_rest_s);
+    out.status = {SolveStatus::Code::kInsufficientData, buf};
     return out;
   }
   // Bias from the initial rest, less the Earth rate's vertical part (known from the accelerometers;

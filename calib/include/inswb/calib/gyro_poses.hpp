@@ -19,7 +19,7 @@ struct GyroPosesOptions {
   TriadModel accel;                  // the accelerometer calibration (log units → m/s²)
   double sensitivity = 1.0;          // nominal gyro counts per rad/s (1 for SI logs)
   double lat_rad = 0.0;
-  double min_initial_rest_s = 10.0;  // the first pose is the bias rest
+  double min_initial_rest_s = 5.0;   // the first pose is the bias rest
   bool robust = false;
 };
 
