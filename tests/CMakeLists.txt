@@ -56,3 +56,7 @@ add_test(NAME cli.allan_ctrl_c_leaves_nothing
 
 inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp)
 target_link_libraries(test_align PRIVATE inswb::align)
+
+# The README's demo command as a user runs it (scripts/demo.sh), into the build tree.
+add_test(NAME cli.demo COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/demo.sh ${CMAKE_CURRENT_BINARY_DIR}/demo_out)
+set_tests_properties(cli.demo PROPERTIES PASS_REGULAR_EXPRESSION "demo: results in")

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 
 namespace inswb::app {
@@ -42,6 +43,18 @@ LoadedCalibration load_calibration(const std::filesystem::path& path) {
     c.correction = mat3(j.at("correction_matrix"));
     c.bias_sigma = vec3(j.at("sigma").at("bias"));
     c.scale_factor_sigma = vec3(j.at("sigma").at("scale_factor"));
+    // The accelerometer file lists its three angles by name, the gyro file a 3×3 with a zero diagonal.
+    const nlohmann::json& sm = j.at("sigma").at("misalignment");
+    double s2 = 0.0;
+    int n = 0;
+    if (sm.is_object()) {
+      for (const auto& [key, v] : sm.items()) s2 += v.get<double>() * v.get<double>(), ++n;
+    } else {
+      const Eigen::Matrix3d m = mat3(sm);
+      s2 = m.squaredNorm();
+      n = 6;
+    }
+    c.misalignment_sigma_rms = n > 0 ? std::sqrt(s2 / n) : 0.0;
     // The parameters and the matrix must agree: a hand-edited file is caught here.
     if ((c.correction - c.model.correction_matrix()).norm() > 1e-9 * c.correction.norm())
       throw InputError(path.string(), 0, 0, "correction_matrix disagrees with scale_factor, misalignment and sensitivity");

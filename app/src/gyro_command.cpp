@@ -10,6 +10,7 @@
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 
@@ -48,6 +49,10 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
     accel = load_calibration(a.accel_calibration);
     if (!accel->accelerometer) throw InputError(a.accel_calibration, 0, 0, "--accel-calibration needs an accelerometer calibration");
     o.accel = accel->model;
+    const double g = 9.80665;  // tilt from a bias is bias / g; counts: bias σ over the nominal sensitivity
+    const double bias_tilt = accel->bias_sigma.norm() / std::sqrt(3.0) / accel->model.sensitivity / g;
+    o.accel_axis_sigma_rad = std::sqrt(std::pow(accel->misalignment_sigma_rms, 2) + std::pow(bias_tilt, 2) +
+                                       accel->scale_factor_sigma.squaredNorm() / 3.0);
   }
   std::vector<calib::GyroRun> runs(plan.runs.size());
   std::vector<std::string> log_of_run(plan.runs.size());

@@ -231,6 +231,8 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   const double inflate = std::max(1.0, out.reduced_chi2);
   for (int i = 0; i < kGyroParams; ++i)
     for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = C[i * kGyroParams + j] * inflate;
+  if (o.accel)
+    for (int i = 6; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   out.azimuth_sigma_rad = std::sqrt(std::max(0.0, Ca * inflate));
   // Conditioning of the weighted Jacobian (columns scaled): a plan that cannot separate the

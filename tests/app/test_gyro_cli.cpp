@@ -200,3 +200,51 @@ TEST(RealDataGyroCli, ImucalFerrarisSessionWithItsPlanThenItsTurns) {
 
 }  // namespace
 }  // namespace inswb::app
+
+namespace inswb::app {
+namespace {
+
+TEST(FullSessionCli, CalibrationThenAllanThenAlignmentOnTheDemoUnit) {
+  // datasets/demo: one simulated unit through the three stages (as scripts/demo.sh runs them).
+  // The alignment consumes both calibration files and noise.json; with them the level errors
+  // fall to the bias floor, without them the uncalibrated 150 µg and 0.8 °/h show.
+  const auto dir = testsupport::temp_dir("full_session");
+  const auto demo = source_dir() / "datasets/demo";
+  for (const char* s : {"accel_12pos", "gyro_run_z", "gyro_run_x", "gyro_run_y", "allan_static", "imu500_static"})
+    ASSERT_EQ(inswb({"simulate", (demo / (std::string(s) + ".yaml")).string(), "-o", (dir / "sim" / s).string()}).code, kExitOk) << s;
+  const std::vector<std::string> site = {"--lat", "23.0293", "--lon", "120.2203", "--height", "30"};
+  const auto with_site = [&](std::vector<std::string> a) {
+    a.insert(a.end(), site.begin(), site.end());
+    return a;
+  };
+  ASSERT_EQ(inswb(with_site({"calibrate", "accel", (dir / "sim/accel_12pos/accel_12pos.csv").string(), "-o", dir.string()})).code, kExitOk);
+  const CliRun g = inswb(with_site({"calibrate", "gyro", (dir / "sim/gyro_run_z/gyro_run_z.bin").string(), (dir / "sim/gyro_run_x/gyro_run_x.bin").string(),
+                                    (dir / "sim/gyro_run_y/gyro_run_y.bin").string(), "--plan", (demo / "evo20m_plan.yaml").string(), "--accel-calibration",
+                                    (dir / "accel_calibration.json").string(), "-o", dir.string()}));
+  ASSERT_EQ(g.code, kExitOk) << g.err;
+  const std::string profile = (source_dir() / "devices/profiles/imu500.yaml").string();
+  ASSERT_EQ(inswb({"allan", (dir / "sim/allan_static/allan_static.bin").string(), "--profile", profile, "-o", dir.string()}).code, kExitOk);
+  write_text(dir / "ref.csv", "t,roll,pitch,yaw\n0,1.5,-0.8,75\n");
+  const std::string log = (dir / "sim/imu500_static/imu500_static.csv").string();
+  const CliRun cal = inswb(with_site({"align", log, "--profile", profile, "--calibration", (dir / "accel_calibration.json").string(), "--calibration",
+                                      (dir / "gyro_calibration.json").string(), "--noise", (dir / "noise.json").string(), "--reference",
+                                      (dir / "ref.csv").string(), "-o", (dir / "cal").string()}));
+  ASSERT_EQ(cal.code, kExitOk) << cal.err;
+  const CliRun raw = inswb(with_site({"align", log, "--profile", profile, "--noise", (dir / "noise.json").string(), "--reference", (dir / "ref.csv").string(),
+                                      "-o", (dir / "raw").string()}));
+  ASSERT_EQ(raw.code, kExitOk) << raw.err;
+  const auto jc = read_json(dir / "cal/alignment.json"), jr = read_json(dir / "raw/alignment.json");
+  EXPECT_THAT(jc["fine"]["model"].get<std::string>(), HasSubstr("calibration"));
+  for (const char* angle : {"roll", "pitch", "yaw"}) {
+    const double e = jc["errors_vs_reference"]["final"][angle].get<double>(), s = jc["sigma_deg"][angle].get<double>();
+    EXPECT_LT(std::abs(e), 3.0 * s) << angle;
+  }
+  // The level error without calibration is the 150 µg bias over g (0.0009°) and more: calibration cuts it.
+  const double level_cal = std::hypot(jc["errors_vs_reference"]["final"]["roll"].get<double>(), jc["errors_vs_reference"]["final"]["pitch"].get<double>());
+  const double level_raw = std::hypot(jr["errors_vs_reference"]["final"]["roll"].get<double>(), jr["errors_vs_reference"]["final"]["pitch"].get<double>());
+  EXPECT_LT(level_cal, level_raw);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace inswb::app

@@ -16,6 +16,7 @@ struct LoadedCalibration {
   Eigen::Matrix3d correction = Eigen::Matrix3d::Identity();  // K as written in the file
   Eigen::Vector3d bias_sigma = Eigen::Vector3d::Zero();      // 1σ, input units
   Eigen::Vector3d scale_factor_sigma = Eigen::Vector3d::Zero();
+  double misalignment_sigma_rms = 0.0;                       // RMS of the misalignment angles' σ [rad]
 };
 
 /// InputError (file and reason) for a file that is not an inswb calibration of schema 1.

@@ -36,6 +36,10 @@ struct GyroTableOptions {
   /// When given, static windows' accelerometer means (log units) refine each run's mounting so
   /// that the table axis is where these calibrated accelerometers see it.
   std::optional<TriadModel> accel;
+  /// 1σ of the direction those accelerometers give (their calibration's misalignment, bias/g and
+  /// scale-factor σ): M is only as well known as the frame it is expressed in, so this enters the
+  /// misalignment σ in quadrature.
+  double accel_axis_sigma_rad = 0.0;
 };
 
 struct GyroWindowFit {

@@ -1,0 +1,20 @@
+# Demo session, stage 2: one hour static for the Allan characterization of the demo unit.
+schema_version: 1
+description: "demo, one hour static for Allan variance"
+seed: 105
+profile: ../../devices/profiles/imu500.yaml
+rate_hz: 200
+site: {lat_deg: 23.0293, lon_deg: 120.2203, h_m: 30.0}
+output: {format: bin, file: allan_static.bin}
+motion:
+  kind: static
+  duration_s: 3600
+errors:                    # the same unit in every session of the demo (datasets/demo/README.md)
+  gyro:
+    bias_deg_h: [0.8, -0.5, 0.3]
+    scale_factor_ppm: [120, -80, 50]
+    misalignment_arcsec: [[0, 20, -15], [10, 0, 30], [-25, 5, 0]]
+  accel:
+    bias_ug: [150, -90, 60]
+    scale_factor_ppm: [200, 150, -100]
+    misalignment_arcsec: [[0, 0, 0], [45, 0, 0], [-30, 60, 0]]
