@@ -9,7 +9,6 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(INSWB_BUILD_TESTS "Build unit tests" ON)
-option(INSWB_WITH_VTK "Build the VTK report renderer" ON)
 option(INSWB_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -19,11 +18,9 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(ZLIB REQUIRED)
-if(INSWB_WITH_VTK)
-  find_package(VTK 9.1 REQUIRED COMPONENTS
-    ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
-    RenderingCore RenderingOpenGL2 RenderingFreeType IOImage IOExport IOExportPDF)
-endif()
+find_package(VTK 9.1 REQUIRED COMPONENTS       # linked by app/report only
+  ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
+  RenderingCore RenderingOpenGL2 RenderingFreeType IOImage)
 
 # Debian's GeographicLib ships only a Find module (share/cmake/geographiclib): wrap it once.
 foreach(prefix IN LISTS CMAKE_SYSTEM_PREFIX_PATH)

@@ -1,3 +1,4 @@
+add_subdirectory(report)
 add_library(inswb_app
   src/align_command.cpp
   src/align_model.cpp
@@ -15,6 +16,7 @@ add_library(inswb_app
   src/inspect_command.cpp
   src/json_io.cpp
   src/profile_yaml.cpp
+  src/report_command.cpp
   src/scenario_yaml.cpp
   src/simulate_command.cpp
   src/strict_yaml.cpp
@@ -23,8 +25,8 @@ add_library(inswb::app ALIAS inswb_app)
 target_include_directories(inswb_app PUBLIC include PRIVATE src)
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(inswb_app
-  PUBLIC inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PUBLIC inswb::report inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto inswb_warnings)
 
-add_executable(inswb src/main.cpp)
+add_executable(inswb src/main.cpp report/src/glew_override.cpp)   # the override must live in the executable
 target_link_libraries(inswb PRIVATE inswb::app Ceres::ceres inswb_warnings)   # glog comes with Ceres

@@ -5,6 +5,7 @@
 #   1 calibration:       accel_calibration.json (12 static poses), gyro_calibration.json (EVO-20M)
 #   2 characterization:  noise.json, allan.csv, imu.yaml (paper Tables 3-4)
 #   3 alignment:         inspect.json, alignment.json, alignment.csv, preprocessing.csv (Tables 6-8)
+#   report:              report.pdf and figures/*.png, rendered without a display
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-out/demo}"
@@ -28,4 +29,6 @@ printf 't,roll,pitch,yaw\n0,1.5,-0.8,75\n' > "$out/reference.csv"   # the simula
 "$inswb" align "$out/sim/imu500_static/imu500_static.csv" --profile "$profile" "${site[@]}" \
   --calibration "$out/accel_calibration.json" --calibration "$out/gyro_calibration.json" \
   --noise "$out/noise.json" --reference "$out/reference.csv" -o "$out"
-echo "demo: results in $out"
+echo "== report"
+"$inswb" report "$out" --device "IMU500 (simulated)" --serial DEMO-001
+echo "demo: results in $out (report.pdf, figures/)"

@@ -13,7 +13,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools
-  libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils
+  libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils libcairo2-dev
 )
 
 missing=()

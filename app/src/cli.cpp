@@ -19,6 +19,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   const detail::Runner calibrate = detail::add_calibrate_command(app);
   const detail::Runner apply = detail::add_apply_command(app);
   const detail::Runner align = detail::add_align_command(app);
+  const detail::Runner report = detail::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,6 +38,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (app.got_subcommand("calibrate")) return calibrate(out, err);
     if (app.got_subcommand("apply")) return apply(out, err);
     if (app.got_subcommand("align")) return align(out, err);
+    if (app.got_subcommand("report")) return report(out, err);
     err << "inswb: no subcommand\n";
     return kExitUsage;
   } catch (const InputError& e) {

@@ -16,5 +16,6 @@ Runner add_allan_command(CLI::App& app);
 Runner add_calibrate_command(CLI::App& app);
 Runner add_apply_command(CLI::App& app);
 Runner add_align_command(CLI::App& app);
+Runner add_report_command(CLI::App& app);
 
 }  // namespace inswb::app::detail

@@ -180,7 +180,9 @@ TEST(RealDataAlignCli, DisturbedLaserGyroVehicleGivesAStableHeadingOverConsecuti
     const double yaw = j["yaw_deg"].get<double>();
     RecordProperty("heading_" + std::to_string(w), std::to_string(yaw));
     EXPECT_NEAR(yaw, 90.6, 0.2);  // the file header's yaw0 (PSINS ENU −90.6° is 90.6° from north)
-    if (!std::isnan(previous)) EXPECT_LT(std::abs(yaw - previous), 0.05) << "window " << w;
+    if (!std::isnan(previous)) {
+      EXPECT_LT(std::abs(yaw - previous), 0.05) << "window " << w;
+    }
     previous = yaw;
   }
   std::filesystem::remove_all(dir);

@@ -1,0 +1,33 @@
+#pragma once
+// The characterization report (docs/report.md): figures rendered off-screen by VTK into PNGs, and
+// one multi-page PDF composed with cairo, from the result files of a folder only.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace inswb::report {
+
+struct ReportOptions {
+  std::filesystem::path dir;        // the result files
+  std::filesystem::path pdf;        // default dir/report.pdf
+  std::string backend = "auto";     // auto (X when DISPLAY is set, else EGL), egl, x
+  std::string device, serial;       // for the title page; default from the results' provenance
+  int dpi = 150;                    // figures: A4-width rasters at this resolution
+  std::string version;              // inswb's, for the title page
+  std::function<std::string(const std::filesystem::path&)> sha256;  // of the result files
+};
+
+struct ReportSummary {
+  std::filesystem::path pdf;
+  std::vector<std::filesystem::path> figures;
+  std::vector<std::string> sections;   // present
+  std::vector<std::string> missing;    // sections left out, with the file they need
+  int pages = 0;
+};
+
+/// InputError (devices/error.hpp) for a folder without any result file or a malformed one;
+/// the PDF and the PNGs are written to temporary names and renamed into place.
+ReportSummary build_report(const ReportOptions& options);
+
+}  // namespace inswb::report

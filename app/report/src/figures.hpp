@@ -1,0 +1,21 @@
+#pragma once
+// Private: the report's figures (docs/report.md), each from the result files only.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "chart.hpp"
+#include "results.hpp"
+
+namespace inswb::report::detail {
+
+struct Figure {
+  std::string section;       // "characterization", "calibration", "alignment", "log"
+  std::filesystem::path png;
+  std::string caption;
+};
+
+/// Renders every figure the results allow into `figures_dir`; returns them in report order.
+std::vector<Figure> render_figures(const Results& results, ChartRenderer& renderer, const std::filesystem::path& figures_dir);
+
+}  // namespace inswb::report::detail
