@@ -243,6 +243,15 @@ ReportSummary build_report(const ReportOptions& o) {
   for (const auto& fig : figs) out.figures.push_back(fig.png);
 
   const std::filesystem::path tmp = out.pdf.string() + ".tmp";
+  // A failed composition leaves no half-written PDF behind.
+  struct RemoveUnlessRenamed {
+    const std::filesystem::path& path;
+    bool keep = false;
+    ~RemoveUnlessRenamed() {
+      std::error_code ec;
+      if (!keep) std::filesystem::remove(path, ec);
+    }
+  } guard{tmp};
   {
     PdfDocument pdf(tmp);
     title_page(pdf, r, o, out.sections, out.missing);
@@ -276,6 +285,7 @@ ReportSummary build_report(const ReportOptions& o) {
     out.pages = pdf.finish();
   }
   std::filesystem::rename(tmp, out.pdf);
+  guard.keep = true;
   return out;
 }
 
