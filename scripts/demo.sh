@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-out/demo}"
-inswb=build/app/inswb
+inswb="${INSWB:-build/app/inswb}"   # the ctest entries pass the built binary
 demo=datasets/demo
 profile=devices/profiles/imu500.yaml
 site=(--lat 23.0293 --lon 120.2203 --height 30)

@@ -27,7 +27,9 @@ TEST(ReportCli, FullSessionWithoutADisplay) {
   ::unsetenv("DISPLAY");
   const auto dir = testsupport::temp_dir("report_cli");
   // The demo session, as scripts/demo.sh runs it.
-  const int rc = std::system(("bash " + (source_dir() / "scripts/demo.sh").string() + " " + dir.string() + " > " + (dir.string() + ".log") + " 2>&1").c_str());
+  const int rc = std::system(("INSWB=" + std::string(INSWB_EXE) + " bash " + (source_dir() / "scripts/demo.sh").string() + " " + dir.string() + " > " +
+                              (dir.string() + ".log") + " 2>&1")
+                                 .c_str());
   ASSERT_EQ(rc, 0) << slurp(dir.string() + ".log");
   const CliRun r = inswb({"report", dir.string(), "--serial", "DEMO-001"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
