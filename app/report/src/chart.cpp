@@ -65,9 +65,11 @@ void ChartRenderer::render(const ChartSpec& spec, const std::filesystem::path& p
     ax->SetGridVisible(true);
     ax->SetLogScale(which == vtkAxis::BOTTOM ? spec.log_x : spec.log_y);
     ax->GetGridPen()->SetColor(210, 210, 210);
-    if (which == vtkAxis::BOTTOM && spec.x_max > spec.x_min) {
+    const bool bottom = which == vtkAxis::BOTTOM;
+    const double lo = bottom ? spec.x_min : spec.y_min, hi = bottom ? spec.x_max : spec.y_max;
+    if (hi > lo) {
       ax->SetBehavior(vtkAxis::FIXED);
-      ax->SetRange(spec.x_min, spec.x_max);
+      ax->SetRange(lo, hi);
     }
   }
   bool legend = false;

@@ -27,6 +27,7 @@ struct ChartSpec {
   bool log_x = false, log_y = false;
   Legend legend = Legend::kTopRight;   // where the curves leave room
   double x_min = 0.0, x_max = 0.0;     // a fixed x range when x_max > x_min
+  double y_min = 0.0, y_max = 0.0;     // a fixed y range when y_max > y_min (room for the legend)
   std::vector<Series> series;
 };
 

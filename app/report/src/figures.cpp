@@ -205,7 +205,11 @@ void alignment_figures(const json& a, const Csv& csv, ChartRenderer& r, const st
       lo.push_back(est[k] - 3 * sg[k]);
       hi.push_back(est[k] + 3 * sg[k]);
     }
-    c.legend = ChartSpec::Legend::kCenterRight;
+    if (!lo.empty()) {  // the band, with a quarter of its height free above it for the legend
+      const double bottom = *std::min_element(lo.begin(), lo.end()), top = *std::max_element(hi.begin(), hi.end());
+      c.y_min = bottom - 0.05 * (top - bottom);
+      c.y_max = top + 0.3 * (top - bottom);
+    }
     c.series.push_back({"EKF estimate", ft, v, palette(0), 2.0});
     c.series.push_back({"±3σ", ft, lo, palette(1), 1.2, true});
     c.series.push_back({"", ft, hi, palette(1), 1.2, true});
