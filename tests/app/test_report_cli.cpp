@@ -36,13 +36,13 @@ TEST(ReportCli, FullSessionWithoutADisplay) {
   const std::string pdf = slurp(dir / "report.pdf");
   ASSERT_GT(pdf.size(), 10000u);
   EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
-  for (const char* png : {"allan_gyro.png", "allan_accel.png", "calibration_accel_residuals.png", "calibration_gyro_residuals.png", "preprocessing_gx.png",
+  for (const char* png : {"allan_gyro.png", "allan_accel.png", "calibration_accel_residuals.png", "calibration_gyro_residuals.png", "calibration_gyro_plateaus.png", "preprocessing_gx.png",
                           "preprocessing_az.png", "coarse_yaw_window_std.png", "coarse_yaw.png", "fine_yaw.png", "dt_histogram.png"}) {
     const std::string bytes = slurp(dir / "figures" / png);
     ASSERT_GT(bytes.size(), 5000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
   }
-  EXPECT_THAT(r.out, HasSubstr("18 figures"));
+  EXPECT_THAT(r.out, HasSubstr("19 figures"));
   EXPECT_THAT(r.out, ::testing::Not(HasSubstr("left out")));
   std::filesystem::remove_all(dir);
 }

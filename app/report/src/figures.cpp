@@ -1,7 +1,11 @@
 #include "figures.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 
 namespace inswb::report::detail {
 namespace {
@@ -275,6 +279,47 @@ Figure gyro_residuals(const json& j, ChartRenderer& r, const std::filesystem::pa
                                     : "Misfit of the gravity direction after each motion between poses, nominal and calibrated."};
 }
 
+// Per rate plateau, the residual along the table axis as a scale-factor error: the linearity of
+// each gyro over the plan's rates (IEEE 952 nonlinearity and asymmetry are read from these).
+std::optional<Figure> gyro_plateaus(const json& j, ChartRenderer& r, const std::filesystem::path& dir) {
+  if (!j.contains("runs") || !j.contains("table")) return std::nullopt;
+  std::map<std::string, Eigen::Vector3d> axis_of;
+  for (const auto& run : j["runs"])
+    axis_of[run.value("name", "")] = Eigen::Vector3d(run["table_axis_b"][0].get<double>(), run["table_axis_b"][1].get<double>(), run["table_axis_b"][2].get<double>());
+  ChartSpec c;
+  c.title = "Gyro calibration: scale-factor error at each rate plateau";
+  c.x_label = "table rate [°/s]";
+  c.y_label = "residual along the table axis / rate [ppm]";
+  std::map<std::string, Series> by_run;
+  int i = 0;
+  for (const auto& s : j.at("segments_used")) {
+    if (s.value("kind", "") != "rate") continue;
+    const std::string run = s.value("run", "");
+    const auto it = axis_of.find(run);
+    if (it == axis_of.end()) continue;
+    const double rate_deg = s.value("rate_deg_s", 0.0);
+    const Eigen::Vector3d res(s["residual_rad_s"][0].get<double>(), s["residual_rad_s"][1].get<double>(), s["residual_rad_s"][2].get<double>());
+    auto& series = by_run[run];
+    if (series.name.empty()) series = {"run " + run, {}, {}, palette(i++), 1.2, false, true};
+    series.x.push_back(rate_deg);
+    series.y.push_back(res.dot(it->second) / (rate_deg / kRadToDeg) * 1e6);
+  }
+  if (by_run.empty()) return std::nullopt;
+  double lo = 0.0, hi = 0.0;
+  for (auto& [name, series] : by_run) {
+    for (double x : series.x) lo = std::min(lo, x), hi = std::max(hi, x);
+    c.series.push_back(series);
+  }
+  c.series.push_back({"", {lo, hi}, {0.0, 0.0}, kGray, 1.0});
+  c.x_min = lo - 0.08 * (hi - lo);
+  c.x_max = hi + 0.08 * (hi - lo);
+  const auto png = dir / "calibration_gyro_plateaus.png";
+  r.render(c, png);
+  return Figure{"calibration", png,
+                "Residual along the table axis at every rate plateau, as a scale-factor error, per run: the ± plateaus give the "
+                "scale-factor nonlinearity and asymmetry."};
+}
+
 Figure dt_histogram(const json& inspect, ChartRenderer& r, const std::filesystem::path& dir) {
   ChartSpec c;
   const json& h = inspect.at("dt_histogram");
@@ -310,7 +355,10 @@ std::vector<Figure> render_figures(const Results& res, ChartRenderer& r, const s
     }
   }
   if (res.accel) out.push_back(accel_residuals(*res.accel, r, dir));
-  if (res.gyro) out.push_back(gyro_residuals(*res.gyro, r, dir));
+  if (res.gyro) {
+    out.push_back(gyro_residuals(*res.gyro, r, dir));
+    if (auto f = gyro_plateaus(*res.gyro, r, dir)) out.push_back(*f);
+  }
   if (res.preprocessing) preprocessing_figures(*res.preprocessing, r, dir, out);
   if (res.alignment && res.alignment_csv) alignment_figures(*res.alignment, *res.alignment_csv, r, dir, out);
   if (res.inspect && res.inspect->contains("dt_histogram")) out.push_back(dt_histogram(*res.inspect, r, dir));
