@@ -2,6 +2,7 @@ add_library(inswb_calib
   src/allan_deviation.cpp
   src/accel_calibration.cpp
   src/characterize.cpp
+  src/conditioning.cpp
   src/gyro_calibration.cpp
   src/gyro_poses.cpp
   src/edf.cpp

@@ -2,12 +2,12 @@
 
 #include <ceres/ceres.h>
 
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 
 #include "accel_residual.hpp"
+#include "conditioning.hpp"
 
 namespace inswb::calib {
 namespace {
@@ -125,19 +125,9 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
   const double dof = static_cast<double>(poses.size()) - kAccelParams;
   out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
 
-  // Conditioning of the weighted Jacobian, columns scaled to unit norm (unit-independent).
-  ceres::CRSMatrix J;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &J);
-  Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
-  for (int r = 0; r < J.num_rows; ++r)
-    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) Jd(r, J.cols[k]) = J.values[k];
-  for (int c = 0; c < Jd.cols(); ++c) {
-    const double n = Jd.col(c).norm();
-    if (n > 0) Jd.col(c) /= n;
-  }
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
-  out.condition_number = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
-  if (!(out.condition_number < 1e8)) {
+  // Do the poses determine every parameter?
+  out.condition_number = detail::scaled_condition_number(problem);
+  if (!(out.condition_number < detail::kMaxConditionNumber)) {
     out.status = {SolveStatus::Code::kInsufficientData,
                   "the poses do not determine all nine parameters (condition number " + std::to_string(out.condition_number) +
                       "): add poses with every axis up, down and tilted"};

@@ -3,13 +3,14 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <inswb/devices/error.hpp>
+
+#include "conditioning.hpp"
 
 namespace inswb::calib {
 namespace {
@@ -237,17 +238,8 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   out.azimuth_sigma_rad = std::sqrt(std::max(0.0, Ca * inflate));
   // Conditioning of the weighted Jacobian (columns scaled): a plan that cannot separate the
   // parameters shows here before it shows as nonsense.
-  ceres::CRSMatrix J;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &J);
-  Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, n_par);  // the columns of the free parameters
-  for (int r = 0; r < J.num_rows; ++r)
-    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k)
-      if (J.cols[k] < n_par) Jd(r, J.cols[k]) = J.values[k];
-  for (int c = 0; c < Jd.cols(); ++c)
-    if (const double n = Jd.col(c).norm(); n > 0) Jd.col(c) /= n;
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
-  out.condition_number = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
-  if (!(out.condition_number < 1e8)) {
+  out.condition_number = detail::scaled_condition_number(problem, n_par);  // the free parameters' columns
+  if (!(out.condition_number < detail::kMaxConditionNumber)) {
     out.status = {SolveStatus::Code::kInsufficientData, fmt("the plan does not determine every parameter (condition number %.3g)", out.condition_number) +
                                                             (o.estimate_azimuth ? ": give the table's zero azimuth in the plan" : "")};
     return out;

@@ -4,13 +4,14 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <inswb/devices/site.hpp>
+
+#include "conditioning.hpp"
 
 namespace inswb::calib {
 namespace {
@@ -196,16 +197,8 @@ GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<Sta
     out.covariance(a, a) = gyro_var / n_rest + horizontal * horizontal;
   }
   out.sigma = out.covariance.diagonal().cwiseSqrt();
-  ceres::CRSMatrix J;
-  refit.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &J);
-  Eigen::MatrixXd Jd = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
-  for (int r = 0; r < J.num_rows; ++r)
-    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) Jd(r, J.cols[k]) = J.values[k];
-  for (int c = 0; c < Jd.cols(); ++c)
-    if (const double n = Jd.col(c).norm(); n > 0) Jd.col(c) /= n;
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(Jd).singularValues();
-  out.condition_number = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
-  if (!(out.condition_number < 1e8)) {
+  out.condition_number = detail::scaled_condition_number(refit);
+  if (!(out.condition_number < detail::kMaxConditionNumber)) {
     out.status = {SolveStatus::Code::kInsufficientData, "the motions between the poses do not turn the IMU about every axis: add rotations about x, y and z"};
     return out;
   }
