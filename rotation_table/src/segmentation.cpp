@@ -25,33 +25,23 @@ const char* kind_name(TableSegment::Kind k) {
   return "?";
 }
 
-struct Blocks {
-  std::vector<Eigen::Vector3d> mean;
-  std::vector<double> var;
-};
-
-Blocks block_means(const ImuLog& log, std::size_t per_block) {
-  Blocks b;
+// Gyro means over consecutive blocks of `per_block` samples.
+std::vector<Eigen::Vector3d> block_means(const ImuLog& log, std::size_t per_block) {
+  std::vector<Eigen::Vector3d> means;
   for (std::size_t s = 0; s + per_block <= log.size(); s += per_block) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum2 = Eigen::Vector3d::Zero();
-    for (std::size_t k = s; k < s + per_block; ++k) {
-      const Eigen::Vector3d g = log.sample(k).gyro;
-      sum += g;
-      sum2 += g.cwiseAbs2();
-    }
-    const Eigen::Vector3d m = sum / static_cast<double>(per_block);
-    b.mean.push_back(m);
-    b.var.push_back((sum2 / static_cast<double>(per_block) - m.cwiseAbs2()).sum());
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t k = s; k < s + per_block; ++k) sum += log.sample(k).gyro;
+    means.push_back(sum / static_cast<double>(per_block));
   }
-  return b;
+  return means;
 }
 
 // The output at rest before the search: the first second of the log, which must be at rest (a
 // plateau is as quiet as a rest, so quietness cannot tell them apart).
-Eigen::Vector3d first_rest(const Blocks& b, std::size_t blocks_per_s) {
-  const std::size_t n = std::min(b.mean.size(), std::max<std::size_t>(1, blocks_per_s));
+Eigen::Vector3d first_rest(const std::vector<Eigen::Vector3d>& blocks, std::size_t blocks_per_s) {
+  const std::size_t n = std::min(blocks.size(), std::max<std::size_t>(1, blocks_per_s));
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) m += b.mean[i];
+  for (std::size_t i = 0; i < n; ++i) m += blocks[i];
   return m / static_cast<double>(n);
 }
 
@@ -142,17 +132,17 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
   const Trajectory traj(table_motion(plan));
   const double dt = median_dt_s(log), plan_s = traj.duration_s();
   const auto per_block = static_cast<std::size_t>(std::max(1L, std::lround(kBlock / dt)));
-  const Blocks blocks = block_means(log, per_block);
+  const std::vector<Eigen::Vector3d> blocks = block_means(log, per_block);
   const double block_s = static_cast<double>(per_block) * dt;
   const auto n_plan = static_cast<std::size_t>(std::ceil(plan_s / block_s));
   const double log_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
-  if (blocks.mean.size() < n_plan) {
+  if (blocks.size() < n_plan) {
     out.mismatches.push_back(fmt("the log (%.1f s) is shorter than its plan (%.1f s)", log_s, plan_s));
     return out;
   }
   const Eigen::Vector3d rest0 = first_rest(blocks, static_cast<std::size_t>(std::lround(1.0 / block_s)));
-  std::vector<double> measured(blocks.mean.size()), planned(n_plan);
-  for (std::size_t i = 0; i < measured.size(); ++i) measured[i] = (blocks.mean[i] - rest0).norm() / o.sensitivity;
+  std::vector<double> measured(blocks.size()), planned(n_plan);
+  for (std::size_t i = 0; i < measured.size(); ++i) measured[i] = (blocks[i] - rest0).norm() / o.sensitivity;
   for (std::size_t j = 0; j < n_plan; ++j) planned[j] = traj.omega_nb_b((static_cast<double>(j) + 0.5) * block_s).norm();
 
   double best = INFINITY;
