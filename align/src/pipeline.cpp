@@ -8,11 +8,6 @@
 namespace inswb::align {
 namespace {
 
-void trace_into(const ImuLog& log, std::size_t step, std::array<std::vector<double>, kChannelCount>& out) {
-  for (int c = 0; c < kChannelCount; ++c)
-    for (std::size_t k = 0; k < log.size(); k += step) out[c].push_back(log.channel[c][k]);
-}
-
 // Filters, then drops the (taps − 1)/2 samples at each end, whose output leans on the reflected
 // signal: the reflection has a kink for any signal with a slope (vibration), and its low-passed
 // transient moved a cumulative-mean heading by 1.7° under 25 Hz engine vibration. Returns how many
@@ -31,8 +26,9 @@ std::size_t lowpass(ImuLog& log, const AlignmentOptions& o) {
   return half;
 }
 
-// The trace of a log that lost `shift` samples at the start (and as many at the end): NaN there.
-void trace_shifted(const ImuLog& log, std::size_t step, std::size_t n_original, std::size_t shift,
+// Every `step`-th sample of the log as it was given (`n_original` samples); a log that has since
+// lost `shift` samples at the start (and as many at the end) gives NaN there.
+void trace_into(const ImuLog& log, std::size_t step, std::size_t n_original, std::size_t shift,
                    std::array<std::vector<double>, kChannelCount>& out) {
   for (int c = 0; c < kChannelCount; ++c)
     for (std::size_t k = 0; k < n_original; k += step)
@@ -67,7 +63,7 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
   AlignmentResult r;
   const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
   for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
-  trace_into(log, step, r.trace.raw);
+  trace_into(log, step, log.size(), 0, r.trace.raw);
   const double raw_duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
   // The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
   // beyond the noise), cleaned by the running-median rule, which keeps real motion.
@@ -87,11 +83,11 @@ AlignmentResult align_static(ImuLog log, const Geodetic& site, const FineModel& 
     chosen.local_window = r.outlier_rule == OutlierRule::kLocal ? local.local_window : 0;
     r.outliers = remove_outliers(log, chosen);
   }
-  trace_into(log, step, r.trace.cleaned);
+  trace_into(log, step, log.size(), 0, r.trace.cleaned);
   const std::size_t n_original = log.size();
   const std::int64_t t_origin_ns = log.t_ns.front();
   const std::size_t shift = o.cutoff_hz > 0.0 ? lowpass(log, o) : 0;
-  trace_shifted(log, step, n_original, shift, r.trace.lowpassed);
+  trace_into(log, step, n_original, shift, r.trace.lowpassed);
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
 
   r.method = o.method == CoarseMethod::kAuto ? (disturbed ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
