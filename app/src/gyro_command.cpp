@@ -37,6 +37,23 @@ std::vector<std::size_t> match_logs(const TablePlan& plan, const std::vector<std
   return run_of_log;
 }
 
+// The gyro's nominal scale and zero-rate output: the profile's for raw counts, 1 and 0 for SI.
+struct GyroNominal {
+  bool counts = false;
+  double sensitivity = 1.0;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+};
+GyroNominal gyro_nominal(const ImuLog& log, const ResolvedInput& in, const std::string& file) {
+  GyroNominal g;
+  g.counts = log.gyro_signal == Signal::kCounts;
+  if (!g.counts) return g;
+  if (!in.profile || in.profile->gyro.output != Signal::kCounts)
+    throw InputError(file, 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
+  g.sensitivity = in.profile->gyro.sensitivity;
+  g.offset = in.profile->C_s_b * in.profile->gyro.offset_counts;
+  return g;
+}
+
 }  // namespace
 
 int run_gyro_table(const GyroArgs& a, std::ostream& out) {
@@ -64,13 +81,10 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
     const ImuLog log = read_imu_log(a.logs[i], in.read);
     if (!site) site = log.site;
     if (!log.has_gyro()) throw InputError(a.logs[i], 0, 0, "no gyro triad in this log");
-    counts = log.gyro_signal == Signal::kCounts;
-    if (counts) {
-      if (!in.profile || in.profile->gyro.output != Signal::kCounts)
-        throw InputError(a.logs[i], 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
-      o.sensitivity = in.profile->gyro.sensitivity;
-      o.initial_bias = in.profile->C_s_b * in.profile->gyro.offset_counts;
-    }
+    const GyroNominal nominal = gyro_nominal(log, in, a.logs[i]);
+    counts = nominal.counts;
+    o.sensitivity = nominal.sensitivity;
+    o.initial_bias = nominal.offset;
     if (accel && accel->counts_input != (log.accel_signal == Signal::kCounts))
       throw InputError(a.accel_calibration, 0, 0, "the accelerometer calibration and the log's accelerometer units differ");
     const TablePlanRun& pr = plan.runs[run_of_log[i]];
@@ -111,10 +125,6 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
   return kExitOk;
 }
 
-}  // namespace inswb::app::detail
-
-namespace inswb::app::detail {
-
 int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
   if (a.logs.size() != 1) throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
   if (a.accel_calibration.empty())
@@ -143,12 +153,9 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
   o.lat_rad = site->lat_rad;
   o.robust = a.robust;
   if (a.min_initial_rest_s) o.min_initial_rest_s = *a.min_initial_rest_s;
-  const bool counts = log.gyro_signal == Signal::kCounts;
-  if (counts) {
-    if (!in.profile || in.profile->gyro.output != Signal::kCounts)
-      throw InputError(a.logs.front(), 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
-    o.sensitivity = in.profile->gyro.sensitivity;
-  }
+  const GyroNominal nominal = gyro_nominal(log, in, a.logs.front());
+  const bool counts = nominal.counts;
+  o.sensitivity = nominal.sensitivity;
   calib::StaticDetectionOptions d;
   if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
   const calib::StaticDetection det = calib::detect_static(log, a.threshold.value_or(8.0), d);
