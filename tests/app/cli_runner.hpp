@@ -1,5 +1,9 @@
 #pragma once
-// Runs the inswb command line in-process for the app tests.
+// Runs the inswb command line in-process for the app tests, and reads what it wrote.
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +27,12 @@ inline CliRun inswb(std::vector<std::string> args) {
   r.out = out.str();
   r.err = err.str();
   return r;
+}
+
+/// A result file written by a command.
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace inswb::app

@@ -21,11 +21,6 @@ namespace {
 using ::testing::HasSubstr;
 using testsupport::write_text;
 
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 std::string imu500() { return (testsupport::source_dir() / "devices/profiles/imu500.yaml").string(); }
 
 class AlignCli : public ::testing::Test {

@@ -23,11 +23,6 @@ using ::testing::HasSubstr;
 using testsupport::source_dir;
 using testsupport::write_text;
 
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 std::string profile(const char* name) { return (source_dir() / "devices/profiles" / name).string(); }
 
 class Cli : public ::testing::Test {

@@ -21,11 +21,6 @@ using ::testing::HasSubstr;
 using testsupport::source_dir;
 using testsupport::write_text;
 
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 class GyroTableCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
