@@ -57,6 +57,7 @@ void read_binary(const std::filesystem::path& path, const ReadOptions& options, 
   if (!in) fail(path, 0, 0, "read error");
   // Checks as for text files; the "line" of a binary sample is its 1-based record number.
   for (std::size_t k = 1; k < n; ++k) {
+    check_time_span(path, static_cast<long>(k + 1), 1, log.t_ns[k], log.t_ns[0]);
     if (log.t_ns[k] <= log.t_ns[k - 1])
       out.anomalies.push_back({log.t_ns[k] == log.t_ns[k - 1] ? LogAnomaly::Kind::kTimeDuplicated
                                                               : LogAnomaly::Kind::kTimeNotIncreasing,

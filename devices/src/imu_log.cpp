@@ -22,6 +22,12 @@ const char* signal_name(Signal s) {
   return "?";
 }
 
+std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_ns) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(t_ns, t0_ns, &d) || d > kMaxLogSpanNs || d < -kMaxLogSpanNs) return std::nullopt;
+  return d;
+}
+
 ImuSample ImuLog::sample(std::size_t i) const {
   ImuSample s;
   s.t_ns = t_ns[i];
@@ -49,8 +55,10 @@ ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   out.source = log.source;
   if (log.size() == 0) return out;
   const auto t0 = log.t_ns.front();
-  const auto lo = t0 + static_cast<std::int64_t>(start_s * 1e9);
-  const auto hi = t0 + static_cast<std::int64_t>(std::min(end_s, 1e12) * 1e9);
+  // Clamped to the log's possible span, so that no window bound overflows int64 nanoseconds.
+  const double limit_s = static_cast<double>(kMaxLogSpanNs) * 1e-9;
+  const auto lo = t0 + static_cast<std::int64_t>(std::clamp(start_s, -limit_s, limit_s) * 1e9);
+  const auto hi = t0 + static_cast<std::int64_t>(std::clamp(end_s, -limit_s, limit_s) * 1e9);
   const auto b = std::lower_bound(log.t_ns.begin(), log.t_ns.end(), lo) - log.t_ns.begin();
   const auto e = std::upper_bound(log.t_ns.begin(), log.t_ns.end(), hi) - log.t_ns.begin();
   if (e <= b) return out;

@@ -23,6 +23,18 @@ LogView view_of(const ImuLog& log) {
   return v;
 }
 
+ImuLog copy_head(const LogView& v, std::size_t n, const std::string& source) {
+  ImuLog log;
+  n = std::min(n, v.size);
+  log.t_ns.assign(v.t_ns, v.t_ns + n);
+  for (int c = 0; c < kChannelCount; ++c)
+    if (v.channel[c]) log.channel[c].assign(v.channel[c], v.channel[c] + n);
+  log.gyro_signal = v.gyro_signal;
+  log.accel_signal = v.accel_signal;
+  log.source = source;
+  return log;
+}
+
 MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw InputError(path.string(), 0, 0, "cannot open for reading");
@@ -70,7 +82,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   int bad_channel = -1;
   std::thread times([&] {
     for (std::size_t k = 1; k < view_.size; ++k) {
-      if (view_.t_ns[k] <= view_.t_ns[k - 1]) {
+      if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], view_.t_ns[0])) {
         bad_time = k + 1;
         return;
       }
@@ -88,7 +100,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
     }
   }
   times.join();
-  if (bad_time) fail("record " + std::to_string(bad_time) + ": time does not increase");
+  if (bad_time) fail("record " + std::to_string(bad_time) + ": time does not increase, or lies more than 100 years from the first sample (a corrupted time stamp)");
   if (bad_channel >= 0)
     fail("record " + std::to_string(bad_value) + ", channel " + channel_name(static_cast<Channel>(bad_channel)) + ": NaN or infinite");
 }

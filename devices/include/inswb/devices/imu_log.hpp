@@ -49,6 +49,13 @@ struct ImuLog {
   ImuSample sample(std::size_t i) const;
 };
 
+/// The longest span a log may cover: 100 years, so that the difference of any two of its time
+/// stamps fits int64 nanoseconds (±292 years) with room to spare. Readers refuse anything longer
+/// as a corrupted time stamp.
+inline constexpr std::int64_t kMaxLogSpanNs = 100LL * 365 * 86400 * 1'000'000'000LL;
+/// t_ns − t0_ns when it lies within ±kMaxLogSpanNs, else nullopt (overflow-safe).
+std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_ns);
+
 /// Median of t_{k} − t_{k−1} [s]; throws std::invalid_argument for fewer than two samples.
 double median_dt_s(const ImuLog& log);
 /// The samples with first_t + start_s ≤ t ≤ first_t + end_s (times relative to the first sample).
