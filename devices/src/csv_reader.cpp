@@ -34,9 +34,9 @@ Field default_field(const std::string& name) {
 }
 
 std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line,
-                                       const ReadOptions& options) {
+                                       const ReadOptions& options, char delimiter) {
   std::vector<FieldRef> fields;
-  split_csv(line.text, fields);
+  split_delimited(line.text, delimiter, fields);
   std::vector<HeaderColumn> cols;
   std::vector<bool> map_used(options.columns.header_map.size(), false);
   std::string names;
@@ -49,10 +49,10 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
     if (open != std::string_view::npos) {
       const std::size_t close = text.find(']', open);
       if (close == std::string_view::npos || close + 1 != text.size())
-        fail(path, line.number, f.column, "header '" + std::string(text) + "': unit needs a closing ']'");
+        fail(path, line.number, f.column, "header '" + quote(text) + "': unit needs a closing ']'");
       hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
     }
-    names += (names.empty() ? "" : ", ") + name;
+    if (names.size() < 200) names += (names.empty() ? "" : ", ") + quote(name);
     for (std::size_t m = 0; m < options.columns.header_map.size(); ++m) {
       if (options.columns.header_map[m].second == name) {
         hc.field = options.columns.header_map[m].first;
@@ -62,7 +62,7 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
     if (hc.field == Field::kSkip) hc.field = default_field(name);
     for (const auto& prev : cols) {
       if (prev.field == hc.field && hc.field != Field::kSkip)
-        fail(path, line.number, f.column, "header names the column '" + name + "' twice");
+        fail(path, line.number, f.column, "header names the column '" + quote(name) + "' twice");
     }
     cols.push_back(hc);
   }
@@ -85,14 +85,14 @@ double time_ns_per_unit(const std::filesystem::path& path, long line, const Head
   if (c.unit == "ms") return 1e6;
   if (c.unit == "us") return 1e3;
   if (c.unit == "ns") return 1.0;
-  fail(path, line, c.column, "time unit '" + c.unit + "' is not one of s, ms, us, ns");
+  fail(path, line, c.column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
 }
 
 }  // namespace
 
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
               ReadResult& out) {
-  LineReader reader(data);
+  LineReader reader(data, path);
   Line line;
   bool have_header = false;
   while (reader.next(line)) {
@@ -103,7 +103,9 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   }
   if (!have_header) fail(path, line.number, 0, "no header line: expected e.g. t,gx,gy,gz,ax,ay,az");
   const long header_line = line.number;
-  const auto cols = parse_header(path, line, options);
+  // A semicolon-separated CSV (European spreadsheets) is read as well as a comma-separated one.
+  const char delimiter = column_delimiter(line.text) == ';' ? ';' : ',';
+  const auto cols = parse_header(path, line, options, delimiter);
 
   std::array<int, 7> index_of{};  // Field -> header column index, -1 when absent
   index_of.fill(-1);
@@ -165,7 +167,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   std::int64_t row = 0;
   while (reader.next(line)) {
     if (is_blank_or_comment(line.text, "#")) continue;
-    split_csv(line.text, fields);
+    split_delimited(line.text, delimiter, fields);
     if (fields.size() != cols.size())
       fail(path, line.number, 0, "expected " + std::to_string(cols.size()) + " fields as in the header, found " +
                                      std::to_string(fields.size()) + (fields.size() < cols.size() ? " (truncated line?)" : ""));

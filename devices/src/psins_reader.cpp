@@ -1,7 +1,11 @@
 // PSINS "SIMU" text (data/align/README.md): '%' comments, three header lines
 // (attitude/velocity placeholders; lat lon h t0 ts[ms] g; gf[arcsec/count]×3 af[µg·s/count]×3),
 // then six integer increments gx gy gz ax ay az per line; sample k (1-based) at t0 + k·ts.
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
+
+#include <cmath>
 
 #include "text_readers.hpp"
 #include "text_scan.hpp"
@@ -20,7 +24,7 @@ std::array<double, 6> header_numbers(const std::filesystem::path& path, const Li
   for (int i = 0; i < 6; ++i) {
     if (!parse_double(f[i].text, v[i]))
       fail(path, line.number, f[i].column, std::string("PSINS header (") + what + "): '" +
-                                               std::string(f[i].text) + "' is not a number");
+                                               quote(f[i].text) + "' is not a number");
   }
   return v;
 }
@@ -32,7 +36,7 @@ void read_psins(const std::filesystem::path& path, std::string_view data, const 
   if (options.gyro_unit || options.accel_unit)
     fail(path, 0, 0, "PSINS files carry their own scale factors: drop --gyro-unit/--accel-unit");
   if (options.rate_hz) fail(path, 0, 0, "PSINS files carry their own sampling interval: drop --rate");
-  LineReader reader(data);
+  LineReader reader(data, path);
   Line line;
   const char* kHeaders[3] = {"pitch roll yaw VE VN VU", "lat lon h t0 ts g", "gf af scale factors"};
   std::array<double, 6> header[3];
@@ -52,6 +56,9 @@ void read_psins(const std::filesystem::path& path, std::string_view data, const 
   if (!(ts_ms > 0.0)) fail(path, 0, 0, "PSINS header: sampling interval ts must be positive");
   if (!(g > 9.0 && g < 10.5)) fail(path, 0, 0, "PSINS header: g = " + std::to_string(g) + " m/s^2 is implausible");
   out.log.site = Geodetic{units::deg_to_rad(pos[0]), units::deg_to_rad(pos[1]), pos[2]};
+  validate_site(*out.log.site, (path.string() + ": PSINS header site").c_str());
+  if (!(ts_ms < 1e4) || !std::isfinite(pos[3]) || !(std::abs(pos[3]) < 9e9))
+    fail(path, 0, 0, "PSINS header: t0 or ts out of range (t0 in seconds, ts in milliseconds)");
   std::array<double, kChannelCount> factor{};
   for (int a = 0; a < 3; ++a) {
     factor[a] = header[2][a] * units::kArcsecToRad;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 
 #include "binary_log.hpp"
 #include "text_readers.hpp"
@@ -130,51 +131,82 @@ std::int64_t sample_time_ns(std::int64_t k, double rate_hz) {
   return static_cast<std::int64_t>(std::llround(static_cast<double>(k) * (1e9 / rate_hz)));
 }
 
-LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
-  const std::string head = head_of(path, 1 << 16);
+namespace {
+
+LogFormat guess_from_head(const std::filesystem::path& path, std::string_view head, const ReadOptions& options) {
+  if (head.size() >= 3 && std::memcmp(head.data(), "\xEF\xBB\xBF", 3) == 0) head.remove_prefix(3);
   if (head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) return LogFormat::kBinary;
   const std::string ext = path.extension().string();
   if (ext == ".bin") return LogFormat::kBinary;
-  if (ext == ".csv") return LogFormat::kCsv;
   if (!head.empty() && head.front() == '%') return LogFormat::kPsins;
-  if (head.find('\0') != std::string::npos)
+  if (head.find('\0') != std::string_view::npos)
     throw InputError(path.string(), 0, 0, "binary file that is not an inswb binary log: cannot read it");
-  detail::LineReader reader(head);
+  detail::LineReader reader(head.substr(0, head.rfind('\n') == std::string_view::npos ? head.size() : head.rfind('\n')), path);
   detail::Line line;
   while (reader.next(line)) {
     if (detail::is_blank_or_comment(line.text, "#")) continue;
-    if (line.text.find(',') != std::string_view::npos) return LogFormat::kCsv;
-    if (!options.columns.order.empty()) return LogFormat::kColumns;
+    const char delimiter = detail::column_delimiter(line.text);
     std::vector<detail::FieldRef> f;
+    if (delimiter != ' ') {
+      detail::split_delimited(line.text, delimiter, f);
+      double first = 0.0;
+      // A header starts with a name; a headerless file of numbers needs the column list.
+      if (!detail::parse_double(f.front().text, first)) return LogFormat::kCsv;
+      if (!options.columns.order.empty()) return LogFormat::kColumns;
+      throw InputError(path.string(), line.number, 0,
+                       "a file of numbers with no header: give --columns with the ordered list (e.g. t,gx,gy,gz,ax,ay,az)");
+    }
+    if (ext == ".csv") return LogFormat::kCsv;
+    if (!options.columns.order.empty()) return LogFormat::kColumns;
     detail::split_whitespace(line.text, f);
     if (f.size() == 7) return LogFormat::kKfGins;
     throw InputError(path.string(), line.number, 0,
                      "cannot tell the format of a whitespace-separated file with " + std::to_string(f.size()) +
                          " columns: give --columns with the ordered list (e.g. t,ax,ay,az)");
   }
+  if (ext == ".csv") return LogFormat::kCsv;
   throw InputError(path.string(), 0, 0, "the file holds no data lines");
+}
+
+}  // namespace
+
+LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
+  if (is_stream_source(path))
+    throw std::invalid_argument("guess_format: a stream source can be read once only (read_imu_log guesses from what it reads)");
+  return guess_from_head(path, head_of(path, 1 << 16), options);
 }
 
 ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOptions& options) {
   ReadResult result;
-  result.format = options.format ? *options.format : guess_format(path, options);
   result.log.source = path.string();
-  if (options.rate_hz && !(*options.rate_hz > 0.0 && std::isfinite(*options.rate_hz)))
-    throw InputError("--rate must be a positive number of Hz");
+  if (options.rate_hz && !(*options.rate_hz > 0.0 && *options.rate_hz <= 1e7 && std::isfinite(*options.rate_hz)))
+    throw InputError("--rate must be a positive number of Hz (at most 1e7)");
+  for (const auto& b : {options.start_s, options.end_s})
+    if (b && !std::isfinite(*b)) throw InputError("--start/--end must be finite numbers of seconds");
   if (options.start_s && options.end_s && *options.end_s <= *options.start_s)
     throw InputError("--end must be later than --start");
-  if (result.format == LogFormat::kBinary) {
-    detail::read_binary(path, options, result);
-  } else {
-    const detail::MappedText text(path);
-    const std::string_view data = text.view();
-    switch (result.format) {
-      case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
-      case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
-      case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
-      case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;
-      case LogFormat::kBinary: break;
+  const bool stream = is_stream_source(path);
+  if (!stream) {
+    result.format = options.format ? *options.format : guess_format(path, options);
+    if (result.format == LogFormat::kBinary) {
+      detail::read_binary(path, options, result);
+      result.log.source = path.string();
+      return result;
     }
+  }
+  const detail::MappedText text(path);
+  const std::string_view data = text.view();
+  if (stream) {
+    result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
+    if (result.format == LogFormat::kBinary)
+      throw InputError(path.string(), 0, 0, "a binary log must be a file (it is memory-mapped), not standard input or a pipe");
+  }
+  switch (result.format) {
+    case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
+    case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
+    case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
+    case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;
+    case LogFormat::kBinary: break;
   }
   result.log.source = path.string();
   return result;

@@ -9,7 +9,7 @@ namespace inswb {
 
 ReferenceAttitude read_reference_attitude(const std::filesystem::path& path) {
   const detail::MappedText text(path);
-  detail::LineReader reader(text.view());
+  detail::LineReader reader(text.view(), path);
   detail::Line line;
   std::vector<detail::FieldRef> f;
   bool header = false;

@@ -1,5 +1,6 @@
 #include "text_scan.hpp"
 
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 
@@ -7,9 +8,25 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <fstream>
+
+namespace inswb::detail {
+
+}  // namespace inswb::detail
+
+namespace inswb {
+bool is_stream_source(const std::filesystem::path& path) {
+  if (path == "-") return true;
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_directory(st);
+}
+}  // namespace inswb
 
 namespace inswb::detail {
 
@@ -20,35 +37,70 @@ void fail(const std::filesystem::path& path, long line, long column, const std::
 MappedText::MappedText(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, 0, 0, "is a directory, not a log file");
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) fail(path, 0, 0, "cannot open for reading");
-  const off_t size = ::lseek(fd, 0, SEEK_END);
-  if (size > 0) {
-    base_ = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-    if (base_ == MAP_FAILED) {
-      base_ = nullptr;
-      ::close(fd);
-      fail(path, 0, 0, "cannot memory-map the file");
+  if (is_stream_source(path)) {
+    const int fd = path == "-" ? 0 : ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) fail(path, 0, 0, "cannot open for reading");
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t got = ::read(fd, buf, sizeof buf);
+      if (got < 0 && errno == EINTR) {
+        throw_if_cancelled();
+        continue;
+      }
+      if (got < 0) fail(path, 0, 0, "read error");
+      if (got == 0) break;
+      owned_.append(buf, static_cast<std::size_t>(got));
+      if ((owned_.size() & ((1u << 26) - 1)) < sizeof buf) throw_if_cancelled();
     }
-    data_ = static_cast<const char*>(base_);
-    size_ = static_cast<std::size_t>(size);
+    if (fd != 0) ::close(fd);
+    data_ = owned_.data();
+    size_ = owned_.size();
+  } else {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) fail(path, 0, 0, "cannot open for reading");
+    const off_t size = ::lseek(fd, 0, SEEK_END);
+    if (size > 0) {
+      base_ = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (base_ == MAP_FAILED) {
+        base_ = nullptr;
+        ::close(fd);
+        fail(path, 0, 0, "cannot memory-map the file");
+      }
+      ::madvise(base_, static_cast<std::size_t>(size), MADV_SEQUENTIAL);
+      data_ = static_cast<const char*>(base_);
+      size_ = mapped_ = static_cast<std::size_t>(size);
+    }
+    ::close(fd);
   }
-  ::close(fd);
+  if (size_ >= 3 && std::memcmp(data_, "\xEF\xBB\xBF", 3) == 0) {  // a UTF-8 BOM (Windows editors write one)
+    data_ += 3;
+    size_ -= 3;
+  }
 }
 
 MappedText::~MappedText() {
-  if (base_) ::munmap(base_, size_);
+  if (base_) ::munmap(base_, mapped_);
 }
 
 bool LineReader::next(Line& line) {
   if (pos_ >= data_.size()) return false;
-  std::size_t end = data_.find('\n', pos_);
-  if (end == std::string_view::npos) end = data_.size();
+  // Look no further than one line may be long: a file without newlines is refused at once.
+  const std::size_t window = std::min(data_.size() - pos_, kMaxLineBytes + 2);
+  const void* nl = std::memchr(data_.data() + pos_, '\n', window);
+  std::size_t end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data_.data()) : pos_ + window;
+  if (!nl && pos_ + window < data_.size()) {
+    line.number = ++number_;
+    fail(path_, line.number, 0, "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
+  }
   std::size_t stop = end;
   if (stop > pos_ && data_[stop - 1] == '\r') --stop;
   line.text = data_.substr(pos_, stop - pos_);
   line.number = ++number_;
   pos_ = end + 1;
+  if (line.text.size() > kMaxLineBytes)
+    fail(path_, line.number, 0, "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
+  if (line.text.find('\0') != std::string_view::npos)
+    fail(path_, line.number, static_cast<long>(line.text.find('\0')) + 1, "NUL byte: not a text log (binary or corrupted?)");
   return true;
 }
 
@@ -64,11 +116,24 @@ bool is_blank_or_comment(std::string_view line, std::string_view comment_chars) 
   return t.empty() || comment_chars.find(t.front()) != std::string_view::npos;
 }
 
-void split_csv(std::string_view line, std::vector<FieldRef>& out) {
+char column_delimiter(std::string_view line) {
+  if (line.find(';') != std::string_view::npos) return ';';
+  if (line.find(',') != std::string_view::npos) return ',';
+  return ' ';
+}
+
+std::string quote(std::string_view field) {
+  constexpr std::size_t kMax = 80;
+  return field.size() <= kMax ? std::string(field) : std::string(field.substr(0, kMax)) + "...";
+}
+
+void split_csv(std::string_view line, std::vector<FieldRef>& out) { split_delimited(line, ',', out); }
+
+void split_delimited(std::string_view line, char delimiter, std::vector<FieldRef>& out) {
   out.clear();
   std::size_t start = 0;
   while (true) {
-    const std::size_t comma = line.find(',', start);
+    const std::size_t comma = line.find(delimiter, start);
     const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
     out.push_back({line.substr(start, end - start), static_cast<long>(start) + 1});
     if (comma == std::string_view::npos) break;
@@ -151,6 +216,12 @@ bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_n
   return true;
 }
 
+void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns) {
+  if (!checked_span_ns(t_ns, t_first_ns))
+    fail(path, line, column, "time " + std::to_string(static_cast<double>(t_ns) * 1e-9) + " s lies more than 100 years from the first sample's " +
+                                 std::to_string(static_cast<double>(t_first_ns) * 1e-9) + " s: a corrupted time stamp");
+}
+
 UnitFactor gyro_unit_factor(GyroUnit unit) {
   switch (unit) {
     case GyroUnit::kRadS: return {Signal::kRate, 1.0};
@@ -187,6 +258,9 @@ void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const double* 
                      const long* columns) {
   auto& log = out_.log;
   const std::size_t index = log.t_ns.size();
+  if (index == 0) t_first_ns_ = t_ns;
+  if ((index & 0xFFFF) == 0) throw_if_cancelled();
+  check_time_span(log.source, line, t_column, t_ns, t_first_ns_);
   if (index > 0 && t_ns <= log.t_ns.back()) {
     const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
                                               : LogAnomaly::Kind::kTimeNotIncreasing;
@@ -209,7 +283,7 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
     const FieldRef& f = fields[layout.time_index];
     t_col = f.column;
     if (!parse_time_ns(f.text, layout.ns_per_unit, t_ns))
-      fail(path, line.number, t_col, "time '" + std::string(trim(f.text)) + "' is not a finite number");
+      fail(path, line.number, t_col, "time '" + quote(trim(f.text)) + "' is not a finite number");
   } else {
     t_ns = sample_time_ns(row, layout.rate_hz);
   }
@@ -221,7 +295,7 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
     columns[c] = f.column;
     if (!parse_double(f.text, values[c]))
       fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" +
-                                            std::string(trim(f.text)) + "' is not a number");
+                                            quote(trim(f.text)) + "' is not a number");
   }
   builder.add(line.number, t_ns, t_col, values, columns);
 }

@@ -12,7 +12,8 @@
 
 namespace inswb::detail {
 
-/// A whole text file, memory-mapped read-only (no zero-filled copy).
+/// A whole text file, memory-mapped read-only (no zero-filled copy); a stream source ("-", a FIFO)
+/// is read once into memory. A UTF-8 byte-order mark is skipped.
 class MappedText {
  public:
   explicit MappedText(const std::filesystem::path& path);
@@ -25,6 +26,8 @@ class MappedText {
   const char* data_ = "";
   std::size_t size_ = 0;
   void* base_ = nullptr;
+  std::size_t mapped_ = 0;
+  std::string owned_;   // a stream source's bytes
 };
 
 struct Line {
@@ -32,13 +35,17 @@ struct Line {
   long number = 0;  // 1-based
 };
 
+/// Lines of a text; a line longer than kMaxLineBytes, or holding a NUL byte, is an InputError
+/// (a binary or corrupted file read as text is rejected at its first line, not after gigabytes).
+inline constexpr std::size_t kMaxLineBytes = 1 << 16;
 class LineReader {
  public:
-  explicit LineReader(std::string_view data) : data_(data) {}
+  explicit LineReader(std::string_view data, std::filesystem::path path = {}) : data_(data), path_(std::move(path)) {}
   bool next(Line& line);
 
  private:
   std::string_view data_;
+  std::filesystem::path path_;
   std::size_t pos_ = 0;
   long number_ = 0;
 };
@@ -51,6 +58,12 @@ struct FieldRef {
 std::string_view trim(std::string_view s);
 bool is_blank_or_comment(std::string_view line, std::string_view comment_chars);
 void split_csv(std::string_view line, std::vector<FieldRef>& out);
+void split_delimited(std::string_view line, char delimiter, std::vector<FieldRef>& out);
+/// The delimiter of a line: ';' when it holds one, else ',' when it holds one, else ' ' (runs of
+/// blanks and tabs).
+char column_delimiter(std::string_view line);
+/// At most ~80 characters of a field, for messages.
+std::string quote(std::string_view field);
 void split_whitespace(std::string_view line, std::vector<FieldRef>& out);
 /// The whole (trimmed) field must be a number; "nan" and "inf" parse (and are flagged later).
 bool parse_double(std::string_view field, double& value);
@@ -58,6 +71,9 @@ bool parse_integer(std::string_view field, long long& value);
 /// Seconds (or ms/us/ns via `ns_per_unit`) to integer nanoseconds without losing digits at
 /// large epochs: the integer and fraction parts are parsed separately.
 bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns);
+
+/// InputError when t_ns lies further than kMaxLogSpanNs from the first sample's time.
+void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns);
 
 /// Unit word -> (signal, factor to SI).
 struct UnitFactor {
@@ -77,6 +93,7 @@ class LogBuilder {
  private:
   ReadResult& out_;
   std::array<bool, kChannelCount> present_;
+  std::int64_t t_first_ns_ = 0;
 };
 
 /// Where each field of a row goes: the time column (−1: the row index at `rate_hz`) and each

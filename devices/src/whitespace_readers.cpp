@@ -1,5 +1,5 @@
-// Whitespace-separated text formats: headerless column files (--columns order) and KF-GINS /
-// OB-GINS IMU text (time, Δθ xyz [rad], Δv xyz [m/s]).
+// Headerless text formats: column files (--columns order; separated by blanks, tabs, commas or
+// semicolons) and KF-GINS / OB-GINS IMU text (time, Δθ xyz [rad], Δv xyz [m/s]).
 #include <algorithm>
 
 #include "text_readers.hpp"
@@ -13,6 +13,7 @@ struct Layout {
   std::array<double, kChannelCount> factor{};
   Signal gyro = Signal::kRate;
   Signal accel = Signal::kRate;
+  bool whitespace_only = false;   // KF-GINS: blanks and tabs only
 };
 
 void read_whitespace(const std::filesystem::path& path, std::string_view data, const Layout& layout,
@@ -35,13 +36,16 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
   rows.time_index = t_index;
   rows.rate_hz = options.rate_hz.value_or(0.0);
   for (int c = 0; c < kChannelCount; ++c) rows.channel_index[c] = index_of[c + 1];
-  LineReader reader(data);
+  LineReader reader(data, path);
   Line line;
   std::vector<FieldRef> fields;
   std::int64_t row = 0;
+  char delimiter = 0;  // from the first data line: ';', ',' or blanks and tabs
   while (reader.next(line)) {
     if (is_blank_or_comment(line.text, "#%")) continue;
-    split_whitespace(line.text, fields);
+    if (!delimiter) delimiter = layout.whitespace_only ? ' ' : column_delimiter(line.text);
+    if (delimiter == ' ') split_whitespace(line.text, fields);
+    else split_delimited(line.text, delimiter, fields);
     if (fields.size() != layout.order.size())
       fail(path, line.number, 0, "expected " + std::to_string(layout.order.size()) + " columns, found " +
                                      std::to_string(fields.size()) +
@@ -78,6 +82,7 @@ void read_kfgins(const std::filesystem::path& path, std::string_view data,
   layout.factor.fill(1.0);
   layout.gyro = Signal::kIncrement;
   layout.accel = Signal::kIncrement;
+  layout.whitespace_only = true;
   read_whitespace(path, data, layout, options, out);
 }
 

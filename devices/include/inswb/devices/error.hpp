@@ -11,7 +11,7 @@ namespace inswb {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, long line, long column, const std::string& reason);
-  explicit InputError(const std::string& reason) : std::runtime_error(reason) {}
+  explicit InputError(const std::string& reason);
   const std::string& file() const { return file_; }
   long line() const { return line_; }
   long column() const { return column_; }

@@ -61,9 +61,13 @@ GyroUnit parse_gyro_unit(const std::string& word);
 AccelUnit parse_accel_unit(const std::string& word);
 ColumnSpec parse_column_spec(const std::string& text);
 
-/// Looks at the extension and the first lines; InputError when it cannot tell.
+/// True for "-" (standard input) and anything that is not a regular file (a FIFO, a pipe): such a
+/// source is read once, into memory; readers guess its format from what they read.
+bool is_stream_source(const std::filesystem::path& path);
+/// Looks at the extension and the first lines; InputError when it cannot tell. Not for a stream
+/// source (std::invalid_argument).
 LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options);
-/// Reads a log; data anomalies are returned, not thrown.
+/// Reads a log ("-": standard input); a UTF-8 BOM is skipped; data anomalies are returned, not thrown.
 ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOptions& options);
 /// Reads a log; the first data anomaly is an InputError, and so is an empty log.
 ImuLog read_imu_log(const std::filesystem::path& path, const ReadOptions& options);
