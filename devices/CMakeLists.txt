@@ -2,6 +2,7 @@ find_package(Threads REQUIRED)
 add_library(inswb_devices
   src/atomic_file.cpp
   src/binary_log.cpp
+  src/cancel.cpp
   src/csv_reader.cpp
   src/det_math.cpp
   src/error.cpp

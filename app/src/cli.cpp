@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 namespace inswb::app {
 
@@ -31,6 +32,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     err << "inswb: " << e.what() << "\n" << "run 'inswb --help' for usage\n";
     return kExitUsage;
   }
+  detail::InterruptGuard guard;  // one interrupt policy for every command
   try {
     if (app.got_subcommand("inspect")) return inspect(out, err);
     if (app.got_subcommand("simulate")) return simulate(out, err);
@@ -41,6 +43,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (app.got_subcommand("report")) return report(out, err);
     err << "inswb: no subcommand\n";
     return kExitUsage;
+  } catch (const Cancelled&) {
+    err << "inswb: interrupted: nothing written\n";
+    return kExitInterrupted;
   } catch (const InputError& e) {
     err << "inswb: error: " << e.what() << '\n';
     return kExitBadInput;

@@ -9,24 +9,26 @@
 
 namespace inswb::app::detail {
 namespace {
-volatile std::sig_atomic_t g_interrupted = 0;
-void (*g_previous)(int) = SIG_DFL;
-void on_sigint(int) { g_interrupted = 1; }
+void (*g_previous_int)(int) = SIG_DFL;
+void (*g_previous_term)(int) = SIG_DFL;
+void on_signal(int) { request_cancel(); }
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  g_interrupted = 0;
-  g_previous = std::signal(SIGINT, on_sigint);
+  clear_cancel();
+  g_previous_int = std::signal(SIGINT, on_signal);
+  g_previous_term = std::signal(SIGTERM, on_signal);
 }
 
-InterruptGuard::~InterruptGuard() { std::signal(SIGINT, g_previous); }
-
-void InterruptGuard::check() {
-  if (g_interrupted) throw Interrupted();
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, g_previous_int);
+  std::signal(SIGTERM, g_previous_term);
 }
+
+void InterruptGuard::check() { throw_if_cancelled(); }
 
 ProgressLine::ProgressLine(const char* what, bool force) : what_(what), enabled_(force || ::isatty(2)), start_s_(now_s()) {}
 

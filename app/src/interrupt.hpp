@@ -1,17 +1,17 @@
 #pragma once
-// Ctrl-C for long commands: SIGINT only raises a flag (the one piece of process-wide state, as a
-// signal handler needs), which the progress callback turns into an exception between steps, so
-// that no result file is written and every temporary one is removed by its destructor.
-#include <stdexcept>
+// Ctrl-C for every command: SIGINT and SIGTERM only raise the cancellation flag of
+// devices/cancel.hpp, which the progress callbacks and every result-file commit turn into
+// Cancelled, so that no result file is replaced and every temporary one is removed. The CLI
+// boundary maps Cancelled to exit 130.
+#include <inswb/devices/cancel.hpp>
+
+#include <string>
 
 namespace inswb::app::detail {
 
-class Interrupted : public std::runtime_error {
- public:
-  Interrupted() : std::runtime_error("interrupted") {}
-};
+using Interrupted = Cancelled;
 
-/// Installs the SIGINT handler for its lifetime and restores the previous one.
+/// Installs the SIGINT/SIGTERM handlers for its lifetime and restores the previous ones.
 class InterruptGuard {
  public:
   InterruptGuard();

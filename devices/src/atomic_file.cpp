@@ -1,4 +1,5 @@
 #include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
 
 #include <unistd.h>
@@ -20,10 +21,25 @@ AtomicFile::~AtomicFile() {
   std::filesystem::remove(temp_, ec);
 }
 
-void AtomicFile::commit() {
+void AtomicFile::flush_and_check() {
   out_.flush();
   if (!out_) throw InputError(final_.string(), 0, 0, "write failed (disk full?)");
   out_.close();
+}
+
+void AtomicFile::commit() {
+  flush_and_check();
+  throw_if_cancelled();
+  rename_into_place();
+}
+
+void commit_all(std::initializer_list<AtomicFile*> files) {
+  for (AtomicFile* f : files) f->flush_and_check();
+  throw_if_cancelled();
+  for (AtomicFile* f : files) f->rename_into_place();
+}
+
+void AtomicFile::rename_into_place() {
   std::error_code ec;
   std::filesystem::rename(temp_, final_, ec);
   if (ec) throw InputError(final_.string(), 0, 0, "cannot rename the finished file into place: " + ec.message());

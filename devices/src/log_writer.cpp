@@ -1,4 +1,5 @@
 // Writers of every readable format (docs/formats.md). Each goes through AtomicFile.
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -66,6 +67,7 @@ void write_text(const ImuLog& log, std::ofstream& out, char sep, bool header) {
     buf += '\n';
   }
   for (std::size_t k = 0; k < log.size(); ++k) {
+    if ((k & 0xFFFF) == 0) throw_if_cancelled();
     append_time(buf, log.t_ns[k]);
     for (int c : chans) {
       buf += sep;
@@ -119,6 +121,7 @@ void write_psins(const ImuLog& in, std::ofstream& out, const WriteOptions& o) {
                           o.psins_accel_ug_s_per_count * 1e-6 * o.psins_g_mps2};
   double residue[kChannelCount] = {};
   for (std::size_t k = 0; k < log.size(); ++k) {
+    if ((k & 0xFFFF) == 0) throw_if_cancelled();
     for (int c = 0; c < kChannelCount; ++c) {
       residue[c] += log.channel[c][k] / step[c / 3];   // carry the quantization residue
       const double count = std::nearbyint(residue[c]);

@@ -1,3 +1,4 @@
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/det_math.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
@@ -153,6 +154,7 @@ Simulation simulate(const SimulationConfig& c) {
 
   Eigen::Vector3d residue_g = Eigen::Vector3d::Zero(), residue_a = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
+    if ((k & 0xFFFF) == 0) throw_if_cancelled();
     const double ta = static_cast<double>(k) * dt, tb = static_cast<double>(k + 1) * dt;
     log.t_ns[k] = c.t0_ns + sample_time_ns(static_cast<std::int64_t>(k + 1), c.rate_hz);
     Eigen::Vector3d dtheta_nb_b;

@@ -9,6 +9,7 @@ enum ExitCode : int {
   kExitNotEnoughData = 3,   // too short, not converged, not observable
   kExitSpecFailed = 4,      // spec check failed (--fail-on-spec)
   kExitInternal = 5,        // a bug: please report
+  kExitInterrupted = 130,   // Ctrl-C or SIGTERM: nothing written, earlier results untouched (128 + SIGINT)
 };
 
 }  // namespace inswb::app
