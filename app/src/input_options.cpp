@@ -4,6 +4,9 @@
 
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/inspect.hpp>
+
+#include <ostream>
 #include <inswb/devices/units.hpp>
 
 namespace inswb::app::detail {
@@ -24,6 +27,37 @@ void add_site_options(CLI::App& cmd, SiteArgs& s) {
   cmd.add_option("--lat", s.lat_deg, "site latitude [deg]");
   cmd.add_option("--lon", s.lon_deg, "site longitude [deg]");
   cmd.add_option("--height", s.height_m, "site height above the WGS84 ellipsoid [m]");
+}
+
+void add_force_option(CLI::App& cmd, InputArgs& a) {
+  cmd.add_flag("--force", a.force, "compute even when the input checks name a unit mix-up (the result records the override)");
+}
+
+nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
+                                 std::ostream& err) {
+  InspectOptions o;
+  o.site = site;
+  o.profile = in.profile;
+  const std::vector<Finding> failed = unit_check_failures(log, o);
+  nlohmann::json findings = nlohmann::json::array();
+  for (const Finding& f : failed) findings.push_back({{"check", f.check}, {"message", f.message}});
+  if (failed.empty()) return {{"status", "passed"}, {"findings", findings}};
+  if (!a.force) {
+    std::string what;
+    for (const Finding& f : failed) what += (what.empty() ? "" : "; ") + f.check + ": " + f.message;
+    throw InputError(log.source, 0, 0, "the input checks failed (" + what + "); fix the option named, or give --force to compute anyway");
+  }
+  for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
+  return {{"status", "overridden"}, {"findings", findings}};
+}
+
+void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  for (const auto& in : inputs) {
+    const bool same = std::filesystem::exists(output, ec) ? std::filesystem::equivalent(output, in, ec)
+                                                          : std::filesystem::weakly_canonical(output, ec) == std::filesystem::weakly_canonical(in, ec);
+    if (same) throw InputError(output.string(), 0, 0, "the output would replace the input " + in.string() + ": choose another output path");
+  }
 }
 
 ResolvedInput resolve_input(const InputArgs& a) {
@@ -70,6 +104,7 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   put_num("lat_deg", s.lat_deg);
   put_num("lon_deg", s.lon_deg);
   put_num("height_m", s.height_m);
+  if (a.force) j["force"] = true;
   return j;
 }
 

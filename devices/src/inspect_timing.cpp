@@ -35,6 +35,25 @@ DtHistogram histogram_of(const std::vector<double>& dt, double median) {
   return h;
 }
 
+// IMUs sample between about 10 Hz and 10 kHz. A time column in the wrong unit moves the rate by
+// a factor of 1000 (or 10^6, 10^9) out of that band; with a profile the nominal rate decides.
+Finding time_unit_finding(double rate_hz, const InspectOptions& o) {
+  constexpr double kLo = 5.0, kHi = 50'000.0;
+  const double nominal = o.profile ? o.profile->rate_hz : 0.0;
+  auto plausible = [&](double r) { return nominal > 0.0 ? std::abs(r / nominal - 1.0) < 0.2 : r >= kLo && r <= kHi; };
+  const std::string text = fmt("the time column gives %.6g Hz", rate_hz) +
+                           (nominal > 0.0 ? fmt(" (the profile says %.6g Hz)", nominal) : std::string(" (IMUs run at 5 Hz to 50 kHz)"));
+  if (!(rate_hz > 0.0) || plausible(rate_hz)) return {"time_units", Verdict::kPass, text};
+  static const struct { double factor; const char* what; } kCands[] = {
+      {1e3, "looks like milliseconds read as seconds (name the column t[ms], or use --rate)"},
+      {1e6, "looks like microseconds read as seconds (name the column t[us])"},
+      {1e9, "looks like nanoseconds read as seconds (name the column t[ns])"},
+      {1e-3, "looks like seconds read as milliseconds (name the column t[s])"}};
+  for (const auto& c : kCands)
+    if (plausible(rate_hz * c.factor)) return {"time_units", Verdict::kFail, text + ": " + c.what};
+  return {"time_units", nominal > 0.0 ? Verdict::kWarn : Verdict::kFail, text + ": implausible for an IMU (wrong time unit or --rate?)"};
+}
+
 }  // namespace
 
 void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o,
@@ -105,6 +124,7 @@ void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, c
   } else {
     r.findings.push_back({"non_finite", Verdict::kPass, "no NaN or infinite values"});
   }
+  r.findings.push_back(time_unit_finding(r.rate_hz, o));
   if (o.profile && o.profile->rate_hz > 0.0 && std::abs(r.rate_hz / o.profile->rate_hz - 1.0) > 0.01) {
     r.findings.push_back({"profile_rate", Verdict::kWarn, fmt("the profile says %.6g Hz but the log runs at %.6g Hz",
                                                               o.profile->rate_hz, r.rate_hz)});

@@ -89,4 +89,10 @@ struct InspectReport {
 /// Checks `log`; `anomalies` are those of read_imu_log_lenient. The log needs ≥ 2 samples.
 InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options);
 
+/// The checks every computing command runs on its input before it computes (DESIGN "Honest
+/// answers"): the time unit and the magnitudes at rest against gravity and Earth rate, on the
+/// first `max_samples` of the log. Returns the failed findings (empty: the units look right).
+std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options,
+                                         std::size_t max_samples = 2'000'000);
+
 }  // namespace inswb
