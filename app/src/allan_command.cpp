@@ -94,28 +94,29 @@ ImuLog prepare(ImuLog log, const std::optional<DeviceProfile>& profile, const st
 int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   const ResolvedInput in = resolve_input(a.input);
   const calib::AllanOptions base = options_of(a);
-  InterruptGuard guard;
   ProgressLine progress("allan", a.progress);
   calib::AllanOptions o = base;
   o.progress = [&](double f) { progress.update(f, ""); };
   calib::AllanResult result;
-  try {
+  nlohmann::json input_checks;
+  {
     // A binary log that needs no conversion is memory-mapped: no copy of its data.
-    const LogFormat format = in.read.format ? *in.read.format : guess_format(a.input.log, in.read);
+    const bool stream = is_stream_source(a.input.log);
+    const LogFormat format = in.read.format ? *in.read.format : stream ? LogFormat::kCsv : guess_format(a.input.log, in.read);
     const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
-    if (format == LogFormat::kBinary && identity_axes && !in.read.start_s && !in.read.end_s && a.axes.empty()) {
-      const MappedBinaryLog mapped(a.input.log);
-      if (mapped.view().gyro_signal == Signal::kCounts || mapped.view().accel_signal == Signal::kCounts) {
-        result = calib::characterize_noise(prepare(read_imu_log(a.input.log, in.read), in.profile, a.axes), o);
-      } else {
-        result = calib::characterize_noise(mapped.view(), o, a.input.log);
-      }
-    } else {
-      result = calib::characterize_noise(prepare(read_imu_log(a.input.log, in.read), in.profile, a.axes), o);
+    std::optional<MappedBinaryLog> mapped;
+    if (!stream && format == LogFormat::kBinary && identity_axes && !in.read.start_s && !in.read.end_s && a.axes.empty()) {
+      mapped.emplace(a.input.log);
+      if (mapped->view().gyro_signal == Signal::kCounts || mapped->view().accel_signal == Signal::kCounts) mapped.reset();
     }
-  } catch (const Interrupted&) {
-    err << "inswb: interrupted: nothing written\n";
-    return 130;
+    if (mapped) {
+      input_checks = check_input_units(copy_head(mapped->view(), 2'000'000, a.input.log), a.input, in, std::nullopt, err);
+      result = calib::characterize_noise(mapped->view(), o, a.input.log);
+    } else {
+      const ImuLog log = read_imu_log(a.input.log, in.read);
+      input_checks = check_input_units(log, a.input, in, std::nullopt, err);
+      result = calib::characterize_noise(prepare(log, in.profile, a.axes), o);
+    }
   }
   progress.finish();
   const std::vector<calib::SpecLine> spec = in.profile ? calib::spec_check(result, in.profile->spec) : std::vector<calib::SpecLine>{};
@@ -127,6 +128,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
                   {"axes", a.axes}, {"require", a.require}, {"fail_on_spec", a.fail_on_spec}});
   if (a.alpha) options["alpha"] = *a.alpha;
   j["provenance"] = provenance("allan", inputs, options);
+  j["input_checks"] = input_checks;
   const std::filesystem::path dir(a.out_dir);
   std::filesystem::create_directories(dir);
   {  // all three files or none
@@ -135,18 +137,10 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
     // The plain files carry their provenance as comment lines (DESIGN: every result file does).
     std::string header = std::string("# inswb ") + version() + " allan; statistic " + a.statistic + "\n";
     for (const auto& in_file : j["provenance"]["inputs"])
-      header += "# input " + in_file["path"].get<std::string>() + " sha256 " + in_file["sha256"].get<std::string>() + "\n";
+      header += "# input " + in_file["path"].get<std::string>() + " sha256 " + (in_file["sha256"].is_string() ? in_file["sha256"].get<std::string>() : std::string("(stream, not hashed)")) + "\n";
     csv.stream() << header << allan_csv(result);
     yaml.stream() << header << kalibr_yaml(result);
-    try {
-      InterruptGuard::check();
-    } catch (const Interrupted&) {
-      err << "inswb: interrupted: nothing written\n";
-      return 130;
-    }
-    noise.commit();
-    csv.commit();
-    yaml.commit();
+    commit_all({&noise, &csv, &yaml});
   }
   print_summary(out, result, spec);
   out << "wrote " << (dir / "noise.json").string() << ", allan.csv, imu.yaml\n";
@@ -160,6 +154,7 @@ Runner add_allan_command(CLI::App& app) {
   auto a = std::make_shared<AllanArgs>();
   CLI::App* cmd = app.add_subcommand("allan", "Allan deviation with confidence, IEEE 952 noise terms, spec check");
   add_input_options(*cmd, a->input);
+  add_force_option(*cmd, a->input);
   cmd->add_option("-o,--output", a->out_dir, "output folder (noise.json, allan.csv, imu.yaml)")->required();
   cmd->add_flag("--fail-on-spec", a->fail_on_spec, "exit with 4 when a term is outside the profile's spec sheet");
   cmd->add_option("--statistic", a->statistic, "oadev (default), adev, mdev, tdev, hdev, ohdev");

@@ -99,6 +99,9 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
   for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
   json check = {{"tau0_s", r.check.tau0_s}, {"tau_min_s", r.check.tau_min_s}, {"tau_max_s", r.check.tau_max_s},
                 {"stretches", stretches}, {"notes", r.check.notes}};
+  json stuck = json::array();
+  for (Channel c : r.check.stuck) stuck.push_back(calib::axis_name(c));
+  check["stuck_channels"] = stuck;
   if (r.check.warmup_end_s) check["warmup_end_s"] = *r.check.warmup_end_s;
   json j = {{"schema_version", 1}, {"sample_rate_hz", r.sample_rate_hz}, {"duration_s", r.check.duration_s},
             {"statistic", calib::statistic_name(r.statistic)}, {"confidence", 0.682689492137086}, {"axes", axes},
@@ -114,12 +117,15 @@ std::string allan_csv(const calib::AllanResult& r) {
     s += "," + n + "_adev," + n + "_lo," + n + "_hi";
   }
   s += '\n';
-  const auto& ref = r.axes.front().points;
-  for (std::size_t i = 0; i < ref.size(); ++i) {
-    s += num(ref[i].tau_s);
+  // Axes share one τ grid, but an axis may lack a τ (a zero deviation there): its cells stay empty.
+  const auto& ref = std::max_element(r.axes.begin(), r.axes.end(), [](const auto& x, const auto& y) {
+                      return x.points.size() < y.points.size();
+                    })->points;
+  for (const auto& pt : ref) {
+    s += num(pt.tau_s);
     for (const auto& a : r.axes) {
-      const auto& p = a.points[i];
-      s += "," + num(p.dev) + "," + num(p.lo) + "," + num(p.hi);
+      const auto p = std::find_if(a.points.begin(), a.points.end(), [&](const calib::AllanPoint& q) { return q.m == pt.m; });
+      s += p == a.points.end() ? std::string(",,,") : "," + num(p->dev) + "," + num(p->lo) + "," + num(p->hi);
     }
     s += '\n';
   }

@@ -1,5 +1,6 @@
 #include <inswb/calib/accel_calibration.hpp>
 
+#include <Eigen/SVD>
 #include <ceres/ceres.h>
 
 
@@ -243,6 +244,31 @@ AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptio
     best.calibration = calibrate_accel(best.detection.intervals, o);
   }
   return best;
+}
+
+}  // namespace inswb::calib
+
+namespace inswb::calib {
+
+std::optional<NominalFromData> nominal_from_poses(const std::vector<StaticInterval>& poses, double g_mps2) {
+  if (poses.size() < 4) return std::nullopt;
+  Eigen::MatrixXd A(poses.size(), 4);
+  Eigen::VectorXd y(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Eigen::Vector3d& u = poses[i].accel_mean;
+    A.row(static_cast<Eigen::Index>(i)) << 2.0 * u.transpose(), 1.0;
+    y[static_cast<Eigen::Index>(i)] = u.squaredNorm();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  if (!(sv[3] > 1e-9 * sv[0])) return std::nullopt;  // the poses lie (nearly) on a plane
+  const Eigen::Vector4d x = svd.solve(y);
+  const double r2 = x[3] + x.head<3>().squaredNorm();
+  if (!(r2 > 0.0)) return std::nullopt;
+  NominalFromData n;
+  n.offset = x.head<3>();
+  n.sensitivity = std::sqrt(r2) / g_mps2;
+  return n;
 }
 
 }  // namespace inswb::calib

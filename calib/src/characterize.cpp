@@ -56,6 +56,18 @@ std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
   return static_cast<double>(i * block) * dt;
 }
 
+bool constant_channel(const double* y, std::size_t n) {
+  for (std::size_t k = 1; k < n; ++k)
+    if (y[k] != y[0]) return false;
+  return true;
+}
+
+// A zero deviation has no logarithm and no χ² interval: such points say "no change", not noise.
+void drop_zero_deviations(std::vector<AllanPoint>& pts) {
+  pts.erase(std::remove_if(pts.begin(), pts.end(), [](const AllanPoint& p) { return !(p.dev > 0.0) || !std::isfinite(p.dev); }),
+            pts.end());
+}
+
 std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases, const AllanOptions& o, double tau0,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
   std::size_t longest = 0;
@@ -152,6 +164,12 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   std::vector<std::vector<double>> phases(c.stretches.size());  // reused across axes
   for (Channel ch : axes) {
     const double* y = log.channel[static_cast<int>(ch)];
+    if (constant_channel(y, log.size)) {
+      c.stuck.push_back(ch);
+      c.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(y[0]) + " (a dead or disconnected sensor); not analysed");
+      ++done_axes;
+      continue;
+    }
     const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
     // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
     const double scale = increments ? 1.0 : c.tau0_s;
@@ -174,6 +192,15 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
     for (std::size_t i = 0, j = 0; i < c.stretches.size(); ++i) {  // hand the buffers back for the next axis
       if (c.stretches[i].end - c.stretches[i].begin >= 8) phases[i] = std::move(used[j++]);
     }
+    const std::size_t computed = a.points.size();
+    drop_zero_deviations(a.points);
+    if (computed >= 3 && a.points.size() < computed / 2) {
+      c.stuck.push_back(ch);
+      c.notes.push_back(axis_name(ch) + ": stuck: the deviation is exactly zero at " + std::to_string(computed - a.points.size()) + " of " +
+                        std::to_string(computed) + " averaging times (a sensor that rarely changes value); not analysed");
+      ++done_axes;
+      continue;
+    }
     if (a.points.size() < 3)
       throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
                                   ": record at least " + seconds(1000.0 * c.tau0_s));
@@ -187,6 +214,8 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
     r.axes.push_back(std::move(a));
     ++done_axes;
   }
+  if (r.axes.empty())
+    throw InsufficientDataError((source.empty() ? std::string("the log") : source) + ": every channel is stuck (constant): nothing to characterize");
   c.tau_min_s = r.axes.front().points.front().tau_s;
   c.tau_max_s = r.axes.front().points.back().tau_s;
   c.notes.push_back("tau from " + seconds(c.tau_min_s) + " to " + seconds(c.tau_max_s) + " (" +

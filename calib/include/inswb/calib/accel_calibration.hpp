@@ -3,6 +3,7 @@
 // |K (u − b)| = g at every pose, K = (N (I + S)(I + M))⁻¹ with M lower triangular (the body frame
 // is defined by the triad: x_b along the x input axis, y_b in the x–y plane), 9 parameters.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,17 @@ PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std:
                         const AccelCalibrationOptions& options);
 AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses, const std::vector<Eigen::Vector3d>& up_b,
                                          const AccelCalibrationOptions& options, Eigen::Vector3d* fixture_rotation_rad);
+
+/// The nominal scale of a raw-counts triad from the data itself, when no profile gives it: the
+/// sphere |u_i − b| = N g through the pose means, solved linearly for the offset b and N
+/// (2 u_i·b + c = |u_i|², c = N²g² − |b|²; e.g. Skog & Händel, "Calibration of a MEMS inertial
+/// measurement unit", XVII IMEKO 2006). The fit then refines both, so ppm are relative to N.
+/// std::nullopt when the poses do not span the sphere (fewer than 4, or nearly coplanar).
+struct NominalFromData {
+  double sensitivity = 1.0;                        // counts per m/s²
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero(); // counts
+};
+std::optional<NominalFromData> nominal_from_poses(const std::vector<StaticInterval>& poses, double g_mps2);
 
 /// Detection and calibration together, the threshold chosen among factors 2…32 by the smallest
 /// standard error of fit sqrt(SSR/(n − 9)) with at least 12 poses (cf. imu_tk's search).

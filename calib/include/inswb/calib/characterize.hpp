@@ -43,6 +43,7 @@ struct DataCheck {
   std::vector<Stretch> stretches;          // more than one: the log had gaps, combined per stretch
   std::optional<double> warmup_end_s;      // a transient at the start, seconds from the first sample
   std::vector<std::string> notes;          // for humans: what the recording can and cannot support
+  std::vector<Channel> stuck;              // channels that never change (or whose deviation is zero): not fitted
 };
 
 struct AllanResult {
@@ -53,8 +54,10 @@ struct AllanResult {
 };
 
 /// Rates (increments are divided by their interval; raw counts are refused) of every present axis.
-/// Throws InsufficientDataError for a log too short to give three τ values, or when a required
-/// term is not identifiable (the message says how long to record).
+/// A stuck channel (one value throughout, or a zero deviation at most τ) is listed in
+/// `check.stuck` and left out of `axes`. Throws InsufficientDataError for a log too short to give
+/// three τ values, when every channel is stuck, or when a required term is not identifiable (the
+/// message says how long to record).
 AllanResult characterize_noise(const LogView& log, const AllanOptions& options, const std::string& source = "");
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
 
