@@ -56,7 +56,7 @@ target_link_libraries(inswb_align_bench PRIVATE inswb::align benchmark::benchmar
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
 
-inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp)
+inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp align/test_noise_estimate.cpp)
 target_link_libraries(test_align PRIVATE inswb::align)
 
 # The README's demo command as a user runs it (scripts/demo.sh), into the build tree.

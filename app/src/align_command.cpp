@@ -2,6 +2,7 @@
 // -o DIR`: the static alignment of the paper (§2.3–2.4) with alignment.json, alignment.csv and
 // preprocessing.csv (DESIGN), all three or none.
 #include <inswb/align/feasibility.hpp>
+#include <inswb/align/noise_estimate.hpp>
 #include <inswb/align/pipeline.hpp>
 #include <inswb/app/calibration_io.hpp>
 #include <inswb/app/exit_codes.hpp>
@@ -27,7 +28,7 @@ struct AlignArgs {
   InputArgs input;
   SiteArgs site;
   std::vector<std::string> calibrations;
-  std::string noise, reference, out_dir, method = "auto", window = "blackman", outlier_rule = "auto";
+  std::string noise, reference, out_dir, grade, method = "auto", window = "blackman", outlier_rule = "auto";
   double coarse_window_s = 10.0, coarse_threshold_deg = 0.1, coarse_duration_s = 0.0, inertial_duration_s = 0.0;
   double cutoff_hz = 5.0, fine_duration_s = 0.0, update_rate_hz = 10.0, zupt_sigma_mps = 1e-3;
   std::size_t taps = 601;
@@ -80,7 +81,8 @@ nlohmann::json options_json(const AlignArgs& a) {
             {"coarse_window_s", a.coarse_window_s}, {"coarse_threshold_deg", a.coarse_threshold_deg},
             {"coarse_duration_s", a.coarse_duration_s}, {"inertial_duration_s", a.inertial_duration_s}, {"cutoff_hz", a.cutoff_hz},
             {"taps", a.taps}, {"window", a.window}, {"outliers", !a.no_outliers}, {"outlier_rule", a.outlier_rule}, {"fine_duration_s", a.fine_duration_s},
-            {"update_rate_hz", a.update_rate_hz}, {"zupt_sigma_mps", a.zupt_sigma_mps}, {"force_heading", a.force_heading}});
+            {"update_rate_hz", a.update_rate_hz}, {"zupt_sigma_mps", a.zupt_sigma_mps}, {"force_heading", a.force_heading},
+            {"grade", a.grade}});
   return o;
 }
 
@@ -96,25 +98,39 @@ align::Feasibility predict(const align::FineModel& m, const Geodetic& site, std:
   return align::predict_alignment(fi, times);
 }
 
-int run(const AlignArgs& a, std::ostream& out) {
+int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const align::AlignmentOptions options = options_of(a);
   const ResolvedInput in = resolve_input(a.input);
+  if (!a.grade.empty() && a.grade != "navigation" && a.grade != "tactical" && a.grade != "industrial" && a.grade != "consumer")
+    throw InputError("--grade '" + a.grade + "' is not one of: navigation, tactical, industrial, consumer");
   ImuLog log = read_imu_log(a.input.log, in.read);
+  if (!log.has_gyro() || !log.has_accel()) throw InputError(a.input.log, 0, 0, "alignment needs all six channels (gx..az)");
+  const Geodetic site = site_of(a, log);
+  // On the log as read, so that a unit option that turned rates into increments is named as such.
+  const nlohmann::json input_checks = check_input_units(log, a.input, in, site, err);
+  log = to_rates(log);
   ModelSources sources;
   sources.profile = in.profile;
+  sources.grade = a.grade;
   sources.calibrations = apply_calibrations(log, a.calibrations);
   counts_to_nominal_si(log, in.profile);  // a triad no calibration covered
   if (!a.noise.empty()) sources.noise = load_noise_file(a.noise);
-  const align::FineModel model = fine_model(sources);
-  const Geodetic site = site_of(a, log);
+  sources.log_noise = align::white_noise_from_log(log);
+  const ModelWithSources model_sources = fine_model_with_sources(sources);
+  const align::FineModel& model = model_sources.model;
   std::optional<ReferenceAttitude> reference;
   if (!a.reference.empty()) reference = read_reference_attitude(a.reference);
-  if (!log.has_gyro() || !log.has_accel()) throw InputError(a.input.log, 0, 0, "alignment needs all six channels (gx..az)");
 
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
   const align::Feasibility whole = predict(model, site, {duration});
-  if (!whole.heading_observable && !a.force_heading)
-    throw InsufficientDataError("heading is not observable: " + whole.reason + " (--force-heading gives a result flagged heading_observable: false)");
+  if (!whole.heading_observable && !a.force_heading) {
+    const bool default_grade = model_sources.gyro_bias_source.find("nothing else known") != std::string::npos;
+    throw InsufficientDataError("heading is not observable: " + whole.reason +
+                                (default_grade ? "; the gyro bias prior is the consumer grade's because nothing else was given "
+                                                 "(give --grade, --profile, --noise or --calibration)"
+                                               : "") +
+                                " (--force-heading gives a result flagged heading_observable: false)");
+  }
 
   align::AlignmentResult result;
   try {
@@ -131,9 +147,14 @@ int run(const AlignArgs& a, std::ostream& out) {
     if (evaluation->fine.samples == 0)
       throw InputError(a.reference, 0, 0, "the reference does not overlap the log's time span (times are in the log's clock)");
   }
-  const AlignmentReportInputs report{result, options, coarse_pred, whole, whole.heading_observable, evaluation, model_source_summary(sources)};
+  const AlignmentReportInputs report{result, options, coarse_pred, whole, whole.heading_observable, evaluation, model_source_summary(model_sources)};
 
   nlohmann::json j = alignment_json(report);
+  j["input_checks"] = input_checks;
+  j["model_sources"] = {{"gyro_white", model_sources.gyro_white_source}, {"accel_white", model_sources.accel_white_source},
+                        {"gyro_bias_prior", model_sources.gyro_bias_source}, {"accel_bias_prior", model_sources.accel_bias_source},
+                        {"gyro_white_rad_s_rthz", model.gyro.white}, {"accel_white_mps2_rthz", model.accel.white},
+                        {"gyro_bias_sigma_rad_s", model.gyro.bias_sigma}, {"accel_bias_sigma_mps2", model.accel.bias_sigma}};
   std::vector<std::filesystem::path> inputs = {a.input.log};
   for (const auto& c : a.calibrations) inputs.emplace_back(c);
   for (const std::string* f : {&a.noise, &a.reference, &a.input.profile})
@@ -141,7 +162,7 @@ int run(const AlignArgs& a, std::ostream& out) {
   j["provenance"] = provenance("align", inputs, options_json(a));
   std::string header = std::string("# inswb ") + version() + " align\n";
   for (const auto& f : j["provenance"]["inputs"])
-    header += "# input " + f["path"].get<std::string>() + " sha256 " + f["sha256"].get<std::string>() + "\n";
+    header += "# input " + f["path"].get<std::string>() + " sha256 " + (f["sha256"].is_string() ? f["sha256"].get<std::string>() : std::string("(stream, not hashed)")) + "\n";
   const std::filesystem::path dir(a.out_dir);
   std::filesystem::create_directories(dir);
   {  // all three files or none
@@ -149,11 +170,10 @@ int run(const AlignArgs& a, std::ostream& out) {
     json_file.stream() << j.dump(2) << '\n';
     csv.stream() << header << alignment_csv(report);
     pre.stream() << header << preprocessing_csv(result);
-    json_file.commit();
-    csv.commit();
-    pre.commit();
+    commit_all({&json_file, &csv, &pre});
   }
   print_alignment_summary(out, report);
+  out << "model: " << model_source_summary(model_sources) << '\n';
   out << "wrote " << (dir / "alignment.json").string() << ", alignment.csv, preprocessing.csv\n";
   return kExitOk;
 }
@@ -164,8 +184,10 @@ Runner add_align_command(CLI::App& app) {
   auto a = std::make_shared<AlignArgs>();
   CLI::App* cmd = app.add_subcommand("align", "static initial alignment: outliers, sinc low-pass, coarse with automatic stop, 21-state EKF");
   add_input_options(*cmd, a->input);
+  add_force_option(*cmd, a->input);
   add_site_options(*cmd, a->site);
   cmd->add_option("--calibration", a->calibrations, "accel_calibration.json and/or gyro_calibration.json (applied to the raw data first)");
+  cmd->add_option("--grade", a->grade, "navigation|tactical|industrial|consumer: typical bias priors when no calibration or profile gives them");
   cmd->add_option("--noise", a->noise, "noise.json of `inswb allan` (else the profile's spec sheet)");
   cmd->add_option("--reference", a->reference, "reference attitude CSV t,roll,pitch,yaw [s, deg]");
   cmd->add_option("-o,--output", a->out_dir, "output folder (alignment.json, alignment.csv, preprocessing.csv)")->required();
@@ -183,7 +205,7 @@ Runner add_align_command(CLI::App& app) {
   cmd->add_option("--update-rate", a->update_rate_hz, "EKF covariance and update rate [Hz] (default 10)");
   cmd->add_option("--zupt-sigma", a->zupt_sigma_mps, "zero-velocity measurement sigma [m/s] (default 0.001)");
   cmd->add_flag("--force-heading", a->force_heading, "give a heading even where it is not observable (flagged)");
-  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+  return [a](std::ostream& out, std::ostream& err) { return run(*a, out, err); };
 }
 
 }  // namespace inswb::app::detail

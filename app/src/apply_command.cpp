@@ -20,9 +20,14 @@ struct ApplyArgs {
   std::string out;
 };
 
-int run(const ApplyArgs& a, std::ostream& out) {
+int run(const ApplyArgs& a, std::ostream& out, std::ostream& err) {
+  std::vector<std::filesystem::path> inputs = {a.input.log};
+  for (const auto& c : a.calibrations) inputs.emplace_back(c);
+  if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
+  refuse_output_onto_input(a.out, inputs);
   const ResolvedInput in = resolve_input(a.input);
   ImuLog log = read_imu_log(a.input.log, in.read);
+  check_input_units(log, a.input, in, std::nullopt, err);
   apply_calibrations(log, a.calibrations);
   write_imu_log(log, a.out, LogFormat::kCsv);
   out << "applied " << a.calibrations.size() << " calibration(s) to " << log.size() << " samples -> " << a.out << '\n';
@@ -35,9 +40,10 @@ Runner add_apply_command(CLI::App& app) {
   auto a = std::make_shared<ApplyArgs>();
   CLI::App* cmd = app.add_subcommand("apply", "corrected log in SI from calibration files");
   add_input_options(*cmd, a->input);
+  add_force_option(*cmd, a->input);
   cmd->add_option("--calibration", a->calibrations, "accel_calibration.json and/or gyro_calibration.json")->required();
   cmd->add_option("-o,--output", a->out, "corrected log, generic CSV")->required();
-  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+  return [a](std::ostream& out, std::ostream& err) { return run(*a, out, err); };
 }
 
 }  // namespace inswb::app::detail

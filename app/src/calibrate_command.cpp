@@ -115,26 +115,41 @@ calib::AccelSession planned_session(const ImuLog& log, const std::vector<calib::
   return s;
 }
 
-int run(const CalibrateArgs& a, std::ostream& out) {
+int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   const ResolvedInput in = resolve_input(a.input);
-  const ImuLog log = read_imu_log(a.input.log, in.read);
+  ImuLog log = read_imu_log(a.input.log, in.read);
   std::optional<Geodetic> site = resolve_site(a.site);
   if (!site) site = log.site;
   if (!site) throw InputError("give --lat and --height: the local gravity sets the scale (it varies by 0.5 % over latitude)");
+  const nlohmann::json input_checks = check_input_units(log, a.input, in, site, err);
+  if (!log.has_accel()) throw InputError(a.input.log, 0, 0, "no accelerometer triad (ax, ay, az) to calibrate");
   calib::AccelCalibrationOptions o;
   o.g_mps2 = site_reference(*site).g_mps2;
   o.robust = a.robust;
-  const bool counts = log.accel_signal == Signal::kCounts;
-  if (counts) {
-    if (!in.profile || in.profile->accel.output != Signal::kCounts)
-      throw InputError(a.input.log, 0, 0, "raw counts: give a --profile with the accelerometer's nominal sensitivity");
-    o.sensitivity = in.profile->accel.sensitivity;
-    o.initial_bias = in.profile->C_s_b * in.profile->accel.offset_counts;
+  std::string nominal_source = "SI input";
+  if (log.accel_signal == Signal::kIncrement) {
+    log = to_rates(log);  // velocity increments over their own intervals
+    nominal_source = "SI input (velocity increments divided by their interval)";
   }
-  if (log.accel_signal == Signal::kIncrement) throw InputError(a.input.log, 0, 0, "accelerometer increments: give rates (or counts)");
   calib::StaticDetectionOptions d;
   if (a.threshold) d.threshold_factor = *a.threshold;
   if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
+  const bool counts = log.accel_signal == Signal::kCounts;
+  if (counts && in.profile && in.profile->accel.output == Signal::kCounts) {
+    o.sensitivity = in.profile->accel.sensitivity;
+    o.initial_bias = in.profile->C_s_b * in.profile->accel.offset_counts;
+    nominal_source = "profile";
+  } else if (counts) {
+    const auto rests = calib::detect_static(log, d.threshold_factor.value_or(8.0), d);
+    const std::optional<calib::NominalFromData> n = calib::nominal_from_poses(rests.intervals, o.g_mps2);
+    if (!n)
+      throw InsufficientDataError(a.input.log + ": raw counts without a --profile, and the rests do not span enough orientations to find the "
+                                                "nominal sensitivity from the data (need 4 or more poses, not all in one plane)");
+    o.sensitivity = n->sensitivity;
+    o.initial_bias = n->offset;
+    nominal_source = "from the data (sphere through the pose means; no --profile): scale factors are relative to it";
+    err << "inswb: raw counts without a profile: nominal sensitivity " << n->sensitivity << " counts/(m/s^2) found from the data\n";
+  }
   calib::AccelSession s;
   std::optional<Eigen::Vector3d> fixture;
   if (a.plan.empty()) {
@@ -145,6 +160,8 @@ int run(const CalibrateArgs& a, std::ostream& out) {
   if (!s.calibration.status.usable()) throw InsufficientDataError(s.calibration.status.message);
   nlohmann::json j = calibration_json(s, o, counts);
   if (fixture) j["fixture_rotation_rad"] = json_vec(*fixture);
+  j["nominal_sensitivity_source"] = nominal_source;
+  j["input_checks"] = input_checks;
   std::vector<std::filesystem::path> inputs = {a.input.log};
   if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
   nlohmann::json options = input_options_json(a.input, a.site);
@@ -172,6 +189,7 @@ Runner add_calibrate_command(CLI::App& app) {
   cmd->require_subcommand(1);
   CLI::App* acc = cmd->add_subcommand("accel", "accelerometer bias, scale factor and non-orthogonality from static poses");
   add_input_options(*acc, a->input);
+  add_force_option(*acc, a->input);
   add_site_options(*acc, a->site);
   acc->add_option("-o,--output", a->out_dir, "output folder (accel_calibration.json)")->required();
   acc->add_flag("--robust", a->robust, "Huber loss on the pose residuals");
@@ -181,6 +199,7 @@ Runner add_calibrate_command(CLI::App& app) {
   CLI::App* gyro = cmd->add_subcommand("gyro", "gyro bias, scale factor and misalignment: EVO-20M runs (--plan) or imu_tk-style poses");
   gyro->add_option("LOG", g->logs, "one log per planned run (with --plan), or one pose session")->required();
   add_input_options(*gyro, g->input, false);
+  add_force_option(*gyro, g->input);
   add_site_options(*gyro, g->site);
   gyro->add_option("-o,--output", g->out_dir, "output folder (gyro_calibration.json)")->required();
   gyro->add_option("--plan", g->plan, "EVO-20M session plan YAML (docs/table.md)");
@@ -192,9 +211,9 @@ Runner add_calibrate_command(CLI::App& app) {
   gyro->add_flag("--robust", g->robust, "Huber loss on the residuals");
   gyro->add_option("--accel-log", g->accel_log, "no plan: the accelerometer triad from this second file, same time stamps (imu_tk's Xsens)");
   gyro->add_option("--accel-columns", g->accel_columns, "--columns of the --accel-log file (e.g. t,ax,ay,az)");
-  return [a, g, gyro](std::ostream& out, std::ostream&) {
-    if (gyro->parsed()) return g->plan.empty() ? run_gyro_poses(*g, out) : run_gyro_table(*g, out);
-    return run(*a, out);
+  return [a, g, gyro](std::ostream& out, std::ostream& err) {
+    if (gyro->parsed()) return g->plan.empty() ? run_gyro_poses(*g, out, err) : run_gyro_table(*g, out, err);
+    return run(*a, out, err);
   };
 }
 

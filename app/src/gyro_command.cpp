@@ -56,7 +56,7 @@ GyroNominal gyro_nominal(const ImuLog& log, const ResolvedInput& in, const std::
 
 }  // namespace
 
-int run_gyro_table(const GyroArgs& a, std::ostream& out) {
+int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   const TablePlan plan = load_table_plan(a.plan);
   const std::vector<std::size_t> run_of_log = match_logs(plan, a.logs, a.plan);
   std::optional<Geodetic> site = resolve_site(a.site);
@@ -74,12 +74,14 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
   std::vector<calib::GyroRun> runs(plan.runs.size());
   std::vector<std::string> log_of_run(plan.runs.size());
   bool counts = false;
+  nlohmann::json input_checks = nlohmann::json::object();
   for (std::size_t i = 0; i < a.logs.size(); ++i) {
     InputArgs in_args = a.input;
     in_args.log = a.logs[i];
     const ResolvedInput in = resolve_input(in_args);
     const ImuLog log = read_imu_log(a.logs[i], in.read);
     if (!site) site = log.site;
+    input_checks[a.logs[i]] = check_input_units(log, in_args, in, site, err);
     if (!log.has_gyro()) throw InputError(a.logs[i], 0, 0, "no gyro triad in this log");
     const GyroNominal nominal = gyro_nominal(log, in, a.logs[i]);
     counts = nominal.counts;
@@ -118,6 +120,7 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
   options.update({{"plan", a.plan}, {"logs", a.logs}, {"accel_calibration", a.accel_calibration}, {"robust", a.robust}});
   if (a.guard_s) options["guard_s"] = *a.guard_s;
   j["provenance"] = provenance("calibrate gyro", inputs, options);
+  j["input_checks"] = input_checks;
   std::filesystem::create_directories(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   print_gyro_summary(out, g, runs, counts);
@@ -125,7 +128,7 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out) {
   return kExitOk;
 }
 
-int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
+int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   if (a.logs.size() != 1) throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
   if (a.accel_calibration.empty())
     throw InputError("without a table the gravity direction is the reference: give --accel-calibration (inswb calibrate accel first)");
@@ -148,6 +151,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
   std::optional<Geodetic> site = resolve_site(a.site);
   if (!site) site = log.site;
   if (!site) throw InputError("give --lat: the Earth rate's vertical part is taken out of the initial rest");
+  const nlohmann::json input_checks = check_input_units(log, in_args, in, site, err);
   calib::GyroPosesOptions o;
   o.accel = accel.model;
   o.lat_rad = site->lat_rad;
@@ -187,6 +191,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out) {
                   {"threshold", a.threshold.value_or(8.0)}, {"min_initial_rest_s", o.min_initial_rest_s}});
   if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
   j["provenance"] = provenance("calibrate gyro", inputs, options);
+  j["input_checks"] = input_checks;
   std::filesystem::create_directories(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   char b[256];

@@ -20,8 +20,8 @@ struct GyroArgs {
 };
 
 /// With a plan: the EVO-20M runs.
-int run_gyro_table(const GyroArgs& a, std::ostream& out);
+int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err);
 /// Without a plan: imu_tk-style static poses and the rotations between them.
-int run_gyro_poses(const GyroArgs& a, std::ostream& out);
+int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err);
 
 }  // namespace inswb::app::detail

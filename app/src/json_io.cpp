@@ -2,6 +2,7 @@
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
+#include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <openssl/evp.h>
@@ -76,7 +77,13 @@ std::string sha256_file(const std::filesystem::path& path) {
 
 json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs, const json& options) {
   json in = json::array();
-  for (const auto& p : inputs) in.push_back({{"path", p.string()}, {"sha256", sha256_file(p)}});
+  for (const auto& p : inputs) {
+    if (is_stream_source(p)) {  // read once, as a stream: there is nothing left to hash
+      in.push_back({{"path", p == "-" ? "(standard input)" : p.string()}, {"sha256", nullptr}, {"note", "a stream, read once: not hashed"}});
+    } else {
+      in.push_back({{"path", p.string()}, {"sha256", sha256_file(p)}});
+    }
+  }
   return {{"inswb_version", version()}, {"command", command}, {"inputs", in}, {"options", options}};
 }
 

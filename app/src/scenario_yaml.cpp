@@ -234,8 +234,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     const char* ext[] = {"csv", "txt", "txt", "imu", "bin"};
     s.output.file = out->text_opt("file").value_or("imu." + std::string(ext[static_cast<int>(s.output.format)]));
-    if (std::filesystem::path(s.output.file).has_parent_path() || s.output.file == "truth.json")
-      out->fail(out->node("file"), "'output.file' is a plain file name inside the output folder (not truth.json)");
+    const std::string& f = s.output.file;
+    if (f.empty() || f == "." || f == ".." || f.front() == '.' || std::filesystem::path(f).has_parent_path() || f == "truth.json")
+      out->fail(out->node("file"), "'output.file' is a plain, non-empty file name inside the output folder (not truth.json, not hidden)");
     c.gyro_output = detail::parse_signal(*out, "gyro", c.gyro_output);
     c.accel_output = detail::parse_signal(*out, "accel", c.accel_output);
   }

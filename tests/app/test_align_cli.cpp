@@ -2,6 +2,10 @@
 // truth within the textbook limits, the evaluation tables, exit 3 where heading is unobservable,
 // bad input writing nothing, and the real disturbed-base log giving a stable heading.
 #include <gmock/gmock.h>
+
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -127,9 +131,12 @@ TEST_F(AlignCli, BadInputIsNamedAndWritesNothing) {
   EXPECT_THAT(far.err, HasSubstr("does not overlap"));
   // No site, no noise model, a log too short for coarse plus fine.
   EXPECT_EQ(inswb({"align", log(), "--profile", imu500(), "-o", (dir_ / "b3").string()}).code, kExitBadInput);
+  // Nothing but the log: the white noise comes from the log, the bias prior is the widest grade's,
+  // and heading is honestly not observable with it (exit 3 naming what would help).
   const CliRun nomodel = inswb({"align", log(), "--lat", "-30", "-o", (dir_ / "b4").string()});
-  EXPECT_EQ(nomodel.code, kExitBadInput);
-  EXPECT_THAT(nomodel.err, HasSubstr("white noise"));
+  EXPECT_EQ(nomodel.code, kExitNotEnoughData);
+  EXPECT_THAT(nomodel.err, HasSubstr("give --grade"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "b4/alignment.json"));
   const CliRun shortlog = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--end", "8", "-o", (dir_ / "b5").string()});
   EXPECT_EQ(shortlog.code, kExitNotEnoughData) << shortlog.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "b5/alignment.json"));
@@ -154,6 +161,73 @@ TEST_F(AlignCli, NoiseJsonOfTheAllanStageDrivesTheFilter) {
   const auto j = read_json(dir_ / "n/alignment.json");
   EXPECT_THAT(j["fine"]["model"].get<std::string>(), HasSubstr("noise.json"));
   EXPECT_NEAR(wrap_pi(units::deg_to_rad(j["yaw_deg"].get<double>() - 180.5)), 0.0, units::deg_to_rad(3.0 * j["sigma_deg"]["yaw"].get<double>()));
+}
+
+TEST_F(AlignCli, WithoutAModelTheWhiteNoiseComesFromTheLogAndTheBiasPriorFromTheGrade) {
+  const CliRun r = inswb({"align", log(), "--lat", "-30", "--height", "100", "--grade", "tactical", "--force-heading", "-o", (dir_ / "g").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("estimated from the log itself"));
+  const auto j = read_json(dir_ / "g/alignment.json");
+  const auto& m = j["model_sources"];
+  EXPECT_THAT(m["gyro_white"].get<std::string>(), HasSubstr("estimated from the log"));
+  EXPECT_THAT(m["gyro_bias_prior"].get<std::string>(), HasSubstr("tactical"));
+  // The simulated IMU500 has the spec sheet's ARW 0.007 deg/sqrt(h) and VRW 0.0288 (m/s)/sqrt(h):
+  // the first-difference estimate of 60 000 samples is within a few % (quantization adds a little).
+  EXPECT_NEAR(m["gyro_white_rad_s_rthz"].get<double>() / units::deg_rth_to_rad_s_rthz(0.007), 1.0, 0.1);
+  EXPECT_NEAR(m["accel_white_mps2_rthz"].get<double>() / units::mps_rth_to_mps2_rthz(0.0288), 1.0, 0.1);
+  EXPECT_DOUBLE_EQ(m["gyro_bias_sigma_rad_s"].get<double>(), units::deg_h_to_rad_s(10.0));
+  // Tactical-grade turn-on bias (10 deg/h) cannot find north: flagged, and the level is still given.
+  EXPECT_FALSE(j["heading_observable"].get<bool>());
+  EXPECT_NEAR(j["roll_deg"].get<double>(), 12.0, 0.1);
+}
+
+TEST_F(AlignCli, AnUnresolvedBiasInstabilityEntersThroughItsUpperBound) {
+  nlohmann::json axes = nlohmann::json::object();
+  for (const char* a : {"x", "y", "z"}) {
+    axes[std::string("gyro_") + a]["terms"] = {{"white", {{"value", units::deg_rth_to_rad_s_rthz(0.007)}, {"identifiable", true}}},
+                                               {"bias_instability", {{"value", 0.0}, {"hi", units::deg_h_to_rad_s(0.3)}, {"identifiable", false}}}};
+    axes[std::string("accel_") + a]["terms"] = {{"white", {{"value", units::mps_rth_to_mps2_rthz(0.0288)}}},
+                                                {"bias_instability", {{"value", units::ug_to_mps2(20.0)}}}};
+  }
+  write_text(dir_ / "nu.json", nlohmann::json{{"schema_version", 1}, {"axes", axes}}.dump());
+  const CliRun r = inswb({"align", log(), "--noise", (dir_ / "nu.json").string(), "--lat", "-30", "--height", "100", "-o", (dir_ / "nu").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto j = read_json(dir_ / "nu/alignment.json");
+  EXPECT_NEAR(j["model_sources"]["gyro_bias_sigma_rad_s"].get<double>(), 2.5 * units::deg_h_to_rad_s(0.3), 1e-12);
+}
+
+TEST_F(AlignCli, DegreesPerSecondReadAsRadiansPerSecondIsRefusedUnlessForced) {
+  // The same log with its gyro columns in deg/s but the header saying rad/s.
+  std::ifstream in(log());
+  std::ofstream out(dir_ / "degs.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') {
+      out << line << '\n';
+      continue;
+    }
+    std::stringstream ss(line);
+    std::string cell;
+    for (int c = 0; std::getline(ss, cell, ','); ++c) {
+      out << (c ? "," : "");
+      if (c >= 1 && c <= 3) out << std::setprecision(17) << units::rad_to_deg(std::stod(cell));
+      else out << cell;
+    }
+    out << '\n';
+  }
+  out.close();
+  const CliRun r = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "-o", (dir_ / "d").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("deg/s read as rad/s (use --gyro-unit deg/s)"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "d/alignment.json"));
+  const CliRun forced = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--force", "--force-heading",
+                               "-o", (dir_ / "d").string()});
+  ASSERT_EQ(forced.code, kExitOk) << forced.err;
+  EXPECT_THAT(forced.err, HasSubstr("--force overrides"));
+  EXPECT_EQ(read_json(dir_ / "d/alignment.json")["input_checks"]["status"], "overridden");
+  const CliRun fixed = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--gyro-unit", "deg/s",
+                              "-o", (dir_ / "d2").string()});
+  EXPECT_EQ(fixed.code, kExitBadInput) << "the header's [rad/s] and --gyro-unit disagree: named, not guessed";
 }
 
 TEST(RealDataAlignCli, DisturbedLaserGyroVehicleGivesAStableHeadingOverConsecutiveWindows) {

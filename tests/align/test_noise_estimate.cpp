@@ -1,0 +1,56 @@
+// The white noise of a static log estimated from the log itself, against simulated truth, and the
+// grade figures against the ranges they quote.
+#include <gtest/gtest.h>
+
+#include <inswb/align/noise_estimate.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/simulator.hpp>
+#include <inswb/devices/units.hpp>
+
+#include <stdexcept>
+
+namespace inswb::align {
+namespace {
+
+TEST(NoiseFromLog, WhiteNoiseDensityIsRecoveredDespiteBiasAndDrift) {
+  SimulationConfig c;
+  c.rate_hz = 400;
+  c.duration_s = 300;
+  c.site = {units::deg_to_rad(40.0), 0.0, 0.0};
+  c.gyro_noise.white = 2e-4;     // rad/s/√Hz
+  c.accel_noise.white = 5e-4;    // m/s²/√Hz
+  c.gyro_noise.random_walk = 1e-6;  // a slow drift the differences must ignore
+  c.errors.gyro.bias = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
+  c.seed = 5;
+  const LogNoise n = white_noise_from_log(simulate(c).log);
+  // 120 000 differences: the MAD σ has a relative standard error of about 1.17/√(2·N) ≈ 0.25 %;
+  // neighbouring differences share a sample, which at most doubles it. 2 % is ≥ 4σ.
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(n.gyro_white[a] / 2e-4, 1.0, 0.02) << a;
+    EXPECT_NEAR(n.accel_white[a] / 5e-4, 1.0, 0.02) << a;
+  }
+}
+
+TEST(NoiseFromLog, TooShortOrIncompleteLogsAreRefused) {
+  SimulationConfig c;
+  c.rate_hz = 100;
+  c.duration_s = 0.5;
+  c.site = {0.5, 0.0, 0.0};
+  EXPECT_THROW(white_noise_from_log(simulate(c).log), InsufficientDataError);
+}
+
+TEST(GradeBias, FiguresLieInsideTheQuotedRangesAndGrowWithTheGrade) {
+  const GradeBias nav = grade_bias("navigation"), tac = grade_bias("tactical"), ind = grade_bias("industrial"), con = grade_bias("consumer");
+  EXPECT_NEAR(nav.gyro_rad_s, units::deg_h_to_rad_s(0.01), 1e-15);
+  EXPECT_GE(tac.gyro_rad_s, units::deg_h_to_rad_s(1.0));
+  EXPECT_LE(tac.gyro_rad_s, units::deg_h_to_rad_s(100.0));
+  EXPECT_LT(nav.gyro_rad_s, tac.gyro_rad_s);
+  EXPECT_LT(tac.gyro_rad_s, ind.gyro_rad_s);
+  EXPECT_LT(ind.gyro_rad_s, con.gyro_rad_s);
+  EXPECT_LT(nav.accel_mps2, tac.accel_mps2);
+  EXPECT_LT(ind.accel_mps2, con.accel_mps2);
+  EXPECT_THROW(grade_bias("military"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace inswb::align
