@@ -10,8 +10,8 @@ packages=(
   libeigen3-dev libceres-dev libgeographiclib-dev
   # command line, configuration, results
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libssl-dev zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang with its sanitizer and libFuzzer runtime for the robustness build
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools
   libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils libcairo2-dev
 )

@@ -1,7 +1,19 @@
 #!/usr/bin/env bash
-# Builds inswb and runs the whole test suite; ctest prints its summary.
+# Builds inswb and runs the whole test suite, twice: the Release build (every test, the report
+# rendered off-screen), then a clang build with AddressSanitizer, UndefinedBehaviorSanitizer and
+# the libFuzzer targets (every test but the report's rendering, and the fuzz corpora replayed).
+# ctest prints its summary for each. INSWB_SKIP_SANITIZE=1 runs the first only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 # No display is needed or wanted: reports render off-screen.
 env -u DISPLAY ctest --test-dir build --output-on-failure -j "$(nproc)"
+if [ "${INSWB_SKIP_SANITIZE:-0}" = 1 ]; then exit 0; fi
+bash scripts/build_sanitize.sh
+# Mesa and fontconfig leak inside their own code (tests/sanitizer/lsan.supp); a sanitizer report
+# anywhere else fails the test. The report tests render through Mesa's llvmpipe, which under ASan
+# is slow and leaks by design: they run in the Release build above.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"
+env -u DISPLAY ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Report|cli\.demo"

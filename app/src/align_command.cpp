@@ -13,6 +13,7 @@
 #include <inswb/devices/reference_io.hpp>
 #include <inswb/devices/units.hpp>
 
+#include <cmath>
 #include <memory>
 #include <ostream>
 
@@ -31,7 +32,7 @@ struct AlignArgs {
   std::string noise, reference, out_dir, grade, method = "auto", window = "blackman", outlier_rule = "auto";
   double coarse_window_s = 10.0, coarse_threshold_deg = 0.1, coarse_duration_s = 0.0, inertial_duration_s = 0.0;
   double cutoff_hz = 5.0, fine_duration_s = 0.0, update_rate_hz = 10.0, zupt_sigma_mps = 1e-3;
-  std::size_t taps = 601;
+  long long taps = 601;
   bool no_outliers = false, force_heading = false;
 };
 
@@ -49,16 +50,20 @@ align::AlignmentOptions options_of(const AlignArgs& a) {
   if (a.window == "blackman") o.window = align::Window::kBlackman;
   else if (a.window == "hamming") o.window = align::Window::kHamming;
   else throw InputError("--window '" + a.window + "' is not one of: blackman, hamming");
+  for (const double v : {a.coarse_window_s, a.coarse_threshold_deg, a.coarse_duration_s, a.inertial_duration_s, a.cutoff_hz,
+                         a.fine_duration_s, a.update_rate_hz, a.zupt_sigma_mps})
+    if (!std::isfinite(v)) throw InputError("numeric options must be finite numbers");
+  if (a.inertial_duration_s < 0.0) throw InputError("--inertial-duration must not be negative");
   if (!(a.coarse_window_s > 0.0)) throw InputError("--coarse-window must be positive");
   if (!(a.coarse_threshold_deg > 0.0)) throw InputError("--coarse-threshold must be positive");
   if (a.coarse_duration_s < 0.0 || a.fine_duration_s < 0.0) throw InputError("durations must not be negative");
   if (!(a.update_rate_hz > 0.0 && a.update_rate_hz <= 100.0)) throw InputError("--update-rate must lie in (0, 100] Hz");
   if (!(a.zupt_sigma_mps > 0.0)) throw InputError("--zupt-sigma must be positive");
   if (a.cutoff_hz < 0.0) throw InputError("--cutoff must not be negative (0: no low-pass)");
-  if (a.taps < 3 || a.taps % 2 == 0) throw InputError("--taps must be odd and at least 3");
+  if (a.taps < 3 || a.taps > 100001 || a.taps % 2 == 0) throw InputError("--taps must be odd and lie in 3..100001");
   o.remove_outliers = !a.no_outliers;
   o.cutoff_hz = a.cutoff_hz;
-  o.taps = a.taps;
+  o.taps = static_cast<std::size_t>(a.taps);
   o.coarse.window_s = a.coarse_window_s;
   o.coarse.threshold_rad = units::deg_to_rad(a.coarse_threshold_deg);
   o.coarse.fixed_duration_s = a.coarse_duration_s;
@@ -167,7 +172,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   std::filesystem::create_directories(dir);
   {  // all three files or none
     AtomicFile json_file(dir / "alignment.json"), csv(dir / "alignment.csv"), pre(dir / "preprocessing.csv");
-    json_file.stream() << j.dump(2) << '\n';
+    json_file.stream() << dump_json(j) << '\n';
     csv.stream() << header << alignment_csv(report);
     pre.stream() << header << preprocessing_csv(result);
     commit_all({&json_file, &csv, &pre});

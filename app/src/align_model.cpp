@@ -1,5 +1,6 @@
 #include "align_model.hpp"
 
+#include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
 
 #include <nlohmann/json.hpp>
@@ -30,10 +31,8 @@ double rms(const Eigen::Vector3d& v) { return std::sqrt(v.squaredNorm() / 3.0); 
 }  // namespace
 
 NoiseFile load_noise_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, 0, "cannot open for reading");
+  const nlohmann::json j = read_json_file(path);
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
     if (j.at("schema_version").get<int>() != 1) throw InputError(path, 0, 0, "schema_version must be 1");
     const nlohmann::json& axes = j.at("axes");
     NoiseFile n;

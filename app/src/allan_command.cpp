@@ -133,7 +133,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   std::filesystem::create_directories(dir);
   {  // all three files or none
     AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
-    noise.stream() << j.dump(2) << '\n';
+    noise.stream() << dump_json(j) << '\n';
     // The plain files carry their provenance as comment lines (DESIGN: every result file does).
     std::string header = std::string("# inswb ") + version() + " allan; statistic " + a.statistic + "\n";
     for (const auto& in_file : j["provenance"]["inputs"])

@@ -1,4 +1,5 @@
 #include <inswb/app/calibration_io.hpp>
+#include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
 
 #include <nlohmann/json.hpp>
@@ -20,14 +21,7 @@ Eigen::Matrix3d mat3(const nlohmann::json& j) {
 }  // namespace
 
 LoadedCalibration load_calibration(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path.string(), 0, 0, std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = read_json_file(path);
   try {
     if (j.at("schema_version").get<int>() != 1) throw InputError(path.string(), 0, 0, "schema_version must be 1");
     LoadedCalibration c;

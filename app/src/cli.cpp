@@ -3,6 +3,7 @@
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
 
+#include <new>
 #include <ostream>
 
 #include "commands.hpp"
@@ -52,6 +53,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   } catch (const InsufficientDataError& e) {
     err << "inswb: not enough data: " << e.what() << '\n';
     return kExitNotEnoughData;
+  } catch (const std::bad_alloc&) {
+    err << "inswb: error: out of memory: the input (or what it asks for) is larger than this machine can hold\n";
+    return kExitBadInput;
   } catch (const std::filesystem::filesystem_error& e) {
     err << "inswb: error: " << e.what() << '\n';
     return kExitBadInput;

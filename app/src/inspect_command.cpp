@@ -104,7 +104,7 @@ int run(const InspectArgs& a, std::ostream& out) {
     write_json(std::filesystem::path(a.out_dir) / "inspect.json", j);
   }
   if (a.json) {
-    out << j.dump(2) << '\n';
+    out << dump_json(j) << '\n';
   } else {
     print_text(out, report, read.log, format_name(read.format));
   }

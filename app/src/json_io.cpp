@@ -158,9 +158,23 @@ json truth_json(const Scenario& s, const Simulation& sim) {
           {"segments", segments}};
 }
 
+json read_json_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string(), 0, 0, "is a folder, not a file");
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), 0, 0, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+std::string dump_json(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
+
 void write_json(const std::filesystem::path& path, const json& j) {
   AtomicFile f(path);
-  f.stream() << j.dump(2) << '\n';
+  f.stream() << dump_json(j) << '\n';
   f.commit();
 }
 

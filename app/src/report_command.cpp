@@ -37,7 +37,7 @@ int run(const ReportArgs& a, std::ostream& out) {
   for (const auto& m : s.missing) out << "left out: " << m << '\n';
   char b[200];
   std::snprintf(b, sizeof b, "report: %zu figures, %d pages in %.1f s -> ", s.figures.size(), s.pages, seconds);
-  out << b << s.pdf.string() << " (figures in " << (std::filesystem::path(a.dir) / "figures").string() << ")\n";
+  out << b << s.pdf.string() << " (figures in " << s.figures_dir.string() << ")\n";
   return kExitOk;
 }
 

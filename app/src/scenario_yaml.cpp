@@ -1,5 +1,7 @@
 // Simulation scenario YAML (docs/scenarios.md): static, multi-position and EVO-20M table sessions.
 #include <inswb/app/config_yaml.hpp>
+
+#include <cmath>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
@@ -78,17 +80,25 @@ rotation_table::TableRun parse_table_run(const StrictMap& m) {
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const StrictMap s(segs[i], m.file(), m.where("segments") + "[" + std::to_string(i) + "]", {"static_s", "rate_deg_s", "hold_s", "turn_deg"});
     rotation_table::TableSegment t;
+    // Durations and turn rates are checked here, where the message can name the key.
+    const auto positive = [&](const char* key, double limit) {
+      const double v = s.number(key);
+      if (!(v > 0.0 && v <= limit)) s.fail(s.node(key), std::string("'") + key + "' must be positive (and at most " + std::to_string(static_cast<long long>(limit)) + ")");
+      return v;
+    };
     if (s.has("static_s")) {
       t.kind = rotation_table::TableSegment::Kind::kStatic;
-      t.duration_s = s.number("static_s");
+      t.duration_s = positive("static_s", 1e6);
     } else if (s.has("turn_deg")) {
       t.kind = rotation_table::TableSegment::Kind::kTurn;
       t.angle_rad = deg_to_rad(s.number("turn_deg"));
-      t.rate_rad_s = deg_to_rad(s.number("rate_deg_s"));
+      if (!(std::abs(t.angle_rad) > 0.0 && std::isfinite(t.angle_rad))) s.fail(s.node("turn_deg"), "'turn_deg' must be a non-zero angle");
+      t.rate_rad_s = deg_to_rad(positive("rate_deg_s", 1e5));
     } else {
       t.kind = rotation_table::TableSegment::Kind::kRate;
       t.rate_rad_s = deg_to_rad(s.number("rate_deg_s"));
-      t.duration_s = s.number("hold_s");
+      if (!(std::abs(t.rate_rad_s) > 0.0 && std::isfinite(t.rate_rad_s))) s.fail(s.node("rate_deg_s"), "'rate_deg_s' of a rate plateau must be non-zero");
+      t.duration_s = positive("hold_s", 1e6);
     }
     run.segments.push_back(t);
   }

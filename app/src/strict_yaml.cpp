@@ -8,7 +8,9 @@
 namespace inswb::app::detail {
 
 YAML::Node load_yaml(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string(), 0, 0, "no such file");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string(), 0, 0, "is a folder, not a file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string(), 0, 0, "no such file");
   try {
     return YAML::LoadFile(path.string());
   } catch (const YAML::Exception& e) {

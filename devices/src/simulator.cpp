@@ -127,6 +127,9 @@ Simulation simulate(const SimulationConfig& c) {
   const Trajectory traj(c.motion);
   const double duration = c.duration_s > 0.0 ? c.duration_s : traj.duration_s();
   if (!(duration > 0.0)) throw std::invalid_argument("simulate: nothing to simulate (zero duration)");
+  // 7 columns of 8 bytes per sample are held in memory: 2^30 samples (50 h at 6 kHz) is 60 GB.
+  if (!(duration * c.rate_hz < 1073741824.0))
+    throw std::invalid_argument("simulate: " + std::to_string(duration * c.rate_hz) + " samples is more than the 2^30 one log may hold in memory");
   const double dt = 1.0 / c.rate_hz;
   const auto n = static_cast<std::size_t>(std::floor(duration * c.rate_hz + 1e-9));
   if (n < 2) throw std::invalid_argument("simulate: fewer than two samples");

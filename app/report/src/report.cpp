@@ -1,6 +1,9 @@
 #include <inswb/report/report.hpp>
 
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
+
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -221,12 +224,46 @@ void title_page(PdfDocument& pdf, const Results& r, const ReportOptions& o, cons
 
 }  // namespace
 
+namespace {
+
+// A folder removed on destruction unless released: the figures are staged beside their final
+// place and appear only with a finished PDF.
+struct StagedFolder {
+  std::filesystem::path path;
+  bool keep = false;
+  ~StagedFolder() {
+    std::error_code ec;
+    if (!keep) std::filesystem::remove_all(path, ec);
+  }
+};
+
+// Replaces `final_dir` by `staged` (the old figures survive until the new ones are in place).
+void replace_folder(const std::filesystem::path& staged, const std::filesystem::path& final_dir) {
+  const std::filesystem::path old = final_dir.parent_path() / ("." + final_dir.filename().string() + ".inswb-old-" + std::to_string(::getpid()));
+  std::error_code ec;
+  const bool had = std::filesystem::exists(final_dir, ec);
+  if (had) std::filesystem::rename(final_dir, old);
+  std::filesystem::rename(staged, final_dir);
+  if (had) std::filesystem::remove_all(old, ec);
+}
+
+}  // namespace
+
 ReportSummary build_report(const ReportOptions& o) {
+  if (o.backend != "auto" && o.backend != "egl" && o.backend != "x") throw InputError("--backend '" + o.backend + "' is not one of: auto, egl, x");
   const Results r = detail::load_results(o.dir);
   ReportSummary out;
   out.pdf = o.pdf.empty() ? o.dir / "report.pdf" : o.pdf;
-  const std::filesystem::path figures = o.dir / "figures";
-  std::filesystem::create_directories(figures);
+  // Everything the report writes lands beside the PDF: the results folder may be read-only.
+  const std::filesystem::path out_dir = out.pdf.has_parent_path() ? out.pdf.parent_path() : std::filesystem::path(".");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(out_dir, ec)) throw InputError(out.pdf.string(), 0, 0, "the folder of the report does not exist");
+  if (std::filesystem::is_directory(out.pdf, ec)) throw InputError(out.pdf.string(), 0, 0, "is a folder: give the PDF's file name");
+  out.figures_dir = out_dir / "figures";
+  StagedFolder staged{out_dir / (".figures.inswb-tmp-" + std::to_string(::getpid()))};
+  std::filesystem::remove_all(staged.path, ec);
+  if (!std::filesystem::create_directory(staged.path, ec))
+    throw InputError(out_dir.string(), 0, 0, "cannot write the report here (" + ec.message() + "): give -o in a writable folder");
   const auto section = [&](bool have, const char* name, const char* needs) {
     (have ? out.sections : out.missing).push_back(have ? std::string(name) : std::string(name) + " (" + needs + ")");
   };
@@ -239,10 +276,9 @@ ReportSummary build_report(const ReportOptions& o) {
 
   const int width = static_cast<int>(std::lround(7.2 * o.dpi)), height = static_cast<int>(std::lround(4.3 * o.dpi));
   detail::ChartRenderer renderer(width, height, o.dpi, o.backend);
-  const std::vector<detail::Figure> figs = detail::render_figures(r, renderer, figures);
-  for (const auto& fig : figs) out.figures.push_back(fig.png);
+  const std::vector<detail::Figure> figs = detail::render_figures(r, renderer, staged.path);
 
-  const std::filesystem::path tmp = out.pdf.string() + ".tmp";
+  const std::filesystem::path tmp = out.pdf.string() + ".inswb-tmp";
   // A failed composition leaves no half-written PDF behind.
   struct RemoveUnlessRenamed {
     const std::filesystem::path& path;
@@ -284,8 +320,12 @@ ReportSummary build_report(const ReportOptions& o) {
     }
     out.pages = pdf.finish();
   }
+  throw_if_cancelled();
+  replace_folder(staged.path, out.figures_dir);
+  staged.keep = true;
   std::filesystem::rename(tmp, out.pdf);
   guard.keep = true;
+  for (const auto& fig : figs) out.figures.push_back(out.figures_dir / fig.png.filename());
   return out;
 }
 

@@ -23,6 +23,7 @@ std::vector<std::string> split(const std::string& line) {
 
 std::optional<nlohmann::json> json_if(const std::filesystem::path& p, std::vector<std::filesystem::path>& files) {
   if (!std::filesystem::exists(p)) return std::nullopt;
+  if (std::filesystem::is_directory(p)) throw InputError(p.string(), 0, 0, "is a folder, not a result file");
   std::ifstream in(p);
   try {
     nlohmann::json j = nlohmann::json::parse(in);

@@ -25,6 +25,11 @@ nlohmann::json provenance(const std::string& command, const std::vector<std::fil
 nlohmann::json to_json(const InspectReport& report, const ImuLog& log);
 nlohmann::json truth_json(const Scenario& scenario, const Simulation& sim);
 
+/// A JSON input file parsed; InputError naming the file for a folder, an unreadable file, bad
+/// syntax or a number out of range.
+nlohmann::json read_json_file(const std::filesystem::path& path);
+/// Pretty JSON; text that is not UTF-8 (a file name from a foreign file system) is replaced by U+FFFD.
+std::string dump_json(const nlohmann::json& j);
 /// Pretty JSON to a temporary file, renamed into place.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 

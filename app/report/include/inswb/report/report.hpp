@@ -21,6 +21,7 @@ struct ReportOptions {
 struct ReportSummary {
   std::filesystem::path pdf;
   std::vector<std::filesystem::path> figures;
+  std::filesystem::path figures_dir;   // beside the PDF
   std::vector<std::string> sections;   // present
   std::vector<std::string> missing;    // sections left out, with the file they need
   int pages = 0;

@@ -1,0 +1,116 @@
+// One libFuzzer target per reader and loader (issue "Foreign data" §6), chosen at compile time by
+// INSWB_FUZZ_TARGET. Every input is written to a file, since the readers take paths as users give
+// them; an input may make a reader throw the project's error types and nothing else: any other
+// exception, a crash or a sanitizer report is a finding (and becomes a test in tests/).
+#include <inswb/app/calibration_io.hpp>
+#include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/reference_io.hpp>
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "align_model.hpp"
+
+namespace {
+
+std::filesystem::path scratch(const char* name) {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / ("inswb_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir / name;
+}
+
+void write(const std::filesystem::path& p, const std::uint8_t* data, std::size_t size) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+}
+
+// The first byte picks reader options, so that one corpus explores units, --rate and windows.
+inswb::ReadOptions options_from(std::uint8_t b) {
+  inswb::ReadOptions o;
+  if (b & 1) o.rate_hz = 100.0;
+  if (b & 2) o.start_s = 0.5;
+  if (b & 4) o.end_s = 3.0;
+  if (b & 8) o.gyro_unit = inswb::GyroUnit::kDegS;
+  if (b & 16) o.accel_unit = inswb::AccelUnit::kG;
+  return o;
+}
+
+void read_log(const std::uint8_t* data, std::size_t size, inswb::LogFormat format, const char* name) {
+  if (size == 0) return;
+  const auto p = scratch(name);
+  write(p, data + 1, size - 1);
+  inswb::ReadOptions o = options_from(data[0]);
+  o.format = format;
+  if (format == inswb::LogFormat::kColumns) o.columns = inswb::parse_column_spec((data[0] & 1) ? "gx,gy,gz,ax,ay,az" : "t,gx,gy,gz,ax,ay,az");
+  if (format != inswb::LogFormat::kCsv && format != inswb::LogFormat::kColumns) o.rate_hz.reset();
+  if (format != inswb::LogFormat::kCsv && format != inswb::LogFormat::kColumns) o.gyro_unit.reset(), o.accel_unit.reset();
+  try {
+    inswb::read_imu_log_lenient(p, o);
+  } catch (const inswb::InputError&) {
+  }
+  if (format == inswb::LogFormat::kBinary) {
+    try {
+      const inswb::MappedBinaryLog m(p);
+    } catch (const inswb::InputError&) {
+    }
+  }
+}
+
+template <typename F>
+void load(const std::uint8_t* data, std::size_t size, const char* name, F&& f) {
+  const auto p = scratch(name);
+  write(p, data, size);
+  try {
+    f(p);
+  } catch (const inswb::InputError&) {
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace inswb;
+#if INSWB_FUZZ_TARGET == 1
+  read_log(data, size, LogFormat::kCsv, "log.csv");
+#elif INSWB_FUZZ_TARGET == 2
+  read_log(data, size, LogFormat::kColumns, "log.txt");
+#elif INSWB_FUZZ_TARGET == 3
+  read_log(data, size, LogFormat::kKfGins, "log.txt");
+#elif INSWB_FUZZ_TARGET == 4
+  read_log(data, size, LogFormat::kPsins, "log.imu");
+#elif INSWB_FUZZ_TARGET == 5
+  read_log(data, size, LogFormat::kBinary, "log.bin");
+#elif INSWB_FUZZ_TARGET == 6
+  load(data, size, "ref.csv", [](const auto& p) { read_reference_attitude(p); });
+#elif INSWB_FUZZ_TARGET == 7
+  load(data, size, "profile.yaml", [](const auto& p) { app::load_profile(p); });
+#elif INSWB_FUZZ_TARGET == 8
+  load(data, size, "scenario.yaml", [](const auto& p) { app::load_scenario(p); });
+#elif INSWB_FUZZ_TARGET == 9
+  load(data, size, "plan.yaml", [](const auto& p) {
+    try {
+      app::load_table_plan(p);
+    } catch (const InputError&) {
+    }
+    app::load_pose_plan(p);
+  });
+#elif INSWB_FUZZ_TARGET == 10
+  load(data, size, "calibration.json", [](const auto& p) { app::load_calibration(p); });
+#elif INSWB_FUZZ_TARGET == 11
+  load(data, size, "noise.json", [](const auto& p) { app::detail::load_noise_file(p.string()); });
+#else
+#error "INSWB_FUZZ_TARGET must name a target (tests/fuzz/CMakeLists.txt)"
+#endif
+  return 0;
+}
