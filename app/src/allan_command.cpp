@@ -144,7 +144,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   }
   print_summary(out, result, spec);
   out << "wrote " << (dir / "noise.json").string() << ", allan.csv, imu.yaml\n";
-  const bool failed = std::any_of(spec.begin(), spec.end(), [](const calib::SpecLine& s) { return !s.pass; });
+  const bool failed = std::any_of(spec.begin(), spec.end(), [](const calib::SpecLine& s) { return s.verdict == calib::SpecVerdict::kFail; });
   return a.fail_on_spec && failed ? kExitSpecFailed : kExitOk;
 }
 

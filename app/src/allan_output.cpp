@@ -87,6 +87,8 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
     axes[calib::axis_name(a.channel)] = {{"unit", gyro ? "rad/s" : "m/s^2"}, {"tau_s", tau}, {"adev", dev}, {"adev_lo", lo},
                                           {"adev_hi", hi}, {"clusters", clusters}, {"edf", edf}, {"alpha", alpha},
                                           {"terms", terms}, {"ieee_read_offs", read_offs},
+                                          {"model_rejected", a.model_rejected},
+                                          {"spectral_line_hz", a.spectral_line_hz ? json(*a.spectral_line_hz) : json(nullptr)},
                                           {"fit", {{"reduced_chi2", a.fit.reduced_chi2}, {"converged", a.fit.converged},
                                                    {"iterations", a.fit.iterations}, {"solver", a.fit.solver}}}};
   }
@@ -94,7 +96,8 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
   for (const auto& s : spec)
     spec_lines.push_back({{"axis", s.axis}, {"term", calib::term_name(s.term)}, {"measured", s.measured}, {"measured_hi", s.measured_hi},
                           {"measured_lo", s.lo}, {"limit", s.limit}, {"margin", s.limit > 0 ? s.limit / std::max(s.measured, 1e-300) - 1.0 : 0.0},
-                          {"pass", s.pass}, {"identifiable", s.identifiable}});
+                          {"pass", s.pass}, {"verdict", calib::spec_verdict_name(s.verdict)}, {"source", s.source},
+                          {"identifiable", s.identifiable}});
   json stretches = json::array();
   for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
   json check = {{"tau0_s", r.check.tau0_s}, {"tau_min_s", r.check.tau_min_s}, {"tau_max_s", r.check.tau_max_s},
@@ -170,23 +173,27 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
     for (Term t : shown) {
       const auto& e = a.fit.terms[t];
       const Edge u = edge_unit(t, gyro);
-      std::string cell = e.identifiable ? fmt("%.4g [%.3g, %.3g] ", e.value * u.factor, e.lo * u.factor, e.hi * u.factor)
-                                        : fmt("< %.3g (unresolved) ", e.hi * u.factor);
+      // A rejected model leads with what the curve shows (calib::headline); the fit stays in noise.json.
+      const calib::Headline h = t == calib::kQuantization || !a.model_rejected ? calib::Headline{e.identifiable ? e.value : e.hi, e.lo, e.hi, e.identifiable}
+                                                                                : calib::headline(a, t);
+      std::string cell = h.identifiable ? fmt("%.4g [%.3g, %.3g] ", h.value * u.factor, h.lo * u.factor, h.hi * u.factor)
+                                        : fmt("< %.3g (unresolved) ", h.hi * u.factor);
+      if (a.model_rejected && t != calib::kQuantization) cell = (h.identifiable ? "~" : "") + cell;
       cell += u.unit;
       cell.resize(std::max<std::size_t>(cell.size() + 2, 38), ' ');
       out << cell;
     }
-    out << '\n';
+    out << (a.model_rejected ? "  [model rejected: read off the curve]" : "") << '\n';
   }
   for (const auto& n : r.check.notes) out << "  note: " << n << '\n';
   if (spec.empty()) return;
   out << "  spec check (spec sheet against Allan result):\n";
   for (const auto& s : spec) {
     const Edge u = edge_unit(s.term, s.axis.rfind("gyro", 0) == 0);
-    out << "    " << (s.pass ? "PASS " : "FAIL ") << s.axis << " " << calib::term_name(s.term)
+    out << "    " << calib::spec_verdict_name(s.verdict) << " " << s.axis << " " << calib::term_name(s.term)
         << fmt(": measured %.4g, limit %.4g ", s.measured * u.factor, s.limit * u.factor) << u.unit
         << fmt(", margin %+.0f %%", 100.0 * (s.limit / std::max(s.measured, 1e-300) - 1.0))
-        << (s.identifiable ? "" : " (upper bound)")
+        << (s.identifiable ? "" : " (upper bound)") << (s.source == "IEEE 952 fit" ? "" : " [" + s.source + "]")
         << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi ? " (the limit lies within the 68 % bounds)" : "") << '\n';
   }
 }

@@ -2,7 +2,10 @@
 #include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
 
+#include <unsupported/Eigen/FFT>
+
 #include <algorithm>
+#include <complex>
 #include <cmath>
 #include <cstdio>
 
@@ -54,6 +57,44 @@ std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
   std::size_t i = 0;
   while (i < means.size() && std::abs(means[i] - centre) > 3.0 * spread) ++i;
   return static_cast<double>(i * block) * dt;
+}
+
+// A spectral line far above the local noise floor: an averaged periodogram of up to 64 segments
+// of 1024 samples spread over the log (Welch, Hann window). Periodic motion and vibration show as
+// such a line; warm-up and drift do not.
+std::optional<double> spectral_line(const double* y, std::size_t n, double dt) {
+  constexpr std::size_t kSeg = 1024;
+  if (n < 4 * kSeg) return std::nullopt;
+  const std::size_t segments = std::min<std::size_t>(64, n / kSeg);
+  const std::size_t stride = (n - kSeg) / std::max<std::size_t>(1, segments - 1);
+  Eigen::FFT<double> fft;
+  std::vector<double> power(kSeg / 2 + 1, 0.0), seg(kSeg);
+  std::vector<std::complex<double>> spec;
+  for (std::size_t s = 0; s < segments; ++s) {
+    const double* x = y + s * stride;
+    double mean = 0.0;
+    for (std::size_t k = 0; k < kSeg; ++k) mean += x[k];
+    mean /= kSeg;
+    for (std::size_t k = 0; k < kSeg; ++k) seg[k] = (x[k] - mean) * (0.5 - 0.5 * std::cos(2.0 * M_PI * k / kSeg));
+    fft.fwd(spec, seg);
+    for (std::size_t f = 0; f < power.size(); ++f) power[f] += std::norm(spec[f]);
+  }
+  double best = 0.0;
+  std::size_t best_f = 0;
+  for (std::size_t f = 4; f + 1 < power.size(); ++f) {  // above the lowest bins, which drift fills
+    std::vector<double> around;
+    for (std::size_t g = f > 20 ? f - 20 : 2; g < std::min(power.size(), f + 21); ++g)
+      if (g + 2 < f || g > f + 2) around.push_back(power[g]);
+    std::nth_element(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2), around.end());
+    const double floor = around[around.size() / 2];
+    // Averaged over ≥ 4 segments, a noise bin exceeds 30× its median with negligible probability.
+    if (floor > 0.0 && power[f] > 30.0 * floor && power[f] / floor > best) {
+      best = power[f] / floor;
+      best_f = f;
+    }
+  }
+  if (best_f == 0) return std::nullopt;
+  return static_cast<double>(best_f) / (kSeg * dt);
 }
 
 bool constant_channel(const double* y, std::size_t n) {
@@ -206,6 +247,8 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
                                   ": record at least " + seconds(1000.0 * c.tau0_s));
     a.fit = fit_noise_terms(a.points, o.fit);
     a.read_offs = ieee_read_offs(a.points);
+    a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
+    if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line(y, log.size, c.tau0_s);
     for (Term t : o.required) {
       if (!a.fit.terms[t].identifiable)
         throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
@@ -226,10 +269,19 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   for (const auto& a : r.axes) {
     // A curve the five IEEE terms cannot follow (a hump from periodic motion, a disturbed base)
     // must not pass for a sensor's noise model.
-    if (a.fit.reduced_chi2 > kPoorFitChi2)
-      c.notes.push_back(axis_name(a.channel) + ": the IEEE 952 model does not describe this curve (reduced chi2 " +
-                        std::to_string(static_cast<long>(a.fit.reduced_chi2)) +
-                        "): periodic motion, vibration or a disturbed base; the terms are not the sensor's alone");
+    if (a.model_rejected) {
+      std::string note = axis_name(a.channel) + ": the IEEE 952 model is rejected (reduced chi2 " +
+                         std::to_string(static_cast<long>(a.fit.reduced_chi2)) + "): the values read off the curve lead";
+      if (a.read_offs.bias_instability) note += " (bias instability from the floor at tau = " + seconds(a.read_offs.tau_at_minimum_s) + ")";
+      if (a.spectral_line_hz) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "; a spectral line at %.4g Hz shows periodic motion or vibration", *a.spectral_line_hz);
+        note += buf;
+      } else {
+        note += "; no spectral line, so not periodic motion: warm-up, temperature drift, bias steps or a disturbed base are the usual causes";
+      }
+      c.notes.push_back(note);
+    }
     for (int t = 0; t < kTermCount; ++t) {
       if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
         c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +
@@ -237,6 +289,49 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
     }
   }
   return r;
+}
+
+const char* spec_verdict_name(SpecVerdict v) {
+  switch (v) {
+    case SpecVerdict::kPass: return "PASS";
+    case SpecVerdict::kMarginal: return "MARGINAL";
+    case SpecVerdict::kFail: return "FAIL";
+  }
+  return "?";
+}
+
+namespace {
+
+const AllanPoint& nearest(const std::vector<AllanPoint>& pts, double tau) {
+  return *std::min_element(pts.begin(), pts.end(), [&](const AllanPoint& a, const AllanPoint& b) {
+    return std::abs(std::log(a.tau_s / tau)) < std::abs(std::log(b.tau_s / tau));
+  });
+}
+
+}  // namespace
+
+Headline headline(const AxisResult& a, Term term) {
+  const TermEstimate& t = a.fit.terms[term];
+  Headline h{t.identifiable ? t.value : t.hi, t.identifiable ? t.lo : 0.0, t.hi, t.identifiable};
+  if (!a.model_rejected) return h;
+  const ReadOffs& r = a.read_offs;
+  if (term == kBiasInstability) {
+    // The flat floor σ_min = 0.664 B bounds B whatever else the curve holds (IEEE 952 C.4).
+    const AllanPoint& m = nearest(a.points, r.tau_at_minimum_s);
+    h = {m.dev / 0.6643, r.minimum_is_interior ? m.lo / 0.6643 : 0.0, m.hi / 0.6643, r.minimum_is_interior,
+         (r.minimum_is_interior ? "read off the floor at tau = " : "upper bound from the lowest point, tau = ") + seconds(m.tau_s)};
+  } else if (term == kWhite && r.white) {
+    const AllanPoint& p = nearest(a.points, 1.0);
+    h = {*r.white, *r.white * p.lo / p.dev, *r.white * p.hi / p.dev, true, "read off the -1/2 slope (at tau = 1 s)"};
+  } else if (term == kRandomWalk && r.random_walk) {
+    const AllanPoint& p = nearest(a.points, 3.0);
+    h = {*r.random_walk, *r.random_walk * p.lo / p.dev, *r.random_walk * p.hi / p.dev, true, "read off the +1/2 slope (at tau = 3 s)"};
+  } else {
+    h.source = "IEEE 952 fit (model rejected: indicative only)";
+    h.identifiable = false;
+    h.lo = 0.0;
+  }
+  return h;
 }
 
 std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
@@ -249,10 +344,13 @@ std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
         {kRandomWalk, gyro ? spec.gyro_rate_random_walk : spec.accel_rate_random_walk}};
     for (const auto& [term, limit] : limits) {
       if (!(limit > 0.0)) continue;
-      const TermEstimate& t = a.fit.terms[term];
-      // An unresolved term is checked through its upper bound: it passes only if even that is within spec.
-      const double measured = t.identifiable ? t.value : t.hi;
-      out.push_back({axis_name(a.channel), term, measured, t.identifiable ? t.lo : 0.0, t.hi, limit, measured <= limit, t.identifiable});
+      const Headline h = headline(a, term);
+      SpecLine l{axis_name(a.channel), term, h.value, h.lo, h.hi, limit, SpecVerdict::kFail, false, h.identifiable, h.source};
+      // An unresolved term is only bounded from above: within spec if even the bound is.
+      if (h.hi <= limit) l.verdict = SpecVerdict::kPass;
+      else if (!h.identifiable || h.lo <= limit) l.verdict = SpecVerdict::kMarginal;
+      l.pass = l.verdict == SpecVerdict::kPass;
+      out.push_back(l);
     }
   }
   return out;

@@ -18,6 +18,7 @@ namespace inswb::app {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testsupport::write_text;
 
 std::string read(const std::filesystem::path& p) {
@@ -126,8 +127,22 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
   const CliRun r = inswb({"allan", log.string(), "--profile", (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(),
                        "--axes", "gx,gy,gz", "-o", (dir_ / "laser").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("does not describe this curve"));
+  EXPECT_THAT(r.out, HasSubstr("the IEEE 952 model is rejected"));
+  EXPECT_THAT(r.out, HasSubstr("the values read off the curve lead"));
+  EXPECT_THAT(r.out, Not(HasSubstr("spectral line at")));  // sway, not a periodic motion
   const auto j = nlohmann::json::parse(read(dir_ / "laser/noise.json"));
+  for (const auto& line : j["spec_check"]) {
+    // Never a verdict that its own bounds contradict (issue 10 §3).
+    if (line["verdict"] == "PASS") EXPECT_LE(line["measured_hi"].get<double>(), line["limit"].get<double>()) << line.dump();
+    if (line["verdict"] == "FAIL") EXPECT_GT(line["measured_lo"].get<double>(), line["limit"].get<double>()) << line.dump();
+    if (line["term"] == "bias_instability") {
+      // The headline bias-instability bound never lies below the curve's floor / 0.664.
+      const auto& dev = j["axes"][line["axis"].get<std::string>()]["adev"];
+      double floor = 1e300;
+      for (const auto& d : dev) floor = std::min(floor, d.get<double>());
+      EXPECT_GE(line["measured_hi"].get<double>() * 1.0000001, floor / 0.6643) << line.dump();
+    }
+  }
   for (const char* axis : {"gyro_x", "gyro_z"}) {
     const auto& tau = j["axes"][axis]["tau_s"];
     const auto& dev = j["axes"][axis]["adev"];

@@ -110,7 +110,7 @@ TEST(NoiseFit, BoundsAreHonestOverSeededRuns) {
     const auto sim = simulate(gyro_log(t, 4.0 * 3600.0, 10.0, 1000 + s));
     ImuLog log = sim.log;
     for (int c = 1; c < 6; ++c) log.channel[c].clear();
-    const auto& f = characterize(log).axes[0].fit;
+    const NoiseFit f = characterize(log).axes[0].fit;  // a copy: the result is a temporary
     inside[kWhite] += f.terms[kWhite].lo <= t.N && t.N <= f.terms[kWhite].hi;
     inside[kBiasInstability] += f.terms[kBiasInstability].lo <= t.B && t.B <= f.terms[kBiasInstability].hi;
     inside[kRandomWalk] += f.terms[kRandomWalk].lo <= t.K && t.K <= f.terms[kRandomWalk].hi;
@@ -138,7 +138,7 @@ TEST(NoiseFit, BoundsStayHonestOnAnAccelerometerMix) {
     c.seed = 7000 + s;
     ImuLog log = simulate(c).log;
     for (int ch : {0, 1, 2, 3, 4}) log.channel[ch].clear();
-    const auto& f = characterize(log).axes[0].fit;
+    const NoiseFit f = characterize(log).axes[0].fit;  // a copy: the result is a temporary
     inside_n += f.terms[kWhite].lo <= N && N <= f.terms[kWhite].hi;
     inside_b += f.terms[kBiasInstability].lo <= B && B <= f.terms[kBiasInstability].hi;
   }
@@ -201,6 +201,70 @@ TEST(Characterize, TooShortOrUnresolvableIsRefusedWithARecordingLength) {
   } catch (const InsufficientDataError& e) {
     EXPECT_NE(std::string(e.what()).find("record at least"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+ImuLog one_gyro_axis(SimulationConfig c) {
+  ImuLog log = simulate(c).log;
+  for (int ch = 1; ch < 6; ++ch) log.channel[ch].clear();
+  return log;
+}
+
+TEST(Characterize, AStuckChannelIsReportedAndSkippedAndAllStuckIsRefused) {
+  SimulationConfig c = gyro_log({1e-3, 0.0, 0.0}, 200.0, 50.0, 3);
+  c.accel_noise.white = 1e-3;
+  ImuLog log = simulate(c).log;
+  std::fill(log[Channel::kGz].begin(), log[Channel::kGz].end(), 0.0);   // a dead gyro
+  std::fill(log[Channel::kAz].begin(), log[Channel::kAz].end(), 1.0);   // an accelerometer stuck at 1.0
+  const AllanResult r = characterize(log);
+  EXPECT_EQ(r.check.stuck, (std::vector<Channel>{Channel::kGz, Channel::kAz}));
+  EXPECT_EQ(r.axes.size(), 4u);
+  for (const auto& a : r.axes) EXPECT_TRUE(a.channel != Channel::kGz && a.channel != Channel::kAz);
+  for (int c = 0; c < 6; ++c) std::fill(log.channel[c].begin(), log.channel[c].end(), 0.5);
+  EXPECT_THROW(characterize(log), InsufficientDataError);
+}
+
+TEST(Characterize, ASpectralLineIsNamedOnlyWhenThereIsOne) {
+  // White noise plus a 7 Hz sinusoid far above it: the curve has a hump the IEEE model cannot
+  // follow, and the periodogram shows the line.
+  SimulationConfig c = gyro_log({1e-4, 0.0, 0.0}, 600.0, 100.0, 4);
+  c.vibration.fundamental_hz = 7.0;
+  c.vibration.gyro_amplitude = Eigen::Vector3d(2e-2, 2e-2, 2e-2);
+  const AllanResult r = characterize(one_gyro_axis(c));
+  ASSERT_TRUE(r.axes[0].model_rejected) << r.axes[0].fit.reduced_chi2;
+  ASSERT_TRUE(r.axes[0].spectral_line_hz.has_value());
+  EXPECT_NEAR(*r.axes[0].spectral_line_hz, 7.0, 100.0 / 1024.0);  // one bin of the 1024-point periodogram
+  // A warm-up drift rejects the model too, but is no spectral line.
+  ImuLog warm = one_gyro_axis(gyro_log({1e-4, 0.0, 0.0}, 3000.0, 20.0, 9));
+  for (std::size_t k = 0; k < warm.size(); ++k) warm[Channel::kGx][k] += 5e-4 * std::exp(-static_cast<double>(k) / 20.0 / 300.0);
+  const AllanResult w = characterize(warm);
+  EXPECT_FALSE(w.axes[0].spectral_line_hz.has_value());
+}
+
+TEST(SpecCheck, ALimitInsideTheBoundsIsMarginalAndTheVerdictsFollowTheBounds) {
+  const double N = deg_rth_to_rad_s_rthz(0.01);
+  const AllanResult r = characterize(one_gyro_axis(gyro_log({N, 0.0, 0.0}, 2000.0, 50.0, 12)));
+  const TermEstimate& w = r.axes[0].fit.terms[kWhite];
+  ASSERT_TRUE(w.identifiable);
+  NoiseSpec spec;
+  spec.gyro_arw = 0.5 * (w.lo + w.hi);    // inside the bounds
+  EXPECT_EQ(spec_check(r, spec).at(0).verdict, SpecVerdict::kMarginal);
+  spec.gyro_arw = 1.01 * w.hi;
+  EXPECT_EQ(spec_check(r, spec).at(0).verdict, SpecVerdict::kPass);
+  spec.gyro_arw = 0.99 * w.lo;
+  EXPECT_EQ(spec_check(r, spec).at(0).verdict, SpecVerdict::kFail);
+  // An unresolved term (no B in this log) only has an upper bound: below the limit it passes,
+  // above it it is marginal, never a FAIL.
+  const TermEstimate& b = r.axes[0].fit.terms[kBiasInstability];
+  ASSERT_FALSE(b.identifiable);
+  spec.gyro_bias_instability = 0.5 * b.hi;
+  const auto lines = spec_check(r, spec);
+  EXPECT_EQ(lines.at(1).verdict, SpecVerdict::kMarginal);
 }
 
 }  // namespace

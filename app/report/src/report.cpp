@@ -68,10 +68,12 @@ void noise_section(PdfDocument& pdf, const json& n) {
       json lim = {{"value", num(c, "limit")}, {"lo", num(c, "limit")}, {"hi", num(c, "limit")}, {"identifiable", true}};
       std::string limit = term_text(lim, term, gyro);
       limit = limit.substr(0, limit.find(' ')) + limit.substr(limit.rfind(' '));
-      s.push_back({axis, term, term_text(t, term, gyro), limit, c.value("pass", false) ? "PASS" : "FAIL"});
+      s.push_back({axis, term, term_text(t, term, gyro), limit,
+                   c.value("verdict", std::string(c.value("pass", false) ? "PASS" : "FAIL"))});
     }
-    pdf.table({"axis", "term", "measured [68 %]", "spec", "verdict"}, s, {55, 85, 205, 105, 50});
-    pdf.paragraph("A FAIL whose limit lies within the 68 % bounds is not significant: the data cannot tell the two apart.", 8.5);
+    pdf.table({"axis", "term", "measured [68 %]", "spec", "verdict"}, s, {55, 85, 190, 100, 70});
+    pdf.paragraph("PASS: even the upper 68 % bound is within the limit; FAIL: even the lower bound is beyond it; MARGINAL: the "
+                  "limit lies within the bounds (or above a term only bounded from above): the data cannot tell.", 8.5);
   }
 }
 

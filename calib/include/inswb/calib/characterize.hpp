@@ -2,6 +2,7 @@
 // `inswb allan`: Allan characterization of every axis present in a log (docs/allan.md).
 #include <functional>
 #include <optional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct AxisResult {
   std::vector<AllanPoint> points;
   NoiseFit fit;
   ReadOffs read_offs;
+  /// The IEEE 952 model does not describe the curve (reduced χ² above 10, as warm-up and
+  /// temperature drift routinely give): the read-offs lead and the fit is secondary.
+  bool model_rejected = false;
+  std::optional<double> spectral_line_hz;   // a line far above the noise floor: periodic motion
 };
 
 struct Stretch {
@@ -61,6 +66,18 @@ struct AllanResult {
 AllanResult characterize_noise(const LogView& log, const AllanOptions& options, const std::string& source = "");
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
 
+/// What the headline says of a term: the fit, or (model rejected) the value read off the curve
+/// with the χ² bounds of the point it was read from.
+struct Headline {
+  double value = 0.0, lo = 0.0, hi = 0.0;
+  bool identifiable = false;
+  std::string source = "IEEE 952 fit";
+};
+Headline headline(const AxisResult& axis, Term term);
+
+enum class SpecVerdict { kPass, kMarginal, kFail };
+const char* spec_verdict_name(SpecVerdict v);   // "PASS", "MARGINAL", "FAIL"
+
 struct SpecLine {
   std::string axis;       // "gyro_x" …
   Term term = kWhite;
@@ -68,10 +85,15 @@ struct SpecLine {
   double lo = 0.0;         // 68 % bounds of the measurement
   double measured_hi = 0.0;
   double limit = 0.0;     // SI, from the profile
-  bool pass = false;      // measured ≤ limit
+  SpecVerdict verdict = SpecVerdict::kFail;
+  bool pass = false;      // verdict == kPass
   bool identifiable = false;
+  std::string source;     // "IEEE 952 fit", or the read-off and the τ it was read at
 };
 /// Per axis and term with a limit in the spec sheet (white, bias instability, random walk).
+/// PASS: the upper bound is within the limit; FAIL: the lower bound is beyond it; MARGINAL: the
+/// limit lies within the bounds (or above a term that is only bounded from above). Where the
+/// model is rejected, the values read off the curve are checked (B ≤ σ_min / 0.664 always).
 std::vector<SpecLine> spec_check(const AllanResult& result, const NoiseSpec& spec);
 
 /// "gyro_x", ..., "accel_z".
