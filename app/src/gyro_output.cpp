@@ -72,7 +72,8 @@ json gyro_table_json(const calib::GyroCalibration& g, const std::vector<calib::G
             {"condition_number", g.condition_number},
             {"scale_factor_nonlinearity_ppm", ppm_or_null(g.sf_nonlinearity_ppm)},
             {"scale_factor_asymmetry_ppm", ppm_or_null(g.sf_asymmetry_ppm)},
-            {"table", {{"zero_azimuth_deg", units::rad_to_deg(g.azimuth_rad)}, {"zero_azimuth_sigma_deg", units::rad_to_deg(g.azimuth_sigma_rad)},
+            {"table", {{"zero_azimuth_deg", units::rad_to_deg(g.azimuth_rad)}, {"zero_azimuth_sigma_deg", std::isfinite(g.azimuth_sigma_rad) ? nlohmann::json(units::rad_to_deg(g.azimuth_sigma_rad)) : nlohmann::json(nullptr)},
+                       {"azimuth_observable", g.azimuth_observable}, {"azimuth_note", g.azimuth_note},
                        {"azimuth_estimated", g.azimuth_estimated}}},
             {"site", {{"lat_deg", units::rad_to_deg(o.site.lat_rad)}, {"h_m", o.site.h_m}}},
             {"runs", run_list},
@@ -110,9 +111,13 @@ void print_gyro_summary(std::ostream& out, const calib::GyroCalibration& g, cons
     out << b;
   }
   print_gyro_model(out, g.model, g.sigma, counts);
-  std::snprintf(b, sizeof b, "  table zero azimuth %.4f +- %.4f deg (%s)\n", units::rad_to_deg(g.azimuth_rad), units::rad_to_deg(g.azimuth_sigma_rad),
-                g.azimuth_estimated ? "fitted" : "from the plan");
-  out << b;
+  if (g.azimuth_observable) {
+    std::snprintf(b, sizeof b, "  table zero azimuth %.4f +- %.4f deg (%s)\n", units::rad_to_deg(g.azimuth_rad), units::rad_to_deg(g.azimuth_sigma_rad),
+                  g.azimuth_estimated ? "fitted" : "from the plan");
+    out << b;
+  } else {
+    out << "  table zero azimuth: NOT OBSERVABLE: " << g.azimuth_note << '\n';
+  }
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(g.sf_nonlinearity_ppm[a]) && !std::isfinite(g.sf_asymmetry_ppm[a])) continue;
     std::snprintf(b, sizeof b, "  %c: scale-factor nonlinearity %.1f ppm, asymmetry %.1f ppm\n", "xyz"[a], g.sf_nonlinearity_ppm[a], g.sf_asymmetry_ppm[a]);

@@ -9,6 +9,8 @@
 #include <cstdio>
 
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 
 #include "conditioning.hpp"
 
@@ -47,9 +49,10 @@ TriadModel model_of(const double* p, double sensitivity) {
   return m;
 }
 
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b);
+template <typename... A>
+std::string fmt(const char* f, A... a) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, a...);
   return buf;
 }
 
@@ -114,6 +117,23 @@ void fill_sf_linearity(const std::vector<Eigen::Vector3d>& axes, GyroCalibration
     if (n >= 2) out.sf_nonlinearity_ppm[a] = worst * 1e6;
     if (np > 0 && nn > 0) out.sf_asymmetry_ppm[a] = (pos / np - neg / nn) * 1e6;
   }
+}
+
+// A zero-azimuth σ above this tells nothing a lab can use (the table's mark is set far better).
+constexpr double kMaxUsefulAzimuthSigmaRad = 0.1;
+
+// ‖∂r/∂α‖ of the weighted residuals at the solution, by central differences.
+double azimuth_information(const std::vector<WindowResidual>& data, const double* p, double dalpha) {
+  constexpr double h = 1e-6;
+  double sum = 0.0;
+  for (const auto& d : data) {
+    double plus[3], minus[3];
+    const double ap = dalpha + h, am = dalpha - h;
+    d(p, &ap, plus);
+    d(p, &am, minus);
+    for (int i = 0; i < 3; ++i) sum += std::pow((plus[i] - minus[i]) / (2.0 * h), 2);
+  }
+  return std::sqrt(sum);
 }
 
 }  // namespace
@@ -188,7 +208,8 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   for (const auto& d : data)
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(d)),
                              o.robust ? new ceres::HuberLoss(3.0) : nullptr, p, &dalpha);
-  if (!o.estimate_azimuth) problem.SetParameterBlockConstant(&dalpha);
+  bool estimate_azimuth = o.estimate_azimuth;
+  if (!estimate_azimuth) problem.SetParameterBlockConstant(&dalpha);
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
@@ -196,13 +217,32 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  out.azimuth_observable = true;
+  if (estimate_azimuth) {
+    // The azimuth acts only through the horizontal Earth rate Ω cos L. Its σ cannot be below the
+    // conditional 1/‖∂r/∂α‖ (weighted residuals); near a pole that exceeds any useful figure, and
+    // the SVD covariance would then report the null direction as a σ of zero.
+    const double conditional_sigma = 1.0 / azimuth_information(data, p, dalpha);
+    if (!(conditional_sigma < kMaxUsefulAzimuthSigmaRad)) {
+      out.azimuth_observable = false;
+      out.azimuth_note = fmt("the table azimuth is not observable at latitude %.2f deg: the horizontal Earth rate it acts through is %.3g deg/h, "
+                             "which these windows resolve to no better than %.3g deg; it is held at the plan's zero, and the bias, scale "
+                             "factors and misalignments do not depend on it",
+                             units::rad_to_deg(o.site.lat_rad), units::rad_s_to_deg_h(earth_rate_rad_s() * std::cos(o.site.lat_rad)),
+                             units::rad_to_deg(conditional_sigma));
+      dalpha = 0.0;
+      estimate_azimuth = false;
+      problem.SetParameterBlockConstant(&dalpha);
+      ceres::Solve(so, &problem, &summary);
+    }
+  }
   out.solver = summary.BriefReport();
-  const int n_par = kGyroParams + (o.estimate_azimuth ? 1 : 0);
+  const int n_par = kGyroParams + (estimate_azimuth ? 1 : 0);
   const double dof = static_cast<double>(3 * data.size()) - n_par;
   out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
   out.model = model_of(p, o.sensitivity);
   out.azimuth_rad = runs.front().plan.zero_azimuth_rad + dalpha;
-  out.azimuth_estimated = o.estimate_azimuth;
+  out.azimuth_estimated = estimate_azimuth;
 
   double ss = 0.0, ss0 = 0.0;
   for (std::size_t i = 0; i < data.size(); ++i) {
@@ -222,10 +262,10 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   co.null_space_rank = -1;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  if (o.estimate_azimuth) blocks.push_back({&dalpha, &dalpha});
+  if (estimate_azimuth) blocks.push_back({&dalpha, &dalpha});
   double C[kGyroParams * kGyroParams];
   double Ca = 0.0;
-  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C) || (o.estimate_azimuth && !cov.GetCovarianceBlock(&dalpha, &dalpha, &Ca))) {
+  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C) || (estimate_azimuth && !cov.GetCovarianceBlock(&dalpha, &dalpha, &Ca))) {
     out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the windows do not determine every parameter"};
     return out;
   }
@@ -235,13 +275,14 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   if (o.accel)
     for (int i = 6; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-  out.azimuth_sigma_rad = std::sqrt(std::max(0.0, Ca * inflate));
+  out.azimuth_sigma_rad = estimate_azimuth ? std::sqrt(std::max(0.0, Ca * inflate)) : 0.0;
+  if (!out.azimuth_observable) out.azimuth_sigma_rad = NAN;
   // Conditioning of the weighted Jacobian (columns scaled): a plan that cannot separate the
   // parameters shows here before it shows as nonsense.
   out.condition_number = detail::scaled_condition_number(problem, n_par);  // the free parameters' columns
   if (!(out.condition_number < detail::kMaxConditionNumber)) {
     out.status = {SolveStatus::Code::kInsufficientData, fmt("the plan does not determine every parameter (condition number %.3g)", out.condition_number) +
-                                                            (o.estimate_azimuth ? ": give the table's zero azimuth in the plan" : "")};
+                                                            (estimate_azimuth ? ": give the table's zero azimuth in the plan" : "")};
     return out;
   }
   if (summary.termination_type != ceres::CONVERGENCE) out.status = {SolveStatus::Code::kNotConverged, summary.message};

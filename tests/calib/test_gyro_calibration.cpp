@@ -51,13 +51,13 @@ ImuCalibration truth_errors() {
   return e;
 }
 
-std::vector<GyroRun> session(bool noisy, std::uint64_t seed, double arw_deg_rth = 0.007) {
+std::vector<GyroRun> session(bool noisy, std::uint64_t seed, double arw_deg_rth = 0.007, const Geodetic& site = kSite) {
   std::vector<GyroRun> runs;
   const char* ups[3][2] = {{"-z", "x"}, {"x", "y"}, {"y", "z"}};
   for (int i = 0; i < 3; ++i) {
     SimulationConfig c;
     c.rate_hz = 200;
-    c.site = kSite;
+    c.site = site;
     c.seed = seed + i;
     c.motion = rotation_table::table_motion(run_with(ups[i][0], ups[i][1], 25.0));
     c.errors = truth_errors();
@@ -120,6 +120,33 @@ TEST(GyroCalibrationTable, NoiseFreeGivesTheTruthToSolverPrecisionAndTheAzimuth)
     EXPECT_LT(std::abs(g.sf_nonlinearity_ppm[a]), 1e-3) << a;
     EXPECT_LT(std::abs(g.sf_asymmetry_ppm[a]), 1e-3) << a;
   }
+}
+
+TEST(GyroCalibrationTable, AtThePoleTheAzimuthIsFlaggedUnobservableNotGivenASigmaOfZero) {
+  // At 89.99° N the horizontal Earth rate is 0.0026 deg/h: under 0.007 deg/rt-h of ARW the
+  // windows cannot fix the table's zero mark (conditional σ of tens of degrees).
+  const Geodetic pole{deg_to_rad(89.99), 0.0, 0.0};
+  GyroTableOptions o;
+  o.site = pole;
+  const GyroCalibration g = calibrate_gyro_table(session(true, 5, 0.007, pole), o);
+  ASSERT_TRUE(g.status.usable()) << g.status.message;
+  EXPECT_FALSE(g.azimuth_observable);
+  EXPECT_FALSE(g.azimuth_estimated);
+  EXPECT_TRUE(std::isnan(g.azimuth_sigma_rad));
+  EXPECT_THAT(g.azimuth_note, HasSubstr("not observable"));
+  // What the azimuth does not touch is still determined: the bias and scale factors, within 4σ.
+  const ImuCalibration t = truth_errors();
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LT(std::abs(g.model.bias[a] - t.gyro.bias[a]), 4.0 * g.sigma[a]) << a;
+    EXPECT_LT(std::abs(g.model.scale_factor[a] - t.gyro.scale_factor[a]), 4.0 * g.sigma[3 + a]) << a;
+  }
+  // At the demo's 23° the same session fixes it, with a finite σ.
+  GyroTableOptions mid;
+  mid.site = kSite;
+  const GyroCalibration m = calibrate_gyro_table(session(true, 5), mid);
+  EXPECT_TRUE(m.azimuth_observable);
+  EXPECT_GT(m.azimuth_sigma_rad, 0.0);
+  EXPECT_LT(std::abs(m.azimuth_rad - deg_to_rad(30.0)), 4.0 * m.azimuth_sigma_rad);
 }
 
 TEST(GyroCalibrationTable, NoisyRunsGiveTheTruthWithinAnHonestSigma) {

@@ -57,6 +57,10 @@ struct GyroCalibration {
   Eigen::Matrix<double, kGyroParams, 1> sigma = Eigen::Matrix<double, kGyroParams, 1>::Zero();
   double azimuth_rad = 0.0, azimuth_sigma_rad = 0.0;  // table zero mark from north (fitted or as planned)
   bool azimuth_estimated = false;
+  /// False where the horizontal Earth rate is too small to fix the azimuth (near a pole): it is
+  /// then held at the plan's value, its σ is NaN, and `azimuth_note` says why.
+  bool azimuth_observable = true;
+  std::string azimuth_note;
   std::vector<GyroWindowFit> windows;
   std::vector<Eigen::Vector3d> table_axis_b;          // per run, the table axis as used
   double residual_rms_rad_s = 0.0, residual_rms_before_rad_s = 0.0, reduced_chi2 = 0.0, condition_number = 0.0;
