@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Ctrl-C during `inswb allan` leaves no result and no temporary file, and exits with 130.
+# One interrupt policy for every command (issue "Foreign data" §5): Ctrl-C during `simulate`,
+# `allan` and `apply` exits with 130, leaves no temporary file, and keeps the earlier results of
+# the same output folder byte for byte.
 set -u
 inswb="$1"; work="$2"
 rm -rf "$work" && mkdir -p "$work"
@@ -12,14 +14,40 @@ output: {format: bin, file: long.bin}
 motion: {kind: static, duration_s: 21600}
 noise: {gyro: {arw_deg_rth: 0.007}, accel: {vrw_mps_rth: 0.03}}
 YAML
+sed -e 's/duration_s: 21600/duration_s: 120/' -e 's/long.bin/short.bin/' "$work/s.yaml" > "$work/short.yaml"
 "$inswb" simulate "$work/s.yaml" -o "$work" >/dev/null || exit 1
-"$inswb" allan "$work/long.bin" -o "$work/out" >/dev/null 2>"$work/err" &
-pid=$!
-sleep 0.5
-kill -INT "$pid"
-wait "$pid"; rc=$?
-if [ "$rc" -ne 130 ]; then echo "expected exit code 130 after Ctrl-C, got $rc"; cat "$work/err"; exit 1; fi
-if [ -n "$(ls -A "$work/out" 2>/dev/null)" ]; then echo "files left behind:"; ls -la "$work/out"; exit 1; fi
-grep -q "interrupted: nothing written" "$work/err" || { echo "no message"; exit 1; }
-echo "interrupt: exit 130, nothing written"
+"$inswb" simulate "$work/short.yaml" -o "$work" >/dev/null || exit 1
+
+# Earlier results in the output folders, to be kept intact.
+"$inswb" allan "$work/short.bin" -o "$work/out" >/dev/null 2>&1 || exit 1
+mkdir -p "$work/sim2" && echo "earlier" > "$work/sim2/truth.json"
+before=$(cd "$work" && find out sim2 -type f -exec sha256sum {} + | sort)
+
+interrupt() {  # name, then the command
+  local name="$1"; shift
+  "$@" >/dev/null 2>"$work/err" &
+  local pid=$!
+  sleep "${DELAY:-0.5}"
+  kill -INT "$pid"
+  wait "$pid"; local rc=$?
+  if [ "$rc" -ne 130 ]; then echo "$name: expected exit code 130 after Ctrl-C, got $rc"; cat "$work/err"; exit 1; fi
+  grep -q "interrupted: nothing written" "$work/err" || { echo "$name: no message"; cat "$work/err"; exit 1; }
+  local left
+  left=$(find "$work" -name '*.inswb-*' -o -name '.*inswb*')
+  if [ -n "$left" ]; then echo "$name: temporary files left behind: $left"; exit 1; fi
+  echo "$name: exit 130, nothing written"
+}
+interrupt allan "$inswb" allan "$work/long.bin" -o "$work/out"
+interrupt simulate "$inswb" simulate "$work/s.yaml" -o "$work/sim2"
+cat > "$work/cal.json" <<JSON
+{"schema_version": 1, "sensor": "accelerometer", "input_unit": "m/s^2", "sensitivity_counts_per_mps2": 1.0,
+ "bias": [0, 0, 0], "scale_factor": [0, 0, 0], "misalignment": [[0, 0, 0], [0, 0, 0], [0, 0, 0]],
+ "correction_matrix": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+ "sigma": {"bias": [1e-4, 1e-4, 1e-4], "scale_factor": [1e-5, 1e-5, 1e-5], "misalignment": {"yx": 1e-5, "zx": 1e-5, "zy": 1e-5}}}
+JSON
+DELAY=1.5 interrupt apply "$inswb" apply "$work/long.bin" --calibration "$work/cal.json" -o "$work/out/corrected.csv"
+
+after=$(cd "$work" && find out sim2 -type f -exec sha256sum {} + | sort)
+if [ "$before" != "$after" ]; then echo "earlier results changed:"; diff <(echo "$before") <(echo "$after"); exit 1; fi
+echo "interrupt: every command exits 130, earlier results intact"
 rm -rf "$work"
