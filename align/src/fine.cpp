@@ -125,6 +125,25 @@ FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const Site
   return P;
 }
 
+// The attitude the Jacobians are evaluated at: the analytic (TRIAD) solution of the long means,
+// at which C·f̄ is exactly vertical and C·ω̄ has no east component. Any other start (the
+// inertial-frame method, a disturbed base) leaves a spurious horizontal f in [f_n×] and a
+// spurious east rate, through which the ZUPT and ECERU would "observe" the heading and the east
+// gyro bias (measured: heading σ 0.4° under a 3.1° floor, the east bias 80 % below its prior).
+Eigen::Matrix3d consistent_linearization(const FineStart& s) {
+  const double fn = s.mean_f_ib_b.norm();
+  if (!(fn > 0.0)) return s.C_b_n;
+  const Eigen::Vector3d down_b = -s.mean_f_ib_b / fn;
+  const Eigen::Vector3d e = down_b.cross(s.mean_omega_ib_b);
+  if (!(e.norm() > 1e-3 * s.mean_omega_ib_b.norm())) return s.C_b_n;  // at a pole: no east to take
+  const Eigen::Vector3d east_b = e.normalized();
+  Eigen::Matrix3d C;
+  C.row(0) = east_b.cross(down_b).transpose();  // north
+  C.row(1) = east_b.transpose();
+  C.row(2) = down_b.transpose();
+  return C;
+}
+
 FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, const FineStart& start,
                     const FineModel& model, const FineOptions& o) {
   if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("run_fine: needs both triads");
@@ -140,27 +159,30 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
 
   Filter flt;
   flt.C = start.C_b_n;
-  flt.P = initial_covariance(start, model, ref, site.lat_rad);
+  // P0 and every Jacobian in the one consistent frame (see consistent_linearization).
+  FineStart linear_start = start;
+  linear_start.C_b_n = consistent_linearization(start);
+  flt.P = initial_covariance(linear_start, model, ref, site.lat_rad);
   FineResult res;
   res.P0 = flt.P;
   const FineVector q = process_psd(model);
   const double eceru_q = model.gyro.white * model.gyro.white;
   const double eceru_r_psd = eceru_q + o.eceru_extra_white * o.eceru_extra_white;
 
-  Eigen::Vector3d f_sum = Eigen::Vector3d::Zero(), w_sum = Eigen::Vector3d::Zero();
-  // The Jacobians take f and ω from long means (coarse window plus all fine samples so far), not
-  // from the block means: a block mean carries the very noise the ECERU measures, and a
-  // regressor built from the measurement noise (H_sg = Ĉ_E diag(ω̄)) feeds the filter fictitious
-  // information (measured: heading σ 20 % below the bias floor on IMU500 noise).
-  const double n0 = std::max(1.0, start.coarse_duration_s / dt_nominal);
+  Eigen::Vector3d w_sum = Eigen::Vector3d::Zero();
+  // The Jacobians take f and ω from the coarse window's means, the very ones C_lin was built
+  // from, not from block means: a block mean carries the noise the ECERU measures, and a
+  // regressor built from measurement noise (H_sg = Ĉ_E diag(ω̄)) feeds the filter fictitious
+  // information (measured: heading σ 20 % below the bias floor on IMU500 noise). Nor from means
+  // that keep growing with the fine samples: on a disturbed base they drift away from C_lin, and
+  // the heading σ fell 3 % under the floor in 30 s on the PSINS vehicle log.
   // First-estimate Jacobians (Huang, Mourikis & Roumeliotis 2008): F and H are evaluated at the
   // attitude the filter started from, not at each corrected estimate. As the heading estimate
   // moves by a fraction of a degree, a re-linearized "east" row of Ĉ sweeps over the observable
   // north direction and lends the unobservable east gyro bias information it does not have
   // (measured: its σ 5–9 % below the prior under flicker noise, the heading σ below the floor).
-  const Eigen::Matrix3d C_lin = start.C_b_n;
-  Eigen::Vector3d f_long = start.mean_f_ib_b * n0, w_long = start.mean_omega_ib_b * n0;
-  double n_long = n0;
+  const Eigen::Matrix3d C_lin = linear_start.C_b_n;
+  const Eigen::Vector3d f_lin = start.mean_f_ib_b, w_lin = start.mean_omega_ib_b;
   double block_t = 0.0;
   std::size_t block_n = 0;
   for (std::size_t k = first; k < in.size(); ++k) {
@@ -172,17 +194,12 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
     flt.C = exp_so3(-w_ie * dt) * flt.C * exp_so3(w * dt);
     flt.v += (flt.C * f + ref.g_n - 2.0 * w_ie.cross(flt.v)) * dt;
     flt.r += flt.v * dt;
-    f_sum += f;
     w_sum += w;
     block_t += dt;
     ++block_n;
     if (block_t + 1e-9 < block_s && k + 1 < in.size()) continue;
 
     const Eigen::Vector3d w_mean = w_sum / static_cast<double>(block_n);
-    f_long += f_sum;
-    w_long += w_sum;
-    n_long += static_cast<double>(block_n);
-    const Eigen::Vector3d f_lin = f_long / n_long, w_lin = w_long / n_long;
     const FineMatrix F = dynamics(C_lin, f_lin, w_lin, w_ie) * block_t;
     const FineMatrix Phi = FineMatrix::Identity() + F + 0.5 * F * F;
     const FineMatrix Qc = q.asDiagonal();
@@ -219,7 +236,6 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
     hs.euler_nb = euler_from_C_b_n(flt.C);
     hs.euler_sigma_rad = euler_sigma(flt.C, flt.P.block<3, 3>(kPhi, kPhi));
     res.history.push_back(hs);
-    f_sum.setZero();
     w_sum.setZero();
     block_t = 0.0;
     block_n = 0;
@@ -242,7 +258,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const Geodetic& site, c
   res.duration_s = static_cast<double>(in.t_ns.back() - in.t_ns[first]) * 1e-9;
   const auto combo = [&](const char* name, int block, int row) {
     FineVector h = FineVector::Zero();
-    h.segment<3>(block) = flt.C.row(row).transpose();
+    h.segment<3>(block) = C_lin.row(row).transpose();  // the frame in which these are exactly unobservable
     res.unobservable.push_back({name, std::sqrt(h.dot(res.P0 * h)), std::sqrt(h.dot(res.P * h))});
   };
   combo("gyro_bias_east", kBg, 1);

@@ -9,6 +9,7 @@
 #include <inswb/devices/det_math.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/simulator.hpp>
+#include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
 
 namespace inswb::align {
@@ -118,18 +119,26 @@ struct McOutcome {
   Eigen::Vector3d z_rms = Eigen::Vector3d::Zero();
   Eigen::Vector3d z_max = Eigen::Vector3d::Zero();
   int runs = 0;
+  double min_yaw_sigma_over_floor = 1e300;
+  double min_unobservable_ratio = 1e300;
 };
 
 // IMU500 noise (white and flicker bias instability) with turn-on biases drawn from the priors the
 // filter is told, random attitudes and outliers: the normalized final errors must be N(0, 1).
-McOutcome monte_carlo(double lat_deg, int runs) {
+McOutcome monte_carlo(double lat_deg, int runs, CoarseMethod method = CoarseMethod::kAuto, double duration_s = 240.0,
+                      double vibration_hz = 0.0) {
   McOutcome out;
   for (int i = 0; i < runs; ++i) {
     det::Rng rng(1000 + i);
     const EulerZyx e{deg_to_rad(40.0 * (rng.uniform() - 0.5)), deg_to_rad(40.0 * (rng.uniform() - 0.5)),
                      deg_to_rad(360.0 * rng.uniform() - 180.0)};
-    SimulationConfig c = session(e, lat_deg, 240.0, 200.0);
+    SimulationConfig c = session(e, lat_deg, duration_s, 200.0);
     c.seed = 77 + i;
+    if (vibration_hz > 0.0) {  // a disturbed base: vibration far above the noise (the disturbance check's trigger)
+      c.vibration.fundamental_hz = vibration_hz;
+      c.vibration.gyro_amplitude = Eigen::Vector3d::Constant(units::deg_s_to_rad_s(0.05));
+      c.vibration.accel_amplitude = Eigen::Vector3d::Constant(0.05);
+    }
     c.gyro_noise.white = kArw;
     c.accel_noise.white = kVrw;
     c.gyro_noise.bias_instability = 0.2 * kGyroBias;  // drift over the run, within the GM model
@@ -142,7 +151,14 @@ McOutcome monte_carlo(double lat_deg, int runs) {
     }
     c.outliers = {1e-4, 0.05, 2.0};
     const Simulation sim = simulate(c);
-    const AlignmentResult r = align_static(sim.log, site_of(lat_deg), imu500_model(), fast_options());
+    AlignmentOptions o = fast_options();
+    o.method = method;
+    const AlignmentResult r = align_static(sim.log, site_of(lat_deg), imu500_model(), o);
+    // Never below the floor the east gyro bias sets, and the unobservable keep their priors.
+    const double floor = kGyroBias / (earth_rate_rad_s() * std::cos(deg_to_rad(lat_deg)));
+    out.min_yaw_sigma_over_floor = std::min(out.min_yaw_sigma_over_floor, r.fine.euler_sigma_rad.z() / floor);
+    for (const auto& u : r.fine.unobservable)
+      out.min_unobservable_ratio = std::min(out.min_unobservable_ratio, u.posterior_sigma / u.prior_sigma);
     const EulerZyx& est = r.fine.euler_nb;
     const Eigen::Vector3d err(wrap_pi(est.roll_rad - e.roll_rad), wrap_pi(est.pitch_rad - e.pitch_rad), wrap_pi(est.yaw_rad - e.yaw_rad));
     const Eigen::Vector3d z = err.cwiseQuotient(r.fine.euler_sigma_rad);
@@ -164,6 +180,29 @@ TEST(Fine, SigmaIsHonestOverMonteCarloRunsNorthAndSouth) {
       EXPECT_LT(mc.z_rms[a], 1.31) << "lat " << lat << " axis " << a;
       EXPECT_LT(mc.z_max[a], 4.0) << "lat " << lat << " axis " << a;
     }
+  }
+}
+
+TEST(Fine, DisturbedBasePathIsHonestOnShortAndLongLogs) {
+  // The inertial-frame coarse method, then the EKF on what is left (10 % of the log by default),
+  // on a quiet and on a vibrating base, 60 s and 240 s: normalized errors N(0, 1) over 24 runs
+  // ([0.66, 1.31] with 99 % probability), the heading σ never under the east-bias floor, and the
+  // east gyro bias and the horizontal accelerometer biases keeping their priors within 5 %. Before
+  // the Jacobians were taken at one consistent attitude, the heading σ was 0.4° under a 3.1° floor.
+  struct Case {
+    double duration_s, vibration_hz;
+  };
+  for (const Case& k : {Case{60.0, 0.0}, Case{240.0, 0.0}, Case{240.0, 25.0}}) {
+    const McOutcome mc = monte_carlo(23.0, 24, CoarseMethod::kInertial, k.duration_s, k.vibration_hz);
+    const std::string tag = std::to_string(static_cast<int>(k.duration_s)) + "s_" + std::to_string(static_cast<int>(k.vibration_hz)) + "Hz";
+    for (int a = 0; a < 3; ++a) {
+      RecordProperty("z_rms_inertial_" + tag + "_axis" + std::to_string(a), std::to_string(mc.z_rms[a]));
+      EXPECT_GT(mc.z_rms[a], 0.66) << tag << " axis " << a;
+      EXPECT_LT(mc.z_rms[a], 1.31) << tag << " axis " << a;
+      EXPECT_LT(mc.z_max[a], 4.0) << tag << " axis " << a;
+    }
+    EXPECT_GT(mc.min_yaw_sigma_over_floor, 0.99) << tag;
+    EXPECT_GT(mc.min_unobservable_ratio, 0.95) << tag;
   }
 }
 
