@@ -11,9 +11,10 @@ env -u DISPLAY ctest --test-dir build --output-on-failure -j "$(nproc)"
 if [ "${INSWB_SKIP_SANITIZE:-0}" = 1 ]; then exit 0; fi
 bash scripts/build_sanitize.sh
 # Mesa and fontconfig leak inside their own code (tests/sanitizer/lsan.supp); a sanitizer report
-# anywhere else fails the test. The report tests render through Mesa's llvmpipe, which under ASan
-# is slow and leaks by design: they run in the Release build above.
+# anywhere else fails the test. Left to the Release build above: the report tests (they render
+# through Mesa's llvmpipe, slow and leaky under ASan), and the Monte Carlo honesty tests and the
+# 6 h interrupt test, which take minutes each under ASan and run the same code as the tests kept.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"
-env -u DISPLAY ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Report|cli\.demo"
+env -u DISPLAY ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -E "Report|cli\.demo|cli\.allan_ctrl_c|Honest"
