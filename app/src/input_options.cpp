@@ -45,7 +45,7 @@ nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const Re
   if (!a.force) {
     std::string what;
     for (const Finding& f : failed) what += (what.empty() ? "" : "; ") + f.check + ": " + f.message;
-    throw InputError(log.source, 0, 0, "the input checks failed (" + what + "); fix the option named, or give --force to compute anyway");
+    throw InputError(log.source, 0, 0, "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
   }
   for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
   return {{"status", "overridden"}, {"findings", findings}};

@@ -7,7 +7,7 @@ std::string located(const std::string& file, long line, long column, const std::
   if (line > 0) where += ":" + std::to_string(line);
   if (column > 0) where += ":" + std::to_string(column);
   // A message quotes the input, and input can be anything (a 200 MB line): keep it readable.
-  constexpr std::size_t kMaxReason = 600;
+  constexpr std::size_t kMaxReason = 1200;
   const std::string r = reason.size() <= kMaxReason ? reason : reason.substr(0, kMaxReason) + "... (message cut)";
   return where.empty() ? r : where + ": " + r;
 }
