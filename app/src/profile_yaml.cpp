@@ -91,7 +91,7 @@ void parse_accel(const StrictMap& a, DeviceProfile& p) {
 
 }  // namespace
 
-DeviceProfile load_profile(const std::filesystem::path& path) {
+DeviceProfile load_profile_unguarded(const std::filesystem::path& path) {
   const YAML::Node doc = detail::load_yaml(path);
   const StrictMap root(doc, path.string(), "",
                        {"schema_version", "name", "grade", "rate_hz", "axes", "C_s_b", "gyro", "accel", "source", "notes"});
@@ -116,7 +116,7 @@ DeviceProfile load_profile(const std::filesystem::path& path) {
   return p;
 }
 
-std::vector<calib::PlannedPose> load_pose_plan(const std::filesystem::path& path) {
+std::vector<calib::PlannedPose> load_pose_plan_unguarded(const std::filesystem::path& path) {
   const YAML::Node doc = detail::load_yaml(path);
   const StrictMap root(doc, path.string(), "", {"schema_version", "description", "poses"});
   if (root.number_opt("schema_version").value_or(1.0) != 1.0) root.fail(root.node("schema_version"), "schema_version must be 1");
@@ -137,6 +137,14 @@ std::vector<calib::PlannedPose> load_pose_plan(const std::filesystem::path& path
     plan.push_back(pose);
   }
   return plan;
+}
+
+DeviceProfile load_profile(const std::filesystem::path& path) {
+  return detail::yaml_guard(path, [&] { return load_profile_unguarded(path); });
+}
+
+std::vector<calib::PlannedPose> load_pose_plan(const std::filesystem::path& path) {
+  return detail::yaml_guard(path, [&] { return load_pose_plan_unguarded(path); });
 }
 
 }  // namespace inswb::app

@@ -203,7 +203,7 @@ void parse_disturbances(const StrictMap& root, SimulationConfig& c) {
 
 }  // namespace
 
-Scenario load_scenario(const std::filesystem::path& path) {
+Scenario load_scenario_unguarded(const std::filesystem::path& path) {
   const YAML::Node doc = detail::load_yaml(path);
   const StrictMap root(doc, path.string(), "",
                        {"schema_version", "description", "seed", "rate_hz", "t0_s", "duration_s", "site", "profile", "output",
@@ -285,6 +285,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
   parse_noise(root, profile ? &*profile : nullptr, c);
   parse_disturbances(root, c);
   return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  return detail::yaml_guard(path, [&] { return load_scenario_unguarded(path); });
 }
 
 }  // namespace inswb::app

@@ -3,6 +3,8 @@
 // file, line and column of the offending node.
 #include <yaml-cpp/yaml.h>
 
+#include <inswb/devices/error.hpp>
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <initializer_list>
@@ -11,6 +13,17 @@
 #include <vector>
 
 namespace inswb::app::detail {
+
+/// Runs a loader; a yaml-cpp exception that escapes the strict checks (a value of the wrong kind
+/// deep in a node, found by fuzzing) becomes an InputError at its mark.
+template <typename F>
+auto yaml_guard(const std::filesystem::path& path, F&& load) -> decltype(load()) {
+  try {
+    return load();
+  } catch (const YAML::Exception& e) {
+    throw InputError(path.string(), e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0, "YAML: " + e.msg);
+  }
+}
 
 class StrictMap {
  public:

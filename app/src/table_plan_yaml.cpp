@@ -7,7 +7,7 @@
 
 namespace inswb::app {
 
-TablePlan load_table_plan(const std::filesystem::path& path) {
+TablePlan load_table_plan_unguarded(const std::filesystem::path& path) {
   const YAML::Node doc = detail::load_yaml(path);
   const detail::StrictMap root(doc, path.string(), "", {"schema_version", "description", "zero_azimuth_deg", "accel_deg_s2", "runs"});
   if (root.number_opt("schema_version").value_or(1.0) != 1.0) root.fail(root.node("schema_version"), "schema_version must be 1");
@@ -30,6 +30,10 @@ TablePlan load_table_plan(const std::filesystem::path& path) {
     plan.runs.push_back(run);
   }
   return plan;
+}
+
+TablePlan load_table_plan(const std::filesystem::path& path) {
+  return detail::yaml_guard(path, [&] { return load_table_plan_unguarded(path); });
 }
 
 }  // namespace inswb::app

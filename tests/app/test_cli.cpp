@@ -120,6 +120,12 @@ TEST_F(Cli, BadProfilesAreRejected) {
   const CliRun r = inswb({"inspect", "x.csv", "--profile", path("p.yaml")});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("p.yaml:2:8: unknown key 'gyro.arw'"));
+  // Found by fuzzing (tests/fuzz/corpus/profile/crash_axes_not_scalar): an axis that is a mapping,
+  // not a word, escaped as a yaml-cpp exception (exit 5); now exit 2 at its line.
+  write_text(dir_ / "p.yaml", "schema_version: 1\naxes: [x, y, {z: 1}]\n");
+  const CliRun nested = inswb({"inspect", "x.csv", "--profile", path("p.yaml")});
+  EXPECT_EQ(nested.code, kExitBadInput) << nested.err;
+  EXPECT_THAT(nested.err, HasSubstr("p.yaml:2"));
 }
 
 TEST_F(Cli, ShippedProfilesAllLoad) {
