@@ -116,6 +116,8 @@ calib::AccelSession planned_session(const ImuLog& log, const std::vector<calib::
 }
 
 int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
+  require_range("--threshold", a.threshold, 1.0, 1e6);
+  require_range("--min-rest", a.min_rest_s, 0.0, 1e5);
   const ResolvedInput in = resolve_input(a.input);
   ImuLog log = read_imu_log(a.input.log, in.read);
   std::optional<Geodetic> site = resolve_site(a.site);

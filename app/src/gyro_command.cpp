@@ -56,7 +56,15 @@ GyroNominal gyro_nominal(const ImuLog& log, const ResolvedInput& in, const std::
 
 }  // namespace
 
+void validate(const GyroArgs& a) {
+  require_range("--guard", a.guard_s, 0.0, 1e4, true);
+  require_range("--threshold", a.threshold, 1.0, 1e6);
+  require_range("--min-rest", a.min_rest_s, 0.0, 1e5);
+  require_range("--min-initial-rest", a.min_initial_rest_s, 0.0, 1e5);
+}
+
 int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
+  validate(a);
   const TablePlan plan = load_table_plan(a.plan);
   const std::vector<std::size_t> run_of_log = match_logs(plan, a.logs, a.plan);
   std::optional<Geodetic> site = resolve_site(a.site);
@@ -129,6 +137,7 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
 }
 
 int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
+  validate(a);
   if (a.logs.size() != 1) throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
   if (a.accel_calibration.empty())
     throw InputError("without a table the gravity direction is the reference: give --accel-calibration (inswb calibrate accel first)");

@@ -6,6 +6,7 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 
+#include <cmath>
 #include <ostream>
 #include <inswb/devices/units.hpp>
 
@@ -49,6 +50,14 @@ nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const Re
   }
   for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
   return {{"status", "overridden"}, {"findings", findings}};
+}
+
+void require_range(const char* option, const std::optional<double>& v, double lo, double hi, bool lo_inclusive) {
+  if (!v) return;
+  const bool ok = std::isfinite(*v) && (lo_inclusive ? *v >= lo : *v > lo) && *v <= hi;
+  if (!ok)
+    throw InputError(std::string(option) + " must lie in " + (lo_inclusive ? "[" : "(") + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
+                     std::to_string(*v) + ")");
 }
 
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {

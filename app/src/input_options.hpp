@@ -46,6 +46,9 @@ void counts_to_nominal_si(ImuLog& log, const std::optional<DeviceProfile>& profi
 /// "findings": [...]} for the result file.
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& args, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err);
+/// InputError naming `option` unless `value` is finite and lies in (lo, hi] (or [lo, hi] with
+/// `lo_inclusive`); absent values pass.
+void require_range(const char* option, const std::optional<double>& value, double lo, double hi, bool lo_inclusive = false);
 /// InputError when `output` names the same file as any of `inputs` (an output never replaces an input).
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
 /// The options as given, for provenance.

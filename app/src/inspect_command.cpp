@@ -85,7 +85,7 @@ int run(const InspectArgs& a, std::ostream& out) {
   InspectOptions opts;
   opts.site = resolve_site(a.site);
   opts.profile = in.profile;
-  if (!(a.window_s > 0.0)) throw InputError("--window must be positive");
+  require_range("--window", a.window_s, 0.0, 3600.0);
   opts.window_s = a.window_s;
   const ReadResult read = read_imu_log_lenient(a.input.log, in.read);
   if (read.log.size() < 2)
