@@ -163,7 +163,7 @@ TEST_F(BadInput, EveryCaseExitsAsDocumentedNamesTheProblemAndChangesNothing) {
       {"--taps -1", {"align", "@plain.csv", "--profile", profile(), site[0], site[1], "--taps", "-1", "-o", "@results"}, kExitBadInput, "--taps"},
       {"--rate 0", {"inspect", "@no_time.csv", "--rate", "0"}, kExitBadInput, "--rate"},
       {"--threshold -3", {"calibrate", "accel", "@plain.csv", site[0], site[1], "--threshold", "-3", "-o", "@results"}, kExitBadInput, "--threshold"},
-      {"--guard nan", {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "--guard", "nan", "-o", "@results"},
+      {"--guard -1", {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "--guard", "-1", "-o", "@results"},
        kExitBadInput, "--guard"},
       {"--window 0", {"inspect", "@plain.csv", "--window", "0"}, kExitBadInput, "--window"},
       {"--grade unknown", {"align", "@plain.csv", site[0], site[1], "--grade", "military", "-o", "@results"}, kExitBadInput, "--grade"},
