@@ -9,6 +9,7 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
+#include <inswb/rotation_table/segmentation.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -42,13 +43,26 @@ struct GyroNominal {
   bool counts = false;
   double sensitivity = 1.0;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  bool from_data = false;   // no profile: found from the plan's fastest plateau
 };
-GyroNominal gyro_nominal(const ImuLog& log, const ResolvedInput& in, const std::string& file) {
+// `plan`: the table run of this log, whose plateaus give the scale of raw counts without a profile.
+GyroNominal gyro_nominal(const ImuLog& log, const ResolvedInput& in, const std::string& file,
+                         const rotation_table::TableRun* plan = nullptr, std::ostream* err = nullptr) {
   GyroNominal g;
   g.counts = log.gyro_signal == Signal::kCounts;
   if (!g.counts) return g;
+  if ((!in.profile || in.profile->gyro.output != Signal::kCounts) && plan) {
+    const auto n = rotation_table::gyro_nominal_from_run(log, *plan);
+    if (!n) throw InputError(file, 0, 0, "raw counts without a --profile, and the run's plan has no rate plateau to find the scale from");
+    g.sensitivity = n->sensitivity;
+    g.offset = n->offset;
+    g.from_data = true;
+    if (err) *err << "inswb: " << file << ": raw counts without a profile: nominal sensitivity " << n->sensitivity
+                  << " counts/(rad/s) from the plan's fastest plateau\n";
+    return g;
+  }
   if (!in.profile || in.profile->gyro.output != Signal::kCounts)
-    throw InputError(file, 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity");
+    throw InputError(file, 0, 0, "raw counts: give a --profile with the gyro's nominal sensitivity (without a table plan the scale cannot come from the data)");
   g.sensitivity = in.profile->gyro.sensitivity;
   g.offset = in.profile->C_s_b * in.profile->gyro.offset_counts;
   return g;
@@ -82,6 +96,8 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<calib::GyroRun> runs(plan.runs.size());
   std::vector<std::string> log_of_run(plan.runs.size());
   bool counts = false;
+  bool nominal_from_data = false;
+  GyroNominal first_nominal;
   nlohmann::json input_checks = nlohmann::json::object();
   for (std::size_t i = 0; i < a.logs.size(); ++i) {
     InputArgs in_args = a.input;
@@ -91,7 +107,12 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
     if (!site) site = log.site;
     input_checks[a.logs[i]] = check_input_units(log, in_args, in, site, err);
     if (!log.has_gyro()) throw InputError(a.logs[i], 0, 0, "no gyro triad in this log");
-    const GyroNominal nominal = gyro_nominal(log, in, a.logs[i]);
+    const TablePlanRun& planned = plan.runs[run_of_log[i]];
+    const GyroNominal nominal = i == 0 || !nominal_from_data ? gyro_nominal(log, in, a.logs[i], &planned.run, &err) : first_nominal;
+    if (i == 0) {
+      first_nominal = nominal;
+      nominal_from_data = nominal.from_data;  // one unit, one nominal scale: every run uses the first run's
+    }
     counts = nominal.counts;
     o.sensitivity = nominal.sensitivity;
     o.initial_bias = nominal.offset;
@@ -129,6 +150,9 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   if (a.guard_s) options["guard_s"] = *a.guard_s;
   j["provenance"] = provenance("calibrate gyro", inputs, options);
   j["input_checks"] = input_checks;
+  if (counts)
+    j["nominal_sensitivity_source"] = nominal_from_data ? "from the data (the first run's fastest plateau; no --profile): scale factors are relative to it"
+                                                        : "profile";
   std::filesystem::create_directories(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   print_gyro_summary(out, g, runs, counts);

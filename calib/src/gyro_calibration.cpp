@@ -158,7 +158,12 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
     out.status = {SolveStatus::Code::kInsufficientData, why};
     return out;
   }
-  double p[kGyroParams] = {o.initial_bias.x(), o.initial_bias.y(), o.initial_bias.z(), 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  // The fit works in rad/s whatever the input: raw counts are divided by the nominal N first, so
+  // that the bias (counts of order 10^4 against ppm-size scale factors) does not wreck the
+  // trust region's scaling (measured: counts at N = 2865 went from 16 deg/h with the nominal
+  // model to 22 000 deg/h "after", exit 0). The bias and its covariance return to counts at the end.
+  const double N = o.sensitivity;
+  double p[kGyroParams] = {o.initial_bias.x() / N, o.initial_bias.y() / N, o.initial_bias.z() / N, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double dalpha = 0.0;
   ceres::Problem problem;
   std::vector<WindowResidual> data;
@@ -176,17 +181,26 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
     const Eigen::Vector3d sample_sigma = n_static > 0 ? Eigen::Vector3d((noise2 / n_static).cwiseSqrt()) : Eigen::Vector3d::Zero();
     for (const auto& w : runs[r].segmentation.windows) {
       const double T = w.plan_end_s - w.plan_begin_s;
-      const Eigen::Vector3d sigma_mean =
+      Eigen::Vector3d sigma_mean =
           w.kind == TableSegment::Kind::kTurn ? Eigen::Vector3d(sample_sigma / std::sqrt(static_cast<double>(w.end - w.begin))) : w.gyro_sigma_mean;
+      if (N != 1.0) {
+        // Raw counts whose samples spread less than one count are quantization, not noise: without
+        // dither a mean is only known to a uniform count (1/√12), however many samples it has
+        // (measured: a 50 count/(deg/s) gyro at rest reads 0 throughout, and weights from its zero
+        // spread sent the fit to 22 000 deg/h of residual).
+        const double n = static_cast<double>(std::max<std::size_t>(1, w.end - w.begin));
+        for (int a = 0; a < 3; ++a)
+          if (sigma_mean[a] * std::sqrt(n) < 1.0) sigma_mean[a] = std::max(sigma_mean[a], 1.0 / std::sqrt(12.0));
+      }
       const rotation_table::WindowKinematics k = rotation_table::window_kinematics(plans[r], w.plan_begin_s, w.plan_end_s);
       WindowResidual d;
-      d.u_mean = w.gyro_mean;
+      d.u_mean = w.gyro_mean / N;
       d.w_nb = k.dtheta_nb_b / T;
       d.IC = k.int_C_n_b / T;
       d.w_ie = ref.omega_ie_n;
-      d.N = o.sensitivity;
-      // The noise of a window mean, with a floor so that noise-free data keep finite weights.
-      d.inv_sigma = sigma_mean.cwiseMax(1e-12 * o.sensitivity).cwiseInverse();
+      d.N = 1.0;
+      // The noise of a window mean (rad/s), with a floor so that noise-free data keep finite weights.
+      d.inv_sigma = (sigma_mean / N).cwiseMax(1e-12).cwiseInverse();
       data.push_back(d);
       omegas.push_back(d.w_nb + d.IC * ref.omega_ie_n);
       GyroWindowFit f;
@@ -241,6 +255,7 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   const double dof = static_cast<double>(3 * data.size()) - n_par;
   out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
   out.model = model_of(p, o.sensitivity);
+  out.model.bias *= N;
   out.azimuth_rad = runs.front().plan.zero_azimuth_rad + dalpha;
   out.azimuth_estimated = estimate_azimuth;
 
@@ -249,7 +264,7 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
     double r[3];
     const double* params[2] = {p, &dalpha};
     ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(data[i])).Evaluate(params, r, nullptr);
-    for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / data[i].inv_sigma[a] / o.sensitivity;
+    for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / data[i].inv_sigma[a];
     ss += out.windows[i].residual_rad_s.squaredNorm();
     ss0 += out.windows[i].before_rad_s.squaredNorm();
   }
@@ -271,7 +286,7 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   }
   const double inflate = std::max(1.0, out.reduced_chi2);
   for (int i = 0; i < kGyroParams; ++i)
-    for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = C[i * kGyroParams + j] * inflate;
+    for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = C[i * kGyroParams + j] * inflate * (i < 3 ? N : 1.0) * (j < 3 ? N : 1.0);
   if (o.accel)
     for (int i = 6; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "cli_runner.hpp"
 #include "shared_data.hpp"
@@ -66,6 +67,46 @@ TEST_F(GyroTableCli, ThreeRunSessionGivesTheScenariosErrorsWithinSigma) {
   // inswb apply consumes it: the corrected z-up run reads the table rate + Ω sin L on −z.
   const CliRun ap = inswb({"apply", log("z"), "--calibration", (out / "gyro_calibration.json").string(), "-o", (dir_ / "z_corrected.csv").string()});
   ASSERT_EQ(ap.code, kExitOk) << ap.err;
+}
+
+TEST_F(GyroTableCli, RawCountsWithoutAProfileTakeTheirScaleFromThePlansFastestPlateau) {
+  // The same three runs as raw counts, 2000 counts per deg/s (1 count = 1.8 deg/h, below the Earth
+  // rate) and no profile: the nominal comes from the data, the fit refines the scale factors
+  // relative to it, and the scenario's errors are found within their sigma as in SI.
+  const auto dir = dir_ / "counts";
+  std::filesystem::create_directories(dir);
+  for (const char* ax : {"z", "x", "y"}) {
+    std::ifstream in(source_dir() / "datasets/scenarios" / (std::string("evo20m_gyro_run_") + ax + ".yaml"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const auto replace = [&](const std::string& from, const std::string& to) {
+      const auto at = text.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      text.replace(at, from.size(), to);
+    };
+    replace("profile: ../../devices", "profile: " + (source_dir() / "devices").string());
+    replace("output: {format: bin, file: evo20m_run_" + std::string(ax) + ".bin}",
+            "output: {format: bin, file: evo20m_run_" + std::string(ax) + ".bin, gyro: counts}");
+    replace("  gyro:\n", "  gyro:\n    sensitivity_counts_per_deg_s: 2000\n");
+    write_text(dir / (std::string("run_") + ax + ".yaml"), text);
+    ASSERT_EQ(inswb({"simulate", (dir / (std::string("run_") + ax + ".yaml")).string(), "-o", dir.string()}).code, kExitOk);
+  }
+  const auto counts_log = [&](const char* ax) { return (dir / (std::string("evo20m_run_") + ax + ".bin")).string(); };
+  const CliRun r = inswb({"calibrate", "gyro", counts_log("z"), counts_log("x"), counts_log("y"), "--plan", plan(), "--lat", "23.0293", "--height",
+                          "30", "-o", (dir / "cal").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("nominal sensitivity"));
+  const auto j = read_json(dir / "cal/gyro_calibration.json");
+  EXPECT_THAT(j["nominal_sensitivity_source"].get<std::string>(), HasSubstr("from the data"));
+  const double N = j["sensitivity_counts_per_rad_s"].get<double>();
+  const double truth_N = 2000.0 * units::kRadToDeg;
+  const double sf[3] = {300e-6, -200e-6, 150e-6};
+  for (int a = 0; a < 3; ++a) {
+    // What is measured is N (1 + S): it must match the truth's, within the fitted σ.
+    const double measured = N * (1.0 + j["scale_factor"][a].get<double>()), truth = truth_N * (1.0 + sf[a]);
+    EXPECT_NEAR(measured / truth - 1.0, 0.0, 4.0 * j["sigma"]["scale_factor"][a].get<double>()) << a;
+  }
 }
 
 TEST_F(GyroTableCli, MismatchesAndMissingRunsAreNamedAndNothingIsWritten) {

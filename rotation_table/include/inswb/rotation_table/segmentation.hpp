@@ -5,6 +5,7 @@
 // against what the plan says it should show. Mismatches are reported, not guessed around.
 #include <Eigen/Core>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include <inswb/devices/imu_log.hpp>
@@ -48,5 +49,16 @@ struct WindowKinematics {
   Eigen::Matrix3d int_C_n_b = Eigen::Matrix3d::Zero();
 };
 WindowKinematics window_kinematics(const TableRun& plan, double a_s, double b_s);
+
+/// The nominal scale of a raw-counts gyro from a table run itself, when no profile gives it: the
+/// zero-rate output is the mean over the run's leading rest (a run starts at rest), and
+/// N = |u − u_rest| at the plan's fastest plateau / that plateau's rate, read as the quantile of
+/// |u − u_rest| that falls inside the time the plan spends there. The fit then refines the scale
+/// factors relative to N. std::nullopt when the plan has no rate plateau or the log is too short.
+struct GyroNominalFromRun {
+  double sensitivity = 1.0;                          // counts per rad/s
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // counts
+};
+std::optional<GyroNominalFromRun> gyro_nominal_from_run(const ImuLog& log, const TableRun& plan);
 
 }  // namespace inswb::rotation_table
