@@ -190,13 +190,37 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   o.lat_rad = site->lat_rad;
   o.robust = a.robust;
   if (a.min_initial_rest_s) o.min_initial_rest_s = *a.min_initial_rest_s;
-  const GyroNominal nominal = gyro_nominal(log, in, a.logs.front());
-  const bool counts = nominal.counts;
-  o.sensitivity = nominal.sensitivity;
   calib::StaticDetectionOptions d;
   if (a.min_rest_s) d.min_duration_s = *a.min_rest_s;
   const calib::StaticDetection det = calib::detect_static(log, a.threshold.value_or(8.0), d);
-  const calib::GyroPoseCalibration g = calib::calibrate_gyro_poses(log, det.intervals, o);
+  GyroNominal nominal;
+  if (log.gyro_signal == Signal::kCounts && (!in.profile || in.profile->gyro.output != Signal::kCounts)) {
+    const std::optional<double> n = calib::gyro_nominal_from_poses(log, det.intervals, accel.model);
+    if (!n) throw InsufficientDataError(a.logs.front() + ": raw gyro counts without a --profile, and fewer than two motions turn gravity by 20 deg or more: the scale cannot come from the data");
+    nominal.counts = true;
+    nominal.sensitivity = *n;
+    nominal.from_data = true;
+    err << "inswb: raw gyro counts without a profile: nominal sensitivity " << *n << " counts/(rad/s) from the rotations between poses\n";
+  } else {
+    nominal = gyro_nominal(log, in, a.logs.front());
+  }
+  const bool counts = nominal.counts;
+  o.sensitivity = nominal.sensitivity;
+  calib::GyroPoseCalibration g = calib::calibrate_gyro_poses(log, det.intervals, o);
+  if (nominal.from_data && g.status.usable()) {
+    // The data's nominal is only a start (hand-made motions turn further than gravity shows): the
+    // fit found N (1 + S). Re-anchor N at the mean fitted scale, so the scale factors read as the
+    // axes' spread around it; N (1 + S) per axis, the bias and M are unchanged.
+    const double m = (Eigen::Vector3d::Ones() + g.model.scale_factor).mean();
+    g.model.sensitivity *= m;
+    g.model.scale_factor = (Eigen::Vector3d::Ones() + g.model.scale_factor) / m - Eigen::Vector3d::Ones();
+    for (int i = 3; i < 6; ++i) {
+      g.covariance.row(i) /= m;
+      g.covariance.col(i) /= m;
+      g.sigma[i] /= m;
+    }
+    err << "inswb: nominal re-anchored at the fitted mean scale: " << g.model.sensitivity << " counts/(rad/s)\n";
+  }
   if (!g.status.usable()) throw InsufficientDataError(g.status.message);
 
   nlohmann::json j = gyro_model_json(g.model, g.covariance, counts);
@@ -225,6 +249,8 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
   j["provenance"] = provenance("calibrate gyro", inputs, options);
   j["input_checks"] = input_checks;
+  if (counts)
+    j["nominal_sensitivity_source"] = nominal.from_data ? "from the data (rotations between poses; no --profile): scale factors are relative to it" : "profile";
   std::filesystem::create_directories(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   char b[256];

@@ -206,4 +206,24 @@ GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<Sta
   return out;
 }
 
+std::optional<double> gyro_nominal_from_poses(const ImuLog& log, const std::vector<StaticInterval>& poses, const TriadModel& accel) {
+  if (poses.size() < 3 || !log.has_gyro()) return std::nullopt;
+  const Eigen::Vector3d b = poses.front().gyro_mean;
+  std::vector<double> ratios;
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    const Eigen::Vector3d g0 = correct(accel, poses[i].accel_mean).normalized(), g1 = correct(accel, poses[i + 1].accel_mean).normalized();
+    const double angle = std::acos(std::clamp(g0.dot(g1), -1.0, 1.0));
+    if (angle < 20.0 * M_PI / 180.0) continue;
+    double turned = 0.0;
+    for (std::size_t k = std::max<std::size_t>(poses[i].end, 1); k < poses[i + 1].begin; ++k) {
+      const Eigen::Vector3d u(log.channel[0][k], log.channel[1][k], log.channel[2][k]);
+      turned += (u - b).norm() * static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
+    }
+    if (turned > 0.0) ratios.push_back(turned / angle);
+  }
+  if (ratios.size() < 2) return std::nullopt;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 }  // namespace inswb::calib

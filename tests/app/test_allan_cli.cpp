@@ -133,8 +133,12 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
   const auto j = nlohmann::json::parse(read(dir_ / "laser/noise.json"));
   for (const auto& line : j["spec_check"]) {
     // Never a verdict that its own bounds contradict (issue 10 §3).
-    if (line["verdict"] == "PASS") EXPECT_LE(line["measured_hi"].get<double>(), line["limit"].get<double>()) << line.dump();
-    if (line["verdict"] == "FAIL") EXPECT_GT(line["measured_lo"].get<double>(), line["limit"].get<double>()) << line.dump();
+    if (line["verdict"] == "PASS") {
+      EXPECT_LE(line["measured_hi"].get<double>(), line["limit"].get<double>()) << line.dump();
+    }
+    if (line["verdict"] == "FAIL") {
+      EXPECT_GT(line["measured_lo"].get<double>(), line["limit"].get<double>()) << line.dump();
+    }
     if (line["term"] == "bias_instability") {
       // The headline bias-instability bound never lies below the curve's floor / 0.664.
       const auto& dev = j["axes"][line["axis"].get<std::string>()]["adev"];

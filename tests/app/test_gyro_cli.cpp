@@ -183,6 +183,20 @@ TEST(RealDataGyroCli, XsensOfImuTkFromItsTwoFiles) {
   // The gravity direction after each hand-made motion: several times closer once calibrated.
   EXPECT_LT(r.j["residual_rms_rad"].get<double>(), 0.3 * r.j["residual_rms_before_rad"].get<double>());
   RecordProperty("xsens", r.out);
+  // Without the gyro's profile: the scale comes from the rotations between poses, the fit finds
+  // the rest, and each axis' N (1 + S) matches the profile-based calibration (same data, same
+  // minimum) to 1e-4.
+  const CliRun raw = inswb({"calibrate", "gyro", gyr.string(), "--format", "columns", "--columns", "t,gx,gy,gz", "--accel-log", acc.string(),
+                            "--accel-columns", "t,ax,ay,az", "--gyro-unit", "counts", "--accel-unit", "counts", "--lat", "45", "--accel-calibration",
+                            (dir / "accel_calibration.json").string(), "-o", (dir / "raw").string()});
+  ASSERT_EQ(raw.code, kExitOk) << raw.err;
+  const auto jr = read_json(dir / "raw/gyro_calibration.json");
+  EXPECT_THAT(jr["nominal_sensitivity_source"].get<std::string>(), HasSubstr("from the data"));
+  for (int a = 0; a < 3; ++a) {
+    const double with_profile = r.j["sensitivity_counts_per_rad_s"].get<double>() * (1.0 + r.j["scale_factor"][a].get<double>());
+    const double from_data = jr["sensitivity_counts_per_rad_s"].get<double>() * (1.0 + jr["scale_factor"][a].get<double>());
+    EXPECT_NEAR(from_data / with_profile, 1.0, 1e-4) << a;
+  }
   // The two files must share their time stamps.
   write_text(dir / "short_acc.txt", "0.01 32768 32768 33183\n0.02 32768 32768 33183\n");
   const CliRun bad = inswb({"calibrate", "gyro", gyr.string(), "--format", "columns", "--columns", "t,gx,gy,gz", "--accel-log",

@@ -46,7 +46,7 @@ inswb::ReadOptions options_from(std::uint8_t b) {
   return o;
 }
 
-void read_log(const std::uint8_t* data, std::size_t size, inswb::LogFormat format, const char* name) {
+[[maybe_unused]] void read_log(const std::uint8_t* data, std::size_t size, inswb::LogFormat format, const char* name) {
   if (size == 0) return;
   const auto p = scratch(name);
   write(p, data + 1, size - 1);
@@ -68,7 +68,7 @@ void read_log(const std::uint8_t* data, std::size_t size, inswb::LogFormat forma
 }
 
 template <typename F>
-void load(const std::uint8_t* data, std::size_t size, const char* name, F&& f) {
+[[maybe_unused]] void load(const std::uint8_t* data, std::size_t size, const char* name, F&& f) {
   const auto p = scratch(name);
   write(p, data, size);
   try {

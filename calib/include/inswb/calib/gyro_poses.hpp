@@ -6,6 +6,7 @@
 // accelerometers at one pose into the one seen at the next.
 #include <Eigen/Core>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include <inswb/calib/accel_calibration.hpp>
@@ -46,5 +47,13 @@ struct GyroPoseCalibration {
 /// `log` holds both triads (gyro rates or counts, accelerometer in the units `accel` maps);
 /// `poses` are its static intervals in time order, the first being the initial rest.
 GyroPoseCalibration calibrate_gyro_poses(const ImuLog& log, const std::vector<StaticInterval>& poses, const GyroPosesOptions& options);
+
+/// The nominal scale of a raw-counts gyro from the pose session itself, when no profile gives it:
+/// for each motion between two rests that turns gravity by more than 20°, the integrated
+/// |u − b| (b: the first rest's mean) over the angle between the calibrated gravity directions;
+/// the median of those ratios. A rotation not perpendicular to gravity turns it by less than its
+/// own angle, so N comes out high by up to a few %, which the fitted scale factors absorb.
+/// std::nullopt with fewer than two such motions.
+std::optional<double> gyro_nominal_from_poses(const ImuLog& log, const std::vector<StaticInterval>& poses, const TriadModel& accel);
 
 }  // namespace inswb::calib
