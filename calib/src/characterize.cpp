@@ -1,6 +1,7 @@
 #include <inswb/calib/characterize.hpp>
 #include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/units.hpp>
 
 #include <unsupported/Eigen/FFT>
 
@@ -75,7 +76,7 @@ std::optional<double> spectral_line(const double* y, std::size_t n, double dt) {
     double mean = 0.0;
     for (std::size_t k = 0; k < kSeg; ++k) mean += x[k];
     mean /= kSeg;
-    for (std::size_t k = 0; k < kSeg; ++k) seg[k] = (x[k] - mean) * (0.5 - 0.5 * std::cos(2.0 * M_PI * k / kSeg));
+    for (std::size_t k = 0; k < kSeg; ++k) seg[k] = (x[k] - mean) * (0.5 - 0.5 * std::cos(2.0 * units::kPi * static_cast<double>(k) / kSeg));
     fft.fwd(spec, seg);
     for (std::size_t f = 0; f < power.size(); ++f) power[f] += std::norm(spec[f]);
   }

@@ -1,4 +1,5 @@
 #include <inswb/calib/gyro_poses.hpp>
+#include <inswb/devices/units.hpp>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -213,7 +214,7 @@ std::optional<double> gyro_nominal_from_poses(const ImuLog& log, const std::vect
   for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
     const Eigen::Vector3d g0 = correct(accel, poses[i].accel_mean).normalized(), g1 = correct(accel, poses[i + 1].accel_mean).normalized();
     const double angle = std::acos(std::clamp(g0.dot(g1), -1.0, 1.0));
-    if (angle < 20.0 * M_PI / 180.0) continue;
+    if (angle < units::deg_to_rad(20.0)) continue;
     double turned = 0.0;
     for (std::size_t k = std::max<std::size_t>(poses[i].end, 1); k < poses[i + 1].begin; ++k) {
       const Eigen::Vector3d u(log.channel[0][k], log.channel[1][k], log.channel[2][k]);
