@@ -120,7 +120,10 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   sources.calibrations = apply_calibrations(log, a.calibrations);
   counts_to_nominal_si(log, in.profile);  // a triad no calibration covered
   if (!a.noise.empty()) sources.noise = load_noise_file(a.noise);
-  sources.log_noise = align::white_noise_from_log(log);
+  const NoiseSpec spec = in.profile ? in.profile->spec : NoiseSpec{};
+  const bool gyro_known = (sources.noise && sources.noise->gyro_white > 0.0) || spec.gyro_arw > 0.0;
+  const bool accel_known = (sources.noise && sources.noise->accel_white > 0.0) || spec.accel_vrw > 0.0;
+  if (!gyro_known || !accel_known) sources.log_noise = align::white_noise_from_log(log);  // only when nothing else gives it
   const ModelWithSources model_sources = fine_model_with_sources(sources);
   const align::FineModel& model = model_sources.model;
   std::optional<ReferenceAttitude> reference;

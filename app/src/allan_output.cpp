@@ -171,14 +171,12 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
     const bool gyro = is_gyro(a.channel);
     out << "  " << calib::axis_name(a.channel) << (gyro ? "   " : "  ");
     for (Term t : shown) {
-      const auto& e = a.fit.terms[t];
       const Edge u = edge_unit(t, gyro);
       // A rejected model leads with what the curve shows (calib::headline); the fit stays in noise.json.
-      const calib::Headline h = t == calib::kQuantization || !a.model_rejected ? calib::Headline{e.identifiable ? e.value : e.hi, e.lo, e.hi, e.identifiable}
-                                                                                : calib::headline(a, t);
+      const calib::Headline h = calib::headline(a, t);
       std::string cell = h.identifiable ? fmt("%.4g [%.3g, %.3g] ", h.value * u.factor, h.lo * u.factor, h.hi * u.factor)
                                         : fmt("< %.3g (unresolved) ", h.hi * u.factor);
-      if (a.model_rejected && t != calib::kQuantization) cell = (h.identifiable ? "~" : "") + cell;
+      if (a.model_rejected) cell = (h.identifiable ? "~" : "") + cell;
       cell += u.unit;
       cell.resize(std::max<std::size_t>(cell.size() + 2, 38), ' ');
       out << cell;

@@ -28,12 +28,11 @@ InterruptGuard::~InterruptGuard() {
   std::signal(SIGTERM, g_previous_term);
 }
 
-void InterruptGuard::check() { throw_if_cancelled(); }
 
 ProgressLine::ProgressLine(const char* what, bool force) : what_(what), enabled_(force || ::isatty(2)), start_s_(now_s()) {}
 
 void ProgressLine::update(double fraction, const std::string& detail) {
-  InterruptGuard::check();
+  throw_if_cancelled();
   if (!enabled_) return;
   const double t = now_s();
   if (last_s_ >= 0.0 && t - last_s_ < 1.0) return;

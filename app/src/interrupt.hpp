@@ -9,8 +9,6 @@
 
 namespace inswb::app::detail {
 
-using Interrupted = Cancelled;
-
 /// Installs the SIGINT/SIGTERM handlers for its lifetime and restores the previous ones.
 class InterruptGuard {
  public:
@@ -18,8 +16,6 @@ class InterruptGuard {
   ~InterruptGuard();
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
-  /// Throws Interrupted once Ctrl-C was pressed.
-  static void check();
 };
 
 /// Progress with an ETA on stderr, at most once a second, only when stderr is a terminal or
