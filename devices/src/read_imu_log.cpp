@@ -185,21 +185,17 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
     if (b && !std::isfinite(*b)) throw InputError("--start/--end must be finite numbers of seconds");
   if (options.start_s && options.end_s && *options.end_s <= *options.start_s)
     throw InputError("--end must be later than --start");
-  const bool stream = is_stream_source(path);
-  if (!stream) {
-    result.format = options.format ? *options.format : guess_format(path, options);
-    if (result.format == LogFormat::kBinary) {
-      detail::read_binary(path, options, result);
-      result.log.source = path.string();
-      return result;
-    }
-  }
+  // One open for every format: the mapping is lazy, so a binary log only has its first page read
+  // here; a stream source is read once, into memory.
   const detail::MappedText text(path);
   const std::string_view data = text.view();
-  if (stream) {
-    result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
-    if (result.format == LogFormat::kBinary)
+  result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
+  if (result.format == LogFormat::kBinary) {
+    if (is_stream_source(path))
       throw InputError(path.string(), 0, 0, "a binary log must be a file (it is memory-mapped), not standard input or a pipe");
+    detail::read_binary(path, options, result);
+    result.log.source = path.string();
+    return result;
   }
   switch (result.format) {
     case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
