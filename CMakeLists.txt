@@ -12,6 +12,13 @@ option(INSWB_BUILD_TESTS "Build unit tests" ON)
 option(INSWB_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
 option(INSWB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(INSWB_FUZZ "Build the libFuzzer targets (tests/fuzz; needs clang)" OFF)
+# Portable by default: the hot Allan loops carry AVX2/AVX-512 clones picked at load time.
+# INSWB_NATIVE builds everything for this machine's CPU only (-march=native).
+option(INSWB_VECTOR_DISPATCH "Runtime-dispatched AVX2/AVX-512 clones of the Allan loops" ON)
+option(INSWB_NATIVE "Build for this machine's CPU only (-march=native; the binary is not portable)" OFF)
+if(INSWB_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(INSWB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -15,6 +15,7 @@ add_library(inswb_app
   src/history_sqlite.cpp
   src/interrupt.cpp
   src/cli.cpp
+  src/digest.cpp
   src/input_options.cpp
   src/inspect_command.cpp
   src/json_io.cpp

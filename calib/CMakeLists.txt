@@ -17,3 +17,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(inswb_calib
   PUBLIC  inswb::rotation_table inswb::devices Eigen3::Eigen
   PRIVATE Ceres::ceres Threads::Threads inswb_warnings)
+if(INSWB_VECTOR_DISPATCH AND NOT INSWB_NATIVE)
+  target_compile_definitions(inswb_calib PRIVATE INSWB_VECTOR_DISPATCH)
+endif()
+# The vector clones must add the same numbers the same way: no FMA contraction in the Allan sums.
+# -Wno-psabi: the 8-lane vectors never cross a non-inlined call of the baseline clone.
+set_source_files_properties(src/allan_deviation.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")

@@ -33,7 +33,7 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_calibration_io.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp
+inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp
   ${PROJECT_SOURCE_DIR}/app/report/src/glew_override.cpp)   # renders in-process: the GLEW override must be in the executable
 target_link_libraries(test_app PRIVATE inswb::app)
 target_compile_definitions(test_app PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>")   # the tests that run real, concurrent processes
@@ -47,7 +47,7 @@ add_test(NAME cli.demo_scenario_simulates
   COMMAND inswb simulate ${PROJECT_SOURCE_DIR}/datasets/demo/imu500_static.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
 set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESSION "simulated 360000 samples")
 
-inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp)
+inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp)
 target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.

@@ -83,6 +83,8 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   o.progress = [&](double f) { progress.update(f, ""); };
   calib::AllanResult result;
   nlohmann::json input_checks, log_description;
+  std::optional<BackgroundDigest> digest;  // hashed beside the computation, not after it
+  if (!is_stream_source(a.input.log)) digest.emplace(a.input.log);
   {
     // A binary log that needs no conversion is memory-mapped: no copy of its data.
     const bool stream = is_stream_source(a.input.log);
@@ -115,7 +117,9 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
                   {"axes", a.axes}, {"require", a.require}, {"fail_on_spec", a.fail_on_spec}});
   if (base.fixed_alpha) options["alpha"] = *base.fixed_alpha;
   add_site_input(inputs, a.site);
-  j["provenance"] = provenance("allan", inputs, options);
+  std::map<std::filesystem::path, std::string> digests;
+  if (digest) digests[digest->path()] = digest->get();
+  j["provenance"] = provenance("allan", inputs, options, digests);
   if (!log_description.is_null()) j["provenance"]["log"] = log_description;
   j["input_checks"] = input_checks;
   const std::filesystem::path dir(a.out_dir);

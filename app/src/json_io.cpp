@@ -5,7 +5,6 @@
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
 
-#include <openssl/evp.h>
 
 #include <fstream>
 #include <memory>
@@ -53,49 +52,6 @@ json json_mat(const Eigen::Matrix3d& m) {
   return rows;
 }
 
-namespace {
-
-using DigestContext = std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)>;
-
-DigestContext new_sha256() {
-  DigestContext ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
-  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
-  return ctx;
-}
-
-std::string hex_digest(EVP_MD_CTX* ctx) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  EVP_DigestFinal_ex(ctx, digest, &len);
-  static const char* kHex = "0123456789abcdef";
-  std::string hex;
-  for (unsigned int i = 0; i < len; ++i) {
-    hex += kHex[digest[i] >> 4];
-    hex += kHex[digest[i] & 15];
-  }
-  return hex;
-}
-
-}  // namespace
-
-std::string sha256_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
-  const DigestContext ctx = new_sha256();
-  std::vector<char> buf(1 << 20);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  return hex_digest(ctx.get());
-}
-
-std::string sha256_text(const std::string& text) {
-  const DigestContext ctx = new_sha256();
-  EVP_DigestUpdate(ctx.get(), text.data(), text.size());
-  return hex_digest(ctx.get());
-}
-
 std::string provenance_comment_lines(const json& prov, const std::string& title) {
   std::string header = std::string("# inswb ") + version() + " " + title + "\n";
   for (const auto& f : prov.at("inputs"))
@@ -104,13 +60,15 @@ std::string provenance_comment_lines(const json& prov, const std::string& title)
   return header;
 }
 
-json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs, const json& options) {
+json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs, const json& options,
+                const std::map<std::filesystem::path, std::string>& digests) {
   json in = json::array();
   for (const auto& p : inputs) {
     if (is_stream_source(p)) {  // read once, as a stream: there is nothing left to hash
       in.push_back({{"path", p == "-" ? "(standard input)" : p.string()}, {"sha256", nullptr}, {"note", "a stream, read once: not hashed"}});
     } else {
-      in.push_back({{"path", p.string()}, {"sha256", sha256_file(p)}});
+      const auto known = digests.find(p);
+      in.push_back({{"path", p.string()}, {"sha256", known != digests.end() ? known->second : sha256_file(p)}});
     }
   }
   return {{"inswb_version", version()}, {"command", command}, {"inputs", in}, {"options", options}};

@@ -10,45 +10,76 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
+#include <sys/mman.h>
+
+#include "vector_clones.hpp"
+
 namespace inswb::calib {
 namespace {
 
-// Σ_{k=begin}^{end−1} (x_{k+2m} − 2x_{k+m} + x_k)². Four independent accumulators let the compiler
-// vectorize without reassociating one sum.
+// Σ_{k=begin}^{end−1} (x_{k+2m} − 2x_{k+m} + x_k)². Eight lanes, lane l taking the terms
+// k ≡ begin + l (mod 8), in GCC's generic vectors: the baseline, AVX2 and AVX-512 clones add the
+// same numbers in the same order (and this file is compiled without FMA contraction), so every
+// machine prints the same deviations to the last bit.
+using Lanes = double __attribute__((vector_size(64)));
+
+inline Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+INSWB_VECTOR_CLONES
 double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end) {
   const double* a = x;
   const double* b = x + m;
   const double* c = x + 2 * m;
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  Lanes s0 = {}, s1 = {};
   std::size_t k = begin;
-  for (; k + 4 <= end; k += 4) {
-    const double d0 = c[k] - 2.0 * b[k] + a[k], d1 = c[k + 1] - 2.0 * b[k + 1] + a[k + 1];
-    const double d2 = c[k + 2] - 2.0 * b[k + 2] + a[k + 2], d3 = c[k + 3] - 2.0 * b[k + 3] + a[k + 3];
+  for (; k + 16 <= end; k += 16) {
+    const Lanes d0 = load_lanes(c + k) - 2.0 * load_lanes(b + k) + load_lanes(a + k);
+    const Lanes d1 = load_lanes(c + k + 8) - 2.0 * load_lanes(b + k + 8) + load_lanes(a + k + 8);
     s0 += d0 * d0;
     s1 += d1 * d1;
-    s2 += d2 * d2;
-    s3 += d3 * d3;
   }
+  double tail = 0.0;
   for (; k < end; ++k) {
     const double d = c[k] - 2.0 * b[k] + a[k];
-    s0 += d * d;
+    tail += d * d;
   }
-  return (s0 + s1) + (s2 + s3);
+  const Lanes s = s0 + s1;
+  return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + tail;
 }
 
-// Blocks of 4096 terms go into a long double total, so 52 M terms keep full precision.
+// Blocks of at most 4096 terms go into a long double total, so 52 M terms keep full precision.
+constexpr std::size_t kBlock = 4096;
+
+// One large averaging factor, visited in the order k = q·m + r (r in a chunk of kBlock, then
+// q = 0, 1, ...): the windows at q and q + 1 are the previous two steps' c and b windows, still in
+// the cache, so each phase value comes from memory once per factor instead of three times.
+long double folded_second_difference_sum(const double* x, std::size_t K, std::size_t m) {
+  long double total = 0.0L;
+  for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
+    const std::size_t width = std::min(kBlock, m - r0);
+    for (std::size_t k0 = r0; k0 < K; k0 += m) total += static_cast<long double>(second_difference_block(x, m, k0, std::min(K, k0 + width)));
+  }
+  return total;
+}
+
 VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m, std::size_t stride) {
   VarianceSum out;
   if (n < 2 * m + 1) return out;
   const std::size_t K = n - 2 * m;
-  const double* a = x;
-  const double* b = x + m;
-  const double* c = x + 2 * m;
   if (stride != 1) {
+    const double* a = x;
+    const double* b = x + m;
+    const double* c = x + 2 * m;
     for (std::size_t k = 0; k < K; k += stride) {
       const double d = c[k] - 2.0 * b[k] + a[k];
       out.sum += static_cast<long double>(d) * d;
@@ -56,9 +87,7 @@ VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m,
     }
     return out;
   }
-  constexpr std::size_t kBlock = 4096;
-  for (std::size_t base = 0; base < K; base += kBlock)
-    out.sum += static_cast<long double>(second_difference_block(x, m, base, std::min(K, base + kBlock)));
+  out.sum = folded_second_difference_sum(x, K, m);
   out.terms = K;
   return out;
 }
@@ -92,9 +121,10 @@ VarianceSum modified_sum(const double* x, std::size_t n, std::size_t m) {
 }
 
 // OADEV for every small averaging factor at once, block by block: the three windows of a block
-// lie within B + 2m elements, so one pass through memory serves all of them from the cache.
+// lie within B + 2m elements (4 MB at most), so one pass through memory serves all of them from
+// the L2 and L3 caches. Larger factors are folded one by one (folded_second_difference_sum).
 constexpr std::size_t kSharedBlock = 16384;
-constexpr std::size_t kSmallFactor = 32768;
+constexpr std::size_t kSmallFactor = 262144;
 
 void oadev_small_factors(const std::vector<double>& x, const std::vector<std::size_t>& ms, std::size_t block_begin,
                          std::size_t block_end, std::vector<long double>& sums) {
@@ -272,6 +302,20 @@ struct CompensatedSum {
   }
   double value() const { return sum + carry; }
 };
+
+// First-touch page faults cost about 10 µs per 4 KiB page on a VM, a second for a 24 h phase
+// (415 MB): asking for 2 MiB pages turns 100 000 faults into 200.
+void reserve_with_huge_pages(std::vector<double>& x, std::size_t n) {
+  if (x.capacity() >= n) return;
+  x.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto first = (reinterpret_cast<std::uintptr_t>(x.data()) + kHuge - 1) & ~(kHuge - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(x.data() + n)) & ~(kHuge - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+}
+
 }  // namespace
 
 void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x) {
@@ -285,6 +329,7 @@ void phase_into(const double* y, std::size_t n, double scale, std::vector<double
     total.add(local);
   }
   const double mean = n ? total.value() / static_cast<double>(n) : 0.0;
+  reserve_with_huge_pages(x, n + 1);
   x.resize(n + 1);
   x[0] = 0.0;
   CompensatedSum offset;

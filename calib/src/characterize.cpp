@@ -6,9 +6,13 @@
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
+#include <atomic>
 #include <complex>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 namespace inswb::calib {
 namespace {
@@ -43,9 +47,12 @@ std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
   if (block == 0 || n / block < 20) return std::nullopt;
   std::vector<double> means;
   for (std::size_t b = 0; b + block <= n; b += block) {
-    double s = 0.0;
-    for (std::size_t k = b; k < b + block; ++k) s += y[k];
-    means.push_back(s / static_cast<double>(block));
+    double s[8] = {};  // eight partial sums: a vector loop instead of one chain of dependent adds
+    std::size_t k = b;
+    for (; k + 8 <= b + block; k += 8)
+      for (std::size_t l = 0; l < 8; ++l) s[l] += y[k + l];
+    for (; k < b + block; ++k) s[0] += y[k];
+    means.push_back((((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) / static_cast<double>(block));
   }
   std::vector<double> later(means.begin() + static_cast<std::ptrdiff_t>(means.size() / 2), means.end());
   std::nth_element(later.begin(), later.begin() + static_cast<std::ptrdiff_t>(later.size() / 2), later.end());
@@ -110,7 +117,32 @@ void drop_zero_deviations(std::vector<AllanPoint>& pts) {
             pts.end());
 }
 
-std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases, const AllanOptions& o, double tau0,
+// The noise type at every factor, the factors shared out over the threads (each with its own
+// scratch buffer): strided reads of a long phase cost more than the rest of the point's work.
+std::vector<NoiseType> identify_all(const std::vector<double>& x, const std::vector<std::size_t>& ms, int threads) {
+  std::vector<NoiseType> ids(ms.size());
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failed;
+  auto work = [&] {
+    try {
+      std::vector<double> scratch;
+      for (std::size_t i = next++; i < ms.size(); i = next++) ids[i] = identify_noise(x, ms[i], scratch);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failed);
+      failure = std::current_exception();
+      next = ms.size();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return ids;
+}
+
+std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases, const AllanOptions& o, int threads, double tau0,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
   std::size_t longest = 0;
   for (const auto& x : phases) longest = std::max(longest, x.size());
@@ -120,14 +152,14 @@ std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases,
   std::vector<int> alpha(ms.size(), 0);
   const auto& x_main = *std::max_element(phases.begin(), phases.end(),
                                          [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  const std::vector<NoiseType> ids = o.fixed_alpha ? std::vector<NoiseType>(ms.size()) : identify_all(x_main, ms, threads);
   for (std::size_t i = 0; i < ms.size(); ++i) {
-    const NoiseType id = identify_noise(x_main, ms[i]);
-    alpha[i] = o.fixed_alpha ? *o.fixed_alpha : id.alpha;
-    if (!o.fixed_alpha && !id.identified && i > 0) alpha[i] = alpha[i - 1];  // too few points: inherit
+    alpha[i] = o.fixed_alpha ? *o.fixed_alpha : ids[i].alpha;
+    if (!o.fixed_alpha && !ids[i].identified && i > 0) alpha[i] = alpha[i - 1];  // too few points: inherit
     alpha[i] = std::max(alpha[i], 2 - 2 * difference_order(o.statistic));  // the EDF domain: α + 2d > 1
   }
   for (const auto& x : phases) {
-    const auto sums = variance_sums(x, o.statistic, ms, o.threads, progress);
+    const auto sums = variance_sums(x, o.statistic, ms, threads, progress);
     for (std::size_t i = 0; i < ms.size(); ++i) {
       total[i].sum += sums[i].sum;
       total[i].terms += sums[i].terms;
@@ -185,6 +217,116 @@ std::string axis_name(Channel c) {
 
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& o) { return characterize_noise(view_of(log), o, log.source); }
 
+namespace {
+
+// What one axis contributes: its curve and fit, or the reason it was skipped, with its notes.
+struct AxisOutcome {
+  std::optional<AxisResult> axis;
+  bool stuck = false;
+  std::optional<double> warmup_end_s;
+  std::vector<std::string> notes;
+  std::exception_ptr failure;
+};
+
+// One axis from its samples to its fit. `phases` is the worker's reused buffer per stretch.
+AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, const AllanOptions& o, int threads,
+                         std::vector<std::vector<double>>& phases, const std::function<void(std::size_t, std::size_t)>& progress) {
+  AxisOutcome out;
+  const double* y = log.channel[static_cast<int>(ch)];
+  const std::size_t bytes = log.size * sizeof(double);
+  log.will_read(y, bytes);
+  if (constant_channel(y, log.size)) {
+    out.stuck = true;
+    out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(y[0]) + " (a dead or disconnected sensor); not analysed");
+    log.done_with(y, bytes);
+    return out;
+  }
+  const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
+  // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
+  const double scale = increments ? 1.0 : c.tau0_s;
+  if (!increments) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
+  std::vector<std::vector<double>> used;
+  for (std::size_t i = 0; i < c.stretches.size(); ++i) {
+    const auto& s = c.stretches[i];
+    if (s.end - s.begin < 8) continue;
+    phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
+    used.push_back(std::move(phases[i]));
+  }
+  log.done_with(y, bytes);  // the phase holds what follows; a rejected model reads y again
+  AxisResult a;
+  a.channel = ch;
+  a.points = curve_of(used, o, threads, c.tau0_s, progress);
+  for (std::size_t i = 0, j = 0; i < c.stretches.size(); ++i) {  // hand the buffers back for the next axis
+    if (c.stretches[i].end - c.stretches[i].begin >= 8) phases[i] = std::move(used[j++]);
+  }
+  const std::size_t computed = a.points.size();
+  drop_zero_deviations(a.points);
+  if (computed >= 3 && a.points.size() < computed / 2) {
+    out.stuck = true;
+    out.notes.push_back(axis_name(ch) + ": stuck: the deviation is exactly zero at " + std::to_string(computed - a.points.size()) + " of " +
+                        std::to_string(computed) + " averaging times (a sensor that rarely changes value); not analysed");
+    return out;
+  }
+  if (a.points.size() < 3)
+    throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
+                                ": record at least " + seconds(1000.0 * c.tau0_s));
+  a.fit = fit_noise_terms(a.points, o.fit);
+  a.read_offs = ieee_read_offs(a.points);
+  a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
+  if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line(y, log.size, c.tau0_s);
+  for (Term t : o.required) {
+    if (!a.fit.terms[t].identifiable)
+      throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
+                                  " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
+  }
+  out.axis = std::move(a);
+  return out;
+}
+
+// The axes shared out over the threads, one axis per worker (each axis' serial parts, the phase,
+// the noise identification and the fit, then overlap); with fewer axes than threads, the spare
+// threads work inside each axis. Outcomes come back in axis order, whatever finished first.
+std::vector<AxisOutcome> analyse_axes(const LogView& log, const std::vector<Channel>& axes, const DataCheck& c, const AllanOptions& o) {
+  const int workers = std::max(1, std::min<int>(o.threads, static_cast<int>(axes.size())));
+  const int inner = std::max(1, o.threads / workers);
+  std::vector<AxisOutcome> out(axes.size());
+  std::vector<double> fraction(axes.size(), 0.0);
+  std::mutex report;
+  std::atomic<std::size_t> next{0};
+  // Axes after a failed one need not run; every axis before it does, so the failure rethrown is
+  // the one a sequential pass would have met first.
+  std::atomic<std::size_t> first_failure{axes.size()};
+  auto work = [&] {
+    std::vector<std::vector<double>> phases(c.stretches.size());  // reused across this worker's axes
+    for (std::size_t i = next++; i < axes.size(); i = next++) {
+      if (i > first_failure) continue;
+      auto progress = [&, i](std::size_t d, std::size_t n) {
+        if (!o.progress) return;
+        const std::lock_guard<std::mutex> lock(report);
+        fraction[i] = static_cast<double>(d) / static_cast<double>(n);
+        double sum = 0.0;
+        for (double f : fraction) sum += f;
+        o.progress(sum / static_cast<double>(axes.size()));
+      };
+      try {
+        out[i] = analyse_axis(log, axes[i], c, o, inner, phases, progress);
+        progress(1, 1);
+      } catch (...) {
+        out[i].failure = std::current_exception();
+        for (std::size_t f = first_failure; i < f && !first_failure.compare_exchange_weak(f, i);) {
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+}  // namespace
+
 AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const std::string& source) {
   if (log.gyro_signal == Signal::kCounts || log.accel_signal == Signal::kCounts)
     throw InputError(source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
@@ -192,10 +334,12 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   AllanResult r;
   r.statistic = o.statistic;
   DataCheck& c = r.check;
+  log.will_read(log.t_ns, log.size * sizeof(std::int64_t));
   c.tau0_s = median_interval_s(log);
   r.sample_rate_hz = 1.0 / c.tau0_s;
   c.duration_s = static_cast<double>(log.t_ns[log.size - 1] - log.t_ns[0]) * 1e-9 + c.tau0_s;
   c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
+  log.done_with(log.t_ns, log.size * sizeof(std::int64_t));
   if (c.stretches.size() > 1)
     c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
   std::vector<Channel> axes;
@@ -203,61 +347,14 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
     if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)]) axes.push_back(static_cast<Channel>(ch));
   }
   if (axes.empty()) throw InputError(source, 0, 0, "no channel left to analyse");
-  std::size_t done_axes = 0;
-  std::vector<std::vector<double>> phases(c.stretches.size());  // reused across axes
-  for (Channel ch : axes) {
-    const double* y = log.channel[static_cast<int>(ch)];
-    if (constant_channel(y, log.size)) {
-      c.stuck.push_back(ch);
-      c.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(y[0]) + " (a dead or disconnected sensor); not analysed");
-      ++done_axes;
-      continue;
-    }
-    const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
-    // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
-    const double scale = increments ? 1.0 : c.tau0_s;
-    if (!increments) {
-      if (const auto w = warmup_end(y, log.size, c.tau0_s)) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *w);
-    }
-    std::vector<std::vector<double>> used;
-    for (std::size_t i = 0; i < c.stretches.size(); ++i) {
-      const auto& s = c.stretches[i];
-      if (s.end - s.begin < 8) continue;
-      phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
-      used.push_back(std::move(phases[i]));
-    }
-    auto progress = [&](std::size_t d, std::size_t n) {
-      if (o.progress) o.progress((static_cast<double>(done_axes) + static_cast<double>(d) / n) / static_cast<double>(axes.size()));
-    };
-    AxisResult a;
-    a.channel = ch;
-    a.points = curve_of(used, o, c.tau0_s, progress);
-    for (std::size_t i = 0, j = 0; i < c.stretches.size(); ++i) {  // hand the buffers back for the next axis
-      if (c.stretches[i].end - c.stretches[i].begin >= 8) phases[i] = std::move(used[j++]);
-    }
-    const std::size_t computed = a.points.size();
-    drop_zero_deviations(a.points);
-    if (computed >= 3 && a.points.size() < computed / 2) {
-      c.stuck.push_back(ch);
-      c.notes.push_back(axis_name(ch) + ": stuck: the deviation is exactly zero at " + std::to_string(computed - a.points.size()) + " of " +
-                        std::to_string(computed) + " averaging times (a sensor that rarely changes value); not analysed");
-      ++done_axes;
-      continue;
-    }
-    if (a.points.size() < 3)
-      throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
-                                  ": record at least " + seconds(1000.0 * c.tau0_s));
-    a.fit = fit_noise_terms(a.points, o.fit);
-    a.read_offs = ieee_read_offs(a.points);
-    a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
-    if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line(y, log.size, c.tau0_s);
-    for (Term t : o.required) {
-      if (!a.fit.terms[t].identifiable)
-        throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
-                                    " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
-    }
-    r.axes.push_back(std::move(a));
-    ++done_axes;
+  std::vector<AxisOutcome> outcomes = analyse_axes(log, axes, c, o);
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    AxisOutcome& a = outcomes[i];
+    if (a.failure) std::rethrow_exception(a.failure);
+    if (a.warmup_end_s) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *a.warmup_end_s);
+    if (a.stuck) c.stuck.push_back(axes[i]);
+    c.notes.insert(c.notes.end(), a.notes.begin(), a.notes.end());
+    if (a.axis) r.axes.push_back(std::move(*a.axis));
   }
   if (r.axes.empty())
     throw InsufficientDataError((source.empty() ? std::string("the log") : source) + ": every channel is stuck (constant): nothing to characterize");

@@ -190,14 +190,19 @@ Interval chi2_interval(double dev, double edf, double confidence) {
 }
 
 NoiseType identify_noise(const std::vector<double>& x, std::size_t m) {
+  std::vector<double> scratch;
+  return identify_noise(x, m, scratch);
+}
+
+NoiseType identify_noise(const std::vector<double>& x, std::size_t m, std::vector<double>& z) {
   NoiseType out;
   if (m == 0 || x.size() < 2 * m + 1) return out;
-  // Frequency averages over m: (x_{(j+1)m} − x_{jm}) / m. The lag-1 ACF of 2^20 of them is
-  // known to ±0.001, far finer than the ±0.25 steps between noise types, so longer series are
-  // cut there (a 24 h, 600 Hz log would otherwise cost seconds per axis).
-  constexpr std::size_t kMaxPoints = std::size_t{1} << 20;
+  // Frequency averages over m: (x_{(j+1)m} − x_{jm}) / m. The lag-1 ACF of 2^18 of them is
+  // known to ±0.002 (1/√N), far finer than the ±0.25 steps between noise types, so longer series
+  // are cut there (strided reads of a 24 h, 600 Hz phase would otherwise cost seconds per axis).
+  constexpr std::size_t kMaxPoints = std::size_t{1} << 18;
   const std::size_t count = std::min(kMaxPoints, (x.size() - 1) / m);
-  std::vector<double> z(count);
+  z.resize(count);  // reused across calls: no zeroing and no fresh pages for each factor
   for (std::size_t j = 0; j < count; ++j) z[j] = (x[(j + 1) * m] - x[j * m]) / static_cast<double>(m);
   out.identified = z.size() > 30;
   for (int d = 0;; ++d) {

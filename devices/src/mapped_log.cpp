@@ -5,7 +5,9 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -35,6 +37,28 @@ ImuLog copy_head(const LogView& v, std::size_t n, const std::string& source) {
   return log;
 }
 
+namespace {
+
+constexpr std::size_t kCheckChunk = std::size_t{1} << 21;  // samples: 16 MB of one array
+
+// madvise on the whole pages under [data, data + bytes): populated from the page cache in one
+// call before a pass (cheaper than a fault every 16 pages), dropped from this process after it.
+// The mapping is read-only and private, so a dropped page is read back from the file unchanged.
+void advise_pages(const void* data, std::size_t bytes, bool needed) {
+  if (bytes == 0) return;
+  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto first = reinterpret_cast<std::uintptr_t>(data) & ~(page - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes + page - 1) & ~(page - 1);
+#ifdef MADV_POPULATE_READ
+  const int populate = MADV_POPULATE_READ;
+#else
+  const int populate = MADV_WILLNEED;
+#endif
+  ::madvise(reinterpret_cast<void*>(first), last - first, needed ? populate : MADV_DONTNEED);  // advice: failure is harmless
+}
+
+}  // namespace
+
 MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw InputError(path.string(), 0, 0, "cannot open for reading");
@@ -44,7 +68,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
     throw InputError(path.string(), 0, 0, "binary log shorter than its 64-byte header (truncated?)");
   }
   bytes_ = static_cast<std::size_t>(size);
-  base_ = ::mmap(nullptr, bytes_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  base_ = ::mmap(nullptr, bytes_, PROT_READ, MAP_PRIVATE, fd, 0);
   ::close(fd);
   if (base_ == MAP_FAILED) {
     base_ = nullptr;
@@ -77,26 +101,38 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   }
   view_.gyro_signal = static_cast<Signal>(h.gyro_signal);
   view_.accel_signal = static_cast<Signal>(h.accel_signal);
-  // The checks of read_imu_log, on two threads (2.9 GB for 24 h at 600 Hz).
+  view_.residency = [](const void* data, std::size_t bytes, bool needed) { advise_pages(data, bytes, needed); };
+  // The checks of read_imu_log, on two threads (2.9 GB for 24 h at 600 Hz), chunk by chunk so
+  // that opening the log leaves none of it resident.
   std::size_t bad_time = 0, bad_value = 0;
   int bad_channel = -1;
   std::thread times([&] {
-    for (std::size_t k = 1; k < view_.size; ++k) {
-      if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], view_.t_ns[0])) {
-        bad_time = k + 1;
-        return;
+    for (std::size_t b = 0; b < view_.size && !bad_time; b += kCheckChunk) {
+      const std::size_t e = std::min(view_.size, b + kCheckChunk);
+      view_.will_read(view_.t_ns + b, (e - b) * sizeof(std::int64_t));
+      for (std::size_t k = std::max<std::size_t>(b, 1); k < e; ++k) {
+        if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], view_.t_ns[0])) {
+          bad_time = k + 1;
+          break;
+        }
       }
+      view_.done_with(view_.t_ns + b, (e - b) * sizeof(std::int64_t));
     }
   });
   for (int c = 0; c < kChannelCount && bad_channel < 0; ++c) {
     const double* v = view_.channel[c];
     if (!v) continue;
-    for (std::size_t k = 0; k < view_.size; ++k) {
-      if (!std::isfinite(v[k])) {
-        bad_value = k + 1;
-        bad_channel = c;
-        break;
+    for (std::size_t b = 0; b < view_.size && bad_channel < 0; b += kCheckChunk) {
+      const std::size_t e = std::min(view_.size, b + kCheckChunk);
+      view_.will_read(v + b, (e - b) * sizeof(double));
+      for (std::size_t k = b; k < e; ++k) {
+        if (!std::isfinite(v[k])) {
+          bad_value = k + 1;
+          bad_channel = c;
+          break;
+        }
       }
+      view_.done_with(v + b, (e - b) * sizeof(double));
     }
   }
   times.join();

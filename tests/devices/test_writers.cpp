@@ -3,9 +3,11 @@
 
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
+#include <cmath>
 #include <fstream>
 
 #include "shared_data.hpp"
@@ -110,6 +112,36 @@ TEST_F(Writers, TruncatedAndCorruptBinaryLogsAreRejected) {
   }
   testsupport::write_text(dir_ / "bad.bin", std::string(80, '\0'));
   EXPECT_THROW(read_imu_log(dir_ / "bad.bin", {}), InputError);
+}
+
+TEST_F(Writers, AMappedLogReadsTheSameAfterItsPagesAreDropped) {
+  // Several check chunks (2^21 samples) and an odd length, so chunk and page edges fall mid-array.
+  ImuLog log;
+  const std::size_t n = (std::size_t{1} << 21) + 4099;
+  for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'666'667);
+  log[Channel::kGx].resize(n);
+  log[Channel::kAz].resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    log[Channel::kGx][k] = 1e-3 * std::sin(0.001 * static_cast<double>(k));
+    log[Channel::kAz][k] = -9.8 + 1e-6 * static_cast<double>(k % 1000);
+  }
+  write_imu_log(log, dir_ / "m.bin", LogFormat::kBinary);
+  const MappedBinaryLog mapped(dir_ / "m.bin");
+  const LogView& v = mapped.view();
+  ASSERT_EQ(v.size, n);
+  ASSERT_TRUE(v.residency);
+  for (int pass = 0; pass < 2; ++pass) {  // dropped, then read back from the file; then paged in first
+    if (pass == 0) v.done_with(v.channel[0], n * sizeof(double));
+    else v.will_read(v.channel[0], n * sizeof(double));
+    v.done_with(v.t_ns, n * sizeof(std::int64_t));
+    for (std::size_t k = 0; k < n; k += 997) {
+      ASSERT_EQ(v.t_ns[k], log.t_ns[k]) << k;
+      ASSERT_EQ(v.channel[0][k], log[Channel::kGx][k]) << k;
+      ASSERT_EQ(v.channel[5][k], log[Channel::kAz][k]) << k;
+    }
+    EXPECT_EQ(v.channel[5][n - 1], log[Channel::kAz][n - 1]);
+  }
+  EXPECT_FALSE(view_of(log).residency);  // an in-memory log has nothing to page
 }
 
 TEST_F(Writers, AFailedWriteLeavesNothingBehind) {

@@ -4,9 +4,12 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/app/digest.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/simulator.hpp>
 
@@ -16,13 +19,10 @@ const char* version();
 /// [x, y, z] and [[row], [row], [row]]: how every result file writes vectors and matrices.
 nlohmann::json json_vec(const Eigen::Vector3d& v);
 nlohmann::json json_mat(const Eigen::Matrix3d& m);
-/// Lower-case hex SHA-256 of a file's bytes; InputError when it cannot be read.
-std::string sha256_file(const std::filesystem::path& path);
-/// Lower-case hex SHA-256 of a string.
-std::string sha256_text(const std::string& text);
-/// {"inswb_version", "command", "inputs": [{"path", "sha256"}], "options": ...}.
+/// {"inswb_version", "command", "inputs": [{"path", "sha256"}], "options": ...}; `digests` holds
+/// hashes already computed (a BackgroundDigest's), the others are computed here.
 nlohmann::json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs,
-                          const nlohmann::json& options);
+                          const nlohmann::json& options, const std::map<std::filesystem::path, std::string>& digests = {});
 /// The provenance as '#' comment lines for the plain result files (CSV, YAML): "# inswb VERSION
 /// TITLE" and one "# input PATH sha256 HEX" per input.
 std::string provenance_comment_lines(const nlohmann::json& provenance, const std::string& title);

@@ -39,5 +39,7 @@ struct NoiseType {
 /// (first differences of x decimated by m) are differenced until the lag-1 autocorrelation
 /// ρ₁/(1+ρ₁) falls below 0.25 (at most twice); α = −2(δ + d) rounded.
 NoiseType identify_noise(const std::vector<double>& x, std::size_t m);
+/// The same with a caller's scratch buffer (resized as needed), for loops over many factors.
+NoiseType identify_noise(const std::vector<double>& x, std::size_t m, std::vector<double>& scratch);
 
 }  // namespace inswb::calib

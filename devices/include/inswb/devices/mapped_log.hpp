@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 
 #include <inswb/devices/imu_log.hpp>
 
@@ -18,7 +19,17 @@ struct LogView {
   std::size_t size = 0;
   Signal gyro_signal = Signal::kRate;
   Signal accel_signal = Signal::kRate;
+  /// Set by a mapped log: pages a range in before a pass over it (true) or drops it from this
+  /// process after the pass (false; the page cache keeps it, a later read brings it back). A 24 h
+  /// log then costs the channels being read, not the whole file, in resident memory.
+  std::function<void(const void* data, std::size_t bytes, bool needed)> residency;
   bool has(Channel c) const { return channel[static_cast<int>(c)] != nullptr; }
+  void will_read(const void* data, std::size_t bytes) const {
+    if (residency) residency(data, bytes, true);
+  }
+  void done_with(const void* data, std::size_t bytes) const {
+    if (residency) residency(data, bytes, false);
+  }
 };
 
 /// The view of an in-memory log.

@@ -1,0 +1,113 @@
+#include <inswb/app/digest.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <fcntl.h>
+#include <openssl/evp.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+namespace inswb::app {
+namespace {
+
+using DigestContext = std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)>;
+
+DigestContext new_sha256() {
+  DigestContext ctx(EVP_MD_CTX_new(), &EVP_MD_CTX_free);
+  EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr);
+  return ctx;
+}
+
+std::string hex_digest(EVP_MD_CTX* ctx) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(ctx, digest, &len);
+  static const char* kHex = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) {
+    hex += kHex[digest[i] >> 4];
+    hex += kHex[digest[i] & 15];
+  }
+  return hex;
+}
+
+constexpr std::size_t kChunk = std::size_t{1} << 20;
+
+// A regular file is hashed through a read-only mapping (no copy into a buffer); anything else
+// (a pipe, a file that cannot be mapped) through reads. Returns "" when stopped.
+std::string sha256_until(const std::filesystem::path& path, const std::atomic<bool>* stop) {
+  const DigestContext ctx = new_sha256();
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  struct stat st {};
+  if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    const auto bytes = static_cast<std::size_t>(st.st_size);
+    void* base = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd, 0);
+    ::close(fd);
+    if (base != MAP_FAILED) {
+      ::madvise(base, bytes, MADV_SEQUENTIAL);
+      const auto* p = static_cast<const unsigned char*>(base);
+      for (std::size_t at = 0; at < bytes; at += kChunk) {
+        if (stop && *stop) {
+          ::munmap(base, bytes);
+          return "";
+        }
+        const std::size_t n = std::min(kChunk, bytes - at);
+        EVP_DigestUpdate(ctx.get(), p + at, n);
+        // Done with these pages: they leave this process (the page cache keeps them), so the hash
+        // never doubles the resident size of a command that maps the same file.
+        ::madvise(const_cast<unsigned char*>(p + at), n, MADV_DONTNEED);
+      }
+      ::munmap(base, bytes);
+      return hex_digest(ctx.get());
+    }
+  } else if (fd >= 0) {
+    ::close(fd);
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
+  std::vector<char> buf(kChunk);
+  while (in) {
+    if (stop && *stop) return "";
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  return hex_digest(ctx.get());
+}
+
+}  // namespace
+
+std::string sha256_file(const std::filesystem::path& path) { return sha256_until(path, nullptr); }
+
+std::string sha256_text(const std::string& text) {
+  const DigestContext ctx = new_sha256();
+  EVP_DigestUpdate(ctx.get(), text.data(), text.size());
+  return hex_digest(ctx.get());
+}
+
+BackgroundDigest::BackgroundDigest(std::filesystem::path path) : path_(std::move(path)) {
+  worker_ = std::thread([this] {
+    try {
+      hex_ = sha256_until(path_, &stop_);
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+  });
+}
+
+BackgroundDigest::~BackgroundDigest() {
+  stop_ = true;
+  if (worker_.joinable()) worker_.join();
+}
+
+std::string BackgroundDigest::get() {
+  if (worker_.joinable()) worker_.join();
+  if (failure_) std::rethrow_exception(failure_);
+  return hex_;
+}
+
+}  // namespace inswb::app

@@ -1,0 +1,125 @@
+// The fast paths of the Allan computation against the textbook sums they replace: the folded
+// large-factor pass, the blocked small-factor pass, the thread split over axes.
+#include <gtest/gtest.h>
+
+#include <inswb/calib/allan.hpp>
+#include <inswb/calib/characterize.hpp>
+#include <inswb/devices/error.hpp>
+
+#include <cmath>
+#include <random>
+
+namespace inswb::calib {
+namespace {
+
+// A random-walk phase (white frequency noise) of n points, seeded.
+std::vector<double> random_phase(std::size_t n, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  std::vector<double> y(n - 1);
+  for (double& v : y) v = noise(gen) + 0.02;  // an offset: the phase's mean is removed, not assumed zero
+  return phase_from_rate(y.data(), y.size(), 1.0 / 600.0);
+}
+
+long double textbook_sum(const std::vector<double>& x, std::size_t m) {
+  long double s = 0.0L;
+  for (std::size_t k = 0; k + 2 * m < x.size(); ++k) {
+    const long double d = static_cast<long double>(x[k + 2 * m]) - 2.0L * x[k + m] + x[k];
+    s += d * d;
+  }
+  return s;
+}
+
+TEST(AllanKernels, EveryOadevPathEqualsTheTextbookSum) {
+  const auto x = random_phase(1'200'001, 7);
+  // Small factors (blocked pass), both sides of the blocked/folded switch, factors wider than
+  // the remaining terms (K < m: one partial chunk), and the largest factor.
+  const std::vector<std::size_t> ms = {1, 2, 7, 31, 1000, 32768, 262144, 262145, 300001, 450000, 599999, 600000};
+  for (int threads : {1, 3}) {
+    const auto sums = variance_sums(x, Statistic::kOadev, ms, threads);
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      ASSERT_EQ(sums[i].terms, x.size() - 2 * ms[i]) << "m " << ms[i];
+      // Blocks of at most 4096 terms are summed in double (relative error ≤ 4096 ε ≈ 1e-12 for
+      // positive terms), their totals in long double.
+      const long double ref = textbook_sum(x, ms[i]);
+      EXPECT_NEAR(static_cast<double>(sums[i].sum / ref), 1.0, 1e-12) << "m " << ms[i] << " threads " << threads;
+    }
+  }
+}
+
+TEST(AllanKernels, NonOverlappingAndHadamardAgreeWithTheirDefinitions) {
+  const auto x = random_phase(20'001, 3);
+  for (std::size_t m : {1u, 5u, 999u}) {
+    long double adev = 0.0L, ohdev = 0.0L;
+    std::size_t adev_terms = 0;
+    for (std::size_t k = 0; k + 2 * m < x.size(); k += m, ++adev_terms) {
+      const long double d = static_cast<long double>(x[k + 2 * m]) - 2.0L * x[k + m] + x[k];
+      adev += d * d;
+    }
+    for (std::size_t k = 0; k + 3 * m < x.size(); ++k) {
+      const long double d = static_cast<long double>(x[k + 3 * m]) - 3.0L * x[k + 2 * m] + 3.0L * x[k + m] - x[k];
+      ohdev += d * d;
+    }
+    const auto a = variance_sums(x, Statistic::kAdev, {m})[0];
+    const auto h = variance_sums(x, Statistic::kOhdev, {m})[0];
+    EXPECT_EQ(a.terms, adev_terms);
+    EXPECT_NEAR(static_cast<double>(a.sum / adev), 1.0, 1e-13);
+    EXPECT_NEAR(static_cast<double>(h.sum / ohdev), 1.0, 1e-13);
+  }
+}
+
+ImuLog six_axis_log(std::size_t n, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  ImuLog log;
+  for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 2'500'000);  // 400 Hz
+  for (int c = 0; c < kChannelCount; ++c) {
+    const double sigma = c < 3 ? 1e-4 : 1e-3;
+    for (std::size_t k = 0; k < n; ++k) log.channel[c].push_back(sigma * noise(gen) + (c == 5 ? -9.8 : 0.0));
+  }
+  log.source = "six_axis_log";
+  return log;
+}
+
+void expect_same_curves(const AllanResult& a, const AllanResult& b) {
+  ASSERT_EQ(a.axes.size(), b.axes.size());
+  for (std::size_t i = 0; i < a.axes.size(); ++i) {
+    EXPECT_EQ(a.axes[i].channel, b.axes[i].channel);  // axis order, whatever finished first
+    ASSERT_EQ(a.axes[i].points.size(), b.axes[i].points.size());
+    for (std::size_t j = 0; j < a.axes[i].points.size(); ++j)
+      EXPECT_NEAR(a.axes[i].points[j].dev / b.axes[i].points[j].dev, 1.0, 1e-14);
+  }
+  EXPECT_EQ(a.check.notes, b.check.notes);
+}
+
+TEST(AllanKernels, TheThreadSplitDoesNotChangeTheResult) {
+  const ImuLog log = six_axis_log(200'000, 11);
+  AllanOptions one, many;
+  one.threads = 1;
+  many.threads = 4;  // six axes: four workers of one thread
+  const auto a = characterize_noise(log, one);
+  ASSERT_EQ(a.axes.size(), 6u);
+  expect_same_curves(a, characterize_noise(log, many));
+  one.channels = many.channels = {true, false, false, false, false, false};  // one axis: one worker of four threads
+  expect_same_curves(characterize_noise(log, one), characterize_noise(log, many));
+}
+
+TEST(AllanKernels, TheFirstFailingAxisIsTheOneReported) {
+  // 500 s of white noise cannot resolve a rate random walk on any axis: every axis fails, and the
+  // error must name gyro_x, as a sequential pass would, however the threads are scheduled.
+  const ImuLog log = six_axis_log(200'000, 5);
+  AllanOptions o;
+  o.threads = 2;
+  o.required = {kRandomWalk};
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    try {
+      characterize_noise(log, o);
+      FAIL() << "a random walk was resolved from 500 s of white noise";
+    } catch (const InsufficientDataError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("gyro_x:", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace inswb::calib
