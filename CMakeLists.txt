@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(ZLIB REQUIRED)
+find_package(FastFloat REQUIRED)                # Debian's libfast-float-dev: decimal parsing of text logs
 find_package(SQLite3 REQUIRED)                  # the units' history (app/), Debian's libsqlite3-dev
 find_package(VTK 9.1 REQUIRED COMPONENTS       # linked by app/report only
   ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2

@@ -4,6 +4,7 @@ add_library(inswb_devices
   src/binary_log.cpp
   src/calibration.cpp
   src/cancel.cpp
+  src/csv_body.cpp
   src/csv_reader.cpp
   src/det_math.cpp
   src/error.cpp
@@ -34,4 +35,4 @@ add_library(inswb::devices ALIAS inswb_devices)
 target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices
   PUBLIC Eigen3::Eigen
-  PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB Threads::Threads inswb_warnings)
+  PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB FastFloat::fast_float Threads::Threads inswb_warnings)

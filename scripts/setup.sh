@@ -10,11 +10,15 @@ packages=(
   libeigen3-dev libceres-dev libgeographiclib-dev
   # command line, configuration, results
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libssl-dev zlib1g-dev libsqlite3-dev
+  # text logs: Lemire's fast_float parses a decimal twice as fast as GCC 12's std::from_chars
+  libfast-float-dev
   # ROS 1 bags: Debian's rosbag_storage and sensor_msgs (its headers reach into ROS 2's pluginlib
   # chain: rcpputils, ament_index_cpp); python3-rosbag writes the tests' bags
   librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev python3-rosbag python3-sensor-msgs
   # tests and benchmarks; clang with its sanitizer and libFuzzer runtime for the robustness build
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  # the benchmarks' reference (numpy's prefix-sum OADEV) and their peak-memory readings
+  python3-numpy
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools
   libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils libcairo2-dev
 )

@@ -17,6 +17,7 @@ endfunction()
 
 inswb_add_test(test_devices
   devices/test_frames.cpp
+  devices/test_csv_chunks.cpp
   devices/test_site.cpp
   devices/test_error_model.cpp
   devices/test_calibration.cpp

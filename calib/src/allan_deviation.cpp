@@ -6,17 +6,15 @@
 //   OHDEV: Σ_{i=0}^{N−3m−1} (x_{i+3m} − 3x_{i+2m} + 3x_{i+m} − x_i)² / (6 τ² (N − 3m))
 //   HDEV:  the same over i = 0, m, 2m, ...
 #include <inswb/calib/allan.hpp>
+#include <inswb/devices/memory.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-
-#include <sys/mman.h>
 
 #include "vector_clones.hpp"
 
@@ -302,19 +300,6 @@ struct CompensatedSum {
   }
   double value() const { return sum + carry; }
 };
-
-// First-touch page faults cost about 10 µs per 4 KiB page on a VM, a second for a 24 h phase
-// (415 MB): asking for 2 MiB pages turns 100 000 faults into 200.
-void reserve_with_huge_pages(std::vector<double>& x, std::size_t n) {
-  if (x.capacity() >= n) return;
-  x.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto first = (reinterpret_cast<std::uintptr_t>(x.data()) + kHuge - 1) & ~(kHuge - 1);
-  const auto last = (reinterpret_cast<std::uintptr_t>(x.data() + n)) & ~(kHuge - 1);
-  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advice only: failure is harmless
-#endif
-}
 
 }  // namespace
 

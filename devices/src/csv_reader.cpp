@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <thread>
 
 #include "text_readers.hpp"
+#include "csv_body.hpp"
 #include "text_scan.hpp"
 
 namespace inswb::detail {
@@ -157,22 +159,15 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     }
   }
 
-  LogBuilder builder(out, present, data.size() / std::max<std::size_t>(16, cols.size() * 8));
   RowLayout layout;
   layout.time_index = t_index;
   layout.ns_per_unit = ns_per_unit;
   layout.rate_hz = options.rate_hz.value_or(0.0);
   for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
-  std::vector<FieldRef> fields;
-  std::int64_t row = 0;
-  while (reader.next(line)) {
-    if (is_blank_or_comment(line.text, "#")) continue;
-    split_delimited(line.text, delimiter, fields);
-    if (fields.size() != cols.size())
-      fail(path, line.number, 0, "expected " + std::to_string(cols.size()) + " fields as in the header, found " +
-                                     std::to_string(fields.size()) + (fields.size() < cols.size() ? " (truncated line?)" : ""));
-    parse_row(path, line, fields, layout, row++, builder);
-  }
+  const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
+  const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out);
   finish_log(out, options, factor, signal[0], signal[1]);
 }
 

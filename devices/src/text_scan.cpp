@@ -1,7 +1,10 @@
 #include "text_scan.hpp"
 
+#include <fast_float/fast_float.h>
+
 #include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <fcntl.h>
@@ -82,6 +85,9 @@ MappedText::~MappedText() {
   if (base_) ::munmap(base_, mapped_);
 }
 
+LineReader::LineReader(std::string_view data, std::filesystem::path path, long lines_before)
+    : data_(data), path_(std::move(path)), number_(lines_before) {}
+
 bool LineReader::next(Line& line) {
   if (pos_ >= data_.size()) return false;
   // Look no further than one line may be long: a file without newlines is refused at once.
@@ -94,13 +100,21 @@ bool LineReader::next(Line& line) {
   }
   std::size_t stop = end;
   if (stop > pos_ && data_[stop - 1] == '\r') --stop;
-  line.text = data_.substr(pos_, stop - pos_);
+  const std::size_t begin = pos_;
+  constexpr std::size_t kNulBlock = std::size_t{1} << 20;
+  while (first_nul_ == std::string_view::npos && nul_scanned_ < stop) {
+    const std::size_t n = std::min(data_.size() - nul_scanned_, std::max(kNulBlock, stop - nul_scanned_));
+    const void* nul = std::memchr(data_.data() + nul_scanned_, '\0', n);
+    if (nul) first_nul_ = static_cast<std::size_t>(static_cast<const char*>(nul) - data_.data());
+    nul_scanned_ += n;
+  }
+  line.text = data_.substr(begin, stop - begin);
   line.number = ++number_;
   pos_ = end + 1;
   if (line.text.size() > kMaxLineBytes)
     fail(path_, line.number, 0, "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
-  if (line.text.find('\0') != std::string_view::npos)
-    fail(path_, line.number, static_cast<long>(line.text.find('\0')) + 1, "NUL byte: not a text log (binary or corrupted?)");
+  if (first_nul_ >= begin && first_nul_ < stop)
+    fail(path_, line.number, static_cast<long>(first_nul_ - begin) + 1, "NUL byte: not a text log (binary or corrupted?)");
   return true;
 }
 
@@ -160,8 +174,12 @@ bool parse_double(std::string_view field, double& value) {
   const char* b = t.data();
   if (*b == '+') ++b;  // from_chars rejects a leading '+'
   const char* e = t.data() + t.size();
-  const auto r = std::from_chars(b, e, value);
-  return r.ec == std::errc() && r.ptr == e;
+  return parse_decimal(b, e, value) == e;
+}
+
+const char* parse_decimal(const char* begin, const char* end, double& value) {
+  const auto r = fast_float::from_chars(begin, end, value);
+  return r.ec == std::errc() ? r.ptr : nullptr;
 }
 
 bool parse_integer(std::string_view field, long long& value) {
@@ -253,11 +271,11 @@ UnitFactor accel_unit_factor(AccelUnit unit) {
 }
 
 LogBuilder::LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
-                       std::size_t expected_rows)
-    : out_(out), present_(present) {
-  out_.log.t_ns.reserve(expected_rows);
+                       std::size_t expected_rows, std::optional<std::int64_t> log_first_t_ns)
+    : out_(out), present_(present), t_first_ns_(log_first_t_ns) {
+  reserve_with_huge_pages(out_.log.t_ns, expected_rows);
   for (int c = 0; c < kChannelCount; ++c) {
-    if (present_[c]) out_.log.channel[c].reserve(expected_rows);
+    if (present_[c]) reserve_with_huge_pages(out_.log.channel[c], expected_rows);
   }
 }
 
@@ -265,9 +283,13 @@ void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const double* 
                      const long* columns) {
   auto& log = out_.log;
   const std::size_t index = log.t_ns.size();
-  if (index == 0) t_first_ns_ = t_ns;
+  if (index == 0) {
+    if (!t_first_ns_) t_first_ns_ = t_ns;
+    first_line_ = line;
+    first_t_column_ = t_column;
+  }
   if ((index & 0xFFFF) == 0) throw_if_cancelled();
-  check_time_span(log.source, line, t_column, t_ns, t_first_ns_);
+  if (!checked_span_ns(t_ns, *t_first_ns_)) check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);  // throws: the path is built only then
   if (index > 0 && t_ns <= log.t_ns.back()) {
     const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
                                               : LogAnomaly::Kind::kTimeNotIncreasing;

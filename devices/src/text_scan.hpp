@@ -1,9 +1,10 @@
 #pragma once
 // Private helpers shared by the text readers: whole-file reading, line and field splitting,
-// allocation-free number parsing (std::from_chars), and the builder that checks each sample.
+// allocation-free number parsing (fast_float, std::from_chars), and the builder that checks each sample.
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,14 +41,22 @@ struct Line {
 inline constexpr std::size_t kMaxLineBytes = 1 << 16;
 class LineReader {
  public:
-  explicit LineReader(std::string_view data, std::filesystem::path path = {}) : data_(data), path_(std::move(path)) {}
+  /// `lines_before`: the number of the line before `data` (a chunk of a larger text).
+  explicit LineReader(std::string_view data, std::filesystem::path path = {}, long lines_before = 0);
   bool next(Line& line);
+  long last_line_number() const { return number_; }
+  /// Where the next line starts in the text.
+  std::size_t position() const { return pos_; }
 
  private:
   std::string_view data_;
   std::filesystem::path path_;
   std::size_t pos_ = 0;
   long number_ = 0;
+  // The first NUL byte, searched a megabyte at a time ahead of the lines (not line by line, and
+  // not over the whole text before the first line): npos while none was seen up to nul_scanned_.
+  std::size_t first_nul_ = std::string_view::npos;
+  std::size_t nul_scanned_ = 0;
 };
 
 struct FieldRef {
@@ -66,7 +75,11 @@ char column_delimiter(std::string_view line);
 std::string quote(std::string_view field);
 void split_whitespace(std::string_view line, std::vector<FieldRef>& out);
 /// The whole (trimmed) field must be a number; "nan" and "inf" parse (and are flagged later).
+/// Beyond the double range a value is ±inf (flagged as non-finite), below it 0.
 bool parse_double(std::string_view field, double& value);
+/// The decimal at [begin, end) with fast_float (the std::from_chars grammar, round to nearest):
+/// where it stops, nullptr when there is no number there.
+const char* parse_decimal(const char* begin, const char* end, double& value);
 bool parse_integer(std::string_view field, long long& value);
 /// Hexadecimal digits only (no 0x), at most eight.
 bool parse_hex(std::string_view field, std::uint32_t& value);
@@ -86,16 +99,21 @@ UnitFactor gyro_unit_factor(GyroUnit unit);
 UnitFactor accel_unit_factor(AccelUnit unit);
 
 /// Collects samples, flags anomalies (non-finite values, time not increasing).
+/// A builder of one chunk of a text read in parallel is given the log's first time (for the span
+/// check); its first sample's line and time column let the chunks be joined in order.
 class LogBuilder {
  public:
   LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
-             std::size_t expected_rows);
+             std::size_t expected_rows, std::optional<std::int64_t> log_first_t_ns = std::nullopt);
   void add(long line, std::int64_t t_ns, long t_column, const double* values, const long* columns);
+  long first_line() const { return first_line_; }
+  long first_t_column() const { return first_t_column_; }
 
  private:
   ReadResult& out_;
   std::array<bool, kChannelCount> present_;
-  std::int64_t t_first_ns_ = 0;
+  std::optional<std::int64_t> t_first_ns_;
+  long first_line_ = 0, first_t_column_ = 0;
 };
 
 /// Where each field of a row goes: the time column (−1: the row index at `rate_hz`) and each

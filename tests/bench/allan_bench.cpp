@@ -1,6 +1,7 @@
 // The Allan speed benchmark of docs/allan.md (DESIGN "Speed"); not part of ctest. One process per
 // measurement so that each peak RSS is its own:
-//   inswb_bench generate FILE    a 24 h, 600 Hz, six-axis IMU500 log in the binary layout
+//   inswb_bench generate FILE [HOURS]  a six-axis IMU500 log at 600 Hz (24 h unless HOURS), CSV
+//                                when FILE ends in .csv, else the binary layout
 //   inswb_bench allan FILE       inswb's path (memory-mapped, 2 threads), full characterization
 //   inswb_bench plain FILE       a plain single-threaded prefix-sum OADEV on the same tau grid
 //   inswb_bench csv FILE         CSV reader throughput (FILE is written first if absent)
@@ -47,10 +48,11 @@ SimulationConfig imu500(double duration_s, double rate_hz) {
   return c;
 }
 
-int generate(const char* file) {
+int generate(const char* file, double hours) {
   const double t0 = now_s();
-  const auto sim = simulate(imu500(24.0 * 3600.0, 600.0));
-  write_imu_log(sim.log, file, LogFormat::kBinary);
+  const auto sim = simulate(imu500(hours * 3600.0, 600.0));
+  const bool csv = std::filesystem::path(file).extension() == ".csv";
+  write_imu_log(sim.log, file, csv ? LogFormat::kCsv : LogFormat::kBinary);
   std::printf("generate: %zu samples x 6 axes in %.1f s -> %s (%.2f GB)\n", sim.log.size(), now_s() - t0, file,
               static_cast<double>(std::filesystem::file_size(file)) / 1e9);
   return 0;
@@ -126,13 +128,13 @@ int sha(const char* file) {
 int main(int argc, char** argv) {
   FLAGS_minloglevel = google::GLOG_FATAL;
   google::InitGoogleLogging(argv[0]);
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: inswb_bench generate|allan|plain|csv|sha FILE\n");
+  if (argc != 3 && !(argc == 4 && std::string(argv[1]) == "generate")) {
+    std::fprintf(stderr, "usage: inswb_bench generate FILE [HOURS] | allan|plain|csv|sha FILE\n");
     return 1;
   }
   const std::string what = argv[1];
   try {
-    if (what == "generate") return generate(argv[2]);
+    if (what == "generate") return generate(argv[2], argc == 4 ? std::stod(argv[3]) : 24.0);
     if (what == "allan") return allan(argv[2]);
     if (what == "plain") return plain(argv[2]);
     if (what == "csv") return csv(argv[2]);

@@ -15,9 +15,10 @@ class InputError : public std::runtime_error {
   const std::string& file() const { return file_; }
   long line() const { return line_; }
   long column() const { return column_; }
+  const std::string& reason() const { return reason_; }
 
  private:
-  std::string file_;
+  std::string file_, reason_;
   long line_ = 0;
   long column_ = 0;
 };

@@ -1,0 +1,247 @@
+#include "csv_body.hpp"
+
+#include <inswb/devices/error.hpp>
+
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <inswb/devices/memory.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <functional>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <optional>
+#include <thread>
+
+namespace inswb::detail {
+namespace {
+
+// The chunk's pages read from the page cache in one call (a fault every 16 pages costs more).
+void page_in(std::string_view text) {
+#ifdef MADV_POPULATE_READ
+  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto first = reinterpret_cast<std::uintptr_t>(text.data()) & ~(page - 1);
+  const auto last = reinterpret_cast<std::uintptr_t>(text.data() + text.size());
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_READ);  // fails harmlessly on a stream's heap copy
+#else
+  (void)text;
+#endif
+}
+
+constexpr std::size_t kMinChunkBytes = std::size_t{4} << 20;  // 10 ms of parsing: far more than a thread costs
+
+// Where each field goes: kSkipField, kTimeField or a channel index.
+constexpr int kSkipField = -2;
+constexpr int kTimeField = -1;
+
+std::vector<int> field_targets(const RowLayout& layout, std::size_t n_fields) {
+  std::vector<int> target(n_fields, kSkipField);
+  if (layout.time_index >= 0) target[static_cast<std::size_t>(layout.time_index)] = kTimeField;
+  for (int c = 0; c < kChannelCount; ++c)
+    if (layout.channel_index[c] >= 0) target[static_cast<std::size_t>(layout.channel_index[c])] = c;
+  return target;
+}
+
+// The common row, "number,number,...\n", parsed straight from the text: the numbers end their
+// own fields and the last one finds the end of the line, so no byte is searched twice. Anything
+// else (a comment, blanks around a number, a leading '+', a wrong field count, a bad number, a NUL)
+// returns nullptr, and the line reader's general path gives the line its lenient reading or its
+// exact error. Returns where the next line starts.
+const char* parse_plain_row(const char* line, const char* end, char delimiter, const std::vector<int>& target, const RowLayout& layout,
+                            std::int64_t& t_ns, long& t_column, double* values, long* columns) {
+  const char* p = line;
+  const std::size_t last = target.size() - 1;
+  for (std::size_t i = 0;; ++i) {
+    const int where = target[i];
+    const char* q;
+    if (where >= 0) {
+      q = parse_decimal(p, end, values[where]);
+      if (!q) return nullptr;
+      columns[where] = static_cast<long>(p - line) + 1;
+    } else {
+      q = p;
+      while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0') ++q;
+      if (where == kTimeField) {
+        if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns)) return nullptr;
+        t_column = static_cast<long>(p - line) + 1;
+      }
+    }
+    if (static_cast<std::size_t>(q - line) > kMaxLineBytes) return nullptr;
+    if (i < last) {
+      if (q == end || *q != delimiter) return nullptr;
+      p = q + 1;
+      continue;
+    }
+    if (q == end) return end;
+    if (*q == '\n') return q + 1;
+    if (*q == '\r' && (q + 1 == end || q[1] == '\n')) return q + 1 == end ? end : q + 2;
+    return nullptr;
+  }
+}
+
+// A chunk's lines are numbered from its own start (nothing waits for the count of the lines
+// before it); the numbers are shifted when the chunks are joined.
+struct Chunk {
+  std::string_view text;
+  ReadResult part;  // chunks after the first; the first writes into `out` itself
+  long lines = 0;
+  std::optional<InputError> error;
+  std::exception_ptr failure;  // anything else (a cancel)
+  long first_line = 0, first_t_column = 0;
+};
+
+void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& into, char delimiter, std::size_t n_fields,
+                 const RowLayout& layout, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
+                 std::optional<std::int64_t> first_t_ns) {
+  LogBuilder builder(into, present, expected_rows, first_t_ns);
+  const std::vector<int> target = field_targets(layout, n_fields);
+  std::vector<FieldRef> fields;
+  std::int64_t row = 0;  // a chunk after the first always has a time column: rows count only here
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  const char* p = chunk.text.data();
+  const char* const end = p + chunk.text.size();
+  long number = 0;
+  while (p < end) {
+    std::int64_t t_ns = 0;
+    long t_column = 0;
+    if (const char* next = parse_plain_row(p, end, delimiter, target, layout, t_ns, t_column, values, columns)) {
+      if (layout.time_index < 0) t_ns = sample_time_ns(row, layout.rate_hz);
+      builder.add(++number, t_ns, t_column, values, columns);
+      ++row;
+      p = next;
+      continue;
+    }
+    LineReader reader(std::string_view(p, static_cast<std::size_t>(end - p)), path, number);
+    Line line;
+    reader.next(line);
+    number = line.number;
+    p += reader.position();
+    if (is_blank_or_comment(line.text, "#")) continue;
+    split_delimited(line.text, delimiter, fields);
+    if (fields.size() != n_fields)
+      fail(path, line.number, 0, "expected " + std::to_string(n_fields) + " fields as in the header, found " + std::to_string(fields.size()) +
+                                     (fields.size() < n_fields ? " (truncated line?)" : ""));
+    parse_row(path, line, fields, layout, row++, builder);
+  }
+  chunk.lines = number;
+  chunk.first_line = builder.first_line();
+  chunk.first_t_column = builder.first_t_column();
+}
+
+// The parts after the first appended to `out`, one array per thread.
+void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out) {
+  ImuLog& log = out.log;
+  std::size_t total = log.t_ns.size();
+  for (std::size_t i = 1; i < chunks.size(); ++i) total += chunks[i].part.log.t_ns.size();
+  std::vector<std::function<void()>> copies;
+  auto append = [&](auto& into, auto member) {
+    copies.emplace_back([&into, member, &chunks, total] {
+      reserve_with_huge_pages(into, total);
+      for (std::size_t i = 1; i < chunks.size(); ++i) {
+        const auto& from = member(chunks[i].part.log);
+        into.insert(into.end(), from.begin(), from.end());
+      }
+    });
+  };
+  append(log.t_ns, [](const ImuLog& l) -> const std::vector<std::int64_t>& { return l.t_ns; });
+  for (int c = 0; c < kChannelCount; ++c)
+    if (present[c]) append(log.channel[c], [c](const ImuLog& l) -> const std::vector<double>& { return l.channel[c]; });
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < copies.size(); i = next++) copies[i]();
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
+// The time of the body's first data row, for the span check of the later chunks; nullopt when
+// that row is not plain (the sequential pass will say why).
+std::optional<std::int64_t> first_time(std::string_view body, char delimiter, std::size_t n_fields, const RowLayout& layout) {
+  const std::vector<int> target = field_targets(layout, n_fields);
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  std::int64_t t_ns = 0;
+  long t_column = 0;
+  const char* p = body.data();
+  const char* const end = p + body.size();
+  while (p < end && (*p == '#' || *p == '\n' || *p == '\r')) {  // comment and empty lines before the first row
+    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+    p = nl ? static_cast<const char*>(nl) + 1 : end;
+  }
+  if (p < end && parse_plain_row(p, end, delimiter, target, layout, t_ns, t_column, values, columns)) return t_ns;
+  return std::nullopt;
+}
+
+}  // namespace
+
+void parse_csv_body(const std::filesystem::path& path, std::string_view body, long lines_before, char delimiter, std::size_t n_fields,
+                    const RowLayout& layout, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out) {
+  const std::size_t expected_rows = body.size() / std::max<std::size_t>(16, n_fields * 8);
+  std::size_t n_chunks = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), std::max<std::size_t>(1, body.size() / kMinChunkBytes));
+  // Rows timed by --rate need the row count of every earlier chunk: such a body is read in one pass.
+  const std::optional<std::int64_t> t_first = n_chunks > 1 && layout.time_index >= 0 ? first_time(body, delimiter, n_fields, layout) : std::nullopt;
+  if (!t_first) n_chunks = 1;
+  std::vector<Chunk> chunks(n_chunks);
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i < n_chunks; ++i) {  // cut after a newline, so no line is split
+    std::size_t end = i + 1 == n_chunks ? body.size() : body.size() * (i + 1) / n_chunks;
+    if (end < body.size()) {
+      const void* nl = std::memchr(body.data() + end, '\n', body.size() - end);
+      end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - body.data()) + 1 : body.size();
+    }
+    chunks[i].text = body.substr(begin, std::max(begin, end) - begin);
+    begin = std::max(begin, end);
+  }
+  auto run = [&](std::size_t i) {
+    Chunk& c = chunks[i];
+    try {
+      c.part.log.source = out.log.source;
+      page_in(c.text);
+      parse_chunk(path, c, i == 0 ? out : c.part, delimiter, n_fields, layout, present, i == 0 ? expected_rows : expected_rows / n_chunks + 1,
+                  t_first);
+    } catch (const InputError& e) {
+      c.error = e;
+    } catch (...) {
+      c.failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t i = 1; i < n_chunks; ++i) pool.emplace_back(run, i);
+  run(0);
+  for (auto& t : pool) t.join();
+  // In file order: the first problem is the one a sequential pass would have met.
+  long offset = lines_before;
+  std::size_t count = 0;                 // samples before the chunk
+  std::optional<std::int64_t> last_t_ns;  // the time of the last of them
+  for (std::size_t i = 0; i < n_chunks; ++i) {
+    Chunk& c = chunks[i];
+    if (c.failure) std::rethrow_exception(c.failure);
+    if (c.error) throw InputError(c.error->file(), c.error->line() > 0 ? c.error->line() + offset : 0, c.error->column(), c.error->reason());
+    const std::vector<std::int64_t>& t = i == 0 ? out.log.t_ns : c.part.log.t_ns;
+    if (i == 0) {
+      for (LogAnomaly& an : out.anomalies) an.line += offset;
+    } else if (!t.empty()) {
+      if (last_t_ns && t.front() <= *last_t_ns) {  // the joint between two chunks, checked as every other pair
+        const auto kind = t.front() == *last_t_ns ? LogAnomaly::Kind::kTimeDuplicated : LogAnomaly::Kind::kTimeNotIncreasing;
+        out.anomalies.push_back({kind, count, c.first_line + offset, c.first_t_column, t.front(), *last_t_ns});
+      }
+      for (LogAnomaly an : c.part.anomalies) {
+        an.index += count;
+        an.line += offset;
+        out.anomalies.push_back(an);
+      }
+    }
+    if (!t.empty()) last_t_ns = t.back();
+    count += t.size();
+    offset += c.lines;
+  }
+  if (n_chunks > 1) join_parts(chunks, present, threads, out);
+}
+
+}  // namespace inswb::detail
