@@ -1,5 +1,6 @@
 #include <inswb/app/digest.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
 
 #include <fcntl.h>
 #include <openssl/evp.h>
@@ -60,7 +61,7 @@ std::string sha256_until(const std::filesystem::path& path, const std::atomic<bo
         EVP_DigestUpdate(ctx.get(), p + at, n);
         // Done with these pages: they leave this process (the page cache keeps them), so the hash
         // never doubles the resident size of a command that maps the same file.
-        ::madvise(const_cast<unsigned char*>(p + at), n, MADV_DONTNEED);
+        advise_mapped_pages(p + at, n, false);
       }
       ::munmap(base, bytes);
       return hex_digest(ctx.get());

@@ -1,35 +1,19 @@
 #include "csv_body.hpp"
 
 #include <inswb/devices/error.hpp>
-
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <inswb/devices/memory.hpp>
 
 #include <algorithm>
 #include <atomic>
-#include <functional>
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <optional>
 #include <thread>
 
 namespace inswb::detail {
 namespace {
-
-// The chunk's pages read from the page cache in one call (a fault every 16 pages costs more).
-void page_in(std::string_view text) {
-#ifdef MADV_POPULATE_READ
-  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto first = reinterpret_cast<std::uintptr_t>(text.data()) & ~(page - 1);
-  const auto last = reinterpret_cast<std::uintptr_t>(text.data() + text.size());
-  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_READ);  // fails harmlessly on a stream's heap copy
-#else
-  (void)text;
-#endif
-}
 
 constexpr std::size_t kMinChunkBytes = std::size_t{4} << 20;  // 10 ms of parsing: far more than a thread costs
 
@@ -202,7 +186,7 @@ void parse_csv_body(const std::filesystem::path& path, std::string_view body, lo
     Chunk& c = chunks[i];
     try {
       c.part.log.source = out.log.source;
-      page_in(c.text);
+      advise_mapped_pages(c.text.data(), c.text.size(), true);  // a stream's heap copy is not a mapping: harmless
       parse_chunk(path, c, i == 0 ? out : c.part, delimiter, n_fields, layout, present, i == 0 ? expected_rows : expected_rows / n_chunks + 1,
                   t_first);
     } catch (const InputError& e) {

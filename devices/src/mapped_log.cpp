@@ -1,5 +1,6 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/memory.hpp>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -40,22 +41,6 @@ ImuLog copy_head(const LogView& v, std::size_t n, const std::string& source) {
 namespace {
 
 constexpr std::size_t kCheckChunk = std::size_t{1} << 21;  // samples: 16 MB of one array
-
-// madvise on the whole pages under [data, data + bytes): populated from the page cache in one
-// call before a pass (cheaper than a fault every 16 pages), dropped from this process after it.
-// The mapping is read-only and private, so a dropped page is read back from the file unchanged.
-void advise_pages(const void* data, std::size_t bytes, bool needed) {
-  if (bytes == 0) return;
-  static const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto first = reinterpret_cast<std::uintptr_t>(data) & ~(page - 1);
-  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes + page - 1) & ~(page - 1);
-#ifdef MADV_POPULATE_READ
-  const int populate = MADV_POPULATE_READ;
-#else
-  const int populate = MADV_WILLNEED;
-#endif
-  ::madvise(reinterpret_cast<void*>(first), last - first, needed ? populate : MADV_DONTNEED);  // advice: failure is harmless
-}
 
 }  // namespace
 
@@ -101,7 +86,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   }
   view_.gyro_signal = static_cast<Signal>(h.gyro_signal);
   view_.accel_signal = static_cast<Signal>(h.accel_signal);
-  view_.residency = [](const void* data, std::size_t bytes, bool needed) { advise_pages(data, bytes, needed); };
+  view_.residency = advise_mapped_pages;
   // The checks of read_imu_log, on two threads (2.9 GB for 24 h at 600 Hz), chunk by chunk so
   // that opening the log leaves none of it resident.
   std::size_t bad_time = 0, bad_value = 0;
