@@ -1,14 +1,8 @@
 #include <inswb/app/digest.hpp>
 #include <inswb/devices/error.hpp>
-#include <inswb/devices/memory.hpp>
 
-#include <fcntl.h>
 #include <openssl/evp.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <vector>
@@ -37,38 +31,13 @@ std::string hex_digest(EVP_MD_CTX* ctx) {
   return hex;
 }
 
-constexpr std::size_t kChunk = std::size_t{1} << 20;
+constexpr std::size_t kChunk = std::size_t{4} << 20;
 
-// A regular file is hashed through a read-only mapping (no copy into a buffer); anything else
-// (a pipe, a file that cannot be mapped) through reads. Returns "" when stopped.
+// Read in 4 MB pieces into one buffer: resident memory stays at the buffer, and reads beat a
+// mapping here (1.4 against 0.8 GB/s on the 24 h log: faults and page drops cost more than the
+// copy). Returns "" when stopped.
 std::string sha256_until(const std::filesystem::path& path, const std::atomic<bool>* stop) {
   const DigestContext ctx = new_sha256();
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  struct stat st {};
-  if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-    const auto bytes = static_cast<std::size_t>(st.st_size);
-    void* base = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd, 0);
-    ::close(fd);
-    if (base != MAP_FAILED) {
-      ::madvise(base, bytes, MADV_SEQUENTIAL);
-      const auto* p = static_cast<const unsigned char*>(base);
-      for (std::size_t at = 0; at < bytes; at += kChunk) {
-        if (stop && *stop) {
-          ::munmap(base, bytes);
-          return "";
-        }
-        const std::size_t n = std::min(kChunk, bytes - at);
-        EVP_DigestUpdate(ctx.get(), p + at, n);
-        // Done with these pages: they leave this process (the page cache keeps them), so the hash
-        // never doubles the resident size of a command that maps the same file.
-        advise_mapped_pages(p + at, n, false);
-      }
-      ::munmap(base, bytes);
-      return hex_digest(ctx.get());
-    }
-  } else if (fd >= 0) {
-    ::close(fd);
-  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");
   std::vector<char> buf(kChunk);

@@ -1,6 +1,7 @@
 // Raw binary log: a 64-byte header, then N int64 t_ns, then N float64 per present channel
 // (column-major, each array 8-byte aligned: memory-mappable, one axis streamed at a time).
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -47,10 +48,12 @@ void read_binary(const std::filesystem::path& path, const ReadOptions& options, 
     fail(path, 0, 0, "binary log should hold " + std::to_string(expected) + " bytes for " + std::to_string(n) +
                          " samples, but has " + std::to_string(file_bytes) + (file_bytes < expected ? " (truncated)" : ""));
   auto& log = out.log;
+  reserve_with_huge_pages(log.t_ns, n);
   log.t_ns.resize(n);
   in.read(reinterpret_cast<char*>(log.t_ns.data()), static_cast<std::streamsize>(8 * n));
   for (int c = 0; c < kChannelCount; ++c) {
     if (!((h.channel_mask >> c) & 1u)) continue;
+    reserve_with_huge_pages(log.channel[c], n);
     log.channel[c].resize(n);
     in.read(reinterpret_cast<char*>(log.channel[c].data()), static_cast<std::streamsize>(8 * n));
   }

@@ -111,7 +111,8 @@ def main():
     samples4 = n4 * 6 * 8
     t, rss = timed([INSWB, "allan", h4, "-o", out])
     row("allan, 4 h x 600 Hz x 6, binary", f"{t:.2f} s", f"numpy {ref4:.2f} s", f"{t / ref4:.3f}", "<= 0.10", t <= 0.10 * ref4)
-    t, rss = timed([INSWB, "align", h4, *SITE, "--grade", "tactical", "-o", out])
+    # --force-heading: a tactical prior cannot find north, and the bench times the whole stage anyway.
+    t, rss = timed([INSWB, "align", h4, *SITE, "--grade", "tactical", "--force-heading", "-o", out])
     row("align, 4 h x 600 Hz, binary: time", f"{t:.2f} s", f"numpy Allan {ref4:.2f} s", f"{t / ref4:.3f}", "<= 0.25", t <= 0.25 * ref4)
     row("align, 4 h x 600 Hz, binary: peak memory", f"{rss / 1e9:.2f} GB", f"samples {samples4 / 1e9:.3f} GB", f"{rss / samples4:.2f}",
         "<= 1.5", rss <= 1.5 * samples4)

@@ -15,7 +15,7 @@ std::string sha256_text(const std::string& text);
 
 /// A file hashed on a thread of its own while the command computes: the hash of a 2.9 GB log
 /// costs one core about two seconds, mostly hidden behind the command's single-threaded parts.
-/// Destroying it unfinished stops the hashing at the next megabyte.
+/// Destroying it unfinished stops the hashing within the next 4 MB.
 class BackgroundDigest {
  public:
   explicit BackgroundDigest(std::filesystem::path path);
