@@ -86,8 +86,10 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
   std::int64_t row = 0;  // a chunk after the first always has a time column: rows count only here
   double values[kChannelCount] = {};
   long columns[kChannelCount] = {};
-  const char* p = chunk.text.data();
+  const char* const text = chunk.text.data();
+  const char* p = text;
   const char* const end = p + chunk.text.size();
+  LineReader reader(chunk.text, path);  // for the lines that are not plain; its NUL search runs ahead once
   long number = 0;
   while (p < end) {
     std::int64_t t_ns = 0;
@@ -99,11 +101,11 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
       p = next;
       continue;
     }
-    LineReader reader(std::string_view(p, static_cast<std::size_t>(end - p)), path, number);
+    reader.skip_to(static_cast<std::size_t>(p - text), number);
     Line line;
     reader.next(line);
     number = line.number;
-    p += reader.position();
+    p = text + std::min(reader.position(), chunk.text.size());
     if (is_blank_or_comment(line.text, "#")) continue;
     split_delimited(line.text, delimiter, fields);
     if (fields.size() != n_fields)

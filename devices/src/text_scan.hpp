@@ -47,6 +47,12 @@ class LineReader {
   long last_line_number() const { return number_; }
   /// Where the next line starts in the text.
   std::size_t position() const { return pos_; }
+  /// Continues at `pos` (the start of a line), the line before it being number `number`: for a
+  /// caller that reads some lines itself.
+  void skip_to(std::size_t pos, long number) {
+    pos_ = pos;
+    number_ = number;
+  }
 
  private:
   std::string_view data_;

@@ -133,6 +133,19 @@ TEST_F(CsvChunks, TimeAnomaliesAreTheOnesOnePassFinds) {
   EXPECT_EQ(chunked.log.t_ns, one_pass.log.t_ns);
 }
 
+TEST_F(CsvChunks, RowsThatAreNotPlainReadTheSame) {
+  // Blanks after the commas and a '+' sign: every row takes the general path, with the same values.
+  const ImuLog plain = read_imu_log(file("plain.csv", log_text()), {});
+  const ImuLog spaced = read_imu_log(file("spaced.csv", log_text([](int k, std::string& line) {
+                                       for (std::size_t i = line.find(','); i != std::string::npos; i = line.find(',', i + 2)) line.insert(i + 1, " ");
+                                       if (k % 2) line.insert(line.find(',') + 2, "+");
+                                     })),
+                                     {});
+  EXPECT_EQ(plain.t_ns, spaced.t_ns);
+  EXPECT_EQ(plain[Channel::kGx], spaced[Channel::kGx]);
+  EXPECT_EQ(plain[Channel::kAz], spaced[Channel::kAz]);
+}
+
 TEST_F(CsvChunks, SemicolonsAndARateWithoutTimeColumn) {
   std::string text = "gx;gy;gz;ax;ay;az\n";
   for (int k = 0; k < kRows; ++k) text += row(k, ';').substr(row(k, ';').find(';') + 1) + "\n";
