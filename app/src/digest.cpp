@@ -46,6 +46,7 @@ std::string sha256_until(const std::filesystem::path& path, const std::atomic<bo
     in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
     EVP_DigestUpdate(ctx.get(), buf.data(), static_cast<std::size_t>(in.gcount()));
   }
+  if (in.bad()) throw InputError(path.string(), 0, 0, "read error while hashing: the provenance would be wrong");
   return hex_digest(ctx.get());
 }
 

@@ -21,10 +21,11 @@
 namespace inswb::calib {
 namespace {
 
-// Σ_{k=begin}^{end−1} (x_{k+2m} − 2x_{k+m} + x_k)². Eight lanes, lane l taking the terms
-// k ≡ begin + l (mod 8), in GCC's generic vectors: the baseline, AVX2 and AVX-512 clones add the
-// same numbers in the same order (and this file is compiled without FMA contraction), so every
-// machine prints the same deviations to the last bit.
+// Σ_{k=begin}^{end−1} (x_{k+2m} − 2x_{k+m} + x_k)². Sixteen accumulators in two 8-lane GCC
+// generic vectors, accumulator j taking the terms k ≡ begin + j (mod 16), summed in a fixed order
+// at the end: the baseline, AVX2 and AVX-512 clones add the same numbers in the same order (and
+// this file is compiled without FMA contraction), so every machine prints the same deviations to
+// the last bit.
 using Lanes = double __attribute__((vector_size(64)));
 
 inline Lanes load_lanes(const double* p) {

@@ -92,11 +92,12 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   std::size_t bad_time = 0, bad_value = 0;
   int bad_channel = -1;
   std::thread times([&] {
+    const std::int64_t t0 = view_.t_ns[0];  // kept: its page is dropped with the first chunk
     for (std::size_t b = 0; b < view_.size && !bad_time; b += kCheckChunk) {
       const std::size_t e = std::min(view_.size, b + kCheckChunk);
       view_.will_read(view_.t_ns + b, (e - b) * sizeof(std::int64_t));
       for (std::size_t k = std::max<std::size_t>(b, 1); k < e; ++k) {
-        if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], view_.t_ns[0])) {
+        if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], t0)) {
           bad_time = k + 1;
           break;
         }

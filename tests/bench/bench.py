@@ -55,8 +55,9 @@ def timed(cmd, repeat=2):
             os.execv(cmd[0], cmd)
         _, status, usage = os.wait4(pid, 0)
         wall = time.perf_counter() - t0
-        if os.WEXITSTATUS(status) != 0:
-            sys.exit(f"bench: {' '.join(cmd)} exited with {os.WEXITSTATUS(status)}")
+        code = os.waitstatus_to_exitcode(status)  # negative: killed by that signal
+        if code != 0:
+            sys.exit(f"bench: {' '.join(cmd)} exited with {code}")
         best = wall if best is None else min(best, wall)
         peak = max(peak, usage.ru_maxrss * 1024)
     return best, peak
