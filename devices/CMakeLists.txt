@@ -21,6 +21,7 @@ add_library(inswb_devices
   src/novatel_reader.cpp
   src/novatel_records.cpp
   src/options.cpp
+  src/parallel.cpp
   src/simulator.cpp
   src/psins_reader.cpp
   src/read_imu_log.cpp

@@ -7,6 +7,7 @@
 //   HDEV:  the same over i = 0, m, 2m, ...
 #include <inswb/calib/allan.hpp>
 #include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -246,32 +247,18 @@ std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s
     done = small_idx.size();
     if (progress) progress(done, ms.size());
   }
-  std::atomic<std::size_t> next{0}, finished{done};
+  std::atomic<std::size_t> finished{done};
   std::mutex report;
-  std::exception_ptr failure;
   // The largest averaging factors first: they cost the same per term but balance the threads.
-  auto work = [&] {
-    try {
-      for (std::size_t i = next++; i < large_idx.size(); i = next++) {
-        const std::size_t idx = large_idx[large_idx.size() - 1 - i];
-        out[idx] = one_sum(x, s, ms[idx]);
-        const std::size_t d = ++finished;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(report);
-          if (!failure) progress(d, ms.size());
-        }
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(report);
-      if (!failure) failure = std::current_exception();
-      next = large_idx.size();
+  parallel_for(large_idx.size(), n_threads, [&](std::size_t i, int) {
+    const std::size_t idx = large_idx[large_idx.size() - 1 - i];
+    out[idx] = one_sum(x, s, ms[idx]);
+    const std::size_t d = ++finished;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(report);
+      progress(d, ms.size());
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(n_threads, static_cast<int>(large_idx.size())); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   return out;
 }
 

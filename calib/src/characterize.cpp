@@ -1,18 +1,16 @@
 #include <inswb/calib/characterize.hpp>
 #include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/parallel.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
-#include <atomic>
 #include <complex>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 namespace inswb::calib {
 namespace {
@@ -121,24 +119,8 @@ void drop_zero_deviations(std::vector<AllanPoint>& pts) {
 // scratch buffer): strided reads of a long phase cost more than the rest of the point's work.
 std::vector<NoiseType> identify_all(const std::vector<double>& x, const std::vector<std::size_t>& ms, int threads) {
   std::vector<NoiseType> ids(ms.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failed;
-  auto work = [&] {
-    try {
-      std::vector<double> scratch;
-      for (std::size_t i = next++; i < ms.size(); i = next++) ids[i] = identify_noise(x, ms[i], scratch);
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(failed);
-      failure = std::current_exception();
-      next = ms.size();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  std::vector<std::vector<double>> scratch(static_cast<std::size_t>(parallel_workers(ms.size(), threads)));
+  parallel_for(ms.size(), threads, [&](std::size_t i, int w) { ids[i] = identify_noise(x, ms[i], scratch[static_cast<std::size_t>(w)]); });
   return ids;
 }
 
@@ -225,7 +207,6 @@ struct AxisOutcome {
   bool stuck = false;
   std::optional<double> warmup_end_s;
   std::vector<std::string> notes;
-  std::exception_ptr failure;
 };
 
 // One axis from its samples to its fit. `phases` is the worker's reused buffer per stretch.
@@ -287,41 +268,25 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
 // the noise identification and the fit, then overlap); with fewer axes than threads, the spare
 // threads work inside each axis. Outcomes come back in axis order, whatever finished first.
 std::vector<AxisOutcome> analyse_axes(const LogView& log, const std::vector<Channel>& axes, const DataCheck& c, const AllanOptions& o) {
-  const int workers = std::max(1, std::min<int>(o.threads, static_cast<int>(axes.size())));
+  const int workers = parallel_workers(axes.size(), o.threads);
   const int inner = std::max(1, o.threads / workers);
   std::vector<AxisOutcome> out(axes.size());
   std::vector<double> fraction(axes.size(), 0.0);
   std::mutex report;
-  std::atomic<std::size_t> next{0};
-  // Axes after a failed one need not run; every axis before it does, so the failure rethrown is
-  // the one a sequential pass would have met first.
-  std::atomic<std::size_t> first_failure{axes.size()};
-  auto work = [&] {
-    std::vector<std::vector<double>> phases(c.stretches.size());  // reused across this worker's axes
-    for (std::size_t i = next++; i < axes.size(); i = next++) {
-      if (i > first_failure) continue;
-      auto progress = [&, i](std::size_t d, std::size_t n) {
-        if (!o.progress) return;
-        const std::lock_guard<std::mutex> lock(report);
-        fraction[i] = static_cast<double>(d) / static_cast<double>(n);
-        double sum = 0.0;
-        for (double f : fraction) sum += f;
-        o.progress(sum / static_cast<double>(axes.size()));
-      };
-      try {
-        out[i] = analyse_axis(log, axes[i], c, o, inner, phases, progress);
-        progress(1, 1);
-      } catch (...) {
-        out[i].failure = std::current_exception();
-        for (std::size_t f = first_failure; i < f && !first_failure.compare_exchange_weak(f, i);) {
-        }
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  std::vector<std::vector<std::vector<double>>> phases(static_cast<std::size_t>(workers),
+                                                       std::vector<std::vector<double>>(c.stretches.size()));  // reused across a worker's axes
+  parallel_for(axes.size(), workers, [&](std::size_t i, int w) {
+    auto progress = [&, i](std::size_t d, std::size_t n) {
+      if (!o.progress) return;
+      const std::lock_guard<std::mutex> lock(report);
+      fraction[i] = static_cast<double>(d) / static_cast<double>(n);
+      double sum = 0.0;
+      for (double f : fraction) sum += f;
+      o.progress(sum / static_cast<double>(axes.size()));
+    };
+    out[i] = analyse_axis(log, axes[i], c, o, inner, phases[static_cast<std::size_t>(w)], progress);
+    progress(1, 1);
+  });
   return out;
 }
 
@@ -350,7 +315,6 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   std::vector<AxisOutcome> outcomes = analyse_axes(log, axes, c, o);
   for (std::size_t i = 0; i < axes.size(); ++i) {
     AxisOutcome& a = outcomes[i];
-    if (a.failure) std::rethrow_exception(a.failure);
     if (a.warmup_end_s) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *a.warmup_end_s);
     if (a.stuck) c.stuck.push_back(axes[i]);
     c.notes.insert(c.notes.end(), a.notes.begin(), a.notes.end());

@@ -2,15 +2,14 @@
 
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <exception>
 #include <functional>
 #include <optional>
-#include <thread>
 
 namespace inswb::detail {
 namespace {
@@ -136,14 +135,7 @@ void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount
   append(log.t_ns, [](const ImuLog& l) -> const std::vector<std::int64_t>& { return l.t_ns; });
   for (int c = 0; c < kChannelCount; ++c)
     if (present[c]) append(log.channel[c], [c](const ImuLog& l) -> const std::vector<double>& { return l.channel[c]; });
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < copies.size(); i = next++) copies[i]();
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  parallel_for(copies.size(), threads, [&](std::size_t i, int) { copies[i](); });
 }
 
 // The time of the body's first data row, for the span check of the later chunks; nullopt when
@@ -197,10 +189,7 @@ void parse_csv_body(const std::filesystem::path& path, std::string_view body, lo
       c.failure = std::current_exception();
     }
   };
-  std::vector<std::thread> pool;
-  for (std::size_t i = 1; i < n_chunks; ++i) pool.emplace_back(run, i);
-  run(0);
-  for (auto& t : pool) t.join();
+  parallel_for(n_chunks, static_cast<int>(n_chunks), [&](std::size_t i, int) { run(i); });  // run keeps each chunk's problem
   // In file order: the first problem is the one a sequential pass would have met.
   long offset = lines_before;
   std::size_t count = 0;                 // samples before the chunk

@@ -85,9 +85,6 @@ MappedText::~MappedText() {
   if (base_) ::munmap(base_, mapped_);
 }
 
-LineReader::LineReader(std::string_view data, std::filesystem::path path, long lines_before)
-    : data_(data), path_(std::move(path)), number_(lines_before) {}
-
 bool LineReader::next(Line& line) {
   if (pos_ >= data_.size()) return false;
   // Look no further than one line may be long: a file without newlines is refused at once.

@@ -41,10 +41,8 @@ struct Line {
 inline constexpr std::size_t kMaxLineBytes = 1 << 16;
 class LineReader {
  public:
-  /// `lines_before`: the number of the line before `data` (a chunk of a larger text).
-  explicit LineReader(std::string_view data, std::filesystem::path path = {}, long lines_before = 0);
+  explicit LineReader(std::string_view data, std::filesystem::path path = {}) : data_(data), path_(std::move(path)) {}
   bool next(Line& line);
-  long last_line_number() const { return number_; }
   /// Where the next line starts in the text.
   std::size_t position() const { return pos_; }
   /// Continues at `pos` (the start of a line), the line before it being number `number`: for a
