@@ -18,6 +18,7 @@ endfunction()
 inswb_add_test(test_devices
   devices/test_frames.cpp
   devices/test_csv_chunks.cpp
+  devices/test_rank_select.cpp
   devices/test_site.cpp
   devices/test_error_model.cpp
   devices/test_calibration.cpp
@@ -60,7 +61,7 @@ target_link_libraries(inswb_align_bench PRIVATE inswb::align benchmark::benchmar
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
 
-inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp align/test_noise_estimate.cpp align/test_model.cpp align/test_static_alignment.cpp)
+inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp align/test_preprocess_kernels.cpp align/test_noise_estimate.cpp align/test_model.cpp align/test_static_alignment.cpp)
 target_link_libraries(test_align PRIVATE inswb::align inswb::calib)   # calib: the history's repeatability in one test
 
 # The README's demo command as a user runs it (`inswb demo`), into the build tree.

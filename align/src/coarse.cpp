@@ -55,7 +55,8 @@ CoarseRun run_coarse(const ImuLog& in, const CoarseOptions& o) {
   if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("run_coarse: needs both triads");
   if (in.gyro_signal == Signal::kCounts || in.accel_signal == Signal::kCounts)
     throw std::invalid_argument("run_coarse: calibrate raw counts first");
-  const ImuLog log = to_rates(in);
+  ImuLog holder;
+  const ImuLog& log = as_rates(in, holder);
   const double step = 1.0 / o.output_rate_hz;
   const auto window = static_cast<std::size_t>(std::llround(o.window_s * o.output_rate_hz));
   CoarseRun run;

@@ -185,6 +185,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   const Eigen::Vector3d f_lin = start.mean_f_ib_b, w_lin = start.mean_omega_ib_b;
   double block_t = 0.0;
   std::size_t block_n = 0;
+  double phi_block_t = -1.0;
+  FineMatrix Phi, Qd;
   for (std::size_t k = first; k < in.size(); ++k) {
     const double dt = k == 0 ? dt_nominal : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
     const ImuSample s = in.sample(k);
@@ -200,10 +202,13 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     if (block_t + 1e-9 < block_s && k + 1 < in.size()) continue;
 
     const Eigen::Vector3d w_mean = w_sum / static_cast<double>(block_n);
-    const FineMatrix F = dynamics(C_lin, f_lin, w_lin, w_ie) * block_t;
-    const FineMatrix Phi = FineMatrix::Identity() + F + 0.5 * F * F;
-    const FineMatrix Qc = q.asDiagonal();
-    const FineMatrix Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
+    if (block_t != phi_block_t) {  // F depends on the interval only (first-estimate Jacobians): a uniform log computes it once
+      const FineMatrix F = dynamics(C_lin, f_lin, w_lin, w_ie) * block_t;
+      Phi = FineMatrix::Identity() + F + 0.5 * F * F;
+      const FineMatrix Qc = q.asDiagonal();
+      Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
+      phi_block_t = block_t;
+    }
     flt.P = Phi * flt.P * Phi.transpose() + Qd;
 
     Eigen::Matrix<double, 4, kFineStates> H = Eigen::Matrix<double, 4, kFineStates>::Zero();

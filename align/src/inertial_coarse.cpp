@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -31,12 +32,17 @@ Eigen::Vector3d gravity_integral(double t, double lat, double omega, const Eigen
 }  // namespace
 
 InertialCoarseSolution inertial_coarse_align(const ImuLog& in, const SiteReference& site, const InertialCoarseOptions& o) {
+  return inertial_coarse_align(in, in.size(), site, o);
+}
+
+InertialCoarseSolution inertial_coarse_align(const ImuLog& in, std::size_t n, const SiteReference& site, const InertialCoarseOptions& o) {
+  n = std::min(n, in.size());
   if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("inertial_coarse_align: needs both triads");
   if (in.gyro_signal == Signal::kCounts || in.accel_signal == Signal::kCounts)
     throw std::invalid_argument("inertial_coarse_align: calibrate raw counts first");
-  const double T = static_cast<double>(in.t_ns.back() - in.t_ns.front()) * 1e-9;
+  const double T = n == 0 ? 0.0 : static_cast<double>(in.t_ns[n - 1] - in.t_ns.front()) * 1e-9;
   if (T < 10.0) throw InsufficientDataError("the inertial-frame coarse alignment needs at least 10 s");
-  const double dt0 = median_dt_s(in);
+  const double dt0 = median_dt_s(in.t_ns.data(), n);
   const SiteReference& ref = site;
   const double omega = earth_rate_rad_s();
   const Eigen::Vector3d f_n(0.0, 0.0, -ref.g_mps2);
@@ -44,7 +50,7 @@ InertialCoarseSolution inertial_coarse_align(const ImuLog& in, const SiteReferen
   Eigen::Vector3d v_b0 = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> vb, vn;
   double next = o.vector_interval_s;
-  for (std::size_t k = 0; k < in.size(); ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     const double dt = k == 0 ? dt0 : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
     const ImuSample s = in.sample(k);
     const Eigen::Vector3d dtheta = in.gyro_signal == Signal::kIncrement ? s.gyro : Eigen::Vector3d(s.gyro * dt);

@@ -1,5 +1,6 @@
 #include <inswb/align/noise_estimate.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <algorithm>
@@ -10,13 +11,12 @@
 namespace inswb::align {
 namespace {
 
-double robust_sigma(std::vector<double> v) {
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  const double median = *mid;
-  for (double& x : v) x = std::abs(x - median);
-  std::nth_element(v.begin(), mid, v.end());
-  return 1.4826 * *mid;  // MAD -> σ for a Gaussian
+// 1.4826 × the median absolute deviation of value(0..n−1): σ for a Gaussian. The values are
+// selected as they are computed, with no copy of them.
+template <class ValueOf>
+double robust_sigma(std::size_t n, const ValueOf& value) {
+  const double median = median_of(n, value);
+  return 1.4826 * median_of(n, [&](std::size_t k) { return std::abs(value(k) - median); });
 }
 
 }  // namespace
@@ -28,12 +28,10 @@ LogNoise white_noise_from_log(const ImuLog& log) {
     throw std::invalid_argument("white_noise_from_log: needs rates in SI");
   const double dt = median_dt_s(log);
   LogNoise n;
-  std::vector<double> d(log.size() - 1);
   for (int c = 0; c < kChannelCount; ++c) {
     const auto& v = log.channel[c];
-    for (std::size_t k = 1; k < v.size(); ++k) d[k - 1] = v[k] - v[k - 1];
     // Var(u_k − u_{k−1}) = 2 σ² for white noise of σ² = N²/Δt per sample.
-    const double density = robust_sigma(d) / std::sqrt(2.0) * std::sqrt(dt);
+    const double density = robust_sigma(v.size() - 1, [&v](std::size_t k) { return v[k + 1] - v[k]; }) / std::sqrt(2.0) * std::sqrt(dt);
     (c < 3 ? n.gyro_white : n.accel_white)[c % 3] = density;
   }
   return n;

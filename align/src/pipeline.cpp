@@ -1,5 +1,6 @@
 #include <inswb/align/pipeline.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/parallel.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -21,13 +22,29 @@ std::size_t lowpass(ImuLog& log, const AlignmentOptions& o) {
   std::size_t taps = std::min(o.taps, log.size() % 2 == 1 ? log.size() : log.size() - 1);
   if (taps % 2 == 0) --taps;
   const std::vector<double> h = sinc_lowpass(o.cutoff_hz, rate, taps, o.window);
-  for (auto& y : log.channel) filter_zero_phase(y, h);
+  parallel_for(kChannelCount, hardware_threads(), [&](std::size_t c, int) { filter_zero_phase(log.channel[c], h); });
   const std::size_t half = taps / 2;
   if (log.size() <= 4 * half + 3) return 0;  // too short to spare the edges: keep them
   const auto trim = [half](auto& v) { v.erase(v.end() - static_cast<std::ptrdiff_t>(half), v.end()); v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half)); };
   trim(log.t_ns);
   for (auto& y : log.channel) trim(y);
   return half;
+}
+
+// The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
+// beyond the noise), cleaned by the running-median rule, which keeps real motion. One channel at
+// a time, read through the cleaning instead of a cleaned copy of the log.
+DisturbanceReport probe_disturbance(const ImuLog& log, const AlignmentOptions& o, const OutlierOptions& local, const DisturbanceOptions& d) {
+  const auto per_second = static_cast<std::size_t>(std::llround(1.0 / median_dt_s(log)));
+  std::array<std::vector<double>, kChannelCount> means;
+  std::vector<double> scratch;
+  for (int c = 0; c < kChannelCount; ++c) {
+    const std::vector<double>& y = log.channel[c];
+    const std::vector<bool> bad = o.remove_outliers ? outlier_flags(y, local, scratch) : std::vector<bool>(y.size(), false);
+    CleanedReader cleaned(y, bad);
+    means[c] = second_means(y.size(), per_second, cleaned);
+  }
+  return judge_disturbance(means, d);
 }
 
 // Every `step`-th sample of the log as it was given (`n_original` samples); a log that has since
@@ -63,22 +80,16 @@ const char* method_name(CoarseMethod m) {
 AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineModel& model, const AlignmentOptions& o) {
   if (!log.has_gyro() || !log.has_accel()) throw std::invalid_argument("alignment needs both triads");
   if (log.size() < 3) throw InsufficientDataError("alignment needs more than two samples");
-  log = to_rates(log);
+  log = to_rates(std::move(log));
   AlignmentResult r;
   const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
   for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
   trace_into(log, step, log.size(), 0, r.trace.raw);
   const double raw_duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
-  // The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
-  // beyond the noise), cleaned by the running-median rule, which keeps real motion.
   OutlierOptions local = o.outliers;
   local.local_window = local.local_window > 0 ? local.local_window : 11;
   DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
-  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && raw_duration >= 10.0) {
-    ImuLog probe = log;
-    if (o.remove_outliers) remove_outliers(probe, local);
-    r.disturbance = detect_disturbance(probe, dopt);
-  }
+  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && raw_duration >= 10.0) r.disturbance = probe_disturbance(log, o, local, dopt);
   const bool disturbed = r.disturbance && r.disturbance->disturbed;
   r.outlier_rule = o.outlier_rule == OutlierRule::kAuto ? (disturbed ? OutlierRule::kNone : OutlierRule::kGlobal) : o.outlier_rule;
   if (!o.remove_outliers) r.outlier_rule = OutlierRule::kNone;
@@ -122,7 +133,7 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
                           : o.inertial_duration_s > 0.0  ? o.inertial_duration_s
                                                          : 0.9 * duration;
     r.coarse_end_s = std::min(wanted, duration - 20.0 / o.fine.update_rate_hz);
-    r.inertial = inertial_coarse_align(slice_relative(log, 0.0, r.coarse_end_s), site);
+    r.inertial = inertial_coarse_align(log, first_after(log, r.coarse_end_s), site);
     r.coarse_used.C_b_n = r.inertial->C_b_n;
     r.coarse_used.euler_nb = r.inertial->euler_nb;
   }

@@ -1,8 +1,14 @@
 #include <inswb/align/preprocess.hpp>
+#include <inswb/devices/parallel.hpp>
+#include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/units.hpp>
+
+#include <unsupported/Eigen/FFT>
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <optional>
 #include <stdexcept>
 
 namespace inswb::align {
@@ -10,88 +16,126 @@ namespace {
 
 using units::kPi;
 
-double median_of(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-// Replaces the flagged samples by linear interpolation between the nearest good ones.
-void interpolate_over(std::vector<double>& y, const std::vector<bool>& bad) {
-  const std::size_t n = y.size();
-  std::size_t k = 0;
-  while (k < n) {
-    if (!bad[k]) {
-      ++k;
-      continue;
-    }
-    std::size_t e = k;
-    while (e < n && bad[e]) ++e;
-    const bool has_left = k > 0, has_right = e < n;
-    for (std::size_t i = k; i < e; ++i) {
-      if (has_left && has_right) {
-        const double u = static_cast<double>(i - k + 1) / static_cast<double>(e - k + 1);
-        y[i] = y[k - 1] + u * (y[e] - y[k - 1]);
-      } else {
-        y[i] = has_left ? y[k - 1] : (has_right ? y[e] : y[i]);
-      }
-    }
-    k = e;
+// The sorted contents of a sliding window. A step replaces the value leaving by the one entering
+// and moves it to its place by adjacent swaps (a few, for noise): no shift of the whole window.
+class SortedWindow {
+ public:
+  explicit SortedWindow(std::size_t capacity) { v_.reserve(capacity); }
+  void insert(double x) { v_.insert(std::upper_bound(v_.begin(), v_.end(), x), x); }
+  void erase(double x) { v_.erase(find(x)); }
+  void replace(double out, double in) {
+    auto p = find(out);
+    *p = in;
+    for (; p != v_.begin() && *(p - 1) > *p; --p) std::iter_swap(p - 1, p);
+    for (; p + 1 != v_.end() && *(p + 1) < *p; ++p) std::iter_swap(p + 1, p);
   }
-}
+  double median() const { return v_[v_.size() / 2]; }  // rank size/2, as nth_element gives it
 
-// Per sample, the median of the `window` samples centred on it (shrunk at the ends).
-std::vector<double> running_median(const std::vector<double>& y, std::size_t window) {
+ private:
+  std::vector<double>::iterator find(double x) {
+    auto it = std::lower_bound(v_.begin(), v_.end(), x);
+    if (it == v_.end() || !(*it == x))  // NaN breaks the order: find it by identity
+      it = std::find_if(v_.begin(), v_.end(), [x](double v) { return v == x || (std::isnan(v) && std::isnan(x)); });
+    return it;
+  }
+  std::vector<double> v_;
+};
+
+// dev[k] = |y[k] − the median of the `window` samples centred on k| (shrunk at the ends), for
+// k in [begin, end).
+void running_median_deviation(const std::vector<double>& y, std::size_t window, std::size_t begin, std::size_t end, double* dev) {
   const std::size_t h = window / 2, n = y.size();
-  std::vector<double> out(n), buf;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t a = k >= h ? k - h : 0, b = std::min(n, k + h + 1);
-    buf.assign(y.begin() + static_cast<std::ptrdiff_t>(a), y.begin() + static_cast<std::ptrdiff_t>(b));
-    const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
-    std::nth_element(buf.begin(), mid, buf.end());
-    out[k] = *mid;
+  SortedWindow w(2 * h + 1);
+  for (std::size_t i = begin >= h ? begin - h : 0; i < std::min(n, begin + h + 1); ++i) w.insert(y[i]);
+  for (std::size_t k = begin; k < end; ++k) {
+    dev[k] = std::abs(y[k] - w.median());
+    const bool enters = k + h + 1 < n, leaves = k >= h;
+    if (enters && leaves) {
+      w.replace(y[k - h], y[k + h + 1]);
+    } else if (enters) {
+      w.insert(y[k + h + 1]);
+    } else if (leaves) {
+      w.erase(y[k - h]);
+    }
   }
-  return out;
+}
+
+// Flags the deviations above k·σ, σ the RMS of those within 10 robust σ, in index order.
+template <class Deviation>
+std::vector<bool> flag_deviations(std::size_t n, const Deviation& dev, double k_sigma) {
+  std::vector<bool> bad(n, false);
+  // σ is the paper's standard deviation, taken over the samples within 10 robust σ (1.4826·MAD)
+  // of the centre: gross spikes cannot inflate it, and a signal that is not Gaussian (engine
+  // vibration) keeps its true spread, where 3·1.4826·MAD alone would trim the peaks of a
+  // sinusoid and bias the mean (measured: 0.25° of roll under 25 Hz vibration).
+  const double robust = 1.4826 * median_of(n, dev);
+  if (!(robust > 0.0)) return bad;  // constant or noise-free: nothing stands out
+  double sum2 = 0.0;
+  std::size_t used = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = dev(k);
+    if (d > 10.0 * robust) continue;
+    sum2 += d * d;
+    ++used;
+  }
+  const double limit = k_sigma * std::sqrt(sum2 / static_cast<double>(used));
+  for (std::size_t k = 0; k < n; ++k) bad[k] = dev(k) > limit;
+  return bad;
 }
 
 }  // namespace
 
+std::vector<bool> outlier_flags(const std::vector<double>& y, const OutlierOptions& o, std::vector<double>& scratch) {
+  const std::size_t n = y.size();
+  if (n < 3) return std::vector<bool>(n, false);
+  if (o.local_window == 0) {
+    // The global rule needs no copy: both medians are selected from values computed on the fly.
+    const double med = median_of(n, [&y](std::size_t k) { return y[k]; });
+    return flag_deviations(n, [&y, med](std::size_t k) { return std::abs(y[k] - med); }, o.k_sigma);
+  }
+  scratch.resize(n);
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  parallel_for((n + kChunk - 1) / kChunk, hardware_threads(), [&](std::size_t i, int) {
+    running_median_deviation(y, o.local_window, i * kChunk, std::min(n, (i + 1) * kChunk), scratch.data());
+  });
+  return flag_deviations(n, [&scratch](std::size_t k) { return scratch[k]; }, o.k_sigma);
+}
+
+CleanedReader::CleanedReader(const std::vector<double>& y, const std::vector<bool>& bad) : y_(y), bad_(bad) {}
+
+double CleanedReader::operator()(std::size_t i) {
+  if (!bad_[i]) return y_[i];
+  if (i < run_begin_ || i >= run_end_) {  // entering a new run of flagged samples
+    run_begin_ = i;
+    run_end_ = i;
+    while (run_begin_ > 0 && bad_[run_begin_ - 1]) --run_begin_;
+    while (run_end_ < y_.size() && bad_[run_end_]) ++run_end_;
+  }
+  const std::size_t k = run_begin_, e = run_end_;
+  const bool has_left = k > 0, has_right = e < y_.size();
+  if (has_left && has_right) {
+    const double u = static_cast<double>(i - k + 1) / static_cast<double>(e - k + 1);
+    return y_[k - 1] + u * (y_[e] - y_[k - 1]);
+  }
+  return has_left ? y_[k - 1] : (has_right ? y_[e] : y_[i]);
+}
+
 OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
   OutlierResult r;
   std::vector<bool> any(log.size(), false);
+  std::vector<double> scratch;
   for (int c = 0; c < kChannelCount; ++c) {
     auto& y = log.channel[c];
     if (y.size() < 3) continue;
-    std::vector<double> dev(y.size());
-    if (o.local_window > 0) {
-      const std::vector<double> base = running_median(y, o.local_window);
-      for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - base[k]);
-    } else {
-      const double med = median_of(y);
-      for (std::size_t k = 0; k < y.size(); ++k) dev[k] = std::abs(y[k] - med);
-    }
-    // σ is the paper's standard deviation, taken over the samples within 10 robust σ (1.4826·MAD)
-    // of the centre: gross spikes cannot inflate it, and a signal that is not Gaussian (engine
-    // vibration) keeps its true spread, where 3·1.4826·MAD alone would trim the peaks of a
-    // sinusoid and bias the mean (measured: 0.25° of roll under 25 Hz vibration).
-    const double robust = 1.4826 * median_of(dev);
-    if (!(robust > 0.0)) continue;  // constant or noise-free: nothing stands out
-    double sum2 = 0.0;
-    std::size_t used = 0;
-    for (double d : dev) {
-      if (d > 10.0 * robust) continue;
-      sum2 += d * d;
-      ++used;
-    }
-    const double sigma = std::sqrt(sum2 / static_cast<double>(used));
-    std::vector<bool> bad(y.size(), false);
+    const std::vector<bool> bad = outlier_flags(y, o, scratch);
+    CleanedReader cleaned(y, bad);
+    // In place: a replacement reads only the good neighbours of its run, which stay as they are.
     for (std::size_t k = 0; k < y.size(); ++k) {
-      if (dev[k] > o.k_sigma * sigma) {
-        bad[k] = any[k] = true;
-        ++r.removed[c];
-      }
+      if (!bad[k]) continue;
+      y[k] = cleaned(k);
+      any[k] = true;
+      ++r.removed[c];
     }
-    interpolate_over(y, bad);
   }
   for (std::size_t k = 0; k < any.size(); ++k) {
     if (any[k]) r.samples.push_back(k);
@@ -120,24 +164,93 @@ std::vector<double> sinc_lowpass(double cutoff_hz, double rate_hz, std::size_t t
   return h;
 }
 
+namespace {
+
+// The original sample j of an n-sample channel reflected about its ends (j may lie up to
+// n − 1 beyond them).
+std::size_t reflect(long j, long n) {
+  while (j < 0 || j >= n) j = j < 0 ? -j : 2 * (n - 1) - j;
+  return static_cast<std::size_t>(j);
+}
+
+// Σ_t h_t x_{k−half+t} for the `count` outputs of a padded input x (size count + 2·half), in the
+// order the direct form always took: centre first, then each symmetric pair shares a product.
+void convolve_direct(const double* x, std::size_t count, const std::vector<double>& h, double* out) {
+  const std::size_t half = h.size() / 2;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double* c = x + k + half;
+    double s = h[half] * c[0];
+    for (std::size_t i = 1; i <= half; ++i) s += h[half + i] * (c[-static_cast<std::ptrdiff_t>(i)] + c[i]);
+    out[k] = s;
+  }
+}
+
+// Overlap-save (Oppenheim & Schafer, Discrete-Time Signal Processing, §8.7.3): the circular
+// convolution of a padded block with the taps equals the linear one past the first taps − 1
+// outputs, and with symmetric taps the convolution is the centred correlation above.
+class FftConvolver {
+ public:
+  FftConvolver(const std::vector<double>& h, std::size_t nfft) : nfft_(nfft), in_(nfft, 0.0), out_(nfft) {
+    fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+    std::vector<double> padded(nfft, 0.0);
+    std::copy(h.begin(), h.end(), padded.begin());
+    fft_.fwd(taps_, padded);
+  }
+  // x: count + taps − 1 inputs; out: count outputs, count + taps − 1 ≤ nfft.
+  void run(const double* x, std::size_t count, std::size_t taps, double* out) {
+    std::copy(x, x + count + taps - 1, in_.begin());
+    std::fill(in_.begin() + static_cast<std::ptrdiff_t>(count + taps - 1), in_.end(), 0.0);
+    fft_.fwd(spectrum_, in_);
+    for (std::size_t i = 0; i < spectrum_.size(); ++i) spectrum_[i] *= taps_[i];
+    fft_.inv(out_, spectrum_);
+    std::copy(out_.begin() + static_cast<std::ptrdiff_t>(taps - 1), out_.begin() + static_cast<std::ptrdiff_t>(taps - 1 + count), out);
+  }
+
+ private:
+  std::size_t nfft_;
+  Eigen::FFT<double> fft_;
+  std::vector<std::complex<double>> taps_, spectrum_;
+  std::vector<double> in_, out_;
+};
+
+constexpr std::size_t kFftMinTaps = 65;  // below, the direct form is as fast
+
+}  // namespace
+
 void filter_zero_phase(std::vector<double>& y, const std::vector<double>& h) {
   const std::size_t n = y.size();
   if (n < 2) return;  // nothing to smooth (and no end to reflect about)
   const std::size_t half = h.size() / 2;
-  // Reflected about the ends once, so that the inner loop has no branch; the taps are symmetric
-  // (sinc_lowpass mirrors one half), so each pair of samples shares one multiplication.
-  std::vector<double> p(n + 2 * half);
   const auto N = static_cast<long>(n);
-  for (std::size_t j = 0; j < p.size(); ++j) {
-    long k = static_cast<long>(j) - static_cast<long>(half);
-    while (k < 0 || k >= N) k = k < 0 ? -k : 2 * (N - 1) - k;
-    p[j] = y[static_cast<std::size_t>(k)];
+  if (n <= 2 * half + 1) {  // short: reflected more than once, padded whole
+    std::vector<double> p(n + 2 * half);
+    for (std::size_t j = 0; j < p.size(); ++j) p[j] = y[reflect(static_cast<long>(j) - static_cast<long>(half), N)];
+    convolve_direct(p.data(), n, h, y.data());
+    return;
   }
-  for (std::size_t k = 0; k < n; ++k) {
-    const double* c = p.data() + k + half;
-    double s = h[half] * c[0];
-    for (std::size_t i = 1; i <= half; ++i) s += h[half + i] * (c[-static_cast<std::ptrdiff_t>(i)] + c[i]);
-    y[k] = s;
+  // In place, one block at a time: block b's input reaches `half` samples back into block b − 1,
+  // already overwritten, so those are kept as they were in `tail`; the reflection at the far end
+  // reads no further back (n > 2·half + 1). Memory: a few blocks, not a copy of the channel.
+  std::size_t nfft = 1;
+  while (nfft < 8 * h.size()) nfft *= 2;
+  const bool fft = h.size() >= kFftMinTaps;
+  const std::size_t block = fft ? nfft - 2 * half : std::max<std::size_t>(4096, 2 * half);
+  std::optional<FftConvolver> conv;
+  if (fft) conv.emplace(h, nfft);
+  std::vector<double> x(block + 2 * half), out(block), tail(half);
+  for (std::size_t b = 0; b < n; b += block) {
+    const std::size_t count = std::min(block, n - b);
+    for (std::size_t p = 0; p < count + 2 * half; ++p) {
+      const std::size_t k = reflect(static_cast<long>(b + p) - static_cast<long>(half), N);
+      x[p] = k < b ? tail[k + half - b] : y[k];
+    }
+    if (fft) {
+      conv->run(x.data(), count, h.size(), out.data());
+    } else {
+      convolve_direct(x.data(), count, h, out.data());
+    }
+    std::copy(y.begin() + static_cast<std::ptrdiff_t>(b + count - half), y.begin() + static_cast<std::ptrdiff_t>(b + count), tail.begin());
+    std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count), y.begin() + static_cast<std::ptrdiff_t>(b));
   }
 }
 

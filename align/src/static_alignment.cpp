@@ -50,7 +50,7 @@ StaticAlignment align_static(ImuLog log, const SiteReference& site, const Static
   if (const Validation p = validate(options)) throw std::invalid_argument("AlignmentOptions." + p->option + " " + p->reason);
   if (!log.has_gyro() || !log.has_accel()) throw InputError(log.source, 0, 0, "alignment needs all six channels (gx..az)");
   if (log.size() < 3) throw InsufficientDataError(log.source + ": alignment needs more than two samples");
-  log = to_rates(log);
+  log = to_rates(std::move(log));
   apply_calibrations(log, in.noise.calibrations);
   counts_to_nominal_si(log, in.noise.profile ? &*in.noise.profile : nullptr);  // a triad no calibration covered
   NoiseDescription noise = in.noise;

@@ -82,7 +82,7 @@ nlohmann::json model_json(const align::SourcedFineModel& m) {
 int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const align::AlignmentOptions options = options_of(a);
   const ResolvedInput in = resolve_input(a.input);
-  const ImuLog log = read_imu_log(a.input.log, in.read);
+  ImuLog log = read_imu_log(a.input.log, in.read);
   const SiteReference site = site_reference(require_site(a.site, log, "give the site: --lat DEG [--height M] (the log carries none)"));
   // On the log as read, so that a unit option that turned rates into increments is named as such.
   const nlohmann::json input_checks = check_input_units(log, a.input, in, site.position, err);
@@ -95,7 +95,8 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   if (!a.unit_history.empty()) inputs.noise.history = load_unit_history(a.unit_history);
   inputs.force_heading = a.force_heading;
 
-  const align::StaticAlignment run = align::align_static(log, site, inputs, options);
+  const nlohmann::json log_info = log_json(log);
+  const align::StaticAlignment run = align::align_static(std::move(log), site, inputs, options);  // moved: one copy of a long log
   if (!run.ok()) throw InsufficientDataError(run.message);
   const AlignmentReportInputs report{run, options};
   nlohmann::json j = alignment_json(report);
@@ -107,7 +108,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
     if (!f->empty()) inputs_used.emplace_back(*f);
   add_site_input(inputs_used, a.site);
   j["provenance"] = provenance("align", inputs_used, options_json(a, options));
-  j["provenance"]["log"] = log_json(log);
+  j["provenance"]["log"] = log_info;
   const std::string header = provenance_comment_lines(j["provenance"], "align");
   const std::filesystem::path dir(a.out_dir);
   std::filesystem::create_directories(dir);

@@ -60,7 +60,7 @@ AccelStageResult calibrate_accel(ImuLog log, const SiteReference& site, const De
   out.fit.robust = o.robust;
   out.nominal_source = "SI input";
   if (log.accel_signal == Signal::kIncrement) {
-    log = to_rates(log);  // velocity increments over their own intervals
+    log = to_rates(std::move(log));  // velocity increments over their own intervals
     out.nominal_source = "SI input (velocity increments divided by their interval)";
   }
   out.counts = log.accel_signal == Signal::kCounts;

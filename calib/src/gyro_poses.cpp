@@ -71,7 +71,8 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { retur
 
 GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<StaticInterval>& poses, const GyroPosesOptions& o) {
   GyroPoseCalibration out;
-  const ImuLog log = to_rates(in);
+  ImuLog holder;
+  const ImuLog& log = as_rates(in, holder);
   if (poses.size() < 6) {
     out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " static poses: at least 6 (12 or more recommended) are needed"};
     return out;

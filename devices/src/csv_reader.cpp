@@ -1,10 +1,10 @@
 // Generic CSV (DESIGN "Generic CSV"): '#' comments, a header naming t,gx,gy,gz,ax,ay,az in any
 // order with optional [unit], extra columns ignored, one sample per line.
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/parallel.hpp>
 
 #include <algorithm>
 #include <cctype>
-#include <thread>
 
 #include "text_readers.hpp"
 #include "csv_body.hpp"
@@ -166,7 +166,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
   const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
   const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
-  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  const int threads = std::min(hardware_threads(), 8);
   parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out);
   finish_log(out, options, factor, signal[0], signal[1]);
 }

@@ -1,4 +1,5 @@
 #include <inswb/devices/imu_log.hpp>
+#include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/error.hpp>
 
 #include <cstdlib>
@@ -64,14 +65,13 @@ ImuSample ImuLog::sample(std::size_t i) const {
   return s;
 }
 
-double median_dt_s(const ImuLog& log) {
-  if (log.size() < 2) throw std::invalid_argument("median_dt_s: log has fewer than two samples");
-  std::vector<std::int64_t> dt(log.size() - 1);
-  for (std::size_t k = 1; k < log.size(); ++k) dt[k - 1] = log.t_ns[k] - log.t_ns[k - 1];
-  auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
-  std::nth_element(dt.begin(), mid, dt.end());
-  return static_cast<double>(*mid) * 1e-9;
+double median_dt_s(const std::int64_t* t_ns, std::size_t n) {
+  if (n < 2) throw std::invalid_argument("median_dt_s: log has fewer than two samples");
+  const std::uint64_t key = select_key(n - 1, (n - 1) / 2, [t_ns](std::size_t k) { return ordered_key(t_ns[k + 1] - t_ns[k]); });
+  return static_cast<double>(static_cast<std::int64_t>(key ^ (std::uint64_t{1} << 63))) * 1e-9;
 }
+
+double median_dt_s(const ImuLog& log) { return median_dt_s(log.t_ns.data(), log.size()); }
 
 ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   ImuLog out;
@@ -114,20 +114,27 @@ void remap_axes(ImuLog& log, const Eigen::Matrix3d& C_s_b) {
   }
 }
 
-ImuLog to_rates(const ImuLog& log) {
-  ImuLog out = log;
+ImuLog to_rates(const ImuLog& log) { return to_rates(ImuLog(log)); }
+
+ImuLog to_rates(ImuLog&& log) {
+  const bool gyro = log.gyro_signal == Signal::kIncrement, accel = log.accel_signal == Signal::kIncrement;
+  if (!gyro && !accel) return std::move(log);
   const double dt_first = log.size() >= 2 ? median_dt_s(log) : 1.0;
   for (int c = 0; c < kChannelCount; ++c) {
-    const Signal s = c < 3 ? log.gyro_signal : log.accel_signal;
-    if (s != Signal::kIncrement || out.channel[c].empty()) continue;
-    auto& v = out.channel[c];
+    auto& v = log.channel[c];
+    if (!(c < 3 ? gyro : accel) || v.empty()) continue;
     v[0] /= dt_first;
-    for (std::size_t k = 1; k < v.size(); ++k)
-      v[k] /= static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
+    for (std::size_t k = 1; k < v.size(); ++k) v[k] /= static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
   }
-  if (out.gyro_signal == Signal::kIncrement) out.gyro_signal = Signal::kRate;
-  if (out.accel_signal == Signal::kIncrement) out.accel_signal = Signal::kRate;
-  return out;
+  if (gyro) log.gyro_signal = Signal::kRate;
+  if (accel) log.accel_signal = Signal::kRate;
+  return std::move(log);
+}
+
+const ImuLog& as_rates(const ImuLog& log, ImuLog& holder) {
+  if (log.gyro_signal != Signal::kIncrement && log.accel_signal != Signal::kIncrement) return log;
+  holder = to_rates(log);
+  return holder;
 }
 
 ImuLog merge_triads(const ImuLog& gyro, const ImuLog& accel) {

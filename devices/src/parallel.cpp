@@ -8,6 +8,8 @@
 
 namespace inswb {
 
+int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 int parallel_workers(std::size_t n, int threads) {
   return static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n)));
 }

@@ -128,7 +128,8 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
     out.mismatches.push_back("the log has no gyro triad");
     return out;
   }
-  const ImuLog log = to_rates(in);
+  ImuLog holder;
+  const ImuLog& log = as_rates(in, holder);
   const Trajectory traj(table_motion(plan));
   const double dt = median_dt_s(log), plan_s = traj.duration_s();
   const auto per_block = static_cast<std::size_t>(std::max(1L, std::lround(kBlock / dt)));

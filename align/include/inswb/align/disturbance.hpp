@@ -4,7 +4,9 @@
 // not average away at that scale. The ratio of the observed spread of the one-second means to that
 // expectation decides between the analytic coarse alignment (quiet base) and the inertial-frame
 // one (disturbed base).
+#include <array>
 #include <string>
+#include <vector>
 
 #include <inswb/devices/imu_log.hpp>
 
@@ -26,5 +28,23 @@ struct DisturbanceReport {
 /// Needs both triads (rates or increments) and at least 10 s; throws std::invalid_argument
 /// otherwise, or when neither noise density is given.
 DisturbanceReport detect_disturbance(const ImuLog& log, const DisturbanceOptions& options);
+
+/// Means of consecutive blocks of `per_second` values read by value(k), k < n (a last partial
+/// block dropped): the input of the judgement, taken one channel at a time.
+template <class ValueOf>
+std::vector<double> second_means(std::size_t n, std::size_t per_second, ValueOf&& value) {
+  std::vector<double> means;
+  for (std::size_t b = 0; b + per_second <= n; b += per_second) {
+    double s = 0.0;
+    for (std::size_t k = b; k < b + per_second; ++k) s += value(k);
+    means.push_back(s / static_cast<double>(per_second));
+  }
+  return means;
+}
+
+/// The judgement from the one-second means of the six channels (gx..az): for a caller that
+/// prepares the channels one at a time instead of holding a second copy of the log. Throws
+/// std::invalid_argument for fewer than 10 means or when neither noise density is given.
+DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChannelCount>& means, const DisturbanceOptions& options);
 
 }  // namespace inswb::align

@@ -28,5 +28,7 @@ struct InertialCoarseSolution {
 
 /// Needs both triads as rates or increments; throws std::invalid_argument for less than 10 s.
 InertialCoarseSolution inertial_coarse_align(const ImuLog& log, const SiteReference& site, const InertialCoarseOptions& options = {});
+/// The same over the first n samples of the log (read where they are, not copied).
+InertialCoarseSolution inertial_coarse_align(const ImuLog& log, std::size_t n, const SiteReference& site, const InertialCoarseOptions& options = {});
 
 }  // namespace inswb::align

@@ -83,6 +83,8 @@ std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_n
 
 /// Median of t_{k} − t_{k−1} [s]; throws std::invalid_argument for fewer than two samples.
 double median_dt_s(const ImuLog& log);
+/// The same over the first n stamps of t_ns (a prefix of a log, or a mapped one), without a copy.
+double median_dt_s(const std::int64_t* t_ns, std::size_t n);
 /// The samples with first_t + start_s ≤ t ≤ first_t + end_s (times relative to the first sample);
 /// the status words follow their samples.
 ImuLog slice_relative(const ImuLog& log, double start_s, double end_s);
@@ -95,5 +97,10 @@ ImuLog merge_triads(const ImuLog& gyro, const ImuLog& accel);
 /// Increments divided by their interval (the first sample uses the median interval);
 /// rates and counts are returned unchanged.
 ImuLog to_rates(const ImuLog& log);
+/// The same in place: a long log is converted without a second copy.
+ImuLog to_rates(ImuLog&& log);
+/// `log` itself when it holds no increments, else its rates put in `holder`: a log of rates is
+/// read where it is instead of being copied.
+const ImuLog& as_rates(const ImuLog& log, ImuLog& holder);
 
 }  // namespace inswb

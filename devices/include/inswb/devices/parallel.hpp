@@ -11,6 +11,9 @@ namespace inswb {
 /// is rethrown once every worker has stopped: the error a sequential loop would have met first.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t item, int worker)>& job);
 
+/// The cores this machine offers (at least 1): the default for work that takes no thread count.
+int hardware_threads();
+
 /// The number of workers parallel_for uses.
 int parallel_workers(std::size_t n, int threads);
 
