@@ -16,29 +16,51 @@ namespace {
 
 using units::kPi;
 
-// The sorted contents of a sliding window. A step replaces the value leaving by the one entering
-// and moves it to its place by adjacent swaps (a few, for noise): no shift of the whole window.
+// The sorted contents of a sliding window, as order-preserving keys (a total order, NaN too). A
+// step replaces the value leaving by the one entering with counts and selects over the whole
+// window and no branch on the data: on noise a binary search and an insertion shift mispredict
+// about every other comparison (measured at 11 samples on one core: 39 ns a step, 27 ns for this).
 class SortedWindow {
  public:
-  explicit SortedWindow(std::size_t capacity) { v_.reserve(capacity); }
-  void insert(double x) { v_.insert(std::upper_bound(v_.begin(), v_.end(), x), x); }
-  void erase(double x) { v_.erase(find(x)); }
-  void replace(double out, double in) {
-    auto p = find(out);
-    *p = in;
-    for (; p != v_.begin() && *(p - 1) > *p; --p) std::iter_swap(p - 1, p);
-    for (; p + 1 != v_.end() && *(p + 1) < *p; ++p) std::iter_swap(p + 1, p);
+  explicit SortedWindow(std::size_t capacity) : v_(capacity), u_(capacity) {}
+  void insert(double x) {
+    const std::uint64_t k = ordered_key(x);
+    const std::size_t q = count_at_most(v_.data(), size_, k);
+    std::copy_backward(v_.begin() + static_cast<std::ptrdiff_t>(q), v_.begin() + static_cast<std::ptrdiff_t>(size_),
+                       v_.begin() + static_cast<std::ptrdiff_t>(size_ + 1));
+    v_[q] = k;
+    ++size_;
   }
-  double median() const { return v_[v_.size() / 2]; }  // rank size/2, as nth_element gives it
+  void erase(double x) {
+    const std::size_t p = count_below(v_.data(), size_, ordered_key(x));  // its first copy
+    std::copy(v_.begin() + static_cast<std::ptrdiff_t>(p + 1), v_.begin() + static_cast<std::ptrdiff_t>(size_), v_.begin() + static_cast<std::ptrdiff_t>(p));
+    --size_;
+  }
+  void replace(double out, double in) {
+    const std::size_t n = size_, p = count_below(v_.data(), n, ordered_key(out));
+    for (std::size_t i = 0; i + 1 < n; ++i) u_[i] = i >= p ? v_[i + 1] : v_[i];  // out removed
+    const std::uint64_t k = ordered_key(in);
+    const std::size_t q = count_at_most(u_.data(), n - 1, k);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t before = u_[i == 0 ? 0 : i - 1], here = u_[i + 1 < n ? i : 0];
+      v_[i] = i < q ? here : (i == q ? k : before);
+    }
+  }
+  double median() const { return from_ordered_key(v_[size_ / 2]); }  // rank size/2, as nth_element gives it
 
  private:
-  std::vector<double>::iterator find(double x) {
-    auto it = std::lower_bound(v_.begin(), v_.end(), x);
-    if (it == v_.end() || !(*it == x))  // NaN breaks the order: find it by identity
-      it = std::find_if(v_.begin(), v_.end(), [x](double v) { return v == x || (std::isnan(v) && std::isnan(x)); });
-    return it;
+  static std::size_t count_below(const std::uint64_t* v, std::size_t n, std::uint64_t k) {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += v[i] < k;
+    return c;
   }
-  std::vector<double> v_;
+  static std::size_t count_at_most(const std::uint64_t* v, std::size_t n, std::uint64_t k) {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += v[i] <= k;
+    return c;
+  }
+  std::vector<std::uint64_t> v_, u_;
+  std::size_t size_ = 0;
 };
 
 // dev[k] = |y[k] − the median of the `window` samples centred on k| (shrunk at the ends), for
@@ -123,11 +145,18 @@ double CleanedReader::operator()(std::size_t i) {
 OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
   OutlierResult r;
   std::vector<bool> any(log.size(), false);
+  // The global rule needs no scratch, so its channels are flagged side by side; the running-
+  // median rule keeps one deviation per sample, so it takes one channel at a time (its passes
+  // are shared out within the channel instead).
+  std::array<std::vector<bool>, kChannelCount> flags;
   std::vector<double> scratch;
+  parallel_for(kChannelCount, o.local_window == 0 ? hardware_threads() : 1, [&](std::size_t c, int) {
+    if (log.channel[c].size() >= 3) flags[c] = outlier_flags(log.channel[c], o, scratch);
+  });
   for (int c = 0; c < kChannelCount; ++c) {
     auto& y = log.channel[c];
     if (y.size() < 3) continue;
-    const std::vector<bool> bad = outlier_flags(y, o, scratch);
+    const std::vector<bool> bad = std::move(flags[c]);
     CleanedReader cleaned(y, bad);
     // In place: a replacement reads only the good neighbours of its run, which stay as they are.
     for (std::size_t k = 0; k < y.size(); ++k) {

@@ -87,17 +87,9 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   if (!is_stream_source(a.input.log)) digest.emplace(a.input.log);
   {
     // A binary log that needs no conversion is memory-mapped: no copy of its data.
-    const bool stream = is_stream_source(a.input.log);
-    const LogFormat format = in.read.format ? *in.read.format : stream ? LogFormat::kCsv : guess_format(a.input.log, in.read);
-    const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
-    std::optional<MappedBinaryLog> mapped;
-    if (!stream && format == LogFormat::kBinary && identity_axes && !in.read.start_s && !in.read.end_s && !in.read.start_gps_s &&
-        !in.read.end_gps_s && in.read.topic.empty() && !in.read.novatel_imu) {
-      mapped.emplace(a.input.log);
-      if (mapped->view().gyro_signal == Signal::kCounts || mapped->view().accel_signal == Signal::kCounts) mapped.reset();
-    }
+    const std::unique_ptr<MappedBinaryLog> mapped = map_if_plain(a.input, in);
     if (mapped) {
-      input_checks = check_input_units(copy_head(mapped->view(), 2'000'000, a.input.log), a.input, in, site, err);
+      input_checks = check_input_units(mapped->view(), a.input.log, a.input, in, site, err);
       result = calib::characterize_noise(mapped->view(), o, a.input.log);
     } else {
       ImuLog log = read_imu_log(a.input.log, in.read);

@@ -41,23 +41,52 @@ void add_force_option(CLI::App& cmd, InputArgs& a) {
   cmd.add_flag("--force", a.force, "compute even when the input checks name a unit mix-up (the result records the override)");
 }
 
-nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
-                                 std::ostream& err) {
-  InspectOptions o;
-  o.site = site;
-  o.profile = in.profile;
-  for (const std::string& note : log.notes) err << "inswb: warning: " << log.source << ": " << note << '\n';
-  const std::vector<Finding> failed = unit_check_failures(log, o);
+namespace {
+
+nlohmann::json unit_check_outcome(const std::vector<Finding>& failed, const std::string& source, const InputArgs& a, std::ostream* err) {
   nlohmann::json findings = nlohmann::json::array();
   for (const Finding& f : failed) findings.push_back({{"check", f.check}, {"message", f.message}});
   if (failed.empty()) return {{"status", "passed"}, {"findings", findings}};
   if (!a.force) {
     std::string what;
     for (const Finding& f : failed) what += (what.empty() ? "" : "; ") + f.check + ": " + f.message;
-    throw InputError(log.source, 0, 0, "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
+    throw InputError(source, 0, 0, "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
   }
-  for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
+  if (err)
+    for (const Finding& f : failed) *err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
   return {{"status", "overridden"}, {"findings", findings}};
+}
+
+InspectOptions unit_check_options(const ResolvedInput& in, const std::optional<Geodetic>& site) {
+  InspectOptions o;
+  o.site = site;
+  o.profile = in.profile;
+  return o;
+}
+
+}  // namespace
+
+nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
+                                 std::ostream& err) {
+  for (const std::string& note : log.notes) err << "inswb: warning: " << log.source << ": " << note << '\n';
+  return unit_check_outcome(unit_check_failures(log, unit_check_options(in, site)), log.source, a, &err);
+}
+
+nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& a, const ResolvedInput& in,
+                                 const std::optional<Geodetic>& site, std::ostream& err) {
+  return unit_check_outcome(unit_check_failures(view, std::nullopt, unit_check_options(in, site)), source, a, &err);
+}
+
+std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& a, const ResolvedInput& in) {
+  if (is_stream_source(a.log)) return nullptr;
+  const LogFormat format = in.read.format ? *in.read.format : guess_format(a.log, in.read);
+  const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
+  if (format != LogFormat::kBinary || !identity_axes || in.read.start_s || in.read.end_s || in.read.start_gps_s || in.read.end_gps_s ||
+      !in.read.topic.empty() || in.read.novatel_imu)
+    return nullptr;
+  auto mapped = std::make_unique<MappedBinaryLog>(a.log);
+  if (mapped->view().gyro_signal == Signal::kCounts || mapped->view().accel_signal == Signal::kCounts) return nullptr;
+  return mapped;
 }
 
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {

@@ -12,6 +12,7 @@
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/options.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/site_source.hpp>
@@ -58,6 +59,13 @@ std::optional<Geodetic> resolve_site(const SiteArgs& args);
 /// "findings": [...]} for the result file.
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& args, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err);
+/// The same on a memory-mapped log, read where it lies (`source` names it in the error).
+nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& args, const ResolvedInput& in,
+                                 const std::optional<Geodetic>& site, std::ostream& err);
+/// The binary log `args` names, memory-mapped, when it can be used as it lies: a file (not a
+/// stream) in the binary format, with no axis remapping, slicing, topic or counts to convert.
+/// Otherwise nullopt (read it with read_imu_log).
+std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& args, const ResolvedInput& in);
 /// InputError when `output` names the same file as any of `inputs` (an output never replaces an input).
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
 /// The value `word` names in `table`; InputError "OPTION 'word' is not one of: ..." otherwise.

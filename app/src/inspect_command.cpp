@@ -94,10 +94,26 @@ int run(const InspectArgs& a, std::ostream& out) {
   opts.profile = in.profile;
   static const std::pair<const char*, const char*> kFlags[] = {{"window_s", "--window"}};
   throw_if_invalid(validate(opts), kFlags);
-  const ReadResult read = read_imu_log_lenient(a.input.log, in.read);
-  if (read.log.size() < 2)
-    throw InputError(a.input.log, 0, 0, read.log.size() == 0 ? "the log holds no samples" : "the log holds a single sample");
-  const InspectReport report = inspect(read.log, read.anomalies, opts);
+  // A plain binary log is checked where it lies, memory-mapped (a 24 h log is 2.9 GB); one the
+  // mapping refuses (time not increasing, NaN) is read leniently, so that every anomaly is counted.
+  std::unique_ptr<MappedBinaryLog> mapped;
+  try {
+    mapped = map_if_plain(a.input, in);
+  } catch (const InputError&) {
+    mapped.reset();
+  }
+  ReadResult read;
+  if (mapped) {
+    read.format = LogFormat::kBinary;
+    read.log.source = a.input.log;  // the facts only: the samples stay in the mapping
+    read.log.gyro_signal = mapped->view().gyro_signal;
+    read.log.accel_signal = mapped->view().accel_signal;
+  } else {
+    read = read_imu_log_lenient(a.input.log, in.read);
+  }
+  const std::size_t samples = mapped ? mapped->view().size : read.log.size();
+  if (samples < 2) throw InputError(a.input.log, 0, 0, samples == 0 ? "the log holds no samples" : "the log holds a single sample");
+  const InspectReport report = mapped ? inspect(mapped->view(), std::nullopt, 0, {}, opts) : inspect(read.log, read.anomalies, opts);
   nlohmann::json j = to_json(report, read.log);
   j["format"] = format_name(read.format);
   j["source"] = a.input.log;
@@ -108,6 +124,7 @@ int run(const InspectArgs& a, std::ostream& out) {
   add_site_input(inputs, a.site);
   j["provenance"] = provenance("inspect", inputs, options);
   j["provenance"]["log"] = log_json(read.log);
+  j["provenance"]["log"]["samples"] = samples;
   if (!a.out_dir.empty()) {
     std::filesystem::create_directories(a.out_dir);
     write_json(std::filesystem::path(a.out_dir) / "inspect.json", j);

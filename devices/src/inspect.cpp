@@ -21,10 +21,27 @@ bool InspectReport::has_failures() const {
   return std::any_of(findings.begin(), findings.end(), [](const Finding& f) { return f.verdict == Verdict::kFail; });
 }
 
+namespace detail {
+
+void CheckedLog::done_with(std::size_t begin, std::size_t end) const {
+  if (end <= begin) return;
+  view.done_with(view.t_ns + begin, (end - begin) * sizeof(std::int64_t));
+  for (const double* c : view.channel)
+    if (c) view.done_with(c + begin, (end - begin) * sizeof(double));
+}
+
+}  // namespace detail
+
 InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options) {
-  if (log.size() < 2) throw std::invalid_argument("inspect: the log needs at least two samples");
+  return inspect(view_of(log), log.site, log.device_flagged(), anomalies, options);
+}
+
+InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_site, std::size_t device_flagged,
+                      const std::vector<LogAnomaly>& anomalies, const InspectOptions& options) {
+  if (view.size < 2) throw std::invalid_argument("inspect: the log needs at least two samples");
+  const detail::CheckedLog log{view, log_site, device_flagged};
   InspectReport r;
-  r.n_samples = log.size();
+  r.n_samples = view.size;
   detail::check_timing(log, anomalies, options, r);
   if (!(r.dt.median_s > 0.0)) return r;
   detail::check_channels(log, options, r.dt.median_s, r);
@@ -33,24 +50,18 @@ InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalie
 }
 
 std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options, std::size_t max_samples) {
-  if (log.size() < 2) return {};
+  return unit_check_failures(view_of(log), log.site, options, max_samples);
+}
+
+std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
+                                         std::size_t max_samples) {
+  if (view.size < 2) return {};
+  detail::CheckedLog head{view, log_site, 0};
+  head.view.size = std::min(view.size, max_samples);  // the first samples, read where they are
   InspectReport r;
-  r.n_samples = log.size();
-  const bool whole = log.size() <= max_samples;
-  ImuLog head;
-  if (!whole) {
-    head.t_ns.assign(log.t_ns.begin(), log.t_ns.begin() + static_cast<std::ptrdiff_t>(max_samples));
-    for (int c = 0; c < kChannelCount; ++c)
-      if (!log.channel[c].empty())
-        head.channel[c].assign(log.channel[c].begin(), log.channel[c].begin() + static_cast<std::ptrdiff_t>(max_samples));
-    head.gyro_signal = log.gyro_signal;
-    head.accel_signal = log.accel_signal;
-    head.site = log.site;
-    head.source = log.source;
-  }
-  const ImuLog& l = whole ? log : head;
-  detail::check_timing(l, {}, options, r);
-  if (r.dt.median_s > 0.0) detail::check_rest(l, options, r.dt.median_s, r);
+  r.n_samples = view.size;
+  detail::check_timing(head, {}, options, r);
+  if (r.dt.median_s > 0.0) detail::check_rest(head, options, r.dt.median_s, r);
   std::vector<Finding> out;
   for (const Finding& f : r.findings) {
     const bool unit_check = f.check == "time_units" || f.check == "accel_units" || f.check == "gyro_units";

@@ -31,17 +31,32 @@ double percentile(std::vector<double> v, double p) {
 }
 
 // Rates in SI where the scale is known: increments per interval, counts through the profile.
+// Computed sample by sample from the view (as to_rates and the nominal scale would give them):
+// a 24 h log is 2.9 GB, and no copy of it is made.
 struct SiTriads {
-  std::array<std::vector<double>, kChannelCount> v;
+  const LogView* view = nullptr;
+  double dt_first = 1.0;                    // the first increment's interval: the median one
+  std::array<double, kChannelCount> offset{}, scale{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   bool gyro_si = true, accel_si = true;
   bool gyro_whole = false, accel_whole = false;  // every value a whole number: raw counts
   Signal gyro_signal = Signal::kRate, accel_signal = Signal::kRate;
+
+  bool has(int c) const { return view->channel[c] != nullptr; }
+  double at(int c, std::size_t k) const {
+    const double x = view->channel[c][k];
+    if ((c < 3 ? gyro_signal : accel_signal) == Signal::kIncrement)
+      return x / (k == 0 ? dt_first : static_cast<double>(view->t_ns[k] - view->t_ns[k - 1]) * 1e-9);
+    return (x - offset[c]) / scale[c];
+  }
 };
 
-bool whole_numbers(const ImuLog& log, int first) {
+bool whole_numbers(const LogView& log, int first) {
   bool any = false;
   for (int c = first; c < first + 3; ++c) {
-    for (double x : log.channel[c]) {
+    const double* v = log.channel[c];
+    if (!v) continue;
+    for (std::size_t k = 0; k < log.size; ++k) {
+      const double x = v[k];
       if (std::isfinite(x) && x != std::floor(x)) return false;
       any = any || x != 0.0;
     }
@@ -49,10 +64,10 @@ bool whole_numbers(const ImuLog& log, int first) {
   return any;
 }
 
-SiTriads si_rates(const ImuLog& log, const InspectOptions& o) {
-  ImuLog rates = to_rates(log);
+SiTriads si_rates(const LogView& log, const InspectOptions& o) {
   SiTriads out;
-  out.v = std::move(rates.channel);  // a 24 h log is 2.9 GB: one copy, not two
+  out.view = &log;
+  if (log.gyro_signal == Signal::kIncrement || log.accel_signal == Signal::kIncrement) out.dt_first = median_dt_s(log.t_ns, log.size);
   out.gyro_whole = log.gyro_signal != Signal::kCounts && whole_numbers(log, 0);
   out.accel_whole = log.accel_signal != Signal::kCounts && whole_numbers(log, 3);
   out.gyro_signal = log.gyro_signal;
@@ -68,14 +83,19 @@ SiTriads si_rates(const ImuLog& log, const InspectOptions& o) {
     const TriadNominal& nom = triad == 0 ? o.profile->gyro : o.profile->accel;
     const Eigen::Vector3d offset_b = o.profile->C_s_b * nom.offset_counts;  // readers remapped the axes
     for (int a = 0; a < 3; ++a) {
-      for (double& x : out.v[3 * triad + a]) x = (x - offset_b[a]) / nom.sensitivity;
+      out.offset[3 * triad + a] = offset_b[a];
+      out.scale[3 * triad + a] = nom.sensitivity;
     }
   }
   return out;
 }
 
-std::vector<Window> windows_of(const SiTriads& d, std::size_t n, std::size_t width) {
+std::vector<Window> windows_of(const CheckedLog& log, const SiTriads& d, std::size_t width) {
+  constexpr std::size_t kDropEvery = std::size_t{1} << 21;  // samples: a mapped log keeps ~16 MB an array resident
+  const std::size_t n = log.view.size;
   std::vector<Window> w;
+  std::vector<double> x(width);
+  std::size_t dropped = 0;
   for (std::size_t b = 0; b + width <= n; b += width) {
     Window win;
     win.begin = b;
@@ -84,12 +104,12 @@ std::vector<Window> windows_of(const SiTriads& d, std::size_t n, std::size_t wid
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double var = 0.0;
       for (int a = 0; a < 3; ++a) {
-        const auto& v = d.v[3 * triad + a];
-        if (v.empty()) continue;
+        const int c = 3 * triad + a;
+        if (!d.has(c)) continue;
         double s = 0.0, s2 = 0.0;
-        for (std::size_t k = b; k < b + width; ++k) s += v[k];
+        for (std::size_t k = 0; k < width; ++k) s += x[k] = d.at(c, b + k);
         const double m = s / width;
-        for (std::size_t k = b; k < b + width; ++k) s2 += (v[k] - m) * (v[k] - m);
+        for (std::size_t k = 0; k < width; ++k) s2 += (x[k] - m) * (x[k] - m);
         mean[a] = m;
         var += s2 / width;
       }
@@ -97,7 +117,12 @@ std::vector<Window> windows_of(const SiTriads& d, std::size_t n, std::size_t wid
       (triad == 0 ? win.std_g : win.std_a) = std::sqrt(var);
     }
     w.push_back(win);
+    if (b + width >= dropped + kDropEvery) {
+      log.done_with(dropped, b);  // b − 1 is the last interval a later window can read
+      dropped = b;
+    }
   }
+  log.done_with(dropped, n);
   return w;
 }
 
@@ -230,17 +255,18 @@ void gyro_check(const InspectOptions& o, const SiTriads& d, double dt, InspectRe
 
 }  // namespace
 
-void check_rest(const ImuLog& log, const InspectOptions& o, double dt, InspectReport& r) {
-  const SiTriads d = si_rates(log, o);
+void check_rest(const CheckedLog& log, const InspectOptions& o, double dt, InspectReport& r) {
+  const SiTriads d = si_rates(log.view, o);
   const auto width = static_cast<std::size_t>(std::max(10.0, std::round(o.window_s / dt)));
-  std::vector<Window> w = windows_of(d, log.size(), width);
+  std::vector<Window> w = windows_of(log, d, width);
   if (w.size() < 2) {
     r.findings.push_back({"motion", Verdict::kSkipped, fmt("log shorter than two %.3g s windows", o.window_s)});
     return;
   }
   classify(w, o, d);
   // Differences in integer nanoseconds first: a Unix or GPS epoch as a double keeps only ~0.2 µs.
-  auto t_of = [&](std::size_t k) { return static_cast<double>(log.t_ns[std::min(k, log.size() - 1)] - log.t_ns.front()) * 1e-9; };
+  const std::int64_t* t = log.view.t_ns;
+  auto t_of = [&](std::size_t k) { return static_cast<double>(t[std::min(k, log.view.size - 1)] - t[0]) * 1e-9; };
   std::size_t n_static = 0, best_b = 0, best_e = 0;
   for (std::size_t i = 0; i < w.size(); ++i) {
     n_static += !w[i].moving;

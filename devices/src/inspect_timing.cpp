@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <inswb/devices/rank_select.hpp>
+
 #include "inspect_parts.hpp"
 
 namespace inswb::detail {
@@ -15,16 +17,18 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-DtHistogram histogram_of(const std::vector<double>& dt, double median) {
+template <class Dt>
+DtHistogram histogram_of(std::size_t n, const Dt& dt, double lo_dt, double hi_dt, double median) {
   DtHistogram h;
-  const double lo = std::max(0.0, *std::min_element(dt.begin(), dt.end()));
-  const double hi = std::min(*std::max_element(dt.begin(), dt.end()), 3.0 * median);
+  const double lo = std::max(0.0, lo_dt);
+  const double hi = std::min(hi_dt, 3.0 * median);
   const int bins = hi - lo < 1e-9 * median ? 1 : 20;
   const double width = bins == 1 ? std::max(1e-9, 0.02 * median) : (hi - lo) / bins;
   const double start = bins == 1 ? median - 0.5 * width : lo;
   for (int i = 0; i <= bins; ++i) h.edges_s.push_back(start + i * width);
   h.counts.assign(bins, 0);
-  for (double d : dt) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = dt(k);
     const double pos = (d - start) / width;
     if (pos >= bins) {
       if (d <= hi) ++h.counts.back(); else ++h.above;
@@ -56,36 +60,39 @@ Finding time_unit_finding(double rate_hz, const InspectOptions& o) {
 
 }  // namespace
 
-void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o,
-                  InspectReport& r) {
-  std::vector<double> dt(log.size() - 1);
-  for (std::size_t k = 1; k < log.size(); ++k) dt[k - 1] = static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9;
-  std::vector<double> sorted = dt;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double median = sorted[sorted.size() / 2];
-  double sum = 0.0, sum2 = 0.0;
-  for (double d : dt) sum += d;
-  const double mean = sum / dt.size();
-  for (double d : dt) sum2 += (d - mean) * (d - mean);
-  r.dt = {median, mean, *std::min_element(dt.begin(), dt.end()), *std::max_element(dt.begin(), dt.end()),
-          std::sqrt(sum2 / dt.size())};
+void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o, InspectReport& r) {
+  const std::int64_t* t = log.view.t_ns;
+  const std::size_t n = log.view.size - 1;  // intervals, computed where they are needed: no copy
+  const auto dt = [t](std::size_t k) { return static_cast<double>(t[k + 1] - t[k]) * 1e-9; };
+  const double median = median_of(n, dt);
+  double sum = 0.0, sum2 = 0.0, lo = INFINITY, hi = -INFINITY;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = dt(k);
+    sum += d;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  const double mean = sum / n;
+  for (std::size_t k = 0; k < n; ++k) sum2 += (dt(k) - mean) * (dt(k) - mean);
+  r.dt = {median, mean, lo, hi, std::sqrt(sum2 / n)};
   // The rate from the mean of the ordinary intervals: the median of integer nanoseconds is off by
   // up to 0.5 ns (0.3 ppm at 600 Hz), the mean of the intervals between gaps is not.
   std::int64_t ordinary_ns = 0;  // whole nanoseconds: the sum is exact
   std::size_t ordinary = 0;
-  for (std::size_t k = 0; k < dt.size(); ++k) {
-    if (dt[k] > 0.0 && dt[k] <= o.gap_factor * median) {
-      ordinary_ns += log.t_ns[k + 1] - log.t_ns[k];
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = dt(k);
+    if (d > 0.0 && d <= o.gap_factor * median) {
+      ordinary_ns += t[k + 1] - t[k];
       ++ordinary;
     }
   }
   r.rate_hz = ordinary > 0 && ordinary_ns > 0 ? static_cast<double>(ordinary) * 1e9 / static_cast<double>(ordinary_ns) : 0.0;
-  r.duration_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9 + (r.rate_hz > 0.0 ? 1.0 / r.rate_hz : 0.0);
-  r.histogram = histogram_of(dt, median);
-  for (std::size_t k = 0; k < dt.size(); ++k) {
-    if (dt[k] > o.gap_factor * median)
-      r.gaps.push_back({static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9, dt[k], k + 1});
+  r.duration_s = static_cast<double>(t[n] - t[0]) * 1e-9 + (r.rate_hz > 0.0 ? 1.0 / r.rate_hz : 0.0);
+  r.histogram = histogram_of(n, dt, lo, hi, median);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (dt(k) > o.gap_factor * median) r.gaps.push_back({static_cast<double>(t[k] - t[0]) * 1e-9, dt(k), k + 1});
   }
+  log.view.done_with(t, log.view.size * sizeof(std::int64_t));
   long first_time_line = 0, first_nan_line = 0, first_crc_line = 0;
   for (const auto& a : anomalies) {
     if (a.kind == LogAnomaly::Kind::kBadChecksum) {
@@ -130,7 +137,7 @@ void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, c
   if (r.bad_checksum > 0)
     r.findings.push_back({"checksum", Verdict::kFail, fmt("%.0f records fail their CRC and were left out (first at record %.0f)",
                                                           double(r.bad_checksum), double(first_crc_line))});
-  r.device_flagged = log.device_flagged();
+  r.device_flagged = log.device_flagged;
   if (r.device_flagged > 0)
     r.findings.push_back({"device_status", Verdict::kWarn, fmt("the device flagged %.0f samples as in error (IMU status word kept in the log)",
                                                                double(r.device_flagged))});
@@ -141,36 +148,42 @@ void check_timing(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, c
   }
 }
 
-void check_channels(const ImuLog& log, const InspectOptions& o, double median_dt, InspectReport& r) {
+void check_channels(const CheckedLog& log, const InspectOptions& o, double median_dt, InspectReport& r) {
   std::size_t saturated_total = 0;
   std::string saturated_names, flat_names;
   const double flat_limit_s = std::max(2.0, 200.0 * median_dt);
   for (int c = 0; c < kChannelCount; ++c) {
-    const auto& v = log.channel[c];
-    if (v.empty()) continue;
+    const double* v = log.view.channel[c];
+    if (!v) continue;
+    const std::size_t size = log.view.size;
     ChannelSummary s;
     s.channel = static_cast<Channel>(c);
     double sum = 0.0, sum2 = 0.0, lo = INFINITY, hi = -INFINITY;
     std::size_t n = 0;
-    for (double x : v) {
+    for (std::size_t k = 0; k < size; ++k) {
+      const double x = v[k];
       if (!std::isfinite(x)) continue;
       sum += x;
       lo = std::min(lo, x);
       hi = std::max(hi, x);
       ++n;
     }
-    if (n == 0) continue;
+    if (n == 0) {
+      log.view.done_with(v, size * sizeof(double));
+      continue;
+    }
     s.mean = sum / n;
-    for (double x : v) if (std::isfinite(x)) sum2 += (x - s.mean) * (x - s.mean);
+    for (std::size_t k = 0; k < size; ++k)
+      if (std::isfinite(v[k])) sum2 += (v[k] - s.mean) * (v[k] - s.mean);
     s.std = std::sqrt(sum2 / n);
     s.min = lo;
     s.max = hi;
     // Saturation: at the profile's full scale, or (no range known) runs of ≥ 3 at an extreme.
     const bool gyro = c < 3;
-    const Signal sig = gyro ? log.gyro_signal : log.accel_signal;
+    const Signal sig = gyro ? log.view.gyro_signal : log.view.accel_signal;
     const double range = o.profile ? (gyro ? o.profile->gyro.range : o.profile->accel.range) : 0.0;
     std::size_t run = 1, longest = 1;
-    for (std::size_t k = 0; k < v.size(); ++k) {
+    for (std::size_t k = 0; k < size; ++k) {
       if (k > 0 && v[k] == v[k - 1]) {
         longest = std::max(longest, ++run);
       } else {
@@ -181,6 +194,7 @@ void check_channels(const ImuLog& log, const InspectOptions& o, double median_dt
       const bool clipped = range == 0.0 && hi > lo && (v[k] == hi || v[k] == lo) && k >= 2 && v[k - 1] == v[k] && v[k - 2] == v[k];
       s.saturated += at_range || clipped;
     }
+    log.view.done_with(v, size * sizeof(double));  // a mapped log keeps none of it resident
     s.longest_flat_s = static_cast<double>(longest) * median_dt;
     if (s.saturated > 0) saturated_names += std::string(saturated_names.empty() ? "" : ", ") + channel_name(s.channel) +
                                             " (" + std::to_string(s.saturated) + ")";

@@ -26,18 +26,6 @@ LogView view_of(const ImuLog& log) {
   return v;
 }
 
-ImuLog copy_head(const LogView& v, std::size_t n, const std::string& source) {
-  ImuLog log;
-  n = std::min(n, v.size);
-  log.t_ns.assign(v.t_ns, v.t_ns + n);
-  for (int c = 0; c < kChannelCount; ++c)
-    if (v.channel[c]) log.channel[c].assign(v.channel[c], v.channel[c] + n);
-  log.gyro_signal = v.gyro_signal;
-  log.accel_signal = v.accel_signal;
-  log.source = source;
-  return log;
-}
-
 namespace {
 
 constexpr std::size_t kCheckChunk = std::size_t{1} << 21;  // samples: 16 MB of one array

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/inspect.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/simulator.hpp>
@@ -25,6 +26,12 @@ ImuLog example_log(Signal s) {
   c.accel_noise.white = 1e-3;
   c.gyro_output = c.accel_output = s;
   return simulate(c).log;
+}
+
+Verdict finding_verdict(const InspectReport& r, const std::string& check) {
+  for (const Finding& f : r.findings)
+    if (f.check == check) return f.verdict;
+  return Verdict::kSkipped;
 }
 
 class Writers : public ::testing::Test {
@@ -142,6 +149,57 @@ TEST_F(Writers, AMappedLogReadsTheSameAfterItsPagesAreDropped) {
     EXPECT_EQ(v.channel[5][n - 1], log[Channel::kAz][n - 1]);
   }
   EXPECT_FALSE(view_of(log).residency);  // an in-memory log has nothing to page
+}
+
+TEST_F(Writers, InspectOnTheMappedLogGivesTheReportOfTheLogInMemory) {
+  // Gyro increments (the SI conversion per interval and the first one's median), a rotation
+  // (moving windows), a gap and more than one page-drop stride (2^21 samples) of 600 Hz data.
+  SimulationConfig c;
+  c.rate_hz = 600;
+  c.site = {units::deg_to_rad(23.0), 0.0, 30.0};
+  MotionSegment hold, rot;
+  hold.duration_s = 1800.0;
+  rot.kind = MotionSegment::Kind::kRotate;
+  rot.axis_n = Eigen::Vector3d::UnitZ();
+  rot.angle_rad = units::deg_to_rad(90);
+  rot.rate_rad_s = units::deg_to_rad(30);
+  c.motion.segments = {hold, rot, hold};
+  c.gyro_noise.white = 1e-5;
+  c.accel_noise.white = 1e-3;
+  ImuLog log = simulate(c).log;
+  for (std::size_t k = 1000; k < log.size(); ++k) log.t_ns[k] += 50'000'000;  // a 50 ms gap
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t k = 0; k < log.size(); ++k) log.channel[a][k] *= 1.0 / 600.0;
+  log.gyro_signal = Signal::kIncrement;
+  log.site.reset();
+  write_imu_log(log, dir_ / "i.bin", LogFormat::kBinary);
+  const ImuLog back = read_imu_log(dir_ / "i.bin", ReadOptions{});
+  const MappedBinaryLog mapped(dir_ / "i.bin");
+  InspectOptions o;
+  o.site = c.site;
+  const InspectReport a = inspect(back, {}, o), b = inspect(mapped.view(), std::nullopt, 0, {}, o);
+  ASSERT_GT(a.n_samples, (std::size_t{1} << 21) + 1);
+  EXPECT_EQ(a.n_samples, b.n_samples);
+  EXPECT_EQ(a.rate_hz, b.rate_hz);
+  EXPECT_EQ(a.dt.median_s, b.dt.median_s);
+  EXPECT_EQ(a.dt.std_s, b.dt.std_s);
+  EXPECT_EQ(a.histogram.counts, b.histogram.counts);
+  ASSERT_EQ(a.gaps.size(), 1u);
+  EXPECT_EQ(b.gaps.size(), 1u);
+  ASSERT_EQ(a.channels.size(), b.channels.size());
+  for (std::size_t i = 0; i < a.channels.size(); ++i) {
+    EXPECT_EQ(a.channels[i].mean, b.channels[i].mean);
+    EXPECT_EQ(a.channels[i].std, b.channels[i].std);
+  }
+  ASSERT_EQ(a.stretches.size(), 3u);  // static, the rotation, static
+  ASSERT_EQ(a.stretches.size(), b.stretches.size());
+  for (std::size_t i = 0; i < a.stretches.size(); ++i) EXPECT_EQ(a.stretches[i].t_end_s, b.stretches[i].t_end_s);
+  EXPECT_EQ(a.rest.omega_rad_s, b.rest.omega_rad_s);
+  EXPECT_EQ(a.rest.f_mps2, b.rest.f_mps2);
+  ASSERT_EQ(a.findings.size(), b.findings.size());
+  for (std::size_t i = 0; i < a.findings.size(); ++i) EXPECT_EQ(a.findings[i].message, b.findings[i].message);
+  EXPECT_EQ(finding_verdict(a, "gyro_units"), Verdict::kPass);  // Earth rate through the increments
+  EXPECT_TRUE(unit_check_failures(mapped.view(), std::nullopt, o).empty());
 }
 
 TEST_F(Writers, AFailedWriteLeavesNothingBehind) {

@@ -10,6 +10,7 @@
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/site.hpp>
 
 namespace inswb {
@@ -93,11 +94,19 @@ struct InspectReport {
 
 /// Checks `log`; `anomalies` are those of read_imu_log_lenient. The log needs ≥ 2 samples.
 InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options);
+/// The same through a view (a memory-mapped binary log), with the facts a view does not carry:
+/// the site the log names and the samples its device flagged. No copy of the samples is made,
+/// and a mapped log's pages are dropped behind each pass.
+InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_site, std::size_t device_flagged,
+                      const std::vector<LogAnomaly>& anomalies, const InspectOptions& options);
 
 /// The checks every computing command runs on its input before it computes (DESIGN "Honest
 /// answers"): the time unit and the magnitudes at rest against gravity and Earth rate, on the
 /// first `max_samples` of the log. Returns the failed findings (empty: the units look right).
 std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options,
+                                         std::size_t max_samples = 2'000'000);
+/// The same through a view: the first samples are read where they lie, not copied.
+std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
                                          std::size_t max_samples = 2'000'000);
 
 }  // namespace inswb

@@ -34,8 +34,6 @@ struct LogView {
 
 /// The view of an in-memory log.
 LogView view_of(const ImuLog& log);
-/// A copy of the first `n` samples of a view (all of it when shorter), for checks that need a log.
-ImuLog copy_head(const LogView& view, std::size_t n, const std::string& source);
 
 /// A memory-mapped binary log; checks as read_imu_log does (InputError for a bad header, a
 /// truncated file, time not increasing or NaN/Inf).
