@@ -2,8 +2,8 @@
 // The k-th smallest of n values, exactly, without copying or reordering them: the medians of
 // the alignment's outlier rule and of the sampling interval, taken over a log that may be
 // gigabytes long, where std::nth_element would need a copy of every value. A most-significant-
-// digit radix select over an order-preserving 64-bit key, 16 bits a pass; the values come from a
-// function of the index, so a derived quantity (|y − median|, t_k − t_{k−1}) is never stored.
+// digit radix select over an order-preserving 64-bit key; the values come from a function of the
+// index, so a derived quantity (|y − median|, t_k − t_{k−1}) is never stored.
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -31,17 +31,27 @@ inline double from_ordered_key(std::uint64_t k) {
 inline std::uint64_t ordered_key(std::int64_t x) { return static_cast<std::uint64_t>(x) ^ (std::uint64_t{1} << 63); }
 
 /// The key of rank `rank` (0-based) among key(0) … key(n − 1): what std::nth_element would place
-/// at `rank`. Up to four passes over the values; once at most 2^15 candidates are left they are
-/// gathered and selected directly. Throws std::invalid_argument when rank ≥ n.
+/// at `rank`. A first pass finds the range, so that the high bits every value shares cost no
+/// pass; then 12-bit digits (an L1-sized histogram) until at most 2^15 candidates are left, which
+/// are gathered and selected directly: for sensor noise, three passes in all. Throws
+/// std::invalid_argument when rank ≥ n.
 template <class KeyOf>
 std::uint64_t select_key(std::size_t n, std::size_t rank, const KeyOf& key) {
   if (rank >= n) throw std::invalid_argument("select_key: rank beyond the values");
+  constexpr int kDigit = 12;
   constexpr std::size_t kGather = std::size_t{1} << 15;
-  std::vector<std::size_t> hist(std::size_t{1} << 16);
-  std::uint64_t prefix = 0;  // the high bits fixed so far
+  std::uint64_t lo = ~std::uint64_t{0}, hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t u = key(i);
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+  if (lo == hi) return lo;  // every value equal (a uniformly sampled log's intervals)
+  int known = __builtin_clzll(lo ^ hi);  // high bits shared by every value
+  std::uint64_t prefix = known == 0 ? 0 : lo >> (64 - known);
   std::size_t candidates = n;
-  for (int known = 0; known < 64; known += 16) {
-    const int shift = 48 - known;
+  std::vector<std::size_t> hist(std::size_t{1} << kDigit);
+  while (known < 64) {
     const auto matches = [&](std::uint64_t u) { return known == 0 || (u >> (64 - known)) == prefix; };
     if (candidates <= kGather) {
       std::vector<std::uint64_t> left;
@@ -51,20 +61,16 @@ std::uint64_t select_key(std::size_t n, std::size_t rank, const KeyOf& key) {
       std::nth_element(left.begin(), left.begin() + static_cast<std::ptrdiff_t>(rank), left.end());
       return left[rank];
     }
+    const int width = std::min(kDigit, 64 - known), shift = 64 - known - width;
+    const std::uint64_t mask = (std::uint64_t{1} << width) - 1;
     std::fill(hist.begin(), hist.end(), std::size_t{0});
-    std::uint64_t lo = ~std::uint64_t{0}, hi = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint64_t u = key(i);
-      if (!matches(u)) continue;
-      ++hist[(u >> shift) & 0xFFFFu];
-      lo = std::min(lo, u);
-      hi = std::max(hi, u);
-    }
-    if (lo == hi) return lo;  // every candidate equal (a uniformly sampled log's intervals)
+    for (std::size_t i = 0; i < n; ++i)
+      if (const std::uint64_t u = key(i); matches(u)) ++hist[(u >> shift) & mask];
     std::size_t bin = 0;
     while (rank >= hist[bin]) rank -= hist[bin++];
     candidates = hist[bin];
-    prefix = (prefix << 16) | bin;
+    prefix = (prefix << width) | bin;
+    known += width;
   }
   return prefix;
 }
