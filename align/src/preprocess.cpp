@@ -3,6 +3,8 @@
 #include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "median_network.hpp"
+
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
@@ -63,10 +65,11 @@ class SortedWindow {
   std::size_t size_ = 0;
 };
 
-// dev[k] = |y[k] − the median of the `window` samples centred on k| (shrunk at the ends), for
-// k in [begin, end).
-void running_median_deviation(const std::vector<double>& y, std::size_t window, std::size_t begin, std::size_t end, double* dev) {
-  const std::size_t h = window / 2, n = y.size();
+// dev[k] = |y[k] − the median of the 2h + 1 samples centred on k| (shrunk at the ends), for k in
+// [begin, end), one sliding window.
+void sliding_median_deviation(const std::vector<double>& y, std::size_t h, std::size_t begin, std::size_t end, double* dev) {
+  if (begin >= end) return;
+  const std::size_t n = y.size();
   SortedWindow w(2 * h + 1);
   for (std::size_t i = begin >= h ? begin - h : 0; i < std::min(n, begin + h + 1); ++i) w.insert(y[i]);
   for (std::size_t k = begin; k < end; ++k) {
@@ -80,6 +83,20 @@ void running_median_deviation(const std::vector<double>& y, std::size_t window, 
       w.erase(y[k - h]);
     }
   }
+}
+
+// The same for the `window` (h = window / 2) of the running-median rule: the centres whose window
+// lies inside the log go through the sorting network eight at a time (measured on 11 samples:
+// 27 ns a centre on the sliding window, ~3 ns here), the rest through the sliding window.
+void running_median_deviation(const std::vector<double>& y, std::size_t window, std::size_t begin, std::size_t end, double* dev) {
+  const std::size_t h = window / 2, n = y.size();
+  std::size_t k = begin;
+  const std::size_t inner_begin = std::max(begin, h), inner_end = std::min(end, n > h ? n - h : 0);
+  if (2 * h + 1 <= detail::kMaxNetworkWindow && inner_begin < inner_end) {
+    sliding_median_deviation(y, h, begin, inner_begin, dev);  // the shrunk windows at the log's start
+    k = detail::median_deviation_network(y.data(), 2 * h + 1, inner_begin, inner_end, dev);
+  }
+  sliding_median_deviation(y, h, k, end, dev);
 }
 
 // Flags the deviations above k·σ, σ the RMS of those within 10 robust σ, in index order.

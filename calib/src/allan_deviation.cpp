@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "vector_clones.hpp"
+#include <inswb/devices/vector_clones.hpp>
 
 namespace inswb::calib {
 namespace {
