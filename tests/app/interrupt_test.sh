@@ -48,8 +48,9 @@ JSON
 DELAY=1.5 interrupt apply "$inswb" apply "$work/long.bin" --calibration "$work/cal.json" -o "$work/out/corrected.csv"
 
 # A session interrupted during its Allan stage: exit 130, no result of the stage, no temporary file.
+# 1 s in: the 6 h log's Allan stage takes about 2 s on a 2-core machine since the mapped checks.
 printf 'schema_version: 1\nunit: {serial: INT-1}\nsite: {lat_deg: 23}\nstages:\n  allan: {log: long.bin}\n  report: {enabled: false}\n' > "$work/session.yaml"
-DELAY=2 interrupt run "$inswb" run "$work/session.yaml" -o "$work/session" --no-db
+DELAY=1 interrupt run "$inswb" run "$work/session.yaml" -o "$work/session" --no-db
 [ ! -e "$work/session/noise.json" ] || { echo "run: noise.json written by an interrupted stage"; exit 1; }
 
 after=$(cd "$work" && find out sim2 -type f -exec sha256sum {} + | sort)
