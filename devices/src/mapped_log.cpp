@@ -1,6 +1,7 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -10,7 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <thread>
+#include <vector>
 
 #include "binary_log.hpp"
 
@@ -28,7 +29,35 @@ LogView view_of(const ImuLog& log) {
 
 namespace {
 
-constexpr std::size_t kCheckChunk = std::size_t{1} << 21;  // samples: 16 MB of one array
+constexpr std::size_t kCheckChunk = std::size_t{1} << 17;  // samples: 1 MB of one array, read into L2
+
+// The record number (1-based) of the first k in [b, e) whose time does not increase or lies
+// more than kMaxLogSpanNs from t0; 0 when none.
+std::size_t first_bad_time(const std::int64_t* t, std::size_t b, std::size_t e, std::int64_t t0) {
+  bool bad = false;
+  for (std::size_t k = std::max<std::size_t>(b, 1); k < e; ++k) bad |= t[k] <= t[k - 1];
+  // Increasing from t0 (when no earlier chunk failed: else that chunk's record comes first), the
+  // chunk's last time is its farthest from t0.
+  if (!bad && checked_span_ns(t[e - 1], t0)) return 0;
+  for (std::size_t k = std::max<std::size_t>(b, 1); k < e; ++k)
+    if (t[k] <= t[k - 1] || !checked_span_ns(t[k], t0)) return k + 1;
+  return 0;
+}
+
+// The record number of the first NaN or infinity in v[b, e); 0 when none.
+std::size_t first_non_finite(const double* v, std::size_t b, std::size_t e) {
+  constexpr std::uint64_t kExponent = 0x7FF0000000000000ull;  // all ones: NaN or infinity
+  bool bad = false;
+  for (std::size_t k = b; k < e; ++k) {
+    std::uint64_t u;
+    std::memcpy(&u, v + k, sizeof u);
+    bad |= (u & kExponent) == kExponent;
+  }
+  if (!bad) return 0;
+  for (std::size_t k = b; k < e; ++k)
+    if (!std::isfinite(v[k])) return k + 1;
+  return 0;
+}
 
 }  // namespace
 
@@ -42,11 +71,15 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   }
   bytes_ = static_cast<std::size_t>(size);
   base_ = ::mmap(nullptr, bytes_, PROT_READ, MAP_PRIVATE, fd, 0);
-  ::close(fd);
   if (base_ == MAP_FAILED) {
+    ::close(fd);
     base_ = nullptr;
     throw InputError(path.string(), 0, 0, "cannot memory-map the file");
   }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } const closer{fd};  // open until the checks have read the file
   detail::BinaryHeader h{};
   std::memcpy(&h, base_, sizeof h);
   auto fail = [&](const std::string& why) {
@@ -75,41 +108,50 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   view_.gyro_signal = static_cast<Signal>(h.gyro_signal);
   view_.accel_signal = static_cast<Signal>(h.accel_signal);
   view_.residency = advise_mapped_pages;
-  // The checks of read_imu_log, on two threads (2.9 GB for 24 h at 600 Hz), chunk by chunk so
-  // that opening the log leaves none of it resident.
-  std::size_t bad_time = 0, bad_value = 0;
-  int bad_channel = -1;
-  std::thread times([&] {
-    const std::int64_t t0 = view_.t_ns[0];  // kept: its page is dropped with the first chunk
-    for (std::size_t b = 0; b < view_.size && !bad_time; b += kCheckChunk) {
-      const std::size_t e = std::min(view_.size, b + kCheckChunk);
-      view_.will_read(view_.t_ns + b, (e - b) * sizeof(std::int64_t));
-      for (std::size_t k = std::max<std::size_t>(b, 1); k < e; ++k) {
-        if (view_.t_ns[k] <= view_.t_ns[k - 1] || !checked_span_ns(view_.t_ns[k], t0)) {
-          bad_time = k + 1;
-          break;
-        }
-      }
-      view_.done_with(view_.t_ns + b, (e - b) * sizeof(std::int64_t));
+  // The checks of read_imu_log on every core, read from the file in pieces into a buffer that
+  // stays in the cache (2.9 GB for 24 h at 600 Hz): the mapping is left untouched, so opening the
+  // log leaves none of it resident, and no page of it is mapped only to be dropped (measured on
+  // the 24 h log: 0.22 s, against 0.96 s paging the mapping in and out). A piece is checked by a loop
+  // without early exit (vectorized); only a piece with a problem is searched for its first record.
+  const std::size_t chunks = (view_.size + kCheckChunk - 1) / kCheckChunk;
+  std::vector<int> arrays;  // the channels present, in order
+  for (int c = 0; c < kChannelCount; ++c)
+    if (view_.channel[c]) arrays.push_back(c);
+  std::vector<std::size_t> first_bad((1 + arrays.size()) * chunks, 0);  // record number, 0: none
+  const std::int64_t t0 = view_.t_ns[0];
+  const int workers = parallel_workers(first_bad.size(), hardware_threads());
+  std::vector<std::vector<std::int64_t>> buffers(static_cast<std::size_t>(workers), std::vector<std::int64_t>(kCheckChunk + 1));
+  bool unreadable = false;
+  parallel_for(first_bad.size(), workers, [&](std::size_t item, int worker) {
+    const std::size_t array = item / chunks, b = (item % chunks) * kCheckChunk, e = std::min(view_.size, b + kCheckChunk);
+    const std::size_t from = array == 0 && b > 0 ? b - 1 : b;  // a time piece starts with the stamp before it
+    const char* start = array == 0 ? reinterpret_cast<const char*>(view_.t_ns + from)
+                                   : reinterpret_cast<const char*>(view_.channel[arrays[array - 1]] + from);
+    std::int64_t* buf = buffers[static_cast<std::size_t>(worker)].data();
+    const std::size_t want = (e - from) * sizeof(std::int64_t);
+    if (::pread(closer.fd, buf, want, start - static_cast<const char*>(base_)) != static_cast<ssize_t>(want)) {
+      unreadable = true;  // a file that shrank after its size was read
+      return;
+    }
+    if (array == 0) {
+      const std::size_t r = first_bad_time(buf, b - from, e - from, t0);
+      first_bad[item] = r ? from + r : 0;
+    } else {
+      const std::size_t r = first_non_finite(reinterpret_cast<const double*>(buf), 0, e - from);
+      first_bad[item] = r ? from + r : 0;
     }
   });
-  for (int c = 0; c < kChannelCount && bad_channel < 0; ++c) {
-    const double* v = view_.channel[c];
-    if (!v) continue;
-    for (std::size_t b = 0; b < view_.size && bad_channel < 0; b += kCheckChunk) {
-      const std::size_t e = std::min(view_.size, b + kCheckChunk);
-      view_.will_read(v + b, (e - b) * sizeof(double));
-      for (std::size_t k = b; k < e; ++k) {
-        if (!std::isfinite(v[k])) {
-          bad_value = k + 1;
-          bad_channel = c;
-          break;
-        }
+  if (unreadable) fail("cannot read the whole file (did it change while being read?)");
+  std::size_t bad_time = 0, bad_value = 0;
+  int bad_channel = -1;
+  for (std::size_t i = 0; i < chunks && !bad_time; ++i) bad_time = first_bad[i];
+  for (std::size_t array = 1; array <= arrays.size() && bad_channel < 0; ++array) {
+    for (std::size_t i = 0; i < chunks && bad_channel < 0; ++i)
+      if (const std::size_t r = first_bad[array * chunks + i]) {
+        bad_value = r;
+        bad_channel = arrays[array - 1];
       }
-      view_.done_with(v + b, (e - b) * sizeof(double));
-    }
   }
-  times.join();
   if (bad_time) fail("record " + std::to_string(bad_time) + ": time does not increase, or lies more than 100 years from the first sample (a corrupted time stamp)");
   if (bad_channel >= 0)
     fail("record " + std::to_string(bad_value) + ", channel " + channel_name(static_cast<Channel>(bad_channel)) + ": NaN or infinite");

@@ -1,4 +1,5 @@
 // Every writer round-trips through its reader; the binary layout is pinned byte by byte.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <inswb/devices/error.hpp>
@@ -122,7 +123,7 @@ TEST_F(Writers, TruncatedAndCorruptBinaryLogsAreRejected) {
 }
 
 TEST_F(Writers, AMappedLogReadsTheSameAfterItsPagesAreDropped) {
-  // Several check chunks (2^21 samples) and an odd length, so chunk and page edges fall mid-array.
+  // More than 2^21 samples and an odd length, so page edges fall mid-array.
   ImuLog log;
   const std::size_t n = (std::size_t{1} << 21) + 4099;
   for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'666'667);
@@ -200,6 +201,48 @@ TEST_F(Writers, InspectOnTheMappedLogGivesTheReportOfTheLogInMemory) {
   for (std::size_t i = 0; i < a.findings.size(); ++i) EXPECT_EQ(a.findings[i].message, b.findings[i].message);
   EXPECT_EQ(finding_verdict(a, "gyro_units"), Verdict::kPass);  // Earth rate through the increments
   EXPECT_TRUE(unit_check_failures(mapped.view(), std::nullopt, o).empty());
+}
+
+TEST_F(Writers, AMappedLogNamesItsFirstBadRecordAcrossChunks) {
+  // Many check pieces (2^17 samples each) of gx and az; problems planted in late pieces, so that
+  // the first one in file order must be picked out of what the threads found.
+  ImuLog log;
+  const std::size_t n = 2 * (std::size_t{1} << 21) + 1000;
+  for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'000'000);
+  log[Channel::kGx].assign(n, 1e-5);
+  log[Channel::kAz].assign(n, -9.8);
+  write_imu_log(log, dir_ / "ok.bin", LogFormat::kBinary);
+  const std::size_t gx = 64 + 8 * n, az = gx + 8 * n;  // byte offsets of the arrays
+  auto patched = [&](const std::string& name, std::size_t offset, const void* value) {
+    std::filesystem::copy_file(dir_ / "ok.bin", dir_ / name);
+    std::fstream f(dir_ / name, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(offset));
+    f.write(static_cast<const char*>(value), 8);
+    return dir_ / name;
+  };
+  auto error_of = [](const std::filesystem::path& p) {
+    try {
+      const MappedBinaryLog m(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const double nan = std::nan(""), inf = INFINITY;
+  const std::size_t late = 2 * (std::size_t{1} << 21) + 10, early = (std::size_t{1} << 21) + 5;
+  EXPECT_THAT(error_of(patched("a.bin", az + 8 * early, &inf)), testing::HasSubstr("record " + std::to_string(early + 1) + ", channel az"));
+  const std::filesystem::path two = patched("b.bin", az + 8 * early, &nan);
+  {  // and gx later in its own array: gx is named first (channel order, as a sequential check)
+    std::fstream f(two, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(gx + 8 * late));
+    f.write(reinterpret_cast<const char*>(&nan), 8);
+  }
+  EXPECT_THAT(error_of(two), testing::HasSubstr("record " + std::to_string(late + 1) + ", channel gx"));
+  const std::int64_t back = static_cast<std::int64_t>(late - 2) * 1'000'000;
+  EXPECT_THAT(error_of(patched("c.bin", 64 + 8 * late, &back)), testing::HasSubstr("record " + std::to_string(late + 1) + ": time does not increase"));
+  const std::int64_t far = std::int64_t{200} * 365 * 86400 * 1000000000;  // the last stamp 200 years on
+  EXPECT_THAT(error_of(patched("d.bin", 64 + 8 * (n - 1), &far)), testing::HasSubstr("record " + std::to_string(n) + ": time does not increase, or lies"));
+  EXPECT_EQ(error_of(dir_ / "ok.bin"), "no error");
 }
 
 TEST_F(Writers, AFailedWriteLeavesNothingBehind) {
