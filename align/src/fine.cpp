@@ -185,15 +185,21 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   const Eigen::Vector3d f_lin = start.mean_f_ib_b, w_lin = start.mean_omega_ib_b;
   double block_t = 0.0;
   std::size_t block_n = 0;
-  double phi_block_t = -1.0;
+  double phi_block_t = -1.0, earth_turn_dt = -1.0;
   FineMatrix Phi, Qd;
+  Eigen::Matrix3d earth_turn = Eigen::Matrix3d::Identity();
   for (std::size_t k = first; k < in.size(); ++k) {
     const double dt = k == 0 ? dt_nominal : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
     const ImuSample s = in.sample(k);
     const Eigen::Vector3d w = (s.gyro - flt.bg).cwiseQuotient(Eigen::Vector3d::Ones() + flt.sg);
     const Eigen::Vector3d f = (s.accel - flt.ba).cwiseQuotient(Eigen::Vector3d::Ones() + flt.sa);
-    // NED strapdown at rest (Groves 2013 §5.4, ω_en = 0 for a static base).
-    flt.C = exp_so3(-w_ie * dt) * flt.C * exp_so3(w * dt);
+    // NED strapdown at rest (Groves 2013 §5.4, ω_en = 0 for a static base); the Earth's turn
+    // over one interval is the same for every interval of a uniform log.
+    if (dt != earth_turn_dt) {
+      earth_turn = exp_so3(-w_ie * dt);
+      earth_turn_dt = dt;
+    }
+    flt.C = earth_turn * flt.C * exp_so3(w * dt);
     flt.v += (flt.C * f + ref.g_n - 2.0 * w_ie.cross(flt.v)) * dt;
     flt.r += flt.v * dt;
     w_sum += w;

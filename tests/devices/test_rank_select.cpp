@@ -51,6 +51,17 @@ TEST(RankSelect, EqualsNthElement) {
   EXPECT_THROW(select_key(3, 3, [](std::size_t) { return std::uint64_t{0}; }), std::invalid_argument);
 }
 
+TEST(RankSelect, AMisleadingSampleFallsBackToTheExactSelect) {
+  const std::size_t n = std::size_t{1} << 20;  // a sampling stride of 16
+  std::vector<double> periodic(n), crowded(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    periodic[i] = i % 16 == 0 ? 0.0 : 1.0 + static_cast<double>(i) * 1e-9;              // the sample sees zeros only
+    crowded[i] = i % 16 == 0 ? static_cast<double>(i) / n : 0.5 + static_cast<double>(i % 977) * 1e-12;  // most of it inside the bracket
+  }
+  expect_ranks(periodic);
+  expect_ranks(crowded);
+}
+
 TEST(RankSelect, MedianIntervalOfAJitteredLogWithAGap) {
   ImuLog log;
   std::mt19937_64 rng(7);
