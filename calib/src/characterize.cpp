@@ -38,20 +38,16 @@ double median_interval_s(const LogView& log) {
   return static_cast<double>(dt[dt.size() / 2]) * 1e-9;
 }
 
-// A warm-up transient: the first blocks' means stand out from the rest by far more than the
-// blocks scatter among themselves, and the excess decays.
-std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
+// The warm-up blocks: 10 s, or a hundredth of the log when longer; 0 when too few for a verdict.
+std::size_t warmup_block(std::size_t n, double dt) {
   const std::size_t block = std::max<std::size_t>(static_cast<std::size_t>(10.0 / dt), n / 100);
-  if (block == 0 || n / block < 20) return std::nullopt;
-  std::vector<double> means;
-  for (std::size_t b = 0; b + block <= n; b += block) {
-    double s[8] = {};  // eight partial sums: a vector loop instead of one chain of dependent adds
-    std::size_t k = b;
-    for (; k + 8 <= b + block; k += 8)
-      for (std::size_t l = 0; l < 8; ++l) s[l] += y[k + l];
-    for (; k < b + block; ++k) s[0] += y[k];
-    means.push_back((((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) / static_cast<double>(block));
-  }
+  return block == 0 || n / block < 20 ? 0 : block;
+}
+
+// A warm-up transient: the first blocks' means stand out from the rest by far more than the
+// blocks scatter among themselves, and the excess decays. The verdict depends on the means only
+// up to a common offset and scale.
+std::optional<double> warmup_from_means(const std::vector<double>& means, std::size_t block, double dt) {
   std::vector<double> later(means.begin() + static_cast<std::ptrdiff_t>(means.size() / 2), means.end());
   std::nth_element(later.begin(), later.begin() + static_cast<std::ptrdiff_t>(later.size() / 2), later.end());
   const double centre = later[later.size() / 2];
@@ -63,6 +59,32 @@ std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
   std::size_t i = 0;
   while (i < means.size() && std::abs(means[i] - centre) > 3.0 * spread) ++i;
   return static_cast<double>(i * block) * dt;
+}
+
+std::optional<double> warmup_end(const double* y, std::size_t n, double dt) {
+  const std::size_t block = warmup_block(n, dt);
+  if (block == 0) return std::nullopt;
+  std::vector<double> means;
+  for (std::size_t b = 0; b + block <= n; b += block) {
+    double s[8] = {};  // eight partial sums: a vector loop instead of one chain of dependent adds
+    std::size_t k = b;
+    for (; k + 8 <= b + block; k += 8)
+      for (std::size_t l = 0; l < 8; ++l) s[l] += y[k + l];
+    for (; k < b + block; ++k) s[0] += y[k];
+    means.push_back((((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) / static_cast<double>(block));
+  }
+  return warmup_from_means(means, block, dt);
+}
+
+// The same from the phase of the whole axis (x_0 = 0, x_{k+1} − x_k = (y_k − ȳ)·scale): a block's
+// sum is the difference of two phase values, so no pass over the rates is needed; the offset ȳ
+// and the scale do not change the verdict.
+std::optional<double> warmup_end_from_phase(const std::vector<double>& x, double dt) {
+  const std::size_t n = x.size() - 1, block = warmup_block(n, dt);
+  if (block == 0) return std::nullopt;
+  std::vector<double> means;
+  for (std::size_t b = 0; b + block <= n; b += block) means.push_back(x[b + block] - x[b]);
+  return warmup_from_means(means, block, dt);
 }
 
 // A spectral line far above the local noise floor: an averaged periodogram of up to 64 segments
@@ -225,7 +247,8 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
   // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
   const double scale = increments ? 1.0 : c.tau0_s;
-  if (!increments) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
+  const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
+  if (!increments && !whole) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
   std::vector<std::vector<double>> used;
   for (std::size_t i = 0; i < c.stretches.size(); ++i) {
     const auto& s = c.stretches[i];
@@ -233,6 +256,7 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
     phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
     used.push_back(std::move(phases[i]));
   }
+  if (!increments && whole && !used.empty()) out.warmup_end_s = warmup_end_from_phase(used[0], c.tau0_s);
   log.done_with(y, bytes);  // the phase holds what follows; a rejected model reads y again
   AxisResult a;
   a.channel = ch;

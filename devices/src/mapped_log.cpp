@@ -118,7 +118,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   for (int c = 0; c < kChannelCount; ++c)
     if (view_.channel[c]) arrays.push_back(c);
   std::vector<std::size_t> first_bad((1 + arrays.size()) * chunks, 0);  // record number, 0: none
-  const std::int64_t t0 = view_.t_ns[0];
+  const std::int64_t t0 = view_.size ? view_.t_ns[0] : 0;
   const int workers = parallel_workers(first_bad.size(), hardware_threads());
   std::vector<std::vector<std::int64_t>> buffers(static_cast<std::size_t>(workers), std::vector<std::int64_t>(kCheckChunk + 1));
   bool unreadable = false;

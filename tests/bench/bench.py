@@ -3,7 +3,10 @@
 its reference and its target: whole `inswb` commands (parse, checks, SHA-256 and outputs included)
 against numpy's prefix-sum OADEV of the same N held in memory.
 
-usage: python3 tests/bench/bench.py [--data DIR] [--skip-24h]
+usage: python3 tests/bench/bench.py [--data DIR] [--skip-24h] [--before OLD_INSWB]
+
+--before: an older build's inswb (e.g. a git worktree of the previous release), timed beside this
+one in the same run, for the before/after column of a performance note.
 
 Wall times are the faster of two runs (the page cache warm, as a lab re-running a log has it);
 peak memory is the child's maximum resident set (getrusage through wait4). "The samples" are
@@ -78,16 +81,30 @@ def ensure_log(path, hours):
 
 
 ROWS = []
+BEFORE = {}  # row name -> the older build's figure
 
 
 def row(what, measured, reference, ratio, target, met):
-    ROWS.append((what, measured, reference, ratio, target, "yes" if met else "NO"))
+    ROWS.append((what, BEFORE.get(what, "-"), measured, reference, ratio, target, "yes" if met else "NO"))
+
+
+def timed_both(args, old, names, repeat=2):
+    """This build's (time, peak RSS) of `inswb args`; with an older build, its figures are kept
+    for the rows `names` (time row, memory row or None), measured in the same run."""
+    if old:
+        t, rss = timed([old, *args], repeat)
+        if names[0]:
+            BEFORE[names[0]] = f"{t:.2f} s"
+        if names[1]:
+            BEFORE[names[1]] = f"{rss / 1e9:.2f} GB"
+    return timed([INSWB, *args], repeat)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--data", default=os.path.join(ROOT, "build", "bench-data"))
     ap.add_argument("--skip-24h", action="store_true", help="leave out the 24 h log (2.9 GB, minutes of numpy)")
+    ap.add_argument("--before", help="an older build's inswb, timed beside this one")
     a = ap.parse_args()
     os.makedirs(a.data, exist_ok=True)
     subprocess.run(["cmake", "--build", os.path.join(ROOT, "build"), "--target", "inswb", "inswb_bench", "-j", str(os.cpu_count())],
@@ -104,20 +121,22 @@ def main():
 
     # Allan, 1 h CSV: the whole command against numpy on the same N.
     ref1 = numpy_seconds(n1, 6)
-    t, rss = timed([INSWB, "allan", h1, "-o", out])
+    t, rss = timed_both(["allan", h1, "-o", out], a.before, ("allan, 1 h x 600 Hz x 6, CSV (whole command)", None))
     row("allan, 1 h x 600 Hz x 6, CSV (whole command)", f"{t:.2f} s", f"numpy {ref1:.2f} s", f"{t / ref1:.3f}", "<= 0.10", t <= 0.10 * ref1)
 
     # 4 h binary: allan, align, inspect.
     ref4 = numpy_seconds(n4, 6)
     samples4 = n4 * 6 * 8
-    t, rss = timed([INSWB, "allan", h4, "-o", out])
+    t, rss = timed_both(["allan", h4, "-o", out], a.before, ("allan, 4 h x 600 Hz x 6, binary", None))
     row("allan, 4 h x 600 Hz x 6, binary", f"{t:.2f} s", f"numpy {ref4:.2f} s", f"{t / ref4:.3f}", "<= 0.10", t <= 0.10 * ref4)
     # --force-heading: a tactical prior cannot find north, and the bench times the whole stage anyway.
-    t, rss = timed([INSWB, "align", h4, *SITE, "--grade", "tactical", "--force-heading", "-o", out])
+    t, rss = timed_both(["align", h4, *SITE, "--grade", "tactical", "--force-heading", "-o", out], a.before,
+                        ("align, 4 h x 600 Hz, binary: time", "align, 4 h x 600 Hz, binary: peak memory"))
     row("align, 4 h x 600 Hz, binary: time", f"{t:.2f} s", f"numpy Allan {ref4:.2f} s", f"{t / ref4:.3f}", "<= 0.25", t <= 0.25 * ref4)
     row("align, 4 h x 600 Hz, binary: peak memory", f"{rss / 1e9:.2f} GB", f"samples {samples4 / 1e9:.3f} GB", f"{rss / samples4:.2f}",
         "<= 1.5", rss <= 1.5 * samples4)
-    t, rss = timed([INSWB, "inspect", h4, "--json"])
+    t, rss = timed_both(["inspect", h4, "--json"], a.before, ("inspect, 4 h x 600 Hz, binary: time", "inspect, 4 h x 600 Hz, binary: peak memory"))
+    row("inspect, 4 h x 600 Hz, binary: time", f"{t:.2f} s", "-", "-", "-", True)
     row("inspect, 4 h x 600 Hz, binary: peak memory", f"{rss / 1e9:.2f} GB", f"samples {samples4 / 1e9:.3f} GB", f"{rss / samples4:.2f}",
         "<= 1.2", rss <= 1.2 * samples4)
 
@@ -134,7 +153,8 @@ def main():
         # numpy's temporaries would not fit beside the page cache of the 2.9 GB log.
         ref24 = 6 * numpy_seconds(n24, 1)
         samples24 = n24 * 6 * 8
-        t, rss = timed([INSWB, "allan", h24, "-o", out])
+        t, rss = timed_both(["allan", h24, "-o", out], a.before,
+                            ("allan, 24 h x 600 Hz x 6, binary: time", "allan, 24 h x 600 Hz x 6, binary: peak memory"))
         row("allan, 24 h x 600 Hz x 6, binary: time", f"{t:.2f} s", f"numpy {ref24:.1f} s", f"{t / ref24:.3f}", "<= 0.10 and <= 5 s",
             t <= 0.10 * ref24 and t <= 5.0)
         row("allan, 24 h x 600 Hz x 6, binary: peak memory", f"{rss / 1e9:.2f} GB", f"samples {samples24 / 1e9:.2f} GB",
@@ -142,8 +162,8 @@ def main():
         _, text = run([BENCH, "sha", h24])
         row("SHA-256 of the 24 h log (provenance)", text.split("=")[1].split("(")[0].strip(), "-", "-", "-", True)
 
-    widths = [max(len(str(r[i])) for r in ROWS + [("what", "measured", "reference (same run)", "ratio", "target", "met")]) for i in range(6)]
-    header = ("what", "measured", "reference (same run)", "ratio", "target", "met")
+    header = ("what", "before" if a.before else "-", "measured", "reference (same run)", "ratio", "target", "met")
+    widths = [max(len(str(r[i])) for r in ROWS + [header]) for i in range(len(header))]
     print("| " + " | ".join(h.ljust(w) for h, w in zip(header, widths)) + " |")
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
     for r in ROWS:
