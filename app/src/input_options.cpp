@@ -43,7 +43,7 @@ void add_force_option(CLI::App& cmd, InputArgs& a) {
 
 namespace {
 
-nlohmann::json unit_check_outcome(const std::vector<Finding>& failed, const std::string& source, const InputArgs& a, std::ostream* err) {
+nlohmann::json unit_check_outcome(const std::vector<Finding>& failed, const std::string& source, const InputArgs& a, std::ostream& err) {
   nlohmann::json findings = nlohmann::json::array();
   for (const Finding& f : failed) findings.push_back({{"check", f.check}, {"message", f.message}});
   if (failed.empty()) return {{"status", "passed"}, {"findings", findings}};
@@ -52,8 +52,7 @@ nlohmann::json unit_check_outcome(const std::vector<Finding>& failed, const std:
     for (const Finding& f : failed) what += (what.empty() ? "" : "; ") + f.check + ": " + f.message;
     throw InputError(source, 0, 0, "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
   }
-  if (err)
-    for (const Finding& f : failed) *err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
+  for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
   return {{"status", "overridden"}, {"findings", findings}};
 }
 
@@ -69,12 +68,12 @@ InspectOptions unit_check_options(const ResolvedInput& in, const std::optional<G
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
                                  std::ostream& err) {
   for (const std::string& note : log.notes) err << "inswb: warning: " << log.source << ": " << note << '\n';
-  return unit_check_outcome(unit_check_failures(log, unit_check_options(in, site)), log.source, a, &err);
+  return unit_check_outcome(unit_check_failures(log, unit_check_options(in, site)), log.source, a, err);
 }
 
 nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& a, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err) {
-  return unit_check_outcome(unit_check_failures(view, std::nullopt, unit_check_options(in, site)), source, a, &err);
+  return unit_check_outcome(unit_check_failures(view, std::nullopt, unit_check_options(in, site)), source, a, err);
 }
 
 std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& a, const ResolvedInput& in) {

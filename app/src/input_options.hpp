@@ -64,7 +64,7 @@ nlohmann::json check_input_units(const LogView& view, const std::string& source,
                                  const std::optional<Geodetic>& site, std::ostream& err);
 /// The binary log `args` names, memory-mapped, when it can be used as it lies: a file (not a
 /// stream) in the binary format, with no axis remapping, slicing, topic or counts to convert.
-/// Otherwise nullopt (read it with read_imu_log).
+/// Otherwise nullptr (read it with read_imu_log).
 std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& args, const ResolvedInput& in);
 /// InputError when `output` names the same file as any of `inputs` (an output never replaces an input).
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);

@@ -118,7 +118,7 @@ std::vector<Window> windows_of(const CheckedLog& log, const SiTriads& d, std::si
     }
     w.push_back(win);
     if (b + width >= dropped + kDropEvery) {
-      log.done_with(dropped, b);  // b − 1 is the last interval a later window can read
+      log.done_with(dropped, b);  // the later windows read from b + width − 1 on
       dropped = b;
     }
   }
