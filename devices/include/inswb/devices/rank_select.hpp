@@ -6,7 +6,6 @@
 // settles it in one pass; the values come from a function of the index, so a derived quantity
 // (|y − median|, t_k − t_{k−1}) is never stored.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -83,7 +82,8 @@ std::uint64_t radix_select_key(std::size_t n, std::size_t rank, const KeyOf& key
 /// sampled position), and one pass counts the keys below the bracket and gathers those inside it
 /// (about 3 % of them), among which the answer is selected directly: one pass over the values
 /// instead of the radix select's four, to which it falls back when the sample misled it (values
-/// periodic with the stride, or an eighth of them inside the bracket). Exact either way. Throws std::invalid_argument when rank ≥ n.
+/// periodic with the stride, or an eighth of them inside the bracket). Exact either way. Throws
+/// std::invalid_argument when rank ≥ n.
 template <class KeyOf>
 std::uint64_t select_key(std::size_t n, std::size_t rank, const KeyOf& key) {
   if (rank >= n) throw std::invalid_argument("select_key: rank beyond the values");
