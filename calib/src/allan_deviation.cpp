@@ -12,8 +12,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -35,14 +37,21 @@ inline Lanes load_lanes(const double* p) {
   return v;
 }
 
+// `ahead`, unless null, is prefetched as the loop goes (128 bytes per 16 terms): the folded pass
+// points it at the next window it will read from memory, which the hardware prefetcher cannot
+// guess. (The test is hoisted out of the loop.)
 INSWB_VECTOR_CLONES
-double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end) {
+double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end, const double* ahead) {
   const double* a = x;
   const double* b = x + m;
   const double* c = x + 2 * m;
   Lanes s0 = {}, s1 = {};
   std::size_t k = begin;
   for (; k + 16 <= end; k += 16) {
+    if (ahead) {
+      __builtin_prefetch(ahead + (k - begin));
+      __builtin_prefetch(ahead + (k - begin) + 8);
+    }
     const Lanes d0 = load_lanes(c + k) - 2.0 * load_lanes(b + k) + load_lanes(a + k);
     const Lanes d1 = load_lanes(c + k + 8) - 2.0 * load_lanes(b + k + 8) + load_lanes(a + k + 8);
     s0 += d0 * d0;
@@ -57,8 +66,9 @@ double second_difference_block(const double* x, std::size_t m, std::size_t begin
   return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + tail;
 }
 
-// Blocks of at most 4096 terms go into a long double total, so 52 M terms keep full precision.
-constexpr std::size_t kBlock = 4096;
+// Blocks of at most 16384 terms go into a long double total, so 52 M terms keep full precision;
+// three such windows (384 KB) stay in a core's L2 while the fold walks on.
+constexpr std::size_t kBlock = 16384;
 
 // One large averaging factor, visited in the order k = q·m + r (r in a chunk of kBlock, then
 // q = 0, 1, ...): the windows at q and q + 1 are the previous two steps' c and b windows, still in
@@ -67,9 +77,107 @@ long double folded_second_difference_sum(const double* x, std::size_t K, std::si
   long double total = 0.0L;
   for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
     const std::size_t width = std::min(kBlock, m - r0);
-    for (std::size_t k0 = r0; k0 < K; k0 += m) total += static_cast<long double>(second_difference_block(x, m, k0, std::min(K, k0 + width)));
+    for (std::size_t k0 = r0; k0 < K; k0 += m)
+      total += static_cast<long double>(second_difference_block(x, m, k0, std::min(K, k0 + width), x + 3 * m + k0));
   }
   return total;
+}
+
+// The large factors again, on a 32-bit fixed-point phase q (x ≈ q·2^e, |q| ≤ 2^28): half the
+// bytes from memory per term. c − 2b + a is exact in int32 (|d| ≤ 2^30) and exact as a double, so
+// the only error is q's rounding, at most 2^(e−1) per value and 2^(e+1) per difference; the sums
+// add in the same fixed order on every clone, like the double pass.
+using Ints = std::int32_t __attribute__((vector_size(32)));
+
+inline Ints load_ints(const std::int32_t* p) {
+  Ints v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+INSWB_VECTOR_CLONES
+double fixed_second_difference_block(const std::int32_t* q, std::size_t m, std::size_t begin, std::size_t end,
+                                     const std::int32_t* ahead) {
+  const std::int32_t* a = q;
+  const std::int32_t* b = q + m;
+  const std::int32_t* c = q + 2 * m;
+  Lanes s0 = {}, s1 = {};
+  std::size_t k = begin;
+  for (; k + 16 <= end; k += 16) {
+    __builtin_prefetch(ahead + (k - begin));
+    const Lanes d0 = __builtin_convertvector(load_ints(c + k) - 2 * load_ints(b + k) + load_ints(a + k), Lanes);
+    const Lanes d1 = __builtin_convertvector(load_ints(c + k + 8) - 2 * load_ints(b + k + 8) + load_ints(a + k + 8), Lanes);
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+  }
+  double tail = 0.0;
+  auto at = [](const std::int32_t* p) {
+    std::int32_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  for (; k < end; ++k) {
+    const double d = static_cast<double>(at(c + k) - 2 * at(b + k) + at(a + k));
+    tail += d * d;
+  }
+  const Lanes s = s0 + s1;
+  return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + tail;
+}
+
+// Σ d_q² for one large factor, in the folded order of folded_second_difference_sum.
+long double folded_fixed_sum(const std::int32_t* q, std::size_t K, std::size_t m) {
+  long double total = 0.0L;
+  for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
+    const std::size_t width = std::min(kBlock, m - r0);
+    for (std::size_t k0 = r0; k0 < K; k0 += m)
+      total += static_cast<long double>(fixed_second_difference_block(q, m, k0, std::min(K, k0 + width), q + 3 * m + k0));
+  }
+  return total;
+}
+
+// The phase as q·2^e written over its own storage (q_k's four bytes land at offset 4k, below the
+// double x_k still to be read), e the smallest exponent with |x| < 2^(e+28). The scaling is exact;
+// rounding to the nearest integer (ties to even, the 1.5·2^52 shift) is the only error.
+struct FixedPhase {
+  const std::int32_t* q = nullptr;
+  int exponent = 0;
+};
+
+std::optional<FixedPhase> fixed_point_over(std::vector<double>& x) {
+  double largest = 0.0;
+  for (double v : x) largest = std::max(largest, std::abs(v));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  int top = 0;
+  std::frexp(largest, &top);  // largest < 2^top
+  const int e = top - 28;
+  if (e < -1000) return std::nullopt;  // 2^-e would overflow: such a phase stays in double
+  const double scale = std::ldexp(1.0, -e);
+  constexpr double kShift = 6755399441055744.0;  // 1.5·2^52: adding it rounds |v| < 2^51 to an integer
+  auto* bytes = reinterpret_cast<unsigned char*>(x.data());
+  const std::size_t n = x.size();
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    Lanes v;
+    std::memcpy(&v, bytes + 8 * k, sizeof v);
+    const Lanes r = (v * scale + kShift) - kShift;
+    const Ints qi = __builtin_convertvector(r, Ints);
+    std::memcpy(bytes + 4 * k, &qi, sizeof qi);
+  }
+  for (; k < n; ++k) {
+    double v;
+    std::memcpy(&v, bytes + 8 * k, sizeof v);
+    const auto qi = static_cast<std::int32_t>((v * scale + kShift) - kShift);
+    std::memcpy(bytes + 4 * k, &qi, sizeof qi);
+  }
+  return FixedPhase{reinterpret_cast<const std::int32_t*>(x.data()), e};
+}
+
+// The rounding moves ‖d‖ by at most ‖err‖ ≤ 2√K (in units of 2^e), so the deviation moves by at
+// most 2/rms(d_q) of itself: kept where that is ≤ 2^-16 (1.5e-5), far inside the statistical
+// uncertainty of such factors (on a 24 h log at 600 Hz they have EDF ≤ 200, a ±5 % interval);
+// otherwise the factor is computed again in double.
+bool fixed_point_is_exact_enough(long double sum_q, std::size_t K) {
+  return sum_q >= static_cast<long double>(K) * std::ldexp(1.0L, 34);  // rms(d_q) ≥ 2^17
 }
 
 VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m, std::size_t stride) {
@@ -136,7 +244,7 @@ void oadev_small_factors(const std::vector<double>& x, const std::vector<std::si
       const std::size_t K = n - 2 * m;
       if (base >= K) continue;
       const std::size_t end = std::min(K, base + kSharedBlock);
-      sums[i] += static_cast<long double>(second_difference_block(x.data(), m, base, end));
+      sums[i] += static_cast<long double>(second_difference_block(x.data(), m, base, end, nullptr));
     }
   }
 }
@@ -214,9 +322,15 @@ std::vector<std::size_t> averaging_factors(std::size_t n_phase, Statistic s, con
   return ms;
 }
 
-std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
-                                       int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
-  std::vector<VarianceSum> out(ms.size());
+namespace {
+
+// variance_sums; given `writable` (x itself), the large OADEV factors on the fixed-point phase
+// written over it.
+ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
+                     const std::function<void(std::size_t, std::size_t)>& progress, std::vector<double>* writable) {
+  ConsumedSums result;
+  std::vector<VarianceSum>& out = result.sums;
+  out.resize(ms.size());
   const int n_threads = std::max(1, threads);
   // OADEV's small factors together (the blocked pass, split over the threads by blocks); the
   // others one by one, split over the threads by factor.
@@ -247,19 +361,44 @@ std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s
     done = small_idx.size();
     if (progress) progress(done, ms.size());
   }
+  const std::size_t n = x.size();
+  const std::optional<FixedPhase> fixed =
+      writable && s == Statistic::kOadev && !large_idx.empty() ? fixed_point_over(*writable) : std::nullopt;
+  std::vector<char> redo(ms.size(), 0);
   std::atomic<std::size_t> finished{done};
   std::mutex report;
   // The largest averaging factors first: they cost the same per term but balance the threads.
   parallel_for(large_idx.size(), n_threads, [&](std::size_t i, int) {
     const std::size_t idx = large_idx[large_idx.size() - 1 - i];
-    out[idx] = one_sum(x, s, ms[idx]);
+    if (!fixed) {
+      out[idx] = one_sum(x, s, ms[idx]);
+    } else if (n >= 2 * ms[idx] + 1) {
+      const std::size_t K = n - 2 * ms[idx];
+      const long double sum_q = folded_fixed_sum(fixed->q, K, ms[idx]);
+      if (fixed_point_is_exact_enough(sum_q, K)) out[idx] = VarianceSum{std::ldexp(sum_q, 2 * fixed->exponent), K};
+      else redo[idx] = 1;
+    }
     const std::size_t d = ++finished;
     if (progress) {
       const std::lock_guard<std::mutex> lock(report);
       progress(d, ms.size());
     }
   });
-  return out;
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    if (redo[i]) result.redo.push_back(i);
+  return result;
+}
+
+}  // namespace
+
+std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
+                                       const std::function<void(std::size_t, std::size_t)>& progress) {
+  return sums_of(x, s, ms, threads, progress, nullptr).sums;
+}
+
+ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
+                                     const std::function<void(std::size_t, std::size_t)>& progress) {
+  return sums_of(x, s, ms, threads, progress, &x);
 }
 
 double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0) {
@@ -294,26 +433,52 @@ struct CompensatedSum {
 void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x) {
   // Blocks of 4096: a plain double sum inside a block (its rounding grows with 4096, not with N),
   // the block totals carried in a compensated sum. One addition per sample, as safe as long double.
+  // Eight interleaved partial sums per block, so the additions do not wait on one another.
   constexpr std::size_t kBlock = 4096;
   CompensatedSum total;
   for (std::size_t b = 0; b < n; b += kBlock) {
-    double local = 0.0;
-    for (std::size_t k = b, e = std::min(n, b + kBlock); k < e; ++k) local += y[k];
+    const std::size_t e = std::min(n, b + kBlock);
+    double part[8] = {};
+    std::size_t k = b;
+    for (; k + 8 <= e; k += 8)
+      for (std::size_t j = 0; j < 8; ++j) part[j] += y[k + j];
+    double local = ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
+    for (; k < e; ++k) local += y[k];
     total.add(local);
   }
   const double mean = n ? total.value() / static_cast<double>(n) : 0.0;
   reserve_with_huge_pages(x, n + 1);
   x.resize(n + 1);
   x[0] = 0.0;
+  // Inside a block, eight runs of 512 are summed side by side (eight independent chains instead of
+  // one, which waited on each addition's latency), then each run is shifted by the block's base and
+  // the runs before it.
+  constexpr std::size_t kRuns = 8, kRun = kBlock / kRuns;
   CompensatedSum offset;
-  for (std::size_t b = 0; b < n; b += kBlock) {
-    const double base = offset.value();
-    double local = 0.0;
-    for (std::size_t k = b, e = std::min(n, b + kBlock); k < e; ++k) {
-      local += (y[k] - mean) * scale;
-      x[k + 1] = base + local;
+  std::size_t b = 0;
+  for (; b + kBlock <= n; b += kBlock) {
+    double run[kRuns] = {};
+    double* out = x.data() + b + 1;
+    for (std::size_t i = 0; i < kRun; ++i) {
+      for (std::size_t j = 0; j < kRuns; ++j) {
+        run[j] += (y[b + j * kRun + i] - mean) * scale;
+        out[j * kRun + i] = run[j];
+      }
     }
-    offset.add(local);
+    const double base = offset.value();
+    double before = 0.0;
+    for (std::size_t j = 0; j < kRuns; ++j) {
+      const double shift = base + before;
+      for (std::size_t i = 0; i < kRun; ++i) out[j * kRun + i] += shift;
+      before += run[j];
+    }
+    offset.add(before);
+  }
+  const double base = offset.value();
+  double local = 0.0;
+  for (std::size_t k = b; k < n; ++k) {
+    local += (y[k] - mean) * scale;
+    x[k + 1] = base + local;
   }
 }
 

@@ -146,8 +146,11 @@ std::vector<NoiseType> identify_all(const std::vector<double>& x, const std::vec
   return ids;
 }
 
-std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases, const AllanOptions& o, int threads, double tau0,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+// `phases` are consumed (overwritten by the variance sums); `rebuild(i, x)` writes stretch i's
+// phase again for the rare factor the fixed-point pass hands back.
+std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const AllanOptions& o, int threads, double tau0,
+                                 const std::function<void(std::size_t, std::size_t)>& progress,
+                                 const std::function<void(std::size_t, std::vector<double>&)>& rebuild) {
   std::size_t longest = 0;
   for (const auto& x : phases) longest = std::max(longest, x.size());
   const auto ms = averaging_factors(longest, o.statistic, o.grid);
@@ -162,8 +165,16 @@ std::vector<AllanPoint> curve_of(const std::vector<std::vector<double>>& phases,
     if (!o.fixed_alpha && !ids[i].identified && i > 0) alpha[i] = alpha[i - 1];  // too few points: inherit
     alpha[i] = std::max(alpha[i], 2 - 2 * difference_order(o.statistic));  // the EDF domain: α + 2d > 1
   }
-  for (const auto& x : phases) {
-    const auto sums = variance_sums(x, o.statistic, ms, threads, progress);
+  for (std::size_t p = 0; p < phases.size(); ++p) {
+    std::vector<double>& x = phases[p];
+    auto [sums, redo] = variance_sums_consuming(x, o.statistic, ms, threads, progress);
+    if (!redo.empty()) {
+      rebuild(p, x);
+      std::vector<std::size_t> again;
+      for (std::size_t i : redo) again.push_back(ms[i]);
+      const auto exact = variance_sums(x, o.statistic, again, threads);
+      for (std::size_t j = 0; j < redo.size(); ++j) sums[redo[j]] = exact[j];
+    }
     for (std::size_t i = 0; i < ms.size(); ++i) {
       total[i].sum += sums[i].sum;
       total[i].terms += sums[i].terms;
@@ -250,20 +261,24 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
   if (!increments && !whole) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
   std::vector<std::vector<double>> used;
+  std::vector<std::size_t> used_stretch;
   for (std::size_t i = 0; i < c.stretches.size(); ++i) {
     const auto& s = c.stretches[i];
     if (s.end - s.begin < 8) continue;
     phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
     used.push_back(std::move(phases[i]));
+    used_stretch.push_back(i);
   }
   if (!increments && whole && !used.empty()) out.warmup_end_s = warmup_end_from_phase(used[0], c.tau0_s);
   log.done_with(y, bytes);  // the phase holds what follows; a rejected model reads y again
   AxisResult a;
   a.channel = ch;
-  a.points = curve_of(used, o, threads, c.tau0_s, progress);
-  for (std::size_t i = 0, j = 0; i < c.stretches.size(); ++i) {  // hand the buffers back for the next axis
-    if (c.stretches[i].end - c.stretches[i].begin >= 8) phases[i] = std::move(used[j++]);
-  }
+  const auto rebuild = [&](std::size_t p, std::vector<double>& x) {
+    const Stretch& s = c.stretches[used_stretch[p]];
+    phase_into(y + s.begin, s.end - s.begin, scale, x);
+  };
+  a.points = curve_of(used, o, threads, c.tau0_s, progress, rebuild);
+  for (std::size_t j = 0; j < used.size(); ++j) phases[used_stretch[j]] = std::move(used[j]);  // back for the next axis
   const std::size_t computed = a.points.size();
   drop_zero_deviations(a.points);
   if (computed >= 3 && a.points.size() < computed / 2) {

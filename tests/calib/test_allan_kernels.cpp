@@ -6,6 +6,7 @@
 #include <inswb/calib/characterize.hpp>
 #include <inswb/devices/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -66,6 +67,87 @@ TEST(AllanKernels, NonOverlappingAndHadamardAgreeWithTheirDefinitions) {
     EXPECT_NEAR(static_cast<double>(a.sum / adev), 1.0, 1e-13);
     EXPECT_NEAR(static_cast<double>(h.sum / ohdev), 1.0, 1e-13);
   }
+}
+
+// The exponent e of the fixed-point phase (|x| < 2^(e+28)), as the consuming pass chooses it.
+int fixed_exponent(const std::vector<double>& x) {
+  double largest = 0.0;
+  for (double v : x) largest = std::max(largest, std::abs(v));
+  int top = 0;
+  std::frexp(largest, &top);
+  return top - 28;
+}
+
+// Each value of the fixed-point phase is off by at most 2^(e−1), each second difference by 2^(e+1),
+// so a deviation moves by at most 2^(e+1)·√K / ‖d‖ of itself (the triangle inequality on ‖d‖).
+double rounding_bound(const std::vector<double>& x, std::size_t m) {
+  const std::size_t K = x.size() - 2 * m;
+  return std::ldexp(1.0, fixed_exponent(x) + 1) * std::sqrt(static_cast<double>(K) / static_cast<double>(textbook_sum(x, m)));
+}
+
+TEST(AllanKernels, TheFixedPointPassStaysWithinItsRoundingBound) {
+  const auto x = random_phase(1'200'001, 7);
+  const std::vector<std::size_t> ms = {1000, 262144, 262145, 300001, 450000, 599999, 600000};
+  std::vector<double> consumed = x;
+  const auto [sums, redo] = variance_sums_consuming(consumed, Statistic::kOadev, ms, 2);
+  EXPECT_LE(redo.size(), 2u);  // only a factor of one or three terms can fall short by chance
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    if (std::find(redo.begin(), redo.end(), i) != redo.end()) {
+      EXPECT_GE(ms[i], 599999u);
+      EXPECT_EQ(sums[i].terms, 0u) << "a factor handed back carries no sum";
+      continue;
+    }
+    ASSERT_EQ(sums[i].terms, x.size() - 2 * ms[i]) << "m " << ms[i];
+    const double exact = std::sqrt(static_cast<double>(textbook_sum(x, ms[i]) / sums[i].sum));
+    const double bound = ms[i] <= 262144 ? 1e-12 : rounding_bound(x, ms[i]);  // small factors stay in double
+    EXPECT_LE(bound, std::ldexp(1.0, -16)) << "m " << ms[i];
+    EXPECT_NEAR(exact, 1.0, bound) << "m " << ms[i];
+  }
+}
+
+// A phase sinusoid whose period is an averaging factor cancels in that factor's differences,
+// leaving only a small noise far below the phase's range: the fixed-point rounding could move
+// that deviation by percents, so the factor is handed back.
+std::vector<double> sinusoid_rates(std::size_t n, std::size_t period, double noise_sigma, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> noise(0.0, noise_sigma);
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k)
+    y[k] = 1e-3 * std::cos(2.0 * M_PI * static_cast<double>(k % period) / static_cast<double>(period)) + noise(gen);
+  return y;
+}
+
+TEST(AllanKernels, AFactorTheFixedPointCannotResolveIsHandedBack) {
+  const std::size_t period = 300000;
+  const auto y = sinusoid_rates(1'200'000, period, 6e-8, 3);
+  const auto x = phase_from_rate(y.data(), y.size(), 1.0 / 600.0);
+  ASSERT_GT(rounding_bound(x, period), 1e-3) << "the case must be one the fixed point cannot resolve";
+  std::vector<double> consumed = x;
+  const auto [sums, redo] = variance_sums_consuming(consumed, Statistic::kOadev, {262144, period}, 1);
+  ASSERT_EQ(redo, std::vector<std::size_t>{1});
+  EXPECT_EQ(sums[1].terms, 0u);
+  EXPECT_NEAR(std::sqrt(static_cast<double>(sums[0].sum / textbook_sum(x, 262144))), 1.0, rounding_bound(x, 262144));
+}
+
+TEST(AllanKernels, TheCommandComputesAHandedBackFactorInDouble) {
+  // 316228 = round(10^5.5) is on the default grid (ten factors per decade).
+  const std::size_t period = 316228, n = 700'000;
+  ImuLog log;
+  log.source = "sinusoid";
+  for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'000'000'000 / 600);
+  log.channel[0] = sinusoid_rates(n, period, 6e-8, 9);
+  for (int c = 1; c < kChannelCount; ++c) log.channel[c].assign(n, 0.0);
+  AllanOptions o;
+  o.channels = {true, false, false, false, false, false};
+  o.threads = 2;
+  const auto r = characterize_noise(log, o);
+  ASSERT_EQ(r.axes.size(), 1u);
+  const auto x = phase_from_rate(log.channel[0].data(), n, r.check.tau0_s);
+  ASSERT_GT(rounding_bound(x, period), 1e-3);
+  const auto p = std::find_if(r.axes[0].points.begin(), r.axes[0].points.end(), [&](const AllanPoint& q) { return q.m == period; });
+  ASSERT_NE(p, r.axes[0].points.end());
+  const double exact = deviation(variance_sums(x, Statistic::kOadev, {period})[0], Statistic::kOadev, period, r.check.tau0_s);
+  EXPECT_NEAR(p->dev / exact, 1.0, 1e-12);
 }
 
 ImuLog six_axis_log(std::size_t n, unsigned seed) {

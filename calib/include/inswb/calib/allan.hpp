@@ -38,6 +38,18 @@ struct VarianceSum {
 std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
                                        int threads = 1, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
+/// variance_sums for a caller done with x, which it overwrites: OADEV factors above 2^18 read a
+/// 32-bit fixed-point phase written over x (half the bytes from memory). Their deviations move by
+/// at most 2^-16 of themselves (a bound checked per factor); a factor that cannot keep it is left
+/// at zero terms and listed in `redo`, for the caller to compute with variance_sums on a rebuilt
+/// phase.
+struct ConsumedSums {
+  std::vector<VarianceSum> sums;
+  std::vector<std::size_t> redo;  // indices into the factors
+};
+ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads = 1,
+                                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+
 /// The deviation from summed terms at τ = m·τ0 (NIST SP 1065 eqs. 10, 14, 15, 17, 18, 20).
 double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0_s);
 
