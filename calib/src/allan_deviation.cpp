@@ -430,15 +430,16 @@ struct CompensatedSum {
 
 }  // namespace
 
-void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x) {
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x, std::optional<double> sum_y,
+                const std::function<void(const double*, std::size_t, double*)>& read) {
   // Blocks of 4096: a plain double sum inside a block (its rounding grows with 4096, not with N),
   // the block totals carried in a compensated sum. One addition per sample, as safe as long double.
-  // Eight interleaved partial sums per block, so the additions do not wait on one another.
   constexpr std::size_t kBlock = 4096;
   CompensatedSum total;
-  for (std::size_t b = 0; b < n; b += kBlock) {
+  if (sum_y) total.add(*sum_y);
+  for (std::size_t b = 0; b < n && !sum_y; b += kBlock) {
     const std::size_t e = std::min(n, b + kBlock);
-    double part[8] = {};
+    double part[8] = {};  // eight interleaved partial sums: the additions do not wait on one another
     std::size_t k = b;
     for (; k + 8 <= e; k += 8)
       for (std::size_t j = 0; j < 8; ++j) part[j] += y[k + j];
@@ -452,16 +453,14 @@ void phase_into(const double* y, std::size_t n, double scale, std::vector<double
   x[0] = 0.0;
   // Inside a block, eight runs of 512 are summed side by side (eight independent chains instead of
   // one, which waited on each addition's latency), then each run is shifted by the block's base and
-  // the runs before it.
+  // the runs before it. `yb` holds the block's samples, `out` receives x_{b+1} ... x_{b+4096}.
   constexpr std::size_t kRuns = 8, kRun = kBlock / kRuns;
   CompensatedSum offset;
-  std::size_t b = 0;
-  for (; b + kBlock <= n; b += kBlock) {
+  auto fill_block = [&](const double* yb, double* out) {
     double run[kRuns] = {};
-    double* out = x.data() + b + 1;
     for (std::size_t i = 0; i < kRun; ++i) {
       for (std::size_t j = 0; j < kRuns; ++j) {
-        run[j] += (y[b + j * kRun + i] - mean) * scale;
+        run[j] += (yb[j * kRun + i] - mean) * scale;
         out[j * kRun + i] = run[j];
       }
     }
@@ -473,10 +472,23 @@ void phase_into(const double* y, std::size_t n, double scale, std::vector<double
       before += run[j];
     }
     offset.add(before);
+  };
+  const std::size_t whole_blocks = n / kBlock * kBlock;
+  if (read) {
+    // Pieces of 128 blocks (4 MB) copied by the reader into a buffer that stays in the cache.
+    constexpr std::size_t kPiece = 128 * kBlock;
+    std::vector<double> piece(std::min(kPiece, whole_blocks));
+    for (std::size_t p = 0; p < whole_blocks; p += kPiece) {
+      const std::size_t count = std::min(kPiece, whole_blocks - p);
+      read(y + p, count, piece.data());
+      for (std::size_t b = 0; b < count; b += kBlock) fill_block(piece.data() + b, x.data() + p + b + 1);
+    }
+  } else {
+    for (std::size_t b = 0; b < whole_blocks; b += kBlock) fill_block(y + b, x.data() + b + 1);
   }
   const double base = offset.value();
   double local = 0.0;
-  for (std::size_t k = b; k < n; ++k) {
+  for (std::size_t k = whole_blocks; k < n; ++k) {
     local += (y[k] - mean) * scale;
     x[k + 1] = base + local;
   }

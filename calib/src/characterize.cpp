@@ -260,12 +260,16 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   const double scale = increments ? 1.0 : c.tau0_s;
   const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
   if (!increments && !whole) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
+  std::function<void(const double*, std::size_t, double*)> read;
+  if (log.copy) read = [&log](const double* from, std::size_t count, double* into) { log.read_out(from, count * sizeof(double), into); };
   std::vector<std::vector<double>> used;
   std::vector<std::size_t> used_stretch;
   for (std::size_t i = 0; i < c.stretches.size(); ++i) {
     const auto& s = c.stretches[i];
     if (s.end - s.begin < 8) continue;
-    phase_into(y + s.begin, s.end - s.begin, scale, phases[i]);
+    const KnownSum& known = log.channel_sum[static_cast<int>(ch)];
+    const std::size_t n = s.end - s.begin;
+    phase_into(y + s.begin, n, scale, phases[i], known.covers(y + s.begin, n) ? std::optional<double>(known.sum) : std::nullopt, read);
     used.push_back(std::move(phases[i]));
     used_stretch.push_back(i);
   }
@@ -275,7 +279,7 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   a.channel = ch;
   const auto rebuild = [&](std::size_t p, std::vector<double>& x) {
     const Stretch& s = c.stretches[used_stretch[p]];
-    phase_into(y + s.begin, s.end - s.begin, scale, x);
+    phase_into(y + s.begin, s.end - s.begin, scale, x, std::nullopt, read);
   };
   a.points = curve_of(used, o, threads, c.tau0_s, progress, rebuild);
   for (std::size_t j = 0; j < used.size(); ++j) phases[used_stretch[j]] = std::move(used[j]);  // back for the next axis

@@ -44,15 +44,29 @@ std::size_t first_bad_time(const std::int64_t* t, std::size_t b, std::size_t e, 
   return 0;
 }
 
-// The record number of the first NaN or infinity in v[b, e); 0 when none.
-std::size_t first_non_finite(const double* v, std::size_t b, std::size_t e) {
+// The record number of the first NaN or infinity in v[b, e); 0 when none. `sum` gets Σ v over the
+// piece (eight interleaved partial sums, as vectorized as the test) when all are finite.
+std::size_t first_non_finite(const double* v, std::size_t b, std::size_t e, double& sum) {
   constexpr std::uint64_t kExponent = 0x7FF0000000000000ull;  // all ones: NaN or infinity
   bool bad = false;
-  for (std::size_t k = b; k < e; ++k) {
+  double part[8] = {};
+  std::size_t k = b;
+  for (; k + 8 <= e; k += 8) {
+    for (std::size_t j = 0; j < 8; ++j) {
+      std::uint64_t u;
+      std::memcpy(&u, v + k + j, sizeof u);
+      bad |= (u & kExponent) == kExponent;
+      part[j] += v[k + j];
+    }
+  }
+  double rest = 0.0;
+  for (; k < e; ++k) {
     std::uint64_t u;
     std::memcpy(&u, v + k, sizeof u);
     bad |= (u & kExponent) == kExponent;
+    rest += v[k];
   }
+  sum = (((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]))) + rest;
   if (!bad) return 0;
   for (std::size_t k = b; k < e; ++k)
     if (!std::isfinite(v[k])) return k + 1;
@@ -78,8 +92,11 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   }
   struct Closer {
     int fd;
-    ~Closer() { ::close(fd); }
-  } const closer{fd};  // open until the checks have read the file
+    bool kept = false;
+    ~Closer() {
+      if (!kept) ::close(fd);
+    }
+  } closer{fd};  // open while the checks read the file, then kept for LogView::copy
   detail::BinaryHeader h{};
   std::memcpy(&h, base_, sizeof h);
   auto fail = [&](const std::string& why) {
@@ -118,6 +135,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   for (int c = 0; c < kChannelCount; ++c)
     if (view_.channel[c]) arrays.push_back(c);
   std::vector<std::size_t> first_bad((1 + arrays.size()) * chunks, 0);  // record number, 0: none
+  std::vector<double> piece_sum(first_bad.size(), 0.0);
   const std::int64_t t0 = view_.size ? view_.t_ns[0] : 0;
   const int workers = parallel_workers(first_bad.size(), hardware_threads());
   std::vector<std::vector<std::int64_t>> buffers(static_cast<std::size_t>(workers), std::vector<std::int64_t>(kCheckChunk + 1));
@@ -137,7 +155,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
       const std::size_t r = first_bad_time(buf, b - from, e - from, t0);
       first_bad[item] = r ? from + r : 0;
     } else {
-      const std::size_t r = first_non_finite(reinterpret_cast<const double*>(buf), 0, e - from);
+      const std::size_t r = first_non_finite(reinterpret_cast<const double*>(buf), 0, e - from, piece_sum[item]);
       first_bad[item] = r ? from + r : 0;
     }
   });
@@ -155,10 +173,32 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   if (bad_time) fail("record " + std::to_string(bad_time) + ": time does not increase, or lies more than 100 years from the first sample (a corrupted time stamp)");
   if (bad_channel >= 0)
     fail("record " + std::to_string(bad_value) + ", channel " + channel_name(static_cast<Channel>(bad_channel)) + ": NaN or infinite");
+  closer.kept = true;
+  fd_ = fd;
+  view_.copy = [fd, base = static_cast<const char*>(base_), name = path.string()](const void* from, std::size_t bytes, void* into) {
+    auto* to = static_cast<char*>(into);
+    auto at = static_cast<off_t>(static_cast<const char*>(from) - base);
+    while (bytes > 0) {
+      const ssize_t got = ::pread(fd, to, bytes, at);
+      if (got <= 0) throw InputError(name, 0, 0, "cannot read the file again (did it change while being read?)");
+      to += got;
+      at += got;
+      bytes -= static_cast<std::size_t>(got);
+    }
+  };
+  // Each channel's sum, its pieces added in file order in long double (a few hundred terms), so
+  // the Allan phase needs no pass of its own for the mean.
+  for (std::size_t array = 1; array <= arrays.size(); ++array) {
+    long double total = 0.0L;
+    for (std::size_t i = 0; i < chunks; ++i) total += piece_sum[array * chunks + i];
+    const int c = arrays[array - 1];
+    view_.channel_sum[c] = KnownSum{view_.channel[c], view_.size, static_cast<double>(total)};
+  }
 }
 
 MappedBinaryLog::~MappedBinaryLog() {
   if (base_) ::munmap(base_, bytes_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace inswb

@@ -5,9 +5,12 @@
 #include <inswb/calib/allan.hpp>
 #include <inswb/calib/characterize.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/log_io.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 namespace inswb::calib {
@@ -184,6 +187,32 @@ TEST(AllanKernels, TheThreadSplitDoesNotChangeTheResult) {
   expect_same_curves(a, characterize_noise(log, many));
   one.channels = many.channels = {true, false, false, false, false, false};  // one axis: one worker of four threads
   expect_same_curves(characterize_noise(log, one), characterize_noise(log, many));
+}
+
+TEST(AllanKernels, TheMappedLogGivesTheCurvesOfTheLogInMemory) {
+  // The mapped path takes each axis' mean from the file checks and reads it with read(2) in
+  // pieces; the in-memory path sums and reads in place. Longer than one 4 MB piece, odd length.
+  const ImuLog log = six_axis_log(1'234'567, 21);
+  const auto file = std::filesystem::temp_directory_path() / "inswb_allan_mapped.bin";
+  write_imu_log(log, file, LogFormat::kBinary);
+  AllanOptions o;
+  o.threads = 2;
+  const AllanResult a = characterize_noise(log, o);
+  AllanResult b;
+  {
+    const MappedBinaryLog mapped(file);
+    b = characterize_noise(mapped.view(), o, file.string());
+  }
+  std::filesystem::remove(file);
+  ASSERT_EQ(a.axes.size(), 6u);
+  ASSERT_EQ(a.axes.size(), b.axes.size());
+  for (std::size_t i = 0; i < a.axes.size(); ++i) {
+    ASSERT_EQ(a.axes[i].points.size(), b.axes[i].points.size());
+    // The two means differ in their last bits only: a linear phase ramp, which second
+    // differences cancel, so the deviations agree to rounding.
+    for (std::size_t j = 0; j < a.axes[i].points.size(); ++j)
+      EXPECT_NEAR(a.axes[i].points[j].dev / b.axes[i].points[j].dev, 1.0, 1e-9) << i << " " << j;
+  }
 }
 
 TEST(AllanKernels, TheFirstFailingAxisIsTheOneReported) {

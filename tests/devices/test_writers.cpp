@@ -152,6 +152,42 @@ TEST_F(Writers, AMappedLogReadsTheSameAfterItsPagesAreDropped) {
   EXPECT_FALSE(view_of(log).residency);  // an in-memory log has nothing to page
 }
 
+TEST_F(Writers, AMappedLogKnowsEachChannelsSumAndCopiesAnyRangeOfIt) {
+  // More than one check piece (2^17 samples) and an odd tail; values of mixed magnitude.
+  ImuLog log;
+  const std::size_t n = 3 * (std::size_t{1} << 17) + 12345;
+  for (std::size_t k = 0; k < n; ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'666'667);
+  log[Channel::kGy].resize(n);
+  log[Channel::kAx].resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    log[Channel::kGy][k] = 1e-3 * std::cos(0.0007 * static_cast<double>(k)) + 1e-9 * static_cast<double>(k % 7);
+    log[Channel::kAx][k] = 0.25 + 1e-5 * static_cast<double>(k % 1000);
+  }
+  write_imu_log(log, dir_ / "s.bin", LogFormat::kBinary);
+  const MappedBinaryLog mapped(dir_ / "s.bin");
+  const LogView& v = mapped.view();
+  for (Channel c : {Channel::kGy, Channel::kAx}) {
+    const KnownSum& known = v.channel_sum[static_cast<int>(c)];
+    long double exact = 0.0L, magnitude = 0.0L;
+    for (double y : log[c]) {
+      exact += y;
+      magnitude += std::abs(y);
+    }
+    ASSERT_TRUE(known.covers(v.channel[static_cast<int>(c)], n));
+    // Pieces of 2^17 summed in eight lanes (2^14 terms each): at most 2^14 ε of Σ|y|.
+    EXPECT_NEAR(known.sum, static_cast<double>(exact), static_cast<double>(magnitude) * 16384 * 2.3e-16);
+    EXPECT_FALSE(known.covers(v.channel[static_cast<int>(c)] + 1, n - 1)) << "a shifted range is other samples";
+    EXPECT_FALSE(known.covers(v.channel[static_cast<int>(c)], n - 1)) << "a shorter range is other samples";
+  }
+  EXPECT_FALSE(v.channel_sum[static_cast<int>(Channel::kGx)].covers(nullptr, 0)) << "an absent channel has no sum";
+  EXPECT_FALSE(view_of(log).channel_sum[1].covers(log[Channel::kGy].data(), n)) << "an in-memory log computes none";
+  ASSERT_TRUE(v.copy);
+  std::vector<double> out(200'001);
+  const double* from = v.channel[static_cast<int>(Channel::kAx)] + 99'999;  // not page-aligned
+  v.read_out(from, out.size() * sizeof(double), out.data());
+  for (std::size_t k = 0; k < out.size(); ++k) ASSERT_EQ(out[k], log[Channel::kAx][99'999 + k]) << k;
+}
+
 TEST_F(Writers, InspectOnTheMappedLogGivesTheReportOfTheLogInMemory) {
   // Gyro increments (the SI conversion per interval and the first one's median), a rotation
   // (moving windows), a gap and more than one page-drop stride (2^21 samples) of 600 Hz data.

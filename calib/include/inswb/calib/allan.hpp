@@ -5,6 +5,7 @@
 // For a gyro, y is the rate [rad/s] and x the angle [rad]; for an accelerometer m/s² and m/s.
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace inswb::calib {
@@ -57,6 +58,10 @@ double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0_s
 /// Neumaier's compensated summation (safe for 24 h logs).
 std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0_s);
 /// The same into a reused buffer; `scale` is τ0 for rates and 1 for per-sample increments.
-void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x);
+/// `sum_y`, when the caller knows Σ y already, spares the pass that computes the mean; `read`,
+/// when given, copies y[0, count) from `from` into a buffer (LogView::read_out for a mapped log)
+/// for the pass that builds x, instead of reading y in place.
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x, std::optional<double> sum_y = std::nullopt,
+                const std::function<void(const double* from, std::size_t count, double* into)>& read = {});
 
 }  // namespace inswb::calib

@@ -5,12 +5,23 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 
 #include <inswb/devices/imu_log.hpp>
 
 namespace inswb {
+
+/// Σ of `n` samples from `data`, computed by a source that read them anyway (the mapped log's
+/// checks): a consumer that would sum the same samples uses it, matching data and n, so a view
+/// narrowed or shifted later can never reuse it for other samples.
+struct KnownSum {
+  const double* data = nullptr;
+  std::size_t n = 0;
+  double sum = 0.0;
+  bool covers(const double* d, std::size_t count) const { return data && data == d && n == count; }
+};
 
 /// A read-only view of a log's arrays (absent channels are nullptr).
 struct LogView {
@@ -23,6 +34,15 @@ struct LogView {
   /// process after the pass (false; the page cache keeps it, a later read brings it back). A 24 h
   /// log then costs the channels being read, not the whole file, in resident memory.
   std::function<void(const void* data, std::size_t bytes, bool needed)> residency;
+  std::array<KnownSum, kChannelCount> channel_sum{};  // empty unless the source computed them
+  /// Set by a mapped log: copies a range of the view with read(2). On the project's VM that moves
+  /// file pages 2.6× faster than loading them through the mapping's 4 KB pages (5.6 against
+  /// 2.2 GB/s, one 415 MB channel), so a pass that streams a whole channel reads it this way.
+  std::function<void(const void* from, std::size_t bytes, void* into)> copy;
+  void read_out(const void* from, std::size_t bytes, void* into) const {
+    if (copy) copy(from, bytes, into);
+    else std::memcpy(into, from, bytes);
+  }
   bool has(Channel c) const { return channel[static_cast<int>(c)] != nullptr; }
   void will_read(const void* data, std::size_t bytes) const {
     if (residency) residency(data, bytes, true);
@@ -48,6 +68,7 @@ class MappedBinaryLog {
  private:
   void* base_ = nullptr;
   std::size_t bytes_ = 0;
+  int fd_ = -1;  // open for LogView::copy
   LogView view_;
 };
 
