@@ -145,8 +145,12 @@ struct FixedPhase {
 
 std::optional<FixedPhase> fixed_point_over(std::vector<double>& x) {
   double largest = 0.0;
-  for (double v : x) largest = std::max(largest, std::abs(v));
-  if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+  bool finite = true;  // std::max would pass over a NaN
+  for (double v : x) {
+    largest = std::max(largest, std::abs(v));
+    finite &= std::isfinite(v);
+  }
+  if (!finite || !(largest > 0.0)) return std::nullopt;  // NaN stays NaN, zero stays zero: the double pass says so
   int top = 0;
   std::frexp(largest, &top);  // largest < 2^top
   const int e = top - 28;

@@ -120,6 +120,15 @@ std::vector<double> sinusoid_rates(std::size_t n, std::size_t period, double noi
   return y;
 }
 
+TEST(AllanKernels, ANonFinitePhaseIsNotRoundedIntoNumbers) {
+  // A NaN has no fixed-point value: the large factors stay in double, whose sums carry it.
+  auto x = random_phase(700'001, 5);
+  x[400'000] = std::nan("");
+  const auto [sums, redo] = variance_sums_consuming(x, Statistic::kOadev, {300000}, 1);
+  EXPECT_TRUE(redo.empty());
+  EXPECT_TRUE(std::isnan(static_cast<double>(sums[0].sum)));
+}
+
 TEST(AllanKernels, AFactorTheFixedPointCannotResolveIsHandedBack) {
   const std::size_t period = 300000;
   const auto y = sinusoid_rates(1'200'000, period, 6e-8, 3);
