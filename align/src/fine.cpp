@@ -1,5 +1,6 @@
 #include <inswb/align/fine.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/frames.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -12,11 +13,6 @@ namespace {
 
 constexpr int kR = 0, kV = 3, kPhi = 6, kBg = 9, kBa = 12, kSg = 15, kSa = 18;
 
-Eigen::Matrix3d exp_so3(const Eigen::Vector3d& phi) {
-  const double a = phi.norm();
-  if (a == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
-}
 
 // Continuous-time error dynamics (fine.hpp) at the block means of corrected f and ω.
 FineMatrix dynamics(const Eigen::Matrix3d& C, const Eigen::Vector3d& f_b, const Eigen::Vector3d& w_b,
@@ -55,7 +51,7 @@ struct Filter {
   void reset(const FineVector& x) {
     r -= x.segment<3>(kR);
     v -= x.segment<3>(kV);
-    C = exp_so3(x.segment<3>(kPhi)) * C;  // C = (I + [φ×]) Ĉ
+    C = rotation_from_vector(x.segment<3>(kPhi)) * C;  // C = (I + [φ×]) Ĉ
     bg += x.segment<3>(kBg);
     ba += x.segment<3>(kBa);
     sg += x.segment<3>(kSg);
@@ -85,8 +81,8 @@ Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d&
   constexpr double h = 1e-6;
   Eigen::Matrix3d J;
   for (int i = 0; i < 3; ++i) {
-    const EulerZyx p = euler_from_C_b_n(exp_so3(h * Eigen::Vector3d::Unit(i)) * C_b_n);
-    const EulerZyx m = euler_from_C_b_n(exp_so3(-h * Eigen::Vector3d::Unit(i)) * C_b_n);
+    const EulerZyx p = euler_from_C_b_n(rotation_from_vector(h * Eigen::Vector3d::Unit(i)) * C_b_n);
+    const EulerZyx m = euler_from_C_b_n(rotation_from_vector(-h * Eigen::Vector3d::Unit(i)) * C_b_n);
     J.col(i) << wrap_pi(p.roll_rad - m.roll_rad), wrap_pi(p.pitch_rad - m.pitch_rad), wrap_pi(p.yaw_rad - m.yaw_rad);
     J.col(i) /= 2.0 * h;
   }
@@ -196,10 +192,10 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     // NED strapdown at rest (Groves 2013 §5.4, ω_en = 0 for a static base); the Earth's turn
     // over one interval is the same for every interval of a uniform log.
     if (dt != earth_turn_dt) {
-      earth_turn = exp_so3(-w_ie * dt);
+      earth_turn = rotation_from_vector(-w_ie * dt);
       earth_turn_dt = dt;
     }
-    flt.C = earth_turn * flt.C * exp_so3(w * dt);
+    flt.C = earth_turn * flt.C * rotation_from_vector(w * dt);
     flt.v += (flt.C * f + ref.g_n - 2.0 * w_ie.cross(flt.v)) * dt;
     flt.r += flt.v * dt;
     w_sum += w;

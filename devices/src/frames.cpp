@@ -47,6 +47,22 @@ Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double angle_rad) {
   return Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * K * K;  // Rodrigues
 }
 
+Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& phi_rad) {
+  const double a2 = phi_rad.squaredNorm();
+  double s = 1.0, c = 0.5;  // sin(a)/a and (1 − cos a)/a²
+  if (a2 < 1e-4) {  // Taylor to a⁶: the first term left out is below a⁸/9! < 3e-22
+    s = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0));
+    c = 0.5 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
+  } else {
+    const double a = std::sqrt(a2);
+    const double h = std::sin(0.5 * a) / a;
+    s = std::sin(a) / a;
+    c = 2.0 * h * h;  // 1 − cos a = 2 sin²(a/2), without the cancellation
+  }
+  const Eigen::Matrix3d K = skew(phi_rad);
+  return Eigen::Matrix3d::Identity() + s * K + c * K * K;  // Rodrigues: exp([φ×]) = I + s [φ×] + c [φ×]²
+}
+
 double wrap_pi(double a) {
   double w = std::remainder(a, 2.0 * units::kPi);  // in [−π, π]
   if (w <= -units::kPi) w += 2.0 * units::kPi;

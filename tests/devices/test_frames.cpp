@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
+
 namespace inswb {
 namespace {
 
@@ -62,6 +64,26 @@ TEST(Frames, RotationAboutIsRightHanded) {
   EXPECT_LT((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), kExactTol);
   const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
   EXPECT_LT((rotation_about(axis, 1.234) - Eigen::AngleAxisd(1.234, axis).toRotationMatrix()).norm(), 1e-14);
+}
+
+TEST(Frames, RotationFromVectorIsRightHandedAndExactAcrossTheSeriesSwitch) {
+  // +90° about down (z) turns north into east, as rotation_about does.
+  const Eigen::Matrix3d R = rotation_from_vector(Eigen::Vector3d(0.0, 0.0, units::kPi / 2.0));
+  EXPECT_LT((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), kExactTol);
+  // A microradian about x (the size of a 600 Hz strapdown step): C(2,1) = sin a, C(1,1) = cos a.
+  const Eigen::Matrix3d r = rotation_from_vector(Eigen::Vector3d(1e-6, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(r(2, 1), std::sin(1e-6));
+  EXPECT_DOUBLE_EQ(r(1, 1), std::cos(1e-6));
+  EXPECT_EQ(rotation_from_vector(Eigen::Vector3d::Zero()), Eigen::Matrix3d::Identity());
+  // Both sides of a = 0.01, small and large angles, against Eigen's angle-axis form.
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+  for (double a : {1e-12, 1e-5, 0.0099999, 0.01, 0.0100001, 0.3, 2.0, 3.1}) {
+    const Eigen::Matrix3d ref = Eigen::AngleAxisd(a, axis).toRotationMatrix();
+    const Eigen::Matrix3d got = rotation_from_vector(a * axis);
+    EXPECT_LT((got - ref).cwiseAbs().maxCoeff(), 4e-16) << a;
+    // Orthonormal to a few ε: the check's own product rounds three terms per element.
+    EXPECT_LT((got * got.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-15) << a;
+  }
 }
 
 TEST(Frames, WrapAngles) {

@@ -19,6 +19,10 @@ EulerZyx euler_from_C_b_n(const Eigen::Matrix3d& C_b_n);
 /// Rotation by `angle_rad` about the unit vector `axis` (right hand), exact Rodrigues formula
 /// evaluated with the portable sine/cosine of det_math.hpp so that results are bit-reproducible.
 Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double angle_rad);
+/// The rotation of rotation vector φ (angle |φ|, axis φ/|φ|): exp([φ×]) by Rodrigues' formula,
+/// with sin(a)/a and (1 − cos a)/a² from their series below a = 0.01 (exact to rounding there,
+/// and no square root, division or sine for the microradian steps of a strapdown update).
+Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& phi_rad);
 /// [v×]: skew(v) * w == v.cross(w).
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 /// Wraps an angle to (-π, π].
