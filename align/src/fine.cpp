@@ -9,10 +9,42 @@
 #include <stdexcept>
 
 namespace inswb::align {
+namespace detail {
+
+// The error dynamics move only r, v and φ (rows 0–8 of F; the biases and scale factors are
+// random constants between noise kicks), so Φ = [A B; 0 I] and
+//   Φ P Φᵀ = [A P11 Aᵀ + A P12 Bᵀ + B P21 Aᵀ + B P22 Bᵀ,  A P12 + B P22;  (A P12 + B P22)ᵀ,  P22]
+// for symmetric P: 5.7 k multiply-adds instead of the dense 18.5 k, in a loop that runs once per
+// update alone on its core. A Φ of any other shape gets the dense product.
+constexpr int kMoving = 9;
+
+bool moves_navigation_states_only(const FineMatrix& Phi) {
+  constexpr int kFixed = kFineStates - kMoving;
+  return Phi.bottomLeftCorner<kFixed, kMoving>().isZero(0.0) && Phi.bottomRightCorner<kFixed, kFixed>().isIdentity(0.0);
+}
+
+FineMatrix propagate_covariance(const FineMatrix& Phi, const FineMatrix& P, bool structured) {
+  if (!structured) return Phi * P * Phi.transpose();
+  constexpr int kFixed = kFineStates - kMoving;
+  const Eigen::Matrix<double, kMoving, kMoving> A = Phi.topLeftCorner<kMoving, kMoving>();
+  const Eigen::Matrix<double, kMoving, kFixed> B = Phi.topRightCorner<kMoving, kFixed>();
+  Eigen::Matrix<double, kMoving, kFineStates> top;  // the first rows of Φ P
+  top.noalias() = A.lazyProduct(P.topRows<kMoving>()) + B.lazyProduct(P.bottomRows<kFixed>());
+  const Eigen::Matrix<double, kMoving, kMoving> nav =
+      top.leftCols<kMoving>().lazyProduct(A.transpose()) + top.rightCols<kFixed>().lazyProduct(B.transpose());
+  FineMatrix out;
+  out.topLeftCorner<kMoving, kMoving>() = 0.5 * (nav + nav.transpose());  // symmetric to the last bit, as the rest
+  out.topRightCorner<kMoving, kFixed>() = top.rightCols<kFixed>();
+  out.bottomLeftCorner<kFixed, kMoving>() = top.rightCols<kFixed>().transpose();
+  out.bottomRightCorner<kFixed, kFixed>() = P.bottomRightCorner<kFixed, kFixed>();
+  return out;
+}
+
+}  // namespace detail
+
 namespace {
 
 constexpr int kR = 0, kV = 3, kPhi = 6, kBg = 9, kBa = 12, kSg = 15, kSa = 18;
-
 
 // Continuous-time error dynamics (fine.hpp) at the block means of corrected f and ω.
 FineMatrix dynamics(const Eigen::Matrix3d& C, const Eigen::Vector3d& f_b, const Eigen::Vector3d& w_b,
@@ -183,6 +215,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   std::size_t block_n = 0;
   double phi_block_t = -1.0, earth_turn_dt = -1.0;
   FineMatrix Phi, Qd;
+  bool structured = false;
   Eigen::Matrix3d earth_turn = Eigen::Matrix3d::Identity();
   for (std::size_t k = first; k < in.size(); ++k) {
     const double dt = k == 0 ? dt_nominal : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
@@ -210,8 +243,9 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
       const FineMatrix Qc = q.asDiagonal();
       Qd = Qc * block_t + 0.5 * (F * Qc + Qc * F.transpose()) * block_t;
       phi_block_t = block_t;
+      structured = detail::moves_navigation_states_only(Phi);
     }
-    flt.P = Phi * flt.P * Phi.transpose() + Qd;
+    flt.P = detail::propagate_covariance(Phi, flt.P, structured) + Qd;
 
     Eigen::Matrix<double, 4, kFineStates> H = Eigen::Matrix<double, 4, kFineStates>::Zero();
     Eigen::Matrix<double, 4, 1> z = Eigen::Matrix<double, 4, 1>::Zero();

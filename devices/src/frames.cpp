@@ -59,8 +59,13 @@ Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& phi_rad) {
     s = std::sin(a) / a;
     c = 2.0 * h * h;  // 1 − cos a = 2 sin²(a/2), without the cancellation
   }
-  const Eigen::Matrix3d K = skew(phi_rad);
-  return Eigen::Matrix3d::Identity() + s * K + c * K * K;  // Rodrigues: exp([φ×]) = I + s [φ×] + c [φ×]²
+  // Rodrigues: exp([φ×]) = I + s [φ×] + c [φ×]², with [φ×]² = φφᵀ − a² I written out.
+  const double x = phi_rad.x(), y = phi_rad.y(), z = phi_rad.z();
+  Eigen::Matrix3d C;
+  C << 1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
+       c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x,
+       c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y);
+  return C;
 }
 
 double wrap_pi(double a) {

@@ -51,6 +51,29 @@ AlignmentOptions fast_options() {
 
 double yaw_error(const FineResult& f, double yaw_true) { return wrap_pi(f.euler_nb.yaw_rad - yaw_true); }
 
+TEST(Fine, TheBlockCovariancePropagationIsTheDenseProduct) {
+  // Φ = [A B; 0 I] as the filter's dynamics give it, P symmetric positive definite and badly
+  // scaled (1e-14 to 1 on the diagonal, like biases against tilts).
+  FineMatrix Phi = FineMatrix::Identity();
+  Phi.topRows<9>() += 0.05 * Eigen::Matrix<double, 9, kFineStates>::Random();
+  const FineMatrix R = FineMatrix::Random();
+  FineVector scale;
+  for (int i = 0; i < kFineStates; ++i) scale(i) = std::pow(10.0, -14.0 * i / (kFineStates - 1));
+  const FineMatrix S = scale.asDiagonal() * (R * R.transpose() + FineMatrix::Identity()) * scale.asDiagonal();
+  const FineMatrix P = 0.5 * (S + S.transpose());  // exactly symmetric, as a covariance
+  ASSERT_TRUE(detail::moves_navigation_states_only(Phi));
+  const FineMatrix dense = Phi * P * Phi.transpose();
+  const FineMatrix fast = detail::propagate_covariance(Phi, P, true);
+  // Each element is a sum of at most 21·21 products of magnitude ≤ |Φ|²·max|P_ij|: rounding only.
+  for (int i = 0; i < kFineStates; ++i)
+    for (int j = 0; j < kFineStates; ++j)
+      EXPECT_NEAR(fast(i, j), dense(i, j), 1e-13 * std::sqrt(dense(i, i) * dense(j, j))) << i << "," << j;
+  EXPECT_EQ(fast, fast.transpose()) << "symmetric to the last bit, as P is";
+  Phi(15, 2) = 1e-3;  // a bias row that moves: not the structured case
+  EXPECT_FALSE(detail::moves_navigation_states_only(Phi));
+  EXPECT_EQ(detail::propagate_covariance(Phi, P, false), Phi * P * Phi.transpose());
+}
+
 TEST(Fine, NoiseFreeKeepsTheTruthAtLargeTiltsYawNear180AndSouthernLatitudes) {
   for (double lat : {-45.0, 23.0, 60.0}) {
     for (const EulerZyx& e : {EulerZyx{deg_to_rad(30), deg_to_rad(-20), deg_to_rad(179.9)},

@@ -104,4 +104,11 @@ FineResult run_fine(const ImuLog& log, std::size_t first, const SiteReference& s
 /// The 1σ of (roll, pitch, yaw) from the covariance of φ at the attitude C_b_n.
 Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d& P_phi);
 
+namespace detail {
+/// True when Φ leaves the 12 bias and scale-factor states as they are (its last 12 rows [0 I]).
+bool moves_navigation_states_only(const FineMatrix& Phi);
+/// Φ P Φᵀ for a symmetric P; with `structured` (Φ as above) from its 9×9 and 9×12 blocks only.
+FineMatrix propagate_covariance(const FineMatrix& Phi, const FineMatrix& P, bool structured);
+}  // namespace detail
+
 }  // namespace inswb::align
