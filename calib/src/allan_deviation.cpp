@@ -72,13 +72,15 @@ constexpr std::size_t kBlock = 16384;
 
 // One large averaging factor, visited in the order k = q·m + r (r in a chunk of kBlock, then
 // q = 0, 1, ...): the windows at q and q + 1 are the previous two steps' c and b windows, still in
-// the cache, so each phase value comes from memory once per factor instead of three times.
-long double folded_second_difference_sum(const double* x, std::size_t K, std::size_t m) {
+// the cache, so each phase value comes from memory once per factor instead of three times. `block`
+// sums one window (on the double phase, or on the fixed-point one below) and prefetches the next.
+template <class T>
+long double folded_sum(const T* x, std::size_t K, std::size_t m,
+                       double (*block)(const T*, std::size_t, std::size_t, std::size_t, const T*)) {
   long double total = 0.0L;
   for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
     const std::size_t width = std::min(kBlock, m - r0);
-    for (std::size_t k0 = r0; k0 < K; k0 += m)
-      total += static_cast<long double>(second_difference_block(x, m, k0, std::min(K, k0 + width), x + 3 * m + k0));
+    for (std::size_t k0 = r0; k0 < K; k0 += m) total += static_cast<long double>(block(x, m, k0, std::min(K, k0 + width), x + 3 * m + k0));
   }
   return total;
 }
@@ -122,17 +124,6 @@ double fixed_second_difference_block(const std::int32_t* q, std::size_t m, std::
   }
   const Lanes s = s0 + s1;
   return (((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]))) + tail;
-}
-
-// Σ d_q² for one large factor, in the folded order of folded_second_difference_sum.
-long double folded_fixed_sum(const std::int32_t* q, std::size_t K, std::size_t m) {
-  long double total = 0.0L;
-  for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
-    const std::size_t width = std::min(kBlock, m - r0);
-    for (std::size_t k0 = r0; k0 < K; k0 += m)
-      total += static_cast<long double>(fixed_second_difference_block(q, m, k0, std::min(K, k0 + width), q + 3 * m + k0));
-  }
-  return total;
 }
 
 // The phase as q·2^e written over its own storage (q_k's four bytes land at offset 4k, below the
@@ -199,7 +190,7 @@ VarianceSum second_difference_sum(const double* x, std::size_t n, std::size_t m,
     }
     return out;
   }
-  out.sum = folded_second_difference_sum(x, K, m);
+  out.sum = folded_sum(x, K, m, second_difference_block);
   out.terms = K;
   return out;
 }
@@ -234,7 +225,7 @@ VarianceSum modified_sum(const double* x, std::size_t n, std::size_t m) {
 
 // OADEV for every small averaging factor at once, block by block: the three windows of a block
 // lie within B + 2m elements (4 MB at most), so one pass through memory serves all of them from
-// the L2 and L3 caches. Larger factors are folded one by one (folded_second_difference_sum).
+// the L2 and L3 caches. Larger factors are folded one by one (folded_sum).
 constexpr std::size_t kSharedBlock = 16384;
 constexpr std::size_t kSmallFactor = 262144;
 
@@ -378,7 +369,7 @@ ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vecto
       out[idx] = one_sum(x, s, ms[idx]);
     } else if (n >= 2 * ms[idx] + 1) {
       const std::size_t K = n - 2 * ms[idx];
-      const long double sum_q = folded_fixed_sum(fixed->q, K, ms[idx]);
+      const long double sum_q = folded_sum(fixed->q, K, ms[idx], fixed_second_difference_block);
       if (fixed_point_is_exact_enough(sum_q, K)) out[idx] = VarianceSum{std::ldexp(sum_q, 2 * fixed->exponent), K};
       else redo[idx] = 1;
     }
