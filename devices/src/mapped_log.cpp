@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -45,7 +46,7 @@ std::size_t first_bad_time(const std::int64_t* t, std::size_t b, std::size_t e, 
 }
 
 // The record number of the first NaN or infinity in v[b, e); 0 when none. `sum` gets Σ v over the
-// piece (eight interleaved partial sums, as vectorized as the test) when all are finite.
+// piece (eight interleaved partial sums, vectorized with the test).
 std::size_t first_non_finite(const double* v, std::size_t b, std::size_t e, double& sum) {
   constexpr std::uint64_t kExponent = 0x7FF0000000000000ull;  // all ones: NaN or infinity
   bool bad = false;
@@ -180,6 +181,7 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
     auto at = static_cast<off_t>(static_cast<const char*>(from) - base);
     while (bytes > 0) {
       const ssize_t got = ::pread(fd, to, bytes, at);
+      if (got < 0 && errno == EINTR) continue;
       if (got <= 0) throw InputError(name, 0, 0, "cannot read the file again (did it change while being read?)");
       to += got;
       at += got;

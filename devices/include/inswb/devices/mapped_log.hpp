@@ -38,6 +38,7 @@ struct LogView {
   /// Set by a mapped log: copies a range of the view with read(2). On the project's VM that moves
   /// file pages 2.6× faster than loading them through the mapping's 4 KB pages (5.6 against
   /// 2.2 GB/s, one 415 MB channel), so a pass that streams a whole channel reads it this way.
+  /// Like the view's pointers, valid while the log that set it lives.
   std::function<void(const void* from, std::size_t bytes, void* into)> copy;
   void read_out(const void* from, std::size_t bytes, void* into) const {
     if (copy) copy(from, bytes, into);
