@@ -76,20 +76,14 @@ struct Chunk {
   long first_line = 0, first_t_column = 0;
 };
 
-void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& into, char delimiter, std::size_t n_fields,
-                 const RowLayout& layout, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
-                 std::optional<std::int64_t> first_t_ns) {
-  LogBuilder builder(into, present, expected_rows, first_t_ns);
-  const std::vector<int> target = field_targets(layout, n_fields);
-  std::vector<FieldRef> fields;
-  std::int64_t row = 0;  // a chunk after the first always has a time column: rows count only here
-  double values[kChannelCount] = {};
-  long columns[kChannelCount] = {};
-  const char* const text = chunk.text.data();
+// The lines of `text` (whole lines), numbered on from `number`; returns the last line's number.
+long parse_rows(const std::filesystem::path& path, std::string_view text_view, long number, char delimiter, std::size_t n_fields,
+                const RowLayout& layout, const std::vector<int>& target, std::vector<FieldRef>& fields, std::int64_t& row, double* values,
+                long* columns, LogBuilder& builder) {
+  const char* const text = text_view.data();
   const char* p = text;
-  const char* const end = p + chunk.text.size();
-  LineReader reader(chunk.text, path);  // for the lines that are not plain; its NUL search runs ahead once
-  long number = 0;
+  const char* const end = p + text_view.size();
+  LineReader reader(text_view, path);  // for the lines that are not plain; its NUL search runs ahead once
   while (p < end) {
     std::int64_t t_ns = 0;
     long t_column = 0;
@@ -104,13 +98,47 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
     Line line;
     reader.next(line);
     number = line.number;
-    p = text + std::min(reader.position(), chunk.text.size());
+    p = text + std::min(reader.position(), text_view.size());
     if (is_blank_or_comment(line.text, "#")) continue;
     split_delimited(line.text, delimiter, fields);
     if (fields.size() != n_fields)
       fail(path, line.number, 0, "expected " + std::to_string(n_fields) + " fields as in the header, found " + std::to_string(fields.size()) +
                                      (fields.size() < n_fields ? " (truncated line?)" : ""));
     parse_row(path, line, fields, layout, row++, builder);
+  }
+  return number;
+}
+
+constexpr std::size_t kPieceBytes = std::size_t{4} << 20;  // a window of a chunk read with read(2): stays in L3
+
+// The rows of a chunk. With `copy`, the chunk is read a window at a time (kPieceBytes, cut after
+// its last newline) into a buffer instead of through the mapping; the lines keep one count.
+void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& into, char delimiter, std::size_t n_fields,
+                 const RowLayout& layout, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
+                 std::optional<std::int64_t> first_t_ns, const TextCopy& copy) {
+  LogBuilder builder(into, present, expected_rows, first_t_ns);
+  const std::vector<int> target = field_targets(layout, n_fields);
+  std::vector<FieldRef> fields;
+  std::int64_t row = 0;  // a chunk after the first always has a time column: rows count only here
+  double values[kChannelCount] = {};
+  long columns[kChannelCount] = {};
+  long number = 0;
+  std::string_view rest = chunk.text;
+  std::vector<char> piece;
+  while (!rest.empty()) {
+    std::string_view window = rest;
+    if (copy) {
+      const std::size_t take = std::min(rest.size(), kPieceBytes);
+      piece.resize(take);
+      copy(rest.data(), take, piece.data());
+      std::size_t length = take;
+      if (take < rest.size()) {  // no newline in 4 MB: a line too long, which the line reader names
+        if (const void* nl = ::memrchr(piece.data(), '\n', take)) length = static_cast<std::size_t>(static_cast<const char*>(nl) - piece.data()) + 1;
+      }
+      window = std::string_view(piece.data(), length);
+    }
+    rest.remove_prefix(window.size());
+    number = parse_rows(path, window, number, delimiter, n_fields, layout, target, fields, row, values, columns, builder);
   }
   chunk.lines = number;
   chunk.first_line = builder.first_line();
@@ -159,7 +187,8 @@ std::optional<std::int64_t> first_time(std::string_view body, char delimiter, st
 }  // namespace
 
 void parse_csv_body(const std::filesystem::path& path, std::string_view body, long lines_before, char delimiter, std::size_t n_fields,
-                    const RowLayout& layout, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out) {
+                    const RowLayout& layout, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out,
+                    const TextCopy& copy) {
   const std::size_t expected_rows = body.size() / std::max<std::size_t>(16, n_fields * 8);
   std::size_t n_chunks = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), std::max<std::size_t>(1, body.size() / kMinChunkBytes));
   // Rows timed by --rate need the row count of every earlier chunk: such a body is read in one pass.
@@ -180,9 +209,9 @@ void parse_csv_body(const std::filesystem::path& path, std::string_view body, lo
     Chunk& c = chunks[i];
     try {
       c.part.log.source = out.log.source;
-      advise_mapped_pages(c.text.data(), c.text.size(), true);  // a stream's heap copy is not a mapping: harmless
+      if (!copy) advise_mapped_pages(c.text.data(), c.text.size(), true);  // a stream's heap copy is not a mapping: harmless
       parse_chunk(path, c, i == 0 ? out : c.part, delimiter, n_fields, layout, present, i == 0 ? expected_rows : expected_rows / n_chunks + 1,
-                  t_first);
+                  t_first, copy);
     } catch (const InputError& e) {
       c.error = e;
     } catch (...) {

@@ -93,7 +93,7 @@ double time_ns_per_unit(const std::filesystem::path& path, long line, const Head
 }  // namespace
 
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
-              ReadResult& out) {
+              ReadResult& out, const TextCopy& copy) {
   LineReader reader(data, path);
   Line line;
   bool have_header = false;
@@ -167,7 +167,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
   const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
   const int threads = std::min(hardware_threads(), 8);
-  parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out);
+  parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out, copy);
   finish_log(out, options, factor, signal[0], signal[1]);
 }
 

@@ -177,16 +177,8 @@ MappedBinaryLog::MappedBinaryLog(const std::filesystem::path& path) {
   closer.kept = true;
   fd_ = fd;
   view_.copy = [fd, base = static_cast<const char*>(base_), name = path.string()](const void* from, std::size_t bytes, void* into) {
-    auto* to = static_cast<char*>(into);
-    auto at = static_cast<off_t>(static_cast<const char*>(from) - base);
-    while (bytes > 0) {
-      const ssize_t got = ::pread(fd, to, bytes, at);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) throw InputError(name, 0, 0, "cannot read the file again (did it change while being read?)");
-      to += got;
-      at += got;
-      bytes -= static_cast<std::size_t>(got);
-    }
+    if (!pread_fully(fd, into, bytes, static_cast<off_t>(static_cast<const char*>(from) - base)))
+      throw InputError(name, 0, 0, "cannot read the file again (did it change while being read?)");
   };
   // Each channel's sum, its pieces added in file order in long double (a few hundred terms), so
   // the Allan phase needs no pass of its own for the mean.

@@ -218,7 +218,7 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
     return result;
   }
   switch (result.format) {
-    case LogFormat::kCsv: detail::read_csv(path, data, options, result); break;
+    case LogFormat::kCsv: detail::read_csv(path, data, options, result, text.copier()); break;
     case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
     case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
     case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;

@@ -5,10 +5,13 @@
 
 #include <inswb/devices/log_io.hpp>
 
+#include "text_scan.hpp"
+
 namespace inswb::detail {
 
+/// `copy` (MappedText::copier), when given, reads the body in pieces instead of through the mapping.
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
-              ReadResult& out);
+              ReadResult& out, const TextCopy& copy = {});
 void read_columns(const std::filesystem::path& path, std::string_view data,
                   const ReadOptions& options, ReadResult& out);
 void read_kfgins(const std::filesystem::path& path, std::string_view data,

@@ -37,7 +37,7 @@ void fail(const std::filesystem::path& path, long line, long column, const std::
   throw InputError(path.string(), line, column, reason);
 }
 
-MappedText::MappedText(const std::filesystem::path& path) {
+MappedText::MappedText(const std::filesystem::path& path) : path_(path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, 0, 0, "is a directory, not a log file");
   if (is_stream_source(path)) {
@@ -72,8 +72,10 @@ MappedText::MappedText(const std::filesystem::path& path) {
       ::madvise(base_, static_cast<std::size_t>(size), MADV_SEQUENTIAL);
       data_ = static_cast<const char*>(base_);
       size_ = mapped_ = static_cast<std::size_t>(size);
+      fd_ = fd;
+    } else {
+      ::close(fd);
     }
-    ::close(fd);
   }
   if (size_ >= 3 && std::memcmp(data_, "\xEF\xBB\xBF", 3) == 0) {  // a UTF-8 BOM (Windows editors write one)
     data_ += 3;
@@ -83,6 +85,14 @@ MappedText::MappedText(const std::filesystem::path& path) {
 
 MappedText::~MappedText() {
   if (base_) ::munmap(base_, mapped_);
+  if (fd_ >= 0) ::close(fd_);
+}
+
+TextCopy MappedText::copier() const {
+  if (fd_ < 0) return {};
+  return [fd = fd_, base = static_cast<const char*>(base_), path = path_](const char* from, std::size_t n, char* into) {
+    if (!pread_fully(fd, into, n, static_cast<off_t>(from - base))) fail(path, 0, 0, "cannot read the file again (did it change while being read?)");
+  };
 }
 
 bool LineReader::next(Line& line) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,6 +13,9 @@
 #include <inswb/devices/log_io.hpp>
 
 namespace inswb::detail {
+
+/// Copies the bytes [from, from + n) of a text's view into `into`.
+using TextCopy = std::function<void(const char* from, std::size_t n, char* into)>;
 
 /// A whole text file, memory-mapped read-only (no zero-filled copy); a stream source ("-", a FIFO)
 /// is read once into memory. A UTF-8 byte-order mark is skipped.
@@ -22,12 +26,18 @@ class MappedText {
   MappedText(const MappedText&) = delete;
   MappedText& operator=(const MappedText&) = delete;
   std::string_view view() const { return {data_, size_}; }
+  /// For a mapped file, a copy with read(2): this VM serves the mapping's 4 KB pages at 2.2 GB/s
+  /// and read(2) at 5.6 GB/s, so a pass over the whole text reads it in pieces this way. Empty for
+  /// a stream's bytes, already in memory. Valid while this text lives.
+  TextCopy copier() const;
 
  private:
   const char* data_ = "";
   std::size_t size_ = 0;
   void* base_ = nullptr;
   std::size_t mapped_ = 0;
+  int fd_ = -1;         // a mapped file's, kept for copier()
+  std::filesystem::path path_;
   std::string owned_;   // a stream source's bytes
 };
 

@@ -133,6 +133,31 @@ TEST_F(CsvChunks, TimeAnomaliesAreTheOnesOnePassFinds) {
   EXPECT_EQ(chunked.log.t_ns, one_pass.log.t_ns);
 }
 
+TEST_F(CsvChunks, AWindowsEdgeIsInvisible) {
+  // Each chunk is read in 4 MB windows cut after their last newline: the rows on both sides of
+  // the first chunk's first edge are read like any other, and an error on either names its line.
+  const std::string plain = log_text();
+  const std::size_t body = plain.find('\n') + 1;
+  const std::size_t last_newline = plain.rfind('\n', body + (std::size_t{4} << 20) - 1);
+  const int first_of_next = static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
+                                                        plain.begin() + static_cast<std::ptrdiff_t>(last_newline) + 1, '\n'));
+  ASSERT_GT(first_of_next, 1000);
+  ASSERT_LT(first_of_next, kRows / 2) << "the edge must lie inside the first chunk";
+  const ImuLog log = read_imu_log(file("edge.csv", plain), {});
+  for (int k : {first_of_next - 1, first_of_next}) {
+    double gx = 0;
+    std::sscanf(row(k).c_str(), "%*f,%lf", &gx);
+    EXPECT_EQ(log[Channel::kGx][static_cast<std::size_t>(k)], gx) << k;
+  }
+  for (int bad : {first_of_next - 1, first_of_next}) {
+    const auto p = file("edge_bad.csv", log_text([&](int k, std::string& line) {
+      if (k == bad) line += ",1";  // a field too many
+    }));
+    const std::string e = testsupport::read_error(p);
+    EXPECT_THAT(e, HasSubstr("edge_bad.csv:" + std::to_string(bad + 2) + ": expected 7 fields")) << e;
+  }
+}
+
 TEST_F(CsvChunks, RowsThatAreNotPlainReadTheSame) {
   // Blanks after the commas and a '+' sign: every row takes the general path, with the same values.
   const ImuLog plain = read_imu_log(file("plain.csv", log_text()), {});

@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -39,6 +40,21 @@ inline void advise_mapped_pages(const void* data, std::size_t bytes, bool needed
   const int populate = MADV_WILLNEED;
 #endif
   ::madvise(reinterpret_cast<void*>(first), last - first, needed ? populate : MADV_DONTNEED);
+}
+
+/// pread(2) of exactly `n` bytes at `at` (retrying short reads and EINTR); false when the file
+/// ends first or the read fails.
+inline bool pread_fully(int fd, void* into, std::size_t n, off_t at) {
+  auto* to = static_cast<char*>(into);
+  while (n > 0) {
+    const ssize_t got = ::pread(fd, to, n, at);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    to += got;
+    at += got;
+    n -= static_cast<std::size_t>(got);
+  }
+  return true;
 }
 
 }  // namespace inswb
