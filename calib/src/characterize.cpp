@@ -248,7 +248,9 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   AxisOutcome out;
   const double* y = log.channel[static_cast<int>(ch)];
   const std::size_t bytes = log.size * sizeof(double);
-  log.will_read(y, bytes);
+  // A log that copies with read(2) streams the phase that way: paging the whole channel in first
+  // would only add it to the resident memory; the few samples read in place fault in alone.
+  if (!log.copy) log.will_read(y, bytes);
   if (constant_channel(y, log.size)) {
     out.stuck = true;
     out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(y[0]) + " (a dead or disconnected sensor); not analysed");
