@@ -111,7 +111,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   j["provenance"]["log"] = log_info;
   const std::string header = provenance_comment_lines(j["provenance"], "align");
   const std::filesystem::path dir(a.out_dir);
-  std::filesystem::create_directories(dir);
+  create_output_folder(dir);
   {  // all three files or none
     AtomicFile json_file(dir / "alignment.json"), csv(dir / "alignment.csv"), pre(dir / "preprocessing.csv");
     json_file.stream() << dump_json(j) << '\n';

@@ -115,7 +115,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   if (!log_description.is_null()) j["provenance"]["log"] = log_description;
   j["input_checks"] = input_checks;
   const std::filesystem::path dir(a.out_dir);
-  std::filesystem::create_directories(dir);
+  create_output_folder(dir);
   {  // all three files or none
     AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
     noise.stream() << dump_json(j) << '\n';

@@ -4,6 +4,7 @@
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/accel_stage.hpp>
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -89,7 +90,7 @@ int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   add_site_input(inputs, a.site);
   j["provenance"] = provenance("calibrate accel", inputs, options);
   j["provenance"]["log"] = log_json(log);
-  std::filesystem::create_directories(a.out_dir);
+  create_output_folder(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "accel_calibration.json", j);
   print_summary(out, r.session, r.counts);
   out << "wrote " << (std::filesystem::path(a.out_dir) / "accel_calibration.json").string() << '\n';

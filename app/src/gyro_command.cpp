@@ -6,6 +6,7 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/gyro_stage.hpp>
+#include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -81,7 +82,7 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   j["provenance"] = provenance("calibrate gyro", inputs, options);
   j["input_checks"] = input_checks;
   if (r.nominal.counts) j["nominal_sensitivity_source"] = r.nominal.source;
-  std::filesystem::create_directories(a.out_dir);
+  create_output_folder(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   print_gyro_summary(out, r.calibration, r.runs, r.nominal.counts);
   out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
@@ -146,7 +147,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   j["provenance"]["log"] = log_json(log);
   j["input_checks"] = input_checks;
   if (r.nominal.counts) j["nominal_sensitivity_source"] = r.nominal.source;
-  std::filesystem::create_directories(a.out_dir);
+  create_output_folder(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   char b[256];
   std::snprintf(b, sizeof b, "calibrate gyro: %zu static poses (initial rest %.1f s), %zu motions\n", det.intervals.size(), g.initial_rest_s, g.motions.size());

@@ -1,6 +1,7 @@
 // `inswb inspect LOG`: checks one log and says what is wrong with it, for humans or as JSON.
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/units.hpp>
@@ -126,7 +127,7 @@ int run(const InspectArgs& a, std::ostream& out) {
   j["provenance"]["log"] = log_json(read.log);
   j["provenance"]["log"]["samples"] = samples;
   if (!a.out_dir.empty()) {
-    std::filesystem::create_directories(a.out_dir);
+    create_output_folder(a.out_dir);
     write_json(std::filesystem::path(a.out_dir) / "inspect.json", j);
   }
   if (a.json) {

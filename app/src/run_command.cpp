@@ -243,10 +243,7 @@ class SessionRun {
   }
 
   int run() {
-    std::error_code ec;
-    if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec))
-      throw InputError(dir_.string(), 0, 0, "is a file, not an output folder: give -o a folder for the session's results");
-    fs::create_directories(dir_);
+    create_output_folder(dir_);
     for (SessionStage& st : session_.stages)
       if (st.name == "align") add_unit_history(a_, session_, dir_, st);
     for (std::size_t i = 0; i < session_.stages.size(); ++i) {

@@ -23,7 +23,7 @@ int run(const SimulateArgs& a, std::ostream& out) {
   if (const Validation p = validate(s.config)) throw InputError(a.scenario, 0, 0, p->option + " " + p->reason);
   const Simulation sim = simulate(s.config);
   const std::filesystem::path dir(a.out_dir);
-  std::filesystem::create_directories(dir);
+  create_output_folder(dir);
   nlohmann::json truth = truth_json(s, sim);
   std::vector<std::filesystem::path> inputs = {a.scenario};
   if (!s.profile_path.empty()) inputs.push_back(s.profile_path);

@@ -46,4 +46,12 @@ void AtomicFile::rename_into_place() {
   committed_ = true;
 }
 
+void create_output_folder(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw InputError(dir.string(), 0, 0, "is a file, not an output folder: give -o a folder for the results");
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir.string(), 0, 0, "cannot create the output folder: " + ec.message());
+}
+
 }  // namespace inswb

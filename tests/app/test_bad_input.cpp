@@ -146,6 +146,8 @@ TEST_F(BadInput, EveryCaseExitsAsDocumentedNamesTheProblemAndChangesNothing) {
       {"milliseconds read as seconds (allan)", {"allan", "@ms_as_s.csv", "-o", "@results"}, kExitBadInput, "milliseconds read as seconds"},
       {"milliseconds read as seconds (calibrate)", {"calibrate", "accel", "@ms_as_s.csv", site[0], site[1], "-o", "@results"}, kExitBadInput,
        "milliseconds read as seconds"},
+      {"allan into its input", {"allan", "@plain.csv", "-o", "@plain.csv"}, kExitBadInput, "is a file, not an output folder"},
+      {"inspect into its input", {"inspect", "@plain.csv", "-o", "@plain.csv"}, kExitBadInput, "is a file, not an output folder"},
       {"apply onto its input", {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@plain.csv"}, kExitBadInput,
        "would replace the input"},
       {"JSON number out of range", {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@results/x.csv"}, kExitBadInput,

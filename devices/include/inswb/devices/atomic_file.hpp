@@ -35,4 +35,8 @@ class AtomicFile {
 /// checked, cancellation is looked at once, then all are renamed into place.
 void commit_all(std::initializer_list<AtomicFile*> files);
 
+/// Creates the folder that result files go into (and its parents); InputError naming it when it
+/// exists as a file (often the input, given to -o by mistake) or cannot be created.
+void create_output_folder(const std::filesystem::path& dir);
+
 }  // namespace inswb
