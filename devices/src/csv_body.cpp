@@ -44,6 +44,9 @@ const char* parse_plain_row(const char* line, const char* end, char delimiter, c
       q = parse_decimal(p, end, values[where]);
       if (!q) return nullptr;
       columns[where] = static_cast<long>(p - line) + 1;
+    } else if (where == kTimeField && layout.ns_per_unit == 1e9 && (q = parse_plain_seconds(p, end, t_ns)) &&
+               (q == end || *q == delimiter || *q == '\n' || *q == '\r')) {
+      t_column = static_cast<long>(p - line) + 1;  // digits to the field's end: what parse_time_ns would read
     } else {
       q = p;
       while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0') ++q;
@@ -109,7 +112,7 @@ long parse_rows(const std::filesystem::path& path, std::string_view text_view, l
   return number;
 }
 
-constexpr std::size_t kPieceBytes = std::size_t{4} << 20;  // a window of a chunk read with read(2): stays in L3
+constexpr std::size_t kPieceBytes = std::size_t{256} << 10;  // a window of a chunk read with read(2): parsed while in L2
 
 // The rows of a chunk. With `copy`, the chunk is read a window at a time (kPieceBytes, cut after
 // its last newline) into a buffer instead of through the mapping; the lines keep one count.

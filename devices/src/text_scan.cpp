@@ -206,6 +206,39 @@ bool parse_hex(std::string_view field, std::uint32_t& value) {
   return r.ec == std::errc() && r.ptr == t.data() + t.size();
 }
 
+namespace {
+constexpr std::int64_t kPow10[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+}  // namespace
+
+const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns) {
+  constexpr std::int64_t kMaxSeconds = 9'000'000'000LL;
+  const char* p = begin;
+  const bool negative = p != end && *p == '-';
+  p += p != end && (*p == '-' || *p == '+');
+  const char* const whole = p;
+  std::int64_t seconds = 0;
+  for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p)
+    if (seconds <= kMaxSeconds) seconds = seconds * 10 + (*p - '0');  // no overflow: at most 9e10 + 9
+  bool any_digit = p != whole;
+  std::int64_t fraction_ns = 0;
+  if (p != end && *p == '.') {
+    const char* const fraction = ++p;
+    int round_up = 0;
+    for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p) {
+      const long i = p - fraction;
+      if (i < 9) fraction_ns = fraction_ns * 10 + (*p - '0');
+      else if (i == 9) round_up = *p >= '5';
+    }
+    const long n = p - fraction;
+    if (n < 9) fraction_ns *= kPow10[9 - n];
+    fraction_ns += round_up;
+    any_digit = any_digit || n > 0;
+  }
+  if (!any_digit || seconds > kMaxSeconds) return nullptr;
+  t_ns = seconds * 1'000'000'000LL + (negative ? -fraction_ns : fraction_ns);
+  return p;
+}
+
 bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns) {
   const std::string_view t = trim(field);
   // One pass over the characters: find_first_of with a set searches the set once per character
@@ -215,37 +248,7 @@ bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_n
       if (c == 'e' || c == 'E' || c == 'n' || c == 'N' || c == 'i' || c == 'I') return true;
     return false;
   };
-  const bool plain_seconds = ns_per_unit == 1e9 && !exponent_or_word(t);
-  if (plain_seconds) {
-    const std::size_t dot = t.find('.');
-    const std::string_view whole = t.substr(0, dot);
-    long long sec = 0;
-    const bool negative = !whole.empty() && whole.front() == '-';
-    if (whole.empty() || whole == "-" || whole == "+") {
-      sec = 0;
-    } else if (!parse_integer(whole, sec)) {
-      return false;
-    }
-    long long frac_ns = 0;
-    if (dot != std::string_view::npos) {
-      const std::string_view frac = t.substr(dot + 1);
-      long long scale = 100000000;
-      for (std::size_t i = 0; i < frac.size(); ++i) {
-        const char c = frac[i];
-        if (c < '0' || c > '9') return false;
-        if (scale > 0) {
-          frac_ns += (c - '0') * scale;
-          scale /= 10;
-        } else if (i == 9 && c >= '5') {
-          ++frac_ns;  // round the tenth digit
-        }
-      }
-      if (whole.empty() && frac.empty()) return false;
-    }
-    if (sec > 9'000'000'000LL || sec < -9'000'000'000LL) return false;
-    t_ns = sec * 1'000'000'000LL + (negative ? -frac_ns : frac_ns);
-    return true;
-  }
+  if (ns_per_unit == 1e9 && !exponent_or_word(t)) return parse_plain_seconds(t.data(), t.data() + t.size(), t_ns) == t.data() + t.size();
   double v = 0.0;
   if (!parse_double(t, v) || !std::isfinite(v)) return false;
   const double ns = v * ns_per_unit;

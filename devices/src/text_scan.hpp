@@ -97,6 +97,10 @@ const char* parse_decimal(const char* begin, const char* end, double& value);
 bool parse_integer(std::string_view field, long long& value);
 /// Hexadecimal digits only (no 0x), at most eight.
 bool parse_hex(std::string_view field, std::uint32_t& value);
+/// Seconds written [+-]d*[.d*], with a digit at least, as integer nanoseconds without rounding
+/// through a double: the first nine decimals are exact, the tenth rounds half up, later ones are
+/// dropped. Where the digits stop, or nullptr (no digit; beyond 9e9 s, about 285 years).
+const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns);
 /// Seconds (or ms/us/ns via `ns_per_unit`) to integer nanoseconds without losing digits at
 /// large epochs: the integer and fraction parts are parsed separately.
 bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns);

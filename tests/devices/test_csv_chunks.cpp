@@ -134,11 +134,11 @@ TEST_F(CsvChunks, TimeAnomaliesAreTheOnesOnePassFinds) {
 }
 
 TEST_F(CsvChunks, AWindowsEdgeIsInvisible) {
-  // Each chunk is read in 4 MB windows cut after their last newline: the rows on both sides of
+  // Each chunk is read in 256 KB windows cut after their last newline: the rows on both sides of
   // the first chunk's first edge are read like any other, and an error on either names its line.
   const std::string plain = log_text();
   const std::size_t body = plain.find('\n') + 1;
-  const std::size_t last_newline = plain.rfind('\n', body + (std::size_t{4} << 20) - 1);
+  const std::size_t last_newline = plain.rfind('\n', body + (std::size_t{256} << 10) - 1);
   const int first_of_next = static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
                                                         plain.begin() + static_cast<std::ptrdiff_t>(last_newline) + 1, '\n'));
   ASSERT_GT(first_of_next, 1000);

@@ -92,6 +92,27 @@ TEST_F(Readers, TimeWindowIsRelativeToTheFirstSample) {
   EXPECT_DOUBLE_EQ(log[Channel::kGx].front(), 20.0);
 }
 
+TEST_F(Readers, CsvTimeIsReadToTheNanosecondInEveryPlainForm) {
+  // Hand-computed: nine decimals are exact, the tenth rounds half up, later ones are dropped; a
+  // sign, a bare integer, a trailing or leading point are numbers too. The second file has blanks
+  // after the commas, which send every row through the general path: the same times.
+  const std::string rows[] = {"-0.5", "+2", "3.", "4.1234567895", "5.12345678949", ".25e1", "  6.000000001  "};
+  const std::int64_t want[] = {-500'000'000LL, 2'000'000'000LL, 3'000'000'000LL, 4'123'456'790LL, 5'123'456'789LL, 2'500'000'000LL,
+                               6'000'000'001LL};
+  for (const char* blank : {"", " "}) {
+    std::string text = "t,gx\n";
+    for (const std::string& t : rows) text += t + "," + blank + "1\n";
+    const ImuLog log = read_imu_log_lenient(file("times.csv", text), {}).log;
+    ASSERT_EQ(log.size(), std::size(rows));
+    for (std::size_t k = 0; k < std::size(rows); ++k) EXPECT_EQ(log.t_ns[k], want[k]) << rows[k] << " blank '" << blank << "'";
+  }
+  // An empty or sign-only time is no time at all (it used to read as 0 s).
+  EXPECT_THAT(error_of(file("t1.csv", "t,gx\n0,1\n,1\n")), HasSubstr("t1.csv:3:1: time '' is not a finite number"));
+  EXPECT_THAT(error_of(file("t2.csv", "t,gx\n0,1\n-,1\n")), HasSubstr("t2.csv:3:1: time '-' is not a finite number"));
+  EXPECT_THAT(error_of(file("t3.csv", "t,gx\n0,1\n . ,1\n")), HasSubstr("t3.csv:3:1: time '.' is not a finite number"));
+  EXPECT_THAT(error_of(file("t4.csv", "t,gx\n0,1\n9000000001,1\n")), HasSubstr("t4.csv:3:1: time '9000000001' is not a finite number"));
+}
+
 TEST_F(Readers, CsvErrorsNameLineColumnAndReason) {
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("e1.csv:3: expected 3 fields"));
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("truncated"));
