@@ -172,16 +172,45 @@ double gamma_p(double a, double x) {
   return 1.0 - std::exp(log_prefactor) * h;
 }
 
+namespace {
+
+// z with Φ(z) = p: Newton on std::erfc, monotone from 0 (Φ is convex below 0, concave above).
+double normal_quantile(double p) {
+  double z = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double step = (0.5 * std::erfc(-z / std::sqrt(2.0)) - p) / (std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI));
+    z -= step;
+    if (!(std::abs(step) > 1e-12 * (1.0 + std::abs(z)))) break;
+  }
+  return z;
+}
+
+}  // namespace
+
 double chi2_quantile(double p, double dof) {
   if (!(p > 0.0 && p < 1.0) || !(dof > 0.0)) throw std::invalid_argument("chi2_quantile: need 0 < p < 1 and dof > 0");
-  // Bracket, then bisect on P(dof/2, x/2) = p: monotone and safe for any dof.
-  double lo = 0.0, hi = std::max(1.0, dof);
-  while (gamma_p(dof / 2.0, hi / 2.0) < p) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (gamma_p(dof / 2.0, mid / 2.0) < p ? lo : hi) = mid;
+  const double a = dof / 2.0, log_gamma_a = std::lgamma(a);
+  // P(a, x/2) rises monotonically in x; its slope is the χ² density.
+  const auto density = [&](double x) { return 0.5 * std::exp((a - 1.0) * std::log(0.5 * x) - 0.5 * x - log_gamma_a); };
+  // Newton from the Wilson-Hilferty approximation (Johnson, Kotz & Balakrishnan, Continuous
+  // Univariate Distributions 1, eq. 18.24), each step kept inside the bracket the evaluations
+  // build (halving, or doubling while there is no upper end, where a step would leave it): three
+  // or four evaluations where bisection to 1e-15 took fifty, and at a large dof each costs
+  // thousands of series terms (most of an Allan run's confidence intervals).
+  const double c = 2.0 / (9.0 * dof);
+  const double wh = dof * std::pow(1.0 - c + normal_quantile(p) * std::sqrt(c), 3);
+  double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+  double x = wh > 0.0 ? wh : 0.5 * dof;
+  for (int i = 0; i < 400; ++i) {
+    const double f = gamma_p(a, x / 2.0) - p;
+    (f < 0.0 ? lo : hi) = x;
+    const double slope = density(x);
+    double next = slope > 0.0 ? x - f / slope : lo - 1.0;
+    if (!(next > lo && next < hi)) next = std::isinf(hi) ? 2.0 * std::max(x, 1.0) : 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 1e-15 * x || (hi - lo <= 1e-15 * hi && !std::isinf(hi))) return next;
+    x = next;
   }
-  return 0.5 * (lo + hi);
+  return x;
 }
 
 Interval chi2_interval(double dev, double edf, double confidence) {

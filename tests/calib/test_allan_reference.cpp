@@ -178,6 +178,23 @@ TEST(Confidence, Chi2QuantilesAndGreenhallLimits) {
   EXPECT_NEAR(chi2_quantile(0.95, 10.0), 18.3070381, 1e-6);
   EXPECT_NEAR(chi2_quantile(0.1586552539, 2000.0), 2000.0 - std::sqrt(4000.0) * 0.9970, 2.0);  // normal limit
   EXPECT_NEAR(gamma_p(1.0, 2.0), 1.0 - std::exp(-2.0), 1e-15);
+  // The tails of the same table, and the solver's own equation P(ν/2, q/2) = p from a fraction of
+  // one degree of freedom to a 24 h log's millions, far into both tails.
+  EXPECT_NEAR(chi2_quantile(0.005, 1.0), 3.927e-5, 0.001e-5);
+  EXPECT_NEAR(chi2_quantile(0.995, 1.0), 7.879, 0.001);
+  EXPECT_NEAR(chi2_quantile(0.001, 3.0), 0.02430, 0.00001);
+  EXPECT_NEAR(chi2_quantile(0.999, 3.0), 16.266, 0.001);
+  EXPECT_NEAR(chi2_quantile(0.01, 100.0), 70.065, 0.001);
+  EXPECT_NEAR(chi2_quantile(0.99, 100.0), 135.807, 0.001);
+  // P itself is no better than its prefactor exp(−x + a ln x − ln Γ(a)), whose terms of size
+  // a(2 + ln a) cancel: a relative error of a few ε·a(2 + ln a), 2e-8 at ν = 5e6.
+  for (double dof : {0.3, 1.0, 2.0, 3.0, 10.0, 1e3, 1e6, 5e6}) {
+    const double a = dof / 2.0, conditioning = 4.0 * 2.2e-16 * (1.0 + a * (2.0 + std::abs(std::log(a))));
+    for (double p : {1e-6, 5e-4, 0.1586552539, 0.5, 0.8413447461, 0.9995}) {
+      const double q = chi2_quantile(p, dof);
+      EXPECT_NEAR(gamma_p(a, q / 2.0), p, (conditioning + 1e-12) * std::min(p, 1.0 - p)) << dof << " " << p;
+    }
+  }
   // Properties of the EDF (Greenhall & Riley 2003): it falls with m, the overlapping estimator
   // has more degrees of freedom than the non-overlapping one, and for white FM and large N it is
   // proportional to N (the numbers themselves are pinned by the Stable32 bound tables above).
