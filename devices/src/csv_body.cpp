@@ -1,5 +1,7 @@
 #include "csv_body.hpp"
 
+#include <fast_float/fast_float.h>
+
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/memory.hpp>
 #include <inswb/devices/parallel.hpp>
@@ -41,8 +43,9 @@ const char* parse_plain_row(const char* line, const char* end, char delimiter, c
     const int where = target[i];
     const char* q;
     if (where >= 0) {
-      q = parse_decimal(p, end, values[where]);
-      if (!q) return nullptr;
+      const auto number = fast_float::from_chars(p, end, values[where]);  // parse_decimal, inlined: the hottest call
+      if (number.ec != std::errc()) return nullptr;
+      q = number.ptr;
       columns[where] = static_cast<long>(p - line) + 1;
     } else if (where == kTimeField && layout.ns_per_unit == 1e9 && (q = parse_plain_seconds(p, end, t_ns)) &&
                (q == end || *q == delimiter || *q == '\n' || *q == '\r')) {
