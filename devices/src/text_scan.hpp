@@ -2,6 +2,7 @@
 // Private helpers shared by the text readers: whole-file reading, line and field splitting,
 // allocation-free number parsing (fast_float, std::from_chars), and the builder that checks each sample.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/log_io.hpp>
 
 namespace inswb::detail {
@@ -100,7 +102,36 @@ bool parse_hex(std::string_view field, std::uint32_t& value);
 /// Seconds written [+-]d*[.d*], with a digit at least, as integer nanoseconds without rounding
 /// through a double: the first nine decimals are exact, the tenth rounds half up, later ones are
 /// dropped. Where the digits stop, or nullptr (no digit; beyond 9e9 s, about 285 years).
-const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns);
+inline const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns) {
+  constexpr std::int64_t kPow10[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+  constexpr std::int64_t kMaxSeconds = 9'000'000'000LL;
+  const char* p = begin;
+  const bool negative = p != end && *p == '-';
+  p += p != end && (*p == '-' || *p == '+');
+  const char* const whole = p;
+  std::int64_t seconds = 0;
+  for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p)
+    if (seconds <= kMaxSeconds) seconds = seconds * 10 + (*p - '0');  // no overflow: at most 9e10 + 9
+  bool any_digit = p != whole;
+  std::int64_t fraction_ns = 0;
+  if (p != end && *p == '.') {
+    const char* const fraction = ++p;
+    int round_up = 0;
+    for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p) {
+      const long i = p - fraction;
+      if (i < 9) fraction_ns = fraction_ns * 10 + (*p - '0');
+      else if (i == 9) round_up = *p >= '5';
+    }
+    const long n = p - fraction;
+    if (n < 9) fraction_ns *= kPow10[9 - n];
+    fraction_ns += round_up;
+    any_digit = any_digit || n > 0;
+  }
+  if (!any_digit || seconds > kMaxSeconds) return nullptr;
+  t_ns = seconds * 1'000'000'000LL + (negative ? -fraction_ns : fraction_ns);
+  return p;
+}
+
 /// Seconds (or ms/us/ns via `ns_per_unit`) to integer nanoseconds without losing digits at
 /// large epochs: the integer and fraction parts are parsed separately.
 bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns);
@@ -133,6 +164,33 @@ class LogBuilder {
   std::optional<std::int64_t> t_first_ns_;
   long first_line_ = 0, first_t_column_ = 0;
 };
+
+// Inline: the text readers call it for every row.
+inline void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const double* values, const long* columns) {
+  auto& log = out_.log;
+  const std::size_t index = log.t_ns.size();
+  if (index == 0) {
+    if (!t_first_ns_) t_first_ns_ = t_ns;
+    first_line_ = line;
+    first_t_column_ = t_column;
+  }
+  if ((index & 0xFFFF) == 0) throw_if_cancelled();
+  std::int64_t span = 0;  // checked_span_ns, inline; check_time_span throws (the path is built only then)
+  if (__builtin_sub_overflow(t_ns, *t_first_ns_, &span) || span > kMaxLogSpanNs || span < -kMaxLogSpanNs)
+    check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);
+  if (index > 0 && t_ns <= log.t_ns.back()) {
+    const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
+                                              : LogAnomaly::Kind::kTimeNotIncreasing;
+    out_.anomalies.push_back({kind, index, line, t_column, t_ns, log.t_ns.back()});
+  }
+  log.t_ns.push_back(t_ns);
+  for (int c = 0; c < kChannelCount; ++c) {
+    if (!present_[c]) continue;
+    if (!std::isfinite(values[c]))
+      out_.anomalies.push_back({LogAnomaly::Kind::kNonFinite, index, line, columns[c], t_ns, 0});
+    log.channel[c].push_back(values[c]);
+  }
+}
 
 /// Where each field of a row goes: the time column (−1: the row index at `rate_hz`) and each
 /// channel's column (−1: absent).
