@@ -140,11 +140,17 @@ def main():
     row("inspect, 4 h x 600 Hz, binary: peak memory", f"{rss / 1e9:.2f} GB", f"samples {samples4 / 1e9:.3f} GB", f"{rss / samples4:.2f}",
         "<= 1.2", rss <= 1.2 * samples4)
 
-    # CSV reader throughput.
-    _, text = run([BENCH, "csv", h1])
-    mbs = float(text.split("=")[1].split()[0])
-    _, text2 = run([BENCH, "csv", h1])
-    mbs = max(mbs, float(text2.split("=")[1].split()[0]))
+    # CSV reader throughput: the best of three runs, alternating with the older build's reader
+    # (its inswb_bench beside its inswb) when there is one: this VM's speed drifts within minutes.
+    old_bench = os.path.join(os.path.dirname(os.path.dirname(a.before)), "tests", "inswb_bench") if a.before else None
+    throughput = lambda text: float(text.split("=")[1].split()[0])
+    mbs, old_mbs = 0.0, 0.0
+    for _ in range(3):
+        if old_bench and os.path.exists(old_bench):
+            old_mbs = max(old_mbs, throughput(run([old_bench, "csv", h1])[1]))
+        mbs = max(mbs, throughput(run([BENCH, "csv", h1])[1]))
+    if old_mbs:
+        BEFORE["CSV reader, 1 h (313 MB)"] = f"{old_mbs:.0f} MB/s"
     row("CSV reader, 1 h (313 MB)", f"{mbs:.0f} MB/s", "-", f"{mbs / 1000:.2f}", ">= 1 GB/s", mbs >= 1000)
 
     if not a.skip_24h:
