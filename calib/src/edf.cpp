@@ -178,7 +178,8 @@ namespace {
 double normal_quantile(double p) {
   double z = 0.0;
   for (int i = 0; i < 100; ++i) {
-    const double step = (0.5 * std::erfc(-z / std::sqrt(2.0)) - p) / (std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI));
+    constexpr double kInvSqrt2Pi = 0.39894228040143268;  // 1/√(2π)
+    const double step = (0.5 * std::erfc(-z * std::sqrt(0.5)) - p) / (kInvSqrt2Pi * std::exp(-0.5 * z * z));
     z -= step;
     if (!(std::abs(step) > 1e-12 * (1.0 + std::abs(z)))) break;
   }
@@ -205,7 +206,7 @@ double chi2_quantile(double p, double dof) {
     const double f = gamma_p(a, x / 2.0) - p;
     (f < 0.0 ? lo : hi) = x;
     const double slope = density(x);
-    double next = slope > 0.0 ? x - f / slope : lo - 1.0;
+    double next = slope > 0.0 ? x - f / slope : std::numeric_limits<double>::quiet_NaN();  // NaN: not a step
     if (!(next > lo && next < hi)) next = std::isinf(hi) ? 2.0 * std::max(x, 1.0) : 0.5 * (lo + hi);
     if (std::abs(next - x) <= 1e-15 * x || (hi - lo <= 1e-15 * hi && !std::isinf(hi))) return next;
     x = next;

@@ -49,12 +49,6 @@ const char* signal_name(Signal s) {
   return "?";
 }
 
-std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_ns) {
-  std::int64_t d = 0;
-  if (__builtin_sub_overflow(t_ns, t0_ns, &d) || d > kMaxLogSpanNs || d < -kMaxLogSpanNs) return std::nullopt;
-  return d;
-}
-
 ImuSample ImuLog::sample(std::size_t i) const {
   ImuSample s;
   s.t_ns = t_ns[i];

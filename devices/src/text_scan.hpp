@@ -175,9 +175,7 @@ inline void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const d
     first_t_column_ = t_column;
   }
   if ((index & 0xFFFF) == 0) throw_if_cancelled();
-  std::int64_t span = 0;  // checked_span_ns, inline; check_time_span throws (the path is built only then)
-  if (__builtin_sub_overflow(t_ns, *t_first_ns_, &span) || span > kMaxLogSpanNs || span < -kMaxLogSpanNs)
-    check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);
+  if (!checked_span_ns(t_ns, *t_first_ns_)) check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);  // throws: the path is built only then
   if (index > 0 && t_ns <= log.t_ns.back()) {
     const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
                                               : LogAnomaly::Kind::kTimeNotIncreasing;

@@ -79,7 +79,12 @@ struct ImuLog {
 /// as a corrupted time stamp.
 inline constexpr std::int64_t kMaxLogSpanNs = 100LL * 365 * 86400 * 1'000'000'000LL;
 /// t_ns − t0_ns when it lies within ±kMaxLogSpanNs, else nullopt (overflow-safe).
-std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_ns);
+/// Inline: the text readers ask it of every row.
+inline std::optional<std::int64_t> checked_span_ns(std::int64_t t_ns, std::int64_t t0_ns) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(t_ns, t0_ns, &d) || d > kMaxLogSpanNs || d < -kMaxLogSpanNs) return std::nullopt;
+  return d;
+}
 
 /// Median of t_{k} − t_{k−1} [s]; throws std::invalid_argument for fewer than two samples.
 double median_dt_s(const ImuLog& log);
