@@ -39,22 +39,23 @@ const char* parse_plain_row(const char* line, const char* end, char delimiter, c
                             std::int64_t& t_ns, long& t_column, double* values, long* columns) {
   const char* p = line;
   const std::size_t last = target.size() - 1;
+  const fast_float::parse_options decimal(fast_float::chars_format::general, layout.decimal_point);
   for (std::size_t i = 0;; ++i) {
     const int where = target[i];
     const char* q;
     if (where >= 0) {
-      const auto number = fast_float::from_chars(p, end, values[where]);  // parse_decimal, inlined: the hottest call
+      const auto number = fast_float::from_chars_advanced(p, end, values[where], decimal);  // parse_decimal, inlined: the hottest call
       if (number.ec != std::errc()) return nullptr;
       q = number.ptr;
       columns[where] = static_cast<long>(p - line) + 1;
-    } else if (where == kTimeField && layout.ns_per_unit == 1e9 && (q = parse_plain_seconds(p, end, t_ns)) &&
+    } else if (where == kTimeField && layout.ns_per_unit == 1e9 && (q = parse_plain_seconds(p, end, t_ns, layout.decimal_point)) &&
                (q == end || *q == delimiter || *q == '\n' || *q == '\r')) {
       t_column = static_cast<long>(p - line) + 1;  // digits to the field's end: what parse_time_ns would read
     } else {
       q = p;
       while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0') ++q;
       if (where == kTimeField) {
-        if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns)) return nullptr;
+        if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns, layout.decimal_point)) return nullptr;
         t_column = static_cast<long>(p - line) + 1;
       }
     }
@@ -106,7 +107,7 @@ long parse_rows(const std::filesystem::path& path, std::string_view text_view, l
     number = line.number;
     p = text + std::min(reader.position(), text_view.size());
     if (is_blank_or_comment(line.text, "#")) continue;
-    split_delimited(line.text, delimiter, fields);
+    split_fields(line.text, delimiter, fields);
     if (fields.size() != n_fields)
       fail(path, line.number, 0, "expected " + std::to_string(n_fields) + " fields as in the header, found " + std::to_string(fields.size()) +
                                      (fields.size() < n_fields ? " (truncated line?)" : ""));

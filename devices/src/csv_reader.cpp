@@ -1,5 +1,6 @@
 // Generic CSV (DESIGN "Generic CSV"): '#' comments, a header naming t,gx,gy,gz,ax,ay,az in any
-// order with optional [unit], extra columns ignored, one sample per line.
+// order with optional [unit], extra columns ignored, one sample per line; delimited by ',', ';',
+// tabs or blanks, with decimal points or (not delimited by ',') decimal commas.
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/parallel.hpp>
 
@@ -38,12 +39,12 @@ Field default_field(const std::string& name) {
 std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line,
                                        const ReadOptions& options, char delimiter) {
   std::vector<FieldRef> fields;
-  split_delimited(line.text, delimiter, fields);
+  split_fields(line.text, delimiter, fields);
   std::vector<HeaderColumn> cols;
   std::vector<bool> map_used(options.columns.header_map.size(), false);
   std::string names;
   for (const auto& f : fields) {
-    std::string_view text = trim(f.text);
+    std::string_view text = unquote(trim(f.text));  // "gx[deg/s]", as some loggers and pandas' QUOTE_ALL write
     HeaderColumn hc;
     hc.column = f.column;
     const std::size_t open = text.find('[');
@@ -90,6 +91,27 @@ double time_ns_per_unit(const std::filesystem::path& path, long line, const Head
   fail(path, line, c.column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
 }
 
+// The delimiter of the header line: ';' (European spreadsheets), ',', a tab, else runs of blanks.
+char header_delimiter(std::string_view header) {
+  for (const char d : {';', ',', '\t'})
+    if (header.find(d) != std::string_view::npos) return d;
+  return ' ';
+}
+
+// The decimal separator: ',' when the delimiter is not ',' and the first data row has commas and
+// no points (a spreadsheet in a European locale), else '.'. A log whose first row has no
+// fraction at all is read with points; its later decimal commas are named in the error.
+char decimal_point(std::string_view data, std::size_t body_begin, char delimiter) {
+  if (delimiter == ',') return '.';
+  LineReader rows(data.substr(body_begin));
+  Line row;
+  while (rows.next(row)) {
+    if (is_blank_or_comment(row.text, "#")) continue;
+    return row.text.find(',') != std::string_view::npos && row.text.find('.') == std::string_view::npos ? ',' : '.';
+  }
+  return '.';
+}
+
 }  // namespace
 
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
@@ -105,8 +127,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   }
   if (!have_header) fail(path, line.number, 0, "no header line: expected e.g. t,gx,gy,gz,ax,ay,az");
   const long header_line = line.number;
-  // A semicolon-separated CSV (European spreadsheets) is read as well as a comma-separated one.
-  const char delimiter = column_delimiter(line.text) == ';' ? ';' : ',';
+  const char delimiter = header_delimiter(line.text);
   const auto cols = parse_header(path, line, options, delimiter);
 
   std::array<int, 7> index_of{};  // Field -> header column index, -1 when absent
@@ -159,13 +180,14 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     }
   }
 
+  const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
+  const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
   RowLayout layout;
+  layout.decimal_point = decimal_point(data, after_header, delimiter);
   layout.time_index = t_index;
   layout.ns_per_unit = ns_per_unit;
   layout.rate_hz = options.rate_hz.value_or(0.0);
   for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
-  const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
-  const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
   const int threads = std::min(hardware_threads(), 8);
   parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out, copy);
   finish_log(out, options, factor, signal[0], signal[1]);

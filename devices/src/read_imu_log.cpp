@@ -168,6 +168,8 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
     if (ext == ".csv") return LogFormat::kCsv;
     if (!options.columns.order.empty()) return LogFormat::kColumns;
     detail::split_whitespace(line.text, f);
+    double first = 0.0;
+    if (!f.empty() && !detail::parse_double(detail::unquote(f.front().text), first)) return LogFormat::kCsv;  // a header: tab- or blank-delimited
     if (f.size() == 7) return LogFormat::kKfGins;
     throw InputError(path.string(), line.number, 0,
                      "cannot tell the format of a whitespace-separated file with " + std::to_string(f.size()) +

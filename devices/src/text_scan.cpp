@@ -162,6 +162,15 @@ void split_delimited(std::string_view line, char delimiter, std::vector<FieldRef
   }
 }
 
+void split_fields(std::string_view line, char delimiter, std::vector<FieldRef>& out) {
+  if (delimiter == ' ') split_whitespace(line, out);
+  else split_delimited(line, delimiter, out);
+}
+
+std::string_view unquote(std::string_view field) {
+  return field.size() >= 2 && field.front() == '"' && field.back() == '"' ? field.substr(1, field.size() - 2) : field;
+}
+
 void split_whitespace(std::string_view line, std::vector<FieldRef>& out) {
   out.clear();
   std::size_t i = 0;
@@ -175,17 +184,17 @@ void split_whitespace(std::string_view line, std::vector<FieldRef>& out) {
   }
 }
 
-bool parse_double(std::string_view field, double& value) {
+bool parse_double(std::string_view field, double& value, char decimal_point) {
   const std::string_view t = trim(field);
   if (t.empty()) return false;
   const char* b = t.data();
   if (*b == '+') ++b;  // from_chars rejects a leading '+'
   const char* e = t.data() + t.size();
-  return parse_decimal(b, e, value) == e;
+  return parse_decimal(b, e, value, decimal_point) == e;
 }
 
-const char* parse_decimal(const char* begin, const char* end, double& value) {
-  const auto r = fast_float::from_chars(begin, end, value);
+const char* parse_decimal(const char* begin, const char* end, double& value, char decimal_point) {
+  const auto r = fast_float::from_chars_advanced(begin, end, value, fast_float::parse_options(fast_float::chars_format::general, decimal_point));
   return r.ec == std::errc() ? r.ptr : nullptr;
 }
 
@@ -206,7 +215,7 @@ bool parse_hex(std::string_view field, std::uint32_t& value) {
   return r.ec == std::errc() && r.ptr == t.data() + t.size();
 }
 
-bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns) {
+bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns, char decimal_point) {
   const std::string_view t = trim(field);
   // One pass over the characters: find_first_of with a set searches the set once per character
   // (a memchr call each: 9 % of reading a 600 Hz CSV).
@@ -215,9 +224,10 @@ bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_n
       if (c == 'e' || c == 'E' || c == 'n' || c == 'N' || c == 'i' || c == 'I') return true;
     return false;
   };
-  if (ns_per_unit == 1e9 && !exponent_or_word(t)) return parse_plain_seconds(t.data(), t.data() + t.size(), t_ns) == t.data() + t.size();
+  if (ns_per_unit == 1e9 && !exponent_or_word(t))
+    return parse_plain_seconds(t.data(), t.data() + t.size(), t_ns, decimal_point) == t.data() + t.size();
   double v = 0.0;
-  if (!parse_double(t, v) || !std::isfinite(v)) return false;
+  if (!parse_double(t, v, decimal_point) || !std::isfinite(v)) return false;
   const double ns = v * ns_per_unit;
   if (std::abs(ns) > 9.0e18) return false;
   t_ns = static_cast<std::int64_t>(std::llround(ns));
@@ -262,15 +272,28 @@ LogBuilder::LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& p
   }
 }
 
+namespace {
+
+// Said after "is not a number" when the field has the other decimal separator.
+std::string separator_hint(std::string_view field, char decimal_point) {
+  const char other = decimal_point == '.' ? ',' : '.';
+  if (field.find(other) == std::string_view::npos) return "";
+  return decimal_point == '.' ? " (a decimal comma? inswb reads them where the first data row has them and no points, in a file not delimited by ',')"
+                              : " (a decimal point in a file whose first data row has decimal commas)";
+}
+
+}  // namespace
+
 void parse_row(const std::filesystem::path& path, const Line& line, const std::vector<FieldRef>& fields,
                const RowLayout& layout, std::int64_t row, LogBuilder& builder) {
   std::int64_t t_ns = 0;
   long t_col = 0;
   if (layout.time_index >= 0) {
     const FieldRef& f = fields[layout.time_index];
+    const std::string_view text = unquote(trim(f.text));
     t_col = f.column;
-    if (!parse_time_ns(f.text, layout.ns_per_unit, t_ns))
-      fail(path, line.number, t_col, "time '" + quote(trim(f.text)) + "' is not a finite number");
+    if (!parse_time_ns(text, layout.ns_per_unit, t_ns, layout.decimal_point))
+      fail(path, line.number, t_col, "time '" + quote(text) + "' is not a finite number" + separator_hint(text, layout.decimal_point));
   } else {
     t_ns = sample_time_ns(row, layout.rate_hz);
   }
@@ -279,10 +302,11 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
   for (int c = 0; c < kChannelCount; ++c) {
     if (layout.channel_index[c] < 0) continue;
     const FieldRef& f = fields[layout.channel_index[c]];
+    const std::string_view text = unquote(trim(f.text));
     columns[c] = f.column;
-    if (!parse_double(f.text, values[c]))
-      fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" +
-                                            quote(trim(f.text)) + "' is not a number");
+    if (!parse_double(text, values[c], layout.decimal_point))
+      fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" + quote(text) +
+                                            "' is not a number" + separator_hint(text, layout.decimal_point));
   }
   builder.add(line.number, t_ns, t_col, values, columns);
 }

@@ -90,19 +90,24 @@ char column_delimiter(std::string_view line);
 /// At most ~80 characters of a field, for messages.
 std::string quote(std::string_view field);
 void split_whitespace(std::string_view line, std::vector<FieldRef>& out);
+/// split_delimited, or split_whitespace for the delimiter ' ' (runs of blanks and tabs).
+void split_fields(std::string_view line, char delimiter, std::vector<FieldRef>& out);
+/// A field without one pair of enclosing double quotes (RFC 4180's quoting of a whole field).
+std::string_view unquote(std::string_view field);
 /// The whole (trimmed) field must be a number; "nan" and "inf" parse (and are flagged later).
 /// Beyond the double range a value is ±inf (flagged as non-finite), below it 0.
-bool parse_double(std::string_view field, double& value);
+/// `decimal_point` is '.' or, for a semicolon-delimited CSV written with decimal commas, ','.
+bool parse_double(std::string_view field, double& value, char decimal_point = '.');
 /// The decimal at [begin, end) with fast_float (the std::from_chars grammar, round to nearest):
 /// where it stops, nullptr when there is no number there.
-const char* parse_decimal(const char* begin, const char* end, double& value);
+const char* parse_decimal(const char* begin, const char* end, double& value, char decimal_point = '.');
 bool parse_integer(std::string_view field, long long& value);
 /// Hexadecimal digits only (no 0x), at most eight.
 bool parse_hex(std::string_view field, std::uint32_t& value);
 /// Seconds written [+-]d*[.d*], with a digit at least, as integer nanoseconds without rounding
 /// through a double: the first nine decimals are exact, the tenth rounds half up, later ones are
 /// dropped. Where the digits stop, or nullptr (no digit; beyond 9e9 s, about 285 years).
-inline const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns) {
+inline const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns, char decimal_point = '.') {
   constexpr std::int64_t kPow10[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
   constexpr std::int64_t kMaxSeconds = 9'000'000'000LL;
   const char* p = begin;
@@ -114,7 +119,7 @@ inline const char* parse_plain_seconds(const char* begin, const char* end, std::
     if (seconds <= kMaxSeconds) seconds = seconds * 10 + (*p - '0');  // no overflow: at most 9e10 + 9
   bool any_digit = p != whole;
   std::int64_t fraction_ns = 0;
-  if (p != end && *p == '.') {
+  if (p != end && *p == decimal_point) {
     const char* const fraction = ++p;
     int round_up = 0;
     for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p) {
@@ -134,7 +139,7 @@ inline const char* parse_plain_seconds(const char* begin, const char* end, std::
 
 /// Seconds (or ms/us/ns via `ns_per_unit`) to integer nanoseconds without losing digits at
 /// large epochs: the integer and fraction parts are parsed separately.
-bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns);
+bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns, char decimal_point = '.');
 
 /// InputError when t_ns lies further than kMaxLogSpanNs from the first sample's time.
 void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns);
@@ -194,6 +199,7 @@ inline void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const d
 /// channel's column (−1: absent).
 struct RowLayout {
   int time_index = -1;
+  char decimal_point = '.';
   double ns_per_unit = 1e9;
   double rate_hz = 0.0;
   std::array<int, kChannelCount> channel_index{};

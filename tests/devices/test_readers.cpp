@@ -113,6 +113,48 @@ TEST_F(Readers, CsvTimeIsReadToTheNanosecondInEveryPlainForm) {
   EXPECT_THAT(error_of(file("t4.csv", "t,gx\n0,1\n9000000001,1\n")), HasSubstr("t4.csv:3:1: time '9000000001' is not a finite number"));
 }
 
+TEST_F(Readers, CsvInTheShapesOtherToolsWrite) {
+  // One log written as a spreadsheet in a European locale (';' and decimal commas), with tabs
+  // (Xsens-style exports, named .txt), with runs of blanks, with every field quoted (pandas'
+  // QUOTE_ALL) and with a trailing delimiter: each reads as the plain CSV does, to the bit.
+  const std::string plain = "t,gx,gy,gz,ax,ay,az\n0.000,0.001,-2.5e-05,0.003,0.01,0.02,-9.81\n0.010,0.0015,2e-5,0.003,0.011,0.02,-9.8075\n";
+  const ImuLog want = read_imu_log(file("plain.csv", plain), {});
+  ASSERT_EQ(want.size(), 2u);
+  auto edit = [&](char delimiter, char decimal, const std::string& around, const std::string& end) {
+    std::string out;
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const char c = plain[i];
+      const bool field_start = i == 0 || plain[i - 1] == '\n';
+      if (field_start && plain.compare(i, 1, "\n") != 0) out += around;
+      if (c == ',') out += around + delimiter + around;
+      else if (c == '.') out += decimal;
+      else if (c == '\n') out += around + end + "\n";
+      else out += c;
+    }
+    return out;
+  };
+  const std::pair<const char*, std::string> shapes[] = {
+      {"european.csv", edit(';', ',', "", "")},   {"tabs.txt", edit('\t', '.', "", "")},      {"tabs_comma.txt", edit('\t', ',', "", "")},
+      {"blanks.txt", edit(' ', '.', "", "")},     {"quoted.csv", edit(',', '.', "\"", "")},    {"trailing.csv", edit(',', '.', "", ",")},
+      {"quoted_semicolons.csv", edit(';', ',', "\"", "")}};
+  for (const auto& [name, text] : shapes) {
+    const ImuLog got = read_imu_log(file(name, text), {});
+    ASSERT_EQ(got.size(), want.size()) << name << "\n" << text;
+    EXPECT_EQ(got.t_ns, want.t_ns) << name;
+    for (int c = 0; c < kChannelCount; ++c) EXPECT_EQ(got.channel[c], want.channel[c]) << name << " channel " << c;
+  }
+  // Runs of blanks, leading ones and a blank before the newline take the general path.
+  const ImuLog ragged = read_imu_log(file("ragged.txt", "t gx gy gz ax ay az\n  0.000   0.001 -2.5e-05 0.003 0.01 0.02 -9.81 \n"
+                                                       "0.010 0.0015\t2e-5 0.003 0.011 0.02 -9.8075\n"),
+                                     {});
+  EXPECT_EQ(ragged.t_ns, want.t_ns);
+  EXPECT_EQ(ragged[Channel::kAz], want[Channel::kAz]);
+  // The other separator than the first data row's is named, not misread.
+  EXPECT_THAT(error_of(file("mixed.csv", "t;gx\n0,0;1,5\n0,1;1.5\n")),
+              HasSubstr("mixed.csv:3:5: column 'gx': '1.5' is not a number (a decimal point in a file whose first data row has decimal commas)"));
+  EXPECT_THAT(error_of(file("late.csv", "t;gx\n0;1\n0,1;1,5\n")), HasSubstr("late.csv:3:1: time '0,1' is not a finite number (a decimal comma?"));
+}
+
 TEST_F(Readers, CsvErrorsNameLineColumnAndReason) {
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("e1.csv:3: expected 3 fields"));
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("truncated"));
