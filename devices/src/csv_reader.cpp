@@ -15,6 +15,7 @@ namespace inswb::detail {
 namespace {
 
 struct HeaderColumn {
+  std::string name;
   Field field = Field::kSkip;
   std::string unit;  // text inside [...], empty when absent
   long column = 0;
@@ -49,6 +50,7 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
     hc.column = f.column;
     const std::size_t open = text.find('[');
     std::string name(trim(text.substr(0, open)));
+    hc.name = name;
     if (open != std::string_view::npos) {
       const std::size_t close = text.find(']', open);
       if (close == std::string_view::npos || close + 1 != text.size())
@@ -136,8 +138,13 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     if (cols[i].field != Field::kSkip) index_of[static_cast<int>(cols[i].field)] = static_cast<int>(i);
   }
   const int t_index = index_of[static_cast<int>(Field::kTime)];
-  if (t_index < 0 && !options.rate_hz)
-    fail(path, header_line, 0, "no time column 't' in the header: give --rate HZ");
+  if (t_index < 0 && !options.rate_hz) {
+    std::string names;
+    for (const HeaderColumn& c : cols)
+      if (names.size() < 200) names += (names.empty() ? "" : ", ") + quote(c.name);
+    fail(path, header_line, 0, "no time column 't' in the header (it has: " + names +
+                                   "): map a time column named otherwise with --columns t=NAME, or give --rate HZ");
+  }
   if (t_index >= 0 && options.rate_hz)
     fail(path, header_line, cols[t_index].column,
          "the file has a time column 't' and --rate was given: use one or the other");

@@ -179,6 +179,14 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   throw InputError(path.string(), 0, 0, "the file holds no data lines");
 }
 
+// Text (no binary signature, no NUL) whose first 64 KiB hold a CR and no LF.
+bool cr_only_line_ends(std::string_view data) {
+  const std::string_view head = data.substr(0, 1 << 16);
+  if (head.find('\r') == std::string_view::npos || head.find('\n') != std::string_view::npos) return false;
+  if (head.find('\0') != std::string_view::npos || detail::looks_like_novatel(head)) return false;
+  return !(head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) && head.substr(0, 8) != "#ROSBAG ";
+}
+
 }  // namespace
 
 LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
@@ -199,7 +207,15 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   // One open for every format: the mapping is lazy, so a binary log only has its first page read
   // here; a stream source is read once, into memory.
   const detail::MappedText text(path);
-  const std::string_view data = text.view();
+  std::string_view data = text.view();
+  // Lines ended by CR alone (classic Mac OS, some serial-port loggers) are read as if LF ended
+  // them, in a copy: otherwise the whole file is one line, refused as "longer than 64 KiB".
+  std::string lf_text;
+  if (cr_only_line_ends(data)) {
+    lf_text.assign(data);
+    std::replace(lf_text.begin(), lf_text.end(), '\r', '\n');
+    data = lf_text;
+  }
   result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
   // Options of one format given to another are a mix-up, not something to ignore.
   if (!options.topic.empty() && result.format != LogFormat::kRosbag)
@@ -220,7 +236,7 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
     return result;
   }
   switch (result.format) {
-    case LogFormat::kCsv: detail::read_csv(path, data, options, result, text.copier()); break;
+    case LogFormat::kCsv: detail::read_csv(path, data, options, result, lf_text.empty() ? text.copier() : detail::TextCopy{}); break;
     case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
     case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
     case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -143,6 +145,17 @@ TEST_F(Readers, CsvInTheShapesOtherToolsWrite) {
     EXPECT_EQ(got.t_ns, want.t_ns) << name;
     for (int c = 0; c < kChannelCount; ++c) EXPECT_EQ(got.channel[c], want.channel[c]) << name << " channel " << c;
   }
+  // Lines ended by CR alone (classic Mac OS, some serial loggers), in a file short enough for one
+  // 64 KiB line and in one that is not: the same samples, the same line numbers in errors.
+  std::string cr = plain;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  const ImuLog got_cr = read_imu_log(file("cr.csv", cr), {});
+  EXPECT_EQ(got_cr.t_ns, want.t_ns);
+  EXPECT_EQ(got_cr[Channel::kGy], want[Channel::kGy]);
+  std::string long_cr = "t,gx\r";
+  for (int k = 0; k < 20000; ++k) long_cr += std::to_string(k) + ".5,0.25\r";
+  EXPECT_EQ(read_imu_log(file("long_cr.csv", long_cr), {}).size(), 20000u);
+  EXPECT_THAT(error_of(file("bad_cr.csv", "t,gx\r0,1\r0.1,x\r")), HasSubstr("bad_cr.csv:3:5: column 'gx': 'x' is not a number"));
   // Runs of blanks, leading ones and a blank before the newline take the general path.
   const ImuLog ragged = read_imu_log(file("ragged.txt", "t gx gy gz ax ay az\n  0.000   0.001 -2.5e-05 0.003 0.01 0.02 -9.81 \n"
                                                        "0.010 0.0015\t2e-5 0.003 0.011 0.02 -9.8075\n"),
@@ -165,6 +178,8 @@ TEST_F(Readers, CsvErrorsNameLineColumnAndReason) {
   EXPECT_THAT(error_of(file("e6.csv", "t,gx\n0,1\n0,1\n")), HasSubstr("e6.csv:3:1: duplicated time"));
   EXPECT_THAT(error_of(file("e7.csv", "time,omega\n0,1\n")), HasSubstr("header names none of gx"));
   EXPECT_THAT(error_of(file("e8.csv", "gx,gy\n0,1\n")), HasSubstr("give --rate"));
+  EXPECT_THAT(error_of(file("e8b.csv", "Time,GX\n0,1\n")),
+              HasSubstr("e8b.csv:1: no time column 't' in the header (it has: Time, GX): map a time column named otherwise with --columns t=NAME"));
   EXPECT_THAT(error_of(file("e9.csv", "t,gx[furlongs]\n0,1\n")), HasSubstr("e9.csv:1:3: gyro unit 'furlongs' is not one of"));
   EXPECT_THAT(error_of(file("e10.csv", "# only a comment\n")), HasSubstr("no header line"));
   EXPECT_THAT(error_of(file("e11.csv", "t,gx\n")), HasSubstr("holds no samples"));
