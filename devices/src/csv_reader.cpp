@@ -37,13 +37,20 @@ Field default_field(const std::string& name) {
   return Field::kSkip;
 }
 
+// The header's names, for messages (about 200 characters at most).
+std::string names_of(const std::vector<HeaderColumn>& cols) {
+  std::string names;
+  for (const HeaderColumn& c : cols)
+    if (names.size() < 200) names += (names.empty() ? "" : ", ") + quote(c.name);
+  return names;
+}
+
 std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line,
                                        const ReadOptions& options, char delimiter) {
   std::vector<FieldRef> fields;
   split_fields(line.text, delimiter, fields);
   std::vector<HeaderColumn> cols;
   std::vector<bool> map_used(options.columns.header_map.size(), false);
-  std::string names;
   for (const auto& f : fields) {
     std::string_view text = unquote(trim(f.text));  // "gx[deg/s]", as some loggers and pandas' QUOTE_ALL write
     HeaderColumn hc;
@@ -57,7 +64,6 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
         fail(path, line.number, f.column, "header '" + quote(text) + "': unit needs a closing ']'");
       hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
     }
-    if (names.size() < 200) names += (names.empty() ? "" : ", ") + quote(name);
     for (std::size_t m = 0; m < options.columns.header_map.size(); ++m) {
       if (options.columns.header_map[m].second == name) {
         hc.field = options.columns.header_map[m].first;
@@ -71,6 +77,7 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
     }
     cols.push_back(hc);
   }
+  const std::string names = names_of(cols);
   for (std::size_t m = 0; m < map_used.size(); ++m) {
     if (!map_used[m])
       fail(path, line.number, 0, "--columns maps to '" + options.columns.header_map[m].second +
@@ -138,13 +145,9 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     if (cols[i].field != Field::kSkip) index_of[static_cast<int>(cols[i].field)] = static_cast<int>(i);
   }
   const int t_index = index_of[static_cast<int>(Field::kTime)];
-  if (t_index < 0 && !options.rate_hz) {
-    std::string names;
-    for (const HeaderColumn& c : cols)
-      if (names.size() < 200) names += (names.empty() ? "" : ", ") + quote(c.name);
-    fail(path, header_line, 0, "no time column 't' in the header (it has: " + names +
+  if (t_index < 0 && !options.rate_hz)
+    fail(path, header_line, 0, "no time column 't' in the header (it has: " + names_of(cols) +
                                    "): map a time column named otherwise with --columns t=NAME, or give --rate HZ");
-  }
   if (t_index >= 0 && options.rate_hz)
     fail(path, header_line, cols[t_index].column,
          "the file has a time column 't' and --rate was given: use one or the other");
