@@ -53,7 +53,8 @@ const char* parse_plain_row(const char* line, const char* end, char delimiter, c
       t_column = static_cast<long>(p - line) + 1;  // digits to the field's end: what parse_time_ns would read
     } else {
       q = p;
-      while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0') ++q;
+      // Blank-delimited rows split at tabs too (split_whitespace): a tab ends the field here as well.
+      while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0' && !(delimiter == ' ' && *q == '\t')) ++q;
       if (where == kTimeField) {
         if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns, layout.decimal_point)) return nullptr;
         t_column = static_cast<long>(p - line) + 1;
@@ -139,7 +140,7 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
       piece.resize(take);
       copy(rest.data(), take, piece.data());
       std::size_t length = take;
-      if (take < rest.size()) {  // no newline in 4 MB: a line too long, which the line reader names
+      if (take < rest.size()) {  // no newline in a window: a line too long, which the line reader names
         if (const void* nl = ::memrchr(piece.data(), '\n', take)) length = static_cast<std::size_t>(static_cast<const char*>(nl) - piece.data()) + 1;
       }
       window = std::string_view(piece.data(), length);

@@ -109,14 +109,16 @@ char header_delimiter(std::string_view header) {
 
 // The decimal separator: ',' when the delimiter is not ',' and the first data row has commas and
 // no points (a spreadsheet in a European locale), else '.'. A log whose first row has no
-// fraction at all is read with points; its later decimal commas are named in the error.
-char decimal_point(std::string_view data, std::size_t body_begin, char delimiter) {
+// fraction at all is read with points; its later decimal commas are named in the error. Only
+// looks: a bad line is left to the body's reading, which names it.
+char decimal_point(std::string_view body, char delimiter) {
   if (delimiter == ',') return '.';
-  LineReader rows(data.substr(body_begin));
-  Line row;
-  while (rows.next(row)) {
-    if (is_blank_or_comment(row.text, "#")) continue;
-    return row.text.find(',') != std::string_view::npos && row.text.find('.') == std::string_view::npos ? ',' : '.';
+  for (std::size_t at = 0; at < body.size() && at < kMaxLineBytes;) {
+    const std::size_t nl = std::min(body.find('\n', at), body.size());
+    const std::string_view row = body.substr(at, nl - at);
+    if (!is_blank_or_comment(row, "#"))
+      return row.find(',') != std::string_view::npos && row.find('.') == std::string_view::npos ? ',' : '.';
+    at = nl + 1;
   }
   return '.';
 }
@@ -193,7 +195,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
   const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
   RowLayout layout;
-  layout.decimal_point = decimal_point(data, after_header, delimiter);
+  layout.decimal_point = decimal_point(data.substr(after_header), delimiter);
   layout.time_index = t_index;
   layout.ns_per_unit = ns_per_unit;
   layout.rate_hz = options.rate_hz.value_or(0.0);

@@ -162,6 +162,16 @@ TEST_F(Readers, CsvInTheShapesOtherToolsWrite) {
                                      {});
   EXPECT_EQ(ragged.t_ns, want.t_ns);
   EXPECT_EQ(ragged[Channel::kAz], want[Channel::kAz]);
+  // A tab inside a field that no channel takes is a field boundary too, as on the general path.
+  EXPECT_THAT(error_of(file("skip.txt", "t note gx\n0.1 ab\tc 1\n")), HasSubstr("skip.txt:2: expected 3 fields as in the header, found 4"));
+  // The look for decimal commas leaves a bad first row to the body's reading, which names file and line.
+  EXPECT_THAT(error_of(file("nul.csv", "t;gx\n0,0;1" + std::string(1, '\0') + ",5\n"), [] {
+                ReadOptions o;
+                o.format = LogFormat::kCsv;
+                return o;
+              }()),
+              HasSubstr("nul.csv:2:6: NUL byte"));
+  EXPECT_THAT(error_of(file("long.csv", "t;gx\n" + std::string(70000, '0') + ";1\n")), HasSubstr("long.csv:2: line longer than"));
   // The other separator than the first data row's is named, not misread.
   EXPECT_THAT(error_of(file("mixed.csv", "t;gx\n0,0;1,5\n0,1;1.5\n")),
               HasSubstr("mixed.csv:3:5: column 'gx': '1.5' is not a number (a decimal point in a file whose first data row has decimal commas)"));
