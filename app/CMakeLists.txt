@@ -22,6 +22,7 @@ add_library(inswb_app
   src/junit.cpp
   src/profile_yaml.cpp
   src/report_command.cpp
+  src/report_module.cpp
   src/run_command.cpp
   src/scenario_yaml.cpp
   src/session_yaml.cpp
@@ -29,11 +30,20 @@ add_library(inswb_app
   src/strict_yaml.cpp
   src/table_plan_yaml.cpp)
 add_library(inswb::app ALIAS inswb_app)
-target_include_directories(inswb_app PUBLIC include PRIVATE src)
-target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}" INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(inswb_app PUBLIC include PRIVATE src report/include)   # the module's interface only
+target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}" INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  INSWB_REPORT_MODULE="$<TARGET_FILE:inswb_report>")
 target_link_libraries(inswb_app
-  PUBLIC inswb::report inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto SQLite::SQLite3 inswb_warnings)
+  PUBLIC inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto SQLite::SQLite3 ${CMAKE_DL_LIBS} inswb_warnings)
 
-add_executable(inswb src/main.cpp report/src/glew_override.cpp)   # the override must live in the executable
+# An executable that runs `inswb report` exports inswb's symbols to the report module, which
+# links none of them: one InputError type, one Cancelled, one cancel flag for both.
+function(inswb_loads_report_module target)
+  target_link_options(${target} PRIVATE "LINKER:--export-dynamic-symbol=_ZN5inswb*" "LINKER:--export-dynamic-symbol=_ZT[ISV]N5inswb*")
+  add_dependencies(${target} inswb_report)
+endfunction()
+
+add_executable(inswb src/main.cpp)
 target_link_libraries(inswb PRIVATE inswb::app Ceres::ceres inswb_warnings)   # glog comes with Ceres
+inswb_loads_report_module(inswb)

@@ -35,14 +35,18 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp
-  ${PROJECT_SOURCE_DIR}/app/report/src/glew_override.cpp)   # renders in-process: the GLEW override must be in the executable
+inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
+inswb_loads_report_module(test_app)   # renders in-process
 target_compile_definitions(test_app PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>")   # the tests that run real, concurrent processes
 
 # The executable itself, as a user runs it (GeographicLib's tool-test style).
 add_test(NAME cli.version COMMAND inswb --version)
 set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^inswb ${PROJECT_VERSION}")
+# VTK, cairo and EGL come with the report module only (app/report): every other command starts
+# without loading them.
+add_test(NAME cli.starts_without_vtk
+  COMMAND sh -c "! ldd \"$1\" | grep -E 'libvtk|libcairo|libEGL'" sh $<TARGET_FILE:inswb>)
 add_test(NAME cli.unknown_subcommand COMMAND inswb frobnicate)
 set_tests_properties(cli.unknown_subcommand PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.demo_scenario_simulates

@@ -3,7 +3,6 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
-#include <inswb/report/report.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "report_module.hpp"
 
 namespace inswb::app::detail {
 namespace {
@@ -32,7 +32,7 @@ int run(const ReportArgs& a, std::ostream& out) {
   o.version = version();
   o.sha256 = [](const std::filesystem::path& p) { return sha256_file(p); };
   const auto t0 = std::chrono::steady_clock::now();
-  const report::ReportSummary s = report::build_report(o);
+  const report::ReportSummary s = build_report_with_module(o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& m : s.missing) out << "left out: " << m << '\n';
   char b[200];

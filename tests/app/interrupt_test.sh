@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One interrupt policy for every command (issue "Foreign data" §5): Ctrl-C during `simulate`,
-# `allan` and `apply` exits with 130, leaves no temporary file, and keeps the earlier results of
-# the same output folder byte for byte.
+# `allan`, `apply`, `run` and `report` exits with 130, leaves no temporary file, and keeps the
+# earlier results of the same output folder byte for byte. For `report` this also pins that the
+# dlopen'd report module sees the executable's cancel flag, not a copy of its own.
 set -u
 inswb="$1"; work="$2"
 rm -rf "$work" && mkdir -p "$work"
@@ -21,7 +22,8 @@ sed -e 's/duration_s: 21600/duration_s: 120/' -e 's/long.bin/short.bin/' "$work/
 # Earlier results in the output folders, to be kept intact.
 "$inswb" allan "$work/short.bin" -o "$work/out" >/dev/null 2>&1 || exit 1
 mkdir -p "$work/sim2" && echo "earlier" > "$work/sim2/truth.json"
-before=$(cd "$work" && find out sim2 -type f -exec sha256sum {} + | sort)
+"$inswb" demo -o "$work/demo" --no-db >/dev/null 2>&1 || exit 1   # a report of 23 figures, about 5 s
+before=$(cd "$work" && find out sim2 demo -type f -exec sha256sum {} + | sort)
 
 interrupt() {  # name, then the command
   local name="$1"; shift
@@ -53,7 +55,10 @@ printf 'schema_version: 1\nunit: {serial: INT-1}\nsite: {lat_deg: 23}\nstages:\n
 DELAY=1 interrupt run "$inswb" run "$work/session.yaml" -o "$work/session" --no-db
 [ ! -e "$work/session/noise.json" ] || { echo "run: noise.json written by an interrupted stage"; exit 1; }
 
-after=$(cd "$work" && find out sim2 -type f -exec sha256sum {} + | sort)
+# 1.5 s in: the module is loaded and the figures are being rendered.
+DELAY=1.5 interrupt report env -u DISPLAY "$inswb" report "$work/demo"
+
+after=$(cd "$work" && find out sim2 demo -type f -exec sha256sum {} + | sort)
 if [ "$before" != "$after" ]; then echo "earlier results changed:"; diff <(echo "$before") <(echo "$after"); exit 1; fi
 echo "interrupt: every command exits 130, earlier results intact"
 rm -rf "$work"

@@ -1,5 +1,7 @@
 #include "chart.hpp"
 
+#include <inswb/devices/cancel.hpp>
+
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
@@ -45,6 +47,7 @@ ChartRenderer::ChartRenderer(int w, int h, int dpi, const std::string& backend)
     : window_(make_offscreen_window(w, h, backend)), scale_(dpi / 100.0) {}
 
 void ChartRenderer::render(const ChartSpec& spec, const std::filesystem::path& png) {
+  throw_if_cancelled();  // a Ctrl-C stops the report within a figure, not after all of them
   window_->GetRenderers()->RemoveAllItems();
   vtkNew<vtkRenderer> ren;
   ren->SetBackground(1.0, 1.0, 1.0);

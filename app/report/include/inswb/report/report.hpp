@@ -1,6 +1,7 @@
 #pragma once
 // The characterization report (docs/report.md): figures rendered off-screen by VTK into PNGs, and
-// one multi-page PDF composed with cairo, from the result files of a folder only.
+// one multi-page PDF composed with cairo, from the result files of a folder only. The code is a
+// module (inswb_report.so) that `inswb report` loads: app/src/report_module.hpp.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -26,6 +27,10 @@ struct ReportSummary {
   std::vector<std::string> missing;    // sections left out, with the file they need
   int pages = 0;
 };
+
+/// Raised whenever ReportOptions or ReportSummary change: a module built from other sources than
+/// the executable that loads it is refused instead of being called with the wrong layout.
+inline constexpr int kModuleAbi = 1;
 
 /// InputError (devices/error.hpp) for a folder without any result file or a malformed one;
 /// the PDF and the PNGs are written to temporary names and renamed into place.
