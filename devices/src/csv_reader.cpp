@@ -17,8 +17,9 @@ namespace {
 struct HeaderColumn {
   std::string name;
   Field field = Field::kSkip;
-  std::string unit;  // text inside [...], empty when absent
+  std::string unit;  // text inside [...] or from a row of units, empty when absent
   long column = 0;
+  long unit_line = 0, unit_column = 0;  // where the unit is (or would be): in the header or a row of units
 };
 
 std::string lower(std::string_view s) {
@@ -54,7 +55,8 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
   for (const auto& f : fields) {
     std::string_view text = unquote(trim(f.text));  // "gx[deg/s]", as some loggers and pandas' QUOTE_ALL write
     HeaderColumn hc;
-    hc.column = f.column;
+    hc.column = hc.unit_column = f.column;
+    hc.unit_line = line.number;
     const std::size_t open = text.find('[');
     std::string name(trim(text.substr(0, open)));
     hc.name = name;
@@ -92,12 +94,47 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
   return cols;
 }
 
-double time_ns_per_unit(const std::filesystem::path& path, long line, const HeaderColumn& c) {
+double time_ns_per_unit(const std::filesystem::path& path, const HeaderColumn& c) {
   if (c.unit.empty() || c.unit == "s") return 1e9;
   if (c.unit == "ms") return 1e6;
   if (c.unit == "us") return 1e3;
   if (c.unit == "ns") return 1.0;
-  fail(path, line, c.column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
+  fail(path, c.unit_line, c.unit_column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
+}
+
+// "[deg/s]" or "(deg/s)" -> "deg/s": a units row's field, bracketed or not.
+std::string_view unit_word(std::string_view field) {
+  field = unquote(trim(field));
+  if (field.size() >= 2 && ((field.front() == '[' && field.back() == ']') || (field.front() == '(' && field.back() == ')')))
+    field = trim(field.substr(1, field.size() - 2));
+  return field;
+}
+
+// A row of units under the header ("s,deg/s,deg/s,deg/s,g,g,g"), as loggers and spreadsheets write
+// them: a line with a field per header column and no number among them. Its units become the
+// header's [unit]s (a column given both must agree); returns whether `line` was one.
+bool take_units_row(const std::filesystem::path& path, const Line& line, char delimiter, std::vector<HeaderColumn>& cols) {
+  std::vector<FieldRef> fields;
+  split_fields(line.text, delimiter, fields);
+  if (fields.size() != cols.size()) return false;
+  bool any_word = false;
+  for (const FieldRef& f : fields) {
+    double value = 0.0;  // a number with either decimal separator: a data row
+    if (parse_double(unquote(trim(f.text)), value) || parse_double(unquote(trim(f.text)), value, ',')) return false;
+    any_word = any_word || !unit_word(f.text).empty();
+  }
+  if (!any_word) return false;
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    const std::string word(unit_word(fields[i].text));
+    if (cols[i].field == Field::kSkip || word.empty()) continue;
+    if (!cols[i].unit.empty() && cols[i].unit != word)
+      fail(path, line.number, fields[i].column, "the row of units gives '" + quote(word) + "' for '" + quote(cols[i].name) +
+                                                    "', whose header says [" + cols[i].unit + "]");
+    cols[i].unit = word;
+    cols[i].unit_line = line.number;
+    cols[i].unit_column = fields[i].column;
+  }
+  return true;
 }
 
 // The delimiter of the header line: ';' (European spreadsheets), ',', a tab, else runs of blanks.
@@ -139,7 +176,19 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   if (!have_header) fail(path, line.number, 0, "no header line: expected e.g. t,gx,gy,gz,ax,ay,az");
   const long header_line = line.number;
   const char delimiter = header_delimiter(line.text);
-  const auto cols = parse_header(path, line, options, delimiter);
+  auto cols = parse_header(path, line, options, delimiter);
+  // The body starts after the header, or after a row of units under it.
+  long lines_before = header_line;
+  std::size_t after_header = reader.position();
+  for (Line next; reader.next(next);) {
+    if (is_blank_or_comment(next.text, "#")) continue;
+    if (take_units_row(path, next, delimiter, cols)) {
+      lines_before = next.number;
+      after_header = reader.position();
+    }
+    break;
+  }
+  after_header = std::min(after_header, data.size());
 
   std::array<int, 7> index_of{};  // Field -> header column index, -1 when absent
   index_of.fill(-1);
@@ -153,7 +202,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   if (t_index >= 0 && options.rate_hz)
     fail(path, header_line, cols[t_index].column,
          "the file has a time column 't' and --rate was given: use one or the other");
-  const double ns_per_unit = t_index >= 0 ? time_ns_per_unit(path, header_line, cols[t_index]) : 1e9;
+  const double ns_per_unit = t_index >= 0 ? time_ns_per_unit(path, cols[t_index]) : 1e9;
 
   std::array<bool, kChannelCount> present{};
   std::array<double, kChannelCount> factor{};
@@ -171,15 +220,15 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
         uf = gyro ? gyro_unit_factor(parse_gyro_unit(cols[i].unit))
                   : accel_unit_factor(parse_accel_unit(cols[i].unit));
       } catch (const InputError& e) {
-        fail(path, header_line, cols[i].column, e.what());
+        fail(path, cols[i].unit_line, cols[i].unit_column, e.what());
       }
     }
     const std::optional<UnitFactor> from_option =
         gyro ? (options.gyro_unit ? std::optional(gyro_unit_factor(*options.gyro_unit)) : std::nullopt)
              : (options.accel_unit ? std::optional(accel_unit_factor(*options.accel_unit)) : std::nullopt);
     if (uf && from_option && (uf->factor != from_option->factor || uf->signal != from_option->signal))
-      fail(path, header_line, cols[i].column,
-           std::string("the header gives the unit [") + cols[i].unit + "] and " +
+      fail(path, cols[i].unit_line, cols[i].unit_column,
+           std::string(cols[i].unit_line == header_line ? "the header gives the unit [" : "the row of units gives [") + cols[i].unit + "] and " +
                (gyro ? "--gyro-unit" : "--accel-unit") + " says otherwise");
     const UnitFactor u = uf ? *uf : from_option.value_or(UnitFactor{});
     factor[c] = u.factor;
@@ -188,12 +237,10 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
       signal[triad] = u.signal;
       triad_seen[triad] = true;
     } else if (signal[triad] != u.signal) {
-      fail(path, header_line, cols[i].column, "the columns of one triad mix rates, increments and counts");
+      fail(path, cols[i].unit_line, cols[i].unit_column, "the columns of one triad mix rates, increments and counts");
     }
   }
 
-  const std::size_t body_begin = static_cast<std::size_t>(line.text.data() + line.text.size() - data.data());
-  const std::size_t after_header = std::min(data.size(), data.find('\n', body_begin) == std::string_view::npos ? data.size() : data.find('\n', body_begin) + 1);
   RowLayout layout;
   layout.decimal_point = decimal_point(data.substr(after_header), delimiter);
   layout.time_index = t_index;
@@ -201,7 +248,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   layout.rate_hz = options.rate_hz.value_or(0.0);
   for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
   const int threads = std::min(hardware_threads(), 8);
-  parse_csv_body(path, data.substr(after_header), header_line, delimiter, cols.size(), layout, present, threads, out, copy);
+  parse_csv_body(path, data.substr(after_header), lines_before, delimiter, cols.size(), layout, present, threads, out, copy);
   finish_log(out, options, factor, signal[0], signal[1]);
 }
 

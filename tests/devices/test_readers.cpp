@@ -178,6 +178,40 @@ TEST_F(Readers, CsvInTheShapesOtherToolsWrite) {
   EXPECT_THAT(error_of(file("late.csv", "t;gx\n0;1\n0,1;1,5\n")), HasSubstr("late.csv:3:1: time '0,1' is not a finite number (a decimal comma?"));
 }
 
+TEST_F(Readers, CsvWithARowOfUnitsUnderTheHeader) {
+  // Loggers and spreadsheets that put the units in a second row: read as if they were in the
+  // header's brackets (1 deg/s = pi/180 rad/s, 1 g = 9.80665 m/s^2 by definition, 5 ms = 5e6 ns).
+  const std::string bracketed = "t[ms],gx[deg/s],note,az[g]\n0,1.5,a,1\n5,-3,b,0.5\n";
+  const ImuLog want = read_imu_log(file("bracketed.csv", bracketed), {});
+  ASSERT_EQ(want.size(), 2u);
+  EXPECT_EQ(want.t_ns, (std::vector<std::int64_t>{0, 5'000'000}));
+  EXPECT_DOUBLE_EQ(want[Channel::kGx][0], 1.5 * 3.141592653589793 / 180.0);
+  EXPECT_DOUBLE_EQ(want[Channel::kAz][1], 0.5 * 9.80665);
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"row.csv", "t,gx,note,az\nms,deg/s,,g\n0,1.5,a,1\n5,-3,b,0.5\n"},
+           {"brackets.csv", "# units in the second row\nt;gx;note;az\n[ms];[deg/s];[-];(g)\n0;1,5;a;1\n5;-3;b;0,5\n"},
+           {"blanks.txt", "t gx note az\nms deg/s - g\n0 1.5 a 1\n5 -3 b 0.5\n"},
+           {"agreeing.csv", "t[ms],gx,note,az[g]\nms,deg/s,x,g\n0,1.5,a,1\n5,-3,b,0.5\n"}}) {
+    const ImuLog got = read_imu_log(file(name, text), {});
+    EXPECT_EQ(got.t_ns, want.t_ns) << name;
+    EXPECT_EQ(got[Channel::kGx], want[Channel::kGx]) << name;
+    EXPECT_EQ(got[Channel::kAz], want[Channel::kAz]) << name;
+  }
+  // Line numbers count the row of units; its words are checked where they stand.
+  EXPECT_THAT(error_of(file("row_bad.csv", "t,gx\ns,deg/s\n0,1\n0.1,x\n")), HasSubstr("row_bad.csv:4:5: column 'gx': 'x' is not a number"));
+  EXPECT_THAT(error_of(file("row_unit.csv", "t,gx\ns,furlong/s\n0,1\n")), HasSubstr("row_unit.csv:2:3:"));
+  EXPECT_THAT(error_of(file("row_time.csv", "t,gx\nh,deg/s\n0,1\n")), HasSubstr("row_time.csv:2:1: time unit 'h' is not one of s, ms, us, ns"));
+  EXPECT_THAT(error_of(file("row_clash.csv", "t,gx[rad/s]\ns,deg/s\n0,1\n")),
+              HasSubstr("row_clash.csv:2:3: the row of units gives 'deg/s' for 'gx', whose header says [rad/s]"));
+  ReadOptions deg;
+  deg.gyro_unit = GyroUnit::kRadS;
+  EXPECT_THAT(error_of(file("row_option.csv", "t,gx\ns,deg/s\n0,1\n"), deg),
+              HasSubstr("row_option.csv:2:3: the row of units gives [deg/s] and --gyro-unit says otherwise"));
+  // A first data row is not a row of units, with either decimal separator; nor is a row of blanks.
+  EXPECT_EQ(read_imu_log(file("commas.csv", "t;gx\n0,5;1,5\n"), {})[Channel::kGx][0], 1.5);
+  EXPECT_THAT(error_of(file("empty_row.csv", "t,gx\n,\n0,1\n")), HasSubstr("empty_row.csv:2:1:"));
+}
+
 TEST_F(Readers, CsvErrorsNameLineColumnAndReason) {
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("e1.csv:3: expected 3 fields"));
   EXPECT_THAT(error_of(file("e1.csv", "t,gx,gy\n0,1,2\n0.1,1\n")), HasSubstr("truncated"));
