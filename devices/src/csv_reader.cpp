@@ -38,6 +38,10 @@ Field default_field(const std::string& name) {
   return Field::kSkip;
 }
 
+bool mapped(const ReadOptions& options, const std::string& name) {
+  return std::any_of(options.columns.header_map.begin(), options.columns.header_map.end(), [&](const auto& m) { return m.second == name; });
+}
+
 // The header's names, for messages (about 200 characters at most).
 std::string names_of(const std::vector<HeaderColumn>& cols) {
   std::string names;
@@ -59,13 +63,18 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
     hc.unit_line = line.number;
     const std::size_t open = text.find('[');
     std::string name(trim(text.substr(0, open)));
-    hc.name = name;
     if (open != std::string_view::npos) {
       const std::size_t close = text.find(']', open);
       if (close == std::string_view::npos || close + 1 != text.size())
         fail(path, line.number, f.column, "header '" + quote(text) + "': unit needs a closing ']'");
       hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
+    } else if (const std::size_t paren = text.rfind('('); paren != std::string_view::npos && paren > 0 && text.back() == ')' &&
+                                                          !mapped(options, name)) {
+      // "gx (deg/s)", as pandas and LabVIEW exports write units; a name --columns maps whole stays whole.
+      hc.unit = std::string(trim(text.substr(paren + 1, text.size() - paren - 2)));
+      name = std::string(trim(text.substr(0, paren)));
     }
+    hc.name = name;
     for (std::size_t m = 0; m < options.columns.header_map.size(); ++m) {
       if (options.columns.header_map[m].second == name) {
         hc.field = options.columns.header_map[m].first;

@@ -197,6 +197,17 @@ TEST_F(Readers, CsvWithARowOfUnitsUnderTheHeader) {
     EXPECT_EQ(got[Channel::kGx], want[Channel::kGx]) << name;
     EXPECT_EQ(got[Channel::kAz], want[Channel::kAz]) << name;
   }
+  // Units in parentheses after the name, as pandas and LabVIEW exports write them; a name that
+  // --columns maps whole keeps its parentheses.
+  const ImuLog paren = read_imu_log(file("paren.csv", "t (ms),gx(deg/s),note (x),az (g)\n0,1.5,a,1\n5,-3,b,0.5\n"), {});
+  EXPECT_EQ(paren.t_ns, want.t_ns);
+  EXPECT_EQ(paren[Channel::kGx], want[Channel::kGx]);
+  EXPECT_EQ(paren[Channel::kAz], want[Channel::kAz]);
+  ReadOptions whole;
+  whole.columns = parse_column_spec("t=t,gx=rate(x)");
+  const ImuLog kept = read_imu_log(file("whole.csv", "t,rate(x)\n0,1.5\n"), whole);
+  EXPECT_EQ(kept[Channel::kGx][0], 1.5);  // rad/s: no unit taken from the name
+  EXPECT_THAT(error_of(file("paren_bad.csv", "t,gx (furlong/s)\n0,1\n")), HasSubstr("paren_bad.csv:1:3:"));
   // Line numbers count the row of units; its words are checked where they stand.
   EXPECT_THAT(error_of(file("row_bad.csv", "t,gx\ns,deg/s\n0,1\n0.1,x\n")), HasSubstr("row_bad.csv:4:5: column 'gx': 'x' is not a number"));
   EXPECT_THAT(error_of(file("row_unit.csv", "t,gx\ns,furlong/s\n0,1\n")), HasSubstr("row_unit.csv:2:3:"));
