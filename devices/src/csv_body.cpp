@@ -153,25 +153,22 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
   chunk.first_t_column = builder.first_t_column();
 }
 
-// The parts after the first appended to `out`, one array per thread.
+// The parts after the first moved to the end of `out`, one array per thread.
 void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out) {
   ImuLog& log = out.log;
   std::size_t total = log.t_ns.size();
   for (std::size_t i = 1; i < chunks.size(); ++i) total += chunks[i].part.log.t_ns.size();
-  std::vector<std::function<void()>> copies;
+  std::vector<std::function<void()>> moves;
   auto append = [&](auto& into, auto member) {
-    copies.emplace_back([&into, member, &chunks, total] {
+    moves.emplace_back([&into, member, &chunks, total] {
       reserve_with_huge_pages(into, total);
-      for (std::size_t i = 1; i < chunks.size(); ++i) {
-        const auto& from = member(chunks[i].part.log);
-        into.insert(into.end(), from.begin(), from.end());
-      }
+      for (std::size_t i = 1; i < chunks.size(); ++i) append_releasing(into, member(chunks[i].part.log));
     });
   };
-  append(log.t_ns, [](const ImuLog& l) -> const std::vector<std::int64_t>& { return l.t_ns; });
+  append(log.t_ns, [](ImuLog& l) -> std::vector<std::int64_t>& { return l.t_ns; });
   for (int c = 0; c < kChannelCount; ++c)
-    if (present[c]) append(log.channel[c], [c](const ImuLog& l) -> const std::vector<double>& { return l.channel[c]; });
-  parallel_for(copies.size(), threads, [&](std::size_t i, int) { copies[i](); });
+    if (present[c]) append(log.channel[c], [c](ImuLog& l) -> std::vector<double>& { return l.channel[c]; });
+  parallel_for(moves.size(), threads, [&](std::size_t i, int) { moves[i](); });
 }
 
 // The time of the body's first data row, for the span check of the later chunks; nullopt when

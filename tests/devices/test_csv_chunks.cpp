@@ -6,9 +6,11 @@
 
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <inswb/devices/memory.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -51,6 +53,26 @@ class CsvChunks : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 };
+
+// The joint of the chunks: a later chunk's samples appended a huge page at a time, each piece of
+// the source given back as soon as it is copied; every value arrives, in order, whatever the
+// source's alignment against the 2 MB pages (two sizes of element, sources of 0 to 12 pieces).
+TEST(AppendReleasing, EveryValueArrivesInOrderAndTheSourceIsLeftEmpty) {
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{262'143}, std::size_t{262'145}, std::size_t{3'000'001}}) {
+    std::vector<double> into(1000, -1.0), from(n);
+    for (std::size_t k = 0; k < n; ++k) from[k] = 0.5 * static_cast<double>(k);
+    append_releasing(into, from);
+    ASSERT_EQ(into.size(), 1000 + n);
+    EXPECT_TRUE(from.empty());
+    EXPECT_EQ(into[999], -1.0);
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(into[1000 + k], 0.5 * static_cast<double>(k)) << k << " of " << n;
+  }
+  std::vector<std::int32_t> into32, from32(1'500'007);
+  for (std::size_t k = 0; k < from32.size(); ++k) from32[k] = static_cast<std::int32_t>(k);
+  append_releasing(into32, from32);
+  ASSERT_EQ(into32.size(), 1'500'007u);
+  for (std::size_t k = 0; k < into32.size(); ++k) ASSERT_EQ(into32[k], static_cast<std::int32_t>(k));
+}
 
 TEST_F(CsvChunks, EverySampleIsReadInOrder) {
   for (const std::string eol : {"\n", "\r\n"}) {
