@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <optional>
 
 #include "text_readers.hpp"
 #include "csv_body.hpp"
@@ -38,8 +39,25 @@ Field default_field(const std::string& name) {
   return Field::kSkip;
 }
 
-bool mapped(const ReadOptions& options, const std::string& name) {
-  return std::any_of(options.columns.header_map.begin(), options.columns.header_map.end(), [&](const auto& m) { return m.second == name; });
+std::optional<Field> mapped_field(const ReadOptions& options, const std::string& name) {
+  for (const auto& [field, header] : options.columns.header_map)
+    if (header == name) return field;
+  return std::nullopt;
+}
+
+bool mapped(const ReadOptions& options, const std::string& name) { return mapped_field(options, name).has_value(); }
+
+// Whether `word` is a unit the column `field` can be written in.
+bool is_unit_of(Field field, const std::string& word) {
+  if (field == Field::kSkip) return false;
+  if (field == Field::kTime) return word == "s" || word == "ms" || word == "us" || word == "ns";
+  try {
+    if (field == Field::kGx || field == Field::kGy || field == Field::kGz) parse_gyro_unit(word);
+    else parse_accel_unit(word);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 // The header's names, for messages (about 200 characters at most).
@@ -70,9 +88,14 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
       hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
     } else if (const std::size_t paren = text.rfind('('); paren != std::string_view::npos && paren > 0 && text.back() == ')' &&
                                                           !mapped(options, name)) {
-      // "gx (deg/s)", as pandas and LabVIEW exports write units; a name --columns maps whole stays whole.
-      hc.unit = std::string(trim(text.substr(paren + 1, text.size() - paren - 2)));
-      name = std::string(trim(text.substr(0, paren)));
+      // "gx (deg/s)", as pandas and LabVIEW exports write units. Only a unit of the column's kind
+      // counts: "gx (raw)" beside a gx stays an extra column, a name --columns maps whole stays whole.
+      const std::string inner(trim(text.substr(paren + 1, text.size() - paren - 2)));
+      const std::string before(trim(text.substr(0, paren)));
+      if (is_unit_of(mapped_field(options, before).value_or(default_field(before)), inner)) {
+        hc.unit = inner;
+        name = before;
+      }
     }
     hc.name = name;
     for (std::size_t m = 0; m < options.columns.header_map.size(); ++m) {

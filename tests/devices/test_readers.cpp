@@ -207,7 +207,10 @@ TEST_F(Readers, CsvWithARowOfUnitsUnderTheHeader) {
   whole.columns = parse_column_spec("t=t,gx=rate(x)");
   const ImuLog kept = read_imu_log(file("whole.csv", "t,rate(x)\n0,1.5\n"), whole);
   EXPECT_EQ(kept[Channel::kGx][0], 1.5);  // rad/s: no unit taken from the name
-  EXPECT_THAT(error_of(file("paren_bad.csv", "t,gx (furlong/s)\n0,1\n")), HasSubstr("paren_bad.csv:1:3:"));
+  // Parentheses that hold no unit of the column's kind are part of the name: an extra column.
+  const ImuLog extra = read_imu_log(file("extra.csv", "t,gx,gx (raw),gx (deg/h)x\n0,1.5,7,8\n"), {});
+  EXPECT_EQ(extra[Channel::kGx][0], 1.5);
+  EXPECT_THAT(error_of(file("paren_bad.csv", "t,gx (furlong/s)\n0,1\n")), HasSubstr("header names none of gx,gy,gz,ax,ay,az (it has: t, gx (furlong/s))"));
   // Line numbers count the row of units; its words are checked where they stand.
   EXPECT_THAT(error_of(file("row_bad.csv", "t,gx\ns,deg/s\n0,1\n0.1,x\n")), HasSubstr("row_bad.csv:4:5: column 'gx': 'x' is not a number"));
   EXPECT_THAT(error_of(file("row_unit.csv", "t,gx\ns,furlong/s\n0,1\n")), HasSubstr("row_unit.csv:2:3:"));
