@@ -1,7 +1,7 @@
 # The VTK report (docs/report.md): a module that `inswb report` loads with dlopen, so that VTK,
-# cairo and EGL (90 of the executable's 130 libraries) are loaded only by the command that renders.
+# cairo and EGL (79 of the 130 libraries the executable loaded) are loaded only by the command that renders.
 # It links no inswb library: InputError, Cancelled and throw_if_cancelled resolve to the loading
-# executable's (inswb_export_for_report_module in app/CMakeLists.txt), so a Ctrl-C reaches it.
+# executable's (inswb_loads_report_module in app/CMakeLists.txt), so a Ctrl-C reaches it.
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
