@@ -47,10 +47,18 @@ std::optional<Field> mapped_field(const ReadOptions& options, const std::string&
 
 bool mapped(const ReadOptions& options, const std::string& name) { return mapped_field(options, name).has_value(); }
 
+std::optional<double> ns_per_time_unit(const std::string& word) {
+  if (word == "s") return 1e9;
+  if (word == "ms") return 1e6;
+  if (word == "us") return 1e3;
+  if (word == "ns") return 1.0;
+  return std::nullopt;
+}
+
 // Whether `word` is a unit the column `field` can be written in.
 bool is_unit_of(Field field, const std::string& word) {
   if (field == Field::kSkip) return false;
-  if (field == Field::kTime) return word == "s" || word == "ms" || word == "us" || word == "ns";
+  if (field == Field::kTime) return ns_per_time_unit(word).has_value();
   try {
     if (field == Field::kGx || field == Field::kGy || field == Field::kGz) parse_gyro_unit(word);
     else parse_accel_unit(word);
@@ -127,10 +135,8 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
 }
 
 double time_ns_per_unit(const std::filesystem::path& path, const HeaderColumn& c) {
-  if (c.unit.empty() || c.unit == "s") return 1e9;
-  if (c.unit == "ms") return 1e6;
-  if (c.unit == "us") return 1e3;
-  if (c.unit == "ns") return 1.0;
+  if (c.unit.empty()) return 1e9;
+  if (const std::optional<double> ns = ns_per_time_unit(c.unit)) return *ns;
   fail(path, c.unit_line, c.unit_column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
 }
 
