@@ -29,13 +29,14 @@ inswb_add_test(test_devices
   devices/test_inspect.cpp
   devices/test_novatel.cpp
   devices/test_rosbag.cpp
+  devices/test_input_units.cpp
 )
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp)
+inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 inswb_loads_report_module(test_app)   # renders in-process
 target_compile_definitions(test_app PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>")   # the tests that run real, concurrent processes
@@ -53,7 +54,7 @@ add_test(NAME cli.demo_scenario_simulates
   COMMAND inswb simulate ${PROJECT_SOURCE_DIR}/datasets/demo/imu500_static.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
 set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESSION "simulated 360000 samples")
 
-inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp)
+inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp calib/test_allan_motion.cpp)
 target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
@@ -65,7 +66,7 @@ target_link_libraries(inswb_align_bench PRIVATE inswb::align benchmark::benchmar
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
 
-inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp align/test_preprocess_kernels.cpp align/test_noise_estimate.cpp align/test_model.cpp align/test_static_alignment.cpp)
+inswb_add_test(test_align align/test_coarse.cpp align/test_evaluation.cpp align/test_feasibility.cpp align/test_fine.cpp align/test_inertial_coarse.cpp align/test_preprocess.cpp align/test_preprocess_kernels.cpp align/test_noise_estimate.cpp align/test_model.cpp align/test_static_alignment.cpp align/test_grade_rate.cpp)
 target_link_libraries(test_align PRIVATE inswb::align inswb::calib)   # calib: the history's repeatability in one test
 
 # The README's demo command as a user runs it (`inswb demo`), into the build tree.
