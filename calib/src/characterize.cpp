@@ -162,7 +162,15 @@ std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const
   const std::vector<NoiseType> ids = o.fixed_alpha ? std::vector<NoiseType>(ms.size()) : identify_all(x_main, ms, threads);
   for (std::size_t i = 0; i < ms.size(); ++i) {
     alpha[i] = o.fixed_alpha ? *o.fixed_alpha : ids[i].alpha;
-    if (!o.fixed_alpha && !ids[i].identified && i > 0) alpha[i] = alpha[i - 1];  // too few points: inherit
+    if (!o.fixed_alpha && i > 0) {
+      if (!ids[i].identified) alpha[i] = alpha[i - 1];  // too few points: inherit
+      // The dominant type of a sum of power laws can only get redder with τ: σ²(τ) = Σ c_j τ^μ_j is
+      // convex in log-log, so its slope μ (−α − 1 for the Allan family) never falls and α never
+      // rises. A whiter type identified at long τ, from the lag-1 ACF of a few dozen averages, would
+      // claim the EDF of white PM: on a 400 Hz, 22 min industrial-grade log (test_allan_motion.cpp)
+      // α = 2 after −1 at τ = 40 s gave EDF 2.5e5 and a bias instability 26 % low with a 0.7 % σ.
+      alpha[i] = std::min(alpha[i], alpha[i - 1]);
+    }
     alpha[i] = std::max(alpha[i], 2 - 2 * difference_order(o.statistic));  // the EDF domain: α + 2d > 1
   }
   for (std::size_t p = 0; p < phases.size(); ++p) {
