@@ -59,6 +59,18 @@ constexpr double kCorrelationSpan = 3.0;
 // the corners), so no σ² point is described by them better than about 2 % (1 % in σ): that floor
 // is added to every point's spread, so that the huge EDF of the shortest τ cannot claim more.
 constexpr double kModelAccuracy = 0.02;
+// The flicker floor most of all: it is flat only for τ ≫ τ0, and how it bends near τ0 depends on
+// how the device samples a band that reaches its Nyquist frequency. The simulator's (a
+// point-sampled Gauss-Markov sum) lies above the floor by 33 % in σ² at m = 1, 11 % at 2, 5.5 % at
+// 3 and 3 % at 4 (pure flicker, 2.4 M samples), which 0.33 m^-1.6 follows; interval means of an
+// unlimited 1/f band lie on it. That error is one and the same at every short τ, so it is no
+// independent scatter that a floor per point could hold: the fit is repeated with the flicker
+// basis raised by it, and the shift of every term is added to its σ (a systematic). On a 1 Hz
+// consumer log, where the flicker is 12 % of σ² at τ0, the white term came out 1.7 % high with a
+// 0.85 % σ without it (test_allan_motion.cpp).
+double flicker_form_excess(std::size_t m) {
+  return 0.33 * std::pow(static_cast<double>(std::max<std::size_t>(m, 1)), -1.6);
+}
 double default_inflation(const std::vector<AllanPoint>& pts) {
   const double octaves = std::log2(pts.back().tau_s / pts.front().tau_s);
   const double per_octave = octaves > 0.0 ? std::max(1.0, static_cast<double>(pts.size() - 1) / octaves) : 1.0;
@@ -82,12 +94,13 @@ struct Solved {
 
 // One weighted least-squares solve with the terms in `free` adjustable and the others held at 0.
 Solved solve(const std::vector<AllanPoint>& pts, const std::array<double, kTermCount>& scale,
-             const std::array<bool, kTermCount>& free, double inflation) {
+             const std::array<bool, kTermCount>& free, double inflation, bool flicker_raised = false) {
   double q[kTermCount];
   for (int j = 0; j < kTermCount; ++j) q[j] = free[j] ? 0.2 : 0.0;
   ceres::Problem problem;
   for (const auto& p : pts) {
     std::array<double, kTermCount> g = basis(p.tau_s);
+    if (flicker_raised) g[kBiasInstability] *= 1.0 + flicker_form_excess(p.m);
     for (int j = 0; j < kTermCount; ++j) g[j] *= scale[j];
     const double half_nu = 0.5 * std::max(p.edf, 1.0);
     auto* cost = new ceres::AutoDiffCostFunction<LogVarianceResidual, 1, kTermCount>(new LogVarianceResidual(
@@ -171,7 +184,17 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
       supported = free;
     }
   }
-  const Solved& final_fit = best ? *best : full;
+  Solved final_fit = best ? *best : full;
+  Solved full_sys = full;
+  {  // the flicker form's systematic (above): the shift of each term when the form is raised
+    const Solved raised_full = solve(pts, scale, all, inflation, true);
+    const Solved raised = best ? solve(pts, scale, supported, inflation, true) : raised_full;
+    for (int j = 0; j < kTermCount; ++j) {
+      final_fit.sd[j] = std::hypot(final_fit.sd[j], raised.p[j] - final_fit.p[j]);
+      full_sys.sd[j] = std::hypot(full.sd[j], raised_full.p[j] - full.p[j]);
+      supported[j] = supported[j] && final_fit.p[j] > final_fit.sd[j];  // still more than 1σ from zero
+    }
+  }
   std::array<bool, kTermCount> dominant{};
   for (int j = 0; j < kTermCount; ++j) dominant[j] = dominates_somewhere(pts, supported[j] ? final_fit.p : full.p, j);
 
@@ -182,7 +205,7 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
   fit.reduced_chi2 = 2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
   for (int j = 0; j < kTermCount; ++j) {
     TermEstimate& t = fit.terms[j];
-    const Solved& src = supported[j] ? final_fit : full;
+    const Solved& src = supported[j] ? final_fit : full_sys;
     t.identifiable = supported[j];
     t.value = std::sqrt(std::max(0.0, src.p[j]));
     t.lo = std::sqrt(std::max(0.0, src.p[j] - src.sd[j]));
