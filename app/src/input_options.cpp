@@ -27,6 +27,8 @@ void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
   cmd.add_option("--imu-type", a.imu_type, "NovAtel: the IMU type (stim300, isa100c, ...; needed for RAWIMUS)");
   cmd.add_option("--gyro-unit", a.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
   cmd.add_option("--accel-unit", a.accel_unit, "m/s^2|g|mg|m/s|counts");
+  cmd.add_option("--time-unit", a.time_unit,
+                 "s|ms|us|ns: the time column's unit (csv, columns; default s, or the header's t[ms])");
   cmd.add_option("--profile", a.profile, "device profile YAML");
 }
 
@@ -43,9 +45,17 @@ void add_force_option(CLI::App& cmd, InputArgs& a) {
 
 namespace {
 
-nlohmann::json unit_check_outcome(const std::vector<Finding>& failed, const std::string& source, const InputArgs& a, std::ostream& err) {
+nlohmann::json unit_check_outcome(const std::vector<Finding>& found, const std::string& source, const InputArgs& a,
+                                  std::ostream& err) {
   nlohmann::json findings = nlohmann::json::array();
-  for (const Finding& f : failed) findings.push_back({{"check", f.check}, {"message", f.message}});
+  std::vector<Finding> failed;
+  for (const Finding& f : found) {
+    findings.push_back({{"check", f.check}, {"verdict", verdict_name(f.verdict)}, {"message", f.message}});
+    if (f.verdict == Verdict::kFail) failed.push_back(f);
+  }
+  for (const Finding& f : found)
+    if (f.verdict == Verdict::kWarn && (failed.empty() || a.force))
+      err << "inswb: warning: " << source << ": " << f.check << ": " << f.message << '\n';
   if (failed.empty()) return {{"status", "passed"}, {"findings", findings}};
   if (!a.force) {
     std::string what;
@@ -68,20 +78,20 @@ InspectOptions unit_check_options(const ResolvedInput& in, const std::optional<G
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
                                  std::ostream& err) {
   for (const std::string& note : log.notes) err << "inswb: warning: " << log.source << ": " << note << '\n';
-  return unit_check_outcome(unit_check_failures(log, unit_check_options(in, site)), log.source, a, err);
+  return unit_check_outcome(unit_check_findings(log, unit_check_options(in, site)), log.source, a, err);
 }
 
 nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& a, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err) {
-  return unit_check_outcome(unit_check_failures(view, std::nullopt, unit_check_options(in, site)), source, a, err);
+  return unit_check_outcome(unit_check_findings(view, std::nullopt, unit_check_options(in, site)), source, a, err);
 }
 
 std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& a, const ResolvedInput& in) {
   if (is_stream_source(a.log)) return nullptr;
   const LogFormat format = in.read.format ? *in.read.format : guess_format(a.log, in.read);
   const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
-  if (format != LogFormat::kBinary || !identity_axes || in.read.start_s || in.read.end_s || in.read.start_gps_s || in.read.end_gps_s ||
-      !in.read.topic.empty() || in.read.novatel_imu)
+  if (format != LogFormat::kBinary || !identity_axes || in.read.start_s || in.read.end_s || in.read.start_gps_s ||
+      in.read.end_gps_s || !in.read.topic.empty() || in.read.novatel_imu || in.read.time_unit)
     return nullptr;
   auto mapped = std::make_unique<MappedBinaryLog>(a.log);
   if (mapped->view().gyro_signal == Signal::kCounts || mapped->view().accel_signal == Signal::kCounts) return nullptr;
@@ -110,6 +120,7 @@ ResolvedInput resolve_input(const InputArgs& a) {
   if (!a.imu_type.empty()) r.read.novatel_imu = parse_novatel_imu(a.imu_type).code;
   if (!a.gyro_unit.empty()) r.read.gyro_unit = parse_gyro_unit(a.gyro_unit);
   if (!a.accel_unit.empty()) r.read.accel_unit = parse_accel_unit(a.accel_unit);
+  if (!a.time_unit.empty()) r.read.time_unit = parse_time_unit(a.time_unit);
   if (!a.profile.empty()) {
     r.profile = load_profile(a.profile);
     if (r.profile->axes_declared) r.read.C_s_b = r.profile->C_s_b;
@@ -175,6 +186,7 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   put("columns", a.columns);
   put("gyro_unit", a.gyro_unit);
   put("accel_unit", a.accel_unit);
+  put("time_unit", a.time_unit);
   put("profile", a.profile);
   put_num("rate_hz", a.rate_hz);
   put_num("start_s", a.start_s);

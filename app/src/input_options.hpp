@@ -23,7 +23,7 @@ namespace inswb::app::detail {
 
 struct InputArgs {
   std::string log;
-  std::string format, columns, gyro_unit, accel_unit, profile;
+  std::string format, columns, gyro_unit, accel_unit, time_unit, profile;
   std::optional<double> rate_hz, start_s, end_s, start_gps_s, end_gps_s;
   std::string topic, imu_type;
   bool force = false;   // compute even when the unit checks fail (the result records it)
@@ -55,8 +55,9 @@ inline constexpr double kSiteAgreementM = 1.0;
 std::optional<Geodetic> resolve_site(const SiteArgs& args);
 /// The unit checks of `inspect` (time unit, |f| and |omega| at rest) on a log about to be computed
 /// on. A failure is an InputError naming the mix-up and its fix, unless --force was given: then
-/// each failure is printed to `err` as a warning. Returns {"status": "passed"|"overridden",
-/// "findings": [...]} for the result file.
+/// each failure is printed to `err` as a warning. A warning of the time check (a declared time
+/// unit outside 5 Hz-50 kHz) is printed to `err` and kept. Returns {"status": "passed"|"overridden",
+/// "findings": [{"check", "verdict", "message"}...]} for the result file.
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& args, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err);
 /// The same on a memory-mapped log, read where it lies (`source` names it in the error).

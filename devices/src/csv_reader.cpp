@@ -47,18 +47,17 @@ std::optional<Field> mapped_field(const ReadOptions& options, const std::string&
 
 bool mapped(const ReadOptions& options, const std::string& name) { return mapped_field(options, name).has_value(); }
 
-std::optional<double> ns_per_time_unit(const std::string& word) {
-  if (word == "s") return 1e9;
-  if (word == "ms") return 1e6;
-  if (word == "us") return 1e3;
-  if (word == "ns") return 1.0;
+std::optional<TimeUnit> time_unit_of(const std::string& word) {
+  for (const TimeUnit u :
+       {TimeUnit::kSeconds, TimeUnit::kMilliseconds, TimeUnit::kMicroseconds, TimeUnit::kNanoseconds})
+    if (word == time_unit_name(u)) return u;
   return std::nullopt;
 }
 
 // Whether `word` is a unit the column `field` can be written in.
 bool is_unit_of(Field field, const std::string& word) {
   if (field == Field::kSkip) return false;
-  if (field == Field::kTime) return ns_per_time_unit(word).has_value();
+  if (field == Field::kTime) return time_unit_of(word).has_value();
   try {
     if (field == Field::kGx || field == Field::kGy || field == Field::kGz) parse_gyro_unit(word);
     else parse_accel_unit(word);
@@ -134,10 +133,19 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
   return cols;
 }
 
-double time_ns_per_unit(const std::filesystem::path& path, const HeaderColumn& c) {
-  if (c.unit.empty()) return 1e9;
-  if (const std::optional<double> ns = ns_per_time_unit(c.unit)) return *ns;
-  fail(path, c.unit_line, c.unit_column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
+// The time column's declared unit: the header's (or its row of units'), which --time-unit must
+// match, else --time-unit's; nullopt when neither declares one (seconds assumed).
+std::optional<TimeUnit> declared_time_unit(const std::filesystem::path& path, const HeaderColumn& c, long header_line,
+                                           const ReadOptions& options) {
+  if (c.unit.empty()) return options.time_unit;
+  const std::optional<TimeUnit> u = time_unit_of(c.unit);
+  if (!u) fail(path, c.unit_line, c.unit_column, "time unit '" + quote(c.unit) + "' is not one of s, ms, us, ns");
+  if (options.time_unit && *options.time_unit != *u)
+    fail(path, c.unit_line, c.unit_column,
+         std::string(c.unit_line == header_line ? "the header gives the time unit ["
+                                                : "the row of units gives the time unit [") +
+             c.unit + "] and --time-unit says " + time_unit_name(*options.time_unit));
+  return u;
 }
 
 // "[deg/s]" or "(deg/s)" -> "deg/s": a units row's field, bracketed or not.
@@ -239,8 +247,15 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
                                    "): map a time column named otherwise with --columns t=NAME, or give --rate HZ");
   if (t_index >= 0 && options.rate_hz)
     fail(path, header_line, cols[t_index].column,
-         "the file has a time column 't' and --rate was given: use one or the other");
-  const double ns_per_unit = t_index >= 0 ? time_ns_per_unit(path, cols[t_index]) : 1e9;
+         "the file has a time column 't' and --rate was given: use one or the other (a time column in ms, us or ns: "
+         "name it t[ms] or "
+         "give --time-unit)");
+  if (t_index < 0 && options.time_unit)
+    fail(path, header_line, 0,
+         "--time-unit names the unit of a time column, and this file has none (--rate times it): drop --time-unit");
+  const std::optional<TimeUnit> time_unit =
+      t_index >= 0 ? declared_time_unit(path, cols[t_index], header_line, options) : std::nullopt;
+  const double ns_per_unit = ns_per_time_unit(time_unit.value_or(TimeUnit::kSeconds));
 
   std::array<bool, kChannelCount> present{};
   std::array<double, kChannelCount> factor{};
@@ -288,6 +303,30 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   const int threads = std::min(hardware_threads(), 8);
   parse_csv_body(path, data.substr(after_header), lines_before, delimiter, cols.size(), layout, present, threads, out, copy);
   finish_log(out, options, factor, signal[0], signal[1]);
+  out.log.time_unit = time_unit;
 }
 
 }  // namespace inswb::detail
+
+namespace inswb {
+
+TimeUnit parse_time_unit(const std::string& word) {
+  if (const std::optional<TimeUnit> u = detail::time_unit_of(word)) return *u;
+  throw InputError("--time-unit '" + word + "' is not one of: s, ms, us, ns");
+}
+
+double ns_per_time_unit(TimeUnit unit) {
+  switch (unit) {
+    case TimeUnit::kSeconds:
+      return 1e9;
+    case TimeUnit::kMilliseconds:
+      return 1e6;
+    case TimeUnit::kMicroseconds:
+      return 1e3;
+    case TimeUnit::kNanoseconds:
+      return 1.0;
+  }
+  return 1e9;
+}
+
+}  // namespace inswb

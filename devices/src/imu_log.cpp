@@ -76,6 +76,7 @@ ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   out.time_base = log.time_base;
   out.device = log.device;
   out.notes = log.notes;
+  out.time_unit = log.time_unit;
   if (log.size() == 0) return out;
   const auto t0 = log.t_ns.front();
   // Clamped to the log's possible span, so that no window bound overflows int64 nanoseconds.

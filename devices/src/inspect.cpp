@@ -32,8 +32,19 @@ void CheckedLog::done_with(std::size_t begin, std::size_t end) const {
 
 }  // namespace detail
 
+namespace {
+
+// The options with the log's declared time unit, unless the caller gave one.
+InspectOptions with_time_unit(const ImuLog& log, const InspectOptions& options) {
+  InspectOptions o = options;
+  if (!o.time_unit) o.time_unit = log.time_unit;
+  return o;
+}
+
+}  // namespace
+
 InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options) {
-  return inspect(view_of(log), log.site, log.device_flagged(), anomalies, options);
+  return inspect(view_of(log), log.site, log.device_flagged(), anomalies, with_time_unit(log, options));
 }
 
 InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_site, std::size_t device_flagged,
@@ -50,11 +61,23 @@ InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_si
 }
 
 std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options, std::size_t max_samples) {
-  return unit_check_failures(view_of(log), log.site, options, max_samples);
+  return unit_check_failures(view_of(log), log.site, with_time_unit(log, options), max_samples);
 }
 
 std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
                                          std::size_t max_samples) {
+  std::vector<Finding> out = unit_check_findings(view, log_site, options, max_samples);
+  out.erase(std::remove_if(out.begin(), out.end(), [](const Finding& f) { return f.verdict != Verdict::kFail; }),
+            out.end());
+  return out;
+}
+
+std::vector<Finding> unit_check_findings(const ImuLog& log, const InspectOptions& options, std::size_t max_samples) {
+  return unit_check_findings(view_of(log), log.site, with_time_unit(log, options), max_samples);
+}
+
+std::vector<Finding> unit_check_findings(const LogView& view, const std::optional<Geodetic>& log_site,
+                                         const InspectOptions& options, std::size_t max_samples) {
   if (view.size < 2) return {};
   detail::CheckedLog head{view, log_site, 0};
   head.view.size = std::min(view.size, max_samples);  // the first samples, read where they are
@@ -62,11 +85,13 @@ std::vector<Finding> unit_check_failures(const LogView& view, const std::optiona
   r.n_samples = view.size;
   detail::check_timing(head, {}, options, r);
   if (r.dt.median_s > 0.0) detail::check_rest(head, options, r.dt.median_s, r);
-  std::vector<Finding> out;
+  std::vector<Finding> out, warnings;
   for (const Finding& f : r.findings) {
     const bool unit_check = f.check == "time_units" || f.check == "accel_units" || f.check == "gyro_units";
     if (unit_check && f.verdict == Verdict::kFail) out.push_back(f);
+    if (f.check == "time_units" && f.verdict == Verdict::kWarn) warnings.push_back(f);
   }
+  out.insert(out.end(), warnings.begin(), warnings.end());
   return out;
 }
 

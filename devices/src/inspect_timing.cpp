@@ -40,22 +40,71 @@ DtHistogram histogram_of(std::size_t n, const Dt& dt, double lo_dt, double hi_dt
 }
 
 // IMUs sample between about 10 Hz and 10 kHz. A time column in the wrong unit moves the rate by
-// a factor of 1000 (or 10^6, 10^9) out of that band; with a profile the nominal rate decides.
+// a factor of 1000 (or 10^6, 10^9) out of that band; with a profile the nominal rate decides. A
+// unit the file or --time-unit declares is obeyed (DESIGN "Command line and files"): outside the
+// band it is only a warning (NIST's NBS14 set and averaged outputs run at 1 Hz), and only a
+// profile's rate that it misses by a power of 1000 refutes it.
 Finding time_unit_finding(double rate_hz, const InspectOptions& o) {
   constexpr double kLo = 5.0, kHi = 50'000.0;
   const double nominal = o.profile ? o.profile->rate_hz : 0.0;
-  auto plausible = [&](double r) { return nominal > 0.0 ? std::abs(r / nominal - 1.0) < 0.2 : r >= kLo && r <= kHi; };
+  const std::string declared = o.time_unit ? time_unit_name(*o.time_unit) : "";
+  // A pass reads the same for every format (a CSV inswb wrote declares t[s], a NovAtel log does not).
+  const std::string against =
+      nominal > 0.0 ? fmt(" (the profile says %.6g Hz)", nominal) : std::string(" (IMUs run at 5 Hz to 50 kHz)");
+  const std::string pass_text = fmt("the time column gives %.6g Hz", rate_hz) + against;
   const std::string text = fmt("the time column gives %.6g Hz", rate_hz) +
-                           (nominal > 0.0 ? fmt(" (the profile says %.6g Hz)", nominal) : std::string(" (IMUs run at 5 Hz to 50 kHz)"));
-  if (!(rate_hz > 0.0) || plausible(rate_hz)) return {"time_units", Verdict::kPass, text};
-  static const struct { double factor; const char* what; } kCands[] = {
-      {1e3, "looks like milliseconds read as seconds (name the column t[ms], or use --rate)"},
-      {1e6, "looks like microseconds read as seconds (name the column t[us])"},
-      {1e9, "looks like nanoseconds read as seconds (name the column t[ns])"},
-      {1e-3, "looks like seconds read as milliseconds (name the column t[s])"}};
-  for (const auto& c : kCands)
-    if (plausible(rate_hz * c.factor)) return {"time_units", Verdict::kFail, text + ": " + c.what};
-  return {"time_units", nominal > 0.0 ? Verdict::kWarn : Verdict::kFail, text + ": implausible for an IMU (wrong time unit or --rate?)"};
+                           (declared.empty() ? "" : " in its declared unit [" + declared + "]") + against;
+  if (!(rate_hz > 0.0)) return {"time_units", Verdict::kPass, pass_text};
+  // The time unit read as seconds that explains a rate 1000^k too slow (k > 0) or too fast.
+  static const struct {
+    int k;
+    const char* unit;
+    const char* what;
+  } kCands[] = {{1, "ms", "milliseconds read as seconds"},
+                {2, "us", "microseconds read as seconds"},
+                {3, "ns", "nanoseconds read as seconds"},
+                {-1, "s", "seconds read as milliseconds"}};
+  if (nominal > 0.0) {
+    if (std::abs(rate_hz / nominal - 1.0) < 0.2) return {"time_units", Verdict::kPass, pass_text};
+    // A log may run slower than its profile's nominal rate (an output rate set lower: the IMU500
+    // at 100 Hz of 600), hardly faster: a mix-up is a rate that 1000^k brings to N/10 .. 1.5 N.
+    // The demo's 200 Hz accelerometer session in ms under t[s] gives 0.2 Hz for 600 Hz; read as
+    // it came, calibrate accel found 4671 "static poses" in it.
+    for (const auto& c : kCands) {
+      const double scaled = rate_hz * std::pow(1000.0, c.k);
+      if (scaled < 0.1 * nominal || scaled > 1.5 * nominal) continue;
+      const double factor = nominal / rate_hz;
+      const std::string by = factor >= 1.0 ? fmt("%.4g times faster", factor) : fmt("%.4g times slower", 1.0 / factor);
+      if (declared.empty())
+        return {"time_units", Verdict::kFail,
+                text + ": looks like " + c.what + " (name the column t[" + c.unit + "] or give --time-unit " + c.unit +
+                    ")"};
+      return {
+          "time_units", Verdict::kFail,
+          text + ": the profile's rate is " + by +
+              fmt(", which a factor 10^%.0f explains, not the declared unit: ", 3.0 * std::abs(c.k)) + c.what +
+              "? (fix the time unit of the header or --time-unit, or the profile's rate_hz; --force computes anyway)"};
+    }
+    if (rate_hz >= 0.1 * nominal && rate_hz <= 1.5 * nominal)
+      return {"time_units", Verdict::kPass, pass_text + ": no time unit explains the difference (see profile_rate)"};
+    return {"time_units", Verdict::kWarn,
+            text + ": far from the profile's rate, and no time unit explains it (an averaged or decimated output?)"};
+  }
+  if (rate_hz >= kLo && rate_hz <= kHi) return {"time_units", Verdict::kPass, pass_text};
+  if (!declared.empty())
+    return {"time_units", Verdict::kWarn,
+            text + ": outside the IMU band, read in the declared unit as given (an averaged or decimated output?)"};
+  for (const auto& c : kCands) {
+    const double scaled = rate_hz * std::pow(1000.0, c.k);
+    if (scaled >= kLo && scaled <= kHi)
+      return {
+          "time_units", Verdict::kFail,
+          text + ": looks like " + c.what + " (name the column t[" + c.unit + "] or give --time-unit " + c.unit + ")"};
+  }
+  return {
+      "time_units", Verdict::kFail,
+      text +
+          ": implausible for an IMU (wrong time unit or --rate? a header t[s] or --time-unit s declares a slow log)"};
 }
 
 }  // namespace

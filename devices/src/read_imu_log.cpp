@@ -220,6 +220,10 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   // Options of one format given to another are a mix-up, not something to ignore.
   if (!options.topic.empty() && result.format != LogFormat::kRosbag)
     throw InputError(path.string(), 0, 0, std::string("--topic is for ROS bags; this log is ") + format_name(result.format));
+  if (options.time_unit && result.format != LogFormat::kCsv && result.format != LogFormat::kColumns)
+    throw InputError(path.string(), 0, 0,
+                     std::string("--time-unit is for the time column of a CSV or columns file; a ") +
+                         format_name(result.format) + " log carries its own time: drop it");
   if (options.novatel_imu && result.format != LogFormat::kNovatel)
     throw InputError(path.string(), 0, 0, std::string("--imu-type is for NovAtel logs; this log is ") + format_name(result.format));
   if (result.format == LogFormat::kRosbag) {

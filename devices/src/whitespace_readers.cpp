@@ -28,6 +28,8 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
     fail(path, 0, 0, "the column list has no time column 't': give --rate HZ");
   if (t_index >= 0 && options.rate_hz)
     fail(path, 0, 0, "the column list has a time column 't' and --rate was given: use one or the other");
+  if (t_index < 0 && options.time_unit)
+    fail(path, 0, 0, "--time-unit names the unit of a time column, and the column list has none: drop it");
   std::array<bool, kChannelCount> present{};
   for (int c = 0; c < kChannelCount; ++c) present[c] = index_of[c + 1] >= 0;
 
@@ -35,6 +37,7 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
   RowLayout rows;
   rows.time_index = t_index;
   rows.rate_hz = options.rate_hz.value_or(0.0);
+  rows.ns_per_unit = ns_per_time_unit(options.time_unit.value_or(TimeUnit::kSeconds));
   for (int c = 0; c < kChannelCount; ++c) rows.channel_index[c] = index_of[c + 1];
   LineReader reader(data, path);
   Line line;
@@ -53,6 +56,7 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
     parse_row(path, line, fields, rows, row++, builder);
   }
   finish_log(out, options, layout.factor, layout.gyro, layout.accel);
+  out.log.time_unit = options.time_unit;
 }
 
 }  // namespace

@@ -4,14 +4,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <inswb/app/exit_codes.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/devices/units.hpp>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +23,7 @@ namespace inswb::app {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testsupport::write_text;
 namespace fs = std::filesystem;
 
@@ -237,6 +238,88 @@ TEST_F(BadInput, ForceComputesAndTheResultSaysSo) {
   const auto j = read_json(dir_ / "forced/noise.json");
   EXPECT_EQ(j["input_checks"]["status"], "overridden");
   EXPECT_EQ(j["input_checks"]["findings"][0]["check"], "time_units");
+}
+
+// Issue 24: a declared time unit wins over the guess; only a profile's rate refutes it.
+TEST_F(BadInput, ADeclaredTimeUnitIsObeyedAndAProfileRefutesItByAPowerOf1000) {
+  // The base log's times in ms under a t[s] header: 0.1 Hz as declared. With the IMU500 profile
+  // (600 Hz, 6000 times faster: 10^3 explains it) it is a mix-up, refused naming file and factor.
+  rewrite(dir_ / "sim/base.csv", dir_ / "ms_under_s.csv", "t[s],gx,gy,gz,ax,ay,az",
+          [](int i, const std::string& c) { return i == 0 ? scaled(c, 1e3) : c; });
+  const std::string site[] = {"--lat", "23", "--height", "30"};
+  const CliRun with_profile = inswb({"calibrate", "accel", p("ms_under_s.csv"), "--profile", profile(), site[0],
+                                     site[1], site[2], site[3], "-o", p("tu_cal")});
+  EXPECT_EQ(with_profile.code, kExitBadInput) << with_profile.err;
+  EXPECT_THAT(with_profile.err, HasSubstr(p("ms_under_s.csv") + ": "));
+  EXPECT_THAT(with_profile.err, HasSubstr("declared unit [s]"));
+  EXPECT_THAT(with_profile.err, HasSubstr("6000 times faster"));
+  EXPECT_THAT(with_profile.err, HasSubstr("milliseconds read as seconds"));
+  EXPECT_FALSE(fs::exists(dir_ / "tu_cal/accel_calibration.json"));
+  // --time-unit s declares it as the header does: the same refusal with the profile.
+  const CliRun option_s =
+      inswb({"allan", p("ms_as_s.csv"), "--time-unit", "s", "--profile", profile(), "-o", p("tu_allan_s")});
+  EXPECT_EQ(option_s.code, kExitBadInput) << option_s.err;
+  EXPECT_THAT(option_s.err, HasSubstr("6000 times faster"));
+  // Without a profile nothing refutes the declared unit: a warning, printed and recorded.
+  const CliRun declared = inswb({"allan", p("ms_under_s.csv"), "-o", p("tu_declared")});
+  ASSERT_EQ(declared.code, kExitOk) << declared.err;
+  EXPECT_THAT(declared.err, HasSubstr("warning: " + p("ms_under_s.csv") +
+                                      ": time_units: the time column gives 0.1 Hz in its declared unit [s]"));
+  const auto checks = read_json(dir_ / "tu_declared/noise.json")["input_checks"];
+  EXPECT_EQ(checks["status"], "passed");
+  ASSERT_EQ(checks["findings"].size(), 1u);
+  EXPECT_EQ(checks["findings"][0]["check"], "time_units");
+  EXPECT_EQ(checks["findings"][0]["verdict"], "WARN");
+  // --time-unit ms reads the undeclared ms log as the 100 Hz log it is: the plain log's analysis.
+  const CliRun ms = inswb({"allan", p("ms_as_s.csv"), "--time-unit", "ms", "-o", p("tu_ms")});
+  ASSERT_EQ(ms.code, kExitOk) << ms.err;
+  EXPECT_THAT(ms.err, Not(HasSubstr("time_units")));
+  ASSERT_EQ(inswb({"allan", p("plain.csv"), "-o", p("tu_plain")}).code, kExitOk);
+  const auto a = read_json(dir_ / "tu_ms/noise.json"), b = read_json(dir_ / "tu_plain/noise.json");
+  EXPECT_DOUBLE_EQ(a["sample_rate_hz"].get<double>(), 100.0);
+  EXPECT_EQ(a["axes"]["gyro_x"]["adev"], b["axes"]["gyro_x"]["adev"]);
+  EXPECT_EQ(read_json(dir_ / "tu_ms/noise.json")["provenance"]["options"]["time_unit"], "ms");
+  // The ms-as-s refusal stays for an undeclared column (the table above), and --time-unit on a
+  // log with no time column is refused.
+  const CliRun no_t = inswb({"inspect", p("no_time.csv"), "--rate", "100", "--time-unit", "ms"});
+  EXPECT_EQ(no_t.code, kExitBadInput);
+  EXPECT_THAT(no_t.err, HasSubstr("drop --time-unit"));
+  const CliRun bad_word = inswb({"inspect", p("plain.csv"), "--time-unit", "min"});
+  EXPECT_EQ(bad_word.code, kExitBadInput);
+  EXPECT_THAT(bad_word.err, HasSubstr("--time-unit 'min' is not one of: s, ms, us, ns"));
+}
+
+// NIST's NBS14 set is 1 Hz: as a gyro channel under t[s], allan reads it and gives NIST's OADEV
+// (SP 1065 p.108) in rad/s: the deg/h of the column times pi/(180 * 3600).
+TEST_F(BadInput, Nbs14At1HzUnderADeclaredSecondIsAnalysed) {
+  INSWB_SHARED_DATA_OR_SKIP(nbs14, "allan/nbs14_1000pt_freq.txt");
+  std::ifstream in(nbs14);
+  std::string line, csv = "t[s],gx[deg/h]\n";
+  for (int k = 0; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') csv += std::to_string(k++) + "," + line + "\n";
+  write_text(dir_ / "nbs14.csv", csv);
+  const CliRun r = inswb({"allan", p("nbs14.csv"), "-o", p("nbs14_out")});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("time_units: the time column gives 1 Hz in its declared unit [s]"));
+  const auto j = read_json(dir_ / "nbs14_out/noise.json");
+  EXPECT_DOUBLE_EQ(j["sample_rate_hz"].get<double>(), 1.0);
+  EXPECT_EQ(j["input_checks"]["findings"][0]["verdict"], "WARN");
+  const auto& axis = j["axes"]["gyro_x"];
+  const std::map<double, double> nist = {{1.0, 0.2922319}, {10.0, 0.09159953}, {100.0, 0.03241343}};  // OADEV, deg/h
+  int found = 0;
+  for (std::size_t i = 0; i < axis["tau_s"].size(); ++i) {
+    const auto it = nist.find(axis["tau_s"][i].get<double>());
+    if (it == nist.end()) continue;
+    ++found;
+    const double expected = units::deg_h_to_rad_s(it->second);
+    EXPECT_NEAR(axis["adev"][i].get<double>(), expected, 1e-6 * expected) << "tau " << it->first;
+  }
+  EXPECT_EQ(found, 3);
+  // Undeclared, the same file is the ms-as-s mix-up.
+  write_text(dir_ / "nbs14_t.csv", std::regex_replace(csv, std::regex("^t\\[s\\]"), "t"));
+  const CliRun undeclared = inswb({"allan", p("nbs14_t.csv"), "-o", p("nbs14_t_out")});
+  EXPECT_EQ(undeclared.code, kExitBadInput);
+  EXPECT_THAT(undeclared.err, HasSubstr("milliseconds read as seconds"));
 }
 
 TEST_F(BadInput, ReportWritesBesideItsPdfAndNothingOnFailure) {

@@ -39,6 +39,16 @@ struct ImuSample {
 enum class TimeBase { kUnspecified, kGps, kUnix };
 const char* time_base_name(TimeBase b);
 
+/// The unit a text log's time column is written in (a header `t[ms]`, a row of units, `--time-unit`).
+enum class TimeUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
+/// "s", "ms", "us", "ns".
+inline const char* time_unit_name(TimeUnit u) {
+  return u == TimeUnit::kSeconds        ? "s"
+         : u == TimeUnit::kMilliseconds ? "ms"
+         : u == TimeUnit::kMicroseconds ? "us"
+                                        : "ns";
+}
+
 inline constexpr std::int64_t kGpsWeekSeconds = 604800;
 /// A GPS time as week number and seconds into the week.
 struct GpsWeekTime {
@@ -61,6 +71,9 @@ struct ImuLog {
   std::string source;              // file the log came from, for messages
   std::string device;              // what the file says produced it ("NovAtel stim300"), or empty
   std::vector<std::string> notes;  // what the reader had to assume (warned about by every command)
+  /// The time column's unit when the file or --time-unit declared it (the unit checks then obey it
+  /// and only warn); nullopt: none declared, seconds assumed (or a format's own time).
+  std::optional<TimeUnit> time_unit;
 
   std::size_t size() const { return t_ns.size(); }
   bool has(Channel c) const { return !channel[static_cast<int>(c)].empty(); }

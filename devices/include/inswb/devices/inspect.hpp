@@ -21,6 +21,10 @@ struct InspectOptions {
   double window_s = 1.0;                   // analysis window of the static/moving detector
   double gap_factor = 1.5;                 // Δt > gap_factor · median Δt is a gap
   double motion_factor = 5.0;              // window std > factor · quiet-window std is motion
+  /// The time column's declared unit (default: the log's own, ImuLog::time_unit). A declared unit is
+  /// obeyed: a rate outside 5 Hz–50 kHz is then a warning, not a unit mix-up; only a profile's rate
+  /// that it misses by a factor of 10^3 (10^6, 10^9) refutes it.
+  std::optional<TimeUnit> time_unit;
 };
 /// The first invalid field (window_s in (0, 3600], gap_factor and motion_factor > 1).
 Validation validate(const InspectOptions& options);
@@ -108,5 +112,12 @@ std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions
 /// The same through a view: the first samples are read where they lie, not copied.
 std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
                                          std::size_t max_samples = 2'000'000);
+/// The failures of unit_check_failures and, after them, the warnings of the time check (a declared
+/// time unit giving a rate outside 5 Hz–50 kHz, or far from the profile's with no unit factor to
+/// explain it): every computing command prints those and records them with its result.
+std::vector<Finding> unit_check_findings(const ImuLog& log, const InspectOptions& options,
+                                         std::size_t max_samples = 2'000'000);
+std::vector<Finding> unit_check_findings(const LogView& view, const std::optional<Geodetic>& log_site,
+                                         const InspectOptions& options, std::size_t max_samples = 2'000'000);
 
 }  // namespace inswb

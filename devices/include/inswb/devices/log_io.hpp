@@ -36,6 +36,7 @@ struct ReadOptions {
   std::optional<double> end_gps_s;
   std::optional<GyroUnit> gyro_unit;
   std::optional<AccelUnit> accel_unit;
+  std::optional<TimeUnit> time_unit;  // --time-unit: the time column's unit (csv, columns); a header unit must agree
   std::optional<Eigen::Matrix3d> C_s_b;     // from the device profile: remap sensor -> body axes
   std::optional<int> novatel_imu;           // NovAtel IMU Type code (--imu-type): RAWIMUS needs it
   std::string topic;                        // ROS bag topic; empty: the bag's only sensor_msgs/Imu
@@ -63,6 +64,10 @@ const char* format_name(LogFormat f);
 LogFormat parse_log_format(const std::string& word);
 GyroUnit parse_gyro_unit(const std::string& word);
 AccelUnit parse_accel_unit(const std::string& word);
+/// "s", "ms", "us", "ns" (--time-unit, a header's `t[ms]`).
+TimeUnit parse_time_unit(const std::string& word);
+/// Nanoseconds in one `unit`.
+double ns_per_time_unit(TimeUnit unit);
 ColumnSpec parse_column_spec(const std::string& text);
 
 /// True for "-" (standard input) and anything that is not a regular file (a FIFO, a pipe): such a
