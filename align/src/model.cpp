@@ -24,13 +24,13 @@ struct BiasPrior {
 };
 
 BiasPrior grade_prior(const NoiseDescription& d, Triad t) {
-  const bool profile_grade = d.profile && !d.profile->grade.empty();
-  const std::string grade = !d.grade.empty() ? d.grade : profile_grade ? d.profile->grade : "consumer";
-  const GradeBias g = grade_bias(grade);
+  const std::optional<Grade> profile_grade = d.profile ? grade_from_name(d.profile->grade) : std::nullopt;
+  const Grade grade = d.grade ? *d.grade : profile_grade.value_or(Grade::kConsumer);
+  const GradeFigures& g = grade_figures(grade);
   BiasPrior p;
-  p.sigma = t == Triad::kGyro ? g.gyro_rad_s : g.accel_mps2;
-  p.defaulted = d.grade.empty() && !profile_grade;
-  p.source = "typical turn-on bias of the " + grade + " grade" +
+  p.sigma = t == Triad::kGyro ? g.gyro_bias_sigma : g.accel_bias_sigma;
+  p.defaulted = !d.grade && !profile_grade;
+  p.source = std::string("typical turn-on bias of the ") + g.name + " grade" +
              (p.defaulted ? " (nothing else known: the widest; give --grade, --profile or a calibration)" : "");
   return p;
 }

@@ -38,14 +38,4 @@ LogNoise white_noise_from_log(const ImuLog& log) {
   return n;
 }
 
-GradeBias grade_bias(const std::string& grade) {
-  using units::deg_h_to_rad_s;
-  const double ug = units::kStandardGravity * 1e-6;
-  if (grade == "navigation") return {deg_h_to_rad_s(0.01), 100.0 * ug};
-  if (grade == "tactical") return {deg_h_to_rad_s(10.0), 3000.0 * ug};
-  if (grade == "industrial") return {deg_h_to_rad_s(100.0), 10000.0 * ug};
-  if (grade == "consumer") return {deg_h_to_rad_s(1000.0), 30000.0 * ug};
-  throw std::invalid_argument("grade_bias: unknown grade '" + grade + "'");
-}
-
 }  // namespace inswb::align

@@ -1,5 +1,6 @@
 // Device profile YAML (docs/profiles.md).
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
@@ -100,7 +101,7 @@ DeviceProfile load_profile_unguarded(const std::filesystem::path& path) {
   p.id = path.stem().string();
   p.name = root.text_opt("name").value_or(p.id);
   p.grade = root.text_opt("grade").value_or("");
-  if (!p.grade.empty() && p.grade != "navigation" && p.grade != "tactical" && p.grade != "industrial" && p.grade != "consumer")
+  if (!p.grade.empty() && !grade_from_name(p.grade))
     root.fail(root.node("grade"), "'grade' must be one of: navigation, tactical, industrial, consumer");
   p.rate_hz = root.number_opt("rate_hz").value_or(0.0);
   if (p.rate_hz < 0.0) root.fail(root.node("rate_hz"), "'rate_hz' must be positive");

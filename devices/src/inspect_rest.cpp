@@ -1,4 +1,5 @@
 // Static/moving detection and the unit checks at rest (docs/inspect.md).
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <algorithm>
@@ -148,27 +149,26 @@ void classify(std::vector<Window>& w, const InspectOptions& o, const SiTriads& d
   for (auto& x : w) x.moving = x.std_g > lim_g || x.std_a > lim_a || (x.mean_g - rest_g).norm() > shift_lim;
 }
 
-// The gyro bias bound at rest: 3σ of the profile's turn-on bias, else typical of the grade.
+// The gyro bias bound at rest: 3σ of the profile's turn-on bias, else the grade's datasheet limit.
 double gyro_bias_bound(const InspectOptions& o) {
-  if (!o.profile) return units::deg_s_to_rad_s(20.0);  // the worst consumer MEMS zero-rate offsets
+  const double worst = grade_figures(Grade::kConsumer).gyro_bias_limit;
+  if (!o.profile) return worst;
   const NoiseSpec& s = o.profile->spec;
   if (s.gyro_bias_repeatability > 0.0) return 3.0 * s.gyro_bias_repeatability + 3.0 * s.gyro_bias_instability;
-  const std::string& g = o.profile->grade;
-  if (g == "navigation") return units::deg_h_to_rad_s(0.05);
-  if (g == "tactical") return units::deg_h_to_rad_s(10.0);
-  if (g == "industrial") return units::deg_s_to_rad_s(0.5);
-  return units::deg_s_to_rad_s(20.0);
+  const std::optional<Grade> g = grade_from_name(o.profile->grade);
+  return g ? grade_figures(*g).gyro_bias_limit : worst;
 }
 
-// Relative tolerance of |f| = g at rest: 3σ of the turn-on bias (or typical of the grade) plus 3 %
+// Relative tolerance of |f| = g at rest: 3σ of the turn-on bias (or the grade's limit) plus 3 %
 // of scale factor; raw counts add 10 % for the nominal sensitivity. Unit mix-ups are factors of
 // 9.8, 1000, or the sample rate, far outside any of these.
 double accel_tolerance(const InspectOptions& o, double g) {
-  if (!o.profile) return 0.10;
-  const std::string& grade = o.profile->grade;
+  if (!o.profile) return grade_figures(Grade::kConsumer).accel_bias_limit_rel;
   double bias = 3.0 * o.profile->spec.accel_bias_repeatability / g;
-  if (o.profile->spec.accel_bias_repeatability == 0.0)
-    bias = grade == "navigation" ? 0.01 : grade == "tactical" ? 0.02 : grade == "industrial" ? 0.05 : 0.10;
+  if (o.profile->spec.accel_bias_repeatability == 0.0) {
+    const std::optional<Grade> grade = grade_from_name(o.profile->grade);
+    bias = grade_figures(grade.value_or(Grade::kConsumer)).accel_bias_limit_rel;
+  }
   return 0.03 + bias + (o.profile->accel.output == Signal::kCounts ? 0.10 : 0.0);
 }
 

@@ -106,12 +106,12 @@ TEST(FineModelRule, NothingKnownFallsBackToTheWidestGradeAndSaysSo) {
   NoiseDescription d;
   d.log_noise = LogNoise{Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(1e-3)};
   const SourcedFineModel m = fine_model(d);
-  EXPECT_DOUBLE_EQ(m.model.gyro.bias_sigma, grade_bias("consumer").gyro_rad_s);
+  EXPECT_DOUBLE_EQ(m.model.gyro.bias_sigma, grade_figures(Grade::kConsumer).gyro_bias_sigma);
   EXPECT_TRUE(m.gyro_bias_defaulted);
   EXPECT_NE(m.gyro_bias_source.find("give --grade"), std::string::npos);
-  d.grade = "tactical";
+  d.grade = Grade::kTactical;
   const SourcedFineModel t = fine_model(d);
-  EXPECT_DOUBLE_EQ(t.model.gyro.bias_sigma, grade_bias("tactical").gyro_rad_s);
+  EXPECT_DOUBLE_EQ(t.model.gyro.bias_sigma, grade_figures(Grade::kTactical).gyro_bias_sigma);
   EXPECT_FALSE(t.gyro_bias_defaulted);
 }
 

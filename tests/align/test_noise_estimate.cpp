@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <inswb/align/noise_estimate.hpp>
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
@@ -40,16 +41,24 @@ TEST(NoiseFromLog, TooShortOrIncompleteLogsAreRefused) {
 }
 
 TEST(GradeBias, FiguresLieInsideTheQuotedRangesAndGrowWithTheGrade) {
-  const GradeBias nav = grade_bias("navigation"), tac = grade_bias("tactical"), ind = grade_bias("industrial"), con = grade_bias("consumer");
-  EXPECT_NEAR(nav.gyro_rad_s, units::deg_h_to_rad_s(0.01), 1e-15);
-  EXPECT_GE(tac.gyro_rad_s, units::deg_h_to_rad_s(1.0));
-  EXPECT_LE(tac.gyro_rad_s, units::deg_h_to_rad_s(100.0));
-  EXPECT_LT(nav.gyro_rad_s, tac.gyro_rad_s);
-  EXPECT_LT(tac.gyro_rad_s, ind.gyro_rad_s);
-  EXPECT_LT(ind.gyro_rad_s, con.gyro_rad_s);
-  EXPECT_LT(nav.accel_mps2, tac.accel_mps2);
-  EXPECT_LT(ind.accel_mps2, con.accel_mps2);
-  EXPECT_THROW(grade_bias("military"), std::invalid_argument);
+  const GradeFigures &nav = grade_figures(Grade::kNavigation), &tac = grade_figures(Grade::kTactical),
+                     &ind = grade_figures(Grade::kIndustrial), &con = grade_figures(Grade::kConsumer);
+  EXPECT_NEAR(nav.gyro_bias_sigma, units::deg_h_to_rad_s(0.01), 1e-15);
+  EXPECT_GE(tac.gyro_bias_sigma, units::deg_h_to_rad_s(1.0));
+  EXPECT_LE(tac.gyro_bias_sigma, units::deg_h_to_rad_s(100.0));
+  EXPECT_LT(nav.gyro_bias_sigma, tac.gyro_bias_sigma);
+  EXPECT_LT(tac.gyro_bias_sigma, ind.gyro_bias_sigma);
+  EXPECT_LT(ind.gyro_bias_sigma, con.gyro_bias_sigma);
+  EXPECT_LT(nav.accel_bias_sigma, tac.accel_bias_sigma);
+  EXPECT_LT(ind.accel_bias_sigma, con.accel_bias_sigma);
+  // Consumer MEMS datasheets: zero-rate offsets of 1-20 deg/s, accelerometer offsets of 25-80 mg.
+  EXPECT_GE(con.gyro_bias_sigma, units::deg_s_to_rad_s(1.0));
+  EXPECT_LE(con.gyro_bias_sigma, units::deg_s_to_rad_s(5.0));
+  EXPECT_GE(con.accel_bias_sigma, 0.025 * units::kStandardGravity);
+  EXPECT_LE(con.accel_bias_sigma, 0.080 * units::kStandardGravity);
+  for (const Grade g : {Grade::kNavigation, Grade::kTactical, Grade::kIndustrial, Grade::kConsumer})
+    EXPECT_EQ(grade_from_name(grade_name(g)), g);
+  EXPECT_FALSE(grade_from_name("military"));
 }
 
 }  // namespace

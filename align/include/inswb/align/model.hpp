@@ -11,6 +11,7 @@
 #include <inswb/align/noise_estimate.hpp>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/device_profile.hpp>
+#include <inswb/devices/grade.hpp>
 
 namespace inswb::align {
 
@@ -59,7 +60,7 @@ struct NoiseDescription {
   std::optional<DeviceProfile> profile;           // spec sheet and grade
   std::vector<TriadCalibration> calibrations;     // their bias and scale-factor σ
   std::optional<LogNoise> log_noise;              // the white noise estimated from the log itself
-  std::string grade;                              // given by the user: typical bias figures
+  std::optional<Grade> grade;                     // given by the user: typical bias figures
   std::optional<UnitRepeatability> history;       // the unit's measured turn-on repeatability
   /// True when neither noise.json nor the spec sheet gives a triad's white noise, so the log's
   /// own estimate is needed.

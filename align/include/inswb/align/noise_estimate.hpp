@@ -1,6 +1,7 @@
 #pragma once
 // Sensor noise figures when nothing better is known: the white noise of a static log estimated
-// from the log itself, and the typical turn-on bias of a sensor grade (docs/alignment.md "Inputs").
+// from the log itself (docs/alignment.md "Inputs"); the typical biases of a grade are in
+// inswb/devices/grade.hpp.
 #include <Eigen/Core>
 #include <string>
 
@@ -17,15 +18,5 @@ struct LogNoise {
   Eigen::Vector3d accel_white = Eigen::Vector3d::Zero();
 };
 LogNoise white_noise_from_log(const ImuLog& log);
-
-/// Typical 1σ turn-on bias of a grade, the upper half of the ranges in Groves, "Principles of GNSS,
-/// Inertial, and Multisensor Integrated Navigation Systems", 2nd ed., §4.4 (navigation ≈ aviation
-/// grade, industrial between tactical and automotive, consumer ≈ automotive/MEMS).
-struct GradeBias {
-  double gyro_rad_s = 0.0;
-  double accel_mps2 = 0.0;
-};
-/// "navigation", "tactical", "industrial" or "consumer"; std::invalid_argument otherwise.
-GradeBias grade_bias(const std::string& grade);
 
 }  // namespace inswb::align
