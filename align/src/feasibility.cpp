@@ -2,6 +2,7 @@
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,6 +34,18 @@ Feasibility predict_alignment(const FeasibilityInput& in, const std::vector<doub
                " deg (more than 10 deg): these gyros cannot find north (use a magnetometer, GNSS or a dual antenna)";
   }
   return f;
+}
+
+Feasibility predict(const FineModel& m, const SiteReference& site, std::vector<double> times) {
+  for (double& t : times) t = std::max(t, 1e-3);
+  FeasibilityInput fi;
+  fi.lat_rad = site.position.lat_rad;
+  fi.g_mps2 = site.g_mps2;
+  fi.gyro_bias = m.gyro.bias_sigma;
+  fi.arw = m.gyro.white;
+  fi.accel_bias = m.accel.bias_sigma;
+  fi.vrw = m.accel.white;
+  return predict_alignment(fi, times);
 }
 
 }  // namespace inswb::align

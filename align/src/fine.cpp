@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace inswb::align {
@@ -17,6 +18,11 @@ namespace detail {
 // for symmetric P: 5.7 k multiply-adds instead of the dense 18.5 k, in a loop that runs once per
 // update alone on its core. A Φ of any other shape gets the dense product.
 constexpr int kMoving = 9;
+
+double chi2_upper(double k, double z) {
+  const double a = 2.0 / (9.0 * k), c = 1.0 - a + z * std::sqrt(a);
+  return k * c * c * c;
+}
 
 bool moves_navigation_states_only(const FineMatrix& Phi) {
   constexpr int kFixed = kFineStates - kMoving;
@@ -95,12 +101,13 @@ struct Filter {
 template <int Rows>
 FineVector correlated_update(FineMatrix& P, const Eigen::Matrix<double, Rows, kFineStates>& H,
                              const Eigen::Matrix<double, Rows, 1>& z, const Eigen::Matrix<double, Rows, Rows>& R,
-                             const Eigen::Matrix<double, kFineStates, Rows>& M) {
+                             const Eigen::Matrix<double, kFineStates, Rows>& M, double& nis) {
   const Eigen::Matrix<double, kFineStates, Rows> PHt = P * H.transpose() + M;
   const Eigen::Matrix<double, Rows, Rows> HM = H * M;
   const Eigen::Matrix<double, Rows, Rows> S = H * P * H.transpose() + HM + HM.transpose() + R;
   const Eigen::LDLT<Eigen::Matrix<double, Rows, Rows>> ldlt(S);
   const Eigen::Matrix<double, kFineStates, Rows> K = ldlt.solve(PHt.transpose()).transpose();
+  nis = z.dot(ldlt.solve(z));  // the innovation is z itself: the closed-loop state is 0 before the update
   P -= K * S * K.transpose();
   P = 0.5 * (P + P.transpose());
   return K * z;
@@ -122,7 +129,11 @@ Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d&
 }
 
 FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const SiteReference& ref, double lat_rad) {
-  const double g = ref.g_mps2, W_cos = earth_rate_rad_s() * std::cos(lat_rad), tan_L = std::tan(lat_rad);
+  // The coarse level is the direction of the measured f̄, so a horizontal error δf tilts it by
+  // δf/|f̄|, not δf/g: with an 80 mg vertical accelerometer bias the two differ by 8 %, and the
+  // ZUPT then "observed" the unobservable horizontal biases (level σ 0.3° on a 2.3° error).
+  const double f_norm = s.mean_f_ib_b.norm();
+  const double g = f_norm > 0.0 ? f_norm : ref.g_mps2, W_cos = earth_rate_rad_s() * std::cos(lat_rad), tan_L = std::tan(lat_rad);
   const Eigen::Matrix3d& C = s.C_b_n;
   FineMatrix P = FineMatrix::Zero();
   P.block<3, 3>(kR, kR) = Eigen::Matrix3d::Identity() * 1e-6;  // the start defines the origin
@@ -153,6 +164,57 @@ FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const Site
   P.block<3, 3>(kPhi, kPhi) += A_f * N_f * A_f.transpose() + A_w * N_w * A_w.transpose();
   return P;
 }
+
+DataGyroBias gyro_bias_from_means(const FineStart& s, const SiteReference& site, const TriadErrorModel& g) {
+  DataGyroBias d;
+  d.bias = s.mean_omega_ib_b - s.C_b_n.transpose() * site.omega_ie_n;
+  const double T = std::max(s.coarse_duration_s, 1e-3), Omega = earth_rate_rad_s();
+  d.sigma = std::sqrt(Omega * Omega + g.white * g.white / T + std::pow(2.5 * g.bias_instability, 2));
+  const double joint = std::hypot(g.bias_sigma, d.sigma);
+  d.prior_violated = d.bias.cwiseAbs().maxCoeff() > kConsistencySigmas * joint;
+  d.used = d.sigma < g.bias_sigma || d.prior_violated;
+  return d;
+}
+
+namespace {
+
+// The consistency test's checks after the run (fine.hpp FineConsistency): the sensor states
+// against their priors and the fine level against the coarse one.
+void check_states(FineConsistency& c, const FineVector& dx, const FineMatrix& P0) {
+  static const char* const kNames[] = {"gyro bias", "accelerometer bias", "gyro scale factor", "accelerometer scale factor"};
+  static const char* const kAxes = "xyz";
+  for (int i = kBg; i < kFineStates; ++i) {
+    const double sigma = std::sqrt(P0(i, i));
+    const double ratio = sigma > 0.0 ? std::abs(dx[i]) / sigma : (dx[i] != 0.0 ? INFINITY : 0.0);
+    if (!(ratio <= c.worst_state_sigmas)) {
+      c.worst_state_sigmas = ratio;
+      c.worst_state = std::string(kNames[(i - kBg) / 3]) + " " + kAxes[(i - kBg) % 3];
+    }
+  }
+  if (!(c.worst_state_sigmas <= kConsistencySigmas)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "the %s moved %.3g sigma of its prior (limit %.0f): sensor errors beyond the priors, or divergence",
+                  c.worst_state.c_str(), c.worst_state_sigmas, kConsistencySigmas);
+    c.failures.emplace_back(b);
+  }
+}
+
+void check_level(FineConsistency& c, const Eigen::Matrix3d& C_coarse, const Eigen::Matrix3d& C_fine, const FineMatrix& P0,
+                 const FineMatrix& P) {
+  const Eigen::Vector3d d0 = C_coarse.row(2).transpose(), d1 = C_fine.row(2).transpose();  // down in b
+  c.level_change_rad = std::atan2(d0.cross(d1).norm(), d0.dot(d1));
+  const double level0 = std::sqrt(std::max(P0(kPhi, kPhi), P0(kPhi + 1, kPhi + 1)));
+  const double level1 = std::sqrt(std::max(P(kPhi, kPhi), P(kPhi + 1, kPhi + 1)));
+  c.level_change_limit_rad = kConsistencySigmas * std::hypot(level0, level1);
+  if (!(c.level_change_rad <= c.level_change_limit_rad)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "the fine level moved %.3g deg from the coarse level (limit %.3g deg, %.0f sigma)",
+                  c.level_change_rad * 57.29577951308232, c.level_change_limit_rad * 57.29577951308232, kConsistencySigmas);
+    c.failures.emplace_back(b);
+  }
+}
+
+}  // namespace
 
 // The attitude the Jacobians are evaluated at: the analytic (TRIAD) solution of the long means,
 // at which C·f̄ is exactly vertical and C·ω̄ has no east component. Any other start (the
@@ -187,10 +249,18 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
 
   Filter flt;
   flt.C = start.C_b_n;
+  flt.bg = start.gyro_bias;
   // P0 and every Jacobian in the one consistent frame (see consistent_linearization).
   FineStart linear_start = start;
   linear_start.C_b_n = consistent_linearization(start);
   flt.P = initial_covariance(linear_start, model, ref, site.position.lat_rad);
+  if (o.level_only) {
+    const double phi_d = flt.P(kPhi + 2, kPhi + 2) > 0.0 ? model.gyro.white * model.gyro.white / std::max(start.coarse_duration_s, 1e-3) : 0.0;
+    flt.P.row(kPhi + 2).setZero();
+    flt.P.col(kPhi + 2).setZero();
+    flt.P(kPhi + 2, kPhi + 2) = phi_d;
+  }
+  const bool eceru = o.eceru && !o.level_only;
   FineResult res;
   res.P0 = flt.P;
   const FineVector q = process_psd(model);
@@ -217,6 +287,24 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   FineMatrix Phi, Qd;
   bool structured = false;
   Eigen::Matrix3d earth_turn = Eigen::Matrix3d::Identity();
+  // NIS summed over windows of about 5 s (at least 10 updates): long enough that one noisy update
+  // does not fail it, short enough that a divergence is not diluted by a long quiet log.
+  FineConsistency& cons = res.consistency;
+  const double update_interval_s = std::max(block_s, dt_nominal);  // a 1 Hz log updates once a second
+  cons.window_updates = std::max<std::size_t>(10, static_cast<std::size_t>(std::llround(5.0 / update_interval_s)));
+  const double dof_per_update = (o.zupt ? 3.0 : 0.0) + (eceru ? 1.0 : 0.0);
+  double window_nis = 0.0;
+  std::size_t window_n = 0;
+  const auto close_window = [&] {
+    if (window_n == 0 || dof_per_update == 0.0) return;
+    const double limit = kInnovationVarianceTolerance * detail::chi2_upper(dof_per_update * static_cast<double>(window_n), kConsistencySigmas);
+    if (cons.window_nis_limit == 0.0 || window_nis * cons.window_nis_limit > cons.worst_window_nis * limit) {  // the worst ratio
+      cons.worst_window_nis = window_nis;
+      cons.window_nis_limit = limit;
+    }
+    window_nis = 0.0;
+    window_n = 0;
+  };
   for (std::size_t k = first; k < in.size(); ++k) {
     const double dt = k == 0 ? dt_nominal : static_cast<double>(in.t_ns[k] - in.t_ns[k - 1]) * 1e-9;
     const ImuSample s = in.sample(k);
@@ -258,7 +346,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     } else {
       R.block<3, 3>(0, 0) *= 1e12;  // no information
     }
-    if (o.eceru) {  // eqs. 7–8: the true east rate of a static base is 0
+    if (eceru) {  // eqs. 7–8: the true east rate of a static base is 0
       H(3, kPhi + 0) = w_ie.z();
       H(3, kPhi + 2) = -w_ie.x();
       H.block<1, 3>(3, kBg) = C_lin.row(1);
@@ -269,8 +357,11 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     } else {
       R(3, 3) = 1e12;
     }
-    flt.reset(correlated_update<4>(flt.P, H, z, R, M));
+    double nis = 0.0;
+    flt.reset(correlated_update<4>(flt.P, H, z, R, M, nis));
     ++res.updates;
+    window_nis += nis;
+    if (++window_n == cons.window_updates) close_window();
 
     FineSample hs;
     hs.t_s = static_cast<double>(in.t_ns[k] - in.t_ns.front()) * 1e-9;   // exact at GPS/Unix epochs
@@ -284,6 +375,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     flt.C = Eigen::Quaterniond(flt.C).normalized().toRotationMatrix();
   }
   if (res.history.empty()) throw InsufficientDataError("the fine stage has less than one update interval of data");
+  if (window_n * 2 >= cons.window_updates || res.updates < cons.window_updates) close_window();  // a last half window counts
 
   res.C_b_n = flt.C;
   res.euler_nb = res.history.back().euler_nb;
@@ -305,6 +397,29 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   combo("gyro_bias_east", kBg, 1);
   combo("accel_bias_north", kBa, 0);
   combo("accel_bias_east", kBa, 1);
+  if (o.level_only) {
+    // Without a heading the horizontal Earth rate cannot be placed: the gyro bias stays known only
+    // as well as the start knew it (the filter, its heading frozen, would read the absent drift as
+    // knowledge of the east bias). Its σ and the east bias' posterior keep the prior.
+    res.gyro_bias_sigma = res.gyro_bias_sigma.cwiseMax(res.P0.block<3, 3>(kBg, kBg).diagonal().cwiseSqrt());
+    res.unobservable.front().posterior_sigma = std::max(res.unobservable.front().posterior_sigma, res.unobservable.front().prior_sigma);
+  }
+
+  if (!(cons.worst_window_nis <= cons.window_nis_limit)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "the innovations' NIS over %zu updates reached %.4g against a bound of %.4g (chi-square at %.0f sigma, "
+                  "innovations up to twice their predicted sigma)", cons.window_updates, cons.worst_window_nis, cons.window_nis_limit, kConsistencySigmas);
+    cons.failures.emplace_back(b);
+  }
+  FineVector dx = FineVector::Zero();
+  dx.segment<3>(kBg) = flt.bg - start.gyro_bias;
+  dx.segment<3>(kBa) = flt.ba;
+  dx.segment<3>(kSg) = flt.sg;
+  dx.segment<3>(kSa) = flt.sa;
+  check_states(cons, dx, res.P0);
+  check_level(cons, start.C_b_n, flt.C, res.P0, res.P);
+  if (!flt.C.allFinite() || !flt.P.allFinite()) cons.failures.emplace_back("the filter's state or covariance is not finite");
+  cons.ok = cons.failures.empty();
   return res;
 }
 

@@ -1,27 +1,54 @@
 #include <inswb/align/pipeline.hpp>
+#include <inswb/align/feasibility.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/parallel.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace inswb::align {
 namespace {
 
+struct LowPass {
+  double cutoff_hz = 0.0;
+  std::size_t taps = 0;
+  std::string note;
+};
+
+// The filter of the options at the log's rate (pipeline.hpp AlignmentOptions).
+LowPass lowpass_for(const AlignmentOptions& o, double rate_hz, const std::string& source) {
+  LowPass lp;
+  constexpr double kDefaultCutoffHz = 5.0, kNyquistFraction = 0.4;
+  lp.cutoff_hz = o.cutoff_hz.value_or(kDefaultCutoffHz);
+  if (!o.cutoff_hz && !(lp.cutoff_hz < 0.5 * rate_hz)) {
+    lp.cutoff_hz = kNyquistFraction * 0.5 * rate_hz;
+    char b[160];
+    std::snprintf(b, sizeof b, "cutoff %.4g Hz: 0.4 x the Nyquist rate of this %.4g Hz log (the default 5 Hz lies above it)", lp.cutoff_hz,
+                  rate_hz);
+    lp.note = b;
+  }
+  if (!(lp.cutoff_hz < 0.5 * rate_hz))
+    throw InputError(source, 0, 0, "the low-pass cutoff (" + std::to_string(lp.cutoff_hz) + " Hz) must lie below half the log's rate (" +
+                                       std::to_string(rate_hz) + " Hz): give a lower --cutoff, or 0 for none");
+  constexpr double kTapsSeconds = 1.0;
+  constexpr std::size_t kMinTaps = 31, kMaxTaps = 100001;
+  const auto one_second = static_cast<std::size_t>(std::llround(kTapsSeconds * rate_hz)) | 1u;
+  lp.taps = o.taps.value_or(std::clamp(one_second, kMinTaps, kMaxTaps));
+  return lp;
+}
+
 // Filters, then drops the (taps − 1)/2 samples at each end, whose output leans on the reflected
 // signal: the reflection has a kink for any signal with a slope (vibration), and its low-passed
 // transient moved a cumulative-mean heading by 1.7° under 25 Hz engine vibration. Returns how many
 // samples were dropped at the start.
-std::size_t lowpass(ImuLog& log, const AlignmentOptions& o) {
+std::size_t lowpass(ImuLog& log, const LowPass& lp, Window window) {
   const double rate = 1.0 / median_dt_s(log);
-  if (!(o.cutoff_hz < 0.5 * rate))
-    throw InputError(log.source, 0, 0, "the low-pass cutoff (" + std::to_string(o.cutoff_hz) + " Hz) must lie below half the log's rate (" +
-                                           std::to_string(rate) + " Hz): give a lower --cutoff, or 0 for none");
-  std::size_t taps = std::min(o.taps, log.size() % 2 == 1 ? log.size() : log.size() - 1);
+  std::size_t taps = std::min(lp.taps, log.size() % 2 == 1 ? log.size() : log.size() - 1);
   if (taps % 2 == 0) --taps;
-  const std::vector<double> h = sinc_lowpass(o.cutoff_hz, rate, taps, o.window);
+  const std::vector<double> h = sinc_lowpass(lp.cutoff_hz, rate, taps, window);
   parallel_for(kChannelCount, hardware_threads(), [&](std::size_t c, int) { filter_zero_phase(log.channel[c], h); });
   const std::size_t half = taps / 2;
   if (log.size() <= 4 * half + 3) return 0;  // too short to spare the edges: keep them
@@ -101,7 +128,11 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   trace_into(log, step, log.size(), 0, r.trace.cleaned);
   const std::size_t n_original = log.size();
   const std::int64_t t_origin_ns = log.t_ns.front();
-  const std::size_t shift = o.cutoff_hz > 0.0 ? lowpass(log, o) : 0;
+  const LowPass lp = lowpass_for(o, 1.0 / median_dt_s(log), log.source);
+  r.cutoff_hz = lp.cutoff_hz;
+  r.taps = lp.cutoff_hz > 0.0 ? lp.taps : 0;
+  r.filter_note = lp.note;
+  const std::size_t shift = lp.cutoff_hz > 0.0 ? lowpass(log, lp, o.window) : 0;
   trace_into(log, step, n_original, shift, r.trace.lowpassed);
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
 
@@ -159,7 +190,27 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
     fo.zupt_sigma_mps = std::max(fo.zupt_sigma_mps, d.accel_ratio * model.accel.white);
   }
   if (o.fine_duration_s > 0.0) truncate(log, std::max(first + 2, first_after(log, r.coarse_end_s + o.fine_duration_s)));
-  r.fine = run_fine(log, first, site, start, model, fo);
+  // Where the data know the gyro bias better than the prior (an uncalibrated MEMS: |ω̄| far
+  // beyond Ω), the EKF starts from them instead of from 0 under a prior the data violate.
+  r.model_used = model;
+  r.gyro_bias_start = gyro_bias_from_means(start, site, model.gyro);
+  if (r.gyro_bias_start.used) {
+    start.gyro_bias = r.gyro_bias_start.bias;
+    // The regressors of the scale factors and the linearization frame take the true rate, not the
+    // bias: ω̄ − b̂ (a 2 °/s bias as a regressor lent a 1000 ppm scale factor a 7 °/h lever it does not have).
+    start.mean_omega_ib_b -= r.gyro_bias_start.bias;
+    r.model_used.gyro.bias_sigma = r.gyro_bias_start.sigma;
+  }
+  // A heading the gyros cannot find (feasibility.hpp) leaves the EKF the levelling alone.
+  fo.level_only = fo.level_only || !predict(r.model_used, site, {duration}).heading_observable;
+  if (fo.level_only) {
+    // The heading is unknown, so the Earth rate is compensated about an unknown horizontal axis: a
+    // horizontal rate error of up to 2 Ω cos L, Ω cos L per axis over a uniform heading, which the
+    // bias prior must cover (at 89.5° N an IMU500's 0.02 deg/h prior was "moved" 17σ by 0.26 deg/h).
+    const double horizontal = earth_rate_rad_s() * std::cos(site.position.lat_rad);
+    r.model_used.gyro.bias_sigma = std::hypot(r.model_used.gyro.bias_sigma, horizontal);
+  }
+  r.fine = run_fine(log, first, site, start, r.model_used, fo);
   // Every time in the result counts from the first sample of the log as given.
   const double offset = static_cast<double>(log.t_ns.front() - t_origin_ns) * 1e-9;
   for (auto& h : r.coarse.history) h.t_s += offset;

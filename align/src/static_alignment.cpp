@@ -3,18 +3,32 @@
 #include <inswb/devices/error.hpp>
 
 #include <algorithm>
+#include <cstdio>
 
 namespace inswb::align {
 namespace {
 
 constexpr int kMaxTaps = 100001;
 
-std::string unobservable_message(const Feasibility& f, const SourcedFineModel& m) {
-  return "heading is not observable: " + f.reason +
-         (m.gyro_bias_defaulted ? "; the gyro bias prior is the consumer grade's because nothing else was given "
-                                  "(give --grade, --profile, --noise or --calibration)"
-                                : "") +
-         " (--force-heading gives a result flagged heading_observable: false)";
+std::string unobservable_message(const Feasibility& f, const SourcedFineModel& m, const DataGyroBias& d) {
+  std::string why = f.reason;
+  if (d.used) {
+    char b[200];
+    std::snprintf(b, sizeof b, "; the mean gyro rate puts the bias at %.3g deg/s (norm), known only to within the Earth rate",
+                  d.bias.norm() * 57.29577951308232);
+    why += b;
+    if (d.prior_violated) why += ", far beyond the prior's " + m.gyro_bias_source;
+  }
+  if (m.gyro_bias_defaulted)
+    why += "; the bias priors are the consumer grade's because nothing else was given (give --grade, --profile, --noise or --calibration)";
+  return "heading is not observable: " + why;
+}
+
+std::string divergence_message(const FineConsistency& c) {
+  std::string m = "the fine alignment failed its own consistency test, so it gives no attitude:";
+  for (const std::string& f : c.failures) m += " " + f + ";";
+  m.back() = '.';
+  return m + " Calibrate the unit (inswb calibrate), give its --noise or --profile, or check that the base was static.";
 }
 
 }  // namespace
@@ -25,25 +39,14 @@ Validation validate(const AlignmentOptions& o) {
   if (auto p = check_range("coarse.fixed_duration_s", o.coarse.fixed_duration_s, 0.0, 1e7, true)) return p;
   if (auto p = check_range("inertial_duration_s", o.inertial_duration_s, 0.0, 1e7, true)) return p;
   if (auto p = check_range("fine_duration_s", o.fine_duration_s, 0.0, 1e7, true)) return p;
-  if (auto p = check_range("cutoff_hz", o.cutoff_hz, 0.0, 1e6, true)) return p;
-  if (o.taps < 3 || o.taps > static_cast<std::size_t>(kMaxTaps) || o.taps % 2 == 0)
-    return OptionProblem{"taps", "must be odd and lie in 3..100001 (got " + std::to_string(o.taps) + ")"};
+  if (o.cutoff_hz)
+    if (auto p = check_range("cutoff_hz", *o.cutoff_hz, 0.0, 1e6, true)) return p;
+  if (o.taps && (*o.taps < 3 || *o.taps > static_cast<std::size_t>(kMaxTaps) || *o.taps % 2 == 0))
+    return OptionProblem{"taps", "must be odd and lie in 3..100001 (got " + std::to_string(*o.taps) + ")"};
   if (auto p = check_range("fine.update_rate_hz", o.fine.update_rate_hz, 0.0, 100.0)) return p;
   if (!(o.fine.zupt_sigma_mps > 0.0) || !std::isfinite(o.fine.zupt_sigma_mps)) return OptionProblem{"fine.zupt_sigma_mps", "must be positive"};
   if (auto p = check_range("disturbance_factor", o.disturbance_factor, 1.0, 1e6, true)) return p;
   return std::nullopt;
-}
-
-Feasibility predict(const FineModel& m, const SiteReference& site, std::vector<double> times) {
-  for (double& t : times) t = std::max(t, 1e-3);
-  FeasibilityInput fi;
-  fi.lat_rad = site.position.lat_rad;
-  fi.g_mps2 = site.g_mps2;
-  fi.gyro_bias = m.gyro.bias_sigma;
-  fi.arw = m.gyro.white;
-  fi.accel_bias = m.accel.bias_sigma;
-  fi.vrw = m.accel.white;
-  return predict_alignment(fi, times);
 }
 
 StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& in, const AlignmentOptions& options) {
@@ -59,19 +62,27 @@ StaticAlignment align_static(ImuLog log, const SiteReference& site, const Static
   StaticAlignment out;
   out.model = fine_model(noise);
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
-  out.final_prediction = predict(out.model.model, site, {duration});
-  out.heading_observable = out.final_prediction.heading_observable;
-  if (!out.heading_observable && !in.force_heading) {
-    out.status = AlignmentStatus::kHeadingUnobservable;
-    out.message = unobservable_message(out.final_prediction, out.model);
-    return out;
-  }
   const double t0_s = static_cast<double>(log.t_ns.front()) * 1e-9;
-  const std::string source = log.source;
   out.result = align_static(std::move(log), site, out.model.model, options);
+  const AlignmentResult& r = out.result;
+  out.final_prediction = predict(r.model_used, site, {duration});
+  out.heading_observable = out.final_prediction.heading_observable;
+  if (!r.fine.consistency.ok) {
+    out.status = AlignmentStatus::kDiverged;
+    out.message = divergence_message(r.fine.consistency);
+  } else if (!out.heading_observable) {
+    out.status = AlignmentStatus::kLevelled;
+    out.message = unobservable_message(out.final_prediction, out.model, r.gyro_bias_start);
+    out.heading_forced = in.force_heading;
+  }
+  out.sigma_rad = r.fine.euler_sigma_rad;
+  // No filter on a static base beats the bias floor (notes/alignment-limits.md): the EKF's heading
+  // σ is its own, but never below that.
+  const double floor = std::min(out.final_prediction.heading_bias_floor_rad, kUniformHeadingSigmaRad);
+  out.sigma_rad.z() = std::min(std::max(out.sigma_rad.z(), floor), kUniformHeadingSigmaRad);
   std::vector<double> coarse_times;
   for (const auto& s : out.result.coarse.history) coarse_times.push_back(s.t_s);
-  out.coarse_prediction = predict(out.model.model, site, coarse_times);
+  out.coarse_prediction = predict(r.model_used, site, coarse_times);
   if (in.reference) {
     out.evaluation = evaluate(out.result, t0_s, *in.reference);
     if (out.evaluation->fine.samples == 0)

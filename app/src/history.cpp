@@ -54,8 +54,11 @@ void noise_figures(const json& j, std::vector<HistoryFigure>& out) {
 }
 
 void alignment_figures(const json& j, std::vector<HistoryFigure>& out) {
-  for (const char* e : {"roll", "pitch", "yaw"})
-    out.push_back({"align", e, "rad", units::deg_to_rad(j.at(std::string(e) + "_deg").get<double>()), units::deg_to_rad(j.at("sigma_deg").at(e).get<double>())});
+  for (const char* e : {"roll", "pitch", "yaw"}) {
+    const json& value = j.at(std::string(e) + "_deg");
+    if (value.is_null()) continue;  // levelled: no heading was determined, so none is recorded
+    out.push_back({"align", e, "rad", units::deg_to_rad(value.get<double>()), units::deg_to_rad(j.at("sigma_deg").at(e).get<double>())});
+  }
   const json& f = j.at("fine");
   for (int a = 0; a < 3; ++a)
     out.push_back({"align", std::string("gyro_bias_") + kAxes[a], "rad/s", f.at("gyro_bias").at(a).get<double>(), f.at("gyro_bias_sigma").at(a).get<double>()});

@@ -67,20 +67,32 @@ TEST(StaticAlignmentStage, TheCalibrationIsAppliedBeforeTheAlignment) {
   EXPECT_EQ(a.coarse_prediction.time_s.size(), a.result.coarse.history.size());
 }
 
-TEST(StaticAlignmentStage, AnUnobservableHeadingIsAStatusUnlessForced) {
+TEST(StaticAlignmentStage, AnUnobservableHeadingStillLevelsAndIsGivenOnlyWhenForced) {
   const Simulation sim = simulate(tactical(40.0, Eigen::Vector3d::Zero()));
   StaticAlignmentInputs in;
   in.noise = spec_sheet(1000.0);   // a 1000 deg/h turn-on bias: no north from these gyros
-  const StaticAlignment refused = align_static(sim.log, site_reference(kSite), in, fast());
-  EXPECT_EQ(refused.status, AlignmentStatus::kHeadingUnobservable);
-  EXPECT_NE(refused.message.find("heading is not observable"), std::string::npos);
-  EXPECT_TRUE(refused.result.fine.history.empty()) << "nothing computed";
+  const StaticAlignment levelled = align_static(sim.log, site_reference(kSite), in, fast());
+  ASSERT_TRUE(levelled.ok()) << levelled.message;
+  EXPECT_EQ(levelled.status, AlignmentStatus::kLevelled);
+  EXPECT_NE(levelled.message.find("heading is not observable"), std::string::npos);
+  EXPECT_FALSE(levelled.heading_observable);
+  EXPECT_FALSE(levelled.heading_forced);
+  // The level is still good: ∇/g with a 50 µg repeatability is 10 arcsec.
+  EXPECT_LT(std::abs(levelled.result.fine.euler_nb.roll_rad - 0.01), 5.0 * units::arcsec_to_rad(10.3) + 1e-4);
   in.force_heading = true;
   const StaticAlignment forced = align_static(sim.log, site_reference(kSite), in, fast());
   ASSERT_TRUE(forced.ok());
   EXPECT_FALSE(forced.heading_observable);
-  // The level is still good: ∇/g with a 50 µg repeatability is 10 arcsec.
-  EXPECT_LT(std::abs(forced.result.fine.euler_nb.roll_rad - 0.01), 5.0 * units::arcsec_to_rad(10.3) + 1e-4);
+  EXPECT_TRUE(forced.heading_forced);
+  // Its σ is the true, large one. The mean rate knows the bias better than a 1000 deg/h prior: to
+  // within the Earth rate Ω, which the unknown heading cannot place, and the Earth rate is then
+  // compensated about an unknown horizontal axis (Ω cos L more), so the floor is about
+  // √(Ω² + (Ω cos L)²)/(Ω cos L) = √(1 + cos² 23°)/cos 23° = 1.48 rad (85°): not the prior's 72 rad
+  // nor a small angle.
+  EXPECT_TRUE(forced.result.gyro_bias_start.used);
+  EXPECT_NEAR(forced.sigma_rad.z(), forced.final_prediction.heading_bias_floor_rad, 1e-12);
+  const double cos_L = std::cos(kSite.lat_rad);
+  EXPECT_NEAR(forced.sigma_rad.z(), std::sqrt(1.0 + cos_L * cos_L) / cos_L, 0.02);
 }
 
 TEST(StaticAlignmentStage, InputsThatDoNotFitAreInputErrorsAndShortLogsInsufficientData) {
@@ -179,6 +191,7 @@ TEST(StaticAlignmentStage, TheUnitsMeasuredTurnOnRepeatabilityMakesTheHeadingSig
 
   double z2_history = 0.0, z2_rule = 0.0;
   const int runs = 16;
+  int rule_rejected = 0;
   for (int i = 0; i < runs; ++i) {
     det::Rng yaw_rng(600 + static_cast<std::uint64_t>(i));
     const double yaw = units::deg_to_rad(360.0 * yaw_rng.uniform());
@@ -194,18 +207,30 @@ TEST(StaticAlignmentStage, TheUnitsMeasuredTurnOnRepeatabilityMakesTheHeadingSig
     const StaticAlignment rule = align_static(log, site_reference(kSite), in, fast());
     in.noise.history = history;
     const StaticAlignment known = align_static(log, site_reference(kSite), in, fast());
-    ASSERT_TRUE(rule.ok() && known.ok());
+    ASSERT_TRUE(known.ok()) << known.message;
     EXPECT_NE(known.model.gyro_bias_source.find("history"), std::string::npos);
     const double err = wrap_pi(known.result.fine.euler_nb.yaw_rad - yaw);
     z2_history += std::pow(err / known.result.fine.euler_sigma_rad.z(), 2);
+    // The blanket rule's prior is violated by this unit's turn-on scatter: the fine stage's
+    // consistency test rejects some runs outright (a gyro bias many σ beyond its prior); the
+    // rest show it as errors beyond their σ.
+    if (!rule.ok()) {
+      EXPECT_NE(rule.message.find("gyro bias"), std::string::npos) << rule.message;
+      ++rule_rejected;
+      continue;
+    }
     z2_rule += std::pow(wrap_pi(rule.result.fine.euler_nb.yaw_rad - yaw) / rule.result.fine.euler_sigma_rad.z(), 2);
   }
-  const double z_history = std::sqrt(z2_history / runs), z_rule = std::sqrt(z2_rule / runs);
+  const double z_history = std::sqrt(z2_history / runs);
+  const double z_rule = rule_rejected < runs ? std::sqrt(z2_rule / (runs - rule_rejected)) : INFINITY;
   RecordProperty("z_rms_yaw_history", std::to_string(z_history));
   RecordProperty("z_rms_yaw_rule", std::to_string(z_rule));
   EXPECT_GT(z_history, 0.45);
   EXPECT_LT(z_history, 1.46);
-  EXPECT_GT(z_rule, 2.0) << "the blanket rule must be visibly too confident for this unit, or the test shows nothing";
+  RecordProperty("rule_rejected", std::to_string(rule_rejected));
+  EXPECT_TRUE(z_rule > 2.0 || rule_rejected >= runs / 4)
+      << "the blanket rule must be visibly too confident for this unit, or the test shows nothing: z " << z_rule << ", rejected "
+      << rule_rejected;
 }
 
 }  // namespace

@@ -97,24 +97,49 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
     }
     ++rows;
   }
-  EXPECT_NEAR(rows, 10 * (300 - 600 / 200), 5);  // 10 Hz over 300 s less the 601-tap filter's edges (1.5 s each)
+  EXPECT_NEAR(rows, 10 * (300 - 200 / 200), 5);  // 10 Hz over 300 s less the 1 s filter's edges (201 taps at 200 Hz: 0.5 s each)
   EXPECT_TRUE(std::filesystem::exists(out / "preprocessing.csv"));
 }
 
-TEST_F(AlignCli, HeadingUnobservableNearThePoleExitsThreeUnlessForced) {
+TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequired) {
   const auto out = dir_ / "pole";
-  const CliRun r = inswb({"align", log(), "--profile", imu500(), "--lat", "89.5", "-o", out.string()});
-  EXPECT_EQ(r.code, kExitNotEnoughData);
-  EXPECT_THAT(r.err, HasSubstr("not observable"));
-  EXPECT_FALSE(std::filesystem::exists(out / "alignment.json"));
-  const CliRun forced = inswb({"align", log(), "--profile", imu500(), "--lat", "89.5", "--force-heading", "-o", out.string()});
+  write_text(dir_ / "pole.yaml", "schema_version: 1\nseed: 12\nrate_hz: 200\nprofile: " + imu500() +
+                                     "\nsite: {lat_deg: 89.5, h_m: 100}\noutput: {file: pole.csv}\n"
+                                     "motion: {kind: static, duration_s: 120, attitude_deg: {roll: 12, pitch: -8, yaw: 40}}\n");
+  ASSERT_EQ(inswb({"simulate", (dir_ / "pole.yaml").string(), "-o", (dir_ / "pole_sim").string()}).code, kExitOk);
+  const std::string pole_log = (dir_ / "pole_sim/pole.csv").string();
+  // Levelling is always answered (DESIGN "alignment.json"): roll and pitch with their σ, the heading null.
+  const CliRun r = inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "-o", out.string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("levelled; heading is not observable"));
+  nlohmann::json j = read_json(out / "alignment.json");
+  EXPECT_FALSE(j["heading_observable"].get<bool>());
+  EXPECT_EQ(j["status"], "levelled");
+  EXPECT_TRUE(j["yaw_deg"].is_null());
+  EXPECT_TRUE(j["sigma_deg"]["yaw"].is_null());
+  EXPECT_NEAR(j["roll_deg"].get<double>(), 12.0, 3.0 * j["sigma_deg"]["roll"].get<double>() + 0.003);
+  EXPECT_NEAR(j["pitch_deg"].get<double>(), -8.0, 3.0 * j["sigma_deg"]["pitch"].get<double>() + 0.003);
+  const auto required = dir_ / "pole_required";
+  const CliRun req = inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--require-heading", "-o", required.string()});
+  EXPECT_EQ(req.code, kExitNotEnoughData);
+  EXPECT_THAT(req.err, HasSubstr("not observable"));
+  EXPECT_FALSE(std::filesystem::exists(required / "alignment.json"));
+  const CliRun forced = inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--force-heading", "-o", out.string()});
   ASSERT_EQ(forced.code, kExitOk) << forced.err;
-  EXPECT_FALSE(read_json(out / "alignment.json")["heading_observable"].get<bool>());
-  // Consumer-grade gyros cannot find north at any latitude.
+  j = read_json(out / "alignment.json");
+  EXPECT_FALSE(j["heading_observable"].get<bool>());
+  EXPECT_TRUE(j["heading_forced"].get<bool>());
+  EXPECT_GT(j["sigma_deg"]["yaw"].get<double>(), 10.0) << "a forced heading carries its true, large sigma";
+  // A log recorded at 30° S but aligned as if at the pole: the gyros see 13 deg/h of horizontal
+  // Earth rate the site says is not there, and the consistency test names it.
+  const CliRun wrong_site = inswb({"align", log(), "--profile", imu500(), "--lat", "89.5", "-o", (dir_ / "pole_wrong").string()});
+  EXPECT_EQ(wrong_site.code, kExitNotEnoughData);
+  EXPECT_THAT(wrong_site.err, HasSubstr("gyro bias"));
+  // Consumer-grade gyros cannot find north at any latitude: levelled, and said why.
   const CliRun mems = inswb({"align", log(), "--profile", (testsupport::source_dir() / "devices/profiles/generic_consumer_mems.yaml").string(),
                              "--lat", "23", "-o", (dir_ / "mems").string()});
-  EXPECT_EQ(mems.code, kExitNotEnoughData);
-  EXPECT_THAT(mems.err, HasSubstr("cannot find north"));
+  ASSERT_EQ(mems.code, kExitOk) << mems.err;
+  EXPECT_THAT(mems.out, HasSubstr("cannot find north"));
 }
 
 TEST_F(AlignCli, BadInputIsNamedAndWritesNothing) {
@@ -132,11 +157,11 @@ TEST_F(AlignCli, BadInputIsNamedAndWritesNothing) {
   // No site, no noise model, a log too short for coarse plus fine.
   EXPECT_EQ(inswb({"align", log(), "--profile", imu500(), "-o", (dir_ / "b3").string()}).code, kExitBadInput);
   // Nothing but the log: the white noise comes from the log, the bias prior is the widest grade's,
-  // and heading is honestly not observable with it (exit 3 naming what would help).
+  // and heading is honestly not observable with it: the levelling alone, naming what would help.
   const CliRun nomodel = inswb({"align", log(), "--lat", "-30", "-o", (dir_ / "b4").string()});
-  EXPECT_EQ(nomodel.code, kExitNotEnoughData);
-  EXPECT_THAT(nomodel.err, HasSubstr("give --grade"));
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "b4/alignment.json"));
+  EXPECT_EQ(nomodel.code, kExitOk) << nomodel.err;
+  EXPECT_THAT(nomodel.out, HasSubstr("give --grade"));
+  EXPECT_TRUE(read_json(dir_ / "b4/alignment.json")["yaw_deg"].is_null());
   const CliRun shortlog = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--end", "8", "-o", (dir_ / "b5").string()});
   EXPECT_EQ(shortlog.code, kExitNotEnoughData) << shortlog.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "b5/alignment.json"));
@@ -220,11 +245,14 @@ TEST_F(AlignCli, DegreesPerSecondReadAsRadiansPerSecondIsRefusedUnlessForced) {
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("deg/s read as rad/s (use --gyro-unit deg/s)"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "d/alignment.json"));
+  // Forced through, the mix-up is caught again downstream: 57 × the Earth rate is no bias the
+  // filter can hold within its prior, so its consistency test gives no result.
   const CliRun forced = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--force", "--force-heading",
                                "-o", (dir_ / "d").string()});
-  ASSERT_EQ(forced.code, kExitOk) << forced.err;
+  EXPECT_EQ(forced.code, kExitNotEnoughData) << forced.err;
   EXPECT_THAT(forced.err, HasSubstr("--force overrides"));
-  EXPECT_EQ(read_json(dir_ / "d/alignment.json")["input_checks"]["status"], "overridden");
+  EXPECT_THAT(forced.err, HasSubstr("consistency test"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "d/alignment.json"));
   const CliRun fixed = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--gyro-unit", "deg/s",
                               "-o", (dir_ / "d2").string()});
   EXPECT_EQ(fixed.code, kExitBadInput) << "the header's [rad/s] and --gyro-unit disagree: named, not guessed";

@@ -6,8 +6,11 @@
 //   heading σ   = √((ε_E/(Ω cos L))² + ((∇_E/g) tan L)² + (ARW/(Ω cos L √T))²)
 // A static base cannot observe ε_E, ∇_E, ∇_N: no filter beats these numbers.
 #include <string>
-#include <inswb/devices/units.hpp>
 #include <vector>
+
+#include <inswb/align/fine.hpp>
+#include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 
 namespace inswb::align {
 
@@ -33,5 +36,8 @@ struct Feasibility {
 /// Heading is declared unobservable when the bias term alone exceeds 10° (the gyros cannot find
 /// north: ε ≳ 0.17 Ω cos L) or when |L| > 89° (cos L < 0.0175).
 Feasibility predict_alignment(const FeasibilityInput& in, const std::vector<double>& time_s);
+
+/// The predicted limits of a fine model at the site, at `times_s`.
+Feasibility predict(const FineModel& model, const SiteReference& site, std::vector<double> times_s);
 
 }  // namespace inswb::align

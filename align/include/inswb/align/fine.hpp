@@ -13,6 +13,7 @@
 // is the block mean of the very gyro samples that propagated φ over the block, so its noise is
 // correlated with the process noise; the update uses the correlated-noise gain (Simon 2006, §7.1).
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include <inswb/align/coarse.hpp>
@@ -50,6 +51,11 @@ struct FineOptions {
   bool eceru = true;
   /// Extra rate noise on the ECERU beyond the gyro's white noise (sway seen by the gyros) [rad/s/√Hz].
   double eceru_extra_white = 0.0;
+  /// Levelling only, for a heading the gyros cannot determine: no ECERU, and the heading error
+  /// kept out of the linear model (its P0 row decoupled, white noise only). A heading σ of tens of
+  /// degrees in a small-angle filter let every ECERU update turn the heading by ~20° and the
+  /// resets drag the level with it (an uncalibrated consumer MEMS diverged to a 110° roll).
+  bool level_only = false;
 };
 
 /// Where the fine stage starts: the coarse attitude and what the coarse stage averaged.
@@ -59,6 +65,50 @@ struct FineStart {
   Eigen::Vector3d mean_f_ib_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_omega_ib_b = Eigen::Vector3d::Zero();
   double noise_inflation = 1.0;                // ≥ 1 on a disturbed base
+  /// The gyro bias the filter starts from [rad/s]; its 1σ is the model's gyro bias_sigma.
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
+};
+
+/// What the coarse means say about the gyro bias on a static base, where ω̄ = b + C_n_b ω_ie_n:
+/// b̂ = ω̄ − Ĉ_n_b ω_ie_n. The coarse heading may be wrong by anything when the bias swamps the
+/// Earth rate, so b̂ is known only to within the Earth rate's horizontal part (≤ Ω per axis),
+/// plus the white noise averaged over the coarse window and the bias instability's wander.
+struct DataGyroBias {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();  // b̂ [rad/s]
+  double sigma = 0.0;                              // its 1σ per axis [rad/s]
+  /// The prior's σ is larger than the data's, or the data lie beyond kConsistencySigmas of the
+  /// prior (a wrong grade or profile): the filter starts from b̂ with σ instead of 0 under a prior
+  /// it violates (an uncalibrated consumer MEMS at several °/s against a 1000 °/h prior diverged
+  /// to a 90–180° roll with a 2° σ).
+  bool used = false;
+  bool prior_violated = false;
+};
+DataGyroBias gyro_bias_from_means(const FineStart& start, const SiteReference& site, const TriadErrorModel& gyro);
+
+/// How far a consistent filter's statistics may stray before the result is rejected: 6σ (a false
+/// alarm once in 5e8 tests).
+inline constexpr double kConsistencySigmas = 6.0;
+/// The NIS bound allows innovations up to twice their predicted σ (4× their variance) beyond that
+/// 6σ tail: a bias-instability model of one Gauss–Markov time constant under-predicts a consumer
+/// MEMS' flicker at 1 Hz (worst 10 s window 1.5× the plain χ² bound over 600 s, the level still
+/// within its σ), while a divergence or a moved base exceeds it by orders of magnitude (1e6–1e12).
+inline constexpr double kInnovationVarianceTolerance = 4.0;
+
+/// The fine stage's own consistency test (DESIGN "alignment.json"): the updates' normalized
+/// innovations (NIS) summed over windows against their χ² bound, the sensor states against their
+/// priors, and the fine level against the coarse one. A failed test means the linearized model
+/// does not describe the data (divergence, a base that moved, sensor errors beyond the priors):
+/// such a result is never reported as an attitude.
+struct FineConsistency {
+  bool ok = true;
+  std::vector<std::string> failures;          // one line each, for the user
+  std::size_t window_updates = 0;             // updates per NIS window
+  double worst_window_nis = 0.0;              // the largest windowed NIS sum ...
+  double window_nis_limit = 0.0;              // ... and its bound (χ² at kConsistencySigmas)
+  double worst_state_sigmas = 0.0;            // the largest |x̂ − x0| / σ0 of the sensor states
+  std::string worst_state;
+  double level_change_rad = 0.0;              // angle between the coarse and the fine down vectors
+  double level_change_limit_rad = 0.0;
 };
 
 struct FineSample {
@@ -87,6 +137,7 @@ struct FineResult {
   std::vector<StateObservability> unobservable;  // east gyro bias, north and east accel bias (n frame)
   double duration_s = 0.0;
   std::size_t updates = 0;
+  FineConsistency consistency;
 };
 
 /// The initial covariance the coarse stage leaves (docs/alignment.md): the attitude error is
@@ -105,6 +156,9 @@ FineResult run_fine(const ImuLog& log, std::size_t first, const SiteReference& s
 Eigen::Vector3d euler_sigma(const Eigen::Matrix3d& C_b_n, const Eigen::Matrix3d& P_phi);
 
 namespace detail {
+/// The p-quantile of χ² with k degrees of freedom for a standard normal deviate z (Wilson and
+/// Hilferty 1931); relative error below 1e-3 at k ≥ 10 and z ≤ 6.
+double chi2_upper(double dof, double z);
 /// True when Φ leaves the 12 bias and scale-factor states as they are (its last 12 rows [0 I]).
 bool moves_navigation_states_only(const FineMatrix& Phi);
 /// Φ P Φᵀ for a symmetric P; with `structured` (Φ as above) from its 9×9 and 9×12 blocks only.

@@ -27,8 +27,12 @@ struct AlignmentOptions {
   /// (PSINS vehicle log: the global rule replaces 4.6 % of the values and turns the heading by up
   /// to 27°, the running-median rule 2 % and 3.7°; docs/alignment.md).
   OutlierRule outlier_rule = OutlierRule::kAuto;
-  double cutoff_hz = 5.0;        // 0: no low-pass
-  std::size_t taps = 601;
+  /// The sinc low-pass [Hz]; 0: none. Unset: 5 Hz, or 0.4 × the Nyquist rate where 5 Hz is above
+  /// it (a 10 Hz log gets 2 Hz, a 1 Hz log 0.2 Hz; a cutoff the user gives is never moved).
+  std::optional<double> cutoff_hz;
+  /// Taps of the sinc, odd. Unset: about one second of samples (601 at 600 Hz), at least 31, so
+  /// that the filter's reach and the samples trimmed at the ends are the same time at every rate.
+  std::optional<std::size_t> taps;
   Window window = Window::kBlackman;
   CoarseMethod method = CoarseMethod::kAuto;
   CoarseOptions coarse;
@@ -57,6 +61,11 @@ struct AlignmentResult {
   std::optional<InertialCoarseSolution> inertial;
   CoarseSolution coarse_used;                     // what the fine stage started from
   double coarse_end_s = 0.0;                      // time of the last sample the coarse stage used
+  double cutoff_hz = 0.0;                         // the low-pass applied (0: none) ...
+  std::size_t taps = 0;                           // ... and its length
+  std::string filter_note;                        // why, when the cutoff or taps followed the rate
+  DataGyroBias gyro_bias_start;                   // what the coarse means said of the gyro bias
+  FineModel model_used;                           // the model the EKF ran with (the data's gyro bias σ)
   FineResult fine;
 };
 

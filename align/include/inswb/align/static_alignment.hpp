@@ -21,23 +21,33 @@ struct StaticAlignmentInputs {
   /// a triad still in counts goes through the profile's nominal.
   NoiseDescription noise;
   std::optional<ReferenceAttitude> reference;
-  /// Give a heading (flagged heading_observable: false) even where the feasibility says it is not
-  /// observable; otherwise the result's status says so and nothing is computed.
+  /// Give a heading (flagged heading_observable: false, with its true, large σ) even where the
+  /// feasibility says it is not observable; otherwise the result carries the levelling alone.
   bool force_heading = false;
 };
 
-enum class AlignmentStatus { kOk, kHeadingUnobservable };
+/// kLevelled: roll and pitch with their σ, the heading not observable (`message` says why);
+/// kDiverged: the fine stage failed its own consistency test (`message` names what failed) and
+/// its attitude is no result.
+enum class AlignmentStatus { kOk, kLevelled, kDiverged };
+
+/// The σ of a heading known to lie anywhere on the circle (uniform): 180°/√3.
+inline constexpr double kUniformHeadingSigmaRad = 3.14159265358979323846 / 1.7320508075688772;
 
 struct StaticAlignment {
   AlignmentStatus status = AlignmentStatus::kOk;
   std::string message;                       // why, when not kOk
   SourcedFineModel model;
-  Feasibility final_prediction;              // one time: the whole log
+  Feasibility final_prediction;              // one time: the whole log, with the model the EKF ran with
   Feasibility coarse_prediction;             // at the coarse history's times
   bool heading_observable = true;
+  bool heading_forced = false;               // a heading given although not observable (--force-heading)
+  /// The reported 1σ of roll, pitch and yaw: the EKF's, the heading never below the predicted
+  /// floor and, when forced, at least the floor (at most the uniform circle's σ).
+  Eigen::Vector3d sigma_rad = Eigen::Vector3d::Zero();
   AlignmentResult result;
   std::optional<ReferenceEvaluation> evaluation;
-  bool ok() const { return status == AlignmentStatus::kOk; }
+  bool ok() const { return status != AlignmentStatus::kDiverged; }
 };
 
 /// The first invalid field of the options (docs/cli.md gives the CLI names).
@@ -45,10 +55,9 @@ Validation validate(const AlignmentOptions& options);
 
 /// `log`: both triads as read (rates, increments or counts). InputError for a log without both
 /// triads, calibrations or a profile that do not fit it, or a reference that does not overlap
-/// the log; InsufficientDataError when the log is too short for the stages.
+/// the log; InsufficientDataError when the log is too short for the stages. Levelling is always
+/// answered: a heading the data cannot determine gives kLevelled, a filter that fails its
+/// consistency test kDiverged.
 StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& inputs, const AlignmentOptions& options);
-
-/// The predicted limits of the model at `times_s` (feasibility.hpp).
-Feasibility predict(const FineModel& model, const SiteReference& site, std::vector<double> times_s);
 
 }  // namespace inswb::align
