@@ -1,6 +1,8 @@
 // The session file (docs/sessions.md) → the command line of each stage.
+#include <cmath>
+#include <cstdio>
 #include <inswb/app/config_yaml.hpp>
-
+#include <inswb/devices/log_io.hpp>
 #include <sstream>
 
 #include "session.hpp"
@@ -21,10 +23,53 @@ std::string number_word(double v) {
 
 fs::path resolve(const fs::path& base, const std::string& p) { return fs::absolute(base / p).lexically_normal(); }
 
+// A word of the session file checked by the parser the command line uses: its message, at the
+// key's line and column instead of naming a flag the user never typed.
+template <typename Parse>
+void check_word(const StrictMap& m, const char* key, const std::string& word, Parse&& parse) {
+  try {
+    parse(word);
+  } catch (const InputError& e) {
+    m.fail(m.node(key), "'" + m.where(key) + "': " + e.reason());
+  }
+}
+
+void check_one_of(const StrictMap& m, const char* key, const std::string& word,
+                  std::initializer_list<const char*> valid) {
+  std::string list;
+  for (const char* v : valid) {
+    if (word == v) return;
+    list += (list.empty() ? "" : ", ") + std::string(v);
+  }
+  m.fail(m.node(key), "'" + m.where(key) + "' is '" + word + "', not one of: " + list);
+}
+
+// A number of the session file with the range the command's own check would give it, refused here
+// with the key's line and column.
+std::optional<double> number_in(const StrictMap& m, const char* key, double lo, double hi, bool lo_allowed,
+                                const char* unit) {
+  const auto v = m.number_opt(key);
+  if (!v) return v;
+  if (*v < lo || (*v == lo && !lo_allowed) || *v > hi) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%s%g..%g%s%s", lo_allowed ? "" : "above ", lo, hi, *unit ? " " : "", unit);
+    m.fail(m.node(key), "'" + m.where(key) + "' must lie in " + range + " (got " + number_word(*v) + ")");
+  }
+  return v;
+}
+
 // The `input:` options of a log, as the CLI words every LOG takes.
 void add_input_options(const StrictMap& stage, std::vector<std::string>& args) {
   const std::optional<StrictMap> in = stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit", "start_s", "end_s"});
   if (!in) return;
+  if (const auto v = in->text_opt("format")) check_word(*in, "format", *v, parse_log_format);
+  if (const auto v = in->text_opt("gyro_unit")) check_word(*in, "gyro_unit", *v, parse_gyro_unit);
+  if (const auto v = in->text_opt("accel_unit")) check_word(*in, "accel_unit", *v, parse_accel_unit);
+  number_in(*in, "rate_hz", 0.0, 1e7, false, "Hz");
+  const auto start = in->number_opt("start_s"), end = in->number_opt("end_s");
+  if (start && end && *end <= *start)
+    in->fail(in->node("end_s"), "'" + in->where("end_s") + "' (" + number_word(*end) +
+                                    " s) must be later than 'start_s' (" + number_word(*start) + " s)");
   for (const auto& [key, flag] : {std::pair<const char*, const char*>{"format", "--format"}, {"columns", "--columns"}, {"gyro_unit", "--gyro-unit"},
                                   {"accel_unit", "--accel-unit"}})
     if (const auto v = in->text_opt(key)) args.insert(args.end(), {flag, *v});
@@ -128,6 +173,53 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, bool accel, bool 
   return st;
 }
 
+// The options of `inswb align` (docs/alignment.md), under the names of their units; each checked
+// here with the range the command gives it, so that a bad one is named at its line.
+// clang-format off
+const std::vector<const char*> kAlignKeys = {
+    "log", "reference", "grade", "input", "force_heading", "require_heading", "method", "coarse_window_s", "coarse_threshold_deg",
+    "coarse_duration_s", "inertial_duration_s", "outlier_rule", "no_outliers", "cutoff_hz", "taps", "window", "fine_duration_s",
+    "update_rate_hz", "zupt_sigma_mps"};
+// clang-format on
+
+void add_align_options(const StrictMap& s, std::vector<std::string>& args) {
+  const auto word = [&](const char* key, const char* flag, std::initializer_list<const char*> valid) {
+    if (const auto v = s.text_opt(key)) {
+      check_one_of(s, key, *v, valid);
+      args.insert(args.end(), {flag, *v});
+    }
+  };
+  word("method", "--method", {"auto", "analytic", "inertial"});
+  word("outlier_rule", "--outlier-rule", {"auto", "global", "local", "none"});
+  word("window", "--window", {"blackman", "hamming"});
+  const struct {
+    const char* key;
+    const char* flag;
+    double lo, hi;
+    bool lo_allowed;
+    const char* unit;
+  } kNumbers[] = {{"coarse_window_s", "--coarse-window", 0.0, 1e7, false, "s"},
+                  {"coarse_threshold_deg", "--coarse-threshold", 0.0, 180.0, false, "deg"},
+                  {"coarse_duration_s", "--coarse-duration", 0.0, 1e7, true, "s"},
+                  {"inertial_duration_s", "--inertial-duration", 0.0, 1e7, true, "s"},
+                  {"cutoff_hz", "--cutoff", 0.0, 1e6, true, "Hz"},
+                  {"fine_duration_s", "--fine-duration", 0.0, 1e7, true, "s"},
+                  {"update_rate_hz", "--update-rate", 0.0, 100.0, false, "Hz"},
+                  {"zupt_sigma_mps", "--zupt-sigma", 0.0, 1e3, false, "m/s"}};
+  for (const auto& n : kNumbers)
+    if (const auto v = number_in(s, n.key, n.lo, n.hi, n.lo_allowed, n.unit))
+      args.insert(args.end(), {n.flag, number_word(*v)});
+  if (const auto taps = s.number_opt("taps")) {
+    if (*taps < 3 || *taps > 100001 || std::floor(*taps) != *taps || std::fmod(*taps, 2.0) == 0.0)
+      s.fail(s.node("taps"),
+             "'" + s.where("taps") + "' must be an odd whole number in 3..100001 (got " + number_word(*taps) + ")");
+    args.insert(args.end(), {"--taps", number_word(*taps)});
+  }
+  if (flag_of(s, "no_outliers")) args.push_back("--no-outliers");
+  if (flag_of(s, "force_heading")) args.push_back("--force-heading");      // the level, with the heading flagged
+  if (flag_of(s, "require_heading")) args.push_back("--require-heading");  // exit 3 where only the level is determined
+}
+
 SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool gyro, bool allan) {
   SessionStage st{"align", {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, Commands(2), {}, {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"}, {}};
   st.commands.front() = {"inspect", st.logs[0].file.string()};   // inspect.json for the report's log page
@@ -143,10 +235,58 @@ SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool 
     st.inputs.push_back(resolve(c.base, *ref));
     args.insert(args.end(), {"--reference", st.inputs.back().string()});
   }
-  if (const auto grade = s.text_opt("grade")) args.insert(args.end(), {"--grade", *grade});
-  if (flag_of(s, "force_heading")) args.push_back("--force-heading");   // the level, with the heading flagged
+  if (const auto grade = s.text_opt("grade")) {
+    check_one_of(s, "grade", *grade, {"navigation", "tactical", "industrial", "consumer"});
+    args.insert(args.end(), {"--grade", *grade});
+  }
+  add_align_options(s, args);
   add_input_options(s, args);
   return st;
+}
+
+// A line of text of the session file (a name, an operator): UTF-8 without control characters, as
+// it goes into the history, the JUnit file and the report's title page.
+void check_text(const StrictMap& m, const char* key, const std::string& v) {
+  if (!m.has(key)) return;
+  if (const std::size_t at = invalid_utf8_at(v); at != std::string::npos)
+    m.fail(m.node(key), "'" + m.where(key) + "' is not UTF-8 text (byte " + std::to_string(at + 1) + ")");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    if (c < 0x20 || c == 0x7F) {
+      char what[64];
+      std::snprintf(what, sizeof what, "a control character (0x%02X at byte %zu)", c, i + 1);
+      m.fail(m.node(key), "'" + m.where(key) + "' holds " + what + ": give it as plain text");
+    }
+  }
+}
+
+// The serial names the unit in the history, the JUnit classnames and the folder checks: one word
+// of printable UTF-8, no path pieces.
+void check_serial(const StrictMap& unit, const std::string& serial) {
+  check_text(unit, "serial", serial);
+  const YAML::Node at = unit.node("serial");
+  if (serial.empty() || serial.find_first_of("/\\ ") != std::string::npos)
+    unit.fail(at, "'unit.serial' must be one word (no blanks, '/' or '\\')");
+  if (serial.find("..") != std::string::npos) unit.fail(at, "'unit.serial' must not hold '..'");
+  if (serial.size() > 128) unit.fail(at, "'unit.serial' is longer than 128 bytes");
+}
+
+// `date:` is a calendar date, ISO 8601 YYYY-MM-DD (the history sorts the sessions by it).
+void check_date(const StrictMap& root, const std::string& d) {
+  const auto digits = [&](std::size_t from, std::size_t n) {
+    for (std::size_t i = from; i < from + n; ++i)
+      if (i >= d.size() || d[i] < '0' || d[i] > '9') return false;
+    return true;
+  };
+  bool ok = d.size() == 10 && digits(0, 4) && d[4] == '-' && digits(5, 2) && d[7] == '-' && digits(8, 2);
+  if (ok) {
+    const int y = std::stoi(d.substr(0, 4)), mo = std::stoi(d.substr(5, 2)), day = std::stoi(d.substr(8, 2));
+    const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+    const int days[] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+    ok = mo >= 1 && mo <= 12 && day >= 1 && day <= days[mo - 1];
+  }
+  if (!ok)
+    root.fail(root.node("date"), "'date' must be a calendar date YYYY-MM-DD (ISO 8601), not '" + d.substr(0, 40) + "'");
 }
 
 Session parse(const fs::path& path, const fs::path& out_dir) {
@@ -161,11 +301,14 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   const auto unit = root.map_opt("unit", {"serial", "name", "profile"});
   if (!unit) root.fail(doc, "missing key 'unit' (serial, name, profile)");
   s.serial = unit->text("serial");
-  if (s.serial.empty() || s.serial.find_first_of("/\\ \t") != std::string::npos) unit->fail(unit->node("serial"), "'unit.serial' must be one word");
+  check_serial(*unit, s.serial);
   s.name = unit->text_opt("name").value_or(s.serial);
+  check_text(*unit, "name", s.name);
   if (const auto p = unit->text_opt("profile")) s.profile = resolve(c.base, *p);
   s.operator_name = root.text_opt("operator").value_or("");
+  check_text(root, "operator", s.operator_name);
   s.date = root.text_opt("date").value_or("");
+  if (root.has("date")) check_date(root, s.date);
   if (const auto site = root.map_opt("site", {"lat_deg", "lon_deg", "height_m", "from"})) {
     // `from`: a receiver's BESTPOS/INSPVAX/GGA file (relative to the session file); with lat_deg
     // too, both must agree within a metre (the commands check it).
@@ -181,7 +324,10 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   const auto accel = stages->map_opt("accel", {"log", "plan", "robust", "input"});
   const auto gyro = stages->map_opt("gyro", {"logs", "plan", "robust", "input"});
   const auto allan = stages->map_opt("allan", {"log", "input", "corrected"});
-  const auto align = stages->map_opt("align", {"log", "reference", "grade", "force_heading", "input"});
+  const std::optional<StrictMap> align =
+      stages->has("align")
+          ? std::optional<StrictMap>(StrictMap(stages->node("align"), path.string(), "stages.align", kAlignKeys))
+          : std::nullopt;
   const auto report = stages->map_opt("report", {"enabled"});
   if (accel) s.stages.push_back(accel_stage(*accel, c));
   if (gyro) s.stages.push_back(gyro_stage(*gyro, c, accel.has_value()));
@@ -189,7 +335,9 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   if (align) s.stages.push_back(align_stage(*align, c, accel.has_value(), gyro.has_value(), allan.has_value()));
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
-    SessionStage r{"report", {}, {{"report", c.out_dir.string(), "--device", s.name, "--serial", s.serial}}, {}, {"report.pdf"}, {}};
+    SessionStage r{
+        "report",       {}, {{"report", c.out_dir.string(), "--device=" + s.name, "--serial=" + s.serial}}, {},
+        {"report.pdf"}, {}};
     for (const SessionStage& st : s.stages) r.upstream.push_back(st.name);
     s.stages.push_back(r);
   }

@@ -1,11 +1,41 @@
 #include "strict_yaml.hpp"
 
-#include <inswb/devices/error.hpp>
-
 #include <cmath>
 #include <filesystem>
+#include <inswb/devices/error.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace inswb::app::detail {
+
+std::size_t invalid_utf8_at(std::string_view text) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned long cp = 0;
+    if (c >= 0xC2 && c <= 0xDF)
+      n = 1, cp = c & 0x1Fu;
+    else if (c >= 0xE0 && c <= 0xEF)
+      n = 2, cp = c & 0x0Fu;
+    else if (c >= 0xF0 && c <= 0xF4)
+      n = 3, cp = c & 0x07u;
+    else
+      return i;
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= text.size() || (byte(i + k) & 0xC0u) != 0x80u) return i;
+      cp = (cp << 6) | (byte(i + k) & 0x3Fu);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
 
 YAML::Node load_yaml(const std::filesystem::path& path) {
   std::error_code ec;
@@ -18,11 +48,20 @@ YAML::Node load_yaml(const std::filesystem::path& path) {
   }
 }
 
-StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string context, std::initializer_list<const char*> allowed)
+StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string context,
+                     const std::vector<const char*>& allowed)
     : node_(node), file_(std::move(file)), where_(std::move(context)) {
   if (!node_.IsMap()) fail(node_, (where_.empty() ? std::string("the document") : "'" + where_ + "'") + " must be a mapping");
+  std::vector<std::pair<std::string, YAML::Mark>> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key and answers the first: the second would be
+    // silently ignored.
+    for (const auto& [k, mark] : seen)
+      if (k == key)
+        fail(kv.first,
+             "duplicated key '" + where(key.c_str()) + "' (first at line " + std::to_string(mark.line + 1) + ")");
+    seen.emplace_back(key, kv.first.Mark());
     bool ok = false;
     for (const char* a : allowed) ok = ok || key == a;
     if (ok) continue;

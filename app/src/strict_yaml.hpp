@@ -3,13 +3,14 @@
 // file, line and column of the offending node.
 #include <yaml-cpp/yaml.h>
 
-#include <inswb/devices/error.hpp>
-
 #include <Eigen/Core>
 #include <filesystem>
 #include <initializer_list>
+#include <inswb/devices/error.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace inswb::app::detail {
@@ -28,7 +29,9 @@ auto yaml_guard(const std::filesystem::path& path, F&& load) -> decltype(load())
 class StrictMap {
  public:
   /// Throws InputError when `node` is not a mapping or holds a key outside `allowed`.
-  StrictMap(const YAML::Node& node, std::string file, std::string where, std::initializer_list<const char*> allowed);
+  StrictMap(const YAML::Node& node, std::string file, std::string where, std::initializer_list<const char*> allowed)
+      : StrictMap(node, std::move(file), std::move(where), std::vector<const char*>(allowed)) {}
+  StrictMap(const YAML::Node& node, std::string file, std::string where, const std::vector<const char*>& allowed);
 
   bool has(const char* key) const;
   double number(const char* key) const;                    // required
@@ -48,6 +51,10 @@ class StrictMap {
   YAML::Node node_;
   std::string file_, where_;
 };
+
+/// The offset of the first byte of `text` that does not start a valid UTF-8 sequence (overlong
+/// forms, surrogates and code points above U+10FFFF are invalid too), or npos when it is all valid.
+std::size_t invalid_utf8_at(std::string_view text);
 
 /// Loads a YAML file; syntax errors become InputError file:line:column.
 YAML::Node load_yaml(const std::filesystem::path& path);

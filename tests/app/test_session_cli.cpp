@@ -152,13 +152,13 @@ TEST_F(SessionCli, AllanOnTheCorrectedLogWhenAsked) {
 
 // shared/data's PSINS vehicle log characterized and aligned in one session: the Allan analysis of
 // a log with people moving gives a bias instability far above the sensor's, so the heading is not
-// observable from it (exit 3, said); with force_heading the level is given and the heading flagged
+// observable from it (exit 3 with require_heading, said); with force_heading the level is given and the heading flagged
 // with the σ that follows (hundreds of degrees), never a small one.
 TEST_F(SessionCli, ARecordedVehicleLogGivesTheLevelAndAnHonestlyUnobservableHeading) {
   INSWB_SHARED_DATA_OR_SKIP(log, "align/psins_lasergyro.imu");
   const std::string base = "schema_version: 1\nunit: {serial: PSINS-1, profile: " + (source_dir() / "devices/profiles/psins_lasergyro.yaml").string() +
                            "}\nstages:\n  allan: {log: " + log.string() + "}\n  report: {enabled: false}\n  align: {log: " + log.string();
-  write_text(dir_ / "v.yaml", base + "}\n");
+  write_text(dir_ / "v.yaml", base + ", require_heading: true}\n");   // levelling alone is exit 0 (docs/alignment.md)
   const CliRun refused = inswb({"run", (dir_ / "v.yaml").string(), "-o", (dir_ / "v").string(), "--no-db"});
   EXPECT_EQ(refused.code, kExitNotEnoughData);
   EXPECT_THAT(refused.err, HasSubstr("heading is not observable"));
