@@ -40,6 +40,8 @@ class HistoryStore {
   virtual long long record(const HistorySession& session) = 0;
   /// The unit's sessions, oldest first, with their stages and figures.
   virtual std::vector<HistorySession> sessions(const std::string& serial) const = 0;
+  /// Every session of every unit, by serial, each unit's oldest first.
+  virtual std::vector<HistorySession> all_sessions() const = 0;
   /// Every serial in the store with its unit name.
   virtual std::vector<std::pair<std::string, std::string>> units() const = 0;
 };
@@ -47,7 +49,11 @@ class HistoryStore {
 /// The embedded store: SQLite in WAL mode with a busy timeout, so that concurrent `inswb run`
 /// of different units on one file all land. InputError naming the file when it cannot be opened
 /// or is not an inswb history.
-std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& file);
+enum class HistoryAccess { kRead, kWrite };
+/// kRead opens the file read-only and changes nothing in it (a read-only file or share is read);
+/// kWrite creates it and its schema when missing.
+std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& file,
+                                                  HistoryAccess access = HistoryAccess::kWrite);
 
 /// $INSWB_HISTORY_DB, else $XDG_DATA_HOME/inswb/history.sqlite, else ~/.local/share/inswb/history.sqlite.
 std::filesystem::path default_history_path();

@@ -1,18 +1,19 @@
 // `inswb history SERIAL [--db FILE] [--json]` and `inswb history --all`: a unit's sessions, the
 // trend of every figure with its σ, and the repeatability that follows (docs/sessions.md).
+#include <cstdio>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/repeatability.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <ostream>
+#include <string_view>
 
 #include "commands.hpp"
 #include "history.hpp"
+#include "strict_yaml.hpp"
 
 namespace inswb::app::detail {
 namespace {
@@ -87,14 +88,36 @@ json unit_history_json(const std::string& serial, const std::vector<HistorySessi
 
 namespace {
 
+// Text from the database as a terminal should show it: control characters (a NUL, an escape)
+// and bytes that are not UTF-8 as \xNN.
+std::string shown(const std::string& s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+    if (c >= 0x20 && c != 0x7F && (n == 1 || detail::invalid_utf8_at(std::string_view(s).substr(i, 4)) != 0)) {
+      o += s.substr(i, n);
+      i += n;
+      continue;
+    }
+    char b[8];
+    std::snprintf(b, sizeof b, "\\x%02X", c);
+    o += b;
+    ++i;
+  }
+  return o;
+}
+
 void print_unit(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions) {
   char b[256];
-  out << "unit " << serial << " (" << sessions.back().name << "): " << sessions.size() << " sessions\n";
+  if (sessions.empty()) return;
+  out << "unit " << shown(serial) << " (" << shown(sessions.back().name) << "): " << sessions.size() << " sessions\n";
   for (const HistorySession& s : sessions) {
     std::string stages;
     for (const auto& st : s.stages) stages += (stages.empty() ? "" : " ") + st.stage + (st.exit_code == 0 ? "" : "(exit " + std::to_string(st.exit_code) + ")");
-    std::snprintf(b, sizeof b, "  #%-4lld %-10s %-20s exit %d  %s\n", s.id, s.date.c_str(), s.recorded_at.c_str(), s.exit_code, stages.c_str());
-    out << b;
+    std::snprintf(b, sizeof b, "  #%-4lld %-10s %-20s exit %d  ", s.id, shown(s.date).c_str(),
+                  shown(s.recorded_at).c_str(), s.exit_code);
+    out << b << shown(stages) << '\n';
   }
   out << "  figure                          mean         std     repeatability [68 %]        n\n";
   for (const auto& [key, x] : series_of(sessions)) {
@@ -113,18 +136,25 @@ int run(const HistoryArgs& a, std::ostream& out) {
   const std::filesystem::path db = a.db.empty() ? default_history_path() : std::filesystem::path(a.db);
   std::error_code ec;
   if (!std::filesystem::exists(db, ec)) throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");
-  const std::unique_ptr<HistoryStore> store = open_sqlite_history(db);
+  const std::unique_ptr<HistoryStore> store = open_sqlite_history(db, HistoryAccess::kRead);  // a read writes nothing
   if (a.all) {
-    json units = json::array();
-    for (const auto& [serial, name] : store->units()) units.push_back(unit_history_json(serial, store->sessions(serial)));
+    // One pass over the store, cut into units by serial (every byte of it: a serial with a NUL
+    // or stored as a BLOB is a unit of its own, not a lookup that finds nothing).
+    std::vector<std::vector<HistorySession>> units;
+    for (HistorySession& s : store->all_sessions()) {
+      if (units.empty() || units.back().front().serial != s.serial) units.emplace_back();
+      units.back().push_back(std::move(s));
+    }
     if (a.json) {
-      out << dump_json({{"schema_version", 1}, {"db", db.string()}, {"units", units}}) << '\n';
+      json list = json::array();
+      for (const auto& u : units) list.push_back(unit_history_json(u.front().serial, u));
+      out << dump_json({{"schema_version", 1}, {"db", db.string()}, {"units", list}}) << '\n';
       return kExitOk;
     }
     out << "fleet: " << units.size() << " units in " << db.string() << '\n';
-    for (const auto& [serial, name] : store->units()) {
+    for (const auto& u : units) {
       out << '\n';
-      print_unit(out, serial, store->sessions(serial));
+      print_unit(out, u.front().serial, u);
     }
     return kExitOk;
   }

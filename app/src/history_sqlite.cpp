@@ -4,7 +4,9 @@
 //   figures(session_id, stage, name, unit, value, sigma, bound)      SI; bound 1: an upper bound only
 #include <sqlite3.h>
 
+#include <cstdio>
 #include <inswb/devices/error.hpp>
+#include <unordered_map>
 
 #include "history.hpp"
 
@@ -17,12 +19,21 @@ const char* kSchema =
     "PRAGMA journal_mode=WAL;"
     "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);"
     "INSERT OR IGNORE INTO meta VALUES('schema_version', '1');"
-    "CREATE TABLE IF NOT EXISTS sessions(id INTEGER PRIMARY KEY AUTOINCREMENT, serial TEXT NOT NULL, name TEXT, date TEXT,"
+    "CREATE TABLE IF NOT EXISTS sessions(id INTEGER PRIMARY KEY AUTOINCREMENT, serial TEXT NOT NULL, name TEXT, date "
+    "TEXT,"
     " operator TEXT, recorded_at TEXT, session_file TEXT, out_dir TEXT, inswb_version TEXT, exit_code INTEGER);"
     "CREATE INDEX IF NOT EXISTS sessions_serial ON sessions(serial);"
-    "CREATE TABLE IF NOT EXISTS stages(session_id INTEGER REFERENCES sessions(id), stage TEXT, exit_code INTEGER, verdict TEXT, files TEXT);"
-    "CREATE TABLE IF NOT EXISTS figures(session_id INTEGER REFERENCES sessions(id), stage TEXT, name TEXT, unit TEXT, value REAL, sigma REAL,"
-    " bound INTEGER);";
+    "CREATE TABLE IF NOT EXISTS stages(session_id INTEGER REFERENCES sessions(id), stage TEXT, exit_code INTEGER, "
+    "verdict TEXT, files TEXT);"
+    "CREATE TABLE IF NOT EXISTS figures(session_id INTEGER REFERENCES sessions(id), stage TEXT, name TEXT, unit TEXT, "
+    "value REAL, sigma REAL,"
+    " bound INTEGER);"
+    "CREATE INDEX IF NOT EXISTS stages_session ON stages(session_id);"
+    "CREATE INDEX IF NOT EXISTS figures_session ON figures(session_id);";
+
+// The sessions of one unit: its serial as text, or as the same bytes stored as a BLOB by another
+// tool (IN keeps the serial index for both).
+const char* kOfUnit = "serial IN (?1, CAST(?1 AS BLOB))";
 
 class Statement {
  public:
@@ -50,9 +61,11 @@ class Statement {
     if (rc == SQLITE_DONE) return false;
     throw InputError(file_, 0, 0, std::string("history: ") + sqlite3_errmsg(sqlite3_db_handle(st_)));
   }
+  // All of its bytes: a serial with a NUL in it, or a BLOB, is not cut short.
   std::string column_text(int i) const {
     const unsigned char* t = sqlite3_column_text(st_, i);
-    return t ? reinterpret_cast<const char*>(t) : "";
+    if (!t) return "";
+    return std::string(reinterpret_cast<const char*>(t), static_cast<std::size_t>(sqlite3_column_bytes(st_, i)));
   }
   long long column_int(int i) const { return sqlite3_column_int64(st_, i); }
   double column_real(int i) const { return sqlite3_column_double(st_, i); }
@@ -64,14 +77,20 @@ class Statement {
 
 class SqliteHistory final : public HistoryStore {
  public:
-  explicit SqliteHistory(const std::filesystem::path& file) : file_(file.string()) {
-    if (sqlite3_open_v2(file_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
-      const std::string why = db_ ? sqlite3_errmsg(db_) : "cannot open";
-      sqlite3_close(db_);
-      throw InputError(file_, 0, 0, "history: " + why);
+  SqliteHistory(const std::filesystem::path& file, HistoryAccess access) : file_(file.string()) {
+    if (access == HistoryAccess::kRead) {
+      open(file_, SQLITE_OPEN_READONLY);
+      // A WAL file read where nobody may write (a read-only share, another user's file) has no
+      // shared-memory file to make: read it as the immutable file it is then.
+      if (!schema_version_readable()) {
+        sqlite3_close(db_);
+        db_ = nullptr;
+        open("file:" + uri_path(file) + "?immutable=1", SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+      }
+    } else {
+      open(file_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+      exec(kSchema);
     }
-    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
-    exec(kSchema);
     Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
     if (!v.step() || v.column_text(0) != "1") throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
   }
@@ -106,38 +125,10 @@ class SqliteHistory final : public HistoryStore {
   }
 
   std::vector<HistorySession> sessions(const std::string& serial) const override {
-    std::vector<HistorySession> out;
-    Statement q(db_,
-                "SELECT id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code FROM sessions"
-                " WHERE serial = ? ORDER BY date, recorded_at, id",
-                file_);
-    q.text(1, serial);
-    while (q.step()) {
-      HistorySession s;
-      s.id = q.column_int(0);
-      s.serial = q.column_text(1);
-      s.name = q.column_text(2);
-      s.date = q.column_text(3);
-      s.operator_name = q.column_text(4);
-      s.recorded_at = q.column_text(5);
-      s.session_file = q.column_text(6);
-      s.out_dir = q.column_text(7);
-      s.inswb_version = q.column_text(8);
-      s.exit_code = static_cast<int>(q.column_int(9));
-      out.push_back(s);
-    }
-    for (HistorySession& s : out) {
-      Statement st(db_, "SELECT stage, exit_code, verdict, files FROM stages WHERE session_id = ?", file_);
-      st.integer(1, s.id);
-      while (st.step())
-        s.stages.push_back({st.column_text(0), static_cast<int>(st.column_int(1)), st.column_text(2), nlohmann::json::parse(st.column_text(3), nullptr, false)});
-      Statement f(db_, "SELECT stage, name, unit, value, sigma, bound FROM figures WHERE session_id = ?", file_);
-      f.integer(1, s.id);
-      while (f.step())
-        s.figures.push_back({f.column_text(0), f.column_text(1), f.column_text(2), f.column_real(3), f.column_real(4), f.column_int(5) != 0});
-    }
-    return out;
+    return load(std::string("WHERE ") + kOfUnit, &serial);
   }
+
+  std::vector<HistorySession> all_sessions() const override { return load("", nullptr); }
 
   std::vector<std::pair<std::string, std::string>> units() const override {
     std::vector<std::pair<std::string, std::string>> out;
@@ -147,6 +138,100 @@ class SqliteHistory final : public HistoryStore {
   }
 
  private:
+  void open(const std::string& name, int flags) {
+    if (sqlite3_open_v2(name.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "cannot open";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw InputError(file_, 0, 0, "history: " + why);
+    }
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  }
+
+  // False when the file opened but cannot be read as it is (no -shm can be made beside a WAL file);
+  // a file that is no history at all is said by the schema check.
+  bool schema_version_readable() {
+    sqlite3_stmt* st = nullptr;
+    int rc = sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &st, nullptr);
+    if (rc == SQLITE_OK) rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    return rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE || rc == SQLITE_ERROR || rc == SQLITE_NOTADB;
+  }
+
+  static std::string uri_path(const std::filesystem::path& file) {
+    std::string out;
+    for (const char c : std::filesystem::absolute(file).string()) {
+      if (c == '%' || c == '?' || c == '#') {
+        char b[4];
+        std::snprintf(b, sizeof b, "%%%02X", static_cast<unsigned char>(c));
+        out += b;
+      } else {
+        out += c;
+      }
+    }
+    return out;
+  }
+
+  // The sessions that `where` selects (oldest first within a unit), with their stages and figures
+  // in one pass over each table: the cost grows with the rows, not with their square.
+  std::vector<HistorySession> load(const std::string& where, const std::string* serial) const {
+    std::vector<HistorySession> out;
+    std::unordered_map<long long, std::size_t> index;
+    {
+      Statement q(db_,
+                  ("SELECT id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, "
+                   "exit_code FROM sessions " +
+                   where + " ORDER BY " + (serial ? "" : "serial, ") + "date, recorded_at, id")
+                      .c_str(),
+                  file_);
+      if (serial) q.text(1, *serial);
+      while (q.step()) {
+        HistorySession s;
+        s.id = q.column_int(0);
+        s.serial = q.column_text(1);
+        s.name = q.column_text(2);
+        s.date = q.column_text(3);
+        s.operator_name = q.column_text(4);
+        s.recorded_at = q.column_text(5);
+        s.session_file = q.column_text(6);
+        s.out_dir = q.column_text(7);
+        s.inswb_version = q.column_text(8);
+        s.exit_code = static_cast<int>(q.column_int(9));
+        index.emplace(s.id, out.size());
+        out.push_back(std::move(s));
+      }
+    }
+    if (out.empty()) return out;
+    const std::string of =
+        serial ? std::string(" WHERE session_id IN (SELECT id FROM sessions WHERE ") + kOfUnit + ")" : "";
+    {
+      Statement st(db_,
+                   ("SELECT session_id, stage, exit_code, verdict, files FROM stages" + of + " ORDER BY rowid").c_str(),
+                   file_);
+      if (serial) st.text(1, *serial);
+      while (st.step()) {
+        const auto it = index.find(st.column_int(0));
+        if (it == index.end()) continue;
+        nlohmann::json files = nlohmann::json::parse(st.column_text(4), nullptr, false);
+        if (files.is_discarded()) files = nullptr;
+        out[it->second].stages.push_back(
+            {st.column_text(1), static_cast<int>(st.column_int(2)), st.column_text(3), std::move(files)});
+      }
+    }
+    Statement f(
+        db_,
+        ("SELECT session_id, stage, name, unit, value, sigma, bound FROM figures" + of + " ORDER BY rowid").c_str(),
+        file_);
+    if (serial) f.text(1, *serial);
+    while (f.step()) {
+      const auto it = index.find(f.column_int(0));
+      if (it == index.end()) continue;
+      out[it->second].figures.push_back({f.column_text(1), f.column_text(2), f.column_text(3), f.column_real(4),
+                                         f.column_real(5), f.column_int(6) != 0});
+    }
+    return out;
+  }
+
   void exec(const char* sql) {
     char* msg = nullptr;
     if (sqlite3_exec(db_, sql, nullptr, nullptr, &msg) != SQLITE_OK) {
@@ -161,9 +246,10 @@ class SqliteHistory final : public HistoryStore {
 
 }  // namespace
 
-std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& file) {
-  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
-  return std::make_unique<SqliteHistory>(file);
+std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& file, HistoryAccess access) {
+  if (access == HistoryAccess::kWrite && !file.parent_path().empty())
+    std::filesystem::create_directories(file.parent_path());
+  return std::make_unique<SqliteHistory>(file, access);
 }
 
 }  // namespace inswb::app::detail
