@@ -1,18 +1,37 @@
 #include "junit.hpp"
 
+#include <cstdio>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
-
-#include <cstdio>
 #include <sstream>
+#include <string_view>
+
+#include "strict_yaml.hpp"
 
 namespace inswb::app::detail {
 namespace {
 
-// XML 1.0 text: the five entities, and control characters (not allowed in XML 1.0) dropped.
+// XML 1.0 text: the five entities; bytes that are not UTF-8 (a serial or a file name from a foreign
+// file system) become U+FFFD, and the characters XML 1.0 forbids (C0 controls but tab, LF and CR;
+// U+FFFE, U+FFFF) are dropped, so that the file is well-formed whatever the names hold.
 std::string xml(const std::string& s) {
   std::string o;
-  for (const char c : s) {
+  o.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t bad = invalid_utf8_at(std::string_view(s).substr(i, 4));
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (bad == 0) {
+      o += "\xEF\xBF\xBD";
+      ++i;
+      continue;
+    }
+    const std::size_t n = c < 0x80 ? 1 : c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
+    if (n > 1) {
+      const std::string seq = s.substr(i, n);
+      if (seq != "\xEF\xBF\xBE" && seq != "\xEF\xBF\xBF") o += seq;
+      i += n;
+      continue;
+    }
     switch (c) {
       case '&': o += "&amp;"; break;
       case '<': o += "&lt;"; break;
@@ -20,8 +39,9 @@ std::string xml(const std::string& s) {
       case '"': o += "&quot;"; break;
       case '\'': o += "&apos;"; break;
       default:
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\n' || c == '\t') o += c;
+        if (c >= 0x20 || c == '\n' || c == '\t' || c == '\r') o += static_cast<char>(c);
     }
+    ++i;
   }
   return o;
 }

@@ -1,16 +1,21 @@
 // `inswb run SESSION.yaml -o DIR` and `inswb demo [-o DIR]` (docs/sessions.md): the whole chain of
 // one unit, each stage run only when its inputs, options or upstream results changed, with a
 // manifest of what ran, a JUnit file for CI and one exit code for the session.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <ctime>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -30,6 +35,7 @@ using nlohmann::json;
 struct RunArgs {
   std::string session, out_dir, only, from, junit, db;
   bool force = false, fail_on_spec = false, no_db = false;
+  bool only_given = false, from_given = false;  // `--only ''` is a mistake, not "no --only"
 };
 
 // Content hashes of the files a stage reads; a file whose size and modification time match the
@@ -70,15 +76,233 @@ std::string now_iso() {
   return b;
 }
 
-json load_manifest(const fs::path& path) {
+// Empty when `m` has the shape save_manifest() writes, else what is wrong with it: a manifest that
+// is valid JSON of another shape (edited, truncated by hand, from a foreign tool) is no manifest.
+std::string manifest_problem(const json& m) {
+  const auto object_of = [](const json& j, const char* key, const auto& check) -> std::string {
+    const auto it = j.find(key);
+    if (it == j.end()) return "";
+    if (!it->is_object()) return std::string("'") + key + "' is not an object";
+    for (const auto& [k, v] : it->items())
+      if (const std::string why = check(v); !why.empty()) return std::string("'") + key + "." + k + "' " + why;
+    return "";
+  };
+  const auto strings = [](const json& v) -> std::string {
+    if (!v.is_object()) return "is not an object";
+    for (const auto& [k, x] : v.items())
+      if (!x.is_string()) return "." + k + " is not a string";
+    return "";
+  };
+  if (!m.is_object()) return "not a JSON object";
+  if (!m.contains("schema_version") || !m["schema_version"].is_number_integer() || m["schema_version"] != 1)
+    return "'schema_version' is not 1";
+  for (const char* key : {"session", "serial", "inswb_version"})
+    if (m.contains(key) && !m[key].is_string()) return std::string("'") + key + "' is not a string";
+  if (!m.contains("serial")) return "no 'serial'";
+  std::string why = object_of(m, "stages", [&](const json& st) -> std::string {
+    if (!st.is_object()) return "is not an object";
+    for (const auto& [key, want] : {std::pair<const char*, json::value_t>{"fingerprint", json::value_t::string},
+                                    {"finished", json::value_t::string}})
+      if (st.contains(key) && st[key].type() != want) return std::string("has a '") + key + "' that is not a string";
+    if (st.contains("exit_code") && !st["exit_code"].is_number_integer())
+      return "has an 'exit_code' that is not an integer";
+    if (st.contains("seconds") && !st["seconds"].is_number()) return "has 'seconds' that are not a number";
+    if (st.contains("outputs"))
+      if (const std::string w = strings(st["outputs"]); !w.empty()) return "outputs " + w;
+    return "";
+  });
+  if (why.empty())
+    why = object_of(m, "simulations",
+                    [](const json& v) -> std::string { return v.is_string() ? "" : "is not a string"; });
+  if (why.empty())
+    why = object_of(m, "files", [](const json& f) -> std::string {
+      if (!f.is_object() || !f.contains("sha256") || !f["sha256"].is_string()) return "has no sha256 string";
+      if (f.contains("size") && !f["size"].is_number()) return "has a size that is not a number";
+      if (f.contains("mtime") && !f["mtime"].is_number()) return "has an mtime that is not a number";
+      return "";
+    });
+  if (why.empty())
+    why = object_of(m, "recorded", [&](const json& db) -> std::string {
+      if (!db.is_object()) return "is not an object";
+      for (const auto& [stage, outputs] : db.items())
+        if (const std::string w = strings(outputs); !w.empty()) return "." + stage + " " + w;
+      return "";
+    });
+  return why;
+}
+
+// The previous run's manifest, or nothing (every stage runs again) when there is none or it is not
+// one this runner wrote; the second case is said.
+json load_manifest(const fs::path& path, std::ostream& err) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return json::object();
+  std::string why;
   try {
     json j = read_json_file(path);
-    if (j.value("schema_version", 0) == 1) return j;
-  } catch (const InputError&) {
+    why = manifest_problem(j);
+    if (why.empty()) return j;
+  } catch (const InputError& e) {
+    why = e.reason();
   }
-  return json::object();  // unreadable or foreign: every stage runs again
+  err << "inswb: warning: " << path.string() << ": not a usable manifest (" << why << "): every stage runs again\n";
+  return json::object();
+}
+
+// One `inswb run` at a time on a folder: an exclusive flock on DIR/.inswb-run.lock, held until the
+// run ends (the kernel lets it go when the process does, however it ends).
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    const fs::path file = dir / ".inswb-run.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw InputError(file.string(), 0, 0, std::string("cannot open the folder's lock file: ") + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      char pid[32] = {0};
+      const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string();
+      holder.erase(std::remove_if(holder.begin(), holder.end(), [](char c) { return c < '0' || c > '9'; }),
+                   holder.end());
+      if (e == EWOULDBLOCK)
+        throw InputError(dir.string(), 0, 0,
+                         "another inswb run" + (holder.empty() ? std::string() : " (process " + holder + ")") +
+                             " holds this folder (" + file.filename().string() +
+                             "): one run at a time per folder; wait for it or give another -o");
+      throw InputError(file.string(), 0, 0, std::string("cannot lock the folder: ") + std::strerror(e));
+    }
+    const std::string me = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, me.data(), me.size(), 0);
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// A stage of several commands (inspect then align; apply then allan) is all or nothing: the result
+// files it had are kept under a second name while it runs and put back when it fails or is
+// interrupted, so that no half of a stage is left beside the other half of an older run.
+class StageOutputs {
+ public:
+  StageOutputs(const fs::path& dir, const std::vector<std::string>& outputs) {
+    for (const auto& o : outputs) {
+      Kept k{dir / o, dir / ("." + o + ".inswb-prev-" + std::to_string(::getpid())), false};
+      std::error_code ec;
+      fs::remove(k.kept, ec);
+      if (fs::exists(k.file, ec)) {
+        fs::create_hard_link(k.file, k.kept, ec);  // the commands replace by renaming: the old file lives on here
+        if (ec) fs::copy_file(k.file, k.kept, ec);
+        if (ec)
+          throw InputError(k.file.string(), 0, 0,
+                           "cannot keep the previous result while the stage runs: " + ec.message());
+        k.had = true;
+      }
+      kept_.push_back(k);
+    }
+  }
+  ~StageOutputs() {
+    std::error_code ec;
+    for (const Kept& k : kept_) fs::remove(k.kept, ec);
+  }
+  StageOutputs(const StageOutputs&) = delete;
+  StageOutputs& operator=(const StageOutputs&) = delete;
+  void restore() {
+    std::error_code ec;
+    for (const Kept& k : kept_) {
+      if (k.had)
+        fs::rename(k.kept, k.file, ec);
+      else
+        fs::remove(k.file, ec);
+    }
+  }
+
+ private:
+  struct Kept {
+    fs::path file, kept;
+    bool had;
+  };
+  std::vector<Kept> kept_;
+};
+
+// Two paths that name one file: the same place after resolving links, or one inode.
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ea, eb;
+  const fs::path ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  if (!ea && !eb && ca == cb) return true;
+  if (ea || eb) {
+    if (fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal()) return true;
+  }
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec) && !ec;
+}
+
+struct NamedFile {
+  fs::path path;
+  std::string what;
+};
+
+// Every file the session reads: the session file, recorded logs, scenarios, plans, references,
+// the profile and the receiver's site file.
+std::vector<NamedFile> session_inputs(const Session& s) {
+  std::vector<NamedFile> in = {{s.file, "the session file"}};
+  for (const SessionStage& st : s.stages) {
+    for (const SessionLog& l : st.logs) {
+      if (l.scenario.empty())
+        in.push_back({l.file, "a log of the " + st.name + " stage"});
+      else
+        in.push_back({l.scenario, "a scenario of the " + st.name + " stage"});
+    }
+    for (const auto& f : st.inputs) in.push_back({f, "an input of the " + st.name + " stage"});
+  }
+  return in;
+}
+
+// Every file a run writes into DIR, with what writes it.
+std::vector<NamedFile> session_results(const Session& s, const fs::path& dir) {
+  std::vector<NamedFile> out;
+  for (const SessionStage& st : s.stages) {
+    for (const auto& o : st.outputs) out.push_back({dir / o, "the " + st.name + " stage's result " + o});
+    for (const SessionLog& l : st.logs)
+      if (!l.scenario.empty()) {
+        out.push_back({l.file, "the simulation of " + l.scenario.filename().string()});
+        out.push_back({l.file.parent_path() / "truth.json", "the simulation of " + l.scenario.filename().string()});
+      }
+  }
+  for (const char* f : {"manifest.json", "history.json", "unit_history.json", ".inswb-run.lock"})
+    out.push_back({dir / f, std::string("the session's ") + f});
+  return out;
+}
+
+// Before anything runs: no result of one stage may land on an input of another (an allan log kept
+// in DIR as alignment.csv), and --junit must name neither an input nor a result.
+void check_paths(const Session& s, const fs::path& dir, const RunArgs& a, const fs::path& db) {
+  const std::vector<NamedFile> inputs = session_inputs(s), results = session_results(s, dir);
+  for (const NamedFile& in : inputs)
+    for (const NamedFile& r : results)
+      if (same_file(in.path, r.path))
+        throw InputError(in.path.string(), 0, 0,
+                         in.what + " would be replaced by " + r.what +
+                             ": keep inputs out of the output folder under a result's name, or give another -o");
+  if (a.junit.empty()) return;
+  const fs::path junit = fs::absolute(a.junit);
+  std::error_code ec;
+  if (fs::is_directory(junit, ec)) throw InputError(a.junit, 0, 0, "--junit names a folder: give the XML file's name");
+  for (const NamedFile& f : inputs)
+    if (same_file(junit, f.path))
+      throw InputError(a.junit, 0, 0, "--junit would overwrite " + f.what + ": give another file name");
+  for (const NamedFile& f : results)
+    if (same_file(junit, f.path))
+      throw InputError(a.junit, 0, 0, "--junit would overwrite " + f.what + ": give another file name");
+  if (same_file(junit, dir / "report.pdf") || same_file(junit.parent_path(), dir / "figures"))
+    throw InputError(a.junit, 0, 0, "--junit would land among the report's files: give another file name");
+  if (!a.no_db)
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      if (same_file(junit, db.string() + suffix))
+        throw InputError(a.junit, 0, 0, "--junit would overwrite the history database: give another file name");
 }
 
 // What makes a stage's result what it is: the version, its command line, its inputs' and its
@@ -175,6 +399,10 @@ void record_history(const RunArgs& a, const Session& session, const fs::path& di
     now[o.stage] = outputs;
     if (!before.is_object() || before.value(o.stage, json()) != outputs) changed.push_back(o.stage);
   }
+  if (now.empty()) {
+    out << "history: nothing recorded: no stage of this session has results\n";
+    return;
+  }
   if (changed.empty()) {
     out << "history: these results are already recorded in " << db.string() << '\n';
     return;
@@ -208,7 +436,8 @@ void write_history_for_report(const RunArgs& a, const Session& session, const fs
     fs::remove(file, ec);   // a stale page from another history must not appear
     return;
   }
-  write_json(file, unit_history_json(session.serial, open_sqlite_history(db)->sessions(session.serial)));
+  write_json(
+      file, unit_history_json(session.serial, open_sqlite_history(db, HistoryAccess::kRead)->sessions(session.serial)));
   report.inputs.push_back(file);
 }
 
@@ -220,7 +449,7 @@ void add_unit_history(const RunArgs& a, const Session& session, const fs::path& 
   std::error_code ec;
   if (!fs::exists(db, ec)) return;
   std::vector<HistorySession> others;
-  for (HistorySession& s : open_sqlite_history(db)->sessions(session.serial))
+  for (HistorySession& s : open_sqlite_history(db, HistoryAccess::kRead)->sessions(session.serial))
     if (fs::path(s.out_dir) != dir) others.push_back(std::move(s));
   if (others.size() < 2) return;
   const fs::path file = dir / "unit_history.json";
@@ -234,16 +463,22 @@ void add_unit_history(const RunArgs& a, const Session& session, const fs::path& 
 class SessionRun {
  public:
   SessionRun(const RunArgs& a, Session session, fs::path dir, std::ostream& out, std::ostream& err)
-      : a_(a), session_(std::move(session)), dir_(std::move(dir)), manifest_path_(dir_ / "manifest.json"), manifest_(load_manifest(manifest_path_)),
-        hashes_(manifest_.value("files", json::object())), stages_(manifest_.value("stages", json::object())),
-        sims_(manifest_.value("simulations", json::object())), out_(out), err_(err) {
+      : a_(a),
+        session_(std::move(session)),
+        dir_(std::move(dir)),
+        manifest_path_(dir_ / "manifest.json"),
+        manifest_(load_manifest(manifest_path_, err)),
+        hashes_(manifest_.value("files", json::object())),
+        stages_(manifest_.value("stages", json::object())),
+        sims_(manifest_.value("simulations", json::object())),
+        out_(out),
+        err_(err) {
     if (manifest_.value("serial", session_.serial) != session_.serial)
       throw InputError(manifest_path_.string(), 0, 0, "this folder holds the results of unit " + manifest_.value("serial", std::string()) + ", not " +
                                                           session_.serial + ": give another -o");
   }
 
   int run() {
-    create_output_folder(dir_);
     for (SessionStage& st : session_.stages)
       if (st.name == "align") add_unit_history(a_, session_, dir_, st);
     for (std::size_t i = 0; i < session_.stages.size(); ++i) {
@@ -296,7 +531,9 @@ class SessionRun {
       return o;
     }
     out_ << head << "running\n";
+    StageOutputs previous(dir_, st.outputs);
     execute(st, o);
+    if (o.code != kExitOk && o.code != kExitSpecFailed) previous.restore();  // no half of a stage
     if (o.code == kExitInterrupted) return o;
     json outputs = json::object();
     if (o.code == kExitOk)
@@ -376,12 +613,36 @@ class SessionRun {
   std::ostream &out_, &err_;
 };
 
+// --only/--from name a stage of this session: a selection that runs nothing is a mistake.
+void check_selection(const RunArgs& a, const Session& s) {
+  std::string present;
+  for (const SessionStage& st : s.stages) present += (present.empty() ? "" : ", ") + st.name;
+  for (const auto& [given, word, option] :
+       {std::tuple<bool, const std::string&, const char*>{a.only_given, a.only, "--only"},
+        {a.from_given, a.from, "--from"}}) {
+    if (!given) continue;
+    const bool in =
+        std::any_of(s.stages.begin(), s.stages.end(), [&](const SessionStage& st) { return st.name == word; });
+    if (!in)
+      throw InputError(
+          s.file.string(), 0, 0,
+          std::string(option) + " " + word + ": this session has no " + word + " stage (it has: " + present + ")");
+  }
+}
+
 int run_session(const RunArgs& a, std::ostream& out, std::ostream& err) {
+  if (a.only_given && a.only.empty()) throw InputError("--only needs a stage name (accel, gyro, allan, align, report)");
+  if (a.from_given && a.from.empty()) throw InputError("--from needs a stage name (accel, gyro, allan, align, report)");
   check_stage_word(a.only, "--only");
   check_stage_word(a.from, "--from");
   if (!a.only.empty() && !a.from.empty()) throw InputError("give --only or --from, not both");
   const fs::path dir = fs::absolute(a.out_dir).lexically_normal();
-  return SessionRun(a, load_session(a.session, dir), dir, out, err).run();
+  Session session = load_session(a.session, dir);
+  check_selection(a, session);
+  check_paths(session, dir, a, a.db.empty() ? default_history_path() : fs::path(a.db));
+  create_output_folder(dir);
+  const FolderLock lock(dir);  // before the manifest is read: the run that holds it owns the folder
+  return SessionRun(a, std::move(session), dir, out, err).run();
 }
 
 // The options `run` and `demo` share.
@@ -400,8 +661,11 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("SESSION", a->session, "session YAML (docs/sessions.md)")->required();
   cmd->add_option("-o,--output", a->out_dir, "output folder: results, manifest.json, report.pdf")->required();
   add_session_options(*cmd, *a);
-  cmd->add_option("--only", a->only, "run only this stage (accel, gyro, allan, align, report)");
-  cmd->add_option("--from", a->from, "run this stage and the ones after it");
+  cmd->add_option("--only", a->only, "run only this stage (accel, gyro, allan, align, report)")
+      ->each([a](const std::string&) { a->only_given = true; });
+  cmd->add_option("--from", a->from, "run this stage and the ones after it")->each([a](const std::string&) {
+    a->from_given = true;
+  });
   cmd->add_flag("--fail-on-spec", a->fail_on_spec, "exit with 4 when a spec check fails");
   return [a](std::ostream& out, std::ostream& err) { return run_session(*a, out, err); };
 }
