@@ -205,6 +205,7 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
                           {"lat_deg", units::rad_to_deg(f.position.lat_rad)}, {"lon_deg", units::rad_to_deg(f.position.lon_rad)},
                           {"height_m", f.position.h_m}, {"horizontal_spread_m", f.horizontal_spread_m},
                           {"vertical_spread_m", f.vertical_spread_m}};
+    if (f.skipped_bytes > 0) j["site_from_fix"]["skipped_bytes"] = f.skipped_bytes;
   }
   if (a.force) j["force"] = true;
   return j;

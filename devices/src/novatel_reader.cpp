@@ -102,8 +102,9 @@ void read_novatel(const std::filesystem::path& path, std::string_view data, cons
   const NovatelImu* imu = options.novatel_imu ? &novatel_imu(*options.novatel_imu) : nullptr;
   double values[kChannelCount] = {};
   const long columns[kChannelCount] = {};
-  std::size_t raw_records = 0;
+  std::size_t raw_records = 0, records = 0;
   while (scanner.next(r)) {
+    ++records;
     bool extended = false;
     const bool raw = is_raw_imu(r, extended);
     if (!r.crc_ok) {
@@ -117,7 +118,16 @@ void read_novatel(const std::filesystem::path& path, std::string_view data, cons
     const RawImu s = r.is_binary() ? parse_binary(path, r, extended) : parse_ascii(path, r, extended);
     if (s.week < 0 || s.week > 9999) fail(path, r.number, 0, "GNSS week " + std::to_string(s.week) + " is not a GPS week number");
     if (s.extended) {
-      const NovatelImu& declared = novatel_imu(s.type);
+      const NovatelImu* found = nullptr;
+      try {
+        found = &novatel_imu(s.type);
+      } catch (const InputError& e) {
+        const std::string name = r.is_binary()
+                                     ? std::string(r.message_id == kRawImuSX ? "RAWIMUSX" : "RAWIMUX") + " (binary)"
+                                     : std::string(r.name);
+        fail(path, r.number, 0, name + " record at byte " + std::to_string(r.offset) + ": " + e.what());
+      }
+      const NovatelImu& declared = *found;
       if (imu && imu->code != declared.code)
         fail(path, r.number, 0, std::string("the log's IMU Type is ") + declared.word + " (" + std::to_string(declared.code) +
                                     ")" + (options.novatel_imu ? ", not the --imu-type given" : ", not the type of the records before"));
@@ -134,7 +144,20 @@ void read_novatel(const std::filesystem::path& path, std::string_view data, cons
     out.log.imu_status.push_back(s.status);
     out.log.imu_error.push_back(static_cast<std::uint8_t>(s.info & 1u));
   }
-  if (raw_records == 0) fail(path, 0, 0, "no RAWIMUSX, RAWIMUX, RAWIMUS or RAWIMU records in this NovAtel log");
+  const std::size_t skipped = scanner.skipped_bytes();
+  if (records == 0)
+    fail(path, 0, 0,
+         "no NovAtel record at all: " + std::to_string(skipped) +
+             " bytes, none starting an ASCII (#NAMEA, %NAMEA), NMEA or binary (AA 44 12/13) record");
+  if (raw_records == 0)
+    fail(path, 0, 0,
+         "no RAWIMUSX, RAWIMUX, RAWIMUS or RAWIMU records in this NovAtel log (" + std::to_string(records) +
+             " other records" + (skipped ? ", " + std::to_string(skipped) + " bytes between them skipped)" : ")"));
+  if (skipped > 0)
+    out.log.notes.push_back(
+        std::to_string(skipped) + " bytes between records skipped, the first at byte " +
+        std::to_string(scanner.first_skipped_offset()) +
+        " (receiver replies such as <OK, [COM1] prompts, another protocol's bytes), as NovAtel's decoder skips them");
   if (!imu)
     fail(path, 0, 0, "RAWIMUS/RAWIMU records carry no IMU type: give --imu-type (the scale factors depend on it)");
   out.log.device = std::string("NovAtel ") + imu->word + " (IMU Type " + std::to_string(imu->code) + ")";

@@ -1,13 +1,14 @@
 // The framing of NovAtel OEM7 records. Binary long header: sync AA 44 12, header length (byte 3),
 // message ID (4-5), message length (8-9); short header: sync AA 44 13, message length (byte 3),
 // message ID (4-5), 12 bytes. A 4-byte CRC follows the body.
-#include <inswb/devices/novatel.hpp>
+#include "novatel_records.hpp"
 
 #include <cctype>
 #include <charconv>
 #include <cstdio>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/novatel.hpp>
 
-#include "novatel_records.hpp"
 #include "text_scan.hpp"
 
 namespace inswb::detail {
@@ -28,17 +29,58 @@ std::uint8_t nmea_checksum(std::string_view s) {
 
 }  // namespace
 
+namespace {
+
+// "NAME" + format letter + ',' after the sync character at `p` (ASCII: the letter is 'A'); NMEA
+// names have no format letter.
+bool name_then_comma(std::string_view d, std::size_t p, bool ascii) {
+  std::size_t i = p + 1;
+  while (i < d.size() && i - p <= 64 &&
+         (std::isupper(static_cast<unsigned char>(d[i])) || std::isdigit(static_cast<unsigned char>(d[i]))))
+    ++i;
+  return i - p >= 3 && i < d.size() && d[i] == ',' && (!ascii || d[i - 1] == 'A');
+}
+
+}  // namespace
+
+bool starts_novatel_record(std::string_view d, std::size_t p) {
+  if (p >= d.size()) return false;
+  if (is_sync(d, p)) return true;
+  if (d[p] == '#' || d[p] == '%') return name_then_comma(d, p, true);
+  return d[p] == '$' && name_then_comma(d, p, false);
+}
+
 bool looks_like_novatel(std::string_view head) {
   if (is_sync(head, 0)) return true;
-  if (head.size() < 4 || (head[0] != '#' && head[0] != '%')) return false;
-  std::size_t i = 1;
-  while (i < head.size() && (std::isupper(static_cast<unsigned char>(head[i])) || std::isdigit(static_cast<unsigned char>(head[i])))) ++i;
-  return i >= 3 && i < head.size() && head[i] == ',' && head[i - 1] == 'A';
+  if (!head.empty() && head[0] != '$' && starts_novatel_record(head, 0)) return true;
+  // A terminal capture: replies and prompts first. NovAtel when its first NovAtel (not NMEA)
+  // record among the first few frames with a good CRC; a record cut by the end of the head ends
+  // the look.
+  NovatelScanner scanner(head, {});
+  NovatelRecord r;
+  try {
+    for (int k = 0; k < 16 && scanner.next(r); ++k)
+      if (r.kind != NovatelRecord::Kind::kNmea) return r.crc_ok;
+  } catch (const InputError&) {
+  }
+  return false;
 }
 
 bool NovatelScanner::next(NovatelRecord& r) {
-  while (pos_ < data_.size() && (data_[pos_] == '\n' || data_[pos_] == '\r' || data_[pos_] == ' ')) ++pos_;
-  if (pos_ >= data_.size()) return false;
+  for (;;) {
+    while (pos_ < data_.size() && (data_[pos_] == '\n' || data_[pos_] == '\r' || data_[pos_] == ' '))
+      number_ += data_[pos_++] == '\n';
+    if (pos_ >= data_.size()) return false;
+    if (starts_novatel_record(data_, pos_)) break;
+    // Bytes that start no record: skipped up to the next byte that may, each line a number.
+    if (skipped_ == 0) first_skipped_ = pos_;
+    const std::size_t from = pos_;
+    do {
+      number_ += data_[pos_] == '\n';
+      ++pos_;
+    } while (pos_ < data_.size() && !starts_novatel_record(data_, pos_));
+    skipped_ += pos_ - from;
+  }
   r.number = ++number_;
   r.offset = pos_;
   r.header.clear();
@@ -86,13 +128,6 @@ void NovatelScanner::read_binary(NovatelRecord& r) {
 void NovatelScanner::read_ascii(NovatelRecord& r) {
   const std::size_t eol = data_.find('\n', pos_);
   std::string_view line = data_.substr(pos_, eol == std::string_view::npos ? std::string_view::npos : eol - pos_);
-  const char first = line.front();
-  if (first != '#' && first != '%' && first != '$') {
-    char what[160];
-    std::snprintf(what, sizeof what, "byte 0x%02x at offset %zu starts no NovAtel record (#, %%, $ or the binary sync AA 44 12/13)",
-                  static_cast<unsigned>(static_cast<unsigned char>(first)), pos_);
-    fail(path_, r.number, 0, what);
-  }
   pos_ = eol == std::string_view::npos ? data_.size() : eol + 1;
   if (line.size() > kMaxAsciiLine) fail(path_, r.number, 0, "line longer than 64 KiB: not a NovAtel ASCII log");
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);

@@ -34,12 +34,19 @@ struct NovatelRecord {
 inline constexpr int kRawImu = 268, kRawImuS = 325, kRawImuX = 1461, kRawImuSX = 1462;
 inline constexpr int kBestPos = 42, kInsPvaX = 1465;
 
-/// The records of `data`, in order. InputError on a truncated record or on bytes that start no
-/// record; a bad CRC is not thrown but flagged (crc_ok false), for the caller to report.
+/// The records of `data`, in order. Bytes between records that start none (a receiver's replies
+/// to commands such as `<OK`, `[COM1]` prompts, another protocol's bytes) are skipped and counted,
+/// as NovAtel's own decoder skips them; a record once started must be whole: InputError on a
+/// truncated record or an ASCII line cut before its CRC. A bad CRC is not thrown but flagged
+/// (crc_ok false), for the caller to report. Records are numbered by line in an ASCII file (a
+/// skipped line or a blank one keeps its number), by record in a binary one.
 class NovatelScanner {
  public:
   NovatelScanner(std::string_view data, std::filesystem::path path) : data_(data), path_(std::move(path)) {}
   bool next(NovatelRecord& record);
+  /// Bytes skipped so far between records, and the offset of the first of them.
+  std::size_t skipped_bytes() const { return skipped_; }
+  std::size_t first_skipped_offset() const { return first_skipped_; }
 
  private:
   void read_binary(NovatelRecord& r);
@@ -48,10 +55,16 @@ class NovatelScanner {
   std::filesystem::path path_;
   std::size_t pos_ = 0;
   long number_ = 0;
+  std::size_t skipped_ = 0, first_skipped_ = 0;
 };
 
+/// Whether a record starts at `data[p]`: the binary sync AA 44 12/13, an ASCII header "#NAMEA,"
+/// or "%NAMEA,", or an NMEA sentence "$GPGGA,".
+bool starts_novatel_record(std::string_view data, std::size_t p);
+
 /// True when `head` starts like a NovAtel stream (binary sync, or an ASCII log line "#NAMEA," /
-/// "%NAMEA,").
+/// "%NAMEA,"), or when, after bytes that start no record (a terminal capture's replies and
+/// prompts), its first NovAtel record has a good CRC.
 bool looks_like_novatel(std::string_view head);
 
 /// Little-endian field readers of a binary body (the caller checks the size first).

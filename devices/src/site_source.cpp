@@ -86,9 +86,19 @@ std::optional<Geodetic> gga_fix(const std::filesystem::path& path, const Novatel
   else if (r.body[2].text != "N") detail::fail(path, r.number, 0, "GGA: latitude hemisphere '" + detail::quote(r.body[2].text) + "' is not N or S");
   if (r.body[4].text == "W") lon = -lon;
   else if (r.body[4].text != "E") detail::fail(path, r.number, 0, "GGA: longitude hemisphere '" + detail::quote(r.body[4].text) + "' is not E or W");
-  if (r.body[10].text.empty())
-    detail::fail(path, r.number, 0, "GGA without geoid separation: the height above the ellipsoid is unknown (give --height)");
-  return from_degrees(lat, lon, number(path, r, 8, "altitude") + number(path, r, 10, "geoid separation"));
+  const double altitude = number(path, r, 8, "altitude");
+  if (r.body[10].text.empty()) {
+    // --height alone is refused (it needs --lat) and --site-from reads this same sentence: the
+    // site must come from the command line, its height made ellipsoidal by hand.
+    char what[400];
+    std::snprintf(what, sizeof what,
+                  "GGA without geoid separation: the height above the WGS84 ellipsoid is unknown. Give the site as "
+                  "--lat %.8f --lon %.8f --height H instead of --site-from, H = this altitude %.3f m + the geoid "
+                  "separation at the site (e.g. from EGM2008)",
+                  lat, lon, altitude);
+    detail::fail(path, r.number, 0, what);
+  }
+  return from_degrees(lat, lon, altitude + number(path, r, 10, "geoid separation"));
 }
 
 int kind_of(const NovatelRecord& r) {
@@ -116,7 +126,9 @@ SiteFix read_site_fix(const std::filesystem::path& path) {
   detail::NovatelScanner scanner(text.view(), path);
   NovatelRecord r;
   Fixes fixes;
+  std::size_t records = 0;
   while (scanner.next(r)) {
+    ++records;
     const int kind = kind_of(r);
     if (kind < 0) continue;
     if (!r.crc_ok) detail::fail(path, r.number, 0, std::string(kKindName[kind]) + (kind == kGga ? ": bad NMEA checksum" : ": bad CRC"));
@@ -134,8 +146,17 @@ SiteFix read_site_fix(const std::filesystem::path& path) {
     if (!fixes.list[k].empty()) use = k;
   if (use < 0) {
     const std::size_t skipped = fixes.skipped[0] + fixes.skipped[1] + fixes.skipped[2];
-    detail::fail(path, 0, 0, skipped ? std::to_string(skipped) + " BESTPOS/INSPVAX/GGA records, none with a position solution"
-                                     : "no BESTPOS, INSPVAX or GGA record: this file gives no site");
+    const std::string between = scanner.skipped_bytes() ? " (" + std::to_string(scanner.skipped_bytes()) +
+                                                              " bytes that start no record skipped)"
+                                                        : "";
+    if (records == 0)
+      detail::fail(path, 0, 0,
+                   "no NovAtel or NMEA record at all (" + std::to_string(scanner.skipped_bytes()) +
+                       " bytes, none starting one): this file gives no site");
+    detail::fail(path, 0, 0,
+                 skipped
+                     ? std::to_string(skipped) + " BESTPOS/INSPVAX/GGA records, none with a position solution" + between
+                     : "no BESTPOS, INSPVAX or GGA record: this file gives no site" + between);
   }
   const std::vector<Geodetic>& list = fixes.list[use];
   SiteFix fix;
@@ -144,6 +165,7 @@ SiteFix read_site_fix(const std::filesystem::path& path) {
   fix.fixes = list.size();
   fix.without_solution = fixes.skipped[use];
   fix.first_gps = fixes.first_gps[use];
+  fix.skipped_bytes = scanner.skipped_bytes();
   std::vector<double> lat, lon, h;
   for (const Geodetic& g : list) {
     lat.push_back(g.lat_rad);

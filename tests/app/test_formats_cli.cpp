@@ -3,13 +3,13 @@
 // comes from the receiver's BESTPOS or a GGA file and is checked against --lat.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
-#include <inswb/app/exit_codes.hpp>
-#include <inswb/devices/log_io.hpp>
-
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "cli_runner.hpp"
@@ -163,7 +163,53 @@ TEST_F(FormatsCli, SiteFromAndLatMustAgreeWithinAMetre) {
   // A CSV has no receiver records: --site-from it names the file and the reason.
   r = inswb({"inspect", (dir_ / "static_csv/static.csv").string(), "--site-from", (dir_ / "static_csv/static.csv").string()});
   EXPECT_EQ(r.code, kExitBadInput);
-  EXPECT_THAT(r.err, HasSubstr("static.csv:1:"));
+  EXPECT_THAT(r.err,
+              HasSubstr("static.csv: no NovAtel or NMEA record at all"));  // its bytes are skipped as a capture's are
+}
+
+// Issue 24: a receiver's terminal capture (replies, prompts) is read, the skipped bytes reported;
+// a GGA without geoid separation advises what the command line accepts, and that advice works.
+TEST_F(FormatsCli, ATerminalCaptureIsReadAndItsSkippedBytesReported) {
+  const std::string clean = read_file(dir_ / "static_asc/static.asc");
+  write_text(dir_ / "capture.txt", "<OK\r\n[COM1]" + clean + "<OK\r\n[COM1]");
+  const CliRun r = inswb({"inspect", (dir_ / "capture.txt").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("(novatel)"));
+  EXPECT_THAT(r.out, HasSubstr("note       22 bytes between records skipped, the first at byte 0"));
+  const CliRun j = inswb({"inspect", (dir_ / "capture.txt").string(), "--json"});
+  ASSERT_EQ(j.code, kExitOk) << j.err;
+  const auto report = nlohmann::json::parse(j.out);
+  EXPECT_THAT(report["reader_notes"][0].get<std::string>(), HasSubstr("22 bytes between records skipped"));
+  const auto plain = nlohmann::json::parse(inswb({"inspect", (dir_ / "static_asc/static.asc").string(), "--json"}).out);
+  EXPECT_EQ(report["n_samples"], plain["n_samples"]);
+  EXPECT_EQ(report["channels"], plain["channels"]);
+  // Only replies and prompts: no record, exit 2 naming the file.
+  write_text(dir_ / "replies.txt", "<OK\r\n[COM1]<OK\r\n[COM1]");
+  const CliRun none = inswb({"inspect", (dir_ / "replies.txt").string(), "--format", "novatel"});
+  EXPECT_EQ(none.code, kExitBadInput);
+  EXPECT_THAT(none.err, HasSubstr("replies.txt: no NovAtel record at all"));
+}
+
+TEST_F(FormatsCli, AGgaWithoutGeoidSeparationAdvisesASiteThatWorks) {
+  std::string fields = "GNGGA,120010.00,4724.0000,N,00830.6000,E,1,12,0.8,392.1,M,,M,,";
+  std::uint8_t x = 0;
+  for (const char c : fields) x ^= static_cast<std::uint8_t>(c);
+  char tail[8];
+  std::snprintf(tail, sizeof tail, "*%02X\r\n", x);
+  write_text(dir_ / "nosep.nmea", "$" + fields + tail);
+  const std::string log = (dir_ / "static_csv/static.csv").string();
+  const CliRun r = inswb({"inspect", log, "--site-from", (dir_ / "nosep.nmea").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("nosep.nmea:1:"));
+  EXPECT_THAT(r.err, HasSubstr("--lat 47.40000000 --lon 8.51000000 --height H instead of --site-from"));
+  EXPECT_THAT(r.err, HasSubstr("392.100 m"));
+  // The advice: the site on the command line works; --height alone (the old advice) does not.
+  EXPECT_EQ(inswb({"inspect", log, "--lat", "47.4", "--lon", "8.51", "--height", "440.4"}).code, kExitOk);
+  const CliRun height = inswb({"inspect", log, "--site-from", (dir_ / "nosep.nmea").string(), "--height", "440.4"});
+  EXPECT_EQ(height.code, kExitBadInput);
+  const CliRun alone = inswb({"inspect", log, "--height", "440.4"});
+  EXPECT_EQ(alone.code, kExitBadInput);
+  EXPECT_THAT(alone.err, HasSubstr("need --lat"));
 }
 
 TEST_F(FormatsCli, StartGpsNeedsGpsTime) {

@@ -4,6 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/log_io.hpp>
@@ -11,10 +15,6 @@
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/site_source.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <string>
 
 #include "read_error.hpp"
@@ -198,9 +198,12 @@ TEST(NovatelReader, BrokenFilesNameTheRecord) {
   flipped[56 * 4 + 30] ^= 0x10;   // inside the fifth record's increments
   write_text(dir / "flip.gps", flipped);
   EXPECT_THAT(error_of(dir / "flip.gps"), HasSubstr("flip.gps:5:"));
-  // Garbage between records.
+  // Garbage between records is skipped and counted (issue 24), as NovAtel's decoder skips it.
   write_text(dir / "junk.gps", bin.substr(0, 56 * 3) + "hello" + bin.substr(56 * 3));
-  EXPECT_THAT(error_of(dir / "junk.gps"), HasSubstr("starts no NovAtel record"));
+  const ImuLog junk = read_imu_log(dir / "junk.gps", {});
+  EXPECT_EQ(junk.size(), sim.size());
+  ASSERT_EQ(junk.notes.size(), 1u);
+  EXPECT_THAT(junk.notes[0], HasSubstr("5 bytes between records skipped, the first at byte 168"));
   std::filesystem::remove_all(dir);
 }
 
@@ -280,12 +283,85 @@ TEST(SiteSource, GgaGivesEllipsoidalHeightFromAltitudeAndSeparation) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("geoid separation"));
+    // What works: the site on the command line (--height alone needs --lat), with this fix's place.
+    EXPECT_THAT(e.what(), HasSubstr("nosep.nmea:1:"));
+    EXPECT_THAT(e.what(), HasSubstr("--lat 47.40000000 --lon 8.51000000 --height H instead of --site-from"));
+    EXPECT_THAT(e.what(), HasSubstr("altitude 392.100 m + the geoid separation"));
   }
   write_text(dir / "moving.nmea", gga("GNGGA,120010.00,4724.0000,N,00830.6000,E,1,12,0.8,392.1,M,48.3,M,,") +
                                       gga("GNGGA,120011.00,4724.1000,N,00830.6000,E,1,12,0.8,392.1,M,48.3,M,,"));
   EXPECT_THROW(read_site_fix(dir / "moving.nmea"), InputError);
   write_text(dir / "none.txt", "$GPRMC,120010.00,A,4724.0000,N,00830.6000,E,0.0,0.0,161226,,,A*00\n");
   EXPECT_THROW(read_site_fix(dir / "none.txt"), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+// A terminal capture (issue 24): the receiver's replies to commands (<OK), its [COM1] prompts
+// and another protocol's bytes lie between the records. They are skipped and counted, the
+// samples are those of the clean log, and an ASCII record keeps its line number.
+TEST(NovatelReader, BytesBetweenRecordsAreSkippedAndCounted) {
+  const auto dir = testsupport::temp_dir("novatel_capture");
+  const ImuLog sim = simulate(quiet_static(1.0, 125.0)).log;
+  WriteOptions w;
+  w.novatel_ascii = true;
+  write_imu_log(sim, dir / "clean.asc", LogFormat::kNovatel, w);
+  std::string clean;
+  {
+    std::ifstream in(dir / "clean.asc", std::ios::binary);
+    clean.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t cut = clean.find('\n', clean.size() / 2) + 1;             // after a whole line
+  const std::string head = "\r\n<OK\r\n[COM1]";                               // a blank line, then 11 bytes
+  const std::string reply = "log rawimusxa onnew\r\n<OK\r\n[COM1]";           // 32 bytes
+  const std::string ubx = std::string("\xB5\x62\x01\x07\x5C\x00", 6) + "$>";  // 8 bytes, no record
+  write_text(dir / "capture.txt", head + clean.substr(0, cut) + reply + ubx + "\r\n" + clean.substr(cut));
+  const ReadResult r = read_imu_log_lenient(dir / "capture.txt", {});  // the format is guessed from it
+  EXPECT_EQ(r.format, LogFormat::kNovatel);
+  EXPECT_TRUE(r.anomalies.empty());
+  const ImuLog expected = read_imu_log(dir / "clean.asc", {});
+  ASSERT_EQ(r.log.size(), expected.size());
+  EXPECT_EQ(r.log.t_ns, expected.t_ns);
+  EXPECT_EQ(r.log[Channel::kAz], expected[Channel::kAz]);
+  EXPECT_EQ(r.log[Channel::kGx], expected[Channel::kGx]);
+  ASSERT_EQ(r.log.notes.size(), 1u);
+  // The blank first line is a line end between records, not counted; the rest is, up to the next
+  // record: 11, then 32 + 8 + the "\r\n" after the UBX bytes.
+  EXPECT_THAT(r.log.notes[0],
+              HasSubstr(std::to_string(11 + 32 + 8 + 2) + " bytes between records skipped, the first at byte 2"));
+  // A bad CRC after the skipped lines is named at its line in the capture: the first record is on
+  // line 3 (after "" and "<OK"), the first after the reply on the fourth line after the last
+  // record before it ("log ...", "<OK", "[COM1]" and the UBX bytes, then the record).
+  const long lines_before_cut =
+      static_cast<long>(std::count(clean.begin(), clean.begin() + static_cast<long>(cut), '\n'));
+  std::string bad = head + clean.substr(0, cut) + reply + ubx + "\r\n" + clean.substr(cut);
+  const std::size_t at = (head + clean.substr(0, cut) + reply + ubx + "\r\n").size();
+  const std::size_t digit = bad.find(",-", at + 40) + 2;
+  bad[digit] = bad[digit] == '1' ? '2' : '1';
+  write_text(dir / "bad.txt", bad);
+  EXPECT_THAT(error_of(dir / "bad.txt", {}), HasSubstr("bad.txt:" + std::to_string(2 + lines_before_cut + 4) + ":"));
+  // A file with no record at all is still refused, naming the file.
+  write_text(dir / "replies.txt", "\r\n<OK\r\n[COM1]<OK\r\n[COM1]");
+  ReadOptions novatel;
+  novatel.format = LogFormat::kNovatel;
+  EXPECT_THAT(error_of(dir / "replies.txt", novatel), HasSubstr("replies.txt: no NovAtel record at all"));
+  // A truncated record is refused, skipped bytes or not.
+  write_text(dir / "cut.txt", head + clean.substr(0, cut + 40));
+  EXPECT_THAT(error_of(dir / "cut.txt", {}), HasSubstr("cut.txt:" + std::to_string(2 + lines_before_cut + 1) + ":"));
+  std::filesystem::remove_all(dir);
+}
+
+// An IMU Type outside the table is named with its file, record and byte (issue 24).
+TEST(NovatelReader, AnUnknownImuTypeNamesTheFileAndTheRecord) {
+  const auto dir = testsupport::temp_dir("novatel_type");
+  const std::string body =
+      "RAWIMUSXA,2209,491674.014;04,99,2209,491674.013699,ea59fe00,329308016,-2706935,4508389,196192,417138,-1000837";
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "*%08x\r\n", novatel_crc32(body.data(), body.size()));
+  write_text(dir / "t.asc", std::string(kDocRawImuSx) + "\r\n%" + body + crc);
+  const std::string e = error_of(dir / "t.asc");
+  EXPECT_THAT(e, HasSubstr((dir / "t.asc").string() + ":2:"));
+  EXPECT_THAT(e, HasSubstr("RAWIMUSX record at byte " + std::to_string(std::string(kDocRawImuSx).size() + 2)));
+  EXPECT_THAT(e, HasSubstr("NovAtel IMU type 99 has no scale factors"));
   std::filesystem::remove_all(dir);
 }
 
