@@ -105,6 +105,14 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
   json stuck = json::array();
   for (Channel c : r.check.stuck) stuck.push_back(calib::axis_name(c));
   check["stuck_channels"] = stuck;
+  // Allan assumes a static log: inspect's static/moving test, and what it left out.
+  json moving = json::array();
+  for (const auto& m : r.check.motion.moving) moving.push_back({{"t_begin_s", m.t_begin_s}, {"t_end_s", m.t_end_s}});
+  check["motion"] = {{"checked", r.check.motion.checked},
+                     {"static_fraction", r.check.motion.static_fraction},
+                     {"moving_stretches", r.check.motion.moving_stretches},
+                     {"rest_s", r.check.motion.rest_s},
+                     {"moving", moving}};
   if (r.check.warmup_end_s) check["warmup_end_s"] = *r.check.warmup_end_s;
   json j = {{"schema_version", 1}, {"sample_rate_hz", r.sample_rate_hz}, {"duration_s", r.check.duration_s},
             {"statistic", calib::statistic_name(r.statistic)}, {"confidence", 0.682689492137086}, {"axes", axes},

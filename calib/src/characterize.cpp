@@ -1,6 +1,7 @@
 #include <inswb/calib/characterize.hpp>
 #include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/inspect.hpp>
 #include <inswb/devices/parallel.hpp>
 #include <inswb/devices/units.hpp>
 
@@ -27,6 +28,69 @@ std::vector<Stretch> contiguous_stretches(const LogView& log, double median_dt, 
   }
   s.push_back({begin, log.size});
   return s;
+}
+
+// The moving stretches of `inspect`'s static/moving test, as sample ranges [begin, end) of the log.
+// The test's windows start at sample 0 and are whole samples wide, so its stretch times are
+// sample times: each maps back to its sample exactly (integer nanoseconds from the first one).
+std::vector<Stretch> moving_samples(const LogView& log, MotionCheck& m) {
+  std::vector<Stretch> out;
+  if (!log.has(Channel::kGx) && !log.has(Channel::kGy) && !log.has(Channel::kGz) && !log.has(Channel::kAx) &&
+      !log.has(Channel::kAy) && !log.has(Channel::kAz))
+    return out;
+  const InspectReport r = inspect(log, std::nullopt, 0, {}, InspectOptions{});  // the defaults of `inswb inspect`
+  if (r.stretches.empty()) return out;
+  m.checked = true;
+  m.static_fraction = r.static_fraction;
+  const double dt = median_dt_s(log.t_ns, log.size);  // inspect's window, in samples
+  const auto width = static_cast<std::size_t>(std::max(10.0, std::round(InspectOptions{}.window_s / dt)));
+  const auto index_of = [&](double t_s) {
+    const std::int64_t t = log.t_ns[0] + std::llround(t_s * 1e9);
+    return static_cast<std::size_t>(std::lower_bound(log.t_ns, log.t_ns + log.size, t) - log.t_ns);
+  };
+  for (std::size_t i = 0; i < r.stretches.size(); ++i) {
+    const auto& s = r.stretches[i];
+    if (!s.moving) continue;
+    ++m.moving_stretches;
+    m.moving.push_back({s.t_begin_s, s.t_end_s});
+    // One window more on either side: the test cannot place motion inside a window, and the tail
+    // of a turn's ramp at a window's edge (3 deg/s for 20 ms at 250 Hz) stays below its threshold
+    // while it multiplies the short-tau deviations (measured: 15x in sigma^2 at m = 4 in one rest
+    // stretch). The samples after the last whole window belong to it.
+    const std::size_t begin = index_of(s.t_begin_s), end = i + 1 == r.stretches.size() ? log.size : index_of(s.t_end_s);
+    out.push_back({begin > width ? begin - width : 0, std::min(log.size, end + width)});
+  }
+  return out;
+}
+
+// The gap stretches minus the moving ones.
+std::vector<Stretch> rest_of(const std::vector<Stretch>& stretches, const std::vector<Stretch>& moving) {
+  std::vector<Stretch> out;
+  for (const Stretch& s : stretches) {
+    std::size_t begin = s.begin;
+    for (const Stretch& m : moving) {
+      if (m.end <= begin || m.begin >= s.end) continue;
+      if (m.begin > begin) out.push_back({begin, m.begin});
+      begin = std::max(begin, m.end);
+    }
+    if (begin < s.end) out.push_back({begin, s.end});
+  }
+  return out;
+}
+
+// What the Allan analysis needs of the rest: two decades of τ above the sample interval (τ0 …
+// 100 τ0, over which white noise's −½ slope is told from quantization's −1 and the flicker
+// floor), with an EDF of 10 at 100 τ0 (±22 % in σ): stretches of 201 samples or more, about 800
+// samples in all. The EDF is white FM's, for the statistic asked.
+constexpr std::size_t kNeededFactor = 100;
+constexpr double kNeededEdf = 10.0;
+double rest_edf(const std::vector<Stretch>& rest, Statistic s) {
+  double edf = 0.0;
+  for (const Stretch& r : rest) {
+    const std::size_t n_phase = r.end - r.begin + 1;
+    if (n_phase > static_cast<std::size_t>(difference_order(s)) * kNeededFactor) edf += edf_of(s, 0, kNeededFactor, n_phase);
+  }
+  return edf;
 }
 
 double median_interval_s(const LogView& log) {
@@ -269,7 +333,8 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
   const double scale = increments ? 1.0 : c.tau0_s;
   const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
-  if (!increments && !whole) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
+  const bool moved = c.motion.moving_stretches > 0;  // block means over motion say nothing of warm-up
+  if (!increments && !whole && !moved) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
   std::function<void(const double*, std::size_t, double*)> read;
   if (log.copy) read = [&log](const double* from, std::size_t count, double* into) { log.read_out(from, count * sizeof(double), into); };
   std::vector<std::vector<double>> used;
@@ -307,7 +372,16 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   a.fit = fit_noise_terms(a.points, o.fit);
   a.read_offs = ieee_read_offs(a.points);
   a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
-  if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line(y, log.size, c.tau0_s);
+  if (a.model_rejected && !increments) {
+    // Of the data characterized: with motion, its longest rest stretch.
+    Stretch longest{0, log.size};
+    if (moved) {
+      longest = {0, 0};
+      for (const Stretch& s : c.stretches)
+        if (s.end - s.begin > longest.end - longest.begin) longest = s;
+    }
+    a.spectral_line_hz = spectral_line(y + longest.begin, longest.end - longest.begin, c.tau0_s);
+  }
   for (Term t : o.required) {
     if (!a.fit.terms[t].identifiable)
       throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
@@ -360,6 +434,38 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   log.done_with(log.t_ns, log.size * sizeof(std::int64_t));
   if (c.stretches.size() > 1)
     c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
+  const std::vector<Stretch> moving = moving_samples(log, c.motion);
+  c.motion.rest_s = c.duration_s;
+  if (!moving.empty()) {
+    // Allan assumes a static log: what moves is left out, the rest combined as across gaps.
+    c.stretches = rest_of(c.stretches, moving);
+    std::size_t rest = 0, longest = 0;
+    for (const Stretch& s : c.stretches) {
+      rest += s.end - s.begin;
+      longest = std::max(longest, s.end - s.begin);
+    }
+    c.motion.rest_s = static_cast<double>(rest) * c.tau0_s;
+    char buf[768];
+    std::snprintf(buf, sizeof buf,
+                  "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+                  "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
+                  c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s,
+                  c.duration_s);
+    const double edf = rest_edf(c.stretches, o.statistic);
+    if (edf < kNeededEdf) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+                    "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
+                    "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
+                    "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
+                    source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
+                    c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
+                    static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
+                    static_cast<double>(8 * kNeededFactor) * c.tau0_s);
+      throw InsufficientDataError(buf);
+    }
+    c.notes.push_back(buf);
+  }
   std::vector<Channel> axes;
   for (int ch = 0; ch < kChannelCount; ++ch) {
     if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)]) axes.push_back(static_cast<Channel>(ch));

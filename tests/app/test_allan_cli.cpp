@@ -6,6 +6,8 @@
 
 #include <inswb/app/cli.hpp>
 #include <inswb/app/exit_codes.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <fstream>
@@ -147,18 +149,82 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
       EXPECT_GE(line["measured_hi"].get<double>() * 1.0000001, floor / 0.6643) << line.dump();
     }
   }
-  for (const char* axis : {"gyro_x", "gyro_z"}) {
-    const auto& tau = j["axes"][axis]["tau_s"];
-    const auto& dev = j["axes"][axis]["adev"];
-    std::size_t i200 = 0, i600 = 0;
-    for (std::size_t i = 0; i < tau.size(); ++i) {
-      if (tau[i].get<double>() <= 200.0) i200 = i;
-      if (tau[i].get<double>() <= 631.0) i600 = i;
-    }
-    const double slope = std::log(dev[i600].get<double>() / dev[i200].get<double>()) /
-                         std::log(tau[i600].get<double>() / tau[i200].get<double>());
-    EXPECT_NEAR(slope, -1.0, 0.2) << axis;
+  // Its strongest disturbances are motion by inspect's test (docs/inspect.md: 95 % static): Allan
+  // characterizes the rest stretches only and says so. (Over the whole log, disturbances
+  // included, the curve fell with a slope of -1 from 200 to 631 s; the longest rest is 417 s, so
+  // the curve now ends at 200 s.)
+  EXPECT_THAT(r.out, HasSubstr("note: motion: the log moves"));
+  const auto& motion = j["data_check"]["motion"];
+  EXPECT_TRUE(motion["checked"].get<bool>());
+  EXPECT_GT(motion["moving_stretches"].get<int>(), 0);
+  EXPECT_NEAR(motion["static_fraction"].get<double>(), 0.95, 0.01);
+  // At most one rest stretch between two moving ones (fewer: a window is dropped on either side).
+  EXPECT_LE(j["data_check"]["stretches"].size(), motion["moving_stretches"].get<std::size_t>() + 1);
+  EXPECT_LE(j["data_check"]["tau_max_s"].get<double>(), 417.0 / 2.0);
+}
+
+// A log like a Phidgets bag turned by hand about z (250 Hz, 10 moving stretches): consumer MEMS
+// noise, turns of 40 to 120 deg at up to 90 deg/s. (The bag itself is not in ../shared/data.)
+SimulationConfig hand_turned(int turns, double hold_s, std::uint64_t seed) {
+  SimulationConfig c;
+  c.rate_hz = 250.0;
+  c.seed = seed;
+  c.site = {units::deg_to_rad(45.0), 0.0, 0.0};
+  c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.3);
+  c.gyro_noise.bias_instability = units::deg_h_to_rad_s(10.0);
+  c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.05);
+  MotionSegment hold;
+  hold.duration_s = hold_s;
+  c.motion.segments.push_back(hold);
+  for (int i = 0; i < turns; ++i) {
+    MotionSegment turn;
+    turn.kind = MotionSegment::Kind::kRotate;
+    turn.angle_rad = units::deg_to_rad((i % 2 ? -1.0 : 1.0) * (40.0 + 20.0 * (i % 5)));
+    turn.rate_rad_s = units::deg_to_rad(90.0);
+    turn.accel_rad_s2 = units::deg_to_rad(150.0);
+    c.motion.segments.push_back(turn);
+    c.motion.segments.push_back(hold);
   }
+  return c;
+}
+
+TEST_F(AllanCli, ALogTurnedByHandIsCharacterizedOverItsRestAndSaysSo) {
+  // Holds of 6 s: the analysis drops a 1 s window on either side of every moving stretch.
+  const Simulation sim = simulate(hand_turned(10, 6.0, 31));
+  write_imu_log(sim.log, dir_ / "hand.csv", LogFormat::kCsv);
+  const CliRun r = inswb({"allan", (dir_ / "hand.csv").string(), "-o", (dir_ / "hand").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("note: motion: the log moves (10 moving stretches")) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("characterized over its 11 rest stretches only"));
+  const auto j = nlohmann::json::parse(read(dir_ / "hand/noise.json"));
+  const auto& motion = j["data_check"]["motion"];
+  EXPECT_EQ(motion["moving_stretches"].get<int>(), 10);
+  EXPECT_EQ(motion["moving"].size(), 10u);
+  EXPECT_LT(motion["rest_s"].get<double>(), 0.8 * j["duration_s"].get<double>());
+  EXPECT_EQ(j["data_check"]["stretches"].size(), 11u);
+  // Over the rest, gyro z is the sensor again: its white term is the truth within 3 of its own
+  // sigma, and no rate random walk (absent from the truth) is claimed beyond 4 sigma of zero (over
+  // the whole log the turns made it 1e5 deg/h/rt-h, "resolved").
+  const auto& w = j["axes"]["gyro_z"]["terms"]["white"];
+  EXPECT_TRUE(w["identifiable"].get<bool>());
+  EXPECT_NEAR(w["value"].get<double>(), units::deg_rth_to_rad_s_rthz(0.3), 3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
+  const auto& k = j["axes"]["gyro_z"]["terms"]["random_walk"];
+  if (k["identifiable"].get<bool>()) {
+    const double p = std::pow(k["value"].get<double>(), 2), lo = std::pow(k["lo"].get<double>(), 2);
+    EXPECT_LE(p, 4.0 * (p - lo)) << k.dump();
+  }
+}
+
+TEST_F(AllanCli, ALogThatMostlyMovesExitsWithThreeAndSaysWhatTheAnalysisNeeds) {
+  // Holds of 1.5 s: rest that the test sees (a tenth of the windows are quiet), none left once a
+  // window is dropped on either side of each turn.
+  const Simulation sim = simulate(hand_turned(40, 1.5, 32));
+  write_imu_log(sim.log, dir_ / "moving.csv", LogFormat::kCsv);
+  const CliRun r = inswb({"allan", (dir_ / "moving.csv").string(), "-o", (dir_ / "moving").string()});
+  EXPECT_EQ(r.code, kExitNotEnoughData) << r.out << r.err;
+  EXPECT_THAT(r.err, HasSubstr("rest is too little for Allan analysis"));
+  EXPECT_THAT(r.err, HasSubstr("two decades of tau above the sample interval"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "moving/noise.json"));
 }
 
 }  // namespace

@@ -8,6 +8,9 @@
 #include <inswb/devices/units.hpp>
 #include <string>
 
+#include "reference_data.hpp"
+#include "shared_data.hpp"
+
 namespace inswb::calib {
 namespace {
 
@@ -70,8 +73,12 @@ TEST(AllanGradeRate, NoiseTermsAreHonestOnEveryGradeAndRate) {
           const bool in = w.lo <= N && N <= w.hi;
           white_inside += in;
           cell_white_inside += in;
-          if (duration >= 100.0 * tau_c) EXPECT_TRUE(b.identifiable) << where << ": " << b.note;
-          if (duration <= tau_c) EXPECT_FALSE(b.identifiable) << where << ": B " << b.value / B << " x truth";
+          if (duration >= 100.0 * tau_c) {
+            EXPECT_TRUE(b.identifiable) << where << ": " << b.note;
+          }
+          if (duration <= tau_c) {
+            EXPECT_FALSE(b.identifiable) << where << ": B " << b.value / B << " x truth";
+          }
           if (b.identifiable) {
             ++b_resolved;
             b_inside += b.lo <= B && B <= b.hi;
@@ -131,6 +138,132 @@ TEST(AllanGradeRate, TheNoiseTypeOfTheBoundsNeverGetsWhiterWithTau) {
     EXPECT_LE(a.points[i].alpha, a.points[i - 1].alpha) << a.points[i].tau_s;
   EXPECT_LE(excess_sigmas(a.fit.terms[kBiasInstability], B), 4.0) << a.fit.terms[kBiasInstability].value / B;
   EXPECT_FALSE(a.fit.terms[kRateRamp].identifiable);
+}
+
+}  // namespace
+}  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+// A consumer gyro at 100 Hz (ARW 0.3 deg/rt-h, B 10 deg/h), white accelerometers.
+SimulationConfig consumer_log(double rate_hz, std::uint64_t seed) {
+  SimulationConfig c;
+  c.rate_hz = rate_hz;
+  c.seed = seed;
+  c.site = {units::deg_to_rad(45.0), 0.0, 0.0};
+  c.gyro_noise.white = deg_rth_to_rad_s_rthz(0.3);
+  c.gyro_noise.bias_instability = deg_h_to_rad_s(10.0);
+  c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.05);
+  return c;
+}
+
+MotionSegment hold(double s) {
+  MotionSegment m;
+  m.duration_s = s;
+  return m;
+}
+
+// A turn by hand: `deg` about an n-fixed axis at up to 60 deg/s, 200 deg/s² ramps.
+MotionSegment turn(const Eigen::Vector3d& axis_n, double deg) {
+  MotionSegment m;
+  m.kind = MotionSegment::Kind::kRotate;
+  m.axis_n = axis_n;
+  m.angle_rad = units::deg_to_rad(deg);
+  m.rate_rad_s = units::deg_to_rad(60.0);
+  m.accel_rad_s2 = units::deg_to_rad(200.0);
+  return m;
+}
+
+TEST(AllanMotion, ALogTurnedByHandInTheMiddleIsCharacterizedOverItsRest) {
+  // 15 min at rest, then turned by hand about z and tilted about x, five times with 2 to 6 s
+  // holds, then 15 min at rest: what a bench log handled in the middle looks like.
+  SimulationConfig c = consumer_log(100.0, 21);
+  c.motion.segments.push_back(hold(900.0));
+  const double holds[] = {2.0, 4.0, 3.0, 6.0, 2.5};
+  for (int i = 0; i < 5; ++i) {
+    c.motion.segments.push_back(turn(Eigen::Vector3d::UnitZ(), i % 2 ? -120.0 : 90.0));
+    c.motion.segments.push_back(hold(holds[i]));
+    c.motion.segments.push_back(turn(Eigen::Vector3d::UnitX(), i % 2 ? -30.0 : 45.0));
+    c.motion.segments.push_back(hold(holds[i]));
+  }
+  c.motion.segments.push_back(hold(900.0));
+  const Simulation sim = simulate(c);
+  const AllanResult r = characterize_noise(sim.log, AllanOptions{});
+  ASSERT_TRUE(r.check.motion.checked);
+  EXPECT_GE(r.check.motion.moving_stretches, 5u);  // holds of 2 s may merge two turns into one stretch
+  EXPECT_LE(r.check.motion.moving_stretches, 10u);
+  EXPECT_GE(r.check.stretches.size(), 2u);
+  EXPECT_LT(r.check.motion.rest_s, r.check.duration_s - 10.0);  // the turns (≥ 1.6 s each) are out
+  EXPECT_GT(r.check.motion.rest_s, 1800.0);
+  bool said = false;
+  for (const auto& n : r.check.notes) said = said || n.find("motion: the log moves") != std::string::npos;
+  EXPECT_TRUE(said);
+  // The noise terms of the rest against the truth, on every axis (the turns would put tens of
+  // deg/h/rt-h into gyro z's random walk and a hump at 1-10 s into every axis).
+  const double N_g = c.gyro_noise.white, B_g = c.gyro_noise.bias_instability, N_a = c.accel_noise.white;
+  ASSERT_EQ(r.axes.size(), 6u);
+  for (const AxisResult& a : r.axes) {
+    const bool gyro = static_cast<int>(a.channel) < 3;
+    const double truth[kTermCount] = {0.0, gyro ? N_g : N_a, gyro ? B_g : 0.0, 0.0, 0.0};
+    EXPECT_FALSE(a.model_rejected) << axis_name(a.channel) << " chi2 " << a.fit.reduced_chi2;
+    EXPECT_TRUE(a.fit.terms[kWhite].identifiable) << axis_name(a.channel);
+    for (int t = 0; t < kTermCount; ++t) {
+      const TermEstimate& e = a.fit.terms[t];
+      EXPECT_LE(excess_sigmas(e, truth[t]), 3.0)
+          << axis_name(a.channel) << " " << term_name(static_cast<Term>(t)) << " " << e.value << " [" << e.lo << ", "
+          << e.hi << "] truth " << truth[t];
+    }
+  }
+}
+
+TEST(AllanMotion, ALogThatMostlyMovesIsRefusedWithWhatTheAnalysisNeeds) {
+  // Two minutes of turning by hand with pauses of half a second: no rest stretch of 201 samples.
+  SimulationConfig c = consumer_log(100.0, 22);
+  for (int i = 0; i < 30; ++i) {
+    c.motion.segments.push_back(turn(Eigen::Vector3d::UnitZ(), i % 2 ? -150.0 : 150.0));
+    c.motion.segments.push_back(hold(0.5));
+  }
+  try {
+    characterize_noise(simulate(c).log, AllanOptions{});
+    FAIL() << "a log that mostly moves has no rest to characterize";
+  } catch (const InsufficientDataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("rest is too little for Allan analysis"), std::string::npos) << m;
+    EXPECT_NE(m.find("two decades of tau"), std::string::npos) << m;
+  }
+}
+
+TEST(AllanMotion, AStaticLogAndFrequencyDataAreNotMotion) {
+  // A static IMU log: one stretch, the whole log, nothing said about motion.
+  SimulationConfig c = consumer_log(100.0, 23);
+  c.duration_s = 1800.0;
+  const AllanResult r = characterize_noise(simulate(c).log, AllanOptions{});
+  EXPECT_TRUE(r.check.motion.checked);
+  EXPECT_EQ(r.check.motion.moving_stretches, 0u);
+  EXPECT_DOUBLE_EQ(r.check.motion.static_fraction, 1.0);
+  ASSERT_EQ(r.check.stretches.size(), 1u);
+  EXPECT_EQ(r.check.stretches[0].end, r.check.stretches[0].begin + simulate(c).log.size());
+  for (const auto& n : r.check.notes) EXPECT_EQ(n.find("motion"), std::string::npos) << n;
+}
+
+TEST(AllanMotion, FrequencyStandardsDataAreNotMotion) {
+  // The Stable32 and NIST references are fractional frequency (around 1e-11 for the GPS and OCXO
+  // runs, order one for NBS14 and the pink-noise set), analysed as one rate channel: inspect's
+  // test calls nothing of them moving (the shift limit is at least 0.5 deg/s; a flicker or random
+  // walk of frequency scatters the 1 s windows alike).
+  INSWB_SHARED_DATA_OR_SKIP(pink, "allan/pink_frequency.txt");
+  for (const char* file : {"allan/pink_frequency.txt", "allan/nbs14_1000pt_freq.txt", "allan/ocxo_frequency_hz.txt"}) {
+    std::vector<double> y = testsupport::read_values(testsupport::shared_data_dir() / file);
+    if (std::string(file).find("ocxo") != std::string::npos)
+      for (double& v : y) v = (v - 1e7) / 1e7;
+    ImuLog log;
+    for (std::size_t k = 0; k < y.size(); ++k) log.t_ns.push_back(static_cast<std::int64_t>(k) * 1'000'000'000);
+    log[Channel::kGx] = y;
+    const AllanResult r = characterize_noise(log, AllanOptions{});
+    EXPECT_EQ(r.check.motion.moving_stretches, 0u) << file << ": static " << r.check.motion.static_fraction;
+    EXPECT_EQ(r.check.stretches.size(), 1u) << file;
+  }
 }
 
 }  // namespace

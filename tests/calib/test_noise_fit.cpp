@@ -156,11 +156,12 @@ TEST(Characterize, GapsAreComputedPerStretchAndCombined) {
   ImuLog log = sim.log;
   for (int c = 1; c < 6; ++c) log.channel[c].clear();
   // A 30 s hole in the middle, and a constant offset after it that averaging over the gap
-  // would turn into a spurious step.
+  // would turn into a spurious step: 0.02 rad/s, below the 2 deg/s rate shift (5x the windows'
+  // noise) that the static/moving test of inspect, which Allan runs too, calls a rotation.
   const std::size_t cut = 50000, hole = 1500;
   log.t_ns.erase(log.t_ns.begin() + cut, log.t_ns.begin() + cut + hole);
   log[Channel::kGx].erase(log[Channel::kGx].begin() + cut, log[Channel::kGx].begin() + cut + hole);
-  for (std::size_t k = cut; k < log.size(); ++k) log[Channel::kGx][k] += 0.05;
+  for (std::size_t k = cut; k < log.size(); ++k) log[Channel::kGx][k] += 0.02;
   const AllanResult r = characterize(log);
   EXPECT_EQ(r.check.stretches.size(), 2u);
   const auto& pts = r.axes[0].points;

@@ -47,11 +47,26 @@ struct Stretch {
   std::size_t begin = 0, end = 0;          // sample indices [begin, end)
 };
 
+/// Allan assumes a static log: the static/moving test of `inswb inspect` (docs/inspect.md,
+/// "Static and moving", its default 1 s windows and thresholds) is run on every log, and a log
+/// that moves is characterized over its rest stretches only, combined as across gaps.
+struct MotionCheck {
+  bool checked = false;             // false: shorter than two windows, or no gyro nor accelerometer
+  double static_fraction = 1.0;     // of the test's windows
+  std::size_t moving_stretches = 0;
+  double rest_s = 0.0;              // the time at rest that was characterized (the whole log when static)
+  struct Span {
+    double t_begin_s = 0.0, t_end_s = 0.0;  // seconds from the first sample
+  };
+  std::vector<Span> moving;         // the stretches left out
+};
+
 struct DataCheck {
   double tau0_s = 0.0;
   double duration_s = 0.0;
   double tau_min_s = 0.0, tau_max_s = 0.0; // the range computed (≥ 1 term)
-  std::vector<Stretch> stretches;          // more than one: the log had gaps, combined per stretch
+  std::vector<Stretch> stretches;          // more than one: the log had gaps or moved, combined per stretch
+  MotionCheck motion;
   std::optional<double> warmup_end_s;      // a transient at the start, seconds from the first sample
   std::vector<std::string> notes;          // for humans: what the recording can and cannot support
   std::vector<Channel> stuck;              // channels that never change (or whose deviation is zero): not fitted
@@ -66,9 +81,11 @@ struct AllanResult {
 
 /// Rates (increments are divided by their interval; raw counts are refused) of every present axis.
 /// A stuck channel (one value throughout, or a zero deviation at most τ) is listed in
-/// `check.stuck` and left out of `axes`. Throws InsufficientDataError for a log too short to give
-/// three τ values, when every channel is stuck, or when a required term is not identifiable (the
-/// message says how long to record).
+/// `check.stuck` and left out of `axes`. A log that moves (MotionCheck) is characterized over its
+/// rest stretches. Throws InsufficientDataError for a log too short to give three τ values, for
+/// one whose rest cannot give two decades of τ (τ0 … 100 τ0) with an EDF of 10 at 100 τ0, when
+/// every channel is stuck, or when a required term is not identifiable (the message says how long
+/// to record).
 AllanResult characterize_noise(const LogView& log, const AllanOptions& options, const std::string& source = "");
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
 
