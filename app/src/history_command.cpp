@@ -63,27 +63,65 @@ std::map<std::string, Series> series_of(const std::vector<HistorySession>& sessi
 
 }  // namespace
 
+// Built in place and moved, never through initializer lists of the big parts (each of those is a
+// deep copy: with 20 000 sessions they were most of the time).
 json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions) {
   json list = json::array();
+  list.get_ref<json::array_t&>().reserve(sessions.size());
   for (const HistorySession& s : sessions) {
     json stages = json::array();
-    for (const auto& st : s.stages) stages.push_back({{"stage", st.stage}, {"exit_code", st.exit_code}, {"verdict", st.verdict}, {"files", st.files}});
+    for (const auto& st : s.stages) {
+      json& e = stages.emplace_back(json::object());
+      e["stage"] = st.stage;
+      e["exit_code"] = st.exit_code;
+      e["verdict"] = st.verdict;
+      e["files"] = st.files;
+    }
     json figures = json::object();
-    for (const auto& f : s.figures)
-      figures[f.stage + "." + f.name] = {{"value", f.value}, {"sigma", f.sigma}, {"unit", f.unit}, {"bound_only", f.bound_only}};
-    list.push_back({{"id", s.id}, {"date", s.date}, {"recorded_at", s.recorded_at}, {"operator", s.operator_name}, {"session_file", s.session_file},
-                    {"out_dir", s.out_dir}, {"inswb_version", s.inswb_version}, {"exit_code", s.exit_code}, {"stages", stages}, {"figures", figures}});
+    for (const auto& f : s.figures) {
+      json& e = figures[f.stage + "." + f.name];
+      e["value"] = f.value;
+      e["sigma"] = f.sigma;
+      e["unit"] = f.unit;
+      e["bound_only"] = f.bound_only;
+    }
+    json& e = list.emplace_back(json::object());
+    e["id"] = s.id;
+    e["date"] = s.date;
+    e["recorded_at"] = s.recorded_at;
+    e["operator"] = s.operator_name;
+    e["session_file"] = s.session_file;
+    e["out_dir"] = s.out_dir;
+    e["inswb_version"] = s.inswb_version;
+    e["exit_code"] = s.exit_code;
+    e["stages"] = std::move(stages);
+    e["figures"] = std::move(figures);
   }
   json params = json::object();
-  for (const auto& [key, x] : series_of(sessions)) {
+  for (auto& [key, x] : series_of(sessions)) {
     const calib::Repeatability r = calib::repeatability(x.values, x.sigmas);
-    params[key] = {{"unit", x.first.unit}, {"n", r.n}, {"values", x.values}, {"sigmas", x.sigmas}, {"dates", x.dates}, {"mean", r.mean},
-                   {"std", r.std}, {"bounds_only", x.bounds_only}, {"repeatability", r.determined && !x.bounds_only ? json(r.value) : json(nullptr)},
-                   {"repeatability_lo", r.determined && !x.bounds_only ? json(r.lo) : json(nullptr)},
-                   {"repeatability_hi", r.determined && !x.bounds_only ? json(r.hi) : json(nullptr)},
-                   {"note", x.bounds_only ? "upper bounds only: the logs did not resolve this term" : r.note}};
+    const bool shown = r.determined && !x.bounds_only;
+    json& p = params[key];
+    p["unit"] = x.first.unit;
+    p["n"] = r.n;
+    p["values"] = std::move(x.values);
+    p["sigmas"] = std::move(x.sigmas);
+    p["dates"] = std::move(x.dates);
+    p["mean"] = r.mean;
+    p["std"] = r.std;
+    p["bounds_only"] = x.bounds_only;
+    p["repeatability"] = shown ? json(r.value) : json(nullptr);
+    p["repeatability_lo"] = shown ? json(r.lo) : json(nullptr);
+    p["repeatability_hi"] = shown ? json(r.hi) : json(nullptr);
+    p["note"] = x.bounds_only ? "upper bounds only: the logs did not resolve this term" : r.note;
   }
-  return {{"schema_version", 1}, {"serial", serial}, {"name", sessions.empty() ? "" : sessions.back().name}, {"sessions", list}, {"parameters", params}};
+  json out = json::object();
+  out["schema_version"] = 1;
+  out["serial"] = serial;
+  out["name"] = sessions.empty() ? "" : sessions.back().name;
+  out["sessions"] = std::move(list);
+  out["parameters"] = std::move(params);
+  return out;
 }
 
 namespace {
@@ -148,7 +186,11 @@ int run(const HistoryArgs& a, std::ostream& out) {
     if (a.json) {
       json list = json::array();
       for (const auto& u : units) list.push_back(unit_history_json(u.front().serial, u));
-      out << dump_json({{"schema_version", 1}, {"db", db.string()}, {"units", list}}) << '\n';
+      json all = json::object();
+      all["schema_version"] = 1;
+      all["db"] = db.string();
+      all["units"] = std::move(list);
+      out << dump_json(all) << '\n';
       return kExitOk;
     }
     out << "fleet: " << units.size() << " units in " << db.string() << '\n';
