@@ -7,6 +7,7 @@
 
 #include <inswb/devices/error.hpp>
 
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,30 @@ const rosbag::ConnectionInfo* pick_topic(const std::filesystem::path& path, cons
   return imu.front();
 }
 
+// Message `number` of an Imu topic that is no sensor_msgs/Imu: another connection on the topic
+// (its type is named), or bytes labelled sensor_msgs/Imu that do not deserialize as one (python's
+// rosbag writes every message of a topic under its first connection, whatever its type): their
+// size, the Imu's least, and what they read as when they are a std_msgs/String.
+std::string not_an_imu(const rosbag::MessageInstance& m, long number, const std::string& why) {
+  const std::string where = "topic '" + m.getTopic() + "', message " + std::to_string(number) + ": ";
+  if (m.getDataType() != kImuType || m.getMD5Sum() != ros::message_traits::MD5Sum<sensor_msgs::Imu>::value())
+    return where + "a " + m.getDataType() + " (MD5 " + m.getMD5Sum() + "), where sensor_msgs/Imu was expected";
+  std::string found = "another message type, recorded under the topic's sensor_msgs/Imu connection";
+  std::vector<std::uint8_t> bytes(m.size());
+  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  m.write(stream);
+  std::uint32_t length = 0;
+  if (bytes.size() >= 4) std::memcpy(&length, bytes.data(), 4);
+  if (bytes.size() >= 4 && length == bytes.size() - 4) {
+    const std::string text(bytes.begin() + 4, bytes.end());
+    found =
+        "a std_msgs/String by its bytes ('" + quote(text) + "'), recorded under the topic's sensor_msgs/Imu connection";
+  }
+  return where + std::to_string(m.size()) + " bytes that are not a sensor_msgs/Imu (one takes at least " +
+         std::to_string(ros::serialization::serializationLength(sensor_msgs::Imu())) + "): " + found +
+         "; sensor_msgs/Imu was expected" + (why.empty() ? "" : " (roscpp: " + why + ")");
+}
+
 // Returns false when the header stamps are zero and the bag's record times were used instead.
 bool read_messages(const std::filesystem::path& path, const rosbag::Bag& bag, const rosbag::ConnectionInfo& c, ReadResult& out) {
   if (c.md5sum != ros::message_traits::MD5Sum<sensor_msgs::Imu>::value())
@@ -59,8 +84,13 @@ bool read_messages(const std::filesystem::path& path, const rosbag::Bag& bag, co
   bool record_time = false;
   for (const rosbag::MessageInstance& m : view) {
     ++number;
-    const sensor_msgs::Imu::ConstPtr imu = m.instantiate<sensor_msgs::Imu>();
-    if (!imu) fail(path, number, 0, "message is not a sensor_msgs/Imu");
+    sensor_msgs::Imu::ConstPtr imu;
+    try {
+      imu = m.instantiate<sensor_msgs::Imu>();
+    } catch (const ros::Exception& e) {  // roscpp's "Buffer Overrun": the bytes are another message
+      fail(path, number, 0, not_an_imu(m, number, e.what()));
+    }
+    if (!imu) fail(path, number, 0, not_an_imu(m, number, ""));
     if (number == 1 && imu->header.stamp.isZero()) record_time = true;
     const ros::Time t = record_time ? m.getTime() : imu->header.stamp;
     values[0] = imu->angular_velocity.x;

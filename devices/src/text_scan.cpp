@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <fstream>
@@ -235,9 +236,17 @@ bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_n
 }
 
 void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns) {
-  if (!checked_span_ns(t_ns, t_first_ns))
-    fail(path, line, column, "time " + std::to_string(static_cast<double>(t_ns) * 1e-9) + " s lies more than 100 years from the first sample's " +
-                                 std::to_string(static_cast<double>(t_first_ns) * 1e-9) + " s: a corrupted time stamp");
+  if (checked_span_ns(t_ns, t_first_ns)) return;
+  // Signed, and said in words: the difference may not fit int64, so it is taken in long double.
+  const long double d_s = (static_cast<long double>(t_ns) - static_cast<long double>(t_first_ns)) * 1e-9L;
+  const double years = static_cast<double>(d_s / (365.0L * 86400.0L));
+  char what[240];
+  std::snprintf(what, sizeof what,
+                "time %.10g s lies %+.4g years from the first sample's %.10g s (%s it; a log spans at most 100 years): "
+                "a corrupted time stamp",
+                static_cast<double>(t_ns) * 1e-9, years, static_cast<double>(t_first_ns) * 1e-9,
+                years < 0.0 ? "before" : "after");
+  fail(path, line, column, what);
 }
 
 UnitFactor gyro_unit_factor(GyroUnit unit) {

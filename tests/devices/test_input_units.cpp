@@ -193,5 +193,17 @@ TEST_F(InputUnits, NistNbs14At1HzIsReadAsDeclared) {
   EXPECT_EQ(finding(r.findings, "time_units").verdict, Verdict::kWarn);
 }
 
+// The 100-year sanity check says which way the stamp lies: 4e9 s before the first sample is
+// 4e9 / (365 * 86400) = 126.8 years back; -9e18 ns to 9e18 ns is 570.8 years forward.
+TEST_F(InputUnits, TheHundredYearCheckKeepsTheSign) {
+  const std::string back = testsupport::read_error(file("back.csv", "t,gx\n0,0\n-4e9,0\n"));
+  EXPECT_THAT(back,
+              HasSubstr("back.csv:3:1: time -4000000000 s lies -126.8 years from the first sample's 0 s (before it"));
+  EXPECT_THAT(back, HasSubstr("a corrupted time stamp"));
+  const std::string ahead =
+      testsupport::read_error(file("ahead.csv", "t[ns],gx\n-9000000000000000000,0\n9000000000000000000,0\n"));
+  EXPECT_THAT(ahead, HasSubstr("time 9000000000 s lies +570.8 years from the first sample's -9000000000 s (after it"));
+}
+
 }  // namespace
 }  // namespace inswb

@@ -114,5 +114,31 @@ TEST_F(Rosbag, BrokenBagsAreRefusedWithAMessage) {
   EXPECT_THAT(error_of(dir_ / "good.bag", units), HasSubstr("rad/s and m/s^2 by definition"));
 }
 
+// Issue 24: a message of another type on the Imu topic was "Buffer Overrun". Python's rosbag
+// writes it under the topic's first (sensor_msgs/Imu) connection, so its bytes are the evidence:
+// the topic, the message, what they are and what was expected are named.
+TEST_F(Rosbag, AnotherMessageOnTheImuTopicIsNamed) {
+  testsupport::write_text(
+      dir_ / "mixed.py",
+      "import sys, rosbag, rospy\n"
+      "from sensor_msgs.msg import Imu\n"
+      "from std_msgs.msg import String\n"
+      "with rosbag.Bag(sys.argv[1], 'w') as bag:\n"
+      "    for k in range(3):\n"
+      "        m = Imu()\n"
+      "        m.header.stamp = rospy.Time(1700000000, k * 10000000)\n"
+      "        m.linear_acceleration.z = 9.8\n"
+      "        bag.write('/imu', m, m.header.stamp)\n"
+      "    bag.write('/imu', String(data='calibration started'), rospy.Time(1700000000, 30000000))\n");
+  const std::string cmd = "/usr/bin/python3 " + (dir_ / "mixed.py").string() + " " + (dir_ / "mixed.bag").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string e = error_of(dir_ / "mixed.bag");
+  EXPECT_THAT(e, HasSubstr("mixed.bag:4:"));
+  EXPECT_THAT(e,
+              HasSubstr("topic '/imu', message 4: 23 bytes that are not a sensor_msgs/Imu (one takes at least 312)"));
+  EXPECT_THAT(e, HasSubstr("a std_msgs/String by its bytes ('calibration started')"));
+  EXPECT_THAT(e, HasSubstr("sensor_msgs/Imu was expected"));
+}
+
 }  // namespace
 }  // namespace inswb
