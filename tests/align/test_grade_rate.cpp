@@ -9,14 +9,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
-#include <vector>
-
 #include <inswb/align/static_alignment.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/grade.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
+#include <random>
+#include <vector>
 
 namespace inswb::align {
 namespace {
@@ -41,7 +40,9 @@ const double kRates[] = {1.0, 10.0, 100.0, 400.0, 2000.0};
 
 // Long enough for the coarse rule's two windows and the fine stage at every rate, short enough to
 // keep the 2 kHz cells fast.
-double duration_for(double rate_hz) { return rate_hz <= 10.0 ? 600.0 : rate_hz <= 100.0 ? 300.0 : rate_hz <= 400.0 ? 120.0 : 60.0; }
+double duration_for(double rate_hz) {
+  return rate_hz <= 10.0 ? 600.0 : rate_hz <= 100.0 ? 300.0 : rate_hz <= 400.0 ? 120.0 : 60.0;
+}
 
 struct Case {
   SimulationConfig config;
@@ -95,14 +96,17 @@ TEST(EveryGradeEveryRate, LevelsWithinItsSigmaAndGivesAHeadingOnlyWhereObservabl
       for (unsigned seed = 0; seed < kSeeds; ++seed) {
         const double lat = seed % 2 ? -35.0 : 48.0;
         const Case c = make_case(g, rate, seed, lat);
-        SCOPED_TRACE(std::string(grade_name(g.grade)) + " at " + std::to_string(rate) + " Hz, seed " + std::to_string(seed));
+        SCOPED_TRACE(std::string(grade_name(g.grade)) + " at " + std::to_string(rate) + " Hz, seed " +
+                     std::to_string(seed));
         const StaticAlignment a = run(c, g.grade);
         ASSERT_TRUE(a.ok()) << a.message;
         const EulerZyx& e = a.result.fine.euler_nb;
         const double z_roll = wrap_pi(e.roll_rad - c.truth.roll_rad) / a.sigma_rad.x();
         const double z_pitch = wrap_pi(e.pitch_rad - c.truth.pitch_rad) / a.sigma_rad.y();
-        EXPECT_LT(std::abs(z_roll), 4.0) << "roll " << rad_to_deg(e.roll_rad) << " sigma " << rad_to_deg(a.sigma_rad.x());
-        EXPECT_LT(std::abs(z_pitch), 4.0) << "pitch " << rad_to_deg(e.pitch_rad) << " sigma " << rad_to_deg(a.sigma_rad.y());
+        EXPECT_LT(std::abs(z_roll), 4.0) << "roll " << rad_to_deg(e.roll_rad) << " sigma "
+                                         << rad_to_deg(a.sigma_rad.x());
+        EXPECT_LT(std::abs(z_pitch), 4.0)
+            << "pitch " << rad_to_deg(e.pitch_rad) << " sigma " << rad_to_deg(a.sigma_rad.y());
         level.add(z_roll);
         level.add(z_pitch);
         // The level σ never claims more than the accelerometer bias prior allows (∇/g).
@@ -111,8 +115,8 @@ TEST(EveryGradeEveryRate, LevelsWithinItsSigmaAndGivesAHeadingOnlyWhereObservabl
         if (g.grade == Grade::kNavigation) {
           ASSERT_EQ(a.status, AlignmentStatus::kOk) << a.message;
           const double z_yaw = wrap_pi(e.yaw_rad - c.truth.yaw_rad) / a.sigma_rad.z();
-          EXPECT_LT(std::abs(z_yaw), 4.0) << "yaw error " << rad_to_deg(wrap_pi(e.yaw_rad - c.truth.yaw_rad)) << " sigma "
-                                          << rad_to_deg(a.sigma_rad.z());
+          EXPECT_LT(std::abs(z_yaw), 4.0) << "yaw error " << rad_to_deg(wrap_pi(e.yaw_rad - c.truth.yaw_rad))
+                                          << " sigma " << rad_to_deg(a.sigma_rad.z());
           EXPECT_GE(a.sigma_rad.z(), a.final_prediction.heading_bias_floor_rad * (1.0 - 1e-9));
           heading.add(z_yaw);
         } else {
@@ -122,8 +126,8 @@ TEST(EveryGradeEveryRate, LevelsWithinItsSigmaAndGivesAHeadingOnlyWhereObservabl
         }
       }
     }
-    std::printf("%-10s level: RMS of normalized errors %.2f over %d; heading %.2f over %d\n", grade_name(g.grade), level.rms(), level.n,
-                heading.rms(), heading.n);
+    std::printf("%-10s level: RMS of normalized errors %.2f over %d; heading %.2f over %d\n", grade_name(g.grade),
+                level.rms(), level.n, heading.rms(), heading.n);
     // 30 normalized errors: the 99 % band of their RMS is 0.68–1.30; an honest but conservative
     // σ may lie below it (the priors are upper-half figures), an overconfident one never above.
     EXPECT_LT(level.rms(), 1.30) << grade_name(g.grade);
@@ -157,7 +161,8 @@ TEST(EveryGradeEveryRate, ConsumerGyroBiasesOfSeveralDegreesPerSecondDoNotDiverg
         EXPECT_LT(a.sigma_rad.x(), deg_to_rad(5.0));
         // The gyro bias is found to within the Earth rate and the flicker (B = 20 deg/h).
         const Eigen::Vector3d miss = a.result.gyro_bias_start.bias - c.config.errors.gyro.bias;
-        EXPECT_LT(miss.cwiseAbs().maxCoeff(), 2.0 * earth_rate_rad_s() + 3.0 * units::deg_h_to_rad_s(20.0)) << miss.transpose();
+        EXPECT_LT(miss.cwiseAbs().maxCoeff(), 2.0 * earth_rate_rad_s() + 3.0 * units::deg_h_to_rad_s(20.0))
+            << miss.transpose();
       }
     }
   }
@@ -168,7 +173,8 @@ TEST(EveryGradeEveryRate, ConsumerGyroBiasesOfSeveralDegreesPerSecondDoNotDiverg
 TEST(EveryGradeEveryRate, APriorTheDataViolateIsReplacedByTheData) {
   Case c = make_case(kGradeNoise[0], 100.0, 3, 23.0);
   c.config.errors.gyro.bias = Eigen::Vector3d(1.5, -2.0, 0.7) * units::kDegToRad;
-  c.config.errors.accel.bias = Eigen::Vector3d(1.0, -2.0, 1.5) * 1e-3 * units::kStandardGravity;  // within the tactical 3 mg
+  c.config.errors.accel.bias =
+      Eigen::Vector3d(1.0, -2.0, 1.5) * 1e-3 * units::kStandardGravity;  // within the tactical 3 mg
   const StaticAlignment a = run(c, Grade::kTactical);
   ASSERT_TRUE(a.ok()) << a.message;
   EXPECT_TRUE(a.result.gyro_bias_start.prior_violated);

@@ -2,10 +2,9 @@
 // Sensor grades and what a grade alone says about a unit's turn-on biases: the one table that
 // the alignment's priors and inspect's plausibility bounds both read (docs/profiles.md "Grades"
 // gives the sources of every figure).
+#include <inswb/devices/units.hpp>
 #include <optional>
 #include <string_view>
-
-#include <inswb/devices/units.hpp>
 
 namespace inswb {
 
