@@ -289,6 +289,33 @@ TEST_F(BadInput, ADeclaredTimeUnitIsObeyedAndAProfileRefutesItByAPowerOf1000) {
   EXPECT_THAT(bad_word.err, HasSubstr("--time-unit 'min' is not one of: s, ms, us, ns"));
 }
 
+// The case: the demo's 12-pose accelerometer session (200 Hz) in ms under t[s], with the
+// IMU500 profile (600 Hz). 0.2 Hz is 3000 times slower than the profile, which 10^3 explains: it
+// is refused (it had been exit 0 with 4671 "static poses"); the same log declared t[ms] is read
+// and calibrated as the 200 Hz session it is.
+TEST_F(BadInput, TheDemoAccelerometerSessionInMsUnderSecondsIsRefusedWithItsProfile) {
+  const CliRun sim =
+      inswb({"simulate", (testsupport::source_dir() / "datasets/demo/accel_12pos.yaml").string(), "-o", p("demo12")});
+  ASSERT_EQ(sim.code, kExitOk) << sim.err;
+  rewrite(dir_ / "demo12/accel_12pos.csv", dir_ / "demo12_ms_s.csv", "t[s],gx,gy,gz,ax,ay,az",
+          [](int i, const std::string& c) { return i == 0 ? scaled(c, 1e3) : c; });
+  rewrite(dir_ / "demo12/accel_12pos.csv", dir_ / "demo12_ms.csv", "t[ms],gx,gy,gz,ax,ay,az",
+          [](int i, const std::string& c) { return i == 0 ? scaled(c, 1e3) : c; });
+  const std::vector<std::string> site = {"--lat", "23", "--height", "30", "--profile", profile()};
+  std::vector<std::string> args = {"calibrate", "accel", p("demo12_ms_s.csv"), "-o", p("demo12_out")};
+  args.insert(args.end(), site.begin(), site.end());
+  const CliRun refused = inswb(args);
+  EXPECT_EQ(refused.code, kExitBadInput) << refused.out;
+  EXPECT_THAT(refused.err, HasSubstr(p("demo12_ms_s.csv") + ": "));
+  EXPECT_THAT(refused.err, HasSubstr("0.2 Hz in its declared unit [s] (the profile says 600 Hz)"));
+  EXPECT_THAT(refused.err, HasSubstr("3000 times faster"));
+  EXPECT_THAT(refused.out, Not(HasSubstr("static poses")));
+  args[2] = p("demo12_ms.csv");
+  const CliRun ms = inswb(args);
+  ASSERT_EQ(ms.code, kExitOk) << ms.err;
+  EXPECT_THAT(ms.out, HasSubstr("calibrate accel: 12 static poses"));
+}
+
 // NIST's NBS14 set is 1 Hz: as a gyro channel under t[s], allan reads it and gives NIST's OADEV
 // (SP 1065 p.108) in rad/s: the deg/h of the column times pi/(180 * 3600).
 TEST_F(BadInput, Nbs14At1HzUnderADeclaredSecondIsAnalysed) {
