@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <inswb/app/exit_codes.hpp>
 #include <regex>
 
@@ -154,6 +155,146 @@ TEST_F(HostileHistory, DISABLED_BenchAUnitWithManySessions) {
   timed("inswb history --all", exe + " history --all --db " + db().string());
   timed("inswb run (unchanged, records nothing)",
         exe + " run " + (dir_ / "s.yaml").string() + " -o " + (dir_ / "out").string() + " --db " + db().string());
+}
+
+// A folder of results: an accelerometer calibration of the demo's poses.
+class HostileReport : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ::unsetenv("DISPLAY");
+    dir_ = testsupport::temp_dir("hostile_report");
+    ASSERT_EQ(
+        inswb({"simulate", (source_dir() / "datasets/demo/accel_12pos.yaml").string(), "-o", (dir_ / "sim").string()})
+            .code,
+        kExitOk);
+    ASSERT_EQ(
+        inswb({"calibrate", "accel", (dir_ / "sim/accel_12pos.csv").string(), "--lat", "23", "-o", res().string()})
+            .code,
+        kExitOk);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path res() const { return dir_ / "res"; }
+  fs::path dir_;
+};
+
+// 8. `-o OTHER/x.pdf` writes its figures into OTHER/figures beside the user's own files (it
+// replaced the folder wholesale).
+TEST_F(HostileReport, AReportWrittenIntoAnotherFolderKeepsTheUsersFilesInItsFigures) {
+  fs::create_directories(dir_ / "other/figures/mine");
+  write_text(dir_ / "other/figures/notes.txt", "my notes\n");
+  write_text(dir_ / "other/figures/mine/plot.png", "not the report's");
+  write_text(dir_ / "other/figures/calibration_accel_residuals.png", "an older figure of the report");
+  const CliRun r = inswb({"report", res().string(), "-o", (dir_ / "other/x.pdf").string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(slurp(dir_ / "other/figures/notes.txt"), "my notes\n");
+  EXPECT_EQ(slurp(dir_ / "other/figures/mine/plot.png"), "not the report's");
+  EXPECT_EQ(slurp(dir_ / "other/figures/calibration_accel_residuals.png").substr(1, 3),
+            "PNG");  // the report's own, replaced
+  EXPECT_EQ(slurp(dir_ / "other/x.pdf").substr(0, 5), "%PDF-");
+  for (const auto& e : fs::directory_iterator(dir_ / "other"))
+    EXPECT_EQ(e.path().filename().string().find(".inswb"), std::string::npos) << e.path();
+  // A file where the figures' folder would be is refused before rendering.
+  fs::create_directories(dir_ / "third");
+  write_text(dir_ / "third/figures", "a file");
+  const CliRun f = inswb({"report", res().string(), "-o", (dir_ / "third/x.pdf").string()});
+  EXPECT_EQ(f.code, kExitBadInput);
+  EXPECT_THAT(f.err, HasSubstr("third/figures: is a file"));
+}
+
+// A result file of the wrong shape: exit 2 naming the file and the key, before any figure is made.
+TEST_F(HostileReport, AResultFileOfTheWrongShapeIsNamedWithItsKeyBeforeRendering) {
+  const auto refused = [&](const std::string& file, const json& j, const std::string& why) {
+    const fs::path d = dir_ / "bad";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    write_text(d / file, j.dump());
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliRun r = inswb({"report", d.string()});
+    EXPECT_EQ(r.code, kExitBadInput) << file << " " << why << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr((d / file).string() + ": " + why)) << r.err;
+    EXPECT_FALSE(fs::exists(d / "figures")) << why;
+    EXPECT_FALSE(fs::exists(d / "report.pdf")) << why;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const json accel = json::parse(slurp(res() / "accel_calibration.json"));
+  json a = accel;
+  a["bias"] = {{"x", 1.0}};
+  refused("accel_calibration.json", a, "'bias' must be an array");
+  a = accel;
+  a["sigma"]["misalignment"] = "small";
+  refused("accel_calibration.json", a, "'sigma.misalignment' must be a 3x3 matrix or an object of angles");
+  a = accel;
+  a["segments_used"][0]["residual_mps2"] = "tiny";
+  refused("accel_calibration.json", a, "'segments_used[0].residual_mps2' must be a number");
+  a = accel;
+  a["provenance"]["inputs"][0]["sha256"] = 5;
+  refused("accel_calibration.json", a, "'provenance.inputs[0].sha256' must be a string or null");
+  // An alignment whose errors against the reference are an array.
+  const json alignment = {{"schema_version", 1},
+                          {"roll_deg", 1.0},
+                          {"pitch_deg", 2.0},
+                          {"yaw_deg", nullptr},
+                          {"sigma_deg", json::object()},
+                          {"predicted_sigma_deg", json::object()},
+                          {"coarse", {{"stop_time_s", 10.0}, {"threshold_deg", 0.1}}},
+                          {"fine", json::object()},
+                          {"errors_vs_reference", json::array()}};
+  refused("alignment.json", alignment, "'errors_vs_reference' must be an object");
+  // noise.json: τ that do not increase, and far more τ than any Allan analysis writes.
+  json axis = {{"tau_s", {1.0, 2.0, 2.0}},
+               {"adev", {1.0, 1.0, 1.0}},
+               {"adev_lo", {1.0, 1.0, 1.0}},
+               {"adev_hi", {1.0, 1.0, 1.0}},
+               {"terms",
+                {{"white", {{"identifiable", false}}},
+                 {"bias_instability", {{"identifiable", false}}},
+                 {"random_walk", {{"identifiable", false}}}}}};
+  json noise = {{"schema_version", 1}, {"axes", {{"gyro_x", axis}}}};
+  refused("noise.json", noise, "'axes.gyro_x.tau_s[2]' must be larger than the τ before it");
+  std::vector<double> many(2000000);
+  for (std::size_t i = 0; i < many.size(); ++i) many[i] = static_cast<double>(many.size() - i);  // 2 M τ, decreasing
+  axis["tau_s"] = many;
+  axis["adev"] = axis["adev_lo"] = axis["adev_hi"] = many;
+  noise["axes"]["gyro_x"] = axis;
+  const double big =
+      refused("noise.json", noise, "'axes.gyro_x.tau_s' holds 2000000 values; inswb writes at most 10000");
+  EXPECT_LT(big, 60.0) << "refused after parsing, not after rendering (181 s before)";
+  std::printf("a noise.json of 2 M tau values (%.0f MB) refused in %.1f s\n",
+              static_cast<double>(noise.dump().size()) / 1e6, big);
+}
+
+// Single-field mutations of a real calibration file: the report is exit 0 (a value it shows as
+// it is) or exit 2 naming the file, never exit 5.
+TEST_F(HostileReport, SingleFieldMutationsOfACalibrationAreNeverAnInternalError) {
+  const json accel = json::parse(slurp(res() / "accel_calibration.json"));
+  std::vector<json::json_pointer> paths;
+  const std::function<void(const json&, const json::json_pointer&)> walk = [&](const json& j,
+                                                                               const json::json_pointer& at) {
+    if (!at.empty()) paths.push_back(at);
+    if (j.is_object())
+      for (const auto& [k, v] : j.items())
+        if (k != "covariance") walk(v, at / k);  // read by nothing the report shows
+    if (j.is_array() && j.size() <= 3)
+      for (std::size_t i = 0; i < j.size(); ++i) walk(j[i], at / i);
+    if (j.is_array() && j.size() > 3) walk(j[0], at / 0);
+  };
+  walk(accel, json::json_pointer());
+  const std::vector<json> kinds = {json(nullptr), json::array(), json::object(), json("x"), json(true)};
+  std::size_t refused = 0, rendered = 0;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    json m = accel;
+    m[paths[i]] = kinds[i % kinds.size()];
+    write_text(res() / "accel_calibration.json", m.dump());
+    const CliRun r = inswb({"report", res().string()});
+    EXPECT_TRUE(r.code == kExitOk || r.code == kExitBadInput)
+        << paths[i].to_string() << " = " << kinds[i % kinds.size()].dump() << ": " << r.err;
+    if (r.code == kExitBadInput) {
+      EXPECT_THAT(r.err, HasSubstr("accel_calibration.json")) << r.err;
+    }
+    (r.code == kExitOk ? rendered : refused)++;
+  }
+  std::printf("%zu mutations: %zu refused (exit 2), %zu rendered\n", paths.size(), refused, rendered);
+  EXPECT_GT(refused, 10u);
 }
 
 }  // namespace

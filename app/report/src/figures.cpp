@@ -20,7 +20,9 @@ using calib::kFlickerFloor;
 const std::array<unsigned char, 3> kGray{120, 120, 120}, kBlack{30, 30, 30}, kRed{200, 20, 20};
 
 double term(const json& axis, const char* name) {
-  const json& t = axis.at("terms").at(name);
+  const json& terms = axis.at("terms");
+  if (!terms.contains(name)) return 0.0;  // an older noise.json without the term: not in the model
+  const json& t = terms.at(name);
   return t.value("identifiable", false) ? t.value("value", 0.0) : 0.0;
 }
 
@@ -33,7 +35,7 @@ double model(const json& axis, double tau) {
 
 std::vector<double> scaled(const json& a, double k) {
   std::vector<double> v;
-  for (const auto& x : a) v.push_back(x.get<double>() * k);
+  for (const auto& x : a) v.push_back(x.is_number() ? x.get<double>() * k : NAN);  // null: a bound not determined there
   return v;
 }
 

@@ -138,10 +138,20 @@ void alignment_section(PdfDocument& pdf, const json& a) {
   pdf.heading("Static initial alignment");
   const json& s = a["sigma_deg"];
   const json& p = a["predicted_sigma_deg"];
-  pdf.paragraph("Method: " + a.value("method", std::string("")) + (a.value("heading_observable", true) ? "." : "; heading NOT observable (forced)."));
-  Rows rows = {{"roll", f("%.4f", num(a, "roll_deg")), f("%.4f", num(s, "roll")), f("%.4f", num(p, "roll")), f("%.4f", num(a["coarse"], "roll_deg"))},
-               {"pitch", f("%.4f", num(a, "pitch_deg")), f("%.4f", num(s, "pitch")), f("%.4f", num(p, "pitch")), f("%.4f", num(a["coarse"], "pitch_deg"))},
-               {"yaw (heading)", f("%.4f", num(a, "yaw_deg")), f("%.4f", num(s, "yaw")), f("%.4f", num(p, "yaw")), f("%.4f", num(a["coarse"], "yaw_deg"))}};
+  const bool heading = !a.contains("yaw_deg") || a["yaw_deg"].is_number();
+  const std::string why = a.value("heading_unobservable_message", std::string("heading NOT observable"));
+  pdf.paragraph("Method: " + a.value("method", std::string("")) +
+                (a.value("heading_observable", true) ? "."
+                 : heading                           ? "; heading NOT observable (forced)."
+                                                     : ". Levelled; " + why + "."));
+  // Levelled: no heading was determined, so none is printed (alignment.json gives null).
+  const auto yaw = [heading](double v) { return heading ? f("%.4f", v) : std::string("not observable"); };
+  Rows rows = {{"roll", f("%.4f", num(a, "roll_deg")), f("%.4f", num(s, "roll")), f("%.4f", num(p, "roll")),
+                f("%.4f", num(a["coarse"], "roll_deg"))},
+               {"pitch", f("%.4f", num(a, "pitch_deg")), f("%.4f", num(s, "pitch")), f("%.4f", num(p, "pitch")),
+                f("%.4f", num(a["coarse"], "pitch_deg"))},
+               {"yaw (heading)", yaw(num(a, "yaw_deg")), yaw(num(s, "yaw")), f("%.4f", num(p, "yaw")),
+                yaw(num(a["coarse"], "yaw_deg"))}};
   pdf.table({"angle [°]", "fine (final)", "1σ (EKF)", "1σ (textbook limit)", "coarse at its stop"}, rows, {90, 90, 80, 120, 110});
   const json& c = a["coarse"];
   pdf.paragraph(f("Coarse stage: stop at %.1f s (", num(c, "stop_time_s")) + (c.value("stopped_by_rule", false) ? "by the rule" : "the rule did not fire") +
@@ -207,7 +217,9 @@ void title_page(PdfDocument& pdf, const Results& r, const ReportOptions& o, cons
   for (const auto* j : {&r.accel, &r.gyro, &r.noise, &r.inspect, &r.alignment}) {
     if (!*j || !(**j).contains("provenance")) continue;
     for (const auto& in : (**j)["provenance"].value("inputs", json::array())) {
-      const std::string path = in.value("path", ""), sha = in.value("sha256", "");
+      const std::string path = in.value("path", "");
+      const std::string sha = in.contains("sha256") && in["sha256"].is_string() ? in["sha256"].get<std::string>()
+                                                                                : "(a stream, read once: not hashed)";
       if (std::none_of(files.begin(), files.end(), [&](const auto& x) { return x.second == sha; })) files.push_back({path, sha});
     }
   }
@@ -240,14 +252,16 @@ struct StagedFolder {
   }
 };
 
-// Replaces `final_dir` by `staged` (the old figures survive until the new ones are in place).
-void replace_folder(const std::filesystem::path& staged, const std::filesystem::path& final_dir) {
-  const std::filesystem::path old = final_dir.parent_path() / ("." + final_dir.filename().string() + ".inswb-old-" + std::to_string(::getpid()));
+// Moves the figures this report made into `final_dir`, each renamed over its older self: the
+// folder may hold the user's own files (`-o OTHER/x.pdf` puts the figures in OTHER/figures), and
+// they stay.
+void install_figures(const std::vector<detail::Figure>& figs, const std::filesystem::path& final_dir) {
   std::error_code ec;
-  const bool had = std::filesystem::exists(final_dir, ec);
-  if (had) std::filesystem::rename(final_dir, old);
-  std::filesystem::rename(staged, final_dir);
-  if (had) std::filesystem::remove_all(old, ec);
+  std::filesystem::create_directories(final_dir, ec);
+  if (!std::filesystem::is_directory(final_dir))
+    throw InputError(final_dir.string(), 0, 0,
+                     "cannot hold the report's figures (" + (ec ? ec.message() : std::string("not a folder")) + ")");
+  for (const auto& fig : figs) std::filesystem::rename(fig.png, final_dir / fig.png.filename());
 }
 
 }  // namespace
@@ -299,6 +313,8 @@ ReportSummary build_report(const ReportOptions& o) {
   if (!std::filesystem::is_directory(out_dir, ec)) throw InputError(out.pdf.string(), 0, 0, "the folder of the report does not exist");
   if (std::filesystem::is_directory(out.pdf, ec)) throw InputError(out.pdf.string(), 0, 0, "is a folder: give the PDF's file name");
   out.figures_dir = out_dir / "figures";
+  if (std::filesystem::exists(out.figures_dir, ec) && !std::filesystem::is_directory(out.figures_dir, ec))
+    throw InputError(out.figures_dir.string(), 0, 0, "is a file: the report's figures go into a folder of that name");
   StagedFolder staged{out_dir / (".figures.inswb-tmp-" + std::to_string(::getpid()))};
   std::filesystem::remove_all(staged.path, ec);
   if (!std::filesystem::create_directory(staged.path, ec))
@@ -366,8 +382,7 @@ ReportSummary build_report(const ReportOptions& o) {
     out.pages = pdf.finish();
   }
   throw_if_cancelled();
-  replace_folder(staged.path, out.figures_dir);
-  staged.keep = true;
+  install_figures(figs, out.figures_dir);
   std::filesystem::rename(tmp, out.pdf);
   guard.keep = true;
   for (const auto& fig : figs) out.figures.push_back(out.figures_dir / fig.png.filename());

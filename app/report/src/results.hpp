@@ -26,6 +26,10 @@ struct Results {
   std::optional<Csv> allan, alignment_csv, preprocessing;
   std::vector<std::filesystem::path> files;  // the result files read
 };
+/// The result files of `dir`, each checked for the shape the report reads (InputError naming the
+/// file and the key) before anything is rendered.
 Results load_results(const std::filesystem::path& dir);
+/// InputError "file: 'key' reason" for a result of another shape than inswb writes.
+void validate_results(const Results& r);
 
 }  // namespace inswb::report::detail
