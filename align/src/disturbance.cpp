@@ -1,6 +1,9 @@
 #include <inswb/align/disturbance.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
@@ -21,6 +24,25 @@ double spread_of_means(const std::array<std::vector<double>, kChannelCount>& all
     total += v2 / static_cast<double>(means.size() - 1);
   }
   return std::sqrt(total / 3.0);
+}
+
+// The largest angle between a 1 s mean of f and the overall mean direction, and its second.
+std::pair<double, double> tilt_wander(const std::array<std::vector<double>, kChannelCount>& all) {
+  const std::size_t n = all[3].size();
+  double sum[3] = {0.0, 0.0, 0.0};
+  for (int a = 0; a < 3; ++a)
+    for (double v : all[3 + a]) sum[a] += v;
+  const double norm = std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]);
+  std::pair<double, double> worst{0.0, 0.0};
+  if (!(norm > 0.0)) return worst;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double f[3] = {all[3][k], all[4][k], all[5][k]};
+    const double fn = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    const double c = (f[0] * sum[0] + f[1] * sum[1] + f[2] * sum[2]) / (fn * norm);
+    const double angle = std::acos(std::clamp(c, -1.0, 1.0));
+    if (angle > worst.first) worst = {angle, static_cast<double>(k) + 0.5};
+  }
+  return worst;
 }
 
 }  // namespace
@@ -46,6 +68,7 @@ DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChann
   if (o.gyro_arw > 0.0) r.gyro_ratio = spread_of_means(means, 0) / o.gyro_arw;     // ARW/√(1 s) = ARW numerically
   if (o.accel_vrw > 0.0) r.accel_ratio = spread_of_means(means, 3) / o.accel_vrw;
   r.disturbed = r.gyro_ratio > o.factor || r.accel_ratio > o.factor;
+  std::tie(r.tilt_wander_rad, r.tilt_wander_at_s) = tilt_wander(means);
   char buf[256];
   std::snprintf(buf, sizeof buf, "1 s means spread %.3g x the gyro noise, %.3g x the accelerometer noise: %s", r.gyro_ratio, r.accel_ratio,
                 r.disturbed ? "disturbed base (inertial-frame coarse alignment)" : "quiet base (analytic coarse alignment)");

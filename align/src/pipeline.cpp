@@ -93,6 +93,18 @@ void truncate(ImuLog& log, std::size_t n) {
   for (auto& y : log.channel) y.resize(n);
 }
 
+// The mean rate of the whole log against the gyro bias prior (as gyro_bias_from_means, before a
+// coarse attitude exists): beyond Ω + 6σ per axis, the prior is violated.
+bool mean_rate_violates_prior(const ImuLog& log, const FineModel& model, const SiteReference& site) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 3; ++a) {
+    double sum = 0.0;
+    for (double v : log.channel[a]) sum += v;
+    mean[a] = sum / static_cast<double>(log.channel[a].size());
+  }
+  return mean.norm() > site.omega_ie_n.norm() + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());
+}
+
 }  // namespace
 
 const char* method_name(CoarseMethod m) {
@@ -136,7 +148,21 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   trace_into(log, step, n_original, shift, r.trace.lowpassed);
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
 
-  r.method = o.method == CoarseMethod::kAuto ? (disturbed ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
+  // The inertial-frame method integrates the gyros over the whole window: gyros that cannot find
+  // north (a bias of tens of deg/h or more, or a mean rate far beyond the prior) turn its attitude
+  // by bias × T (3 deg/s over 19 s: 57° on a real MPU-9150). Such a base is levelled from the
+  // mean of f, which holds on sway only: a base whose f turns by more than kMaxLevelWanderRad
+  // is not one attitude, and is refused.
+  const bool gyros_find_north = predict(model, site, {raw_duration}).heading_observable && !mean_rate_violates_prior(log, model, site);
+  if (disturbed && !gyros_find_north && o.method == CoarseMethod::kAuto && r.disturbance->tilt_wander_rad > kMaxLevelWanderRad) {
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "the base is not static: its specific force turns by up to %.3g deg (1 s means, at %.0f s), and gyros that cannot "
+                  "find north cannot follow the motion; record the unit at rest (or cut the rest with --start/--end)",
+                  r.disturbance->tilt_wander_rad * 57.29577951308232, r.disturbance->tilt_wander_at_s);
+    throw InputError(log.source, 0, 0, b);
+  }
+  r.method = o.method == CoarseMethod::kAuto ? (disturbed && gyros_find_north ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
 
   CoarseOptions co = o.coarse;
   co.down_n = site.g_n.normalized();
@@ -147,7 +173,9 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
     r.coarse_used = r.coarse.solution;
     r.coarse_end_s = r.coarse.stop_time_s;
     if (!r.coarse.stopped_by_rule && o.coarse.fixed_duration_s <= 0.0) {
-      if (duration < 2.0 * o.coarse.window_s)
+      // The rule watches the heading; where the gyros cannot find north there is none to wait for,
+      // and a short rest still levels (a 7 s rest of a hand-held MPU-9150).
+      if (duration < 2.0 * o.coarse.window_s && gyros_find_north)
         throw InsufficientDataError("the log is shorter than two windows of the coarse stop rule (" + std::to_string(std::lround(2.0 * o.coarse.window_s)) +
                                     " s): record longer or give a fixed coarse duration");
       // The rule never fired: the coarse stage hands over at half the log, so that the EKF has

@@ -258,6 +258,41 @@ TEST_F(AlignCli, DegreesPerSecondReadAsRadiansPerSecondIsRefusedUnlessForced) {
   EXPECT_EQ(fixed.code, kExitBadInput) << "the header's [rad/s] and --gyro-unit disagree: named, not guessed";
 }
 
+TEST(RealDataAlignCli, UncalibratedMpu9150LevelsItsRestAndRefusesItsHandRotations) {
+  // shared/data/calib/mikoff_mpu9150: five real MPU-9150s, 100 Hz, gyro turn-on biases of 1–3 °/s
+  // (the mean rate at rest), a 6.5 s rest, then rotations by hand from 7 s on.
+  INSWB_SHARED_DATA_OR_SKIP(file, "calib/mikoff_mpu9150/imu0.log");
+  const auto dir = testsupport::temp_dir("align_mpu9150");
+  const std::vector<std::string> common = {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--lat", "55.75", "--height", "150"};
+  std::vector<std::string> rest = {"align", file.string(), "--end", "6.5", "-o", (dir / "rest").string()};
+  rest.insert(rest.end(), common.begin(), common.end());
+  const CliRun r = inswb(rest);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("levelled; heading is not observable"));
+  const auto j = read_json(dir / "rest/alignment.json");
+  EXPECT_TRUE(j["yaw_deg"].is_null());
+  EXPECT_TRUE(j["fine"]["gyro_bias_start"]["from_data"].get<bool>());
+  // The level of a unit at rest is the direction of its mean f (read here by hand from the file):
+  // roll = atan2(−f_y, −f_z), pitch = atan2(f_x, √(f_y² + f_z²)) for f = −C_n_b (0, 0, g).
+  std::ifstream in(file);
+  double f[3] = {0.0, 0.0, 0.0};
+  int n = 0;
+  for (double ax, ay, az, gx, gy, gz; n < 650 && (in >> ax >> ay >> az >> gx >> gy >> gz); ++n) f[0] += ax, f[1] += ay, f[2] += az;
+  const double roll = units::rad_to_deg(std::atan2(-f[1], -f[2])), pitch = units::rad_to_deg(std::atan2(f[0], std::hypot(f[1], f[2])));
+  EXPECT_NEAR(j["pitch_deg"].get<double>(), pitch, 0.5);
+  EXPECT_NEAR(std::remainder(j["roll_deg"].get<double>() - roll, 360.0), 0.0, 1.0);
+  // Uncalibrated accelerometers: the level σ carries the consumer grade's 40 mg (2.3°), never less.
+  EXPECT_GT(j["sigma_deg"]["pitch"].get<double>(), 2.0);
+  // The first 22 s hold three hand rotations: no static alignment, named as such.
+  std::vector<std::string> moving = {"align", file.string(), "--end", "22", "-o", (dir / "moving").string()};
+  moving.insert(moving.end(), common.begin(), common.end());
+  const CliRun m = inswb(moving);
+  EXPECT_EQ(m.code, kExitBadInput);
+  EXPECT_THAT(m.err, HasSubstr("the base is not static"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "moving/alignment.json"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RealDataAlignCli, DisturbedLaserGyroVehicleGivesAStableHeadingOverConsecutiveWindows) {
   // shared/data/align/psins_lasergyro.imu: navigation grade in a vehicle with people moving. Each
   // 300 s window on its own: the inertial-frame coarse method, then the EKF; consecutive headings

@@ -22,6 +22,11 @@ struct DisturbanceReport {
   bool disturbed = false;
   double gyro_ratio = 0.0;   // spread of the 1 s gyro means / (ARW/√1 s)
   double accel_ratio = 0.0;  // the same for f
+  /// The largest angle between a 1 s mean of f and the mean over the log [rad], and the time of
+  /// that second from the start: how far the base's attitude wanders (sway: tenths of a degree; a
+  /// unit turned by hand: tens of degrees).
+  double tilt_wander_rad = 0.0;
+  double tilt_wander_at_s = 0.0;
   std::string summary;       // one line for the user
 };
 

@@ -17,6 +17,11 @@ namespace inswb::align {
 
 enum class CoarseMethod { kAuto, kAnalytic, kInertial };
 
+/// How far the 1 s means of f may turn on a disturbed base that is levelled from its mean f
+/// (gyros that cannot find north): sway of a few tenths of a degree averages out, a unit turned by
+/// hand does not (a real MPU-9150 log: 30–90°).
+inline constexpr double kMaxLevelWanderRad = 2.0 * 3.14159265358979323846 / 180.0;
+
 enum class OutlierRule { kAuto, kGlobal, kLocal, kNone };
 
 struct AlignmentOptions {
