@@ -162,6 +162,8 @@ FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const Site
   const Eigen::Matrix3d N_f = Eigen::Matrix3d::Identity() * k2 * m.accel.white * m.accel.white / T;
   const Eigen::Matrix3d N_w = Eigen::Matrix3d::Identity() * k2 * m.gyro.white * m.gyro.white / T;
   P.block<3, 3>(kPhi, kPhi) += A_f * N_f * A_f.transpose() + A_w * N_w * A_w.transpose();
+  P(kPhi, kPhi) += s.level_wander_rad * s.level_wander_rad;
+  P(kPhi + 1, kPhi + 1) += s.level_wander_rad * s.level_wander_rad;
   return P;
 }
 

@@ -93,16 +93,24 @@ void truncate(ImuLog& log, std::size_t n) {
   for (auto& y : log.channel) y.resize(n);
 }
 
-// The mean rate of the whole log against the gyro bias prior (as gyro_bias_from_means, before a
-// coarse attitude exists): beyond Ω + 6σ per axis, the prior is violated.
-bool mean_rate_violates_prior(const ImuLog& log, const FineModel& model, const SiteReference& site) {
+// The mean rate of the whole log, and whether it violates the gyro bias prior (as
+// gyro_bias_from_means does, before a coarse attitude exists): beyond Ω + 6σ per axis.
+Eigen::Vector3d mean_rate(const ImuLog& log) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int a = 0; a < 3; ++a) {
     double sum = 0.0;
     for (double v : log.channel[a]) sum += v;
     mean[a] = sum / static_cast<double>(log.channel[a].size());
   }
-  return mean.norm() > site.omega_ie_n.norm() + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());
+  return mean;
+}
+
+// The gyro bias the inertial-frame fit would integrate: the prior, or the mean rate where that
+// violates it (an uncalibrated MEMS given a tactical prior).
+double integrated_bias(const ImuLog& log, const FineModel& model, const SiteReference& site) {
+  const double mean = mean_rate(log).norm(), earth = site.omega_ie_n.norm();
+  const bool violated = mean > earth + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());
+  return violated ? mean - earth : model.gyro.bias_sigma;
 }
 
 }  // namespace
@@ -148,21 +156,24 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   trace_into(log, step, n_original, shift, r.trace.lowpassed);
   const double duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
 
-  // The inertial-frame method integrates the gyros over the whole window: gyros that cannot find
-  // north (a bias of tens of deg/h or more, or a mean rate far beyond the prior) turn its attitude
-  // by bias × T (3 deg/s over 19 s: 57° on a real MPU-9150). Such a base is levelled from the
-  // mean of f, which holds on sway only: a base whose f turns by more than kMaxLevelWanderRad
-  // is not one attitude, and is refused.
-  const bool gyros_find_north = predict(model, site, {raw_duration}).heading_observable && !mean_rate_violates_prior(log, model, site);
-  if (disturbed && !gyros_find_north && o.method == CoarseMethod::kAuto && r.disturbance->tilt_wander_rad > kMaxLevelWanderRad) {
+  // The inertial-frame method integrates the gyros over its window: a bias b turns its attitude by
+  // b × T (a real MPU-9150's 3 deg/s over 19 s: 57°). Where b × T exceeds kMaxLevelWanderRad the
+  // base is levelled from the mean of f instead, which holds on sway only: a base whose f turns by
+  // more than kMaxLevelWanderRad is then not one attitude, and is refused.
+  const double inertial_T = o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s
+                            : o.inertial_duration_s > 0.0  ? o.inertial_duration_s
+                                                           : 0.9 * duration;
+  const bool inertial_holds = integrated_bias(log, model, site) * inertial_T <= kMaxLevelWanderRad;
+  const bool gyros_find_north = predict(model, site, {raw_duration}).heading_observable && inertial_holds;
+  if (disturbed && !inertial_holds && o.method == CoarseMethod::kAuto && r.disturbance->tilt_wander_rad > kMaxLevelWanderRad) {
     char b[400];
     std::snprintf(b, sizeof b,
-                  "the base is not static: its specific force turns by up to %.3g deg (1 s means, at %.0f s), and gyros that cannot "
-                  "find north cannot follow the motion; record the unit at rest (or cut the rest with --start/--end)",
+                  "the base is not static: its specific force turns by up to %.3g deg (1 s means, at %.0f s), and gyros of this "
+                  "bias cannot follow the motion; record the unit at rest (or cut the rest with --start/--end)",
                   r.disturbance->tilt_wander_rad * 57.29577951308232, r.disturbance->tilt_wander_at_s);
     throw InputError(log.source, 0, 0, b);
   }
-  r.method = o.method == CoarseMethod::kAuto ? (disturbed && gyros_find_north ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
+  r.method = o.method == CoarseMethod::kAuto ? (disturbed && inertial_holds ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
 
   CoarseOptions co = o.coarse;
   co.down_n = site.g_n.normalized();
@@ -188,10 +199,7 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
       r.coarse_end_s = at.t_s;
     }
   } else {
-    const double wanted = o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s
-                          : o.inertial_duration_s > 0.0  ? o.inertial_duration_s
-                                                         : 0.9 * duration;
-    r.coarse_end_s = std::min(wanted, duration - 20.0 / o.fine.update_rate_hz);
+    r.coarse_end_s = std::min(inertial_T, duration - 20.0 / o.fine.update_rate_hz);
     r.inertial = inertial_coarse_align(log, first_after(log, r.coarse_end_s), site);
     r.coarse_used.C_b_n = r.inertial->C_b_n;
     r.coarse_used.euler_nb = r.inertial->euler_nb;
@@ -213,7 +221,10 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
     // Sway is real motion, not sensor noise: it loosens the zero-velocity and east-rate
     // measurements and the coarse prior, but does not correlate with the propagation noise.
     const DisturbanceReport& d = *r.disturbance;
-    if (r.method == CoarseMethod::kAnalytic) start.noise_inflation = std::max({1.0, d.gyro_ratio, d.accel_ratio});
+    if (r.method == CoarseMethod::kAnalytic) {
+      start.noise_inflation = std::max({1.0, d.gyro_ratio, d.accel_ratio});
+      start.level_wander_rad = d.tilt_wander_rad;  // a vehicle settling by 0.2° is no 0.02° level
+    }
     fo.eceru_extra_white = std::max(fo.eceru_extra_white, d.gyro_ratio * model.gyro.white);
     fo.zupt_sigma_mps = std::max(fo.zupt_sigma_mps, d.accel_ratio * model.accel.white);
   }

@@ -67,6 +67,9 @@ struct FineStart {
   double noise_inflation = 1.0;                // ≥ 1 on a disturbed base
   /// The gyro bias the filter starts from [rad/s]; its 1σ is the model's gyro bias_sigma.
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
+  /// How far a disturbed base's level wandered during the coarse window (1 s means of f) [rad]:
+  /// the coarse level, a mean over that wander, is uncertain by as much.
+  double level_wander_rad = 0.0;
 };
 
 /// What the coarse means say about the gyro bias on a static base, where ω̄ = b + C_n_b ω_ie_n:
