@@ -264,6 +264,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   }
   const bool eceru = o.eceru && !o.level_only;
   FineResult res;
+  res.level_only = o.level_only;
   res.P0 = flt.P;
   const FineVector q = process_psd(model);
   const double eceru_q = model.gyro.white * model.gyro.white;

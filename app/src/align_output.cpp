@@ -51,7 +51,8 @@ json alignment_json(const AlignmentReportInputs& in) {
   // C_b_n holds the heading in its first two rows: only the down row (the levelling) stands alone.
   j["C_b_n"] = heading ? json_mat(f.C_b_n) : json();
   j["down_b"] = json_vec(Eigen::Vector3d(f.C_b_n.row(2).transpose()));
-  j["method"] = std::string(align::method_name(r.method)) + " coarse + 21-state EKF (ZUPT, ECERU)";
+  j["method"] = std::string(align::method_name(r.method)) +
+                (f.level_only ? " coarse + 21-state EKF levelling (ZUPT; no ECERU: the gyros cannot find north)" : " coarse + 21-state EKF (ZUPT, ECERU)");
   j["status"] = in.run.status == align::AlignmentStatus::kLevelled ? "levelled" : "ok";
   j["heading_observable"] = in.run.heading_observable;
   j["heading_forced"] = in.run.heading_forced;

@@ -35,7 +35,9 @@ interrupt() {  # name, then the command
   if [ "$rc" -ne 130 ]; then echo "$name: expected exit code 130 after Ctrl-C, got $rc"; cat "$work/err"; exit 1; fi
   grep -q "interrupted: nothing written" "$work/err" || { echo "$name: no message"; cat "$work/err"; exit 1; }
   local left
-  left=$(find "$work" -name '*.inswb-*' -o -name '.*inswb*')
+  # The session runner's lock file (DIR/.inswb-run.lock) stays by design: removing an flock'ed
+  # file races with the next run that opened it (docs/sessions.md). Anything else is left over.
+  left=$(find "$work" \( -name '*.inswb-*' -o -name '.*inswb*' \) ! -name '.inswb-run.lock')
   if [ -n "$left" ]; then echo "$name: temporary files left behind: $left"; exit 1; fi
   echo "$name: exit 130, nothing written"
 }

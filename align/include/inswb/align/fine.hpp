@@ -140,6 +140,7 @@ struct FineResult {
   std::vector<StateObservability> unobservable;  // east gyro bias, north and east accel bias (n frame)
   double duration_s = 0.0;
   std::size_t updates = 0;
+  bool level_only = false;  // run without the ECERU and the heading (FineOptions::level_only)
   FineConsistency consistency;
 };
 
