@@ -171,7 +171,7 @@ DataGyroBias gyro_bias_from_means(const FineStart& s, const SiteReference& site,
   DataGyroBias d;
   d.bias = s.mean_omega_ib_b - s.C_b_n.transpose() * site.omega_ie_n;
   const double T = std::max(s.coarse_duration_s, 1e-3), Omega = earth_rate_rad_s();
-  d.sigma = std::sqrt(Omega * Omega + g.white * g.white / T + std::pow(2.5 * g.bias_instability, 2));
+  d.sigma = std::sqrt(Omega * Omega + g.white * g.white / T + std::pow(kFlickerBiasFactor * g.bias_instability, 2));
   const double joint = std::hypot(g.bias_sigma, d.sigma);
   d.prior_violated = d.bias.cwiseAbs().maxCoeff() > kConsistencySigmas * joint;
   d.used = d.sigma < g.bias_sigma || d.prior_violated;
@@ -257,7 +257,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   linear_start.C_b_n = consistent_linearization(start);
   flt.P = initial_covariance(linear_start, model, ref, site.position.lat_rad);
   if (o.level_only) {
-    const double phi_d = flt.P(kPhi + 2, kPhi + 2) > 0.0 ? model.gyro.white * model.gyro.white / std::max(start.coarse_duration_s, 1e-3) : 0.0;
+    const double phi_d = model.gyro.white * model.gyro.white / std::max(start.coarse_duration_s, 1e-3);  // white noise only
     flt.P.row(kPhi + 2).setZero();
     flt.P.col(kPhi + 2).setZero();
     flt.P(kPhi + 2, kPhi + 2) = phi_d;

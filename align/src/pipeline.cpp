@@ -93,8 +93,7 @@ void truncate(ImuLog& log, std::size_t n) {
   for (auto& y : log.channel) y.resize(n);
 }
 
-// The mean rate of the whole log, and whether it violates the gyro bias prior (as
-// gyro_bias_from_means does, before a coarse attitude exists): beyond Ω + 6σ per axis.
+// The mean rate of the whole log (rates, body axes).
 Eigen::Vector3d mean_rate(const ImuLog& log) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int a = 0; a < 3; ++a) {
@@ -105,8 +104,9 @@ Eigen::Vector3d mean_rate(const ImuLog& log) {
   return mean;
 }
 
-// The gyro bias the inertial-frame fit would integrate: the prior, or the mean rate where that
-// violates it (an uncalibrated MEMS given a tactical prior).
+// The gyro bias the inertial-frame fit would integrate: the prior, or the mean rate less the Earth
+// rate where the mean lies beyond Ω + 6σ of the prior (an uncalibrated MEMS given a tactical
+// prior), as gyro_bias_from_means judges it once a coarse attitude exists.
 double integrated_bias(const ImuLog& log, const FineModel& model, const SiteReference& site) {
   const double mean = mean_rate(log).norm(), earth = site.omega_ie_n.norm();
   const bool violated = mean > earth + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());

@@ -26,6 +26,13 @@ inline constexpr int kFineStates = 21;
 using FineVector = Eigen::Matrix<double, kFineStates, 1>;
 using FineMatrix = Eigen::Matrix<double, kFineStates, kFineStates>;
 
+/// A flicker floor B leaves the bias, at any moment, about 1.75 B off its long-run value
+/// (measured on the simulator's flicker: 0.52 deg/h RMS over 240 s for B = 0.3 deg/h), and it
+/// wanders within the alignment; a calibration made at another time removes neither. 2.5 B, with
+/// the Gauss–Markov driving noise at τ = 300 s, made the heading σ honest over Monte Carlo runs of
+/// that flicker (docs/alignment.md); B alone left it 2.2× too confident.
+inline constexpr double kFlickerBiasFactor = 2.5;
+
 /// Stochastic model of one triad, SI, after calibration (1σ).
 struct TriadErrorModel {
   double white = 0.0;               // ARW [rad/s/√Hz] or VRW [m/s²/√Hz]

@@ -15,12 +15,7 @@
 
 namespace inswb::align {
 
-/// A flicker floor B leaves the bias, at any moment, about 1.75 B off its long-run value
-/// (measured on the simulator's flicker: 0.52 deg/h RMS over 240 s for B = 0.3 deg/h), and it
-/// wanders within the alignment; a calibration made at another time removes neither. 2.5 B, with
-/// the Gauss–Markov driving noise at τ = 300 s, made the heading σ honest over Monte Carlo runs of
-/// that flicker (docs/alignment.md); B alone left it 2.2× too confident.
-inline constexpr double kFlickerBiasFactor = 2.5;
+// kFlickerBiasFactor (fine.hpp): the bias prior's allowance for a flicker floor.
 /// The scale-factor prior when no calibration gives one (1000 ppm).
 inline constexpr double kDefaultScaleSigma = 1e-3;
 
