@@ -38,7 +38,7 @@ std::vector<Stretch> moving_samples(const LogView& log, MotionCheck& m) {
   if (!log.has(Channel::kGx) && !log.has(Channel::kGy) && !log.has(Channel::kGz) && !log.has(Channel::kAx) &&
       !log.has(Channel::kAy) && !log.has(Channel::kAz))
     return out;
-  const InspectReport r = inspect(log, std::nullopt, 0, {}, InspectOptions{});  // the defaults of `inswb inspect`
+  const InspectReport r = inspect_motion(log, InspectOptions{});  // the test and defaults of `inswb inspect`
   if (r.stretches.empty()) return out;
   m.checked = true;
   m.static_fraction = r.static_fraction;

@@ -60,6 +60,15 @@ InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_si
   return r;
 }
 
+InspectReport inspect_motion(const LogView& view, const InspectOptions& options) {
+  if (view.size < 2) throw std::invalid_argument("inspect_motion: the log needs at least two samples");
+  InspectReport r;
+  r.n_samples = view.size;
+  r.dt.median_s = median_dt_s(view.t_ns, view.size);
+  if (r.dt.median_s > 0.0) detail::check_rest(detail::CheckedLog{view, std::nullopt, 0}, options, r.dt.median_s, r);
+  return r;
+}
+
 std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options, std::size_t max_samples) {
   return unit_check_failures(view_of(log), log.site, with_time_unit(log, options), max_samples);
 }

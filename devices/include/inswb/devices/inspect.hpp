@@ -104,6 +104,11 @@ InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalie
 InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_site, std::size_t device_flagged,
                       const std::vector<LogAnomaly>& anomalies, const InspectOptions& options);
 
+/// The static/moving test of `inspect` alone (the stretches, the static fraction and the
+/// "motion" finding): for a computing command that must know where its log moved, at one pass
+/// over the windows instead of inspect's whole set of checks.
+InspectReport inspect_motion(const LogView& view, const InspectOptions& options);
+
 /// The checks every computing command runs on its input before it computes (DESIGN "Honest
 /// answers"): the time unit and the magnitudes at rest against gravity and Earth rate, on the
 /// first `max_samples` of the log. Returns the failed findings (empty: the units look right).
