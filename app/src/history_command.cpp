@@ -190,7 +190,8 @@ int run(const HistoryArgs& a, std::ostream& out) {
       all["schema_version"] = 1;
       all["db"] = db.string();
       all["units"] = std::move(list);
-      out << dump_json(all) << '\n';
+      dump_json(out, all);
+      out << '\n';
       return kExitOk;
     }
     out << "fleet: " << units.size() << " units in " << db.string() << '\n';
@@ -202,7 +203,10 @@ int run(const HistoryArgs& a, std::ostream& out) {
   }
   const std::vector<HistorySession> sessions = store->sessions(a.serial);
   if (sessions.empty()) throw InputError(db.string(), 0, 0, "no session of unit " + a.serial + " in this history");
-  if (a.json) out << dump_json(unit_history_json(a.serial, sessions)) << '\n';
+  if (a.json) {
+    dump_json(out, unit_history_json(a.serial, sessions));
+    out << '\n';
+  }
   else print_unit(out, a.serial, sessions);
   return kExitOk;
 }

@@ -35,6 +35,9 @@ nlohmann::json truth_json(const Scenario& scenario, const Simulation& sim);
 nlohmann::json read_json_file(const std::filesystem::path& path);
 /// Pretty JSON; text that is not UTF-8 (a file name from a foreign file system) is replaced by U+FFFD.
 std::string dump_json(const nlohmann::json& j);
+/// The same text written straight to `out`: no string of the whole document (a history of
+/// 20 000 sessions is hundreds of MB of JSON).
+void dump_json(std::ostream& out, const nlohmann::json& j);
 /// Pretty JSON to a temporary file, renamed into place.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
