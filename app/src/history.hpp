@@ -61,6 +61,8 @@ std::filesystem::path default_history_path();
 /// The unit's history as `inswb history SERIAL --json` prints it: the sessions and, per figure,
 /// its values, trend and repeatability.
 nlohmann::json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions);
+/// The same document's text, written to `out` one session at a time.
+void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions);
 
 /// The key figures of the result files in `dir` (calibrations, noise.json, alignment.json).
 std::vector<HistoryFigure> figures_of(const std::filesystem::path& dir);

@@ -63,40 +63,42 @@ std::map<std::string, Series> series_of(const std::vector<HistorySession>& sessi
 
 }  // namespace
 
-// Built in place and moved, never through initializer lists of the big parts (each of those is a
-// deep copy: with 20 000 sessions they were most of the time).
-json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions) {
-  json list = json::array();
-  list.get_ref<json::array_t&>().reserve(sessions.size());
-  for (const HistorySession& s : sessions) {
-    json stages = json::array();
-    for (const auto& st : s.stages) {
-      json& e = stages.emplace_back(json::object());
-      e["stage"] = st.stage;
-      e["exit_code"] = st.exit_code;
-      e["verdict"] = st.verdict;
-      e["files"] = st.files;
-    }
-    json figures = json::object();
-    for (const auto& f : s.figures) {
-      json& e = figures[f.stage + "." + f.name];
-      e["value"] = f.value;
-      e["sigma"] = f.sigma;
-      e["unit"] = f.unit;
-      e["bound_only"] = f.bound_only;
-    }
-    json& e = list.emplace_back(json::object());
-    e["id"] = s.id;
-    e["date"] = s.date;
-    e["recorded_at"] = s.recorded_at;
-    e["operator"] = s.operator_name;
-    e["session_file"] = s.session_file;
-    e["out_dir"] = s.out_dir;
-    e["inswb_version"] = s.inswb_version;
-    e["exit_code"] = s.exit_code;
-    e["stages"] = std::move(stages);
-    e["figures"] = std::move(figures);
+namespace {
+
+// One session of the unit-history JSON. Built in place and moved, never through initializer
+// lists of the big parts (each of those is a deep copy: with 20 000 sessions they were most of the time).
+json session_json(const HistorySession& s) {
+  json stages = json::array();
+  for (const auto& st : s.stages) {
+    json& e = stages.emplace_back(json::object());
+    e["stage"] = st.stage;
+    e["exit_code"] = st.exit_code;
+    e["verdict"] = st.verdict;
+    e["files"] = st.files;
   }
+  json figures = json::object();
+  for (const auto& f : s.figures) {
+    json& e = figures[f.stage + "." + f.name];
+    e["value"] = f.value;
+    e["sigma"] = f.sigma;
+    e["unit"] = f.unit;
+    e["bound_only"] = f.bound_only;
+  }
+  json e = json::object();
+  e["id"] = s.id;
+  e["date"] = s.date;
+  e["recorded_at"] = s.recorded_at;
+  e["operator"] = s.operator_name;
+  e["session_file"] = s.session_file;
+  e["out_dir"] = s.out_dir;
+  e["inswb_version"] = s.inswb_version;
+  e["exit_code"] = s.exit_code;
+  e["stages"] = std::move(stages);
+  e["figures"] = std::move(figures);
+  return e;
+}
+
+json parameters_json(const std::vector<HistorySession>& sessions) {
   json params = json::object();
   for (auto& [key, x] : series_of(sessions)) {
     const calib::Repeatability r = calib::repeatability(x.values, x.sigmas);
@@ -115,13 +117,50 @@ json unit_history_json(const std::string& serial, const std::vector<HistorySessi
     p["repeatability_hi"] = shown ? json(r.hi) : json(nullptr);
     p["note"] = x.bounds_only ? "upper bounds only: the logs did not resolve this term" : r.note;
   }
+  return params;
+}
+
+// The document without its sessions: its keys in nlohmann's (sorted) order, "sessions" last.
+json unit_envelope(const std::string& serial, const std::vector<HistorySession>& sessions) {
   json out = json::object();
   out["schema_version"] = 1;
   out["serial"] = serial;
   out["name"] = sessions.empty() ? "" : sessions.back().name;
-  out["sessions"] = std::move(list);
-  out["parameters"] = std::move(params);
+  out["parameters"] = parameters_json(sessions);
   return out;
+}
+
+}  // namespace
+
+json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions) {
+  json out = unit_envelope(serial, sessions);
+  json list = json::array();
+  list.get_ref<json::array_t&>().reserve(sessions.size());
+  for (const HistorySession& s : sessions) list.push_back(session_json(s));
+  out["sessions"] = std::move(list);
+  return out;
+}
+
+void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions) {
+  // The bytes of dump_json(unit_history_json(...)), one session's tree at a time: the whole tree
+  // of 20 000 sessions is a gigabyte of small allocations. nlohmann prints an object's members
+  // in key order, "sessions" last, each array element on its own lines two spaces in.
+  json envelope = unit_envelope(serial, sessions);
+  envelope["sessions"] = json::array();
+  std::string head = dump_json(envelope);
+  const std::string empty_tail = "[]\n}";
+  if (sessions.empty() || head.size() < empty_tail.size() || head.compare(head.size() - empty_tail.size(), empty_tail.size(), empty_tail) != 0) {
+    out << dump_json(unit_history_json(serial, sessions));
+    return;
+  }
+  head.erase(head.size() - empty_tail.size());
+  out << head << "[\n";
+  for (std::size_t i = 0; i < sessions.size(); ++i) {
+    out << "    ";
+    dump_json(out, session_json(sessions[i]), 4);
+    out << (i + 1 < sessions.size() ? ",\n" : "\n");
+  }
+  out << "  ]\n}";
 }
 
 namespace {
@@ -204,7 +243,7 @@ int run(const HistoryArgs& a, std::ostream& out) {
   const std::vector<HistorySession> sessions = store->sessions(a.serial);
   if (sessions.empty()) throw InputError(db.string(), 0, 0, "no session of unit " + a.serial + " in this history");
   if (a.json) {
-    dump_json(out, unit_history_json(a.serial, sessions));
+    write_unit_history_json(out, a.serial, sessions);
     out << '\n';
   }
   else print_unit(out, a.serial, sessions);

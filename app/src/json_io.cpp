@@ -166,11 +166,11 @@ json read_json_file(const std::filesystem::path& path) {
 
 std::string dump_json(const json& j) { return j.dump(2, ' ', false, json::error_handler_t::replace); }
 
-void dump_json(std::ostream& out, const json& j) {
+void dump_json(std::ostream& out, const json& j, unsigned current_indent) {
   // json::dump's own serializer, given a stream adapter instead of a string (nlohmann's operator<<
   // does the same, but throws on bytes that are not UTF-8 where dump_json replaces them).
   nlohmann::detail::serializer<json> s(nlohmann::detail::output_adapter<char>(out), ' ', json::error_handler_t::replace);
-  s.dump(j, true, false, 2);
+  s.dump(j, true, false, 2, current_indent);
 }
 
 void write_json(const std::filesystem::path& path, const json& j) {

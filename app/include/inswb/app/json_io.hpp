@@ -37,7 +37,8 @@ nlohmann::json read_json_file(const std::filesystem::path& path);
 std::string dump_json(const nlohmann::json& j);
 /// The same text written straight to `out`: no string of the whole document (a history of
 /// 20 000 sessions is hundreds of MB of JSON).
-void dump_json(std::ostream& out, const nlohmann::json& j);
+/// `current_indent`: the spaces already before the value, for a value inside a larger document.
+void dump_json(std::ostream& out, const nlohmann::json& j, unsigned current_indent = 0);
 /// Pretty JSON to a temporary file, renamed into place.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
