@@ -621,8 +621,9 @@ void check_selection(const RunArgs& a, const Session& s) {
        {std::tuple<bool, const std::string&, const char*>{a.only_given, a.only, "--only"},
         {a.from_given, a.from, "--from"}}) {
     if (!given) continue;
+    const std::string& name = word;  // a structured binding cannot be captured before C++20 (clang refuses)
     const bool in =
-        std::any_of(s.stages.begin(), s.stages.end(), [&](const SessionStage& st) { return st.name == word; });
+        std::any_of(s.stages.begin(), s.stages.end(), [&name](const SessionStage& st) { return st.name == name; });
     if (!in)
       throw InputError(
           s.file.string(), 0, 0,
