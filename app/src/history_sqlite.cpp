@@ -78,6 +78,19 @@ class Statement {
 class SqliteHistory final : public HistoryStore {
  public:
   SqliteHistory(const std::filesystem::path& file, HistoryAccess access) : file_(file.string()) {
+    try {
+      open_checked(file, access);
+    } catch (...) {  // no destructor runs for a constructor that throws: the connection is closed here
+      sqlite3_close(db_);
+      throw;
+    }
+  }
+  ~SqliteHistory() override { sqlite3_close(db_); }
+  SqliteHistory(const SqliteHistory&) = delete;
+  SqliteHistory& operator=(const SqliteHistory&) = delete;
+
+ private:
+  void open_checked(const std::filesystem::path& file, HistoryAccess access) {
     if (access == HistoryAccess::kRead) {
       open(file_, SQLITE_OPEN_READONLY);
       // A WAL file read where nobody may write (a read-only share, another user's file) has no
@@ -94,10 +107,8 @@ class SqliteHistory final : public HistoryStore {
     Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
     if (!v.step() || v.column_text(0) != "1") throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
   }
-  ~SqliteHistory() override { sqlite3_close(db_); }
-  SqliteHistory(const SqliteHistory&) = delete;
-  SqliteHistory& operator=(const SqliteHistory&) = delete;
 
+ public:
   long long record(const HistorySession& s) override {
     exec("BEGIN IMMEDIATE");   // takes the write lock now: a concurrent writer waits (busy timeout), never deadlocks
     try {
