@@ -1,11 +1,10 @@
-#include <inswb/align/disturbance.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <inswb/align/disturbance.hpp>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
-#include <cstdio>
-#include <stdexcept>
 #include <vector>
 
 namespace inswb::align {

@@ -1,10 +1,9 @@
-#include <inswb/align/feasibility.hpp>
-#include <inswb/devices/site.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <inswb/align/feasibility.hpp>
+#include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 #include <string>
 
 namespace inswb::align {

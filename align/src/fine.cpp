@@ -1,12 +1,10 @@
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
 #include <inswb/align/fine.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>
-
-#include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace inswb::align {
@@ -133,7 +131,8 @@ FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const Site
   // δf/|f̄|, not δf/g: with an 80 mg vertical accelerometer bias the two differ by 8 %, and the
   // ZUPT then "observed" the unobservable horizontal biases (level σ 0.3° on a 2.3° error).
   const double f_norm = s.mean_f_ib_b.norm();
-  const double g = f_norm > 0.0 ? f_norm : ref.g_mps2, W_cos = earth_rate_rad_s() * std::cos(lat_rad), tan_L = std::tan(lat_rad);
+  const double g = f_norm > 0.0 ? f_norm : ref.g_mps2, W_cos = earth_rate_rad_s() * std::cos(lat_rad),
+               tan_L = std::tan(lat_rad);
   const Eigen::Matrix3d& C = s.C_b_n;
   FineMatrix P = FineMatrix::Zero();
   P.block<3, 3>(kR, kR) = Eigen::Matrix3d::Identity() * 1e-6;  // the start defines the origin
@@ -183,7 +182,8 @@ namespace {
 // The consistency test's checks after the run (fine.hpp FineConsistency): the sensor states
 // against their priors and the fine level against the coarse one.
 void check_states(FineConsistency& c, const FineVector& dx, const FineMatrix& P0) {
-  static const char* const kNames[] = {"gyro bias", "accelerometer bias", "gyro scale factor", "accelerometer scale factor"};
+  static const char* const kNames[] = {"gyro bias", "accelerometer bias", "gyro scale factor",
+                                       "accelerometer scale factor"};
   static const char* const kAxes = "xyz";
   for (int i = kBg; i < kFineStates; ++i) {
     const double sigma = std::sqrt(P0(i, i));
@@ -195,14 +195,15 @@ void check_states(FineConsistency& c, const FineVector& dx, const FineMatrix& P0
   }
   if (!(c.worst_state_sigmas <= kConsistencySigmas)) {
     char b[200];
-    std::snprintf(b, sizeof b, "the %s moved %.3g sigma of its prior (limit %.0f): sensor errors beyond the priors, or divergence",
+    std::snprintf(b, sizeof b,
+                  "the %s moved %.3g sigma of its prior (limit %.0f): sensor errors beyond the priors, or divergence",
                   c.worst_state.c_str(), c.worst_state_sigmas, kConsistencySigmas);
     c.failures.emplace_back(b);
   }
 }
 
-void check_level(FineConsistency& c, const Eigen::Matrix3d& C_coarse, const Eigen::Matrix3d& C_fine, const FineMatrix& P0,
-                 const FineMatrix& P) {
+void check_level(FineConsistency& c, const Eigen::Matrix3d& C_coarse, const Eigen::Matrix3d& C_fine,
+                 const FineMatrix& P0, const FineMatrix& P) {
   const Eigen::Vector3d d0 = C_coarse.row(2).transpose(), d1 = C_fine.row(2).transpose();  // down in b
   c.level_change_rad = std::atan2(d0.cross(d1).norm(), d0.dot(d1));
   const double level0 = std::sqrt(std::max(P0(kPhi, kPhi), P0(kPhi + 1, kPhi + 1)));
@@ -211,7 +212,8 @@ void check_level(FineConsistency& c, const Eigen::Matrix3d& C_coarse, const Eige
   if (!(c.level_change_rad <= c.level_change_limit_rad)) {
     char b[200];
     std::snprintf(b, sizeof b, "the fine level moved %.3g deg from the coarse level (limit %.3g deg, %.0f sigma)",
-                  c.level_change_rad * 57.29577951308232, c.level_change_limit_rad * 57.29577951308232, kConsistencySigmas);
+                  c.level_change_rad * 57.29577951308232, c.level_change_limit_rad * 57.29577951308232,
+                  kConsistencySigmas);
     c.failures.emplace_back(b);
   }
 }
@@ -257,7 +259,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   linear_start.C_b_n = consistent_linearization(start);
   flt.P = initial_covariance(linear_start, model, ref, site.position.lat_rad);
   if (o.level_only) {
-    const double phi_d = model.gyro.white * model.gyro.white / std::max(start.coarse_duration_s, 1e-3);  // white noise only
+    const double phi_d =
+        model.gyro.white * model.gyro.white / std::max(start.coarse_duration_s, 1e-3);  // white noise only
     flt.P.row(kPhi + 2).setZero();
     flt.P.col(kPhi + 2).setZero();
     flt.P(kPhi + 2, kPhi + 2) = phi_d;
@@ -300,8 +303,10 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   std::size_t window_n = 0;
   const auto close_window = [&] {
     if (window_n == 0 || dof_per_update == 0.0) return;
-    const double limit = kInnovationVarianceTolerance * detail::chi2_upper(dof_per_update * static_cast<double>(window_n), kConsistencySigmas);
-    if (cons.window_nis_limit == 0.0 || window_nis * cons.window_nis_limit > cons.worst_window_nis * limit) {  // the worst ratio
+    const double limit = kInnovationVarianceTolerance *
+                         detail::chi2_upper(dof_per_update * static_cast<double>(window_n), kConsistencySigmas);
+    if (cons.window_nis_limit == 0.0 ||
+        window_nis * cons.window_nis_limit > cons.worst_window_nis * limit) {  // the worst ratio
       cons.worst_window_nis = window_nis;
       cons.window_nis_limit = limit;
     }
@@ -378,7 +383,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     flt.C = Eigen::Quaterniond(flt.C).normalized().toRotationMatrix();
   }
   if (res.history.empty()) throw InsufficientDataError("the fine stage has less than one update interval of data");
-  if (window_n * 2 >= cons.window_updates || res.updates < cons.window_updates) close_window();  // a last half window counts
+  if (window_n * 2 >= cons.window_updates || res.updates < cons.window_updates)
+    close_window();  // a last half window counts
 
   res.C_b_n = flt.C;
   res.euler_nb = res.history.back().euler_nb;
@@ -405,13 +411,17 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     // as well as the start knew it (the filter, its heading frozen, would read the absent drift as
     // knowledge of the east bias). Its σ and the east bias' posterior keep the prior.
     res.gyro_bias_sigma = res.gyro_bias_sigma.cwiseMax(res.P0.block<3, 3>(kBg, kBg).diagonal().cwiseSqrt());
-    res.unobservable.front().posterior_sigma = std::max(res.unobservable.front().posterior_sigma, res.unobservable.front().prior_sigma);
+    res.unobservable.front().posterior_sigma =
+        std::max(res.unobservable.front().posterior_sigma, res.unobservable.front().prior_sigma);
   }
 
   if (!(cons.worst_window_nis <= cons.window_nis_limit)) {
     char b[200];
-    std::snprintf(b, sizeof b, "the innovations' NIS over %zu updates reached %.4g against a bound of %.4g (chi-square at %.0f sigma, "
-                  "innovations up to twice their predicted sigma)", cons.window_updates, cons.worst_window_nis, cons.window_nis_limit, kConsistencySigmas);
+    std::snprintf(
+        b, sizeof b,
+        "the innovations' NIS over %zu updates reached %.4g against a bound of %.4g (chi-square at %.0f sigma, "
+        "innovations up to twice their predicted sigma)",
+        cons.window_updates, cons.worst_window_nis, cons.window_nis_limit, kConsistencySigmas);
     cons.failures.emplace_back(b);
   }
   FineVector dx = FineVector::Zero();
@@ -421,7 +431,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
   dx.segment<3>(kSa) = flt.sa;
   check_states(cons, dx, res.P0);
   check_level(cons, start.C_b_n, flt.C, res.P0, res.P);
-  if (!flt.C.allFinite() || !flt.P.allFinite()) cons.failures.emplace_back("the filter's state or covariance is not finite");
+  if (!flt.C.allFinite() || !flt.P.allFinite())
+    cons.failures.emplace_back("the filter's state or covariance is not finite");
   cons.ok = cons.failures.empty();
   return res;
 }

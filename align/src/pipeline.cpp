@@ -1,11 +1,10 @@
-#include <inswb/align/pipeline.hpp>
-#include <inswb/align/feasibility.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/parallel.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <inswb/align/feasibility.hpp>
+#include <inswb/align/pipeline.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/parallel.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -26,13 +25,16 @@ LowPass lowpass_for(const AlignmentOptions& o, double rate_hz, const std::string
   if (!o.cutoff_hz && !(lp.cutoff_hz < 0.5 * rate_hz)) {
     lp.cutoff_hz = kNyquistFraction * 0.5 * rate_hz;
     char b[160];
-    std::snprintf(b, sizeof b, "cutoff %.4g Hz: 0.4 x the Nyquist rate of this %.4g Hz log (the default 5 Hz lies above it)", lp.cutoff_hz,
-                  rate_hz);
+    std::snprintf(b, sizeof b,
+                  "cutoff %.4g Hz: 0.4 x the Nyquist rate of this %.4g Hz log (the default 5 Hz lies above it)",
+                  lp.cutoff_hz, rate_hz);
     lp.note = b;
   }
   if (!(lp.cutoff_hz < 0.5 * rate_hz))
-    throw InputError(source, 0, 0, "the low-pass cutoff (" + std::to_string(lp.cutoff_hz) + " Hz) must lie below half the log's rate (" +
-                                       std::to_string(rate_hz) + " Hz): give a lower --cutoff, or 0 for none");
+    throw InputError(source, 0, 0,
+                     "the low-pass cutoff (" + std::to_string(lp.cutoff_hz) +
+                         " Hz) must lie below half the log's rate (" + std::to_string(rate_hz) +
+                         " Hz): give a lower --cutoff, or 0 for none");
   constexpr double kTapsSeconds = 1.0;
   constexpr std::size_t kMinTaps = 31, kMaxTaps = 100001;
   const auto one_second = static_cast<std::size_t>(std::llround(kTapsSeconds * rate_hz)) | 1u;
@@ -109,7 +111,8 @@ Eigen::Vector3d mean_rate(const ImuLog& log) {
 // prior), as gyro_bias_from_means judges it once a coarse attitude exists.
 double integrated_bias(const ImuLog& log, const FineModel& model, const SiteReference& site) {
   const double mean = mean_rate(log).norm(), earth = site.omega_ie_n.norm();
-  const bool violated = mean > earth + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());
+  const bool violated =
+      mean > earth + kConsistencySigmas * std::sqrt(3.0) * std::hypot(model.gyro.bias_sigma, earth_rate_rad_s());
   return violated ? mean - earth : model.gyro.bias_sigma;
 }
 
@@ -161,19 +164,23 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   // base is levelled from the mean of f instead, which holds on sway only: a base whose f turns by
   // more than kMaxLevelWanderRad is then not one attitude, and is refused.
   const double inertial_T = o.coarse.fixed_duration_s > 0.0 ? o.coarse.fixed_duration_s
-                            : o.inertial_duration_s > 0.0  ? o.inertial_duration_s
-                                                           : 0.9 * duration;
+                            : o.inertial_duration_s > 0.0   ? o.inertial_duration_s
+                                                            : 0.9 * duration;
   const bool inertial_holds = integrated_bias(log, model, site) * inertial_T <= kMaxLevelWanderRad;
   const bool gyros_find_north = predict(model, site, {raw_duration}).heading_observable && inertial_holds;
-  if (disturbed && !inertial_holds && o.method == CoarseMethod::kAuto && r.disturbance->tilt_wander_rad > kMaxLevelWanderRad) {
+  if (disturbed && !inertial_holds && o.method == CoarseMethod::kAuto &&
+      r.disturbance->tilt_wander_rad > kMaxLevelWanderRad) {
     char b[400];
-    std::snprintf(b, sizeof b,
-                  "the base is not static: its specific force turns by up to %.3g deg (1 s means, at %.0f s), and gyros of this "
-                  "bias cannot follow the motion; record the unit at rest (or cut the rest with --start/--end)",
-                  r.disturbance->tilt_wander_rad * 57.29577951308232, r.disturbance->tilt_wander_at_s);
+    std::snprintf(
+        b, sizeof b,
+        "the base is not static: its specific force turns by up to %.3g deg (1 s means, at %.0f s), and gyros of this "
+        "bias cannot follow the motion; record the unit at rest (or cut the rest with --start/--end)",
+        r.disturbance->tilt_wander_rad * 57.29577951308232, r.disturbance->tilt_wander_at_s);
     throw InputError(log.source, 0, 0, b);
   }
-  r.method = o.method == CoarseMethod::kAuto ? (disturbed && inertial_holds ? CoarseMethod::kInertial : CoarseMethod::kAnalytic) : o.method;
+  r.method = o.method == CoarseMethod::kAuto
+                 ? (disturbed && inertial_holds ? CoarseMethod::kInertial : CoarseMethod::kAnalytic)
+                 : o.method;
 
   CoarseOptions co = o.coarse;
   co.down_n = site.g_n.normalized();

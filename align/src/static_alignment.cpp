@@ -1,9 +1,8 @@
+#include <algorithm>
+#include <cstdio>
 #include <inswb/align/static_alignment.hpp>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <algorithm>
-#include <cstdio>
 
 namespace inswb::align {
 namespace {
@@ -14,13 +13,16 @@ std::string unobservable_message(const Feasibility& f, const SourcedFineModel& m
   std::string why = f.reason;
   if (d.used) {
     char b[200];
-    std::snprintf(b, sizeof b, "; the mean gyro rate puts the bias at %.3g deg/s (norm), known only to within the Earth rate",
+    std::snprintf(b, sizeof b,
+                  "; the mean gyro rate puts the bias at %.3g deg/s (norm), known only to within the Earth rate",
                   d.bias.norm() * 57.29577951308232);
     why += b;
     if (d.prior_violated) why += ", far beyond the prior's " + m.gyro_bias_source;
   }
   if (m.gyro_bias_defaulted)
-    why += "; the bias priors are the consumer grade's because nothing else was given (give --grade, --profile, --noise or --calibration)";
+    why +=
+        "; the bias priors are the consumer grade's because nothing else was given (give --grade, --profile, --noise "
+        "or --calibration)";
   return "heading is not observable: " + why;
 }
 

@@ -11,7 +11,6 @@
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/reference_io.hpp>
 #include <inswb/devices/units.hpp>
-
 #include <memory>
 #include <ostream>
 
@@ -40,8 +39,10 @@ const std::pair<const char*, align::CoarseMethod> kMethods[] = {
 const std::pair<const char*, align::OutlierRule> kOutlierRules[] = {
     {"auto", align::OutlierRule::kAuto}, {"global", align::OutlierRule::kGlobal}, {"local", align::OutlierRule::kLocal}, {"none", align::OutlierRule::kNone}};
 const std::pair<const char*, align::Window> kWindows[] = {{"blackman", align::Window::kBlackman}, {"hamming", align::Window::kHamming}};
-const std::pair<const char*, Grade> kGrades[] = {
-    {"navigation", Grade::kNavigation}, {"tactical", Grade::kTactical}, {"industrial", Grade::kIndustrial}, {"consumer", Grade::kConsumer}};
+const std::pair<const char*, Grade> kGrades[] = {{"navigation", Grade::kNavigation},
+                                                 {"tactical", Grade::kTactical},
+                                                 {"industrial", Grade::kIndustrial},
+                                                 {"consumer", Grade::kConsumer}};
 const std::pair<const char*, const char*> kFlags[] = {
     {"coarse.window_s", "--coarse-window"}, {"coarse.threshold_rad", "--coarse-threshold"}, {"coarse.fixed_duration_s", "--coarse-duration"},
     {"inertial_duration_s", "--inertial-duration"}, {"fine_duration_s", "--fine-duration"}, {"cutoff_hz", "--cutoff"}, {"taps", "--taps"},
@@ -64,14 +65,26 @@ align::AlignmentOptions options_of(const AlignArgs& a) {
 
 nlohmann::json options_json(const AlignArgs& a, const align::AlignmentOptions& o) {
   nlohmann::json j = input_options_json(a.input, a.site);
-  j.update({{"calibration", a.calibrations}, {"noise", a.noise}, {"reference", a.reference}, {"method", word_of(o.method, kMethods)},
-            {"coarse_window_s", o.coarse.window_s}, {"coarse_threshold_deg", units::rad_to_deg(o.coarse.threshold_rad)},
-            {"coarse_duration_s", o.coarse.fixed_duration_s}, {"inertial_duration_s", o.inertial_duration_s}, {"cutoff_hz", o.cutoff_hz ? nlohmann::json(*o.cutoff_hz) : nlohmann::json()},
-            {"taps", o.taps ? nlohmann::json(*o.taps) : nlohmann::json()}, {"window", word_of(o.window, kWindows)}, {"outliers", o.remove_outliers},
-            {"outlier_rule", word_of(o.outlier_rule, kOutlierRules)}, {"fine_duration_s", o.fine_duration_s},
-            {"update_rate_hz", o.fine.update_rate_hz}, {"zupt_sigma_mps", o.fine.zupt_sigma_mps}, {"force_heading", a.force_heading},
+  j.update({{"calibration", a.calibrations},
+            {"noise", a.noise},
+            {"reference", a.reference},
+            {"method", word_of(o.method, kMethods)},
+            {"coarse_window_s", o.coarse.window_s},
+            {"coarse_threshold_deg", units::rad_to_deg(o.coarse.threshold_rad)},
+            {"coarse_duration_s", o.coarse.fixed_duration_s},
+            {"inertial_duration_s", o.inertial_duration_s},
+            {"cutoff_hz", o.cutoff_hz ? nlohmann::json(*o.cutoff_hz) : nlohmann::json()},
+            {"taps", o.taps ? nlohmann::json(*o.taps) : nlohmann::json()},
+            {"window", word_of(o.window, kWindows)},
+            {"outliers", o.remove_outliers},
+            {"outlier_rule", word_of(o.outlier_rule, kOutlierRules)},
+            {"fine_duration_s", o.fine_duration_s},
+            {"update_rate_hz", o.fine.update_rate_hz},
+            {"zupt_sigma_mps", o.fine.zupt_sigma_mps},
+            {"force_heading", a.force_heading},
             {"require_heading", a.require_heading},
-            {"grade", a.grade}, {"unit_history", a.unit_history}});
+            {"grade", a.grade},
+            {"unit_history", a.unit_history}});
   return j;
 }
 
@@ -153,15 +166,19 @@ Runner add_align_command(CLI::App& app) {
   cmd->add_option("--coarse-duration", o.coarse.fixed_duration_s, "fixed coarse duration [s] instead of the rule (0: the rule)")->capture_default_str();
   cmd->add_option("--inertial-duration", o.inertial_duration_s, "averaging of the inertial-frame coarse method [s] (0: 90 % of the log)")->capture_default_str();
   cmd->add_option("--outlier-rule", a->outlier_rule, "auto (default: global 3-sigma on a quiet base, none on a disturbed one), global, local (running median), none");
-  cmd->add_option("--cutoff", o.cutoff_hz, "sinc low-pass cutoff [Hz] (0: none; default 5, or 0.4 x Nyquist where 5 Hz is above it)");
-  cmd->add_option("--taps", a->taps, "sinc filter length, odd (default: about one second of samples, at least 31; 601 at 600 Hz)");
+  cmd->add_option("--cutoff", o.cutoff_hz,
+                  "sinc low-pass cutoff [Hz] (0: none; default 5, or 0.4 x Nyquist where 5 Hz is above it)");
+  cmd->add_option("--taps", a->taps,
+                  "sinc filter length, odd (default: about one second of samples, at least 31; 601 at 600 Hz)");
   cmd->add_option("--window", a->window, "sinc window: blackman (default) or hamming");
   cmd->add_flag("--no-outliers", a->no_outliers, "skip the 3-sigma outlier removal");
   cmd->add_option("--fine-duration", o.fine_duration_s, "stop the EKF this long after the coarse stage [s] (0: end of log)")->capture_default_str();
   cmd->add_option("--update-rate", o.fine.update_rate_hz, "EKF covariance and update rate [Hz]")->capture_default_str();
   cmd->add_option("--zupt-sigma", o.fine.zupt_sigma_mps, "zero-velocity measurement sigma [m/s]")->capture_default_str();
-  cmd->add_flag("--force-heading", a->force_heading, "give a heading even where it is not observable (flagged, with its true large sigma)");
-  cmd->add_flag("--require-heading", a->require_heading, "exit 3 when the heading is not observable (default: the levelling alone, exit 0)");
+  cmd->add_flag("--force-heading", a->force_heading,
+                "give a heading even where it is not observable (flagged, with its true large sigma)");
+  cmd->add_flag("--require-heading", a->require_heading,
+                "exit 3 when the heading is not observable (default: the levelling alone, exit 0)");
   return [a](std::ostream& out, std::ostream& err) { return run(*a, out, err); };
 }
 

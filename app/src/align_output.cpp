@@ -52,7 +52,8 @@ json alignment_json(const AlignmentReportInputs& in) {
   j["C_b_n"] = heading ? json_mat(f.C_b_n) : json();
   j["down_b"] = json_vec(Eigen::Vector3d(f.C_b_n.row(2).transpose()));
   j["method"] = std::string(align::method_name(r.method)) +
-                (f.level_only ? " coarse + 21-state EKF levelling (ZUPT; no ECERU: the gyros cannot find north)" : " coarse + 21-state EKF (ZUPT, ECERU)");
+                (f.level_only ? " coarse + 21-state EKF levelling (ZUPT; no ECERU: the gyros cannot find north)"
+                              : " coarse + 21-state EKF (ZUPT, ECERU)");
   j["status"] = in.run.status == align::AlignmentStatus::kLevelled ? "levelled" : "ok";
   j["heading_observable"] = in.run.heading_observable;
   j["heading_forced"] = in.run.heading_forced;
@@ -76,23 +77,45 @@ json alignment_json(const AlignmentReportInputs& in) {
   for (const auto& s : f.unobservable) unobs[s.name] = {{"prior_sigma", s.prior_sigma}, {"posterior_sigma", s.posterior_sigma}};
   const align::FineConsistency& c = f.consistency;
   const align::DataGyroBias& d = r.gyro_bias_start;
-  j["fine"] = {{"consistency", {{"ok", c.ok}, {"nis_window_updates", c.window_updates}, {"worst_window_nis", c.worst_window_nis},
-                                {"window_nis_limit", c.window_nis_limit}, {"worst_state_sigmas", c.worst_state_sigmas},
-                                {"worst_state", c.worst_state}, {"level_change_deg", rad_to_deg(c.level_change_rad)},
-                                {"level_change_limit_deg", rad_to_deg(c.level_change_limit_rad)}}},
-               {"gyro_bias_start", {{"from_data", d.used}, {"prior_violated", d.prior_violated}, {"bias", json_vec(d.used ? d.bias : Eigen::Vector3d::Zero())},
-                                    {"sigma", d.used ? d.sigma : r.model_used.gyro.bias_sigma}, {"data_bias", json_vec(d.bias)}, {"data_sigma", d.sigma}}},
-               {"duration_s", f.duration_s}, {"updates", f.updates}, {"gyro_bias", json_vec(f.gyro_bias)}, {"gyro_bias_sigma", json_vec(f.gyro_bias_sigma)},
-               {"accel_bias", json_vec(f.accel_bias)}, {"accel_bias_sigma", json_vec(f.accel_bias_sigma)},
-               {"gyro_scale_factor", json_vec(f.gyro_scale)}, {"accel_scale_factor", json_vec(f.accel_scale)},
-               {"velocity_n", json_vec(f.velocity_n)}, {"unobservable", unobs}, {"model", in.run.model.summary()}};
+  j["fine"] = {{"consistency",
+                {{"ok", c.ok},
+                 {"nis_window_updates", c.window_updates},
+                 {"worst_window_nis", c.worst_window_nis},
+                 {"window_nis_limit", c.window_nis_limit},
+                 {"worst_state_sigmas", c.worst_state_sigmas},
+                 {"worst_state", c.worst_state},
+                 {"level_change_deg", rad_to_deg(c.level_change_rad)},
+                 {"level_change_limit_deg", rad_to_deg(c.level_change_limit_rad)}}},
+               {"gyro_bias_start",
+                {{"from_data", d.used},
+                 {"prior_violated", d.prior_violated},
+                 {"bias", json_vec(d.used ? d.bias : Eigen::Vector3d::Zero())},
+                 {"sigma", d.used ? d.sigma : r.model_used.gyro.bias_sigma},
+                 {"data_bias", json_vec(d.bias)},
+                 {"data_sigma", d.sigma}}},
+               {"duration_s", f.duration_s},
+               {"updates", f.updates},
+               {"gyro_bias", json_vec(f.gyro_bias)},
+               {"gyro_bias_sigma", json_vec(f.gyro_bias_sigma)},
+               {"accel_bias", json_vec(f.accel_bias)},
+               {"accel_bias_sigma", json_vec(f.accel_bias_sigma)},
+               {"gyro_scale_factor", json_vec(f.gyro_scale)},
+               {"accel_scale_factor", json_vec(f.accel_scale)},
+               {"velocity_n", json_vec(f.velocity_n)},
+               {"unobservable", unobs},
+               {"model", in.run.model.summary()}};
   json removed = json::object();
   for (int c = 0; c < kChannelCount; ++c) removed[channel_name(static_cast<Channel>(c))] = r.outliers.removed[c];
-  j["preprocessing"] = {{"outliers_removed", removed}, {"samples_replaced", r.outliers.samples.size()},
-                       {"outlier_rule", r.outlier_rule == align::OutlierRule::kLocal ? "running_median" : r.outlier_rule == align::OutlierRule::kNone ? "none" : "global"},
-                       {"outlier_k_sigma", in.options.remove_outliers ? in.options.outliers.k_sigma : 0.0},
-                       {"cutoff_hz", r.cutoff_hz}, {"taps", r.taps}, {"filter_note", r.filter_note},
-                       {"window", in.options.window == align::Window::kBlackman ? "blackman" : "hamming"}};
+  j["preprocessing"] = {{"outliers_removed", removed},
+                        {"samples_replaced", r.outliers.samples.size()},
+                        {"outlier_rule", r.outlier_rule == align::OutlierRule::kLocal  ? "running_median"
+                                         : r.outlier_rule == align::OutlierRule::kNone ? "none"
+                                                                                       : "global"},
+                        {"outlier_k_sigma", in.options.remove_outliers ? in.options.outliers.k_sigma : 0.0},
+                        {"cutoff_hz", r.cutoff_hz},
+                        {"taps", r.taps},
+                        {"filter_note", r.filter_note},
+                        {"window", in.options.window == align::Window::kBlackman ? "blackman" : "hamming"}};
   if (in.run.evaluation) {
     const align::ReferenceEvaluation& e = *in.run.evaluation;
     json fin = {{"unit", "deg"}, {"roll", rad_to_deg(e.final_error.roll_rad)}, {"pitch", rad_to_deg(e.final_error.pitch_rad)},
@@ -124,8 +147,8 @@ std::string alignment_csv(const AlignmentReportInputs& in) {
   for (std::size_t k = 0; k < r.fine.history.size(); ++k) {
     const align::FineSample& f = r.fine.history[k];
     const bool yaw = heading_given(in.run);
-    s += num(f.t_s) + ",,,,,,,," + num(rad_to_deg(f.euler_nb.roll_rad)) + "," + num(rad_to_deg(f.euler_nb.pitch_rad)) + "," +
-         (yaw ? num(heading_deg(f.euler_nb.yaw_rad)) : "") + "," + num(rad_to_deg(f.euler_sigma_rad.x())) + "," +
+    s += num(f.t_s) + ",,,,,,,," + num(rad_to_deg(f.euler_nb.roll_rad)) + "," + num(rad_to_deg(f.euler_nb.pitch_rad)) +
+         "," + (yaw ? num(heading_deg(f.euler_nb.yaw_rad)) : "") + "," + num(rad_to_deg(f.euler_sigma_rad.x())) + "," +
          num(rad_to_deg(f.euler_sigma_rad.y())) + "," + (yaw ? num(rad_to_deg(f.euler_sigma_rad.z())) : "");
     if (ref) s += errors(in.run.evaluation->fine_errors[k]);
     s += '\n';
@@ -171,26 +194,32 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   if (!r.filter_note.empty()) out << "low-pass: " << r.filter_note << '\n';
   if (r.gyro_bias_start.used) {
     const Eigen::Vector3d g = r.gyro_bias_start.bias;
-    std::snprintf(b, sizeof b, "gyro bias from the coarse means: %.4g %.4g %.4g deg/s (+- %.3g deg/h: the Earth rate the heading cannot place)%s\n",
-                  units::rad_to_deg(g.x()), units::rad_to_deg(g.y()), units::rad_to_deg(g.z()), units::rad_s_to_deg_h(r.gyro_bias_start.sigma),
+    std::snprintf(b, sizeof b,
+                  "gyro bias from the coarse means: %.4g %.4g %.4g deg/s (+- %.3g deg/h: the Earth rate the heading "
+                  "cannot place)%s\n",
+                  units::rad_to_deg(g.x()), units::rad_to_deg(g.y()), units::rad_to_deg(g.z()),
+                  units::rad_s_to_deg_h(r.gyro_bias_start.sigma),
                   r.gyro_bias_start.prior_violated ? "; far beyond the prior" : "");
     out << b;
   }
   const Eigen::Vector3d& sg = in.run.sigma_rad;
   if (heading_given(in.run)) {
-    std::snprintf(b, sizeof b, "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f  yaw %.4f +- %.4f deg (1 sigma)%s\n", f.duration_s,
-                  rad_to_deg(f.euler_nb.roll_rad), rad_to_deg(sg.x()), rad_to_deg(f.euler_nb.pitch_rad), rad_to_deg(sg.y()),
-                  heading_deg(f.euler_nb.yaw_rad), rad_to_deg(sg.z()), in.run.heading_observable ? "" : "  [heading NOT observable: forced]");
+    std::snprintf(b, sizeof b,
+                  "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f  yaw %.4f +- %.4f deg (1 sigma)%s\n",
+                  f.duration_s, rad_to_deg(f.euler_nb.roll_rad), rad_to_deg(sg.x()), rad_to_deg(f.euler_nb.pitch_rad),
+                  rad_to_deg(sg.y()), heading_deg(f.euler_nb.yaw_rad), rad_to_deg(sg.z()),
+                  in.run.heading_observable ? "" : "  [heading NOT observable: forced]");
   } else {
-    std::snprintf(b, sizeof b, "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f deg (1 sigma); no heading\n", f.duration_s,
-                  rad_to_deg(f.euler_nb.roll_rad), rad_to_deg(sg.x()), rad_to_deg(f.euler_nb.pitch_rad), rad_to_deg(sg.y()));
+    std::snprintf(b, sizeof b, "fine (EKF, %.1f s): roll %.4f +- %.4f  pitch %.4f +- %.4f deg (1 sigma); no heading\n",
+                  f.duration_s, rad_to_deg(f.euler_nb.roll_rad), rad_to_deg(sg.x()), rad_to_deg(f.euler_nb.pitch_rad),
+                  rad_to_deg(sg.y()));
   }
   out << b;
   if (in.run.status == align::AlignmentStatus::kLevelled) out << "levelled; " << in.run.message << '\n';
   const align::Feasibility& p = in.run.final_prediction;
   std::snprintf(b, sizeof b, "predicted (textbook limits): level %.4f, heading %.4f deg; heading floor %.4f deg%s\n",
-                rad_to_deg(p.level_sigma_rad.back()), rad_to_deg(p.heading_sigma_rad.back()), rad_to_deg(p.heading_bias_floor_rad),
-                in.run.heading_observable ? "" : "  [heading NOT observable]");
+                rad_to_deg(p.level_sigma_rad.back()), rad_to_deg(p.heading_sigma_rad.back()),
+                rad_to_deg(p.heading_bias_floor_rad), in.run.heading_observable ? "" : "  [heading NOT observable]");
   out << b;
   std::snprintf(b, sizeof b, "estimated biases: gyro %.3f %.3f %.3f deg/h, accel %.1f %.1f %.1f ug\n", units::rad_s_to_deg_h(f.gyro_bias.x()),
                 units::rad_s_to_deg_h(f.gyro_bias.y()), units::rad_s_to_deg_h(f.gyro_bias.z()), units::mps2_to_ug(f.accel_bias.x()),

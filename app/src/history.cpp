@@ -57,7 +57,8 @@ void alignment_figures(const json& j, std::vector<HistoryFigure>& out) {
   for (const char* e : {"roll", "pitch", "yaw"}) {
     const json& value = j.at(std::string(e) + "_deg");
     if (value.is_null()) continue;  // levelled: no heading was determined, so none is recorded
-    out.push_back({"align", e, "rad", units::deg_to_rad(value.get<double>()), units::deg_to_rad(j.at("sigma_deg").at(e).get<double>())});
+    out.push_back({"align", e, "rad", units::deg_to_rad(value.get<double>()),
+                   units::deg_to_rad(j.at("sigma_deg").at(e).get<double>())});
   }
   const json& f = j.at("fine");
   for (int a = 0; a < 3; ++a)

@@ -141,7 +141,8 @@ json unit_history_json(const std::string& serial, const std::vector<HistorySessi
   return out;
 }
 
-void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions) {
+void write_unit_history_json(std::ostream& out, const std::string& serial,
+                             const std::vector<HistorySession>& sessions) {
   // The bytes of dump_json(unit_history_json(...)), one session's tree at a time: the whole tree
   // of 20 000 sessions is a gigabyte of small allocations. nlohmann prints an object's members
   // in key order, "sessions" last, each array element on its own lines two spaces in.
@@ -149,7 +150,8 @@ void write_unit_history_json(std::ostream& out, const std::string& serial, const
   envelope["sessions"] = json::array();
   std::string head = dump_json(envelope);
   const std::string empty_tail = "[]\n}";
-  if (sessions.empty() || head.size() < empty_tail.size() || head.compare(head.size() - empty_tail.size(), empty_tail.size(), empty_tail) != 0) {
+  if (sessions.empty() || head.size() < empty_tail.size() ||
+      head.compare(head.size() - empty_tail.size(), empty_tail.size(), empty_tail) != 0) {
     out << dump_json(unit_history_json(serial, sessions));
     return;
   }
@@ -245,8 +247,8 @@ int run(const HistoryArgs& a, std::ostream& out) {
   if (a.json) {
     write_unit_history_json(out, a.serial, sessions);
     out << '\n';
-  }
-  else print_unit(out, a.serial, sessions);
+  } else
+    print_unit(out, a.serial, sessions);
   return kExitOk;
 }
 

@@ -105,7 +105,8 @@ class SqliteHistory final : public HistoryStore {
       exec(kSchema);
     }
     Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
-    if (!v.step() || v.column_text(0) != "1") throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
+    if (!v.step() || v.column_text(0) != "1")
+      throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
   }
 
  public:

@@ -169,7 +169,8 @@ std::string dump_json(const json& j) { return j.dump(2, ' ', false, json::error_
 void dump_json(std::ostream& out, const json& j, unsigned current_indent) {
   // json::dump's own serializer, given a stream adapter instead of a string (nlohmann's operator<<
   // does the same, but throws on bytes that are not UTF-8 where dump_json replaces them).
-  nlohmann::detail::serializer<json> s(nlohmann::detail::output_adapter<char>(out), ' ', json::error_handler_t::replace);
+  nlohmann::detail::serializer<json> s(nlohmann::detail::output_adapter<char>(out), ' ',
+                                       json::error_handler_t::replace);
   s.dump(j, true, false, 2, current_indent);
 }
 

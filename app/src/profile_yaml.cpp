@@ -1,8 +1,8 @@
 // Device profile YAML (docs/profiles.md).
 #include <inswb/app/config_yaml.hpp>
-#include <inswb/devices/grade.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/units.hpp>
 #include <inswb/rotation_table/table.hpp>
 

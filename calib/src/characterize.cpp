@@ -1,17 +1,15 @@
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
 #include <inswb/calib/characterize.hpp>
 #include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/parallel.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <unsupported/Eigen/FFT>
-
-#include <algorithm>
-#include <complex>
-#include <cmath>
-#include <cstdio>
 #include <mutex>
+#include <unsupported/Eigen/FFT>
 
 namespace inswb::calib {
 namespace {
@@ -88,7 +86,8 @@ double rest_edf(const std::vector<Stretch>& rest, Statistic s) {
   double edf = 0.0;
   for (const Stretch& r : rest) {
     const std::size_t n_phase = r.end - r.begin + 1;
-    if (n_phase > static_cast<std::size_t>(difference_order(s)) * kNeededFactor) edf += edf_of(s, 0, kNeededFactor, n_phase);
+    if (n_phase > static_cast<std::size_t>(difference_order(s)) * kNeededFactor)
+      edf += edf_of(s, 0, kNeededFactor, n_phase);
   }
   return edf;
 }
@@ -446,22 +445,23 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
     }
     c.motion.rest_s = static_cast<double>(rest) * c.tau0_s;
     char buf[768];
-    std::snprintf(buf, sizeof buf,
-                  "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-                  "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
-                  c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s,
-                  c.duration_s);
+    std::snprintf(
+        buf, sizeof buf,
+        "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+        "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
+        c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s, c.duration_s);
     const double edf = rest_edf(c.stretches, o.statistic);
     if (edf < kNeededEdf) {
-      std::snprintf(buf, sizeof buf,
-                    "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-                    "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
-                    "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
-                    "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
-                    source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
-                    c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
-                    static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
-                    static_cast<double>(8 * kNeededFactor) * c.tau0_s);
+      std::snprintf(
+          buf, sizeof buf,
+          "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+          "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
+          "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
+          "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
+          source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
+          c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
+          static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
+          static_cast<double>(8 * kNeededFactor) * c.tau0_s);
       throw InsufficientDataError(buf);
     }
     c.notes.push_back(buf);

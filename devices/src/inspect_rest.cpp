@@ -1,10 +1,9 @@
 // Static/moving detection and the unit checks at rest (docs/inspect.md).
-#include <inswb/devices/grade.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <inswb/devices/grade.hpp>
+#include <inswb/devices/units.hpp>
 
 #include "inspect_parts.hpp"
 

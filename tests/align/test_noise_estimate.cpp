@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <inswb/align/noise_estimate.hpp>
-#include <inswb/devices/grade.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
 #include <stdexcept>
 
 namespace inswb::align {

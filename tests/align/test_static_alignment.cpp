@@ -229,8 +229,8 @@ TEST(StaticAlignmentStage, TheUnitsMeasuredTurnOnRepeatabilityMakesTheHeadingSig
   EXPECT_LT(z_history, 1.46);
   RecordProperty("rule_rejected", std::to_string(rule_rejected));
   EXPECT_TRUE(z_rule > 2.0 || rule_rejected >= runs / 4)
-      << "the blanket rule must be visibly too confident for this unit, or the test shows nothing: z " << z_rule << ", rejected "
-      << rule_rejected;
+      << "the blanket rule must be visibly too confident for this unit, or the test shows nothing: z " << z_rule
+      << ", rejected " << rule_rejected;
 }
 
 }  // namespace

@@ -97,15 +97,17 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
     }
     ++rows;
   }
-  EXPECT_NEAR(rows, 10 * (300 - 200 / 200), 5);  // 10 Hz over 300 s less the 1 s filter's edges (201 taps at 200 Hz: 0.5 s each)
+  EXPECT_NEAR(rows, 10 * (300 - 200 / 200),
+              5);  // 10 Hz over 300 s less the 1 s filter's edges (201 taps at 200 Hz: 0.5 s each)
   EXPECT_TRUE(std::filesystem::exists(out / "preprocessing.csv"));
 }
 
 TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequired) {
   const auto out = dir_ / "pole";
-  write_text(dir_ / "pole.yaml", "schema_version: 1\nseed: 12\nrate_hz: 200\nprofile: " + imu500() +
-                                     "\nsite: {lat_deg: 89.5, h_m: 100}\noutput: {file: pole.csv}\n"
-                                     "motion: {kind: static, duration_s: 120, attitude_deg: {roll: 12, pitch: -8, yaw: 40}}\n");
+  write_text(dir_ / "pole.yaml",
+             "schema_version: 1\nseed: 12\nrate_hz: 200\nprofile: " + imu500() +
+                 "\nsite: {lat_deg: 89.5, h_m: 100}\noutput: {file: pole.csv}\n"
+                 "motion: {kind: static, duration_s: 120, attitude_deg: {roll: 12, pitch: -8, yaw: 40}}\n");
   ASSERT_EQ(inswb({"simulate", (dir_ / "pole.yaml").string(), "-o", (dir_ / "pole_sim").string()}).code, kExitOk);
   const std::string pole_log = (dir_ / "pole_sim/pole.csv").string();
   // Levelling is always answered (DESIGN "alignment.json"): roll and pitch with their σ, the heading null.
@@ -120,11 +122,13 @@ TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequir
   EXPECT_NEAR(j["roll_deg"].get<double>(), 12.0, 3.0 * j["sigma_deg"]["roll"].get<double>() + 0.003);
   EXPECT_NEAR(j["pitch_deg"].get<double>(), -8.0, 3.0 * j["sigma_deg"]["pitch"].get<double>() + 0.003);
   const auto required = dir_ / "pole_required";
-  const CliRun req = inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--require-heading", "-o", required.string()});
+  const CliRun req =
+      inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--require-heading", "-o", required.string()});
   EXPECT_EQ(req.code, kExitNotEnoughData);
   EXPECT_THAT(req.err, HasSubstr("not observable"));
   EXPECT_FALSE(std::filesystem::exists(required / "alignment.json"));
-  const CliRun forced = inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--force-heading", "-o", out.string()});
+  const CliRun forced =
+      inswb({"align", pole_log, "--profile", imu500(), "--lat", "89.5", "--force-heading", "-o", out.string()});
   ASSERT_EQ(forced.code, kExitOk) << forced.err;
   j = read_json(out / "alignment.json");
   EXPECT_FALSE(j["heading_observable"].get<bool>());
@@ -132,7 +136,8 @@ TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequir
   EXPECT_GT(j["sigma_deg"]["yaw"].get<double>(), 10.0) << "a forced heading carries its true, large sigma";
   // A log recorded at 30° S but aligned as if at the pole: the gyros see 13 deg/h of horizontal
   // Earth rate the site says is not there, and the consistency test names it.
-  const CliRun wrong_site = inswb({"align", log(), "--profile", imu500(), "--lat", "89.5", "-o", (dir_ / "pole_wrong").string()});
+  const CliRun wrong_site =
+      inswb({"align", log(), "--profile", imu500(), "--lat", "89.5", "-o", (dir_ / "pole_wrong").string()});
   EXPECT_EQ(wrong_site.code, kExitNotEnoughData);
   EXPECT_THAT(wrong_site.err, HasSubstr("gyro bias"));
   // Consumer-grade gyros cannot find north at any latitude: levelled, and said why.
@@ -263,7 +268,8 @@ TEST(RealDataAlignCli, UncalibratedMpu9150LevelsItsRestAndRefusesItsHandRotation
   // (the mean rate at rest), a 6.5 s rest, then rotations by hand from 7 s on.
   INSWB_SHARED_DATA_OR_SKIP(file, "calib/mikoff_mpu9150/imu0.log");
   const auto dir = testsupport::temp_dir("align_mpu9150");
-  const std::vector<std::string> common = {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--lat", "55.75", "--height", "150"};
+  const std::vector<std::string> common = {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--lat",
+                                           "55.75",     "--height",          "150"};
   std::vector<std::string> rest = {"align", file.string(), "--end", "6.5", "-o", (dir / "rest").string()};
   rest.insert(rest.end(), common.begin(), common.end());
   const CliRun r = inswb(rest);
@@ -277,8 +283,10 @@ TEST(RealDataAlignCli, UncalibratedMpu9150LevelsItsRestAndRefusesItsHandRotation
   std::ifstream in(file);
   double f[3] = {0.0, 0.0, 0.0};
   int n = 0;
-  for (double ax, ay, az, gx, gy, gz; n < 650 && (in >> ax >> ay >> az >> gx >> gy >> gz); ++n) f[0] += ax, f[1] += ay, f[2] += az;
-  const double roll = units::rad_to_deg(std::atan2(-f[1], -f[2])), pitch = units::rad_to_deg(std::atan2(f[0], std::hypot(f[1], f[2])));
+  for (double ax, ay, az, gx, gy, gz; n < 650 && (in >> ax >> ay >> az >> gx >> gy >> gz); ++n)
+    f[0] += ax, f[1] += ay, f[2] += az;
+  const double roll = units::rad_to_deg(std::atan2(-f[1], -f[2])),
+               pitch = units::rad_to_deg(std::atan2(f[0], std::hypot(f[1], f[2])));
   EXPECT_NEAR(j["pitch_deg"].get<double>(), pitch, 0.5);
   EXPECT_NEAR(std::remainder(j["roll_deg"].get<double>() - roll, 360.0), 0.0, 1.0);
   // Uncalibrated accelerometers: the level σ carries the consumer grade's 40 mg (2.3°), never less.

@@ -5,12 +5,11 @@
 //   levelling σ = √((∇/g)² + (VRW/(g√T))²)
 //   heading σ   = √((ε_E/(Ω cos L))² + ((∇_E/g) tan L)² + (ARW/(Ω cos L √T))²)
 // A static base cannot observe ε_E, ∇_E, ∇_N: no filter beats these numbers.
-#include <string>
-#include <vector>
-
 #include <inswb/align/fine.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
+#include <string>
+#include <vector>
 
 namespace inswb::align {
 

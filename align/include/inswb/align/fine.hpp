@@ -13,12 +13,11 @@
 // is the block mean of the very gyro samples that propagated φ over the block, so its noise is
 // correlated with the process noise; the update uses the correlated-noise gain (Simon 2006, §7.1).
 #include <Eigen/Core>
-#include <string>
-#include <vector>
-
 #include <inswb/align/coarse.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/site.hpp>
+#include <string>
+#include <vector>
 
 namespace inswb::align {
 
@@ -111,13 +110,13 @@ inline constexpr double kInnovationVarianceTolerance = 4.0;
 /// such a result is never reported as an attitude.
 struct FineConsistency {
   bool ok = true;
-  std::vector<std::string> failures;          // one line each, for the user
-  std::size_t window_updates = 0;             // updates per NIS window
-  double worst_window_nis = 0.0;              // the largest windowed NIS sum ...
-  double window_nis_limit = 0.0;              // ... and its bound (χ² at kConsistencySigmas)
-  double worst_state_sigmas = 0.0;            // the largest |x̂ − x0| / σ0 of the sensor states
+  std::vector<std::string> failures;  // one line each, for the user
+  std::size_t window_updates = 0;     // updates per NIS window
+  double worst_window_nis = 0.0;      // the largest windowed NIS sum ...
+  double window_nis_limit = 0.0;      // ... and its bound (χ² at kConsistencySigmas)
+  double worst_state_sigmas = 0.0;    // the largest |x̂ − x0| / σ0 of the sensor states
   std::string worst_state;
-  double level_change_rad = 0.0;              // angle between the coarse and the fine down vectors
+  double level_change_rad = 0.0;  // angle between the coarse and the fine down vectors
   double level_change_limit_rad = 0.0;
 };
 

@@ -3,15 +3,14 @@
 // the Allan analysis (noise.json), the calibration's σ, the spec sheet, the log itself and, as the
 // last resort, the sensor grade, in that order. Like KF-GINS building Q from the noise figures,
 // align builds its own FineModel here so the rule is tested where it lives.
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <inswb/align/fine.hpp>
 #include <inswb/align/noise_estimate.hpp>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/grade.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace inswb::align {
 

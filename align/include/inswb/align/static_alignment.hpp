@@ -41,7 +41,7 @@ struct StaticAlignment {
   Feasibility final_prediction;              // one time: the whole log, with the model the EKF ran with
   Feasibility coarse_prediction;             // at the coarse history's times
   bool heading_observable = true;
-  bool heading_forced = false;               // a heading given although not observable (--force-heading)
+  bool heading_forced = false;  // a heading given although not observable (--force-heading)
   /// The reported 1σ of roll, pitch and yaw: the EKF's, the heading never below the predicted
   /// floor and, when forced, at least the floor (at most the uniform circle's σ).
   Eigen::Vector3d sigma_rad = Eigen::Vector3d::Zero();
