@@ -22,17 +22,12 @@
 namespace inswb::app {
 namespace {
 
+using testsupport::slurp;
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testsupport::write_text;
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Every file below `dir` with its bytes (size and time for the large ones): what "unchanged" means.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {

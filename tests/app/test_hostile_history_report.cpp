@@ -21,17 +21,14 @@
 namespace inswb::app {
 namespace {
 
+using testsupport::slurp;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testsupport::source_dir;
 using testsupport::write_text;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
 
 int sh(const std::string& command) { return std::system(command.c_str()); }
 

@@ -26,23 +26,15 @@
 namespace inswb::app {
 namespace {
 
+using testsupport::slurp;
+using testsupport::count;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testsupport::source_dir;
 using testsupport::write_text;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
 
 // A demo-like unit: an accelerometer stage simulated from the demo's scenario (fast), the others
 // added by the tests that need them.

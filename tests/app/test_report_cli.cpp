@@ -14,14 +14,11 @@
 namespace inswb::app {
 namespace {
 
+using testsupport::slurp;
+
 using ::testing::HasSubstr;
 using testsupport::source_dir;
 using testsupport::write_text;
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
 
 TEST(ReportCli, FullSessionWithoutADisplay) {
   ::unsetenv("DISPLAY");

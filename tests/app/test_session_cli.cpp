@@ -19,6 +19,9 @@
 namespace inswb::app {
 namespace {
 
+using testsupport::slurp;
+using testsupport::count;
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testsupport::source_dir;
@@ -26,17 +29,6 @@ using testsupport::source_dir;
 void write_text(const fs::path& p, const std::string& s) {
   std::ofstream f(p);
   f << s;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
 }
 
 class SessionCli : public ::testing::Test {

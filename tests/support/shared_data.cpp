@@ -1,8 +1,10 @@
 #include "shared_data.hpp"
 
-#include <fstream>
-#include <stdexcept>
 #include <unistd.h>
+
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 
 namespace inswb::testsupport {
 
@@ -24,6 +26,17 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write " + path.string());
   out << text;
+}
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
 }
 
 }  // namespace inswb::testsupport
