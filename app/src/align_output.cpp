@@ -90,7 +90,7 @@ json alignment_json(const AlignmentReportInputs& in) {
                 {{"from_data", d.used},
                  {"prior_violated", d.prior_violated},
                  {"bias", json_vec(d.used ? d.bias : Eigen::Vector3d::Zero())},
-                 {"sigma", d.used ? d.sigma : r.model_used.gyro.bias_sigma},
+                 {"sigma", r.model_used.gyro.bias_sigma},
                  {"data_bias", json_vec(d.bias)},
                  {"data_sigma", d.sigma}}},
                {"duration_s", f.duration_s},
