@@ -30,13 +30,14 @@ inswb_add_test(test_devices
   devices/test_novatel.cpp
   devices/test_rosbag.cpp
   devices/test_input_units.cpp
+  devices/test_input_resolution.cpp
 )
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp)
+inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp app/test_session_run.cpp app/test_result_files.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 inswb_loads_report_module(test_app)   # renders in-process
 target_compile_definitions(test_app PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>")   # the tests that run real, concurrent processes
@@ -54,7 +55,7 @@ add_test(NAME cli.demo_scenario_simulates
   COMMAND inswb simulate ${PROJECT_SOURCE_DIR}/datasets/demo/imu500_static.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
 set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESSION "simulated 360000 samples")
 
-inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp calib/test_allan_motion.cpp)
+inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp calib/test_allan_motion.cpp calib/test_fit_covariance.cpp)
 target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
