@@ -1,37 +1,45 @@
 find_package(Threads REQUIRED)
+# src/ by concern (the public headers all stay in include/inswb/devices/; a private header sits
+# beside the .cpp files that include it).
 add_library(inswb_devices
-  src/atomic_file.cpp
-  src/binary_log.cpp
-  src/calibration.cpp
-  src/cancel.cpp
-  src/csv_body.cpp
-  src/csv_reader.cpp
-  src/det_math.cpp
-  src/error.cpp
-  src/error_model.cpp
-  src/frames.cpp
-  src/imu_log.cpp
-  src/inspect.cpp
-  src/inspect_rest.cpp
-  src/inspect_timing.cpp
-  src/log_writer.cpp
-  src/mapped_log.cpp
-  src/motion.cpp
-  src/novatel.cpp
-  src/novatel_reader.cpp
-  src/novatel_records.cpp
-  src/options.cpp
-  src/parallel.cpp
-  src/simulator.cpp
-  src/psins_reader.cpp
-  src/read_imu_log.cpp
-  src/rosbag_check.cpp
-  src/rosbag_reader.cpp
-  src/reference_io.cpp
-  src/site.cpp
-  src/site_source.cpp
-  src/text_scan.cpp
-  src/whitespace_readers.cpp)
+  # core/: the vocabulary (frames, site, error model, calibration, the log, errors, options) and
+  # the helpers every part uses (atomic files, cancellation, deterministic maths, threads)
+  src/core/atomic_file.cpp
+  src/core/calibration.cpp
+  src/core/cancel.cpp
+  src/core/det_math.cpp
+  src/core/error.cpp
+  src/core/error_model.cpp
+  src/core/frames.cpp
+  src/core/imu_log.cpp
+  src/core/options.cpp
+  src/core/parallel.cpp
+  src/core/site.cpp
+  # formats/: readers and writers of IMU logs and receiver files, the mapped binary log, the
+  # reference attitude, the site from a receiver's records
+  src/formats/binary_log.cpp
+  src/formats/csv_body.cpp
+  src/formats/csv_reader.cpp
+  src/formats/log_writer.cpp
+  src/formats/mapped_log.cpp
+  src/formats/novatel.cpp
+  src/formats/novatel_reader.cpp
+  src/formats/novatel_records.cpp
+  src/formats/psins_reader.cpp
+  src/formats/read_imu_log.cpp
+  src/formats/reference_io.cpp
+  src/formats/rosbag_check.cpp
+  src/formats/rosbag_reader.cpp
+  src/formats/site_source.cpp
+  src/formats/text_scan.cpp
+  src/formats/whitespace_readers.cpp
+  # inspect/: the checks of `inspect` (timing, units and rest, static/moving)
+  src/inspect/inspect.cpp
+  src/inspect/inspect_rest.cpp
+  src/inspect/inspect_timing.cpp
+  # sim/: the IMU simulator and the rotations in place that it (and the table) drive
+  src/sim/motion.cpp
+  src/sim/simulator.cpp)
 add_library(inswb::devices ALIAS inswb_devices)
 target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices

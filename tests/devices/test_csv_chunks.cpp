@@ -1,4 +1,4 @@
-// A long CSV is parsed in chunks on several threads (devices/src/csv_body.cpp): what it gives must
+// A long CSV is parsed in chunks on several threads (devices/src/formats/csv_body.cpp): what it gives must
 // be what one pass gives, sample for sample, anomaly for anomaly, error for error, with the line
 // numbers of the file. The logs here are 16 MB, four times the 4 MB per chunk that splits a body.
 #include <gmock/gmock.h>
