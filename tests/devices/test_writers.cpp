@@ -281,6 +281,45 @@ TEST_F(Writers, AMappedLogNamesItsFirstBadRecordAcrossChunks) {
   EXPECT_EQ(error_of(dir_ / "ok.bin"), "no error");
 }
 
+TEST_F(Writers, AMappedLogNamesWhatIsWrongWithItsFileOrHeader) {
+  // Each check of the mapping and the header, in the order the constructor makes them.
+  write_imu_log(example_log(Signal::kRate), dir_ / "ok.bin", LogFormat::kBinary);
+  std::string bytes;
+  {
+    std::ifstream in(dir_ / "ok.bin", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto error_of = [&](const std::string& name, const std::string& content) {
+    if (!content.empty() || name == "empty.bin") std::ofstream(dir_ / name, std::ios::binary) << content;
+    try {
+      const MappedBinaryLog m(dir_ / name);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto with = [&](std::size_t at, const std::string& part) {
+    return std::string(bytes).replace(at, part.size(), part);
+  };
+  EXPECT_EQ(error_of("missing.bin", ""), (dir_ / "missing.bin").string() + ": cannot open for reading");
+  EXPECT_THAT(error_of("short.bin", bytes.substr(0, 63)),
+              testing::HasSubstr("shorter than its 64-byte header (truncated?)"));
+  EXPECT_THAT(error_of("magic.bin", with(0, "INSWBLOX")), testing::HasSubstr("not an inswb binary log (bad magic)"));
+  EXPECT_THAT(error_of("version.bin", with(8, std::string("\x02\0\0\0", 4))),
+              testing::HasSubstr("binary log version 2 is not supported"));
+  EXPECT_THAT(error_of("mask.bin", with(12, std::string("\x40\0\0\0", 4))),
+              testing::HasSubstr("binary header: bad channel mask or signal code"));
+  EXPECT_THAT(error_of("signal.bin", with(16, "\x03")),
+              testing::HasSubstr("binary header: bad channel mask or signal code"));
+  EXPECT_THAT(error_of("cut.bin", bytes.substr(0, bytes.size() - 8)),
+              testing::HasSubstr("binary log should hold " + std::to_string(bytes.size()) + " bytes but has " +
+                                 std::to_string(bytes.size() - 8) + " (truncated)"));
+  EXPECT_THAT(error_of("long.bin", bytes + "12345678"),
+              testing::EndsWith("should hold " + std::to_string(bytes.size()) + " bytes but has " +
+                                std::to_string(bytes.size() + 8)));
+  EXPECT_EQ(error_of("ok.bin", ""), "no error");
+}
+
 TEST_F(Writers, AFailedWriteLeavesNothingBehind) {
   ImuLog empty;
   EXPECT_THROW(write_imu_log(empty, dir_ / "e.csv", LogFormat::kCsv), std::invalid_argument);
