@@ -8,6 +8,7 @@ add_library(inswb_calib
   src/gyro_poses.cpp
   src/gyro_stage.cpp
   src/edf.cpp
+  src/fit_covariance.cpp
   src/noise_fit.cpp
   src/repeatability.cpp
   src/static_detection.cpp)

@@ -10,6 +10,7 @@
 
 #include "accel_residual.hpp"
 #include "conditioning.hpp"
+#include "fit_covariance.hpp"
 #include "solver_options.hpp"
 
 namespace inswb::calib {
@@ -54,18 +55,12 @@ std::string coverage_problem(const std::vector<StaticInterval>& poses, const Acc
   return "";
 }
 
-// The 9×9 covariance of the parameters (scaled by max(1, χ²/dof): a fit worse than the noise
-// widens the σ instead of claiming the noise floor) into `out`; false when it cannot be computed.
-bool fill_covariance(ceres::Problem& problem, double* p, AccelCalibration& out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  double C[kAccelParams * kAccelParams];
-  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C)) return false;
-  const double inflate = std::max(1.0, out.reduced_chi2);
-  for (int i = 0; i < kAccelParams; ++i)
-    for (int j = 0; j < kAccelParams; ++j) out.covariance(i, j) = C[i * kAccelParams + j] * inflate;
+// The 9×9 covariance of the parameters into `out` (widened by a fit worse than its noise);
+// false when the poses do not determine it.
+bool fill_covariance(ceres::Problem& problem, const double* p, AccelCalibration& out) {
+  const auto C = detail::inflated_covariance(problem, {{p, kAccelParams}}, out.reduced_chi2, detail::NullSpace::kRefuse);
+  if (!C) return false;
+  out.covariance = (*C)[0];
   out.sigma = out.covariance.diagonal().cwiseSqrt();
   return true;
 }
@@ -121,8 +116,7 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
   ceres::Solve(so, &problem, &summary);
   out.solver = summary.BriefReport();
   out.model = model_of(p, o.sensitivity);
-  const double dof = static_cast<double>(poses.size()) - kAccelParams;
-  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+  out.reduced_chi2 = detail::reduced_chi_square(summary.final_cost, static_cast<double>(poses.size()), kAccelParams);
 
   // Do the poses determine every parameter?
   out.condition_number = detail::scaled_condition_number(problem);
@@ -198,8 +192,7 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
   ceres::Solve(so, &problem, &summary);
   out.solver = summary.BriefReport();
   out.model = model_of(p, o.sensitivity);
-  const double dof = 3.0 * static_cast<double>(poses.size()) - kAccelParams - 3;
-  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+  out.reduced_chi2 = detail::reduced_chi_square(summary.final_cost, 3.0 * static_cast<double>(poses.size()), kAccelParams + 3);
   if (!fill_covariance(problem, p, out)) {
     out.status = {SolveStatus::Code::kInsufficientData, "the planned poses do not determine all parameters"};
     return out;
