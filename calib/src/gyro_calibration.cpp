@@ -13,6 +13,7 @@
 #include <inswb/devices/units.hpp>
 
 #include "conditioning.hpp"
+#include "fit_covariance.hpp"
 #include "solver_options.hpp"
 
 namespace inswb::calib {
@@ -137,6 +138,222 @@ double azimuth_information(const std::vector<WindowResidual>& data, const double
   return std::sqrt(sum);
 }
 
+// ---- Build: every matched window as a residual of the model, and as a row of the report.
+
+// Each run's plan with its mounting refined by the accelerometers, and the table axis that gives.
+std::vector<rotation_table::TableRun> refined_plans(const std::vector<GyroRun>& runs, const GyroTableOptions& o,
+                                                    std::vector<Eigen::Vector3d>& axes_b) {
+  std::vector<rotation_table::TableRun> plans;
+  for (const auto& run : runs) {
+    Eigen::Vector3d axis;
+    plans.push_back(refined_plan(run, o, &axis));
+    axes_b.push_back(axis);
+  }
+  return plans;
+}
+
+// Per-sample noise from the static windows (log units): a turn window's spread is its changing
+// rate, not noise, and must not set its weight.
+Eigen::Vector3d static_sample_sigma(const GyroRun& run) {
+  Eigen::Vector3d noise2 = Eigen::Vector3d::Zero();
+  double n_static = 0.0;
+  for (const auto& w : run.segmentation.windows) {
+    if (w.kind != TableSegment::Kind::kStatic) continue;
+    noise2 += w.gyro_sigma_mean.cwiseAbs2() * static_cast<double>(w.end - w.begin);
+    n_static += 1.0;
+  }
+  return n_static > 0 ? Eigen::Vector3d((noise2 / n_static).cwiseSqrt()) : Eigen::Vector3d::Zero();
+}
+
+// The σ of a window's mean (log units); N: the nominal counts per rad/s (1 for SI logs).
+Eigen::Vector3d window_mean_sigma(const rotation_table::MatchedWindow& w, const Eigen::Vector3d& sample_sigma, double N) {
+  Eigen::Vector3d sigma_mean = w.kind == TableSegment::Kind::kTurn
+                                   ? Eigen::Vector3d(sample_sigma / std::sqrt(static_cast<double>(w.end - w.begin)))
+                                   : w.gyro_sigma_mean;
+  if (N == 1.0) return sigma_mean;
+  // Raw counts whose samples spread less than one count are quantization, not noise: without
+  // dither a mean is only known to a uniform count (1/√12), however many samples it has
+  // (measured: a 50 count/(deg/s) gyro at rest reads 0 throughout, and weights from its zero
+  // spread sent the fit to 22 000 deg/h of residual).
+  const double n = static_cast<double>(std::max<std::size_t>(1, w.end - w.begin));
+  for (int a = 0; a < 3; ++a)
+    if (sigma_mean[a] * std::sqrt(n) < 1.0) sigma_mean[a] = std::max(sigma_mean[a], 1.0 / std::sqrt(12.0));
+  return sigma_mean;
+}
+
+// One window's residual, in the fit's rad/s: ū/N against the plan's ω̄ over the window.
+WindowResidual window_residual(const rotation_table::MatchedWindow& w, const rotation_table::TableRun& plan,
+                               const SiteReference& ref, const Eigen::Vector3d& sigma_mean, double N) {
+  const double T = w.plan_end_s - w.plan_begin_s;
+  const rotation_table::WindowKinematics k = rotation_table::window_kinematics(plan, w.plan_begin_s, w.plan_end_s);
+  WindowResidual d;
+  d.u_mean = w.gyro_mean / N;
+  d.w_nb = k.dtheta_nb_b / T;
+  d.IC = k.int_C_n_b / T;
+  d.w_ie = ref.omega_ie_n;
+  d.N = 1.0;
+  // The noise of a window mean (rad/s), with a floor so that noise-free data keep finite weights.
+  d.inv_sigma = (sigma_mean / N).cwiseMax(1e-12).cwiseInverse();
+  return d;
+}
+
+// The report's row of a window before the fit: what the nominal model leaves of ω̄ [rad/s].
+GyroWindowFit window_fit(int run, const rotation_table::MatchedWindow& w, const Eigen::Vector3d& sigma_mean,
+                         const Eigen::Vector3d& omega_rad_s, const GyroTableOptions& o) {
+  GyroWindowFit f;
+  f.run = run;
+  f.segment = w.segment;
+  f.kind = w.kind;
+  f.rate_rad_s = w.rate_rad_s;
+  f.angle_rad = w.angle_rad;
+  f.duration_s = w.plan_end_s - w.plan_begin_s;
+  f.sigma_rad_s = sigma_mean / o.sensitivity;
+  f.before_rad_s = (w.gyro_mean - o.initial_bias) / o.sensitivity - omega_rad_s;
+  return f;
+}
+
+// Every window of every run, in one order: residual i, ω̄ i and report row i belong together.
+struct TableWindows {
+  std::vector<WindowResidual> residuals;
+  std::vector<Eigen::Vector3d> omegas_rad_s;  // ω̄: the plan's rate plus the Earth rate, in b
+  std::vector<GyroWindowFit> fits;
+};
+
+TableWindows build_windows(const std::vector<GyroRun>& runs, const std::vector<rotation_table::TableRun>& plans,
+                           const SiteReference& ref, const GyroTableOptions& o) {
+  TableWindows out;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const Eigen::Vector3d sample_sigma = static_sample_sigma(runs[r]);
+    for (const auto& w : runs[r].segmentation.windows) {
+      const Eigen::Vector3d sigma_mean = window_mean_sigma(w, sample_sigma, o.sensitivity);
+      const WindowResidual& d = out.residuals.emplace_back(window_residual(w, plans[r], ref, sigma_mean, o.sensitivity));
+      out.omegas_rad_s.push_back(d.w_nb + d.IC * ref.omega_ie_n);
+      out.fits.push_back(window_fit(static_cast<int>(r), w, sigma_mean, out.omegas_rad_s.back(), o));
+    }
+  }
+  return out;
+}
+
+// The fitted values: b/N, S and M in the kGyro* order, and the offset δα of the table's zero
+// azimuth. The problem keeps pointers into them, so they stay where they were made.
+struct TableParameters {
+  double p[kGyroParams] = {};
+  double dalpha_rad = 0.0;
+};
+
+// The fit works in rad/s whatever the input: raw counts are divided by the nominal N first, so
+// that the bias (counts of order 10^4 against ppm-size scale factors) does not wreck the
+// trust region's scaling (measured: counts at N = 2865 went from 16 deg/h with the nominal
+// model to 22 000 deg/h "after", exit 0). The bias and its covariance return to counts at the end.
+void initialize(const GyroTableOptions& o, TableParameters& x) {
+  for (int a = 0; a < 3; ++a) x.p[kGyroBias + a] = o.initial_bias[a] / o.sensitivity;
+}
+
+void build_problem(const std::vector<WindowResidual>& windows, const GyroTableOptions& o, TableParameters& x,
+                   ceres::Problem& problem) {
+  for (const auto& d : windows)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(d)),
+                             o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, x.p, &x.dalpha_rad);
+  if (!o.estimate_azimuth) problem.SetParameterBlockConstant(&x.dalpha_rad);
+}
+
+// ---- Solve, and solve again with the azimuth held where the site cannot determine it.
+
+struct TableSolve {
+  ceres::Solver::Summary summary;
+  bool azimuth_estimated = false;
+  bool azimuth_observable = true;
+  std::string azimuth_note;
+  int free_parameters() const { return kGyroParams + (azimuth_estimated ? 1 : 0); }
+};
+
+// The azimuth acts only through the horizontal Earth rate Ω cos L. Its σ cannot be below the
+// conditional 1/‖∂r/∂α‖ (weighted residuals); near a pole that exceeds any useful figure, and
+// the SVD covariance would then report the null direction as a σ of zero.
+void hold_azimuth_if_unobservable(const std::vector<WindowResidual>& windows, const GyroTableOptions& o,
+                                  TableParameters& x, ceres::Problem& problem, TableSolve& s) {
+  const double conditional_sigma = 1.0 / azimuth_information(windows, x.p, x.dalpha_rad);
+  if (conditional_sigma < kMaxUsefulAzimuthSigmaRad) return;
+  s.azimuth_observable = false;
+  s.azimuth_note = fmt("the table azimuth is not observable at latitude %.2f deg: the horizontal Earth rate it acts through is %.3g deg/h, "
+                       "which these windows resolve to no better than %.3g deg; it is held at the plan's zero, and the bias, scale "
+                       "factors and misalignments do not depend on it",
+                       units::rad_to_deg(o.site.lat_rad), units::rad_s_to_deg_h(earth_rate_rad_s() * std::cos(o.site.lat_rad)),
+                       units::rad_to_deg(conditional_sigma));
+  x.dalpha_rad = 0.0;
+  s.azimuth_estimated = false;
+  problem.SetParameterBlockConstant(&x.dalpha_rad);
+  ceres::Solve(detail::calibration_solver_options(), &problem, &s.summary);
+}
+
+TableSolve solve_problem(const std::vector<WindowResidual>& windows, const GyroTableOptions& o, TableParameters& x,
+                         ceres::Problem& problem) {
+  TableSolve s;
+  s.azimuth_estimated = o.estimate_azimuth;
+  ceres::Solve(detail::calibration_solver_options(), &problem, &s.summary);
+  if (s.azimuth_estimated) hold_azimuth_if_unobservable(windows, o, x, problem, s);
+  return s;
+}
+
+// ---- Results: the model in the output's units, the residuals, the covariance, the status.
+
+void fill_solution(const TableSolve& s, const TableParameters& x, std::size_t n_windows, const std::vector<GyroRun>& runs,
+                   const GyroTableOptions& o, GyroCalibration& out) {
+  out.solver = s.summary.BriefReport();
+  out.reduced_chi2 = detail::reduced_chi_square(s.summary.final_cost, static_cast<double>(3 * n_windows), s.free_parameters());
+  out.model = model_of(x.p, o.sensitivity);
+  out.model.bias *= o.sensitivity;
+  out.azimuth_rad = runs.front().plan.zero_azimuth_rad + x.dalpha_rad;
+  out.azimuth_estimated = s.azimuth_estimated;
+  out.azimuth_observable = s.azimuth_observable;
+  out.azimuth_note = s.azimuth_note;
+}
+
+// Each window's residual at the solution back in rad/s, and the rms after and before the fit.
+void fill_residuals(const std::vector<WindowResidual>& windows, const TableParameters& x, GyroCalibration& out) {
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    double r[3];
+    const double* params[2] = {x.p, &x.dalpha_rad};
+    ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(windows[i])).Evaluate(params, r, nullptr);
+    for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / windows[i].inv_sigma[a];
+    ss += out.windows[i].residual_rad_s.squaredNorm();
+    ss0 += out.windows[i].before_rad_s.squaredNorm();
+  }
+  out.residual_rms_rad_s = std::sqrt(ss / (3.0 * static_cast<double>(windows.size())));
+  out.residual_rms_before_rad_s = std::sqrt(ss0 / (3.0 * static_cast<double>(windows.size())));
+}
+
+// The parameters' covariance with the bias back in counts, M widened by the accelerometers' own
+// frame uncertainty, and the azimuth's σ. False when the windows leave it undefined.
+bool fill_covariance(ceres::Problem& problem, const TableParameters& x, const GyroTableOptions& o, GyroCalibration& out) {
+  std::vector<detail::ParameterBlock> blocks = {{x.p, kGyroParams}};
+  if (out.azimuth_estimated) blocks.push_back({&x.dalpha_rad, 1});
+  const auto C = detail::inflated_covariance(problem, blocks, out.reduced_chi2, detail::NullSpace::kDrop);
+  if (!C) return false;
+  const auto to_output = [N = o.sensitivity](int i) { return i < kGyroScale ? N : 1.0; };  // the bias block: N
+  for (int i = 0; i < kGyroParams; ++i)
+    for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = (*C)[0](i, j) * to_output(i) * to_output(j);
+  if (o.accel)
+    for (int i = kGyroMisalignment; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
+  out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.azimuth_sigma_rad = out.azimuth_estimated ? std::sqrt(std::max(0.0, (*C)[1](0, 0))) : 0.0;
+  if (!out.azimuth_observable) out.azimuth_sigma_rad = NAN;
+  return true;
+}
+
+// Conditioning of the weighted Jacobian (columns scaled, the free parameters' only): a plan that
+// cannot separate the parameters shows here before it shows as nonsense.
+SolveStatus final_status(ceres::Problem& problem, const TableSolve& s, GyroCalibration& out) {
+  out.condition_number = detail::scaled_condition_number(problem, s.free_parameters());
+  if (!(out.condition_number < detail::kMaxConditionNumber))
+    return {SolveStatus::Code::kInsufficientData,
+            fmt("the plan does not determine every parameter (condition number %.3g)", out.condition_number) +
+                (s.azimuth_estimated ? ": give the table's zero azimuth in the plan" : "")};
+  if (s.summary.termination_type != ceres::CONVERGENCE) return {SolveStatus::Code::kNotConverged, s.summary.message};
+  return {};
+}
+
 }  // namespace
 
 const char* gyro_parameter_name(int i) {
@@ -149,155 +366,31 @@ const char* gyro_parameter_name(int i) {
 GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const GyroTableOptions& o) {
   GyroCalibration out;
   const SiteReference ref = site_reference(o.site);
-  std::vector<rotation_table::TableRun> plans;
-  for (const auto& run : runs) {
-    Eigen::Vector3d axis;
-    plans.push_back(refined_plan(run, o, &axis));
-    out.table_axis_b.push_back(axis);
-  }
+  const std::vector<rotation_table::TableRun> plans = refined_plans(runs, o, out.table_axis_b);
   if (const std::string why = coverage_problem(out.table_axis_b, runs); !why.empty()) {
     out.status = {SolveStatus::Code::kInsufficientData, why};
     return out;
   }
-  // The fit works in rad/s whatever the input: raw counts are divided by the nominal N first, so
-  // that the bias (counts of order 10^4 against ppm-size scale factors) does not wreck the
-  // trust region's scaling (measured: counts at N = 2865 went from 16 deg/h with the nominal
-  // model to 22 000 deg/h "after", exit 0). The bias and its covariance return to counts at the end.
-  const double N = o.sensitivity;
-  double p[kGyroParams] = {o.initial_bias.x() / N, o.initial_bias.y() / N, o.initial_bias.z() / N, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  double dalpha = 0.0;
-  ceres::Problem problem;
-  std::vector<WindowResidual> data;
-  std::vector<Eigen::Vector3d> omegas;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    // Per-sample noise from the static windows: a turn window's spread is its changing rate, not
-    // noise, and must not set its weight.
-    Eigen::Vector3d noise2 = Eigen::Vector3d::Zero();
-    double n_static = 0.0;
-    for (const auto& w : runs[r].segmentation.windows) {
-      if (w.kind != TableSegment::Kind::kStatic) continue;
-      noise2 += w.gyro_sigma_mean.cwiseAbs2() * static_cast<double>(w.end - w.begin);
-      n_static += 1.0;
-    }
-    const Eigen::Vector3d sample_sigma = n_static > 0 ? Eigen::Vector3d((noise2 / n_static).cwiseSqrt()) : Eigen::Vector3d::Zero();
-    for (const auto& w : runs[r].segmentation.windows) {
-      const double T = w.plan_end_s - w.plan_begin_s;
-      Eigen::Vector3d sigma_mean =
-          w.kind == TableSegment::Kind::kTurn ? Eigen::Vector3d(sample_sigma / std::sqrt(static_cast<double>(w.end - w.begin))) : w.gyro_sigma_mean;
-      if (N != 1.0) {
-        // Raw counts whose samples spread less than one count are quantization, not noise: without
-        // dither a mean is only known to a uniform count (1/√12), however many samples it has
-        // (measured: a 50 count/(deg/s) gyro at rest reads 0 throughout, and weights from its zero
-        // spread sent the fit to 22 000 deg/h of residual).
-        const double n = static_cast<double>(std::max<std::size_t>(1, w.end - w.begin));
-        for (int a = 0; a < 3; ++a)
-          if (sigma_mean[a] * std::sqrt(n) < 1.0) sigma_mean[a] = std::max(sigma_mean[a], 1.0 / std::sqrt(12.0));
-      }
-      const rotation_table::WindowKinematics k = rotation_table::window_kinematics(plans[r], w.plan_begin_s, w.plan_end_s);
-      WindowResidual d;
-      d.u_mean = w.gyro_mean / N;
-      d.w_nb = k.dtheta_nb_b / T;
-      d.IC = k.int_C_n_b / T;
-      d.w_ie = ref.omega_ie_n;
-      d.N = 1.0;
-      // The noise of a window mean (rad/s), with a floor so that noise-free data keep finite weights.
-      d.inv_sigma = (sigma_mean / N).cwiseMax(1e-12).cwiseInverse();
-      data.push_back(d);
-      omegas.push_back(d.w_nb + d.IC * ref.omega_ie_n);
-      GyroWindowFit f;
-      f.run = static_cast<int>(r);
-      f.segment = w.segment;
-      f.kind = w.kind;
-      f.rate_rad_s = w.rate_rad_s;
-      f.angle_rad = w.angle_rad;
-      f.duration_s = T;
-      f.sigma_rad_s = sigma_mean / o.sensitivity;
-      f.before_rad_s = (w.gyro_mean - o.initial_bias) / o.sensitivity - omegas.back();
-      out.windows.push_back(f);
-    }
-  }
-  if (data.size() * 3 < static_cast<std::size_t>(kGyroParams) + 3) {
-    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(data.size()) + " matched windows: too few for 12 parameters"};
+  const TableWindows windows = build_windows(runs, plans, ref, o);
+  out.windows = windows.fits;
+  if (windows.residuals.size() * 3 < static_cast<std::size_t>(kGyroParams) + 3) {
+    out.status = {SolveStatus::Code::kInsufficientData,
+                  std::to_string(windows.residuals.size()) + " matched windows: too few for 12 parameters"};
     return out;
   }
-  for (const auto& d : data)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(d)),
-                             o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, p, &dalpha);
-  bool estimate_azimuth = o.estimate_azimuth;
-  if (!estimate_azimuth) problem.SetParameterBlockConstant(&dalpha);
-  const ceres::Solver::Options so = detail::calibration_solver_options();
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  out.azimuth_observable = true;
-  if (estimate_azimuth) {
-    // The azimuth acts only through the horizontal Earth rate Ω cos L. Its σ cannot be below the
-    // conditional 1/‖∂r/∂α‖ (weighted residuals); near a pole that exceeds any useful figure, and
-    // the SVD covariance would then report the null direction as a σ of zero.
-    const double conditional_sigma = 1.0 / azimuth_information(data, p, dalpha);
-    if (!(conditional_sigma < kMaxUsefulAzimuthSigmaRad)) {
-      out.azimuth_observable = false;
-      out.azimuth_note = fmt("the table azimuth is not observable at latitude %.2f deg: the horizontal Earth rate it acts through is %.3g deg/h, "
-                             "which these windows resolve to no better than %.3g deg; it is held at the plan's zero, and the bias, scale "
-                             "factors and misalignments do not depend on it",
-                             units::rad_to_deg(o.site.lat_rad), units::rad_s_to_deg_h(earth_rate_rad_s() * std::cos(o.site.lat_rad)),
-                             units::rad_to_deg(conditional_sigma));
-      dalpha = 0.0;
-      estimate_azimuth = false;
-      problem.SetParameterBlockConstant(&dalpha);
-      ceres::Solve(so, &problem, &summary);
-    }
-  }
-  out.solver = summary.BriefReport();
-  const int n_par = kGyroParams + (estimate_azimuth ? 1 : 0);
-  const double dof = static_cast<double>(3 * data.size()) - n_par;
-  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
-  out.model = model_of(p, o.sensitivity);
-  out.model.bias *= N;
-  out.azimuth_rad = runs.front().plan.zero_azimuth_rad + dalpha;
-  out.azimuth_estimated = estimate_azimuth;
-
-  double ss = 0.0, ss0 = 0.0;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    double r[3];
-    const double* params[2] = {p, &dalpha};
-    ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(data[i])).Evaluate(params, r, nullptr);
-    for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / data[i].inv_sigma[a];
-    ss += out.windows[i].residual_rad_s.squaredNorm();
-    ss0 += out.windows[i].before_rad_s.squaredNorm();
-  }
-  out.residual_rms_rad_s = std::sqrt(ss / (3.0 * static_cast<double>(data.size())));
-  out.residual_rms_before_rad_s = std::sqrt(ss0 / (3.0 * static_cast<double>(data.size())));
-  fill_sf_linearity(out.table_axis_b, out, omegas);
-
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  if (estimate_azimuth) blocks.push_back({&dalpha, &dalpha});
-  double C[kGyroParams * kGyroParams];
-  double Ca = 0.0;
-  if (!cov.Compute(blocks, &problem) || !cov.GetCovarianceBlock(p, p, C) || (estimate_azimuth && !cov.GetCovarianceBlock(&dalpha, &dalpha, &Ca))) {
+  TableParameters x;
+  initialize(o, x);
+  ceres::Problem problem;
+  build_problem(windows.residuals, o, x, problem);
+  const TableSolve s = solve_problem(windows.residuals, o, x, problem);
+  fill_solution(s, x, windows.residuals.size(), runs, o, out);
+  fill_residuals(windows.residuals, x, out);
+  fill_sf_linearity(out.table_axis_b, out, windows.omegas_rad_s);
+  if (!fill_covariance(problem, x, o, out)) {
     out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the windows do not determine every parameter"};
     return out;
   }
-  const double inflate = std::max(1.0, out.reduced_chi2);
-  for (int i = 0; i < kGyroParams; ++i)
-    for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = C[i * kGyroParams + j] * inflate * (i < 3 ? N : 1.0) * (j < 3 ? N : 1.0);
-  if (o.accel)
-    for (int i = 6; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
-  out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-  out.azimuth_sigma_rad = estimate_azimuth ? std::sqrt(std::max(0.0, Ca * inflate)) : 0.0;
-  if (!out.azimuth_observable) out.azimuth_sigma_rad = NAN;
-  // Conditioning of the weighted Jacobian (columns scaled): a plan that cannot separate the
-  // parameters shows here before it shows as nonsense.
-  out.condition_number = detail::scaled_condition_number(problem, n_par);  // the free parameters' columns
-  if (!(out.condition_number < detail::kMaxConditionNumber)) {
-    out.status = {SolveStatus::Code::kInsufficientData, fmt("the plan does not determine every parameter (condition number %.3g)", out.condition_number) +
-                                                            (estimate_azimuth ? ": give the table's zero azimuth in the plan" : "")};
-    return out;
-  }
-  if (summary.termination_type != ceres::CONVERGENCE) out.status = {SolveStatus::Code::kNotConverged, summary.message};
+  out.status = final_status(problem, s, out);
   return out;
 }
 
