@@ -13,10 +13,15 @@
 #include <inswb/devices/site.hpp>
 
 #include "conditioning.hpp"
+#include "fit_covariance.hpp"
 #include "solver_options.hpp"
 
 namespace inswb::calib {
 namespace {
+
+// The motions fit S and M (p: s_x s_y s_z, then M(0,1) M(0,2) M(1,0) M(1,2) M(2,0) M(2,1)); the
+// bias comes from the initial rest alone.
+constexpr int kPoseParams = kGyroParams - kGyroScale;
 
 // One motion: integrate ω_nb = ((I + S)(I + M))⁻¹ (u − b)/N − Ω sin L · up (the Earth rate's
 // vertical part, up carried along as the body turns; the horizontal part is unknown without a
@@ -67,141 +72,222 @@ double direction_sigma(const StaticInterval& iv, const TriadModel& accel) {
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
+// At least six poses, and a first rest long enough for the bias; false (and the status set) if not.
+bool check_session(const std::vector<StaticInterval>& poses, const GyroPosesOptions& o, GyroPoseCalibration& out) {
+  if (poses.size() < 6) {
+    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " static poses: at least 6 (12 or more recommended) are needed"};
+    return false;
+  }
+  out.initial_rest_s = poses.front().t_end_s - poses.front().t_begin_s;
+  if (out.initial_rest_s < o.min_initial_rest_s) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the first rest lasts %.1f s: the gyro bias needs at least %.1f s of rest at the start", out.initial_rest_s, o.min_initial_rest_s);
+    out.status = {SolveStatus::Code::kInsufficientData, buf};
+    return false;
+  }
+  return true;
+}
+
+// ---- Build: the bias from the initial rest, and every motion between two poses as a residual.
+
+// What the initial rest gives: the bias, the gravity direction and the per-sample noise.
+struct RestEstimate {
+  Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();  // output units
+  Eigen::Vector3d up_b = Eigen::Vector3d::Zero();       // unit, from the calibrated accelerometers
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();       // output units
+  double earth_up_rad_s = 0.0;                          // Ω sin L, taken out of the bias
+  double gyro_var = 0.0;                                // per-sample rate noise, mean of the axes [output units²]
+  double n_samples = 0.0;
+};
+
+double rest_rate_variance(const ImuLog& log, const StaticInterval& rest) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
+  for (std::size_t k = rest.begin; k < rest.end; ++k) {
+    s += log.sample(k).gyro;
+    s2 += log.sample(k).gyro.cwiseAbs2();
+  }
+  const double n = static_cast<double>(rest.end - rest.begin);
+  return (s2 / n - (s / n).cwiseAbs2()).cwiseMax(0.0).sum() / 3.0;
+}
+
+// Bias from the initial rest, less the Earth rate's vertical part (known from the accelerometers;
+// its horizontal part, at most Ω cos L, stays unknown and goes into the bias σ).
+RestEstimate rest_estimate(const ImuLog& log, const StaticInterval& rest, const GyroPosesOptions& o) {
+  RestEstimate r;
+  r.gyro_mean = rest.gyro_mean;
+  r.up_b = gravity_direction(rest, o.accel);
+  r.earth_up_rad_s = earth_rate_rad_s() * std::sin(o.lat_rad);
+  r.bias = rest.gyro_mean - o.sensitivity * r.earth_up_rad_s * r.up_b;
+  r.gyro_var = rest_rate_variance(log, rest);
+  r.n_samples = static_cast<double>(rest.end - rest.begin);
+  return r;
+}
+
+// The motion from one pose to the next: its rates less the bias, the gravity directions at both
+// ends, and the σ of their mismatch.
+MotionResidual motion_residual(const ImuLog& log, const StaticInterval& from, const StaticInterval& to,
+                               const RestEstimate& rest, const GyroPosesOptions& o) {
+  MotionResidual m;
+  for (std::size_t k = from.end; k < to.begin; ++k) {
+    m.u.push_back((log.sample(k).gyro - rest.bias) / o.sensitivity);
+    m.dt.push_back(static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9);
+  }
+  m.g_from = gravity_direction(from, o.accel);
+  m.g_to = gravity_direction(to, o.accel);
+  m.earth_up = rest.earth_up_rad_s;
+  // Noise of the two gravity directions and of the integrated white rate noise over the motion.
+  double motion_s = 0.0;
+  for (double d : m.dt) motion_s += d;
+  const double rate_noise = std::sqrt(rest.gyro_var) / o.sensitivity * std::sqrt(motion_s * median_dt_s(log));
+  m.inv_sigma = 1.0 / std::sqrt(std::pow(direction_sigma(from, o.accel), 2) + std::pow(direction_sigma(to, o.accel), 2) +
+                                rate_noise * rate_noise);
+  return m;
+}
+
+std::vector<MotionResidual> build_motions(const ImuLog& log, const std::vector<StaticInterval>& poses,
+                                          const RestEstimate& rest, const GyroPosesOptions& o) {
+  std::vector<MotionResidual> motions;
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) motions.push_back(motion_residual(log, poses[i], poses[i + 1], rest, o));
+  return motions;
+}
+
+// The weighted residual of one motion at the parameters p.
+Eigen::Vector3d weighted_residual(const MotionResidual& m, const double* p) {
+  double r[3];
+  const double* pp[1] = {p};
+  ceres::AutoDiffCostFunction<MotionResidual, 3, kPoseParams>(new MotionResidual(m)).Evaluate(pp, r, nullptr);
+  return Eigen::Vector3d(r[0], r[1], r[2]);
+}
+
+// The report's row of each motion before the fit, with the nominal model (S = M = 0).
+std::vector<GyroPoseFit> nominal_fits(const std::vector<MotionResidual>& motions) {
+  const double nominal[kPoseParams] = {};
+  std::vector<GyroPoseFit> fits;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    GyroPoseFit f;
+    f.from = i;
+    f.to = i + 1;
+    f.sigma_rad = 1.0 / motions[i].inv_sigma;
+    f.before_rad = weighted_residual(motions[i], nominal).norm() * f.sigma_rad;
+    f.rotation_rad = angle_between(motions[i].g_from, motions[i].g_to);
+    fits.push_back(f);
+  }
+  return fits;
+}
+
+// The fitted values; the problem keeps a pointer into them, so they stay where they were made.
+struct PoseParameters {
+  double p[kPoseParams] = {};
+};
+
+void build_problem(const std::vector<MotionResidual>& motions, const GyroPosesOptions& o, PoseParameters& x,
+                   ceres::Problem& problem) {
+  for (const auto& m : motions)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionResidual, 3, kPoseParams>(new MotionResidual(m)),
+                             o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, x.p);
+}
+
+// ---- Solve, take the bias again, solve again.
+
+// The rest saw (I + S)(I + M) Ω sin L up, not Ω sin L up: with S and M known, the bias is taken
+// again and the motions' rates moved by the change (0.004 °/h for 300 ppm, but it is free).
+void refine_bias(const PoseParameters& x, const GyroPosesOptions& o, RestEstimate& rest, std::vector<MotionResidual>& motions) {
+  const double* p = x.p;
+  Eigen::Matrix3d A;
+  A << 1.0, p[3], p[4], p[5], 1.0, p[6], p[7], p[8], 1.0;
+  A = Eigen::Vector3d(1.0 + p[0], 1.0 + p[1], 1.0 + p[2]).asDiagonal() * A;
+  const Eigen::Vector3d refined = rest.gyro_mean - o.sensitivity * rest.earth_up_rad_s * (A * rest.up_b);
+  for (auto& m : motions)
+    for (auto& u : m.u) u += (rest.bias - refined) / o.sensitivity;
+  rest.bias = refined;
+}
+
+// Fits S and M, refines the bias and the motions with them, and refits into `refit` (kept for the
+// covariance); the refit's summary.
+ceres::Solver::Summary solve_problem(const GyroPosesOptions& o, RestEstimate& rest, std::vector<MotionResidual>& motions,
+                                     PoseParameters& x, ceres::Problem& refit) {
+  const ceres::Solver::Options so = detail::calibration_solver_options();
+  ceres::Solver::Summary summary;
+  {
+    ceres::Problem first;
+    build_problem(motions, o, x, first);
+    ceres::Solve(so, &first, &summary);
+  }
+  refine_bias(x, o, rest, motions);
+  build_problem(motions, o, x, refit);
+  ceres::Solve(so, &refit, &summary);
+  return summary;
+}
+
+// ---- Results: the model, the residuals, the covariance, the status.
+
+void fill_solution(const ceres::Solver::Summary& summary, const PoseParameters& x, std::size_t n_motions, GyroPoseCalibration& out) {
+  const double* p = x.p;
+  out.solver = summary.BriefReport();
+  out.model.scale_factor = Eigen::Vector3d(p[0], p[1], p[2]);
+  out.model.misalignment << 0.0, p[3], p[4], p[5], 0.0, p[6], p[7], p[8], 0.0;
+  out.reduced_chi2 = detail::reduced_chi_square(summary.final_cost, 3.0 * static_cast<double>(n_motions), kPoseParams);
+}
+
+// Each motion's residual angle at the solution, and the rms after and before the fit.
+void fill_residuals(const std::vector<MotionResidual>& motions, const PoseParameters& x, GyroPoseCalibration& out) {
+  double ss = 0.0, ss0 = 0.0;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    out.motions[i].residual_rad = weighted_residual(motions[i], x.p).norm() * out.motions[i].sigma_rad;
+    ss += out.motions[i].residual_rad * out.motions[i].residual_rad;
+    ss0 += out.motions[i].before_rad * out.motions[i].before_rad;
+  }
+  out.residual_rms_rad = std::sqrt(ss / static_cast<double>(motions.size()));
+  out.residual_rms_before_rad = std::sqrt(ss0 / static_cast<double>(motions.size()));
+}
+
+// S and M from the fit; the bias from the rest: the noise of its mean and the horizontal Earth
+// rate left in it (uniform heading). False when the motions leave the covariance undefined.
+bool fill_covariance(ceres::Problem& refit, const PoseParameters& x, const RestEstimate& rest, const GyroPosesOptions& o,
+                     GyroPoseCalibration& out) {
+  const auto C = detail::inflated_covariance(refit, {{x.p, kPoseParams}}, out.reduced_chi2, detail::NullSpace::kDrop);
+  if (!C) return false;
+  out.covariance.block<kPoseParams, kPoseParams>(kGyroScale, kGyroScale) = (*C)[0];
+  for (int a = 0; a < 3; ++a) {
+    const double horizontal =
+        o.sensitivity * earth_rate_rad_s() * std::cos(o.lat_rad) * std::sqrt(std::max(0.0, 1.0 - rest.up_b[a] * rest.up_b[a]) / 2.0);
+    out.covariance(kGyroBias + a, kGyroBias + a) = rest.gyro_var / rest.n_samples + horizontal * horizontal;
+  }
+  out.sigma = out.covariance.diagonal().cwiseSqrt();
+  return true;
+}
+
+SolveStatus final_status(ceres::Problem& refit, const ceres::Solver::Summary& summary, GyroPoseCalibration& out) {
+  out.condition_number = detail::scaled_condition_number(refit);
+  if (!(out.condition_number < detail::kMaxConditionNumber))
+    return {SolveStatus::Code::kInsufficientData, "the motions between the poses do not turn the IMU about every axis: add rotations about x, y and z"};
+  if (summary.termination_type != ceres::CONVERGENCE) return {SolveStatus::Code::kNotConverged, summary.message};
+  return {};
+}
+
 }  // namespace
 
 GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<StaticInterval>& poses, const GyroPosesOptions& o) {
   GyroPoseCalibration out;
   ImuLog holder;
   const ImuLog& log = as_rates(in, holder);
-  if (poses.size() < 6) {
-    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " static poses: at least 6 (12 or more recommended) are needed"};
-    return out;
-  }
-  const StaticInterval& rest = poses.front();
-  out.initial_rest_s = rest.t_end_s - rest.t_begin_s;
-  if (out.initial_rest_s < o.min_initial_rest_s) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the first rest lasts %.1f s: the gyro bias needs at least %.1f s of rest at the start", out.initial_rest_s, o.min_initial_rest_s);
-    out.status = {SolveStatus::Code::kInsufficientData, buf};
-    return out;
-  }
-  // Bias from the initial rest, less the Earth rate's vertical part (known from the accelerometers;
-  // its horizontal part, at most Ω cos L, stays unknown and goes into the bias σ).
-  const Eigen::Vector3d up = gravity_direction(rest, o.accel);
-  const double W = earth_rate_rad_s();
-  out.earth_rate_removed_rad_s = W * std::sin(o.lat_rad);
-  Eigen::Vector3d bias = rest.gyro_mean - o.sensitivity * out.earth_rate_removed_rad_s * up;
-  out.model.bias = bias;
+  if (!check_session(poses, o, out)) return out;
+  RestEstimate rest = rest_estimate(log, poses.front(), o);
+  out.earth_rate_removed_rad_s = rest.earth_up_rad_s;
   out.model.sensitivity = o.sensitivity;
-  double gyro_var = 0.0;  // per-sample rate noise from the rest [output units²]
-  {
-    Eigen::Vector3d s = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
-    for (std::size_t k = rest.begin; k < rest.end; ++k) {
-      s += log.sample(k).gyro;
-      s2 += log.sample(k).gyro.cwiseAbs2();
-    }
-    const double n = static_cast<double>(rest.end - rest.begin);
-    gyro_var = (s2 / n - (s / n).cwiseAbs2()).cwiseMax(0.0).sum() / 3.0;
-  }
-
-  double p[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  ceres::Problem problem;
-  std::vector<MotionResidual> data;
-  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
-    MotionResidual m;
-    for (std::size_t k = poses[i].end; k < poses[i + 1].begin; ++k) {
-      m.u.push_back((log.sample(k).gyro - bias) / o.sensitivity);
-      m.dt.push_back(static_cast<double>(log.t_ns[k] - log.t_ns[k - 1]) * 1e-9);
-    }
-    m.g_from = gravity_direction(poses[i], o.accel);
-    m.g_to = gravity_direction(poses[i + 1], o.accel);
-    m.earth_up = out.earth_rate_removed_rad_s;
-    // Noise of the two gravity directions and of the integrated white rate noise over the motion.
-    double motion_s = 0.0;
-    for (double d : m.dt) motion_s += d;
-    const double rate_noise = std::sqrt(gyro_var) / o.sensitivity * std::sqrt(motion_s * median_dt_s(log));
-    m.inv_sigma = 1.0 / std::sqrt(std::pow(direction_sigma(poses[i], o.accel), 2) + std::pow(direction_sigma(poses[i + 1], o.accel), 2) +
-                                  rate_noise * rate_noise);
-    data.push_back(m);
-  }
-  for (const auto& m : data)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionResidual, 3, 9>(new MotionResidual(m)),
-                             o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, p);
-  double nominal[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    double r[3];
-    const double* pp[1] = {nominal};
-    ceres::AutoDiffCostFunction<MotionResidual, 3, 9>(new MotionResidual(data[i])).Evaluate(pp, r, nullptr);
-    GyroPoseFit f;
-    f.from = i;
-    f.to = i + 1;
-    f.sigma_rad = 1.0 / data[i].inv_sigma;
-    f.before_rad = Eigen::Vector3d(r[0], r[1], r[2]).norm() * f.sigma_rad;
-    f.rotation_rad = angle_between(data[i].g_from, data[i].g_to);
-    out.motions.push_back(f);
-  }
-  const ceres::Solver::Options so = detail::calibration_solver_options();
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  // The rest saw (I + S)(I + M) Ω sin L up, not Ω sin L up: with S and M known, the bias is taken
-  // again and the motions refitted once (0.004 °/h for 300 ppm, but it is free).
+  std::vector<MotionResidual> motions = build_motions(log, poses, rest, o);
+  out.motions = nominal_fits(motions);
+  PoseParameters x;
   ceres::Problem refit;
-  {
-    Eigen::Matrix3d A;
-    A << 1.0, p[3], p[4], p[5], 1.0, p[6], p[7], p[8], 1.0;
-    A = Eigen::Vector3d(1.0 + p[0], 1.0 + p[1], 1.0 + p[2]).asDiagonal() * A;
-    const Eigen::Vector3d refined = rest.gyro_mean - o.sensitivity * out.earth_rate_removed_rad_s * (A * up);
-    for (auto& m : data)
-      for (auto& u : m.u) u += (bias - refined) / o.sensitivity;
-    bias = refined;
-    out.model.bias = bias;
-    for (const auto& m : data)
-      refit.AddResidualBlock(new ceres::AutoDiffCostFunction<MotionResidual, 3, 9>(new MotionResidual(m)), o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, p);
-    ceres::Solve(so, &refit, &summary);
-  }
-  out.solver = summary.BriefReport();
-  out.model.scale_factor = Eigen::Vector3d(p[0], p[1], p[2]);
-  out.model.misalignment << 0.0, p[3], p[4], p[5], 0.0, p[6], p[7], p[8], 0.0;
-  const double dof = 3.0 * static_cast<double>(data.size()) - 9.0;
-  out.reduced_chi2 = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
-  double ss = 0.0, ss0 = 0.0;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    double r[3];
-    const double* pp[1] = {p};
-    ceres::AutoDiffCostFunction<MotionResidual, 3, 9>(new MotionResidual(data[i])).Evaluate(pp, r, nullptr);
-    out.motions[i].residual_rad = Eigen::Vector3d(r[0], r[1], r[2]).norm() * out.motions[i].sigma_rad;
-    ss += out.motions[i].residual_rad * out.motions[i].residual_rad;
-    ss0 += out.motions[i].before_rad * out.motions[i].before_rad;
-  }
-  out.residual_rms_rad = std::sqrt(ss / static_cast<double>(data.size()));
-  out.residual_rms_before_rad = std::sqrt(ss0 / static_cast<double>(data.size()));
-
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  double C[81];
-  const std::vector<std::pair<const double*, const double*>> blocks = {{p, p}};
-  if (!cov.Compute(blocks, &refit) || !cov.GetCovarianceBlock(p, p, C)) {
+  const ceres::Solver::Summary summary = solve_problem(o, rest, motions, x, refit);
+  out.model.bias = rest.bias;
+  fill_solution(summary, x, motions.size(), out);
+  fill_residuals(motions, x, out);
+  if (!fill_covariance(refit, x, rest, o, out)) {
     out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the motions do not determine every parameter"};
     return out;
   }
-  const double inflate = std::max(1.0, out.reduced_chi2);
-  for (int i = 0; i < 9; ++i)
-    for (int j = 0; j < 9; ++j) out.covariance(3 + i, 3 + j) = C[i * 9 + j] * inflate;
-  // Bias: the noise of the rest mean and the horizontal Earth rate left in it (uniform heading).
-  const double n_rest = static_cast<double>(rest.end - rest.begin);
-  for (int a = 0; a < 3; ++a) {
-    const double horizontal = o.sensitivity * W * std::cos(o.lat_rad) * std::sqrt(std::max(0.0, 1.0 - up[a] * up[a]) / 2.0);
-    out.covariance(a, a) = gyro_var / n_rest + horizontal * horizontal;
-  }
-  out.sigma = out.covariance.diagonal().cwiseSqrt();
-  out.condition_number = detail::scaled_condition_number(refit);
-  if (!(out.condition_number < detail::kMaxConditionNumber)) {
-    out.status = {SolveStatus::Code::kInsufficientData, "the motions between the poses do not turn the IMU about every axis: add rotations about x, y and z"};
-    return out;
-  }
-  if (summary.termination_type != ceres::CONVERGENCE) out.status = {SolveStatus::Code::kNotConverged, summary.message};
+  out.status = final_status(refit, summary, out);
   return out;
 }
 
