@@ -1,24 +1,18 @@
+add_subdirectory(results)
 add_subdirectory(report)
 add_library(inswb_app
   src/align_command.cpp
-  src/noise_io.cpp
-  src/align_output.cpp
   src/allan_command.cpp
-  src/allan_output.cpp
   src/apply_command.cpp
-  src/calibration_io.cpp
   src/calibrate_command.cpp
   src/gyro_command.cpp
-  src/gyro_output.cpp
   src/history.cpp
   src/history_command.cpp
   src/history_sqlite.cpp
   src/interrupt.cpp
   src/cli.cpp
-  src/digest.cpp
   src/input_options.cpp
   src/inspect_command.cpp
-  src/json_io.cpp
   src/junit.cpp
   src/profile_yaml.cpp
   src/report_command.cpp
@@ -34,8 +28,8 @@ target_include_directories(inswb_app PUBLIC include PRIVATE src report/include) 
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}" INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INSWB_REPORT_MODULE="$<TARGET_FILE:inswb_report>")
 target_link_libraries(inswb_app
-  PUBLIC inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11 OpenSSL::Crypto SQLite::SQLite3 ${CMAKE_DL_LIBS} inswb_warnings)
+  PUBLIC inswb::results inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11 SQLite::SQLite3 ${CMAKE_DL_LIBS} inswb_warnings)
 
 # An executable that runs `inswb report` exports inswb's symbols to the report module, which
 # links none of them: one InputError type, one Cancelled, one cancel flag for both.

@@ -14,10 +14,10 @@
 #include <memory>
 #include <ostream>
 
-#include "align_output.hpp"
+#include <inswb/app/align_output.hpp>
 #include "commands.hpp"
 #include "input_options.hpp"
-#include "noise_io.hpp"
+#include <inswb/app/noise_io.hpp>
 
 namespace inswb::app::detail {
 namespace {

@@ -12,7 +12,7 @@
 #include <memory>
 #include <ostream>
 
-#include "allan_output.hpp"
+#include <inswb/app/allan_output.hpp>
 #include "commands.hpp"
 #include "input_options.hpp"
 #include "interrupt.hpp"

@@ -15,7 +15,7 @@
 #include <ostream>
 
 #include "gyro_command.hpp"
-#include "gyro_output.hpp"
+#include <inswb/app/gyro_output.hpp>
 
 namespace inswb::app::detail {
 namespace {

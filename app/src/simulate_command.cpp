@@ -1,4 +1,5 @@
 // `inswb simulate SCENARIO.yaml -o DIR`: a deterministic log and truth.json.
+#include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
@@ -24,7 +25,7 @@ int run(const SimulateArgs& a, std::ostream& out) {
   const Simulation sim = simulate(s.config);
   const std::filesystem::path dir(a.out_dir);
   create_output_folder(dir);
-  nlohmann::json truth = truth_json(s, sim);
+  nlohmann::json truth = truth_json(s.config, {s.kind, s.output.file, s.output.format}, sim);
   std::vector<std::filesystem::path> inputs = {a.scenario};
   if (!s.profile_path.empty()) inputs.push_back(s.profile_path);
   truth["provenance"] = provenance("simulate", inputs, {{"scenario", a.scenario}, {"output", a.out_dir}});

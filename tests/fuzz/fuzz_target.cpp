@@ -18,7 +18,7 @@
 #include <fstream>
 #include <string>
 
-#include "noise_io.hpp"
+#include <inswb/app/noise_io.hpp>
 #include "session.hpp"
 
 namespace {
@@ -112,11 +112,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif INSWB_FUZZ_TARGET == 10
   load(data, size, "calibration.json", [](const auto& p) { app::load_calibration(p); });
 #elif INSWB_FUZZ_TARGET == 11
-  load(data, size, "noise.json", [](const auto& p) { app::detail::load_noise_file(p.string()); });
+  load(data, size, "noise.json", [](const auto& p) { app::load_noise_file(p.string()); });
 #elif INSWB_FUZZ_TARGET == 12
   load(data, size, "session.yaml", [](const auto& p) { app::detail::load_session(p, scratch("session_out")); });
 #elif INSWB_FUZZ_TARGET == 13
-  load(data, size, "unit_history.json", [](const auto& p) { app::detail::load_unit_history(p.string()); });
+  load(data, size, "unit_history.json", [](const auto& p) { app::load_unit_history(p.string()); });
 #elif INSWB_FUZZ_TARGET == 14
   read_log(data, size, LogFormat::kNovatel, "log.gps");
 #elif INSWB_FUZZ_TARGET == 15

@@ -1,4 +1,4 @@
-#include "gyro_output.hpp"
+#include <inswb/app/gyro_output.hpp>
 
 #include <inswb/app/calibration_io.hpp>
 #include <inswb/app/json_io.hpp>
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <ostream>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 namespace {
 
 using nlohmann::json;
@@ -103,4 +103,4 @@ void print_gyro_summary(std::ostream& out, const calib::GyroCalibration& g, cons
   out << b;
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

@@ -1,10 +1,10 @@
 #pragma once
-// Private: noise.json (DESIGN "noise.json") read back into the figures the alignment uses.
+// noise.json (DESIGN "noise.json") read back into the figures the alignment uses.
 #include <string>
 
 #include <inswb/align/model.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 
 /// Per triad, the RMS over its axes of the fitted white noise and bias instability; a term the
 /// Allan analysis could not resolve enters through its upper bound (conservative). InputError
@@ -16,4 +16,4 @@ align::MeasuredNoise load_noise_file(const std::string& path);
 /// triad whose axes are not all determined is left at 0. InputError naming the file otherwise.
 align::UnitRepeatability load_unit_history(const std::string& path);
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

@@ -1,4 +1,4 @@
-#include "allan_output.hpp"
+#include <inswb/app/allan_output.hpp>
 
 #include <inswb/devices/units.hpp>
 
@@ -6,7 +6,7 @@
 #include <charconv>
 #include <cstdio>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 namespace {
 using calib::Term;
 using nlohmann::json;
@@ -194,4 +194,4 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
   }
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

@@ -1,5 +1,5 @@
 #pragma once
-// Private: the files and the console text of `inswb allan` (DESIGN "noise.json", docs/allan.md).
+// the files and the console text of `inswb allan` (DESIGN "noise.json", docs/allan.md).
 #include <nlohmann/json.hpp>
 
 #include <ostream>
@@ -8,7 +8,7 @@
 
 #include <inswb/calib/characterize.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 
 nlohmann::json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec);
 /// tau_s, then <axis>_adev,<axis>_lo,<axis>_hi for every axis.
@@ -17,4 +17,4 @@ std::string allan_csv(const calib::AllanResult& r);
 std::string kalibr_yaml(const calib::AllanResult& r);
 void print_summary(std::ostream& out, const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec);
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

@@ -1,5 +1,5 @@
 #pragma once
-// Private: alignment.json, alignment.csv and preprocessing.csv (DESIGN "alignment.json") and the
+// alignment.json, alignment.csv and preprocessing.csv (DESIGN "alignment.json") and the
 // console summary of `inswb align`.
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,7 @@
 
 #include <inswb/align/static_alignment.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 
 struct AlignmentReportInputs {
   const align::StaticAlignment& run;
@@ -21,4 +21,4 @@ std::string alignment_csv(const AlignmentReportInputs& in);
 std::string preprocessing_csv(const align::AlignmentResult& r);
 void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in);
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

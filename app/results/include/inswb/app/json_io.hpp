@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include <inswb/app/config_yaml.hpp>
 #include <inswb/app/digest.hpp>
 #include <inswb/devices/inspect.hpp>
+#include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
 
 namespace inswb::app {
@@ -28,7 +28,14 @@ nlohmann::json provenance(const std::string& command, const std::vector<std::fil
 std::string provenance_comment_lines(const nlohmann::json& provenance, const std::string& title);
 
 nlohmann::json to_json(const InspectReport& report, const ImuLog& log);
-nlohmann::json truth_json(const Scenario& scenario, const Simulation& sim);
+/// What truth.json says of the simulation besides its configuration: the scenario's kind and the
+/// log file it was written to.
+struct TruthLabels {
+  std::string kind;     // static | multi_position | table
+  std::string file;     // relative to the output folder
+  LogFormat format = LogFormat::kCsv;
+};
+nlohmann::json truth_json(const SimulationConfig& config, const TruthLabels& labels, const Simulation& sim);
 
 /// A JSON input file parsed; InputError naming the file for a folder, an unreadable file, bad
 /// syntax or a number out of range.

@@ -111,8 +111,7 @@ json to_json(const InspectReport& r, const ImuLog& log) {
           {"ok", !r.has_failures()}};
 }
 
-json truth_json(const Scenario& s, const Simulation& sim) {
-  const SimulationConfig& c = s.config;
+json truth_json(const SimulationConfig& c, const TruthLabels& s, const Simulation& sim) {
   const SiteReference& ref = sim.truth.reference;
   json segments = json::array();
   for (const auto& seg : sim.truth.segments) {
@@ -137,7 +136,7 @@ json truth_json(const Scenario& s, const Simulation& sim) {
           {"duration_s", static_cast<double>(sim.truth.n_samples) / c.rate_hz},
           {"site", {{"lat_deg", units::rad_to_deg(c.site.lat_rad)}, {"lon_deg", units::rad_to_deg(c.site.lon_rad)}, {"h_m", c.site.h_m}}},
           {"reference", {{"g_n_mps2", json_vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", json_vec(ref.omega_ie_n)}}},
-          {"output", {{"file", s.output.file}, {"format", format_name(s.output.format)}, {"gyro", signal_name(c.gyro_output)},
+          {"output", {{"file", s.file}, {"format", format_name(s.format)}, {"gyro", signal_name(c.gyro_output)},
                       {"accel", signal_name(c.accel_output)}}},
           {"errors", {{"model", "u = N (I + S)(I + M) x + b + w; x = K (u - b), K = correction_matrix"},
                       {"gyro", triad_model(c.errors.gyro)}, {"accel", triad_model(c.errors.accel)}}},

@@ -1,4 +1,4 @@
-#include "align_output.hpp"
+#include <inswb/app/align_output.hpp>
 
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/units.hpp>
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <ostream>
 
-namespace inswb::app::detail {
+namespace inswb::app {
 namespace {
 
 using nlohmann::json;
@@ -261,4 +261,4 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   }
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app

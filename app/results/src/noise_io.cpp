@@ -1,4 +1,4 @@
-#include "noise_io.hpp"
+#include <inswb/app/noise_io.hpp>
 
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
@@ -8,7 +8,7 @@
 #include <cmath>
 
 
-namespace inswb::app::detail {
+namespace inswb::app {
 namespace {
 
 align::MeasuredTerm term_of(const nlohmann::json& terms, const char* name) {
@@ -72,4 +72,4 @@ align::UnitRepeatability load_unit_history(const std::string& path) {
   }
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::app
