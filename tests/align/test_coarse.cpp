@@ -8,6 +8,8 @@
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::align {
 namespace {
 
@@ -93,17 +95,10 @@ namespace inswb::align {
 namespace {
 
 SimulationConfig imu500_static(double yaw_deg, double duration_s, std::uint64_t seed, bool noisy) {
-  SimulationConfig c;
-  c.rate_hz = 600;
-  c.duration_s = duration_s;
-  c.site = {units::deg_to_rad(23.0), units::deg_to_rad(120.2), 0.0};
-  c.motion.C_b_n0 = C_b_n_from_euler({units::deg_to_rad(1.5), units::deg_to_rad(-0.8), units::deg_to_rad(yaw_deg)});
-  if (noisy) {
-    c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);   // paper Table 1
-    c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.0288);
-  }
-  c.seed = seed;
-  return c;
+  testsupport::ScenarioBuilder b;
+  b.at_rate_hz(600).static_for_s(duration_s).at_site_deg(23.0, 120.2).attitude_deg(1.5, -0.8, yaw_deg).seed(seed);
+  if (noisy) b.gyro_arw_deg_rth(0.007).accel_vrw_mps_rth(0.0288);  // paper Table 1
+  return b.config();
 }
 
 TEST(CoarseRun, NoiseFreeIsExactThroughoutAndStopsWhenTheFirstWindowFills) {

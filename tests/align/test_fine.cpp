@@ -14,9 +14,12 @@
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::align {
 namespace {
 
+using testsupport::ScenarioBuilder;
 using units::deg_to_rad;
 using units::rad_to_deg;
 
@@ -35,12 +38,7 @@ FineModel imu500_model() {
 Geodetic site_of(double lat_deg) { return {deg_to_rad(lat_deg), deg_to_rad(120.2), 50.0}; }
 
 SimulationConfig session(const EulerZyx& e, double lat_deg, double duration_s, double rate_hz) {
-  SimulationConfig c;
-  c.rate_hz = rate_hz;
-  c.duration_s = duration_s;
-  c.site = site_of(lat_deg);
-  c.motion.C_b_n0 = C_b_n_from_euler(e);
-  return c;
+  return ScenarioBuilder().at_rate_hz(rate_hz).static_for_s(duration_s).at_site(site_of(lat_deg)).attitude(e).config();
 }
 
 AlignmentOptions fast_options() {

@@ -9,23 +9,21 @@
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "scenario_builder.hpp"
 #include "shared_data.hpp"
 
 namespace inswb::align {
 namespace {
 
+using testsupport::ScenarioBuilder;
 using units::deg_to_rad;
 using units::rad_to_deg;
 
 TEST(InertialCoarse, NoiseFreeStaticIsExactAtAnyAttitudeAndLatitude) {
   for (double lat : {-45.0, 23.0, 60.0}) {
     for (const EulerZyx& e : {EulerZyx{deg_to_rad(20), deg_to_rad(-15), deg_to_rad(179.5)}, EulerZyx{0, 0, deg_to_rad(-60)}}) {
-      SimulationConfig c;
-      c.rate_hz = 100;
-      c.duration_s = 120;
-      c.site = {deg_to_rad(lat), 0.0, 0.0};
-      c.motion.C_b_n0 = C_b_n_from_euler(e);
-      c.gyro_output = c.accel_output = Signal::kIncrement;
+      const SimulationConfig c =
+          ScenarioBuilder().at_rate_hz(100).static_for_s(120).at_site_deg(lat).attitude(e).increments().config();
       const InertialCoarseSolution s = inertial_coarse_align(simulate(c).log, site_reference(c.site));
       // Heading comes from 120 s of Earth rotation (0.5°): 1e-6 rad is the integration's level.
       EXPECT_LT((s.C_b_n - c.motion.C_b_n0).norm(), 1e-6) << "lat " << lat;

@@ -9,8 +9,12 @@
 #include <inswb/devices/units.hpp>
 #include <stdexcept>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::align {
 namespace {
+
+using testsupport::ScenarioBuilder;
 
 TEST(NoiseFromLog, WhiteNoiseDensityIsRecoveredDespiteBiasAndDrift) {
   SimulationConfig c;
@@ -32,10 +36,7 @@ TEST(NoiseFromLog, WhiteNoiseDensityIsRecoveredDespiteBiasAndDrift) {
 }
 
 TEST(NoiseFromLog, TooShortOrIncompleteLogsAreRefused) {
-  SimulationConfig c;
-  c.rate_hz = 100;
-  c.duration_s = 0.5;
-  c.site = {0.5, 0.0, 0.0};
+  const SimulationConfig c = ScenarioBuilder().at_rate_hz(100).static_for_s(0.5).at_site({0.5, 0.0, 0.0}).config();
   EXPECT_THROW(white_noise_from_log(simulate(c).log), InsufficientDataError);
 }
 

@@ -10,18 +10,22 @@
 #include <cmath>
 #include <numeric>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::align {
 namespace {
 
+using testsupport::ScenarioBuilder;
+
 SimulationConfig static_log(double duration_s, std::uint64_t seed) {
-  SimulationConfig c;
-  c.rate_hz = 200;
-  c.duration_s = duration_s;
-  c.site = {units::deg_to_rad(23.0), 0.0, 0.0};
-  c.gyro_noise.white = 1e-3;
-  c.accel_noise.white = 1e-2;
-  c.seed = seed;
-  return c;
+  return ScenarioBuilder()
+      .at_rate_hz(200)
+      .static_for_s(duration_s)
+      .at_site_deg(23.0)
+      .gyro_white(1e-3)
+      .accel_white(1e-2)
+      .seed(seed)
+      .config();
 }
 
 TEST(Outliers, InjectedSpikesAreFoundAndOnlyTheGaussianTailBesides) {
@@ -48,12 +52,7 @@ TEST(Outliers, InjectedSpikesAreFoundAndOnlyTheGaussianTailBesides) {
 }
 
 TEST(Outliers, NoiseFreeAndConstantSignalsLoseNothing) {
-  const Simulation sim = simulate([] {
-    SimulationConfig c;
-    c.rate_hz = 100;
-    c.duration_s = 10;
-    return c;
-  }());
+  const Simulation sim = simulate(ScenarioBuilder().at_rate_hz(100).static_for_s(10).config());
   ImuLog log = sim.log;
   const OutlierResult r = remove_outliers(log);
   EXPECT_TRUE(r.samples.empty());

@@ -11,23 +11,26 @@
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::align {
 namespace {
 
+using testsupport::ScenarioBuilder;
 using units::deg_to_rad;
 
 const Geodetic kSite{deg_to_rad(23.0), deg_to_rad(120.2), 50.0};
 
 SimulationConfig tactical(double yaw_deg, const Eigen::Vector3d& gyro_bias) {
-  SimulationConfig c;
-  c.rate_hz = 100.0;
-  c.duration_s = 300.0;
-  c.site = kSite;
-  c.motion.C_b_n0 = C_b_n_from_euler({0.01, -0.02, deg_to_rad(yaw_deg)});
-  c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);
-  c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.0288);
-  c.errors.gyro.bias = gyro_bias;
-  return c;
+  return ScenarioBuilder()
+      .at_rate_hz(100.0)
+      .static_for_s(300.0)
+      .at_site(kSite)
+      .attitude({0.01, -0.02, deg_to_rad(yaw_deg)})
+      .gyro_arw_deg_rth(0.007)
+      .accel_vrw_mps_rth(0.0288)
+      .gyro_bias(gyro_bias)
+      .config();
 }
 
 NoiseDescription spec_sheet(double gyro_repeat_deg_h) {
@@ -231,6 +234,108 @@ TEST(StaticAlignmentStage, TheUnitsMeasuredTurnOnRepeatabilityMakesTheHeadingSig
   EXPECT_TRUE(z_rule > 2.0 || rule_rejected >= runs / 4)
       << "the blanket rule must be visibly too confident for this unit, or the test shows nothing: z " << z_rule
       << ", rejected " << rule_rejected;
+}
+
+}  // namespace
+}  // namespace inswb::align
+
+#include <vector>
+
+namespace inswb::align {
+namespace {
+
+// Every field of a configuration, in a fixed order (the builder's tests compare them all).
+std::vector<double> fields_of(const SimulationConfig& c) {
+  std::vector<double> f = {double(c.seed), c.rate_hz, double(c.t0_ns), c.duration_s};
+  f.insert(f.end(), {c.site.lat_rad, c.site.lon_rad, c.site.h_m});
+  f.insert(f.end(), {double(static_cast<int>(c.gyro_output)), double(static_cast<int>(c.accel_output))});
+  f.insert(f.end(), {c.outliers.probability, c.outliers.gyro_amplitude, c.outliers.accel_amplitude});
+  f.push_back(c.vibration.fundamental_hz);
+  const auto add = [&f](const auto& m) { f.insert(f.end(), m.data(), m.data() + m.size()); };
+  add(c.motion.C_b_n0);
+  for (const MotionSegment& s : c.motion.segments) {
+    f.insert(f.end(), {double(static_cast<int>(s.kind)), s.duration_s, s.angle_rad, s.rate_rad_s, s.accel_rad_s2});
+    add(s.axis_n);
+  }
+  for (const TriadModel* t : {&c.errors.gyro, &c.errors.accel}) {
+    add(t->bias);
+    add(t->scale_factor);
+    add(t->misalignment);
+    f.push_back(t->sensitivity);
+  }
+  for (const TriadNoise* n : {&c.gyro_noise, &c.accel_noise})
+    f.insert(f.end(), {n->white, n->bias_instability, n->flicker_tau_min_s, n->flicker_tau_max_s, n->random_walk,
+                       n->quantization, n->turn_on});
+  add(c.vibration.harmonics);
+  add(c.vibration.gyro_amplitude);
+  add(c.vibration.accel_amplitude);
+  return f;
+}
+
+// The tests' configurations come from the builder (tests/support/scenario_builder.hpp) on the
+// promise that it builds what the hand-written fields did: each call sets its own field, converted
+// as the units:: function converts it, and leaves every other at SimulationConfig's default.
+TEST(ScenarioBuilder, EachCallSetsTheFieldItNamesAndLeavesTheRestAtTheirDefaults) {
+  EXPECT_EQ(fields_of(ScenarioBuilder().config()), fields_of(SimulationConfig{}));
+
+  ImuCalibration errors;
+  errors.gyro.scale_factor = Eigen::Vector3d(1e-4, -2e-4, 3e-4);
+  errors.accel.misalignment(2, 1) = 5e-5;
+  SimulationConfig hand;
+  hand.seed = 7;
+  hand.rate_hz = 400.0;
+  hand.duration_s = 600.0;
+  hand.site = {deg_to_rad(-35.0), deg_to_rad(11.0), 300.0};
+  hand.motion.C_b_n0 = C_b_n_from_euler({deg_to_rad(1.5), deg_to_rad(-0.8), deg_to_rad(75.0)});
+  hand.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);
+  hand.accel_noise.white = units::mps_rth_to_mps2_rthz(0.0288);
+  hand.gyro_noise.bias_instability = units::deg_h_to_rad_s(0.05);
+  hand.accel_noise.bias_instability = units::ug_to_mps2(5.0);
+  hand.gyro_noise.random_walk = 1e-6;
+  hand.errors = errors;
+  hand.errors.gyro.bias = Eigen::Vector3d(1e-5, -2e-5, 3e-5);
+  hand.errors.accel.bias = Eigen::Vector3d(1e-3, 2e-3, -3e-3);
+  hand.gyro_output = hand.accel_output = Signal::kIncrement;
+  const SimulationConfig built = ScenarioBuilder()
+                                     .seed(7)
+                                     .at_rate_hz(400.0)
+                                     .static_for_s(600.0)
+                                     .at_site_deg(-35.0, 11.0, 300.0)
+                                     .attitude_deg(1.5, -0.8, 75.0)
+                                     .gyro_arw_deg_rth(0.007)
+                                     .accel_vrw_mps_rth(0.0288)
+                                     .gyro_bias_instability(units::deg_h_to_rad_s(0.05))
+                                     .accel_bias_instability(units::ug_to_mps2(5.0))
+                                     .gyro_random_walk(1e-6)
+                                     .errors(errors)
+                                     .gyro_bias(Eigen::Vector3d(1e-5, -2e-5, 3e-5))
+                                     .accel_bias(Eigen::Vector3d(1e-3, 2e-3, -3e-3))
+                                     .increments()
+                                     .config();
+  EXPECT_EQ(fields_of(built), fields_of(hand));
+
+  // The SI calls and a motion (whose length 0 is the motion's own).
+  Motion turn;
+  turn.C_b_n0 = C_b_n_from_euler({0.1, -0.2, 0.3});
+  turn.segments = {MotionSegment{MotionSegment::Kind::kRotate, 0.0, Eigen::Vector3d::UnitX(), 1.0, 0.5, 2.0}};
+  SimulationConfig moving;
+  moving.site = kSite;
+  moving.motion = turn;
+  moving.gyro_noise.white = 2e-4;
+  moving.accel_noise.white = 5e-4;
+  moving.errors.accel = errors.accel;
+  const SimulationConfig built_moving = ScenarioBuilder()
+                                            .at_site(kSite)
+                                            .moving(turn)
+                                            .gyro_white(2e-4)
+                                            .accel_white(5e-4)
+                                            .accel_errors(errors.accel)
+                                            .config();
+  EXPECT_EQ(fields_of(built_moving), fields_of(moving));
+  // A log at rest drops the motion's segments and keeps its attitude.
+  const SimulationConfig at_rest = ScenarioBuilder().moving(turn).static_for_s(5.0).config();
+  EXPECT_TRUE(at_rest.motion.segments.empty());
+  EXPECT_EQ(at_rest.motion.C_b_n0, turn.C_b_n0);
 }
 
 }  // namespace
