@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "scenario_builder.hpp"
 #include "shared_data.hpp"
 
 namespace inswb::calib {
@@ -49,15 +50,15 @@ TriadModel truth_model(double sensitivity) {
 }
 
 SimulationConfig session(double vrw_mps_rth, std::uint64_t seed) {
-  SimulationConfig c;
-  c.rate_hz = 200;
-  c.site = {deg_to_rad(23.0), deg_to_rad(120.2), 30.0};
-  c.motion = twelve_poses();
-  c.errors.accel = truth_model(1.0);
-  c.accel_noise.white = units::mps_rth_to_mps2_rthz(vrw_mps_rth);
-  c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.007);
-  c.seed = seed;
-  return c;
+  return testsupport::ScenarioBuilder()
+      .at_rate_hz(200)
+      .at_site_deg(23.0, 120.2, 30.0)
+      .moving(twelve_poses())
+      .accel_errors(truth_model(1.0))
+      .accel_vrw_mps_rth(vrw_mps_rth)
+      .gyro_arw_deg_rth(0.007)
+      .seed(seed)
+      .config();
 }
 
 AccelCalibrationOptions options_for(const Simulation& sim) {

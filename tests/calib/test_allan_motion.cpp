@@ -9,6 +9,7 @@
 #include <string>
 
 #include "reference_data.hpp"
+#include "scenario_builder.hpp"
 #include "shared_data.hpp"
 
 namespace inswb::calib {
@@ -148,14 +149,14 @@ namespace {
 
 // A consumer gyro at 100 Hz (ARW 0.3 deg/rt-h, B 10 deg/h), white accelerometers.
 SimulationConfig consumer_log(double rate_hz, std::uint64_t seed) {
-  SimulationConfig c;
-  c.rate_hz = rate_hz;
-  c.seed = seed;
-  c.site = {units::deg_to_rad(45.0), 0.0, 0.0};
-  c.gyro_noise.white = deg_rth_to_rad_s_rthz(0.3);
-  c.gyro_noise.bias_instability = deg_h_to_rad_s(10.0);
-  c.accel_noise.white = units::mps_rth_to_mps2_rthz(0.05);
-  return c;
+  return testsupport::ScenarioBuilder()
+      .at_rate_hz(rate_hz)
+      .seed(seed)
+      .at_site_deg(45.0)
+      .gyro_arw_deg_rth(0.3)
+      .gyro_bias_instability(deg_h_to_rad_s(10.0))
+      .accel_vrw_mps_rth(0.05)
+      .config();
 }
 
 MotionSegment hold(double s) {

@@ -12,12 +12,15 @@
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::calib {
 namespace {
 
 using rotation_table::TableRun;
 using rotation_table::TableSegment;
 using ::testing::HasSubstr;
+using testsupport::ScenarioBuilder;
 using units::deg_to_rad;
 
 const Geodetic kSite{deg_to_rad(23.0293), deg_to_rad(120.2203), 30.0};
@@ -55,15 +58,15 @@ std::vector<GyroRun> session(bool noisy, std::uint64_t seed, double arw_deg_rth 
   std::vector<GyroRun> runs;
   const char* ups[3][2] = {{"-z", "x"}, {"x", "y"}, {"y", "z"}};
   for (int i = 0; i < 3; ++i) {
-    SimulationConfig c;
-    c.rate_hz = 200;
-    c.site = site;
-    c.seed = seed + i;
-    c.motion = rotation_table::table_motion(run_with(ups[i][0], ups[i][1], 25.0));
-    c.errors = truth_errors();
-    c.duration_s = Trajectory(c.motion).duration_s() + 5.0;
-    if (noisy) c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(arw_deg_rth);
-    const Simulation sim = simulate(c);
+    const Motion motion = rotation_table::table_motion(run_with(ups[i][0], ups[i][1], 25.0));
+    ScenarioBuilder b;
+    b.at_rate_hz(200)
+        .at_site(site)
+        .seed(seed + i)
+        .moving(motion, Trajectory(motion).duration_s() + 5.0)
+        .errors(truth_errors());
+    if (noisy) b.gyro_arw_deg_rth(arw_deg_rth);
+    const Simulation sim = simulate(b.config());
     GyroRun run;
     run.name = std::string("run_") + ups[i][0];
     run.plan = run_with(ups[i][0], ups[i][1], 18.0);  // the log has 7 s more rest before the plan
@@ -83,12 +86,10 @@ TEST(GyroSegmentation, FindsThePlanInTheLogWithItsOffset) {
 }
 
 TEST(GyroSegmentation, ALogThatDoesNotMatchItsPlanIsNamed) {
-  SimulationConfig c;
-  c.rate_hz = 100;
-  c.site = kSite;
   TableRun flown = run_with("-z", "x", 20.0);
   flown.segments[1].rate_rad_s = deg_to_rad(20.0);  // the operator typed 20 instead of 10 deg/s
-  c.motion = rotation_table::table_motion(flown);
+  SimulationConfig c =
+      ScenarioBuilder().at_rate_hz(100).at_site(kSite).moving(rotation_table::table_motion(flown)).config();
   const Simulation sim = simulate(c);
   const rotation_table::RunSegmentation seg = rotation_table::segment_run(sim.log, run_with("-z", "x", 20.0));
   ASSERT_FALSE(seg.mismatches.empty());
@@ -210,17 +211,14 @@ Simulation pose_session(double lat_deg, bool noisy, std::uint64_t seed) {
     att.push_back(C_b_n_from_euler({deg_to_rad(poses[i][0]), deg_to_rad(poses[i][1]), deg_to_rad(poses[i][2])}));
     hold.push_back(i == 0 ? 20.0 : 6.0);
   }
-  SimulationConfig c;
-  c.rate_hz = 200;
-  c.seed = seed;
-  c.site = {deg_to_rad(lat_deg), 0.0, 0.0};
-  c.motion = multi_position(att, hold, deg_to_rad(90.0), deg_to_rad(200.0));
-  c.errors = truth_errors();
-  if (noisy) {
-    c.gyro_noise.white = units::deg_rth_to_rad_s_rthz(0.15);
-    c.accel_noise.white = units::ug_rthz_to_mps2_rthz(60.0);
-  }
-  return simulate(c);
+  ScenarioBuilder b;
+  b.at_rate_hz(200)
+      .seed(seed)
+      .at_site_deg(lat_deg)
+      .moving(multi_position(att, hold, deg_to_rad(90.0), deg_to_rad(200.0)))
+      .errors(truth_errors());
+  if (noisy) b.gyro_arw_deg_rth(0.15).accel_white(units::ug_rthz_to_mps2_rthz(60.0));
+  return simulate(b.config());
 }
 
 GyroPoseCalibration fit_poses(const Simulation& sim, double lat_deg) {

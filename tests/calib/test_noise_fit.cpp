@@ -8,9 +8,12 @@
 
 #include <cmath>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::calib {
 namespace {
 
+using testsupport::ScenarioBuilder;
 using units::deg_h_to_rad_s;
 using units::deg_rth_to_rad_s_rthz;
 
@@ -19,15 +22,16 @@ struct Truth {
 };
 
 SimulationConfig gyro_log(const Truth& t, double duration_s, double rate_hz, std::uint64_t seed) {
-  SimulationConfig c;
-  c.rate_hz = rate_hz;
-  c.duration_s = duration_s;
-  c.site = {units::deg_to_rad(23.0), 0.0, 0.0};
-  c.gyro_noise.white = t.N;
-  c.gyro_noise.bias_instability = t.B;
+  SimulationConfig c = ScenarioBuilder()
+                           .at_rate_hz(rate_hz)
+                           .static_for_s(duration_s)
+                           .at_site_deg(23.0)
+                           .gyro_white(t.N)
+                           .gyro_bias_instability(t.B)
+                           .gyro_random_walk(t.K)
+                           .seed(seed)
+                           .config();
   c.gyro_noise.flicker_tau_max_s = 1e5;
-  c.gyro_noise.random_walk = t.K;
-  c.seed = seed;
   return c;
 }
 
@@ -305,11 +309,8 @@ namespace inswb::calib {
 namespace {
 
 TEST(CharacterizeNoise, OnlyTheChannelsAskedForAreAnalysed) {
-  SimulationConfig c;
-  c.rate_hz = 100.0;
-  c.duration_s = 120.0;
-  c.gyro_noise.white = 1e-4;
-  c.accel_noise.white = 1e-3;
+  const SimulationConfig c =
+      ScenarioBuilder().at_rate_hz(100.0).static_for_s(120.0).gyro_white(1e-4).accel_white(1e-3).config();
   const ImuLog log = simulate(c).log;
   AllanOptions o;
   o.channels = {false, false, true, true, false, false};

@@ -8,6 +8,8 @@
 #include <inswb/devices/units.hpp>
 #include <inswb/rotation_table/table.hpp>
 
+#include "scenario_builder.hpp"
+
 namespace inswb::rotation_table {
 namespace {
 
@@ -41,11 +43,8 @@ TEST(Table, PlateauRateAppearsOnTheAxisAlongTheTable) {
   TableRun run;
   run.mounting = mounting_from_axes(parse_signed_axis("x"), parse_signed_axis("y"));
   run.segments = {{TableSegment::Kind::kStatic, 1.0, 0.0, 0.0}, {TableSegment::Kind::kRate, 4.0, deg_to_rad(10.0), 0.0}};
-  SimulationConfig c;
-  c.rate_hz = 100;
-  c.site = {deg_to_rad(45.0), 0.0, 0.0};
-  c.motion = table_motion(run);
-  const auto sim = simulate(c);
+  const auto sim =
+      simulate(testsupport::ScenarioBuilder().at_rate_hz(100).at_site_deg(45.0).moving(table_motion(run)).config());
   const double up_earth = 7.292115e-5 * std::sin(deg_to_rad(45.0));  // Earth rate along up
   const std::size_t k = 100 + 50 + 200;  // inside the plateau (1 s hold + 0.1 s ramp + 2 s)
   EXPECT_NEAR(sim.log[Channel::kGx][k], deg_to_rad(10.0) + up_earth, 1e-12);
