@@ -24,7 +24,7 @@ struct BiasPrior {
 };
 
 BiasPrior grade_prior(const NoiseDescription& d, Triad t) {
-  const std::optional<Grade> profile_grade = d.profile ? grade_from_name(d.profile->grade) : std::nullopt;
+  const std::optional<Grade> profile_grade = d.profile ? d.profile->grade : std::nullopt;
   const Grade grade = d.grade ? *d.grade : profile_grade.value_or(Grade::kConsumer);
   const GradeFigures& g = grade_figures(grade);
   BiasPrior p;

@@ -100,9 +100,9 @@ DeviceProfile load_profile_unguarded(const std::filesystem::path& path) {
   DeviceProfile p;
   p.id = path.stem().string();
   p.name = root.text_opt("name").value_or(p.id);
-  p.grade = root.text_opt("grade").value_or("");
-  if (!p.grade.empty() && !grade_from_name(p.grade))
-    root.fail(root.node("grade"), "'grade' must be one of: navigation, tactical, industrial, consumer");
+  const std::string grade = root.text_opt("grade").value_or("");  // empty: none, as when absent
+  p.grade = grade_from_name(grade);
+  if (!grade.empty() && !p.grade) root.fail(root.node("grade"), "'grade' must be one of: " + grade_names());
   p.rate_hz = root.number_opt("rate_hz").value_or(0.0);
   if (p.rate_hz < 0.0) root.fail(root.node("rate_hz"), "'rate_hz' must be positive");
   p.C_s_b = parse_axes(root);

@@ -132,7 +132,7 @@ TEST_F(Cli, ShippedProfilesAllLoad) {
   for (const auto& e : std::filesystem::directory_iterator(source_dir() / "devices/profiles")) {
     const DeviceProfile p = load_profile(e.path());
     EXPECT_FALSE(p.name.empty()) << e.path();
-    EXPECT_FALSE(p.grade.empty()) << e.path();
+    EXPECT_TRUE(p.grade.has_value()) << e.path();
   }
   const DeviceProfile imu500 = load_profile(profile("imu500.yaml"));  // paper Table 1
   EXPECT_DOUBLE_EQ(imu500.rate_hz, 600.0);

@@ -16,7 +16,7 @@ using units::deg_to_rad;
 DeviceProfile imu500() {  // paper Table 1, as devices/profiles/imu500.yaml
   DeviceProfile p;
   p.name = "IMU500";
-  p.grade = "tactical";
+  p.grade = Grade::kTactical;
   p.rate_hz = 600;
   p.spec.gyro_arw = units::deg_rth_to_rad_s_rthz(0.007);
   p.spec.gyro_bias_instability = units::deg_h_to_rad_s(0.3);

@@ -154,8 +154,7 @@ double gyro_bias_bound(const InspectOptions& o) {
   if (!o.profile) return worst;
   const NoiseSpec& s = o.profile->spec;
   if (s.gyro_bias_repeatability > 0.0) return 3.0 * s.gyro_bias_repeatability + 3.0 * s.gyro_bias_instability;
-  const std::optional<Grade> g = grade_from_name(o.profile->grade);
-  return g ? grade_figures(*g).gyro_bias_limit : worst;
+  return o.profile->grade ? grade_figures(*o.profile->grade).gyro_bias_limit : worst;
 }
 
 // Relative tolerance of |f| = g at rest: 3σ of the turn-on bias (or the grade's limit) plus 3 %
@@ -164,10 +163,8 @@ double gyro_bias_bound(const InspectOptions& o) {
 double accel_tolerance(const InspectOptions& o, double g) {
   if (!o.profile) return grade_figures(Grade::kConsumer).accel_bias_limit_rel;
   double bias = 3.0 * o.profile->spec.accel_bias_repeatability / g;
-  if (o.profile->spec.accel_bias_repeatability == 0.0) {
-    const std::optional<Grade> grade = grade_from_name(o.profile->grade);
-    bias = grade_figures(grade.value_or(Grade::kConsumer)).accel_bias_limit_rel;
-  }
+  if (o.profile->spec.accel_bias_repeatability == 0.0)
+    bias = grade_figures(o.profile->grade.value_or(Grade::kConsumer)).accel_bias_limit_rel;
   return 0.03 + bias + (o.profile->accel.output == Signal::kCounts ? 0.10 : 0.0);
 }
 

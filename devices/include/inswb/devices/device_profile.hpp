@@ -2,8 +2,10 @@
 // A device profile: what the spec sheet and the data sheet say about an IMU model. Parsed from
 // YAML in app/ (docs/profiles.md); every value here is SI, 0 meaning "not stated".
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/imu_log.hpp>
 
 namespace inswb {
@@ -30,7 +32,7 @@ struct TriadNominal {
 struct DeviceProfile {
   std::string id;            // file stem, e.g. "imu500"
   std::string name;          // human name
-  std::string grade;         // "navigation", "tactical", "industrial", "consumer"
+  std::optional<Grade> grade;  // absent when the profile names none
   double rate_hz = 0.0;      // nominal output rate
   Eigen::Matrix3d C_s_b = Eigen::Matrix3d::Identity();  // sensor axes -> body FRD
   bool axes_declared = false;   // the profile gave `axes` or `C_s_b` (else a format's own axes apply: ROS REP-103)

@@ -4,6 +4,7 @@
 // gives the sources of every figure).
 #include <inswb/devices/units.hpp>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace inswb {
@@ -46,6 +47,13 @@ inline std::optional<Grade> grade_from_name(std::string_view name) {
   for (int i = 0; i < 4; ++i)
     if (name == detail::kGrades[i].name) return static_cast<Grade>(i);
   return std::nullopt;
+}
+
+/// "navigation, tactical, industrial, consumer": the valid names, for the messages that refuse another.
+inline std::string grade_names() {
+  std::string names;
+  for (const GradeFigures& g : detail::kGrades) names += (names.empty() ? "" : ", ") + std::string(g.name);
+  return names;
 }
 
 }  // namespace inswb
