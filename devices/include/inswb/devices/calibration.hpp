@@ -27,6 +27,9 @@ struct TriadCalibration {
   Eigen::Matrix3d misalignment_sigma = Eigen::Matrix3d::Zero();
   std::string source;                                        // the file, for messages
 
+  /// The bias and its 1σ in SI: for a calibration of counts, over the nominal sensitivity.
+  Eigen::Vector3d bias_si() const { return model.bias / model.sensitivity; }
+  Eigen::Vector3d bias_sigma_si() const { return bias_sigma / model.sensitivity; }
   /// RMS over the axes of the bias σ in SI (σ over the nominal sensitivity for counts).
   double bias_sigma_rms_si() const;
   /// RMS over the axes of the scale-factor σ (dimensionless).
