@@ -20,6 +20,7 @@ add_library(inswb_devices
   src/formats/binary_log.cpp
   src/formats/csv_body.cpp
   src/formats/csv_reader.cpp
+  src/formats/input_resolution.cpp
   src/formats/log_writer.cpp
   src/formats/mapped_log.cpp
   src/formats/novatel.cpp
