@@ -7,6 +7,7 @@ add_library(inswb_results
   src/calibration_io.cpp
   src/digest.cpp
   src/gyro_output.cpp
+  src/history_json.cpp
   src/json_io.cpp
   src/noise_io.cpp)
 add_library(inswb::results ALIAS inswb_results)

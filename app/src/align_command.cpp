@@ -17,6 +17,7 @@
 #include <inswb/app/align_output.hpp>
 #include "commands.hpp"
 #include "input_options.hpp"
+#include <inswb/app/history_json.hpp>
 #include <inswb/app/noise_io.hpp>
 
 namespace inswb::app::detail {

@@ -1,9 +1,9 @@
 // The key figures of a session's result files, and where the history lives by default.
 #include <cstdlib>
 
-#include <inswb/app/json_io.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/units.hpp>
+#include <inswb/app/align_output.hpp>
+#include <inswb/app/allan_output.hpp>
+#include <inswb/app/calibration_io.hpp>
 
 #include "history.hpp"
 
@@ -11,58 +11,48 @@ namespace inswb::app::detail {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
-
 const char* kAxes[] = {"x", "y", "z"};
 
-std::optional<json> result(const fs::path& p) {
+bool present(const fs::path& p) {
   std::error_code ec;
-  if (!fs::exists(p, ec)) return std::nullopt;
-  return read_json_file(p);
+  return fs::exists(p, ec);
 }
 
 // bias, scale factor (and the accelerometer's three, the gyro's six angles) with their σ, in SI.
-void calibration_figures(const json& j, const std::string& stage, const char* unit, std::vector<HistoryFigure>& out) {
-  const double n = j.value("input_unit", std::string()) == "counts"
-                       ? j.value(stage == "accel" ? "sensitivity_counts_per_mps2" : "sensitivity_counts_per_rad_s", 1.0)
-                       : 1.0;
+void calibration_figures(const TriadCalibration& c, const std::string& stage, const char* unit,
+                         std::vector<HistoryFigure>& out) {
+  const Eigen::Vector3d bias = c.bias_si(), bias_sigma = c.bias_sigma_si();
   for (int a = 0; a < 3; ++a) {
-    out.push_back({stage, std::string("bias_") + kAxes[a], unit, j.at("bias").at(a).get<double>() / n, j.at("sigma").at("bias").at(a).get<double>() / n});
-    out.push_back({stage, std::string("scale_factor_") + kAxes[a], "1", j.at("scale_factor").at(a).get<double>(),
-                   j.at("sigma").at("scale_factor").at(a).get<double>()});
+    out.push_back({stage, std::string("bias_") + kAxes[a], unit, bias[a], bias_sigma[a]});
+    out.push_back({stage, std::string("scale_factor_") + kAxes[a], "1", c.model.scale_factor[a],
+                   c.scale_factor_sigma[a]});
   }
-  const json& m = j.at("misalignment");
-  const json& sm = j.at("sigma").at("misalignment");
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      if (r == c || (stage == "accel" && c > r)) continue;
-      const std::string key = std::string(kAxes[r]) + kAxes[c];
-      const double sigma = sm.is_object() ? sm.value(key, 0.0) : sm.at(r).at(c).get<double>();
-      out.push_back({stage, "misalignment_" + key, "rad", m.at(r).at(c).get<double>(), sigma});
+    for (int k = 0; k < 3; ++k) {
+      if (r == k || (c.triad == Triad::kAccel && k > r)) continue;  // the accelerometer defines the body frame
+      out.push_back({stage, std::string("misalignment_") + kAxes[r] + kAxes[k], "rad", c.model.misalignment(r, k),
+                     c.misalignment_sigma(r, k)});
     }
 }
 
-void noise_figures(const json& j, std::vector<HistoryFigure>& out) {
-  for (const auto& [axis, a] : j.at("axes").items())
-    for (const char* term : {"white", "bias_instability"}) {
-      const json& t = a.at("terms").at(term);
-      const bool resolved = t.value("identifiable", true);
+void noise_figures(const NoiseRecord& n, std::vector<HistoryFigure>& out) {
+  for (const NoiseAxisRecord& a : n.axes)
+    for (const auto& [term, t] : {std::pair<const char*, const NoiseTermRecord&>{"white", a.white},
+                                  {"bias_instability", a.bias_instability}}) {
       // An unresolved term enters through its upper bound, flagged as such.
-      out.push_back({"allan", axis + "." + term, t.value("unit", std::string()), t.at(resolved ? "value" : "hi").get<double>(),
-                     resolved ? 0.5 * (t.value("hi", 0.0) - t.value("lo", 0.0)) : 0.0, !resolved});
+      const bool resolved = t.identifiable;
+      out.push_back({"allan", a.axis + "." + term, t.unit, resolved ? t.value : t.hi,
+                     resolved ? 0.5 * (t.hi - t.lo) : 0.0, !resolved});
     }
 }
 
-void alignment_figures(const json& j, std::vector<HistoryFigure>& out) {
-  for (const char* e : {"roll", "pitch", "yaw"}) {
-    const json& value = j.at(std::string(e) + "_deg");
-    if (value.is_null()) continue;  // levelled: no heading was determined, so none is recorded
-    out.push_back({"align", e, "rad", units::deg_to_rad(value.get<double>()),
-                   units::deg_to_rad(j.at("sigma_deg").at(e).get<double>())});
-  }
-  const json& f = j.at("fine");
+void alignment_figures(const AlignmentRecord& al, std::vector<HistoryFigure>& out) {
+  out.push_back({"align", "roll", "rad", al.roll_rad, al.roll_sigma_rad});
+  out.push_back({"align", "pitch", "rad", al.pitch_rad, al.pitch_sigma_rad});
+  if (al.yaw_rad) out.push_back({"align", "yaw", "rad", *al.yaw_rad, al.yaw_sigma_rad.value_or(0.0)});  // levelled: none
   for (int a = 0; a < 3; ++a)
-    out.push_back({"align", std::string("gyro_bias_") + kAxes[a], "rad/s", f.at("gyro_bias").at(a).get<double>(), f.at("gyro_bias_sigma").at(a).get<double>()});
+    out.push_back({"align", std::string("gyro_bias_") + kAxes[a], "rad/s", al.gyro_bias_rad_s[a],
+                   al.gyro_bias_sigma_rad_s[a]});
 }
 
 }  // namespace
@@ -76,14 +66,10 @@ fs::path default_history_path() {
 
 std::vector<HistoryFigure> figures_of(const fs::path& dir) {
   std::vector<HistoryFigure> out;
-  try {
-    if (const auto a = result(dir / "accel_calibration.json")) calibration_figures(*a, "accel", "m/s^2", out);
-    if (const auto g = result(dir / "gyro_calibration.json")) calibration_figures(*g, "gyro", "rad/s", out);
-    if (const auto n = result(dir / "noise.json")) noise_figures(*n, out);
-    if (const auto al = result(dir / "alignment.json")) alignment_figures(*al, out);
-  } catch (const json::exception& e) {
-    throw InputError(dir.string(), 0, 0, std::string("a result file is not what inswb writes: ") + e.what());
-  }
+  if (const fs::path a = dir / "accel_calibration.json"; present(a)) calibration_figures(load_calibration(a), "accel", "m/s^2", out);
+  if (const fs::path g = dir / "gyro_calibration.json"; present(g)) calibration_figures(load_calibration(g), "gyro", "rad/s", out);
+  if (const fs::path n = dir / "noise.json"; present(n)) noise_figures(load_noise(n), out);
+  if (const fs::path al = dir / "alignment.json"; present(al)) alignment_figures(load_alignment(al), out);
   return out;
 }
 

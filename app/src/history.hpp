@@ -2,7 +2,7 @@
 // Private: the units' history (docs/sessions.md "History"): one row per session and stage with
 // the key figures and the result files' hashes. One small interface, so that a server database
 // can follow the embedded SQLite one.
-#include <nlohmann/json.hpp>
+#include <inswb/app/history_json.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -10,28 +10,6 @@
 #include <vector>
 
 namespace inswb::app::detail {
-
-/// One figure of one stage: e.g. stage "gyro", name "bias_x", SI value and 1σ (0: not known).
-struct HistoryFigure {
-  std::string stage, name, unit;
-  double value = 0.0, sigma = 0.0;
-  bool bound_only = false;   // an upper bound (a noise term the log could not resolve), not a measurement
-};
-
-struct HistoryStage {
-  std::string stage;
-  int exit_code = 0;
-  std::string verdict;                  // ok, failed, unchanged, ...
-  nlohmann::json files;                 // {file: sha256}
-};
-
-struct HistorySession {
-  long long id = 0;
-  std::string serial, name, date, operator_name, recorded_at, session_file, out_dir, inswb_version;
-  int exit_code = 0;
-  std::vector<HistoryStage> stages;
-  std::vector<HistoryFigure> figures;
-};
 
 class HistoryStore {
  public:
@@ -57,12 +35,6 @@ std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& f
 
 /// $INSWB_HISTORY_DB, else $XDG_DATA_HOME/inswb/history.sqlite, else ~/.local/share/inswb/history.sqlite.
 std::filesystem::path default_history_path();
-
-/// The unit's history as `inswb history SERIAL --json` prints it: the sessions and, per figure,
-/// its values, trend and repeatability.
-nlohmann::json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions);
-/// The same document's text, written to `out` one session at a time.
-void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions);
 
 /// The key figures of the result files in `dir` (calibrations, noise.json, alignment.json).
 std::vector<HistoryFigure> figures_of(const std::filesystem::path& dir);

@@ -64,7 +64,7 @@ std::string stage_case(const std::string& serial, const StageOutcome& o) {
   return s + "</testcase>\n";
 }
 
-std::string spec_case(const std::string& serial, const SpecOutcome& o) {
+std::string spec_case(const std::string& serial, const SpecRecord& o) {
   std::ostringstream what;
   what.precision(6);
   what << o.verdict << ": measured " << o.measured << " [" << o.lo << ", " << o.hi << "], limit " << o.limit << " (SI; " << o.source << ")";
@@ -76,20 +76,14 @@ std::string spec_case(const std::string& serial, const SpecOutcome& o) {
 
 }  // namespace
 
-std::vector<SpecOutcome> spec_outcomes(const std::filesystem::path& noise_json) {
-  std::vector<SpecOutcome> out;
+std::vector<SpecRecord> spec_outcomes(const std::filesystem::path& noise_json) {
   std::error_code ec;
-  if (!std::filesystem::exists(noise_json, ec)) return out;
-  const nlohmann::json j = read_json_file(noise_json);
-  if (!j.contains("spec_check")) return out;
-  for (const auto& s : j.at("spec_check"))
-    out.push_back({s.value("axis", std::string()), s.value("term", std::string()), s.value("verdict", std::string()), s.value("source", std::string()),
-                   s.value("measured", 0.0), s.value("measured_lo", 0.0), s.value("measured_hi", 0.0), s.value("limit", 0.0)});
-  return out;
+  if (!std::filesystem::exists(noise_json, ec)) return {};
+  return load_noise(noise_json).spec;
 }
 
 void write_junit(const std::filesystem::path& path, const std::string& serial, const std::vector<StageOutcome>& stages,
-                 const std::vector<SpecOutcome>& spec) {
+                 const std::vector<SpecRecord>& spec) {
   std::size_t failures = 0, skipped = 0;
   double time = 0.0;
   for (const auto& s : stages) {

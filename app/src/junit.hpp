@@ -2,6 +2,7 @@
 // Private: the session's verdicts as JUnit XML (one testcase per stage and per spec line), the
 // format every CI system shows.
 #include <filesystem>
+#include <inswb/app/allan_output.hpp>
 #include <string>
 #include <vector>
 
@@ -15,17 +16,12 @@ struct StageOutcome {
   enum class Kind { kRan, kUnchanged, kBlocked, kNotSelected } kind = Kind::kRan;
 };
 
-struct SpecOutcome {
-  std::string axis, term, verdict, source;   // verdict PASS, MARGINAL or FAIL
-  double measured = 0.0, lo = 0.0, hi = 0.0, limit = 0.0;   // SI
-};
-
 /// The spec lines of a noise.json (none when the file is absent or has no spec_check).
-std::vector<SpecOutcome> spec_outcomes(const std::filesystem::path& noise_json);
+std::vector<SpecRecord> spec_outcomes(const std::filesystem::path& noise_json);
 
 /// Written atomically. A stage that failed (exit other than 0) is a <failure>, one that did not
 /// run a <skipped>; a spec line that FAILs is a <failure>, a MARGINAL one passes and says so.
 void write_junit(const std::filesystem::path& path, const std::string& serial, const std::vector<StageOutcome>& stages,
-                 const std::vector<SpecOutcome>& spec);
+                 const std::vector<SpecRecord>& spec);
 
 }  // namespace inswb::app::detail

@@ -591,8 +591,8 @@ class SessionRun {
 
   int finish() {
     int worst = worst_of(outcomes_);
-    const std::vector<SpecOutcome> spec = spec_outcomes(dir_ / "noise.json");
-    const bool spec_failed = std::any_of(spec.begin(), spec.end(), [](const SpecOutcome& s) { return s.verdict == "FAIL"; });
+    const std::vector<SpecRecord> spec = spec_outcomes(dir_ / "noise.json");
+    const bool spec_failed = std::any_of(spec.begin(), spec.end(), [](const SpecRecord& s) { return s.verdict == "FAIL"; });
     if (!a_.junit.empty()) write_junit(a_.junit, session_.serial, outcomes_, spec);
     if (a_.fail_on_spec && spec_failed && worst == kExitOk) worst = kExitSpecFailed;
     record();

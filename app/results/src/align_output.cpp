@@ -1,6 +1,7 @@
 #include <inswb/app/align_output.hpp>
 
 #include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <charconv>
@@ -12,6 +13,7 @@ namespace inswb::app {
 namespace {
 
 using nlohmann::json;
+using units::deg_to_rad;
 using units::rad_to_deg;
 
 double heading_deg(double yaw_rad) { return rad_to_deg(wrap_two_pi(yaw_rad)); }
@@ -123,6 +125,39 @@ json alignment_json(const AlignmentReportInputs& in) {
     j["errors_vs_reference"] = {{"coarse", stats_json(e.coarse)}, {"fine", stats_json(e.fine)}, {"final", fin}};
   }
   return j;
+}
+
+namespace {
+
+Eigen::Vector3d vec3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+std::optional<double> angle_rad(const json& deg) {
+  if (deg.is_null()) return std::nullopt;
+  return deg_to_rad(deg.get<double>());
+}
+
+}  // namespace
+
+AlignmentRecord load_alignment(const std::filesystem::path& path) {
+  const json j = read_json_file(path);
+  try {
+    if (j.at("schema_version").get<int>() != 1) throw InputError(path.string(), 0, 0, "schema_version must be 1");
+    AlignmentRecord r;
+    r.status = j.value("status", std::string("ok"));
+    const json& sigma = j.at("sigma_deg");
+    r.roll_rad = deg_to_rad(j.at("roll_deg").get<double>());
+    r.pitch_rad = deg_to_rad(j.at("pitch_deg").get<double>());
+    r.roll_sigma_rad = deg_to_rad(sigma.at("roll").get<double>());
+    r.pitch_sigma_rad = deg_to_rad(sigma.at("pitch").get<double>());
+    r.yaw_rad = angle_rad(j.at("yaw_deg"));
+    if (r.yaw_rad) r.yaw_sigma_rad = angle_rad(sigma.at("yaw"));
+    const json& fine = j.at("fine");
+    r.gyro_bias_rad_s = vec3(fine.at("gyro_bias"));
+    r.gyro_bias_sigma_rad_s = vec3(fine.at("gyro_bias_sigma"));
+    return r;
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), 0, 0, std::string("not an inswb alignment.json: ") + e.what());
+  }
 }
 
 std::string alignment_csv(const AlignmentReportInputs& in) {

@@ -1,5 +1,7 @@
 #include <inswb/app/allan_output.hpp>
 
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 
 #include <algorithm>
@@ -119,6 +121,45 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
             {"data_check", check}};
   if (!spec.empty()) j["spec_check"] = spec_lines;
   return j;
+}
+
+namespace {
+
+// A resolved term needs its value; one the log could not resolve enters through its bound.
+NoiseTermRecord term_record(const json& terms, const char* name) {
+  const json& t = terms.at(name);
+  NoiseTermRecord r;
+  r.identifiable = t.value("identifiable", true);
+  r.value = t.at("value").get<double>();
+  r.hi = r.identifiable ? t.value("hi", r.value) : t.at("hi").get<double>();
+  r.lo = t.value("lo", r.value);
+  r.unit = t.value("unit", std::string());
+  return r;
+}
+
+SpecRecord spec_record(const json& s) {
+  return {s.value("axis", std::string()), s.value("term", std::string()), s.value("verdict", std::string()),
+          s.value("source", std::string()), s.value("measured", 0.0), s.value("measured_lo", 0.0),
+          s.value("measured_hi", 0.0), s.value("limit", 0.0)};
+}
+
+}  // namespace
+
+NoiseRecord load_noise(const std::filesystem::path& path) {
+  const json j = read_json_file(path);
+  try {
+    if (j.at("schema_version").get<int>() != 1) throw InputError(path.string(), 0, 0, "schema_version must be 1");
+    NoiseRecord n;
+    for (const auto& [axis, a] : j.at("axes").items()) {
+      const json& terms = a.at("terms");
+      n.axes.push_back({axis, term_record(terms, "white"), term_record(terms, "bias_instability")});
+    }
+    if (j.contains("spec_check"))
+      for (const json& s : j.at("spec_check")) n.spec.push_back(spec_record(s));
+    return n;
+  } catch (const json::exception& e) {
+    throw InputError(path.string(), 0, 0, std::string("not an inswb noise.json: ") + e.what());
+  }
 }
 
 std::string allan_csv(const calib::AllanResult& r) {

@@ -1,7 +1,9 @@
 #pragma once
-// the files and the console text of `inswb allan` (DESIGN "noise.json", docs/allan.md).
+// The files and the console text of `inswb allan` (DESIGN "noise.json", docs/allan.md), and
+// noise.json read back.
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,6 +13,30 @@
 namespace inswb::app {
 
 nlohmann::json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec);
+
+/// One fitted term of one axis as noise.json holds it (SI, 68 % bounds).
+struct NoiseTermRecord {
+  double value = 0.0, lo = 0.0, hi = 0.0;
+  bool identifiable = true;   // false: the log could not resolve it and `hi` bounds it
+  std::string unit;
+};
+struct NoiseAxisRecord {
+  std::string axis;           // gyro_x ... accel_z
+  NoiseTermRecord white, bias_instability;
+};
+/// One line of the spec check (SI).
+struct SpecRecord {
+  std::string axis, term, verdict, source;   // verdict PASS, MARGINAL or FAIL
+  double measured = 0.0, lo = 0.0, hi = 0.0, limit = 0.0;
+};
+/// What the rest of inswb reads of a noise.json: the terms of every axis in the file and the spec
+/// lines (none when the Allan run had no spec sheet).
+struct NoiseRecord {
+  std::vector<NoiseAxisRecord> axes;
+  std::vector<SpecRecord> spec;
+};
+/// InputError naming the file for anything but a noise.json of schema 1.
+NoiseRecord load_noise(const std::filesystem::path& path);
 /// tau_s, then <axis>_adev,<axis>_lo,<axis>_hi for every axis.
 std::string allan_csv(const calib::AllanResult& r);
 /// Kalibr's imu.yaml: continuous-time densities, the largest of the three axes of each triad.

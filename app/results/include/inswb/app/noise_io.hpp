@@ -11,9 +11,4 @@ namespace inswb::app {
 /// naming the file for anything but an inswb noise.json of schema 1.
 align::MeasuredNoise load_noise_file(const std::string& path);
 
-/// The unit's turn-on bias repeatability from `inswb history SERIAL --json` output: per triad the
-/// RMS over its axes of the repeatability and its upper bound, and the number of sessions; a
-/// triad whose axes are not all determined is left at 0. InputError naming the file otherwise.
-align::UnitRepeatability load_unit_history(const std::string& path);
-
 }  // namespace inswb::app

@@ -1,0 +1,59 @@
+#pragma once
+// The units' history as documents (docs/sessions.md "History"): one session's stages and key
+// figures, and `inswb history SERIAL --json`, which `inswb align --unit-history` reads back.
+#include <nlohmann/json.hpp>
+
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <inswb/align/model.hpp>
+
+namespace inswb::app {
+
+/// One figure of one stage: e.g. stage "gyro", name "bias_x", SI value and 1σ (0: not known).
+struct HistoryFigure {
+  std::string stage, name, unit;
+  double value = 0.0, sigma = 0.0;
+  bool bound_only = false;   // an upper bound (a noise term the log could not resolve), not a measurement
+};
+
+struct HistoryStage {
+  std::string stage;
+  int exit_code = 0;
+  std::string verdict;                  // ok, failed, unchanged, ...
+  nlohmann::json files;                 // {file: sha256}
+};
+
+struct HistorySession {
+  long long id = 0;
+  std::string serial, name, date, operator_name, recorded_at, session_file, out_dir, inswb_version;
+  int exit_code = 0;
+  std::vector<HistoryStage> stages;
+  std::vector<HistoryFigure> figures;
+};
+
+/// One figure across the sessions, oldest first.
+struct HistorySeries {
+  HistoryFigure first;
+  std::vector<double> values, sigmas;
+  std::vector<std::string> dates;
+  bool bounds_only = false;
+};
+
+/// Every figure of the sessions by "stage.name".
+std::map<std::string, HistorySeries> history_series(const std::vector<HistorySession>& sessions);
+
+/// The unit's history as `inswb history SERIAL --json` prints it: the sessions and, per figure,
+/// its values, trend and repeatability.
+nlohmann::json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions);
+/// The same document's text, written to `out` one session at a time.
+void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions);
+
+/// The unit's turn-on bias repeatability from `inswb history SERIAL --json` output: per triad the
+/// RMS over its axes of the repeatability and its upper bound, and the number of sessions; a
+/// triad whose axes are not all determined is left at 0. InputError naming the file otherwise.
+align::UnitRepeatability load_unit_history(const std::string& path);
+
+}  // namespace inswb::app
