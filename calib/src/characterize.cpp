@@ -313,50 +313,103 @@ struct AxisOutcome {
   std::vector<std::string> notes;
 };
 
+// How one axis' samples become phase: increments are already phase steps, rates are scaled by τ0
+// (uniform within a stretch); `read` copies them out of a log read with read(2), else empty.
+struct PhaseSource {
+  const double* y = nullptr;
+  double scale = 1.0;
+  std::function<void(const double*, std::size_t, double*)> read;
+};
+
+// The phase of every stretch of 8 samples or more, in `buffers` (reused across axes: give them
+// back), and the stretch each belongs to.
+struct StretchPhases {
+  std::vector<std::vector<double>> x;
+  std::vector<std::size_t> stretch;
+};
+
+StretchPhases phases_of(const LogView& log, Channel ch, const DataCheck& c, const PhaseSource& src,
+                        std::vector<std::vector<double>>& buffers) {
+  StretchPhases out;
+  const KnownSum& known = log.channel_sum[static_cast<int>(ch)];
+  for (std::size_t i = 0; i < c.stretches.size(); ++i) {
+    const auto& s = c.stretches[i];
+    if (s.end - s.begin < 8) continue;
+    const std::size_t n = s.end - s.begin;
+    const std::optional<double> sum = known.covers(src.y + s.begin, n) ? std::optional<double>(known.sum) : std::nullopt;
+    phase_into(src.y + s.begin, n, src.scale, buffers[i], sum, src.read);
+    out.x.push_back(std::move(buffers[i]));
+    out.stretch.push_back(i);
+  }
+  return out;
+}
+
+// The deviation curve of the axis from its stretches' phases, the buffers given back after.
+std::vector<AllanPoint> axis_curve(const DataCheck& c, const AllanOptions& o, int threads, const PhaseSource& src,
+                                   StretchPhases& phases, std::vector<std::vector<double>>& buffers,
+                                   const std::function<void(std::size_t, std::size_t)>& progress) {
+  const auto rebuild = [&](std::size_t p, std::vector<double>& x) {
+    const Stretch& s = c.stretches[phases.stretch[p]];
+    phase_into(src.y + s.begin, s.end - s.begin, src.scale, x, std::nullopt, src.read);
+  };
+  std::vector<AllanPoint> points = curve_of(phases.x, o, threads, c.tau0_s, progress, rebuild);
+  for (std::size_t j = 0; j < phases.x.size(); ++j) buffers[phases.stretch[j]] = std::move(phases.x[j]);  // for the next axis
+  return points;
+}
+
+// A rejected model is looked at for a spectral line: of the data characterized (with motion, its
+// longest rest stretch).
+std::optional<double> spectral_line_of(const LogView& log, const double* y, const DataCheck& c) {
+  Stretch longest{0, log.size};
+  if (c.motion.moving_stretches > 0) {
+    longest = {0, 0};
+    for (const Stretch& s : c.stretches)
+      if (s.end - s.begin > longest.end - longest.begin) longest = s;
+  }
+  return spectral_line(y + longest.begin, longest.end - longest.begin, c.tau0_s);
+}
+
+// The noise model of a curve of three points or more, and the terms the options require.
+void fit_axis(const LogView& log, const double* y, bool increments, const DataCheck& c, const AllanOptions& o, AxisResult& a) {
+  a.fit = fit_noise_terms(a.points, o.fit);
+  a.read_offs = ieee_read_offs(a.points);
+  a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
+  if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line_of(log, y, c);
+  for (Term t : o.required) {
+    if (!a.fit.terms[t].identifiable)
+      throw InsufficientDataError(axis_name(a.channel) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
+                                  " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
+  }
+}
+
 // One axis from its samples to its fit. `phases` is the worker's reused buffer per stretch.
 AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, const AllanOptions& o, int threads,
                          std::vector<std::vector<double>>& phases, const std::function<void(std::size_t, std::size_t)>& progress) {
   AxisOutcome out;
-  const double* y = log.channel[static_cast<int>(ch)];
+  PhaseSource src;
+  src.y = log.channel[static_cast<int>(ch)];
   const std::size_t bytes = log.size * sizeof(double);
   // A log that copies with read(2) streams the phase that way: paging the whole channel in first
   // would only add it to the resident memory; the few samples read in place fault in alone.
-  if (!log.copy) log.will_read(y, bytes);
-  if (constant_channel(y, log.size)) {
+  if (!log.copy) log.will_read(src.y, bytes);
+  if (constant_channel(src.y, log.size)) {
     out.stuck = true;
-    out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(y[0]) + " (a dead or disconnected sensor); not analysed");
-    log.done_with(y, bytes);
+    out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(src.y[0]) + " (a dead or disconnected sensor); not analysed");
+    log.done_with(src.y, bytes);
     return out;
   }
   const bool increments = (static_cast<int>(ch) < 3 ? log.gyro_signal : log.accel_signal) == Signal::kIncrement;
-  // Increments are already phase steps; rates are scaled by τ0 (uniform within a stretch).
-  const double scale = increments ? 1.0 : c.tau0_s;
+  src.scale = increments ? 1.0 : c.tau0_s;
   const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
   const bool moved = c.motion.moving_stretches > 0;  // block means over motion say nothing of warm-up
-  if (!increments && !whole && !moved) out.warmup_end_s = warmup_end(y, log.size, c.tau0_s);
-  std::function<void(const double*, std::size_t, double*)> read;
-  if (log.copy) read = [&log](const double* from, std::size_t count, double* into) { log.read_out(from, count * sizeof(double), into); };
-  std::vector<std::vector<double>> used;
-  std::vector<std::size_t> used_stretch;
-  for (std::size_t i = 0; i < c.stretches.size(); ++i) {
-    const auto& s = c.stretches[i];
-    if (s.end - s.begin < 8) continue;
-    const KnownSum& known = log.channel_sum[static_cast<int>(ch)];
-    const std::size_t n = s.end - s.begin;
-    phase_into(y + s.begin, n, scale, phases[i], known.covers(y + s.begin, n) ? std::optional<double>(known.sum) : std::nullopt, read);
-    used.push_back(std::move(phases[i]));
-    used_stretch.push_back(i);
-  }
-  if (!increments && whole && !used.empty()) out.warmup_end_s = warmup_end_from_phase(used[0], c.tau0_s);
-  log.done_with(y, bytes);  // the phase holds what follows; a rejected model reads y again
+  if (!increments && !whole && !moved) out.warmup_end_s = warmup_end(src.y, log.size, c.tau0_s);
+  if (log.copy) src.read = [&log](const double* from, std::size_t count, double* into) { log.read_out(from, count * sizeof(double), into); };
+  StretchPhases used = phases_of(log, ch, c, src, phases);
+  if (!increments && whole && !used.x.empty()) out.warmup_end_s = warmup_end_from_phase(used.x[0], c.tau0_s);
+  log.done_with(src.y, bytes);  // the phase holds what follows; a rejected model reads y again
   AxisResult a;
   a.channel = ch;
-  const auto rebuild = [&](std::size_t p, std::vector<double>& x) {
-    const Stretch& s = c.stretches[used_stretch[p]];
-    phase_into(y + s.begin, s.end - s.begin, scale, x, std::nullopt, read);
-  };
-  a.points = curve_of(used, o, threads, c.tau0_s, progress, rebuild);
-  for (std::size_t j = 0; j < used.size(); ++j) phases[used_stretch[j]] = std::move(used[j]);  // back for the next axis
+  a.points = axis_curve(c, o, threads, src, used, phases, progress);
   const std::size_t computed = a.points.size();
   drop_zero_deviations(a.points);
   if (computed >= 3 && a.points.size() < computed / 2) {
@@ -368,24 +421,7 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   if (a.points.size() < 3)
     throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
                                 ": record at least " + seconds(1000.0 * c.tau0_s));
-  a.fit = fit_noise_terms(a.points, o.fit);
-  a.read_offs = ieee_read_offs(a.points);
-  a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
-  if (a.model_rejected && !increments) {
-    // Of the data characterized: with motion, its longest rest stretch.
-    Stretch longest{0, log.size};
-    if (moved) {
-      longest = {0, 0};
-      for (const Stretch& s : c.stretches)
-        if (s.end - s.begin > longest.end - longest.begin) longest = s;
-    }
-    a.spectral_line_hz = spectral_line(y + longest.begin, longest.end - longest.begin, c.tau0_s);
-  }
-  for (Term t : o.required) {
-    if (!a.fit.terms[t].identifiable)
-      throw InsufficientDataError(axis_name(ch) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
-                                  " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
-  }
+  fit_axis(log, src.y, increments, c, o, a);
   out.axis = std::move(a);
   return out;
 }
@@ -416,6 +452,113 @@ std::vector<AxisOutcome> analyse_axes(const LogView& log, const std::vector<Chan
   return out;
 }
 
+// The sample interval, the duration and the stretches between gaps.
+void check_timing(const LogView& log, const AllanOptions& o, DataCheck& c) {
+  log.will_read(log.t_ns, log.size * sizeof(std::int64_t));
+  c.tau0_s = median_interval_s(log);
+  c.duration_s = static_cast<double>(log.t_ns[log.size - 1] - log.t_ns[0]) * 1e-9 + c.tau0_s;
+  c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
+  log.done_with(log.t_ns, log.size * sizeof(std::int64_t));
+  if (c.stretches.size() > 1)
+    c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
+}
+
+// Why a moving log's rest cannot be characterized, and what to record instead.
+std::string too_little_rest(const DataCheck& c, double edf, std::size_t longest, const std::string& source) {
+  char buf[768];
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+      "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
+      "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
+      "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
+      source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
+      c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
+      static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
+      static_cast<double>(8 * kNeededFactor) * c.tau0_s);
+  return buf;
+}
+
+// Allan assumes a static log: what moves is left out, the rest combined as across gaps. Throws
+// InsufficientDataError when the rest is too little.
+void exclude_motion(const LogView& log, const AllanOptions& o, const std::string& source, DataCheck& c) {
+  const std::vector<Stretch> moving = moving_samples(log, c.motion);
+  c.motion.rest_s = c.duration_s;
+  if (moving.empty()) return;
+  c.stretches = rest_of(c.stretches, moving);
+  std::size_t rest = 0, longest = 0;
+  for (const Stretch& s : c.stretches) {
+    rest += s.end - s.begin;
+    longest = std::max(longest, s.end - s.begin);
+  }
+  c.motion.rest_s = static_cast<double>(rest) * c.tau0_s;
+  const double edf = rest_edf(c.stretches, o.statistic);
+  if (edf < kNeededEdf) throw InsufficientDataError(too_little_rest(c, edf, longest, source));
+  char buf[768];
+  std::snprintf(
+      buf, sizeof buf,
+      "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+      "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
+      c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s, c.duration_s);
+  c.notes.push_back(buf);
+}
+
+std::vector<Channel> channels_to_analyse(const LogView& log, const AllanOptions& o, const std::string& source) {
+  std::vector<Channel> axes;
+  for (int ch = 0; ch < kChannelCount; ++ch) {
+    if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)]) axes.push_back(static_cast<Channel>(ch));
+  }
+  if (axes.empty()) throw InputError(source, 0, 0, "no channel left to analyse");
+  return axes;
+}
+
+// The axes' outcomes into the result, in axis order: the fitted axes, the stuck ones and the
+// latest warm-up of any.
+void collect(std::vector<AxisOutcome>& outcomes, const std::vector<Channel>& axes, AllanResult& r) {
+  DataCheck& c = r.check;
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    AxisOutcome& a = outcomes[i];
+    if (a.warmup_end_s) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *a.warmup_end_s);
+    if (a.stuck) c.stuck.push_back(axes[i]);
+    c.notes.insert(c.notes.end(), a.notes.begin(), a.notes.end());
+    if (a.axis) r.axes.push_back(std::move(*a.axis));
+  }
+}
+
+// A curve the five IEEE terms cannot follow (a hump from periodic motion, a disturbed base) must
+// not pass for a sensor's noise model: what leads instead, and the likely cause.
+std::string rejection_note(const AxisResult& a) {
+  std::string note = axis_name(a.channel) + ": the IEEE 952 model is rejected (reduced chi2 " +
+                     std::to_string(static_cast<long>(a.fit.reduced_chi2)) + "): the values read off the curve lead";
+  if (a.read_offs.bias_instability) note += " (bias instability from the floor at tau = " + seconds(a.read_offs.tau_at_minimum_s) + ")";
+  if (a.spectral_line_hz) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "; a spectral line at %.4g Hz shows periodic motion or vibration", *a.spectral_line_hz);
+    note += buf;
+  } else {
+    note += "; no spectral line, so not periodic motion: warm-up, temperature drift, bias steps or a disturbed base are the usual causes";
+  }
+  return note;
+}
+
+// For humans: the τ range, the warm-up, every rejected model and every main term left unresolved.
+void add_result_notes(AllanResult& r) {
+  DataCheck& c = r.check;
+  c.notes.push_back("tau from " + seconds(c.tau_min_s) + " to " + seconds(c.tau_max_s) + " (" +
+                    std::to_string(r.axes.front().points.size()) + " values)");
+  if (c.warmup_end_s)
+    c.notes.push_back("warm-up transient in the first " + seconds(*c.warmup_end_s) + ": trim it with --start " +
+                      std::to_string(static_cast<long>(std::ceil(*c.warmup_end_s))));
+  for (const auto& a : r.axes) {
+    if (a.model_rejected) c.notes.push_back(rejection_note(a));
+    for (int t = 0; t < kTermCount; ++t) {
+      if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
+        c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +
+                          how_long_for(a.fit, static_cast<Term>(t), a.points.back().tau_s));
+    }
+  }
+}
+
 }  // namespace
 
 AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const std::string& source) {
@@ -424,92 +567,17 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   if (log.size < 32) throw InsufficientDataError("the log holds " + std::to_string(log.size) + " samples; Allan analysis needs thousands");
   AllanResult r;
   r.statistic = o.statistic;
-  DataCheck& c = r.check;
-  log.will_read(log.t_ns, log.size * sizeof(std::int64_t));
-  c.tau0_s = median_interval_s(log);
-  r.sample_rate_hz = 1.0 / c.tau0_s;
-  c.duration_s = static_cast<double>(log.t_ns[log.size - 1] - log.t_ns[0]) * 1e-9 + c.tau0_s;
-  c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
-  log.done_with(log.t_ns, log.size * sizeof(std::int64_t));
-  if (c.stretches.size() > 1)
-    c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
-  const std::vector<Stretch> moving = moving_samples(log, c.motion);
-  c.motion.rest_s = c.duration_s;
-  if (!moving.empty()) {
-    // Allan assumes a static log: what moves is left out, the rest combined as across gaps.
-    c.stretches = rest_of(c.stretches, moving);
-    std::size_t rest = 0, longest = 0;
-    for (const Stretch& s : c.stretches) {
-      rest += s.end - s.begin;
-      longest = std::max(longest, s.end - s.begin);
-    }
-    c.motion.rest_s = static_cast<double>(rest) * c.tau0_s;
-    char buf[768];
-    std::snprintf(
-        buf, sizeof buf,
-        "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-        "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
-        c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s, c.duration_s);
-    const double edf = rest_edf(c.stretches, o.statistic);
-    if (edf < kNeededEdf) {
-      std::snprintf(
-          buf, sizeof buf,
-          "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-          "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
-          "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
-          "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
-          source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
-          c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
-          static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
-          static_cast<double>(8 * kNeededFactor) * c.tau0_s);
-      throw InsufficientDataError(buf);
-    }
-    c.notes.push_back(buf);
-  }
-  std::vector<Channel> axes;
-  for (int ch = 0; ch < kChannelCount; ++ch) {
-    if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)]) axes.push_back(static_cast<Channel>(ch));
-  }
-  if (axes.empty()) throw InputError(source, 0, 0, "no channel left to analyse");
-  std::vector<AxisOutcome> outcomes = analyse_axes(log, axes, c, o);
-  for (std::size_t i = 0; i < axes.size(); ++i) {
-    AxisOutcome& a = outcomes[i];
-    if (a.warmup_end_s) c.warmup_end_s = std::max(c.warmup_end_s.value_or(0.0), *a.warmup_end_s);
-    if (a.stuck) c.stuck.push_back(axes[i]);
-    c.notes.insert(c.notes.end(), a.notes.begin(), a.notes.end());
-    if (a.axis) r.axes.push_back(std::move(*a.axis));
-  }
+  check_timing(log, o, r.check);
+  r.sample_rate_hz = 1.0 / r.check.tau0_s;
+  exclude_motion(log, o, source, r.check);
+  const std::vector<Channel> axes = channels_to_analyse(log, o, source);
+  std::vector<AxisOutcome> outcomes = analyse_axes(log, axes, r.check, o);
+  collect(outcomes, axes, r);
   if (r.axes.empty())
     throw InsufficientDataError((source.empty() ? std::string("the log") : source) + ": every channel is stuck (constant): nothing to characterize");
-  c.tau_min_s = r.axes.front().points.front().tau_s;
-  c.tau_max_s = r.axes.front().points.back().tau_s;
-  c.notes.push_back("tau from " + seconds(c.tau_min_s) + " to " + seconds(c.tau_max_s) + " (" +
-                    std::to_string(r.axes.front().points.size()) + " values)");
-  if (c.warmup_end_s)
-    c.notes.push_back("warm-up transient in the first " + seconds(*c.warmup_end_s) + ": trim it with --start " +
-                      std::to_string(static_cast<long>(std::ceil(*c.warmup_end_s))));
-  for (const auto& a : r.axes) {
-    // A curve the five IEEE terms cannot follow (a hump from periodic motion, a disturbed base)
-    // must not pass for a sensor's noise model.
-    if (a.model_rejected) {
-      std::string note = axis_name(a.channel) + ": the IEEE 952 model is rejected (reduced chi2 " +
-                         std::to_string(static_cast<long>(a.fit.reduced_chi2)) + "): the values read off the curve lead";
-      if (a.read_offs.bias_instability) note += " (bias instability from the floor at tau = " + seconds(a.read_offs.tau_at_minimum_s) + ")";
-      if (a.spectral_line_hz) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, "; a spectral line at %.4g Hz shows periodic motion or vibration", *a.spectral_line_hz);
-        note += buf;
-      } else {
-        note += "; no spectral line, so not periodic motion: warm-up, temperature drift, bias steps or a disturbed base are the usual causes";
-      }
-      c.notes.push_back(note);
-    }
-    for (int t = 0; t < kTermCount; ++t) {
-      if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
-        c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +
-                          how_long_for(a.fit, static_cast<Term>(t), a.points.back().tau_s));
-    }
-  }
+  r.check.tau_min_s = r.axes.front().points.front().tau_s;
+  r.check.tau_max_s = r.axes.front().points.back().tau_s;
+  add_result_notes(r);
   return r;
 }
 
