@@ -319,6 +319,30 @@ std::vector<std::size_t> averaging_factors(std::size_t n_phase, Statistic s, con
 
 namespace {
 
+// OADEV's small factors (those at `idx` in `ms`) in one blocked pass, the blocks split over the
+// threads, each thread's partial sums added in thread order.
+void small_factor_sums(const std::vector<double>& x, const std::vector<std::size_t>& ms, const std::vector<std::size_t>& idx,
+                       int n_threads, std::vector<VarianceSum>& out) {
+  std::vector<std::size_t> small_ms;
+  for (std::size_t i : idx) small_ms.push_back(ms[i]);
+  const std::size_t n = x.size();
+  const std::size_t blocks = (n + kSharedBlock - 1) / kSharedBlock;
+  std::vector<std::vector<long double>> partial(static_cast<std::size_t>(n_threads), std::vector<long double>(small_ms.size(), 0.0L));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t) {
+    const std::size_t b0 = blocks * static_cast<std::size_t>(t) / n_threads * kSharedBlock;
+    const std::size_t b1 = blocks * static_cast<std::size_t>(t + 1) / n_threads * kSharedBlock;
+    auto job = [&, t, b0, b1] { oadev_small_factors(x, small_ms, b0, b1, partial[static_cast<std::size_t>(t)]); };
+    if (t + 1 < n_threads) pool.emplace_back(job); else job();
+  }
+  for (auto& th : pool) th.join();
+  for (std::size_t j = 0; j < idx.size(); ++j) {
+    VarianceSum& v = out[idx[j]];
+    for (const auto& p : partial) v.sum += p[j];
+    v.terms = x.size() >= 2 * small_ms[j] + 1 ? x.size() - 2 * small_ms[j] : 0;
+  }
+}
+
 // variance_sums; given `writable` (x itself), the large OADEV factors on the fixed-point phase
 // written over it.
 ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
@@ -335,24 +359,7 @@ ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vecto
   }
   std::size_t done = 0;
   if (!small_idx.empty()) {
-    std::vector<std::size_t> small_ms;
-    for (std::size_t i : small_idx) small_ms.push_back(ms[i]);
-    const std::size_t n = x.size();
-    const std::size_t blocks = (n + kSharedBlock - 1) / kSharedBlock;
-    std::vector<std::vector<long double>> partial(static_cast<std::size_t>(n_threads), std::vector<long double>(small_ms.size(), 0.0L));
-    std::vector<std::thread> pool;
-    for (int t = 0; t < n_threads; ++t) {
-      const std::size_t b0 = blocks * static_cast<std::size_t>(t) / n_threads * kSharedBlock;
-      const std::size_t b1 = blocks * static_cast<std::size_t>(t + 1) / n_threads * kSharedBlock;
-      auto job = [&, t, b0, b1] { oadev_small_factors(x, small_ms, b0, b1, partial[static_cast<std::size_t>(t)]); };
-      if (t + 1 < n_threads) pool.emplace_back(job); else job();
-    }
-    for (auto& th : pool) th.join();
-    for (std::size_t j = 0; j < small_idx.size(); ++j) {
-      VarianceSum& v = out[small_idx[j]];
-      for (const auto& p : partial) v.sum += p[j];
-      v.terms = x.size() >= 2 * small_ms[j] + 1 ? x.size() - 2 * small_ms[j] : 0;
-    }
+    small_factor_sums(x, ms, small_idx, n_threads, out);
     done = small_idx.size();
     if (progress) progress(done, ms.size());
   }
@@ -423,17 +430,17 @@ struct CompensatedSum {
   double value() const { return sum + carry; }
 };
 
-}  // namespace
+// The phase is built in blocks of 4096 samples (the mean's sums and the runs of fill_block).
+constexpr std::size_t kPhaseBlock = 4096;
 
-void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x, std::optional<double> sum_y,
-                const std::function<void(const double*, std::size_t, double*)>& read) {
-  // Blocks of 4096: a plain double sum inside a block (its rounding grows with 4096, not with N),
-  // the block totals carried in a compensated sum. One addition per sample, as safe as long double.
-  constexpr std::size_t kBlock = 4096;
+// The mean of y[0, n), or sum_y / n when the sum is known. Blocks of 4096: a plain double sum
+// inside a block (its rounding grows with 4096, not with N), the block totals carried in a
+// compensated sum. One addition per sample, as safe as long double.
+double mean_of(const double* y, std::size_t n, std::optional<double> sum_y) {
   CompensatedSum total;
   if (sum_y) total.add(*sum_y);
-  for (std::size_t b = 0; b < n && !sum_y; b += kBlock) {
-    const std::size_t e = std::min(n, b + kBlock);
+  for (std::size_t b = 0; b < n && !sum_y; b += kPhaseBlock) {
+    const std::size_t e = std::min(n, b + kPhaseBlock);
     double part[8] = {};  // eight interleaved partial sums: the additions do not wait on one another
     std::size_t k = b;
     for (; k + 8 <= e; k += 8)
@@ -442,7 +449,15 @@ void phase_into(const double* y, std::size_t n, double scale, std::vector<double
     for (; k < e; ++k) local += y[k];
     total.add(local);
   }
-  const double mean = n ? total.value() / static_cast<double>(n) : 0.0;
+  return n ? total.value() / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace
+
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x, std::optional<double> sum_y,
+                const std::function<void(const double*, std::size_t, double*)>& read) {
+  constexpr std::size_t kBlock = kPhaseBlock;
+  const double mean = mean_of(y, n, sum_y);
   reserve_with_huge_pages(x, n + 1);
   x.resize(n + 1);
   x[0] = 0.0;

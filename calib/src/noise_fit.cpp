@@ -142,12 +142,9 @@ bool dominates_somewhere(const std::vector<AllanPoint>& pts, const std::array<do
   return false;
 }
 
-}  // namespace
-
-NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptions& options) {
-  if (pts.size() < 3) throw std::invalid_argument("fit_noise_terms: needs at least 3 deviation points");
-  // Scale each term by the value that would explain the median point alone, so that Ceres
-  // works on numbers of order one whatever the sensor grade.
+// Scale each term by the value that would explain the median point alone, so that Ceres
+// works on numbers of order one whatever the sensor grade.
+std::array<double, kTermCount> term_scales(const std::vector<AllanPoint>& pts) {
   std::array<double, kTermCount> scale{};
   for (int j = 0; j < kTermCount; ++j) {
     std::vector<double> s;
@@ -155,24 +152,30 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
     std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2), s.end());
     scale[j] = s[s.size() / 2];
   }
-  const double inflation = options.covariance_inflation > 0.0 ? options.covariance_inflation : default_inflation(pts);
-  // Model selection over all 31 subsets of terms: a spurious non-negative term can only take
-  // variance from the real ones (it biases them low), and two terms can share one feature (K
-  // and R the long-τ rise). Among the subsets whose every term dominates the model somewhere and
-  // lies more than 1σ from zero, the lowest AIC (χ² + 2k) wins.
-  std::array<bool, kTermCount> all;
-  all.fill(true);
-  const Solved full = solve(pts, scale, all, inflation);
-  int iterations = 0;
+  return scale;
+}
+
+// The subset of terms chosen, if any qualifies, and the solver's iterations over all subsets.
+struct ModelChoice {
   std::optional<Solved> best;
   std::array<bool, kTermCount> supported{};
+  int iterations = 0;
+};
+
+// Model selection over all 31 subsets of terms: a spurious non-negative term can only take
+// variance from the real ones (it biases them low), and two terms can share one feature (K
+// and R the long-τ rise). Among the subsets whose every term dominates the model somewhere and
+// lies more than 1σ from zero, the lowest AIC (χ² + 2k) wins. `full`: the fit of all five.
+ModelChoice select_model(const std::vector<AllanPoint>& pts, const std::array<double, kTermCount>& scale, double inflation,
+                         const Solved& full) {
+  ModelChoice out;
   double best_aic = 1e300;
   for (unsigned mask = 1; mask < (1u << kTermCount); ++mask) {
     std::array<bool, kTermCount> free{};
     int k = 0;
     for (int j = 0; j < kTermCount; ++j) k += free[j] = (mask >> j) & 1u;
     Solved s = mask == (1u << kTermCount) - 1 ? full : solve(pts, scale, free, inflation);
-    iterations += static_cast<int>(s.summary.iterations.size());
+    out.iterations += static_cast<int>(s.summary.iterations.size());
     bool valid = true;
     for (int j = 0; j < kTermCount && valid; ++j) {
       if (free[j]) valid = dominates_somewhere(pts, s.p, j) && s.p[j] > s.sd[j];
@@ -180,29 +183,17 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
     const double aic = 2.0 * s.summary.final_cost + 2.0 * k;
     if (valid && aic < best_aic) {
       best_aic = aic;
-      best = s;
-      supported = free;
+      out.best = s;
+      out.supported = free;
     }
   }
-  Solved final_fit = best ? *best : full;
-  Solved full_sys = full;
-  {  // the flicker form's systematic (above): the shift of each term when the form is raised
-    const Solved raised_full = solve(pts, scale, all, inflation, true);
-    const Solved raised = best ? solve(pts, scale, supported, inflation, true) : raised_full;
-    for (int j = 0; j < kTermCount; ++j) {
-      final_fit.sd[j] = std::hypot(final_fit.sd[j], raised.p[j] - final_fit.p[j]);
-      full_sys.sd[j] = std::hypot(full.sd[j], raised_full.p[j] - full.p[j]);
-      supported[j] = supported[j] && final_fit.p[j] > final_fit.sd[j];  // still more than 1σ from zero
-    }
-  }
-  std::array<bool, kTermCount> dominant{};
-  for (int j = 0; j < kTermCount; ++j) dominant[j] = dominates_somewhere(pts, supported[j] ? final_fit.p : full.p, j);
+  return out;
+}
 
-  NoiseFit fit;
-  fit.iterations = iterations;
-  fit.converged = final_fit.summary.termination_type == ceres::CONVERGENCE;
-  fit.solver = final_fit.summary.BriefReport();
-  fit.reduced_chi2 = 2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
+// The estimate of each term: from the chosen model when it supports the term, else from the full
+// fit, with `hi` then an upper bound and a note saying why.
+void fill_terms(const std::vector<AllanPoint>& pts, const Solved& final_fit, const Solved& full_sys, const Solved& full,
+                const std::array<bool, kTermCount>& supported, NoiseFit& fit) {
   for (int j = 0; j < kTermCount; ++j) {
     TermEstimate& t = fit.terms[j];
     const Solved& src = supported[j] ? final_fit : full_sys;
@@ -210,13 +201,43 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
     t.value = std::sqrt(std::max(0.0, src.p[j]));
     t.lo = std::sqrt(std::max(0.0, src.p[j] - src.sd[j]));
     t.hi = std::sqrt(std::max(0.0, src.p[j] + src.sd[j]));
-    if (!t.identifiable) {
-      t.lo = 0.0;
-      t.note = !dominant[j] ? "masked: below the other terms at every tau from " + std::to_string(pts.front().tau_s) + " to " +
-                                  std::to_string(pts.back().tau_s) + " s; hi is an upper bound"
-                            : "not significant: within 1 sigma of zero; hi is an upper bound";
+    if (t.identifiable) continue;
+    t.lo = 0.0;
+    const bool dominant = dominates_somewhere(pts, full.p, j);
+    t.note = !dominant ? "masked: below the other terms at every tau from " + std::to_string(pts.front().tau_s) + " to " +
+                             std::to_string(pts.back().tau_s) + " s; hi is an upper bound"
+                       : "not significant: within 1 sigma of zero; hi is an upper bound";
+  }
+}
+
+}  // namespace
+
+NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptions& options) {
+  if (pts.size() < 3) throw std::invalid_argument("fit_noise_terms: needs at least 3 deviation points");
+  const std::array<double, kTermCount> scale = term_scales(pts);
+  const double inflation = options.covariance_inflation > 0.0 ? options.covariance_inflation : default_inflation(pts);
+  std::array<bool, kTermCount> all;
+  all.fill(true);
+  const Solved full = solve(pts, scale, all, inflation);
+  ModelChoice choice = select_model(pts, scale, inflation, full);
+  std::array<bool, kTermCount>& supported = choice.supported;
+  Solved final_fit = choice.best ? *choice.best : full;
+  Solved full_sys = full;
+  {  // the flicker form's systematic (above): the shift of each term when the form is raised
+    const Solved raised_full = solve(pts, scale, all, inflation, true);
+    const Solved raised = choice.best ? solve(pts, scale, supported, inflation, true) : raised_full;
+    for (int j = 0; j < kTermCount; ++j) {
+      final_fit.sd[j] = std::hypot(final_fit.sd[j], raised.p[j] - final_fit.p[j]);
+      full_sys.sd[j] = std::hypot(full.sd[j], raised_full.p[j] - full.p[j]);
+      supported[j] = supported[j] && final_fit.p[j] > final_fit.sd[j];  // still more than 1σ from zero
     }
   }
+  NoiseFit fit;
+  fit.iterations = choice.iterations;
+  fit.converged = final_fit.summary.termination_type == ceres::CONVERGENCE;
+  fit.solver = final_fit.summary.BriefReport();
+  fit.reduced_chi2 = 2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
+  fill_terms(pts, final_fit, full_sys, full, supported, fit);
   return fit;
 }
 
