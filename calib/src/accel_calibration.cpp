@@ -58,7 +58,8 @@ std::string coverage_problem(const std::vector<StaticInterval>& poses, const Acc
 // The 9×9 covariance of the parameters into `out` (widened by a fit worse than its noise);
 // false when the poses do not determine it.
 bool fill_covariance(ceres::Problem& problem, const double* p, AccelCalibration& out) {
-  const auto C = detail::inflated_covariance(problem, {{p, kAccelParams}}, out.reduced_chi2, detail::NullSpace::kRefuse);
+  const auto C =
+      detail::inflated_covariance(problem, {{p, kAccelParams}}, out.reduced_chi2, detail::NullSpace::kRefuse);
   if (!C) return false;
   out.covariance = (*C)[0];
   out.sigma = out.covariance.diagonal().cwiseSqrt();
@@ -192,7 +193,8 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
   ceres::Solve(so, &problem, &summary);
   out.solver = summary.BriefReport();
   out.model = model_of(p, o.sensitivity);
-  out.reduced_chi2 = detail::reduced_chi_square(summary.final_cost, 3.0 * static_cast<double>(poses.size()), kAccelParams + 3);
+  out.reduced_chi2 =
+      detail::reduced_chi_square(summary.final_cost, 3.0 * static_cast<double>(poses.size()), kAccelParams + 3);
   if (!fill_covariance(problem, p, out)) {
     out.status = {SolveStatus::Code::kInsufficientData, "the planned poses do not determine all parameters"};
     return out;

@@ -321,19 +321,23 @@ namespace {
 
 // OADEV's small factors (those at `idx` in `ms`) in one blocked pass, the blocks split over the
 // threads, each thread's partial sums added in thread order.
-void small_factor_sums(const std::vector<double>& x, const std::vector<std::size_t>& ms, const std::vector<std::size_t>& idx,
-                       int n_threads, std::vector<VarianceSum>& out) {
+void small_factor_sums(const std::vector<double>& x, const std::vector<std::size_t>& ms,
+                       const std::vector<std::size_t>& idx, int n_threads, std::vector<VarianceSum>& out) {
   std::vector<std::size_t> small_ms;
   for (std::size_t i : idx) small_ms.push_back(ms[i]);
   const std::size_t n = x.size();
   const std::size_t blocks = (n + kSharedBlock - 1) / kSharedBlock;
-  std::vector<std::vector<long double>> partial(static_cast<std::size_t>(n_threads), std::vector<long double>(small_ms.size(), 0.0L));
+  std::vector<std::vector<long double>> partial(static_cast<std::size_t>(n_threads),
+                                                std::vector<long double>(small_ms.size(), 0.0L));
   std::vector<std::thread> pool;
   for (int t = 0; t < n_threads; ++t) {
     const std::size_t b0 = blocks * static_cast<std::size_t>(t) / n_threads * kSharedBlock;
     const std::size_t b1 = blocks * static_cast<std::size_t>(t + 1) / n_threads * kSharedBlock;
     auto job = [&, t, b0, b1] { oadev_small_factors(x, small_ms, b0, b1, partial[static_cast<std::size_t>(t)]); };
-    if (t + 1 < n_threads) pool.emplace_back(job); else job();
+    if (t + 1 < n_threads)
+      pool.emplace_back(job);
+    else
+      job();
   }
   for (auto& th : pool) th.join();
   for (std::size_t j = 0; j < idx.size(); ++j) {

@@ -336,7 +336,8 @@ StretchPhases phases_of(const LogView& log, Channel ch, const DataCheck& c, cons
     const auto& s = c.stretches[i];
     if (s.end - s.begin < 8) continue;
     const std::size_t n = s.end - s.begin;
-    const std::optional<double> sum = known.covers(src.y + s.begin, n) ? std::optional<double>(known.sum) : std::nullopt;
+    const std::optional<double> sum =
+        known.covers(src.y + s.begin, n) ? std::optional<double>(known.sum) : std::nullopt;
     phase_into(src.y + s.begin, n, src.scale, buffers[i], sum, src.read);
     out.x.push_back(std::move(buffers[i]));
     out.stretch.push_back(i);
@@ -353,7 +354,8 @@ std::vector<AllanPoint> axis_curve(const DataCheck& c, const AllanOptions& o, in
     phase_into(src.y + s.begin, s.end - s.begin, src.scale, x, std::nullopt, src.read);
   };
   std::vector<AllanPoint> points = curve_of(phases.x, o, threads, c.tau0_s, progress, rebuild);
-  for (std::size_t j = 0; j < phases.x.size(); ++j) buffers[phases.stretch[j]] = std::move(phases.x[j]);  // for the next axis
+  for (std::size_t j = 0; j < phases.x.size(); ++j)
+    buffers[phases.stretch[j]] = std::move(phases.x[j]);  // for the next axis
   return points;
 }
 
@@ -370,15 +372,17 @@ std::optional<double> spectral_line_of(const LogView& log, const double* y, cons
 }
 
 // The noise model of a curve of three points or more, and the terms the options require.
-void fit_axis(const LogView& log, const double* y, bool increments, const DataCheck& c, const AllanOptions& o, AxisResult& a) {
+void fit_axis(const LogView& log, const double* y, bool increments, const DataCheck& c, const AllanOptions& o,
+              AxisResult& a) {
   a.fit = fit_noise_terms(a.points, o.fit);
   a.read_offs = ieee_read_offs(a.points);
   a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
   if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line_of(log, y, c);
   for (Term t : o.required) {
     if (!a.fit.terms[t].identifiable)
-      throw InsufficientDataError(axis_name(a.channel) + ": the " + term_name(t) + " term cannot be resolved from " + seconds(c.duration_s) +
-                                  " (" + a.fit.terms[t].note + "); " + how_long_for(a.fit, t, a.points.back().tau_s));
+      throw InsufficientDataError(axis_name(a.channel) + ": the " + term_name(t) + " term cannot be resolved from " +
+                                  seconds(c.duration_s) + " (" + a.fit.terms[t].note + "); " +
+                                  how_long_for(a.fit, t, a.points.back().tau_s));
   }
 }
 
@@ -394,7 +398,8 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   if (!log.copy) log.will_read(src.y, bytes);
   if (constant_channel(src.y, log.size)) {
     out.stuck = true;
-    out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(src.y[0]) + " (a dead or disconnected sensor); not analysed");
+    out.notes.push_back(axis_name(ch) + ": stuck: every sample is " + std::to_string(src.y[0]) +
+                        " (a dead or disconnected sensor); not analysed");
     log.done_with(src.y, bytes);
     return out;
   }
@@ -403,7 +408,10 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   const bool whole = c.stretches.size() == 1 && c.stretches[0].begin == 0 && c.stretches[0].end == log.size;
   const bool moved = c.motion.moving_stretches > 0;  // block means over motion say nothing of warm-up
   if (!increments && !whole && !moved) out.warmup_end_s = warmup_end(src.y, log.size, c.tau0_s);
-  if (log.copy) src.read = [&log](const double* from, std::size_t count, double* into) { log.read_out(from, count * sizeof(double), into); };
+  if (log.copy)
+    src.read = [&log](const double* from, std::size_t count, double* into) {
+      log.read_out(from, count * sizeof(double), into);
+    };
   StretchPhases used = phases_of(log, ch, c, src, phases);
   if (!increments && whole && !used.x.empty()) out.warmup_end_s = warmup_end_from_phase(used.x[0], c.tau0_s);
   log.done_with(src.y, bytes);  // the phase holds what follows; a rejected model reads y again
@@ -466,16 +474,15 @@ void check_timing(const LogView& log, const AllanOptions& o, DataCheck& c) {
 // Why a moving log's rest cannot be characterized, and what to record instead.
 std::string too_little_rest(const DataCheck& c, double edf, std::size_t longest, const std::string& source) {
   char buf[768];
-  std::snprintf(
-      buf, sizeof buf,
-      "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-      "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
-      "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
-      "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
-      source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches, 100.0 * c.motion.static_fraction,
-      c.motion.rest_s, c.stretches.size(), static_cast<double>(longest) * c.tau0_s,
-      static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
-      static_cast<double>(8 * kNeededFactor) * c.tau0_s);
+  std::snprintf(buf, sizeof buf,
+                "%s: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+                "inspect) and its rest is too little for Allan analysis: %.4g s in %zu stretches, the longest %.4g s; "
+                "the analysis needs two decades of tau above the sample interval (up to %.4g s) known to 22 %% "
+                "(EDF %.0f there; the rest gives %.3g): record at rest, in stretches of %.4g s or more",
+                source.empty() ? "the log" : source.c_str(), c.motion.moving_stretches,
+                100.0 * c.motion.static_fraction, c.motion.rest_s, c.stretches.size(),
+                static_cast<double>(longest) * c.tau0_s, static_cast<double>(kNeededFactor) * c.tau0_s, kNeededEdf, edf,
+                static_cast<double>(8 * kNeededFactor) * c.tau0_s);
   return buf;
 }
 
@@ -495,11 +502,11 @@ void exclude_motion(const LogView& log, const AllanOptions& o, const std::string
   const double edf = rest_edf(c.stretches, o.statistic);
   if (edf < kNeededEdf) throw InsufficientDataError(too_little_rest(c, edf, longest, source));
   char buf[768];
-  std::snprintf(
-      buf, sizeof buf,
-      "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
-      "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
-      c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s, c.duration_s);
+  std::snprintf(buf, sizeof buf,
+                "motion: the log moves (%zu moving stretches, static %.1f %% of the time, by the static/moving test of "
+                "inspect): characterized over its %zu rest stretches only, %.4g s of %.4g s, combined as across gaps",
+                c.motion.moving_stretches, 100.0 * c.motion.static_fraction, c.stretches.size(), c.motion.rest_s,
+                c.duration_s);
   c.notes.push_back(buf);
 }
 
@@ -530,13 +537,17 @@ void collect(std::vector<AxisOutcome>& outcomes, const std::vector<Channel>& axe
 std::string rejection_note(const AxisResult& a) {
   std::string note = axis_name(a.channel) + ": the IEEE 952 model is rejected (reduced chi2 " +
                      std::to_string(static_cast<long>(a.fit.reduced_chi2)) + "): the values read off the curve lead";
-  if (a.read_offs.bias_instability) note += " (bias instability from the floor at tau = " + seconds(a.read_offs.tau_at_minimum_s) + ")";
+  if (a.read_offs.bias_instability)
+    note += " (bias instability from the floor at tau = " + seconds(a.read_offs.tau_at_minimum_s) + ")";
   if (a.spectral_line_hz) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "; a spectral line at %.4g Hz shows periodic motion or vibration", *a.spectral_line_hz);
+    std::snprintf(buf, sizeof buf, "; a spectral line at %.4g Hz shows periodic motion or vibration",
+                  *a.spectral_line_hz);
     note += buf;
   } else {
-    note += "; no spectral line, so not periodic motion: warm-up, temperature drift, bias steps or a disturbed base are the usual causes";
+    note +=
+        "; no spectral line, so not periodic motion: warm-up, temperature drift, bias steps or a disturbed base are "
+        "the usual causes";
   }
   return note;
 }
@@ -564,7 +575,9 @@ void add_result_notes(AllanResult& r) {
 AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const std::string& source) {
   if (log.gyro_signal == Signal::kCounts || log.accel_signal == Signal::kCounts)
     throw InputError(source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
-  if (log.size < 32) throw InsufficientDataError("the log holds " + std::to_string(log.size) + " samples; Allan analysis needs thousands");
+  if (log.size < 32)
+    throw InsufficientDataError("the log holds " + std::to_string(log.size) +
+                                " samples; Allan analysis needs thousands");
   AllanResult r;
   r.statistic = o.statistic;
   check_timing(log, o, r.check);
@@ -574,7 +587,8 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
   std::vector<AxisOutcome> outcomes = analyse_axes(log, axes, r.check, o);
   collect(outcomes, axes, r);
   if (r.axes.empty())
-    throw InsufficientDataError((source.empty() ? std::string("the log") : source) + ": every channel is stuck (constant): nothing to characterize");
+    throw InsufficientDataError((source.empty() ? std::string("the log") : source) +
+                                ": every channel is stuck (constant): nothing to characterize");
   r.check.tau_min_s = r.axes.front().points.front().tau_s;
   r.check.tau_max_s = r.axes.front().points.back().tau_s;
   add_result_notes(r);

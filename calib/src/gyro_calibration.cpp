@@ -166,7 +166,8 @@ Eigen::Vector3d static_sample_sigma(const GyroRun& run) {
 }
 
 // The σ of a window's mean (log units); N: the nominal counts per rad/s (1 for SI logs).
-Eigen::Vector3d window_mean_sigma(const rotation_table::MatchedWindow& w, const Eigen::Vector3d& sample_sigma, double N) {
+Eigen::Vector3d window_mean_sigma(const rotation_table::MatchedWindow& w, const Eigen::Vector3d& sample_sigma,
+                                  double N) {
   Eigen::Vector3d sigma_mean = w.kind == TableSegment::Kind::kTurn
                                    ? Eigen::Vector3d(sample_sigma / std::sqrt(static_cast<double>(w.end - w.begin)))
                                    : w.gyro_sigma_mean;
@@ -226,7 +227,8 @@ TableWindows build_windows(const std::vector<GyroRun>& runs, const std::vector<r
     const Eigen::Vector3d sample_sigma = static_sample_sigma(runs[r]);
     for (const auto& w : runs[r].segmentation.windows) {
       const Eigen::Vector3d sigma_mean = window_mean_sigma(w, sample_sigma, o.sensitivity);
-      const WindowResidual& d = out.residuals.emplace_back(window_residual(w, plans[r], ref, sigma_mean, o.sensitivity));
+      const WindowResidual& d =
+          out.residuals.emplace_back(window_residual(w, plans[r], ref, sigma_mean, o.sensitivity));
       out.omegas_rad_s.push_back(d.w_nb + d.IC * ref.omega_ie_n);
       out.fits.push_back(window_fit(static_cast<int>(r), w, sigma_mean, out.omegas_rad_s.back(), o));
     }
@@ -275,11 +277,12 @@ void hold_azimuth_if_unobservable(const std::vector<WindowResidual>& windows, co
   const double conditional_sigma = 1.0 / azimuth_information(windows, x.p, x.dalpha_rad);
   if (conditional_sigma < kMaxUsefulAzimuthSigmaRad) return;
   s.azimuth_observable = false;
-  s.azimuth_note = fmt("the table azimuth is not observable at latitude %.2f deg: the horizontal Earth rate it acts through is %.3g deg/h, "
-                       "which these windows resolve to no better than %.3g deg; it is held at the plan's zero, and the bias, scale "
-                       "factors and misalignments do not depend on it",
-                       units::rad_to_deg(o.site.lat_rad), units::rad_s_to_deg_h(earth_rate_rad_s() * std::cos(o.site.lat_rad)),
-                       units::rad_to_deg(conditional_sigma));
+  s.azimuth_note =
+      fmt("the table azimuth is not observable at latitude %.2f deg: the horizontal Earth rate it acts through is "
+          "%.3g deg/h, which these windows resolve to no better than %.3g deg; it is held at the plan's zero, and the "
+          "bias, scale factors and misalignments do not depend on it",
+          units::rad_to_deg(o.site.lat_rad), units::rad_s_to_deg_h(earth_rate_rad_s() * std::cos(o.site.lat_rad)),
+          units::rad_to_deg(conditional_sigma));
   x.dalpha_rad = 0.0;
   s.azimuth_estimated = false;
   problem.SetParameterBlockConstant(&x.dalpha_rad);
@@ -297,10 +300,11 @@ TableSolve solve_problem(const std::vector<WindowResidual>& windows, const GyroT
 
 // ---- Results: the model in the output's units, the residuals, the covariance, the status.
 
-void fill_solution(const TableSolve& s, const TableParameters& x, std::size_t n_windows, const std::vector<GyroRun>& runs,
-                   const GyroTableOptions& o, GyroCalibration& out) {
+void fill_solution(const TableSolve& s, const TableParameters& x, std::size_t n_windows,
+                   const std::vector<GyroRun>& runs, const GyroTableOptions& o, GyroCalibration& out) {
   out.solver = s.summary.BriefReport();
-  out.reduced_chi2 = detail::reduced_chi_square(s.summary.final_cost, static_cast<double>(3 * n_windows), s.free_parameters());
+  out.reduced_chi2 =
+      detail::reduced_chi_square(s.summary.final_cost, static_cast<double>(3 * n_windows), s.free_parameters());
   out.model = model_of(x.p, o.sensitivity);
   out.model.bias *= o.sensitivity;
   out.azimuth_rad = runs.front().plan.zero_azimuth_rad + x.dalpha_rad;
@@ -315,7 +319,8 @@ void fill_residuals(const std::vector<WindowResidual>& windows, const TableParam
   for (std::size_t i = 0; i < windows.size(); ++i) {
     double r[3];
     const double* params[2] = {x.p, &x.dalpha_rad};
-    ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(windows[i])).Evaluate(params, r, nullptr);
+    ceres::AutoDiffCostFunction<WindowResidual, 3, kGyroParams, 1>(new WindowResidual(windows[i]))
+        .Evaluate(params, r, nullptr);
     for (int a = 0; a < 3; ++a) out.windows[i].residual_rad_s[a] = r[a] / windows[i].inv_sigma[a];
     ss += out.windows[i].residual_rad_s.squaredNorm();
     ss0 += out.windows[i].before_rad_s.squaredNorm();
@@ -326,7 +331,8 @@ void fill_residuals(const std::vector<WindowResidual>& windows, const TableParam
 
 // The parameters' covariance with the bias back in counts, M widened by the accelerometers' own
 // frame uncertainty, and the azimuth's σ. False when the windows leave it undefined.
-bool fill_covariance(ceres::Problem& problem, const TableParameters& x, const GyroTableOptions& o, GyroCalibration& out) {
+bool fill_covariance(ceres::Problem& problem, const TableParameters& x, const GyroTableOptions& o,
+                     GyroCalibration& out) {
   std::vector<detail::ParameterBlock> blocks = {{x.p, kGyroParams}};
   if (out.azimuth_estimated) blocks.push_back({&x.dalpha_rad, 1});
   const auto C = detail::inflated_covariance(problem, blocks, out.reduced_chi2, detail::NullSpace::kDrop);
@@ -335,7 +341,8 @@ bool fill_covariance(ceres::Problem& problem, const TableParameters& x, const Gy
   for (int i = 0; i < kGyroParams; ++i)
     for (int j = 0; j < kGyroParams; ++j) out.covariance(i, j) = (*C)[0](i, j) * to_output(i) * to_output(j);
   if (o.accel)
-    for (int i = kGyroMisalignment; i < kGyroParams; ++i) out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
+    for (int i = kGyroMisalignment; i < kGyroParams; ++i)
+      out.covariance(i, i) += o.accel_axis_sigma_rad * o.accel_axis_sigma_rad;
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   out.azimuth_sigma_rad = out.azimuth_estimated ? std::sqrt(std::max(0.0, (*C)[1](0, 0))) : 0.0;
   if (!out.azimuth_observable) out.azimuth_sigma_rad = NAN;
@@ -357,9 +364,9 @@ SolveStatus final_status(ceres::Problem& problem, const TableSolve& s, GyroCalib
 }  // namespace
 
 const char* gyro_parameter_name(int i) {
-  static const char* kNames[] = {"bias_x", "bias_y", "bias_z", "scale_factor_x", "scale_factor_y", "scale_factor_z",
-                                 "misalignment_xy", "misalignment_xz", "misalignment_yx", "misalignment_yz", "misalignment_zx",
-                                 "misalignment_zy"};
+  static const char* kNames[] = {"bias_x",          "bias_y",          "bias_z",          "scale_factor_x",
+                                 "scale_factor_y",  "scale_factor_z",  "misalignment_xy", "misalignment_xz",
+                                 "misalignment_yx", "misalignment_yz", "misalignment_zx", "misalignment_zy"};
   return kNames[i];
 }
 
@@ -387,7 +394,8 @@ GyroCalibration calibrate_gyro_table(const std::vector<GyroRun>& runs, const Gyr
   fill_residuals(windows.residuals, x, out);
   fill_sf_linearity(out.table_axis_b, out, windows.omegas_rad_s);
   if (!fill_covariance(problem, x, o, out)) {
-    out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the windows do not determine every parameter"};
+    out.status = {SolveStatus::Code::kNumericalFailure,
+                  "the covariance cannot be computed: the windows do not determine every parameter"};
     return out;
   }
   out.status = final_status(problem, s, out);

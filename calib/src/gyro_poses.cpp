@@ -139,15 +139,16 @@ MotionResidual motion_residual(const ImuLog& log, const StaticInterval& from, co
   double motion_s = 0.0;
   for (double d : m.dt) motion_s += d;
   const double rate_noise = std::sqrt(rest.gyro_var) / o.sensitivity * std::sqrt(motion_s * median_dt_s(log));
-  m.inv_sigma = 1.0 / std::sqrt(std::pow(direction_sigma(from, o.accel), 2) + std::pow(direction_sigma(to, o.accel), 2) +
-                                rate_noise * rate_noise);
+  m.inv_sigma = 1.0 / std::sqrt(std::pow(direction_sigma(from, o.accel), 2) +
+                                std::pow(direction_sigma(to, o.accel), 2) + rate_noise * rate_noise);
   return m;
 }
 
 std::vector<MotionResidual> build_motions(const ImuLog& log, const std::vector<StaticInterval>& poses,
                                           const RestEstimate& rest, const GyroPosesOptions& o) {
   std::vector<MotionResidual> motions;
-  for (std::size_t i = 0; i + 1 < poses.size(); ++i) motions.push_back(motion_residual(log, poses[i], poses[i + 1], rest, o));
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i)
+    motions.push_back(motion_residual(log, poses[i], poses[i + 1], rest, o));
   return motions;
 }
 
@@ -191,7 +192,8 @@ void build_problem(const std::vector<MotionResidual>& motions, const GyroPosesOp
 
 // The rest saw (I + S)(I + M) Ω sin L up, not Ω sin L up: with S and M known, the bias is taken
 // again and the motions' rates moved by the change (0.004 °/h for 300 ppm, but it is free).
-void refine_bias(const PoseParameters& x, const GyroPosesOptions& o, RestEstimate& rest, std::vector<MotionResidual>& motions) {
+void refine_bias(const PoseParameters& x, const GyroPosesOptions& o, RestEstimate& rest,
+                 std::vector<MotionResidual>& motions) {
   const double* p = x.p;
   Eigen::Matrix3d A;
   A << 1.0, p[3], p[4], p[5], 1.0, p[6], p[7], p[8], 1.0;
@@ -204,8 +206,8 @@ void refine_bias(const PoseParameters& x, const GyroPosesOptions& o, RestEstimat
 
 // Fits S and M, refines the bias and the motions with them, and refits into `refit` (kept for the
 // covariance); the refit's summary.
-ceres::Solver::Summary solve_problem(const GyroPosesOptions& o, RestEstimate& rest, std::vector<MotionResidual>& motions,
-                                     PoseParameters& x, ceres::Problem& refit) {
+ceres::Solver::Summary solve_problem(const GyroPosesOptions& o, RestEstimate& rest,
+                                     std::vector<MotionResidual>& motions, PoseParameters& x, ceres::Problem& refit) {
   const ceres::Solver::Options so = detail::calibration_solver_options();
   ceres::Solver::Summary summary;
   {
@@ -221,7 +223,8 @@ ceres::Solver::Summary solve_problem(const GyroPosesOptions& o, RestEstimate& re
 
 // ---- Results: the model, the residuals, the covariance, the status.
 
-void fill_solution(const ceres::Solver::Summary& summary, const PoseParameters& x, std::size_t n_motions, GyroPoseCalibration& out) {
+void fill_solution(const ceres::Solver::Summary& summary, const PoseParameters& x, std::size_t n_motions,
+                   GyroPoseCalibration& out) {
   const double* p = x.p;
   out.solver = summary.BriefReport();
   out.model.scale_factor = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -243,14 +246,14 @@ void fill_residuals(const std::vector<MotionResidual>& motions, const PoseParame
 
 // S and M from the fit; the bias from the rest: the noise of its mean and the horizontal Earth
 // rate left in it (uniform heading). False when the motions leave the covariance undefined.
-bool fill_covariance(ceres::Problem& refit, const PoseParameters& x, const RestEstimate& rest, const GyroPosesOptions& o,
-                     GyroPoseCalibration& out) {
+bool fill_covariance(ceres::Problem& refit, const PoseParameters& x, const RestEstimate& rest,
+                     const GyroPosesOptions& o, GyroPoseCalibration& out) {
   const auto C = detail::inflated_covariance(refit, {{x.p, kPoseParams}}, out.reduced_chi2, detail::NullSpace::kDrop);
   if (!C) return false;
   out.covariance.block<kPoseParams, kPoseParams>(kGyroScale, kGyroScale) = (*C)[0];
   for (int a = 0; a < 3; ++a) {
-    const double horizontal =
-        o.sensitivity * earth_rate_rad_s() * std::cos(o.lat_rad) * std::sqrt(std::max(0.0, 1.0 - rest.up_b[a] * rest.up_b[a]) / 2.0);
+    const double horizontal = o.sensitivity * earth_rate_rad_s() * std::cos(o.lat_rad) *
+                              std::sqrt(std::max(0.0, 1.0 - rest.up_b[a] * rest.up_b[a]) / 2.0);
     out.covariance(kGyroBias + a, kGyroBias + a) = rest.gyro_var / rest.n_samples + horizontal * horizontal;
   }
   out.sigma = out.covariance.diagonal().cwiseSqrt();
@@ -260,14 +263,16 @@ bool fill_covariance(ceres::Problem& refit, const PoseParameters& x, const RestE
 SolveStatus final_status(ceres::Problem& refit, const ceres::Solver::Summary& summary, GyroPoseCalibration& out) {
   out.condition_number = detail::scaled_condition_number(refit);
   if (!(out.condition_number < detail::kMaxConditionNumber))
-    return {SolveStatus::Code::kInsufficientData, "the motions between the poses do not turn the IMU about every axis: add rotations about x, y and z"};
+    return {SolveStatus::Code::kInsufficientData,
+            "the motions between the poses do not turn the IMU about every axis: add rotations about x, y and z"};
   if (summary.termination_type != ceres::CONVERGENCE) return {SolveStatus::Code::kNotConverged, summary.message};
   return {};
 }
 
 }  // namespace
 
-GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<StaticInterval>& poses, const GyroPosesOptions& o) {
+GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<StaticInterval>& poses,
+                                         const GyroPosesOptions& o) {
   GyroPoseCalibration out;
   ImuLog holder;
   const ImuLog& log = as_rates(in, holder);
@@ -284,7 +289,8 @@ GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<Sta
   fill_solution(summary, x, motions.size(), out);
   fill_residuals(motions, x, out);
   if (!fill_covariance(refit, x, rest, o, out)) {
-    out.status = {SolveStatus::Code::kNumericalFailure, "the covariance cannot be computed: the motions do not determine every parameter"};
+    out.status = {SolveStatus::Code::kNumericalFailure,
+                  "the covariance cannot be computed: the motions do not determine every parameter"};
     return out;
   }
   out.status = final_status(refit, summary, out);

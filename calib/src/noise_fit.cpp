@@ -166,8 +166,8 @@ struct ModelChoice {
 // variance from the real ones (it biases them low), and two terms can share one feature (K
 // and R the long-τ rise). Among the subsets whose every term dominates the model somewhere and
 // lies more than 1σ from zero, the lowest AIC (χ² + 2k) wins. `full`: the fit of all five.
-ModelChoice select_model(const std::vector<AllanPoint>& pts, const std::array<double, kTermCount>& scale, double inflation,
-                         const Solved& full) {
+ModelChoice select_model(const std::vector<AllanPoint>& pts, const std::array<double, kTermCount>& scale,
+                         double inflation, const Solved& full) {
   ModelChoice out;
   double best_aic = 1e300;
   for (unsigned mask = 1; mask < (1u << kTermCount); ++mask) {
@@ -204,8 +204,8 @@ void fill_terms(const std::vector<AllanPoint>& pts, const Solved& final_fit, con
     if (t.identifiable) continue;
     t.lo = 0.0;
     const bool dominant = dominates_somewhere(pts, full.p, j);
-    t.note = !dominant ? "masked: below the other terms at every tau from " + std::to_string(pts.front().tau_s) + " to " +
-                             std::to_string(pts.back().tau_s) + " s; hi is an upper bound"
+    t.note = !dominant ? "masked: below the other terms at every tau from " + std::to_string(pts.front().tau_s) +
+                             " to " + std::to_string(pts.back().tau_s) + " s; hi is an upper bound"
                        : "not significant: within 1 sigma of zero; hi is an upper bound";
   }
 }

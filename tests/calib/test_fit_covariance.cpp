@@ -126,8 +126,8 @@ TEST(InflatedCovariance, SeparateBlocksEachGetTheirOwnBlockAndNoCrossTerm) {
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<LinePointTwoBlocks, 1, 1, 1>(new LinePointTwoBlocks{kX[i], y[i]}), nullptr, &a,
         &b);
-  const auto C = inflated_covariance(problem, {{&a, 1}, {&b, 1}}, reduced_chi_square(cost_at_minimum(problem), 3.0, 2.0),
-                                     NullSpace::kRefuse);
+  const auto C = inflated_covariance(problem, {{&a, 1}, {&b, 1}},
+                                     reduced_chi_square(cost_at_minimum(problem), 3.0, 2.0), NullSpace::kRefuse);
   ASSERT_TRUE(C.has_value());
   ASSERT_EQ(C->size(), 2u);
   EXPECT_NEAR((*C)[0](0, 0), 5.0, kSvdTol);
@@ -149,7 +149,8 @@ struct SumOnly {
 TEST(InflatedCovariance, AnUndeterminedDirectionIsRefusedOrDroppedAsAsked) {
   ceres::Problem problem;
   double p[2] = {0.0, 0.0};
-  for (double y : {1.0, 3.0}) problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SumOnly, 1, 2>(new SumOnly{y}), nullptr, p);
+  for (double y : {1.0, 3.0})
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SumOnly, 1, 2>(new SumOnly{y}), nullptr, p);
   EXPECT_FALSE(inflated_covariance(problem, {{p, 2}}, 0.0, NullSpace::kRefuse).has_value());
   // Dropped: the pseudo-inverse, then × max(1, χ²/dof). Here χ²/dof = 3 is given (not fitted),
   // so each element is 3/8.
