@@ -24,12 +24,12 @@ struct BiasPrior {
 };
 
 BiasPrior grade_prior(const NoiseDescription& d, Triad t) {
-  const std::optional<Grade> profile_grade = d.profile ? d.profile->grade : std::nullopt;
-  const Grade grade = d.grade ? *d.grade : profile_grade.value_or(Grade::kConsumer);
-  const GradeFigures& g = grade_figures(grade);
+  std::optional<Grade> known = d.grade;  // the user's, else the profile's
+  if (!known && d.profile) known = d.profile->grade;
+  const GradeFigures& g = grade_figures(known.value_or(Grade::kConsumer));
   BiasPrior p;
   p.sigma = t == Triad::kGyro ? g.gyro_bias_sigma : g.accel_bias_sigma;
-  p.defaulted = !d.grade && !profile_grade;
+  p.defaulted = !known;
   p.source = std::string("typical turn-on bias of the ") + g.name + " grade" +
              (p.defaulted ? " (nothing else known: the widest; give --grade, --profile or a calibration)" : "");
   return p;

@@ -40,14 +40,16 @@ const std::pair<const char*, align::CoarseMethod> kMethods[] = {
 const std::pair<const char*, align::OutlierRule> kOutlierRules[] = {
     {"auto", align::OutlierRule::kAuto}, {"global", align::OutlierRule::kGlobal}, {"local", align::OutlierRule::kLocal}, {"none", align::OutlierRule::kNone}};
 const std::pair<const char*, align::Window> kWindows[] = {{"blackman", align::Window::kBlackman}, {"hamming", align::Window::kHamming}};
-const std::pair<const char*, Grade> kGrades[] = {{"navigation", Grade::kNavigation},
-                                                 {"tactical", Grade::kTactical},
-                                                 {"industrial", Grade::kIndustrial},
-                                                 {"consumer", Grade::kConsumer}};
 const std::pair<const char*, const char*> kFlags[] = {
     {"coarse.window_s", "--coarse-window"}, {"coarse.threshold_rad", "--coarse-threshold"}, {"coarse.fixed_duration_s", "--coarse-duration"},
     {"inertial_duration_s", "--inertial-duration"}, {"fine_duration_s", "--fine-duration"}, {"cutoff_hz", "--cutoff"}, {"taps", "--taps"},
     {"fine.update_rate_hz", "--update-rate"}, {"fine.zupt_sigma_mps", "--zupt-sigma"}};
+
+// --grade: a name of the Grade table (devices/grade.hpp).
+Grade grade_of(const std::string& word) {
+  if (const std::optional<Grade> g = grade_from_name(word)) return *g;
+  throw InputError("--grade '" + word + "' is not one of: " + grade_names());
+}
 
 align::AlignmentOptions options_of(const AlignArgs& a) {
   align::AlignmentOptions o = a.options;
@@ -104,7 +106,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const nlohmann::json input_checks = check_input_units(log, a.input, in, site.position, err);
   align::StaticAlignmentInputs inputs;
   inputs.noise.profile = in.profile;
-  if (!a.grade.empty()) inputs.noise.grade = pick(a.grade, kGrades, "--grade");
+  if (!a.grade.empty()) inputs.noise.grade = grade_of(a.grade);
   inputs.noise.calibrations = load_calibrations(a.calibrations);
   if (!a.noise.empty()) inputs.noise.measured = load_noise_file(a.noise);
   if (!a.reference.empty()) inputs.reference = read_reference_attitude(a.reference);
