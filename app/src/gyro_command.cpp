@@ -107,7 +107,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   if (!a.accel_log.empty()) {
     InputArgs acc_args = a.input;
     acc_args.log = a.accel_log;
-    acc_args.columns = a.accel_columns;
+    acc_args.options.columns = a.accel_columns;
     log = merge_triads(log, read_imu_log(a.accel_log, resolve_input(acc_args).read));
   }
   const Geodetic site = require_site(a.site, log, "give --lat: the Earth rate's vertical part is taken out of the initial rest");

@@ -5,10 +5,7 @@
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
-#include <inswb/devices/novatel.hpp>
 
-#include <cmath>
-#include <cstdio>
 #include <ostream>
 #include <inswb/devices/units.hpp>
 
@@ -16,26 +13,27 @@ namespace inswb::app::detail {
 
 void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
   if (with_log) cmd.add_option("LOG", a.log, "IMU log file")->required();
-  cmd.add_option("--format", a.format, "csv|columns|kfgins|psins|bin|novatel|rosbag (guessed when absent)");
-  cmd.add_option("--columns", a.columns, "columns file: ordered list t,ax,ay,az,...; CSV: map ax=acc_x,...");
-  cmd.add_option("--rate", a.rate_hz, "sample rate [Hz] when the file has no time column");
-  cmd.add_option("--start", a.start_s, "window start [s from the first sample]");
-  cmd.add_option("--end", a.end_s, "window end [s from the first sample]");
-  cmd.add_option("--start-gps", a.start_gps_s, "window start [GPS seconds of week] (logs with GPS time: NovAtel)");
-  cmd.add_option("--end-gps", a.end_gps_s, "window end [GPS seconds of week]");
-  cmd.add_option("--topic", a.topic, "ROS bag: the sensor_msgs/Imu topic (default: the only one)");
-  cmd.add_option("--imu-type", a.imu_type, "NovAtel: the IMU type (stim300, isa100c, ...; needed for RAWIMUS)");
-  cmd.add_option("--gyro-unit", a.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
-  cmd.add_option("--accel-unit", a.accel_unit, "m/s^2|g|mg|m/s|counts");
-  cmd.add_option("--time-unit", a.time_unit,
+  InputOptions& o = a.options;
+  cmd.add_option("--format", o.format, "csv|columns|kfgins|psins|bin|novatel|rosbag (guessed when absent)");
+  cmd.add_option("--columns", o.columns, "columns file: ordered list t,ax,ay,az,...; CSV: map ax=acc_x,...");
+  cmd.add_option("--rate", o.rate_hz, "sample rate [Hz] when the file has no time column");
+  cmd.add_option("--start", o.start_s, "window start [s from the first sample]");
+  cmd.add_option("--end", o.end_s, "window end [s from the first sample]");
+  cmd.add_option("--start-gps", o.start_gps_s, "window start [GPS seconds of week] (logs with GPS time: NovAtel)");
+  cmd.add_option("--end-gps", o.end_gps_s, "window end [GPS seconds of week]");
+  cmd.add_option("--topic", o.topic, "ROS bag: the sensor_msgs/Imu topic (default: the only one)");
+  cmd.add_option("--imu-type", o.imu_type, "NovAtel: the IMU type (stim300, isa100c, ...; needed for RAWIMUS)");
+  cmd.add_option("--gyro-unit", o.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
+  cmd.add_option("--accel-unit", o.accel_unit, "m/s^2|g|mg|m/s|counts");
+  cmd.add_option("--time-unit", o.time_unit,
                  "s|ms|us|ns: the time column's unit (csv, columns; default s, or the header's t[ms])");
   cmd.add_option("--profile", a.profile, "device profile YAML");
 }
 
 void add_site_options(CLI::App& cmd, SiteArgs& s) {
-  cmd.add_option("--lat", s.lat_deg, "site latitude [deg]");
-  cmd.add_option("--lon", s.lon_deg, "site longitude [deg]");
-  cmd.add_option("--height", s.height_m, "site height above the WGS84 ellipsoid [m]");
+  cmd.add_option("--lat", s.coordinates.lat_deg, "site latitude [deg]");
+  cmd.add_option("--lon", s.coordinates.lon_deg, "site longitude [deg]");
+  cmd.add_option("--height", s.coordinates.height_m, "site height above the WGS84 ellipsoid [m]");
   cmd.add_option("--site-from", s.site_from, "the site from a receiver's file: NovAtel BESTPOS/INSPVAX or NMEA GGA");
 }
 
@@ -109,67 +107,18 @@ void refuse_output_onto_input(const std::filesystem::path& output, const std::ve
 
 ResolvedInput resolve_input(const InputArgs& a) {
   ResolvedInput r;
-  if (!a.format.empty()) r.read.format = parse_log_format(a.format);
-  if (!a.columns.empty()) r.read.columns = parse_column_spec(a.columns);
-  r.read.rate_hz = a.rate_hz;
-  r.read.start_s = a.start_s;
-  r.read.end_s = a.end_s;
-  r.read.start_gps_s = a.start_gps_s;
-  r.read.end_gps_s = a.end_gps_s;
-  r.read.topic = a.topic;
-  if (!a.imu_type.empty()) r.read.novatel_imu = parse_novatel_imu(a.imu_type).code;
-  if (!a.gyro_unit.empty()) r.read.gyro_unit = parse_gyro_unit(a.gyro_unit);
-  if (!a.accel_unit.empty()) r.read.accel_unit = parse_accel_unit(a.accel_unit);
-  if (!a.time_unit.empty()) r.read.time_unit = parse_time_unit(a.time_unit);
-  if (!a.profile.empty()) {
-    r.profile = load_profile(a.profile);
-    if (r.profile->axes_declared) r.read.C_s_b = r.profile->C_s_b;
-    const bool own_units = r.read.format == LogFormat::kPsins || r.read.format == LogFormat::kKfGins || r.read.format == LogFormat::kBinary ||
-                           r.read.format == LogFormat::kNovatel || r.read.format == LogFormat::kRosbag;
-    if (!own_units && !r.read.gyro_unit && r.profile->gyro.output == Signal::kCounts) r.read.gyro_unit = GyroUnit::kCounts;
-    if (!own_units && !r.read.accel_unit && r.profile->accel.output == Signal::kCounts) r.read.accel_unit = AccelUnit::kCounts;
-  }
+  r.read = resolve_read_options(a.options, nullptr);  // a bad word is named before a bad profile
+  if (a.profile.empty()) return r;
+  r.profile = load_profile(a.profile);
+  r.read = resolve_read_options(a.options, &*r.profile);
   return r;
 }
 
-namespace {
-
-std::optional<Geodetic> site_of_options(const SiteArgs& s) {
-  if (!s.lat_deg) {
-    if (s.lon_deg || s.height_m) throw InputError("--lon/--height need --lat");
-    return std::nullopt;
-  }
-  Geodetic g{units::deg_to_rad(*s.lat_deg), units::deg_to_rad(s.lon_deg.value_or(0.0)), s.height_m.value_or(0.0)};
-  validate_site(g, "--lat/--lon/--height");
-  return g;
-}
-
-// The coordinates given on the command line must name the receiver's site to within a metre.
-void check_agreement(const SiteArgs& s, const Geodetic& given, const SiteFix& fix) {
-  const Eigen::Vector3d d = site_offset_neu_m(fix.position, given);
-  std::string what;
-  auto check = [&](bool present, double metres, const char* name) {
-    if (!present || std::abs(metres) <= kSiteAgreementM) return;
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s differs by %.2f m; ", name, std::abs(metres));
-    what += buf;
-  };
-  check(true, d.x(), "--lat");
-  check(s.lon_deg.has_value(), d.y(), "--lon");
-  check(s.height_m.has_value(), d.z(), "--height");
-  if (!what.empty())
-    throw InputError(fix.source, 0, 0, "the site of --site-from (" + fix.kind + ") and " + what +
-                                           "drop one of them or make them agree within 1 m");
-}
-
-}  // namespace
-
 std::optional<Geodetic> resolve_site(const SiteArgs& s) {
-  const std::optional<Geodetic> given = site_of_options(s);
+  const std::optional<Geodetic> given = site_of(s.coordinates);  // named before the file is read
   if (s.site_from.empty()) return given;
   if (!s.fix) s.fix = std::make_shared<const SiteFix>(read_site_fix(s.site_from));
-  if (given) check_agreement(s, *given, *s.fix);
-  return s.fix->position;
+  return reconcile_site(s.coordinates, *s.fix);
 }
 
 Geodetic require_site(const SiteArgs& s, const ImuLog& log, const std::string& why) {
@@ -182,23 +131,24 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   nlohmann::json j = {{"log", a.log}};
   auto put = [&](const char* k, const std::string& v) { if (!v.empty()) j[k] = v; };
   auto put_num = [&](const char* k, const std::optional<double>& v) { if (v) j[k] = *v; };
-  put("format", a.format);
-  put("columns", a.columns);
-  put("gyro_unit", a.gyro_unit);
-  put("accel_unit", a.accel_unit);
-  put("time_unit", a.time_unit);
+  const InputOptions& o = a.options;
+  put("format", o.format);
+  put("columns", o.columns);
+  put("gyro_unit", o.gyro_unit);
+  put("accel_unit", o.accel_unit);
+  put("time_unit", o.time_unit);
   put("profile", a.profile);
-  put_num("rate_hz", a.rate_hz);
-  put_num("start_s", a.start_s);
-  put_num("end_s", a.end_s);
-  put_num("lat_deg", s.lat_deg);
-  put_num("lon_deg", s.lon_deg);
-  put_num("height_m", s.height_m);
+  put_num("rate_hz", o.rate_hz);
+  put_num("start_s", o.start_s);
+  put_num("end_s", o.end_s);
+  put_num("lat_deg", s.coordinates.lat_deg);
+  put_num("lon_deg", s.coordinates.lon_deg);
+  put_num("height_m", s.coordinates.height_m);
   put("site_from", s.site_from);
-  put("topic", a.topic);
-  put("imu_type", a.imu_type);
-  put_num("start_gps_s", a.start_gps_s);
-  put_num("end_gps_s", a.end_gps_s);
+  put("topic", o.topic);
+  put("imu_type", o.imu_type);
+  put_num("start_gps_s", o.start_gps_s);
+  put_num("end_gps_s", o.end_gps_s);
   if (s.fix) {
     const SiteFix& f = *s.fix;
     j["site_from_fix"] = {{"records", f.kind}, {"fixes", f.fixes}, {"without_solution", f.without_solution},

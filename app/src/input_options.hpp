@@ -1,6 +1,6 @@
 #pragma once
-// Private: the input options every LOG takes (DESIGN "Command line and files"), as CLI11 strings,
-// turned into typed ReadOptions once.
+// Private: the input options every LOG takes (DESIGN "Command line and files"), bound to the
+// library's InputOptions and SiteCoordinates; devices (input_resolution.hpp) resolves them.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -11,6 +11,7 @@
 
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/error.hpp>
+#include <inswb/devices/input_resolution.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/options.hpp>
@@ -23,14 +24,13 @@ namespace inswb::app::detail {
 
 struct InputArgs {
   std::string log;
-  std::string format, columns, gyro_unit, accel_unit, time_unit, profile;
-  std::optional<double> rate_hz, start_s, end_s, start_gps_s, end_gps_s;
-  std::string topic, imu_type;
+  InputOptions options;  // bound directly: the library resolves them (resolve_read_options)
+  std::string profile;
   bool force = false;   // compute even when the unit checks fail (the result records it)
 };
 
 struct SiteArgs {
-  std::optional<double> lat_deg, lon_deg, height_m;
+  SiteCoordinates coordinates;  // --lat/--lon/--height, bound directly
   std::string site_from;   // a receiver's file: BESTPOS/INSPVAX records or NMEA GGA
   /// The fix read from `site_from` by resolve_site, kept for the provenance (read once).
   mutable std::shared_ptr<const SiteFix> fix;
@@ -47,11 +47,10 @@ struct ResolvedInput {
   std::optional<DeviceProfile> profile;
   const DeviceProfile* profile_or_null() const { return profile ? &*profile : nullptr; }
 };
-/// Parses the words; a profile's counts output makes counts the default unit.
+/// The --profile loaded and the read options resolved with it (resolve_read_options).
 ResolvedInput resolve_input(const InputArgs& args);
-/// The site of --site-from (checked against --lat/--lon/--height when both are given: they must
-/// agree within kSiteAgreementM) or of --lat/--lon/--height; nullopt when neither is given.
-inline constexpr double kSiteAgreementM = 1.0;
+/// The site of --site-from (reconciled with --lat/--lon/--height when both are given:
+/// reconcile_site) or of --lat/--lon/--height; nullopt when neither is given.
 std::optional<Geodetic> resolve_site(const SiteArgs& args);
 /// The unit checks of `inspect` (time unit, |f| and |omega| at rest) on a log about to be computed
 /// on. A failure is an InputError naming the mix-up and its fix, unless --force was given: then
