@@ -1,4 +1,5 @@
 add_subdirectory(results)
+add_subdirectory(session)
 add_subdirectory(report)
 add_library(inswb_app
   src/align_command.cpp
@@ -6,14 +7,11 @@ add_library(inswb_app
   src/apply_command.cpp
   src/calibrate_command.cpp
   src/gyro_command.cpp
-  src/history.cpp
   src/history_command.cpp
-  src/history_sqlite.cpp
   src/interrupt.cpp
   src/cli.cpp
   src/input_options.cpp
   src/inspect_command.cpp
-  src/junit.cpp
   src/profile_yaml.cpp
   src/report_command.cpp
   src/report_module.cpp
@@ -28,8 +26,8 @@ target_include_directories(inswb_app PUBLIC include PRIVATE src report/include) 
 target_compile_definitions(inswb_app PRIVATE INSWB_VERSION="${PROJECT_VERSION}" INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   INSWB_REPORT_MODULE="$<TARGET_FILE:inswb_report>")
 target_link_libraries(inswb_app
-  PUBLIC inswb::results inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11 SQLite::SQLite3 ${CMAKE_DL_LIBS} inswb_warnings)
+  PUBLIC inswb::session inswb::results inswb::align inswb::calib inswb::devices inswb::rotation_table nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11 ${CMAKE_DL_LIBS} inswb_warnings)
 
 # An executable that runs `inswb report` exports inswb's symbols to the report module, which
 # links none of them: one InputError type, one Cancelled, one cancel flag for both.

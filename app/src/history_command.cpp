@@ -7,14 +7,14 @@
 #include <inswb/calib/repeatability.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
+#include <inswb/session/history_store.hpp>
+#include <inswb/app/text.hpp>
 #include <map>
 #include <memory>
 #include <ostream>
 #include <string_view>
 
 #include "commands.hpp"
-#include "history.hpp"
-#include "strict_yaml.hpp"
 
 namespace inswb::app::detail {
 namespace {
@@ -52,7 +52,7 @@ std::string shown(const std::string& s) {
   for (std::size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
     const std::size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
-    if (c >= 0x20 && c != 0x7F && (n == 1 || detail::invalid_utf8_at(std::string_view(s).substr(i, 4)) != 0)) {
+    if (c >= 0x20 && c != 0x7F && (n == 1 || invalid_utf8_at(std::string_view(s).substr(i, 4)) != 0)) {
       o += s.substr(i, n);
       i += n;
       continue;
@@ -90,10 +90,10 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
 
 int run(const HistoryArgs& a, std::ostream& out) {
   if (a.all == !a.serial.empty()) throw InputError("give a SERIAL or --all");
-  const std::filesystem::path db = a.db.empty() ? default_history_path() : std::filesystem::path(a.db);
+  const std::filesystem::path db = a.db.empty() ? session::default_history_path() : std::filesystem::path(a.db);
   std::error_code ec;
   if (!std::filesystem::exists(db, ec)) throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");
-  const std::unique_ptr<HistoryStore> store = open_sqlite_history(db, HistoryAccess::kRead);  // a read writes nothing
+  const std::unique_ptr<session::HistoryStore> store = session::open_sqlite_history(db, session::HistoryAccess::kRead);  // a read writes nothing
   if (a.all) {
     // One pass over the store, cut into units by serial (every byte of it: a serial with a NUL
     // or stored as a BLOB is a unit of its own, not a lookup that finds nothing).

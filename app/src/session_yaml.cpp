@@ -5,14 +5,18 @@
 #include <inswb/devices/log_io.hpp>
 #include <sstream>
 
-#include "session.hpp"
+#include "session_yaml.hpp"
 #include "strict_yaml.hpp"
 
 namespace inswb::app::detail {
 namespace {
 
 namespace fs = std::filesystem;
-using Commands = std::vector<std::vector<std::string>>;
+using session::CommandLine;
+using session::Session;
+using session::SessionLog;
+using session::SessionStage;
+using session::Stage;
 
 std::string number_word(double v) {
   std::ostringstream s;
@@ -59,7 +63,7 @@ std::optional<double> number_in(const StrictMap& m, const char* key, double lo, 
 }
 
 // The `input:` options of a log, as the CLI words every LOG takes.
-void add_input_options(const StrictMap& stage, std::vector<std::string>& args) {
+void add_input_options(const StrictMap& stage, CommandLine& args) {
   const std::optional<StrictMap> in = stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit", "start_s", "end_s"});
   if (!in) return;
   if (const auto v = in->text_opt("format")) check_word(*in, "format", *v, parse_log_format);
@@ -72,9 +76,9 @@ void add_input_options(const StrictMap& stage, std::vector<std::string>& args) {
                                     " s) must be later than 'start_s' (" + number_word(*start) + " s)");
   for (const auto& [key, flag] : {std::pair<const char*, const char*>{"format", "--format"}, {"columns", "--columns"}, {"gyro_unit", "--gyro-unit"},
                                   {"accel_unit", "--accel-unit"}})
-    if (const auto v = in->text_opt(key)) args.insert(args.end(), {flag, *v});
+    if (const auto v = in->text_opt(key)) args.option(flag, *v);
   for (const auto& [key, flag] : {std::pair<const char*, const char*>{"rate_hz", "--rate"}, {"start_s", "--start"}, {"end_s", "--end"}})
-    if (const auto v = in->number_opt(key)) args.insert(args.end(), {flag, number_word(*v)});
+    if (const auto v = in->number_opt(key)) args.option(flag, number_word(*v));
 }
 
 SessionLog log_of(const StrictMap& m, const YAML::Node& node, const fs::path& base, const fs::path& out_dir, const std::string& where) {
@@ -105,48 +109,48 @@ struct Context {
 };
 
 SessionStage accel_stage(const StrictMap& s, const Context& c) {
-  SessionStage st{"accel", {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, Commands(1), {}, {"accel_calibration.json"}, {}};
-  std::vector<std::string>& args = st.commands.back();
-  args = {"calibrate", "accel", st.logs[0].file.string()};
+  SessionStage st{Stage::kAccel, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {}, {"accel_calibration.json"}, {}};
+  CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"calibrate", "accel"},
+                                               std::vector<std::string>{st.logs[0].file.string()});
   if (const auto plan = s.text_opt("plan")) {
     st.inputs.push_back(resolve(c.base, *plan));
-    args.insert(args.end(), {"--plan", st.inputs.back().string()});
+    args.option("--plan", st.inputs.back().string());
   }
-  if (flag_of(s, "robust")) args.push_back("--robust");
+  if (flag_of(s, "robust")) args.flag("--robust");
   add_input_options(s, args);
   return st;
 }
 
 SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
-  SessionStage st{"gyro", {}, Commands(1), {}, {"gyro_calibration.json"}, {}};
-  std::vector<std::string>& args = st.commands.back();
+  SessionStage st{Stage::kGyro, {}, {}, {}, {"gyro_calibration.json"}, {}};
   const YAML::Node logs = s.node("logs");
   if (!logs || !logs.IsSequence() || logs.size() == 0) s.fail(s.node("plan"), "'stages.gyro.logs' must list the run logs");
-  args = {"calibrate", "gyro"};
+  std::vector<std::string> files;
   for (std::size_t i = 0; i < logs.size(); ++i) {
     st.logs.push_back(log_of(s, logs[i], c.base, c.out_dir, s.where("logs") + "[" + std::to_string(i) + "]"));
-    args.push_back(st.logs.back().file.string());
+    files.push_back(st.logs.back().file.string());
   }
+  CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"calibrate", "gyro"}, files);
   if (const auto plan = s.text_opt("plan")) {
     st.inputs.push_back(resolve(c.base, *plan));
-    args.insert(args.end(), {"--plan", st.inputs.back().string()});
+    args.option("--plan", st.inputs.back().string());
   }
   if (with_accel) {
-    args.insert(args.end(), {"--accel-calibration", (c.out_dir / "accel_calibration.json").string()});
-    st.upstream.push_back("accel");
+    args.option("--accel-calibration", (c.out_dir / "accel_calibration.json").string());
+    st.upstream.push_back(Stage::kAccel);
   }
-  if (flag_of(s, "robust")) args.push_back("--robust");
+  if (flag_of(s, "robust")) args.flag("--robust");
   add_input_options(s, args);
   return st;
 }
 
 // --calibration for each calibration stage of the session, which the stage then depends on.
-void add_calibrations(const Context& c, bool accel, bool gyro, std::vector<std::string>& args, SessionStage& st) {
-  for (const auto& [present, name, file] : {std::tuple<bool, const char*, const char*>{accel, "accel", "accel_calibration.json"},
-                                            {gyro, "gyro", "gyro_calibration.json"}})
+void add_calibrations(const Context& c, bool accel, bool gyro, CommandLine& args, SessionStage& st) {
+  for (const auto& [present, stage, file] : {std::tuple<bool, Stage, const char*>{accel, Stage::kAccel, "accel_calibration.json"},
+                                             {gyro, Stage::kGyro, "gyro_calibration.json"}})
     if (present) {
-      args.insert(args.end(), {"--calibration", (c.out_dir / file).string()});
-      st.upstream.push_back(name);
+      args.option("--calibration", (c.out_dir / file).string());
+      st.upstream.push_back(stage);
     }
 }
 
@@ -154,21 +158,18 @@ void add_calibrations(const Context& c, bool accel, bool gyro, std::vector<std::
 // characterized in SI.
 SessionStage allan_stage(const StrictMap& s, const Context& c, bool accel, bool gyro) {
   const bool corrected = flag_of(s, "corrected");
-  SessionStage st{"allan", {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, Commands(corrected ? 2 : 1), {},
+  SessionStage st{Stage::kAllan, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {},
                   {"noise.json", "allan.csv", "imu.yaml"}, {}};
   if (corrected) {
     if (!accel && !gyro) s.fail(s.node("corrected"), "'stages.allan.corrected' needs an accel or gyro stage to correct with");
-    std::vector<std::string>& apply = st.commands.front();
-    apply = {"apply", st.logs[0].file.string()};
+    CommandLine& apply = st.commands.emplace_back(std::vector<std::string>{"apply"}, std::vector<std::string>{st.logs[0].file.string()});
     add_calibrations(c, accel, gyro, apply, st);
     add_input_options(s, apply);
     st.outputs.insert(st.outputs.begin(), "allan_corrected.csv");
-  }
-  std::vector<std::string>& args = st.commands.back();
-  if (corrected) args = {"allan", (c.out_dir / "allan_corrected.csv").string(), "--gyro-unit", "rad/s", "--accel-unit", "m/s^2"};
-  else {
-    args = {"allan", st.logs[0].file.string()};
-    add_input_options(s, args);
+    st.commands.emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{(c.out_dir / "allan_corrected.csv").string()})
+        .options({"--gyro-unit", "rad/s", "--accel-unit", "m/s^2"});
+  } else {
+    add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{st.logs[0].file.string()}));
   }
   return st;
 }
@@ -182,11 +183,11 @@ const std::vector<const char*> kAlignKeys = {
     "update_rate_hz", "zupt_sigma_mps"};
 // clang-format on
 
-void add_align_options(const StrictMap& s, std::vector<std::string>& args) {
+void add_align_options(const StrictMap& s, CommandLine& args) {
   const auto word = [&](const char* key, const char* flag, std::initializer_list<const char*> valid) {
     if (const auto v = s.text_opt(key)) {
       check_one_of(s, key, *v, valid);
-      args.insert(args.end(), {flag, *v});
+      args.option(flag, *v);
     }
   };
   word("method", "--method", {"auto", "analytic", "inertial"});
@@ -208,36 +209,35 @@ void add_align_options(const StrictMap& s, std::vector<std::string>& args) {
                   {"zupt_sigma_mps", "--zupt-sigma", 0.0, 1e3, false, "m/s"}};
   for (const auto& n : kNumbers)
     if (const auto v = number_in(s, n.key, n.lo, n.hi, n.lo_allowed, n.unit))
-      args.insert(args.end(), {n.flag, number_word(*v)});
+      args.option(n.flag, number_word(*v));
   if (const auto taps = s.number_opt("taps")) {
     if (*taps < 3 || *taps > 100001 || std::floor(*taps) != *taps || std::fmod(*taps, 2.0) == 0.0)
       s.fail(s.node("taps"),
              "'" + s.where("taps") + "' must be an odd whole number in 3..100001 (got " + number_word(*taps) + ")");
-    args.insert(args.end(), {"--taps", number_word(*taps)});
+    args.option("--taps", number_word(*taps));
   }
-  if (flag_of(s, "no_outliers")) args.push_back("--no-outliers");
-  if (flag_of(s, "force_heading")) args.push_back("--force-heading");      // the level, with the heading flagged
-  if (flag_of(s, "require_heading")) args.push_back("--require-heading");  // exit 3 where only the level is determined
+  if (flag_of(s, "no_outliers")) args.flag("--no-outliers");
+  if (flag_of(s, "force_heading")) args.flag("--force-heading");      // the level, with the heading flagged
+  if (flag_of(s, "require_heading")) args.flag("--require-heading");  // exit 3 where only the level is determined
 }
 
 SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool gyro, bool allan) {
-  SessionStage st{"align", {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, Commands(2), {}, {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"}, {}};
-  st.commands.front() = {"inspect", st.logs[0].file.string()};   // inspect.json for the report's log page
-  add_input_options(s, st.commands.front());
-  std::vector<std::string>& args = st.commands.back();
-  args = {"align", st.logs[0].file.string()};
+  SessionStage st{Stage::kAlign, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {}, {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"}, {}};
+  const std::vector<std::string> log = {st.logs[0].file.string()};
+  add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"inspect"}, log));   // inspect.json for the report's log page
+  CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"align"}, log);
   add_calibrations(c, accel, gyro, args, st);
   if (allan) {
-    args.insert(args.end(), {"--noise", (c.out_dir / "noise.json").string()});
-    st.upstream.push_back("allan");
+    args.option("--noise", (c.out_dir / "noise.json").string());
+    st.upstream.push_back(Stage::kAllan);
   }
   if (const auto ref = s.text_opt("reference")) {
     st.inputs.push_back(resolve(c.base, *ref));
-    args.insert(args.end(), {"--reference", st.inputs.back().string()});
+    args.option("--reference", st.inputs.back().string());
   }
   if (const auto grade = s.text_opt("grade")) {
     check_one_of(s, "grade", *grade, {"navigation", "tactical", "industrial", "consumer"});
-    args.insert(args.end(), {"--grade", *grade});
+    args.option("--grade", *grade);
   }
   add_align_options(s, args);
   add_input_options(s, args);
@@ -335,23 +335,21 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   if (align) s.stages.push_back(align_stage(*align, c, accel.has_value(), gyro.has_value(), allan.has_value()));
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
-    SessionStage r{
-        "report",       {}, {{"report", c.out_dir.string(), "--device=" + s.name, "--serial=" + s.serial}}, {},
-        {"report.pdf"}, {}};
-    for (const SessionStage& st : s.stages) r.upstream.push_back(st.name);
+    SessionStage r{Stage::kReport, {}, {}, {}, {"report.pdf"}, {}};
+    r.commands.emplace_back(std::vector<std::string>{"report"}, std::vector<std::string>{c.out_dir.string()})
+        .flag("--device=" + s.name)
+        .flag("--serial=" + s.serial);
+    for (const SessionStage& st : s.stages) r.upstream.push_back(st.stage);
     s.stages.push_back(r);
   }
   for (SessionStage& st : s.stages) {
-    if (st.name == "report") continue;
-    for (std::vector<std::string>& args : st.commands) {
-      if (args.front() == "apply") {   // apply takes no site, and its output is a file
-        args.insert(args.end(), c.profile.begin(), c.profile.end());
-        args.insert(args.end(), {"-o", (c.out_dir / "allan_corrected.csv").string()});
+    if (st.stage == Stage::kReport) continue;
+    for (CommandLine& args : st.commands) {
+      if (args.command() == "apply") {   // apply takes no site, and its output is a file
+        args.options(c.profile).output((c.out_dir / "allan_corrected.csv").string());
         continue;
       }
-      args.insert(args.end(), c.site.begin(), c.site.end());
-      args.insert(args.end(), c.profile.begin(), c.profile.end());
-      args.insert(args.end(), {"-o", c.out_dir.string()});
+      args.options(c.site).options(c.profile).output(c.out_dir.string());
     }
     if (!s.profile.empty()) st.inputs.push_back(s.profile);
     if (c.site.size() >= 2 && c.site.front() == "--site-from") st.inputs.emplace_back(c.site[1]);
@@ -360,11 +358,6 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& session_stage_names() {
-  static const std::vector<std::string> names = {"accel", "gyro", "allan", "align", "report"};
-  return names;
-}
 
 Session load_session(const std::filesystem::path& path, const std::filesystem::path& out_dir) {
   return yaml_guard(path, [&] { return parse(path, out_dir); });

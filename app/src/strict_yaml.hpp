@@ -1,6 +1,7 @@
 #pragma once
 // Private: a YAML mapping that knows its valid keys and reports problems as InputError with the
 // file, line and column of the offending node.
+#include <inswb/app/text.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -51,10 +52,6 @@ class StrictMap {
   YAML::Node node_;
   std::string file_, where_;
 };
-
-/// The offset of the first byte of `text` that does not start a valid UTF-8 sequence (overlong
-/// forms, surrogates and code points above U+10FFFF are invalid too), or npos when it is all valid.
-std::size_t invalid_utf8_at(std::string_view text);
 
 /// Loads a YAML file; syntax errors become InputError file:line:column.
 YAML::Node load_yaml(const std::filesystem::path& path);

@@ -19,7 +19,7 @@
 #include <string>
 
 #include <inswb/app/noise_io.hpp>
-#include "session.hpp"
+#include "session_yaml.hpp"
 
 namespace {
 

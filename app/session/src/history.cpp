@@ -5,12 +5,16 @@
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/calibration_io.hpp>
 
-#include "history.hpp"
+#include <inswb/session/history_store.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::session {
 namespace {
 
 namespace fs = std::filesystem;
+using app::AlignmentRecord;
+using app::NoiseAxisRecord;
+using app::NoiseRecord;
+using app::NoiseTermRecord;
 const char* kAxes[] = {"x", "y", "z"};
 
 bool present(const fs::path& p) {
@@ -66,11 +70,11 @@ fs::path default_history_path() {
 
 std::vector<HistoryFigure> figures_of(const fs::path& dir) {
   std::vector<HistoryFigure> out;
-  if (const fs::path a = dir / "accel_calibration.json"; present(a)) calibration_figures(load_calibration(a), "accel", "m/s^2", out);
-  if (const fs::path g = dir / "gyro_calibration.json"; present(g)) calibration_figures(load_calibration(g), "gyro", "rad/s", out);
-  if (const fs::path n = dir / "noise.json"; present(n)) noise_figures(load_noise(n), out);
-  if (const fs::path al = dir / "alignment.json"; present(al)) alignment_figures(load_alignment(al), out);
+  if (const fs::path a = dir / "accel_calibration.json"; present(a)) calibration_figures(app::load_calibration(a), "accel", "m/s^2", out);
+  if (const fs::path g = dir / "gyro_calibration.json"; present(g)) calibration_figures(app::load_calibration(g), "gyro", "rad/s", out);
+  if (const fs::path n = dir / "noise.json"; present(n)) noise_figures(app::load_noise(n), out);
+  if (const fs::path al = dir / "alignment.json"; present(al)) alignment_figures(app::load_alignment(al), out);
   return out;
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::session

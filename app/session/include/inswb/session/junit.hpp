@@ -1,15 +1,19 @@
 #pragma once
-// Private: the session's verdicts as JUnit XML (one testcase per stage and per spec line), the
+// The session's verdicts as JUnit XML (one testcase per stage and per spec line), the
 // format every CI system shows.
 #include <filesystem>
-#include <inswb/app/allan_output.hpp>
 #include <string>
 #include <vector>
 
-namespace inswb::app::detail {
+#include <inswb/app/allan_output.hpp>
+#include <inswb/session/stage.hpp>
+
+namespace inswb::session {
+
+using app::SpecRecord;
 
 struct StageOutcome {
-  std::string stage;
+  Stage stage = Stage::kAccel;
   int code = 0;                 // the stage's exit code
   std::string message;          // its stderr, or why it did not run
   double seconds = 0.0;
@@ -24,4 +28,4 @@ std::vector<SpecRecord> spec_outcomes(const std::filesystem::path& noise_json);
 void write_junit(const std::filesystem::path& path, const std::string& serial, const std::vector<StageOutcome>& stages,
                  const std::vector<SpecRecord>& spec);
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::session

@@ -1,4 +1,4 @@
-#include "junit.hpp"
+#include <inswb/session/junit.hpp>
 
 #include <cstdio>
 #include <inswb/app/json_io.hpp>
@@ -6,9 +6,9 @@
 #include <sstream>
 #include <string_view>
 
-#include "strict_yaml.hpp"
+#include <inswb/app/text.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::session {
 namespace {
 
 // XML 1.0 text: the five entities; bytes that are not UTF-8 (a serial or a file name from a foreign
@@ -18,7 +18,7 @@ std::string xml(const std::string& s) {
   std::string o;
   o.reserve(s.size());
   for (std::size_t i = 0; i < s.size();) {
-    const std::size_t bad = invalid_utf8_at(std::string_view(s).substr(i, 4));
+    const std::size_t bad = app::invalid_utf8_at(std::string_view(s).substr(i, 4));
     const auto c = static_cast<unsigned char>(s[i]);
     if (bad == 0) {
       o += "\xEF\xBF\xBD";
@@ -53,7 +53,7 @@ std::string seconds(double s) {
 }
 
 std::string stage_case(const std::string& serial, const StageOutcome& o) {
-  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".stages\" name=\"" + xml(o.stage) + "\" time=\"" + seconds(o.seconds) + "\">";
+  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".stages\" name=\"" + xml(stage_name(o.stage)) + "\" time=\"" + seconds(o.seconds) + "\">";
   switch (o.kind) {
     case StageOutcome::Kind::kNotSelected: s += "<skipped message=\"not selected (--only/--from)\"/>"; break;
     case StageOutcome::Kind::kBlocked: s += "<skipped message=\"" + xml(o.message) + "\"/>"; break;
@@ -79,7 +79,7 @@ std::string spec_case(const std::string& serial, const SpecRecord& o) {
 std::vector<SpecRecord> spec_outcomes(const std::filesystem::path& noise_json) {
   std::error_code ec;
   if (!std::filesystem::exists(noise_json, ec)) return {};
-  return load_noise(noise_json).spec;
+  return app::load_noise(noise_json).spec;
 }
 
 void write_junit(const std::filesystem::path& path, const std::string& serial, const std::vector<StageOutcome>& stages,
@@ -103,4 +103,4 @@ void write_junit(const std::filesystem::path& path, const std::string& serial, c
   f.commit();
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::session

@@ -1,5 +1,5 @@
 #pragma once
-// Private: the units' history (docs/sessions.md "History"): one row per session and stage with
+// The units' history (docs/sessions.md "History"): one row per session and stage with
 // the key figures and the result files' hashes. One small interface, so that a server database
 // can follow the embedded SQLite one.
 #include <inswb/app/history_json.hpp>
@@ -9,7 +9,11 @@
 #include <string>
 #include <vector>
 
-namespace inswb::app::detail {
+namespace inswb::session {
+
+using app::HistoryFigure;
+using app::HistorySession;
+using app::HistoryStage;
 
 class HistoryStore {
  public:
@@ -39,4 +43,4 @@ std::filesystem::path default_history_path();
 /// The key figures of the result files in `dir` (calibrations, noise.json, alignment.json).
 std::vector<HistoryFigure> figures_of(const std::filesystem::path& dir);
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::session

@@ -8,9 +8,9 @@
 #include <inswb/devices/error.hpp>
 #include <unordered_map>
 
-#include "history.hpp"
+#include <inswb/session/history_store.hpp>
 
-namespace inswb::app::detail {
+namespace inswb::session {
 namespace {
 
 constexpr int kBusyTimeoutMs = 30000;   // concurrent writers wait for each other this long
@@ -264,4 +264,4 @@ std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& f
   return std::make_unique<SqliteHistory>(file, access);
 }
 
-}  // namespace inswb::app::detail
+}  // namespace inswb::session

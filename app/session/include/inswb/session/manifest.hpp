@@ -1,0 +1,48 @@
+#pragma once
+// DIR/manifest.json (docs/sessions.md "Manifest"): what the last runs in a folder computed, from
+// what, and what of it the history holds, so that a run skips what did not change.
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace inswb::session {
+
+/// The last run of one stage.
+struct StageRecord {
+  std::string fingerprint;                        // sha256 of what made the result (fingerprint.hpp)
+  int exit_code = -1;
+  double seconds = 0.0;
+  std::string finished;                           // ISO 8601 UTC; empty when not known
+  std::vector<std::vector<std::string>> commands;
+  std::map<std::string, std::string> outputs;     // result file -> sha256; empty unless exit 0
+};
+
+/// An input file as last hashed: a file of the same size and modification time is not re-read.
+struct FileRecord {
+  std::uint64_t size = 0;
+  long long mtime = 0;
+  std::string sha256;
+};
+
+/// Per stage, the result files (-> sha256) recorded in one history database.
+using RecordedResults = std::map<std::string, std::map<std::string, std::string>>;
+
+struct Manifest {
+  std::string session, serial, inswb_version;
+  std::map<std::string, StageRecord> stages;        // by stage name
+  std::map<std::string, std::string> simulations;   // simulated log -> fingerprint of its scenario
+  std::map<std::string, FileRecord> files;          // input path -> record
+  std::map<std::string, RecordedResults> recorded;  // history database (absolute) -> what it holds
+};
+
+/// The previous run's manifest, or an empty one (every stage runs again) when there is none or
+/// the file is not one this runner wrote (valid JSON of another shape included); the second case
+/// is said on `err`.
+Manifest load_manifest(const std::filesystem::path& path, std::ostream& err);
+/// Written atomically.
+void save_manifest(const std::filesystem::path& path, const Manifest& manifest);
+
+}  // namespace inswb::session

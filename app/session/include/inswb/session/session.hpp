@@ -1,0 +1,38 @@
+#pragma once
+// A lab session (docs/sessions.md): one unit, and for each stage its logs, the command lines that
+// compute it, the files it reads and the results it writes. The session file's parser builds it;
+// the runner (run.hpp) runs it.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <inswb/session/stage.hpp>
+
+namespace inswb::session {
+
+/// A log of the session: a file, or a scenario simulated into DIR/sim/<stem>/ first.
+struct SessionLog {
+  std::filesystem::path file;       // absolute; for a scenario, where the simulation writes it
+  std::filesystem::path scenario;   // absolute; empty for a recorded log
+};
+
+struct SessionStage {
+  Stage stage = Stage::kAccel;
+  std::vector<SessionLog> logs;
+  /// The stage's command lines, run in order; the last is the stage's own.
+  std::vector<CommandLine> commands;
+  std::vector<std::filesystem::path> inputs;  // every file it reads besides upstream results
+  std::vector<std::string> outputs;           // result files in DIR
+  std::vector<Stage> upstream;                // stages whose results it reads
+
+  const char* name() const { return stage_name(stage); }
+};
+
+struct Session {
+  std::filesystem::path file;
+  std::string serial, name, operator_name, date;
+  std::filesystem::path profile;             // absolute, may be empty
+  std::vector<SessionStage> stages;          // in the order they run
+};
+
+}  // namespace inswb::session
