@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/devices/grade.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <sstream>
 
@@ -236,7 +237,8 @@ SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool 
     args.option("--reference", st.inputs.back().string());
   }
   if (const auto grade = s.text_opt("grade")) {
-    check_one_of(s, "grade", *grade, {"navigation", "tactical", "industrial", "consumer"});
+    if (!grade_from_name(*grade))   // the one Grade table's names
+      s.fail(s.node("grade"), "'" + s.where("grade") + "' is '" + *grade + "', not one of: " + grade_names());
     args.option("--grade", *grade);
   }
   add_align_options(s, args);
