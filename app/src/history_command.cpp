@@ -2,13 +2,13 @@
 // trend of every figure with its σ, and the repeatability that follows (docs/sessions.md).
 #include <cstdio>
 #include <inswb/app/exit_codes.hpp>
-#include <inswb/app/json_io.hpp>
 #include <inswb/app/history_json.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/app/text.hpp>
 #include <inswb/calib/repeatability.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 #include <inswb/session/history_store.hpp>
-#include <inswb/app/text.hpp>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -18,8 +18,6 @@
 
 namespace inswb::app::detail {
 namespace {
-
-using nlohmann::json;
 
 struct HistoryArgs {
   std::string serial, db;
@@ -37,7 +35,8 @@ Display display_of(const HistoryFigure& f) {
   if (f.unit == "m/s^2/sqrt(Hz)") return {"(m/s)/rt-h", units::mps2_rthz_to_mps_rth(1.0)};
   if (f.unit == "m/s^2") return {"ug", units::mps2_to_ug(1.0)};
   if (f.unit == "1") return {"ppm", 1e6};
-  if (f.unit == "rad") return f.stage == "align" ? Display{"deg", units::kRadToDeg} : Display{"arcsec", units::rad_to_arcsec(1.0)};
+  if (f.unit == "rad")
+    return f.stage == "align" ? Display{"deg", units::kRadToDeg} : Display{"arcsec", units::rad_to_arcsec(1.0)};
   return {f.unit.c_str(), 1.0};
 }
 
@@ -71,7 +70,9 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
   out << "unit " << shown(serial) << " (" << shown(sessions.back().name) << "): " << sessions.size() << " sessions\n";
   for (const HistorySession& s : sessions) {
     std::string stages;
-    for (const auto& st : s.stages) stages += (stages.empty() ? "" : " ") + st.stage + (st.exit_code == 0 ? "" : "(exit " + std::to_string(st.exit_code) + ")");
+    for (const auto& st : s.stages)
+      stages += (stages.empty() ? "" : " ") + st.stage +
+                (st.exit_code == 0 ? "" : "(exit " + std::to_string(st.exit_code) + ")");
     std::snprintf(b, sizeof b, "  #%-4lld %-10s %-20s exit %d  ", s.id, shown(s.date).c_str(),
                   shown(s.recorded_at).c_str(), s.exit_code);
     out << b << shown(stages) << '\n';
@@ -82,8 +83,10 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
     const calib::Repeatability r = calib::repeatability(x.values, x.sigmas);
     char rep[96] = "bounds only";
     if (!x.bounds_only && !r.determined) std::snprintf(rep, sizeof rep, "(one session)");
-    if (!x.bounds_only && r.determined) std::snprintf(rep, sizeof rep, "%.4g [%.3g, %.3g]", r.value * d.factor, r.lo * d.factor, r.hi * d.factor);
-    std::snprintf(b, sizeof b, "  %-28s %11.5g %11.4g  %-26s %3zu  %s\n", key.c_str(), r.mean * d.factor, r.std * d.factor, rep, r.n, d.unit);
+    if (!x.bounds_only && r.determined)
+      std::snprintf(rep, sizeof rep, "%.4g [%.3g, %.3g]", r.value * d.factor, r.lo * d.factor, r.hi * d.factor);
+    std::snprintf(b, sizeof b, "  %-28s %11.5g %11.4g  %-26s %3zu  %s\n", key.c_str(), r.mean * d.factor,
+                  r.std * d.factor, rep, r.n, d.unit);
     out << b;
   }
 }
@@ -92,8 +95,10 @@ int run(const HistoryArgs& a, std::ostream& out) {
   if (a.all == !a.serial.empty()) throw InputError("give a SERIAL or --all");
   const std::filesystem::path db = a.db.empty() ? session::default_history_path() : std::filesystem::path(a.db);
   std::error_code ec;
-  if (!std::filesystem::exists(db, ec)) throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");
-  const std::unique_ptr<session::HistoryStore> store = session::open_sqlite_history(db, session::HistoryAccess::kRead);  // a read writes nothing
+  if (!std::filesystem::exists(db, ec))
+    throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");
+  const std::unique_ptr<session::HistoryStore> store =
+      session::open_sqlite_history(db, session::HistoryAccess::kRead);  // a read writes nothing
   if (a.all) {
     // One pass over the store, cut into units by serial (every byte of it: a serial with a NUL
     // or stored as a BLOB is a unit of its own, not a lookup that finds nothing).
@@ -103,13 +108,7 @@ int run(const HistoryArgs& a, std::ostream& out) {
       units.back().push_back(std::move(s));
     }
     if (a.json) {
-      json list = json::array();
-      for (const auto& u : units) list.push_back(unit_history_json(u.front().serial, u));
-      json all = json::object();
-      all["schema_version"] = 1;
-      all["db"] = db.string();
-      all["units"] = std::move(list);
-      dump_json(out, all);
+      dump_json(out, fleet_history_json(db.string(), units));
       out << '\n';
       return kExitOk;
     }
@@ -134,10 +133,12 @@ int run(const HistoryArgs& a, std::ostream& out) {
 
 Runner add_history_command(CLI::App& app) {
   auto a = std::make_shared<HistoryArgs>();
-  CLI::App* cmd = app.add_subcommand("history", "a unit's sessions, the trend of every figure and its repeatability (docs/sessions.md)");
+  CLI::App* cmd = app.add_subcommand(
+      "history", "a unit's sessions, the trend of every figure and its repeatability (docs/sessions.md)");
   cmd->add_option("SERIAL", a->serial, "the unit's serial number");
   cmd->add_flag("--all", a->all, "every unit of the history side by side (fleet view)");
-  cmd->add_option("--db", a->db, "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
+  cmd->add_option("--db", a->db,
+                  "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
   cmd->add_flag("--json", a->json, "print JSON: an object with a sessions array and the parameters");
   return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
 }

@@ -1,12 +1,10 @@
 // The unit-history document: written by `inswb history --json` and `inswb run`, read back by
 // `inswb align --unit-history`.
+#include <cmath>
 #include <inswb/app/history_json.hpp>
-
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/repeatability.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <cmath>
 #include <ostream>
 
 namespace inswb::app {
@@ -79,7 +77,6 @@ json unit_envelope(const std::string& serial, const std::vector<HistorySession>&
   return out;
 }
 
-
 }  // namespace
 
 std::map<std::string, HistorySeries> history_series(const std::vector<HistorySession>& sessions) {
@@ -103,6 +100,16 @@ json unit_history_json(const std::string& serial, const std::vector<HistorySessi
   for (const HistorySession& s : sessions) list.push_back(session_json(s));
   out["sessions"] = std::move(list);
   return out;
+}
+
+json fleet_history_json(const std::string& db, const std::vector<std::vector<HistorySession>>& units) {
+  json list = json::array();
+  for (const auto& u : units) list.push_back(unit_history_json(u.front().serial, u));
+  json all = json::object();
+  all["schema_version"] = 1;
+  all["db"] = db;
+  all["units"] = std::move(list);
+  return all;
 }
 
 void write_unit_history_json(std::ostream& out, const std::string& serial,

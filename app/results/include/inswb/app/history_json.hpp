@@ -1,14 +1,12 @@
 #pragma once
 // The units' history as documents (docs/sessions.md "History"): one session's stages and key
 // figures, and `inswb history SERIAL --json`, which `inswb align --unit-history` reads back.
-#include <nlohmann/json.hpp>
-
+#include <inswb/align/model.hpp>
 #include <iosfwd>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <inswb/align/model.hpp>
 
 namespace inswb::app {
 
@@ -16,14 +14,14 @@ namespace inswb::app {
 struct HistoryFigure {
   std::string stage, name, unit;
   double value = 0.0, sigma = 0.0;
-  bool bound_only = false;   // an upper bound (a noise term the log could not resolve), not a measurement
+  bool bound_only = false;  // an upper bound (a noise term the log could not resolve), not a measurement
 };
 
 struct HistoryStage {
   std::string stage;
   int exit_code = 0;
-  std::string verdict;                  // ok, failed, unchanged, ...
-  nlohmann::json files;                 // {file: sha256}
+  std::string verdict;   // ok, failed, unchanged, ...
+  nlohmann::json files;  // {file: sha256}
 };
 
 struct HistorySession {
@@ -48,6 +46,8 @@ std::map<std::string, HistorySeries> history_series(const std::vector<HistorySes
 /// The unit's history as `inswb history SERIAL --json` prints it: the sessions and, per figure,
 /// its values, trend and repeatability.
 nlohmann::json unit_history_json(const std::string& serial, const std::vector<HistorySession>& sessions);
+/// `inswb history --all --json`: every unit's document, the units given as their sessions.
+nlohmann::json fleet_history_json(const std::string& db, const std::vector<std::vector<HistorySession>>& units);
 /// The same document's text, written to `out` one session at a time.
 void write_unit_history_json(std::ostream& out, const std::string& serial, const std::vector<HistorySession>& sessions);
 
