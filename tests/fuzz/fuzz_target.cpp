@@ -2,23 +2,23 @@
 // INSWB_FUZZ_TARGET. Every input is written to a file, since the readers take paths as users give
 // them; an input may make a reader throw the project's error types and nothing else: any other
 // exception, a crash or a sanitizer report is a finding (and becomes a test in tests/).
-#include <inswb/app/calibration_io.hpp>
-#include <inswb/app/config_yaml.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/log_io.hpp>
-#include <inswb/devices/mapped_log.hpp>
-#include <inswb/devices/reference_io.hpp>
-#include <inswb/devices/site_source.hpp>
-
 #include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <inswb/app/calibration_io.hpp>
+#include <inswb/app/config_yaml.hpp>
+#include <inswb/app/history_json.hpp>
+#include <inswb/app/noise_io.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/reference_io.hpp>
+#include <inswb/devices/site_source.hpp>
 #include <string>
 
-#include <inswb/app/noise_io.hpp>
 #include "session_yaml.hpp"
 
 namespace {
@@ -54,10 +54,12 @@ inswb::ReadOptions options_from(std::uint8_t b) {
   write(p, data + 1, size - 1);
   inswb::ReadOptions o = options_from(data[0]);
   o.format = format;
-  if (format == inswb::LogFormat::kColumns) o.columns = inswb::parse_column_spec((data[0] & 1) ? "gx,gy,gz,ax,ay,az" : "t,gx,gy,gz,ax,ay,az");
+  if (format == inswb::LogFormat::kColumns)
+    o.columns = inswb::parse_column_spec((data[0] & 1) ? "gx,gy,gz,ax,ay,az" : "t,gx,gy,gz,ax,ay,az");
   if (format != inswb::LogFormat::kCsv && format != inswb::LogFormat::kColumns) o.rate_hz.reset();
-  if (format != inswb::LogFormat::kCsv && format != inswb::LogFormat::kColumns) o.gyro_unit.reset(), o.accel_unit.reset();
-  if (format == inswb::LogFormat::kNovatel && (data[0] & 32)) o.novatel_imu = 32;   // RAWIMUS needs a type
+  if (format != inswb::LogFormat::kCsv && format != inswb::LogFormat::kColumns)
+    o.gyro_unit.reset(), o.accel_unit.reset();
+  if (format == inswb::LogFormat::kNovatel && (data[0] & 32)) o.novatel_imu = 32;  // RAWIMUS needs a type
   if (format == inswb::LogFormat::kNovatel && (data[0] & 64)) o.start_gps_s = 3600.5;
   try {
     inswb::read_imu_log_lenient(p, o);
