@@ -17,6 +17,8 @@ packages=(
   librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev python3-rosbag python3-sensor-msgs
   # tests and benchmarks; clang with its sanitizer and libFuzzer runtime for the robustness build
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  # the style test: the sources stay as clang-format writes them
+  clang-format
   # the history tests write what inswb never writes (a NUL or BLOB serial) with the sqlite3 shell
   sqlite3
   # the benchmarks' reference (numpy's prefix-sum OADEV) and their peak-memory readings

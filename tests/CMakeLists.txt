@@ -73,3 +73,11 @@ target_link_libraries(test_align PRIVATE inswb::align inswb::calib)   # calib: t
 # The README's demo command as a user runs it (`inswb demo`), into the build tree.
 add_test(NAME cli.demo COMMAND inswb demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --force --db ${CMAKE_CURRENT_BINARY_DIR}/demo_history.sqlite)
 set_tests_properties(cli.demo PROPERTIES PASS_REGULAR_EXPRESSION "session DEMO-001: ok")
+
+# The sources stay as clang-format writes them (.clang-format: Google style, 120 columns).
+find_program(INSWB_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(INSWB_CLANG_FORMAT)
+  add_test(NAME style.clang_format COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.sh ${INSWB_CLANG_FORMAT} ${PROJECT_SOURCE_DIR})
+else()
+  message(WARNING "clang-format not found: the style.clang_format test is left out (scripts/setup.sh installs it)")
+endif()

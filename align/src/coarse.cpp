@@ -1,20 +1,21 @@
+#include <Eigen/Geometry>
+#include <cmath>
 #include <inswb/align/coarse.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <Eigen/Geometry>
-
-#include <cmath>
 #include <stdexcept>
 
 namespace inswb::align {
 
-CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b, const Eigen::Vector3d& down_n) {
+CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d& omega_ib_b,
+                            const Eigen::Vector3d& down_n) {
   const double f_norm = f_ib_b.norm();
   if (!(f_norm > 0.0)) throw InsufficientDataError("coarse alignment: zero specific force (no gravity seen)");
-  const Eigen::Vector3d d_b = -f_ib_b / f_norm;                 // down, resolved in b
-  const Eigen::Vector3d east = d_b.cross(omega_ib_b);           // Ω cos L · east
+  const Eigen::Vector3d d_b = -f_ib_b / f_norm;        // down, resolved in b
+  const Eigen::Vector3d east = d_b.cross(omega_ib_b);  // Ω cos L · east
   const double e_norm = east.norm();
-  if (!(e_norm > 0.0)) throw InsufficientDataError("coarse alignment: the specific force and the rate are parallel (at a pole, or no Earth rate seen)");
+  if (!(e_norm > 0.0))
+    throw InsufficientDataError(
+        "coarse alignment: the specific force and the rate are parallel (at a pole, or no Earth rate seen)");
   const Eigen::Vector3d e_b = east / e_norm;
   const Eigen::Vector3d n_b = e_b.cross(d_b);
   CoarseSolution s;
@@ -66,7 +67,7 @@ CoarseRun run_coarse(const ImuLog& in, const CoarseOptions& o) {
     const ImuSample s = log.sample(k);
     f_sum += s.accel;
     w_sum += s.gyro;
-    const double t = static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9;   // exact at GPS/Unix epochs
+    const double t = static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9;  // exact at GPS/Unix epochs
     if (t + 1e-9 < next) continue;
     next += step;
     CoarseSample cs;
@@ -75,16 +76,19 @@ CoarseRun run_coarse(const ImuLog& in, const CoarseOptions& o) {
     run.solution = coarse_align(f_sum / n, w_sum / n, o.down_n);  // cumulative means since the start
     cs.euler_nb = run.solution.euler_nb;
     run.history.push_back(cs);
-    if (run.history.size() >= window) run.history.back().yaw_window_std_rad = wrapped_std(run.history, run.history.size() - window);
+    if (run.history.size() >= window)
+      run.history.back().yaw_window_std_rad = wrapped_std(run.history, run.history.size() - window);
     run.stop_time_s = t;
     if (o.fixed_duration_s > 0.0) {
       if (t >= o.fixed_duration_s) return run;
-    } else if (run.history.back().yaw_window_std_rad >= 0.0 && run.history.back().yaw_window_std_rad < o.threshold_rad) {
+    } else if (run.history.back().yaw_window_std_rad >= 0.0 &&
+               run.history.back().yaw_window_std_rad < o.threshold_rad) {
       run.stopped_by_rule = true;
       return run;
     }
   }
-  if (run.history.empty()) throw InsufficientDataError("the log is shorter than one output interval of the coarse stage");
+  if (run.history.empty())
+    throw InsufficientDataError("the log is shorter than one output interval of the coarse stage");
   return run;
 }
 

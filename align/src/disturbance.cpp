@@ -59,18 +59,21 @@ DisturbanceReport detect_disturbance(const ImuLog& in, const DisturbanceOptions&
   return judge_disturbance(means, o);
 }
 
-DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChannelCount>& means, const DisturbanceOptions& o) {
+DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChannelCount>& means,
+                                    const DisturbanceOptions& o) {
   if (!(o.gyro_arw > 0.0) && !(o.accel_vrw > 0.0)) throw std::invalid_argument("detect_disturbance: needs ARW or VRW");
   for (const auto& m : means)
     if (m.size() < 10) throw std::invalid_argument("detect_disturbance: needs at least 10 s");
   DisturbanceReport r;
-  if (o.gyro_arw > 0.0) r.gyro_ratio = spread_of_means(means, 0) / o.gyro_arw;     // ARW/√(1 s) = ARW numerically
+  if (o.gyro_arw > 0.0) r.gyro_ratio = spread_of_means(means, 0) / o.gyro_arw;  // ARW/√(1 s) = ARW numerically
   if (o.accel_vrw > 0.0) r.accel_ratio = spread_of_means(means, 3) / o.accel_vrw;
   r.disturbed = r.gyro_ratio > o.factor || r.accel_ratio > o.factor;
   std::tie(r.tilt_wander_rad, r.tilt_wander_at_s) = tilt_wander(means);
   char buf[256];
-  std::snprintf(buf, sizeof buf, "1 s means spread %.3g x the gyro noise, %.3g x the accelerometer noise: %s", r.gyro_ratio, r.accel_ratio,
-                r.disturbed ? "disturbed base (inertial-frame coarse alignment)" : "quiet base (analytic coarse alignment)");
+  std::snprintf(
+      buf, sizeof buf, "1 s means spread %.3g x the gyro noise, %.3g x the accelerometer noise: %s", r.gyro_ratio,
+      r.accel_ratio,
+      r.disturbed ? "disturbed base (inertial-frame coarse alignment)" : "quiet base (analytic coarse alignment)");
   r.summary = buf;
   return r;
 }

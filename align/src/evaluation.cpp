@@ -1,8 +1,7 @@
-#include <inswb/align/evaluation.hpp>
-#include <inswb/align/pipeline.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/align/evaluation.hpp>
+#include <inswb/align/pipeline.hpp>
 #include <stdexcept>
 
 namespace inswb::align {
@@ -31,16 +30,17 @@ std::optional<EulerZyx> reference_at(const ReferenceAttitude& ref, double t) {
   if (ref.t_s.size() == 1) return ref.euler_nb.front();
   if (t < ref.t_s.front() || t > ref.t_s.back()) return std::nullopt;
   const auto it = std::upper_bound(ref.t_s.begin(), ref.t_s.end(), t);
-  const std::size_t i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - ref.t_s.begin(), 1,
-                                                                            static_cast<std::ptrdiff_t>(ref.t_s.size()) - 1));
+  const std::size_t i = static_cast<std::size_t>(
+      std::clamp<std::ptrdiff_t>(it - ref.t_s.begin(), 1, static_cast<std::ptrdiff_t>(ref.t_s.size()) - 1));
   const double u = (t - ref.t_s[i - 1]) / (ref.t_s[i] - ref.t_s[i - 1]);
   const EulerZyx& a = ref.euler_nb[i - 1];
   const EulerZyx& b = ref.euler_nb[i];
   return EulerZyx{a.roll_rad + u * wrap_pi(b.roll_rad - a.roll_rad), a.pitch_rad + u * (b.pitch_rad - a.pitch_rad),
-          a.yaw_rad + u * wrap_pi(b.yaw_rad - a.yaw_rad)};
+                  a.yaw_rad + u * wrap_pi(b.yaw_rad - a.yaw_rad)};
 }
 
-AttitudeErrors evaluate_attitude(const std::vector<double>& t, const std::vector<EulerZyx>& est, const ReferenceAttitude& ref) {
+AttitudeErrors evaluate_attitude(const std::vector<double>& t, const std::vector<EulerZyx>& est,
+                                 const ReferenceAttitude& ref) {
   if (t.size() != est.size()) throw std::invalid_argument("evaluate_attitude: one time per estimate");
   if (ref.t_s.empty()) throw std::invalid_argument("evaluate_attitude: empty reference");
   std::vector<double> er, ep, ey;
@@ -62,7 +62,8 @@ AttitudeErrors evaluate_attitude(const std::vector<double>& t, const std::vector
 
 namespace {
 
-std::vector<EulerZyx> errors_of(const std::vector<double>& t, const std::vector<EulerZyx>& est, double t0, const ReferenceAttitude& ref) {
+std::vector<EulerZyx> errors_of(const std::vector<double>& t, const std::vector<EulerZyx>& est, double t0,
+                                const ReferenceAttitude& ref) {
   std::vector<EulerZyx> out;
   for (std::size_t k = 0; k < t.size(); ++k) {
     const std::optional<EulerZyx> r = reference_at(ref, t0 + t[k]);
@@ -70,11 +71,11 @@ std::vector<EulerZyx> errors_of(const std::vector<double>& t, const std::vector<
       out.push_back({NAN, NAN, NAN});
       continue;
     }
-    out.push_back({wrap_pi(est[k].roll_rad - r->roll_rad), wrap_pi(est[k].pitch_rad - r->pitch_rad), wrap_pi(est[k].yaw_rad - r->yaw_rad)});
+    out.push_back({wrap_pi(est[k].roll_rad - r->roll_rad), wrap_pi(est[k].pitch_rad - r->pitch_rad),
+                   wrap_pi(est[k].yaw_rad - r->yaw_rad)});
   }
   return out;
 }
-
 
 }  // namespace
 

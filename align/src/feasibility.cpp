@@ -16,11 +16,13 @@ Feasibility predict_alignment(const FeasibilityInput& in, const std::vector<doub
   f.time_s = times;
   const double horizontal = kOmega * std::cos(in.lat_rad);
   const double tilt_bias = in.accel_bias / in.g_mps2;
-  f.heading_bias_floor_rad = horizontal > 0.0 ? std::hypot(in.gyro_bias / horizontal, tilt_bias * std::tan(in.lat_rad)) : INFINITY;
+  f.heading_bias_floor_rad =
+      horizontal > 0.0 ? std::hypot(in.gyro_bias / horizontal, tilt_bias * std::tan(in.lat_rad)) : INFINITY;
   f.crossover_s = in.gyro_bias > 0.0 ? (in.arw / in.gyro_bias) * (in.arw / in.gyro_bias) : INFINITY;
   for (double T : times) {
     f.level_sigma_rad.push_back(std::hypot(tilt_bias, in.vrw / (in.g_mps2 * std::sqrt(T))));
-    f.heading_sigma_rad.push_back(horizontal > 0.0 ? std::hypot(f.heading_bias_floor_rad, in.arw / (horizontal * std::sqrt(T))) : INFINITY);
+    f.heading_sigma_rad.push_back(
+        horizontal > 0.0 ? std::hypot(f.heading_bias_floor_rad, in.arw / (horizontal * std::sqrt(T))) : INFINITY);
   }
   if (std::abs(in.lat_rad) > kPoleLat) {
     f.heading_observable = false;

@@ -143,10 +143,10 @@ FineMatrix initial_covariance(const FineStart& s, const FineModel& m, const Site
   P.block<3, 3>(kSa, kSa) = Eigen::Matrix3d::Identity() * m.accel.scale_sigma * m.accel.scale_sigma;
   // φ = A_f δf_n + A_w δω_n (notes/alignment-limits.md, derived for our φ in docs/alignment.md).
   Eigen::Matrix3d A_f = Eigen::Matrix3d::Zero(), A_w = Eigen::Matrix3d::Zero();
-  A_f(1, 0) = -1.0 / g;      // φ_E = −δf_N / g
-  A_f(0, 1) = 1.0 / g;       // φ_N = δf_E / g
-  A_f(2, 1) = -tan_L / g;    // φ_D gets −tan L δf_E / g through the levelling
-  A_w(2, 1) = 1.0 / W_cos;   // φ_D = δω_E / (Ω cos L)
+  A_f(1, 0) = -1.0 / g;     // φ_E = −δf_N / g
+  A_f(0, 1) = 1.0 / g;      // φ_N = δf_E / g
+  A_f(2, 1) = -tan_L / g;   // φ_D gets −tan L δf_E / g through the levelling
+  A_w(2, 1) = 1.0 / W_cos;  // φ_D = δω_E / (Ω cos L)
   // δf_n = C (δb_a + diag(f) δs_a), δω_n = C (δb_g + diag(ω) δs_g): the Jacobian on all 21 states.
   Eigen::Matrix<double, 3, kFineStates> J = Eigen::Matrix<double, 3, kFineStates>::Zero();
   J.block<3, 3>(0, kBa) = A_f * C;
@@ -333,7 +333,8 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     if (block_t + 1e-9 < block_s && k + 1 < in.size()) continue;
 
     const Eigen::Vector3d w_mean = w_sum / static_cast<double>(block_n);
-    if (block_t != phi_block_t) {  // F depends on the interval only (first-estimate Jacobians): a uniform log computes it once
+    if (block_t !=
+        phi_block_t) {  // F depends on the interval only (first-estimate Jacobians): a uniform log computes it once
       const FineMatrix F = dynamics(C_lin, f_lin, w_lin, w_ie) * block_t;
       Phi = FineMatrix::Identity() + F + 0.5 * F * F;
       const FineMatrix Qc = q.asDiagonal();
@@ -372,7 +373,7 @@ FineResult run_fine(const ImuLog& in, std::size_t first, const SiteReference& si
     if (++window_n == cons.window_updates) close_window();
 
     FineSample hs;
-    hs.t_s = static_cast<double>(in.t_ns[k] - in.t_ns.front()) * 1e-9;   // exact at GPS/Unix epochs
+    hs.t_s = static_cast<double>(in.t_ns[k] - in.t_ns.front()) * 1e-9;  // exact at GPS/Unix epochs
     hs.euler_nb = euler_from_C_b_n(flt.C);
     hs.euler_sigma_rad = euler_sigma(flt.C, flt.P.block<3, 3>(kPhi, kPhi));
     res.history.push_back(hs);

@@ -1,11 +1,9 @@
-#include <inswb/align/inertial_coarse.hpp>
-#include <inswb/devices/error.hpp>
-
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/align/inertial_coarse.hpp>
+#include <inswb/devices/error.hpp>
 #include <stdexcept>
 #include <vector>
 
@@ -31,11 +29,13 @@ Eigen::Vector3d gravity_integral(double t, double lat, double omega, const Eigen
 
 }  // namespace
 
-InertialCoarseSolution inertial_coarse_align(const ImuLog& in, const SiteReference& site, const InertialCoarseOptions& o) {
+InertialCoarseSolution inertial_coarse_align(const ImuLog& in, const SiteReference& site,
+                                             const InertialCoarseOptions& o) {
   return inertial_coarse_align(in, in.size(), site, o);
 }
 
-InertialCoarseSolution inertial_coarse_align(const ImuLog& in, std::size_t n, const SiteReference& site, const InertialCoarseOptions& o) {
+InertialCoarseSolution inertial_coarse_align(const ImuLog& in, std::size_t n, const SiteReference& site,
+                                             const InertialCoarseOptions& o) {
   n = std::min(n, in.size());
   if (!in.has_gyro() || !in.has_accel()) throw std::invalid_argument("inertial_coarse_align: needs both triads");
   if (in.gyro_signal == Signal::kCounts || in.accel_signal == Signal::kCounts)
@@ -57,7 +57,8 @@ InertialCoarseSolution inertial_coarse_align(const ImuLog& in, std::size_t n, co
     const Eigen::Vector3d dv = in.accel_signal == Signal::kIncrement ? s.accel : Eigen::Vector3d(s.accel * dt);
     // Velocity increment resolved at the mid-interval attitude, then the attitude update.
     const double angle = dtheta.norm();
-    const Eigen::Quaterniond dq_half = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * angle, dtheta / angle)) : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond dq_half =
+        angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * angle, dtheta / angle)) : Eigen::Quaterniond::Identity();
     v_b0 += (q * dq_half) * dv;
     q = (angle > 0 ? q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, dtheta / angle)) : q).normalized();
     const double t = static_cast<double>(in.t_ns[k] - in.t_ns.front()) * 1e-9 + dt0;  // time since the log began

@@ -1,8 +1,7 @@
 #include "median_network.hpp"
 
-#include <inswb/devices/vector_clones.hpp>
-
 #include <cstring>
+#include <inswb/devices/vector_clones.hpp>
 
 namespace inswb::align::detail {
 namespace {
@@ -17,7 +16,8 @@ typedef double Lanes __attribute__((vector_size(64)));  // eight centres side by
 // branch on the data and no state carried from one centre to the next, where a sliding sorted
 // window mispredicts on noise and chains each step on the last.
 INSWB_VECTOR_CLONES
-std::size_t median_deviation_network(const double* y, std::size_t window, std::size_t begin, std::size_t end, double* dev) {
+std::size_t median_deviation_network(const double* y, std::size_t window, std::size_t begin, std::size_t end,
+                                     double* dev) {
   const std::size_t h = window / 2;
   Lanes rows[kMaxNetworkWindow];
   std::size_t k = begin;

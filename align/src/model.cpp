@@ -1,8 +1,7 @@
-#include <inswb/align/model.hpp>
-#include <inswb/devices/error.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/align/model.hpp>
+#include <inswb/devices/error.hpp>
 
 namespace inswb::align {
 namespace {
@@ -48,7 +47,8 @@ BiasPrior bias_prior(const NoiseDescription& d, const TriadErrorModel& m, Triad 
     if (n >= kMinHistorySessions && r_hi > 0.0) {
       p.sigma = std::sqrt(std::pow(cal->bias_sigma_rms_si(), 2) + 2.0 * r_hi * r_hi);
       p.scale_sigma = std::max(cal->scale_factor_sigma_rms(), 1e-6);
-      p.source = "calibration sigma and the unit's turn-on repeatability over " + std::to_string(n) + " sessions (history)";
+      p.source =
+          "calibration sigma and the unit's turn-on repeatability over " + std::to_string(n) + " sessions (history)";
       return p;
     }
   }
@@ -75,7 +75,9 @@ WhiteNoise white_noise(const NoiseDescription& d, Triad t) {
   const double sheet = gyro ? spec.gyro_arw : spec.accel_vrw;
   if (file > 0.0) return {file, "noise.json"};
   if (sheet > 0.0) return {sheet, "profile spec sheet"};
-  if (d.log_noise) return {rms(gyro ? d.log_noise->gyro_white : d.log_noise->accel_white), "estimated from the log itself (first differences)"};
+  if (d.log_noise)
+    return {rms(gyro ? d.log_noise->gyro_white : d.log_noise->accel_white),
+            "estimated from the log itself (first differences)"};
   return {};
 }
 
@@ -105,8 +107,8 @@ bool NoiseDescription::needs_log_noise() const {
 }
 
 std::string SourcedFineModel::summary() const {
-  return "gyro white noise: " + gyro_white_source + "; accelerometer white noise: " + accel_white_source + "; gyro bias prior: " + gyro_bias_source +
-         "; accelerometer bias prior: " + accel_bias_source;
+  return "gyro white noise: " + gyro_white_source + "; accelerometer white noise: " + accel_white_source +
+         "; gyro bias prior: " + gyro_bias_source + "; accelerometer bias prior: " + accel_bias_source;
 }
 
 SourcedFineModel fine_model(const NoiseDescription& d) {
@@ -117,7 +119,8 @@ SourcedFineModel fine_model(const NoiseDescription& d) {
     TriadErrorModel& m = gyro ? r.model.gyro : r.model.accel;
     const WhiteNoise w = white_noise(d, t);
     if (!(w.value > 0.0))
-      throw InputError(std::string("no ") + triad_name(t) + " white noise: give --noise noise.json or a --profile with " + (gyro ? "arw_deg_rth" : "vrw"));
+      throw InputError(std::string("no ") + triad_name(t) +
+                       " white noise: give --noise noise.json or a --profile with " + (gyro ? "arw_deg_rth" : "vrw"));
     m.white = w.value;
     const double bi_file = d.measured ? d.measured->bias_instability(t) : 0.0;
     m.bias_instability = bi_file > 0.0 ? bi_file : (gyro ? spec.gyro_bias_instability : spec.accel_bias_instability);

@@ -1,11 +1,10 @@
+#include <algorithm>
+#include <cmath>
 #include <inswb/align/noise_estimate.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/parallel.hpp>
 #include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -32,7 +31,8 @@ LogNoise white_noise_from_log(const ImuLog& log) {
   parallel_for(kChannelCount, hardware_threads(), [&](std::size_t c, int) {  // no scratch: the channels side by side
     const auto& v = log.channel[c];
     // Var(u_k − u_{k−1}) = 2 σ² for white noise of σ² = N²/Δt per sample.
-    const double density = robust_sigma(v.size() - 1, [&v](std::size_t k) { return v[k + 1] - v[k]; }) / std::sqrt(2.0) * std::sqrt(dt);
+    const double density =
+        robust_sigma(v.size() - 1, [&v](std::size_t k) { return v[k + 1] - v[k]; }) / std::sqrt(2.0) * std::sqrt(dt);
     (c < 3 ? n.gyro_white : n.accel_white)[c % 3] = density;
   });
   return n;

@@ -54,7 +54,10 @@ std::size_t lowpass(ImuLog& log, const LowPass& lp, Window window) {
   parallel_for(kChannelCount, hardware_threads(), [&](std::size_t c, int) { filter_zero_phase(log.channel[c], h); });
   const std::size_t half = taps / 2;
   if (log.size() <= 4 * half + 3) return 0;  // too short to spare the edges: keep them
-  const auto trim = [half](auto& v) { v.erase(v.end() - static_cast<std::ptrdiff_t>(half), v.end()); v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half)); };
+  const auto trim = [half](auto& v) {
+    v.erase(v.end() - static_cast<std::ptrdiff_t>(half), v.end());
+    v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(half));
+  };
   trim(log.t_ns);
   for (auto& y : log.channel) trim(y);
   return half;
@@ -63,13 +66,15 @@ std::size_t lowpass(ImuLog& log, const LowPass& lp, Window window) {
 // The disturbance is judged on spike-free data (a single 2 rad/s spike moves a 1 s mean far
 // beyond the noise), cleaned by the running-median rule, which keeps real motion. One channel at
 // a time, read through the cleaning instead of a cleaned copy of the log.
-DisturbanceReport probe_disturbance(const ImuLog& log, const AlignmentOptions& o, const OutlierOptions& local, const DisturbanceOptions& d) {
+DisturbanceReport probe_disturbance(const ImuLog& log, const AlignmentOptions& o, const OutlierOptions& local,
+                                    const DisturbanceOptions& d) {
   const auto per_second = static_cast<std::size_t>(std::llround(1.0 / median_dt_s(log)));
   std::array<std::vector<double>, kChannelCount> means;
   std::vector<double> scratch;
   for (int c = 0; c < kChannelCount; ++c) {
     const std::vector<double>& y = log.channel[c];
-    const std::vector<bool> bad = o.remove_outliers ? outlier_flags(y, local, scratch) : std::vector<bool>(y.size(), false);
+    const std::vector<bool> bad =
+        o.remove_outliers ? outlier_flags(y, local, scratch) : std::vector<bool>(y.size(), false);
     CleanedReader cleaned(y, bad);
     means[c] = second_means(y.size(), per_second, cleaned);
   }
@@ -79,7 +84,7 @@ DisturbanceReport probe_disturbance(const ImuLog& log, const AlignmentOptions& o
 // Every `step`-th sample of the log as it was given (`n_original` samples); a log that has since
 // lost `shift` samples at the start (and as many at the end) gives NaN there.
 void trace_into(const ImuLog& log, std::size_t step, std::size_t n_original, std::size_t shift,
-                   std::array<std::vector<double>, kChannelCount>& out) {
+                std::array<std::vector<double>, kChannelCount>& out) {
   for (int c = 0; c < kChannelCount; ++c)
     for (std::size_t k = 0; k < n_original; k += step)
       out[c].push_back(k >= shift && k - shift < log.size() ? log.channel[c][k - shift] : std::nan(""));
@@ -120,9 +125,12 @@ double integrated_bias(const ImuLog& log, const FineModel& model, const SiteRefe
 
 const char* method_name(CoarseMethod m) {
   switch (m) {
-    case CoarseMethod::kAuto: return "auto";
-    case CoarseMethod::kAnalytic: return "analytic";
-    case CoarseMethod::kInertial: return "inertial";
+    case CoarseMethod::kAuto:
+      return "auto";
+    case CoarseMethod::kAnalytic:
+      return "analytic";
+    case CoarseMethod::kInertial:
+      return "inertial";
   }
   return "?";
 }
@@ -132,16 +140,20 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   if (log.size() < 3) throw InsufficientDataError("alignment needs more than two samples");
   log = to_rates(std::move(log));
   AlignmentResult r;
-  const std::size_t step = std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
-  for (std::size_t k = 0; k < log.size(); k += step) r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
+  const std::size_t step =
+      std::max<std::size_t>(1, (log.size() + o.trace_points - 1) / std::max<std::size_t>(1, o.trace_points));
+  for (std::size_t k = 0; k < log.size(); k += step)
+    r.trace.t_s.push_back(static_cast<double>(log.t_ns[k] - log.t_ns.front()) * 1e-9);
   trace_into(log, step, log.size(), 0, r.trace.raw);
   const double raw_duration = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
   OutlierOptions local = o.outliers;
   local.local_window = local.local_window > 0 ? local.local_window : 11;
   DisturbanceOptions dopt{model.gyro.white, model.accel.white, o.disturbance_factor};
-  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && raw_duration >= 10.0) r.disturbance = probe_disturbance(log, o, local, dopt);
+  if ((dopt.gyro_arw > 0.0 || dopt.accel_vrw > 0.0) && raw_duration >= 10.0)
+    r.disturbance = probe_disturbance(log, o, local, dopt);
   const bool disturbed = r.disturbance && r.disturbance->disturbed;
-  r.outlier_rule = o.outlier_rule == OutlierRule::kAuto ? (disturbed ? OutlierRule::kNone : OutlierRule::kGlobal) : o.outlier_rule;
+  r.outlier_rule =
+      o.outlier_rule == OutlierRule::kAuto ? (disturbed ? OutlierRule::kNone : OutlierRule::kGlobal) : o.outlier_rule;
   if (!o.remove_outliers) r.outlier_rule = OutlierRule::kNone;
   if (r.outlier_rule != OutlierRule::kNone) {  // paper §2.3
     OutlierOptions chosen = o.outliers;
@@ -185,7 +197,8 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
   CoarseOptions co = o.coarse;
   co.down_n = site.g_n.normalized();
   r.coarse = run_coarse(log, co);
-  if (o.coarse.fixed_duration_s > 0.0 && r.coarse.stop_time_s + 2.0 / o.coarse.output_rate_hz < o.coarse.fixed_duration_s)
+  if (o.coarse.fixed_duration_s > 0.0 &&
+      r.coarse.stop_time_s + 2.0 / o.coarse.output_rate_hz < o.coarse.fixed_duration_s)
     throw InsufficientDataError("the log is shorter than the fixed coarse duration");
   if (r.method == CoarseMethod::kAnalytic) {
     r.coarse_used = r.coarse.solution;
@@ -194,7 +207,8 @@ AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineMo
       // The rule watches the heading; where the gyros cannot find north there is none to wait for,
       // and a short rest still levels (a 7 s rest of a hand-held MPU-9150).
       if (duration < 2.0 * o.coarse.window_s && gyros_find_north)
-        throw InsufficientDataError("the log is shorter than two windows of the coarse stop rule (" + std::to_string(std::lround(2.0 * o.coarse.window_s)) +
+        throw InsufficientDataError("the log is shorter than two windows of the coarse stop rule (" +
+                                    std::to_string(std::lround(2.0 * o.coarse.window_s)) +
                                     " s): record longer or give a fixed coarse duration");
       // The rule never fired: the coarse stage hands over at half the log, so that the EKF has
       // the other half (the result says stopped_by_rule: false).

@@ -1,17 +1,15 @@
+#include <algorithm>
+#include <cmath>
+#include <complex>
 #include <inswb/align/preprocess.hpp>
 #include <inswb/devices/parallel.hpp>
 #include <inswb/devices/rank_select.hpp>
 #include <inswb/devices/units.hpp>
-
-#include "median_network.hpp"
-
-#include <unsupported/Eigen/FFT>
-
-#include <algorithm>
-#include <cmath>
-#include <complex>
 #include <optional>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
+
+#include "median_network.hpp"
 
 namespace inswb::align {
 namespace {
@@ -35,7 +33,8 @@ class SortedWindow {
   }
   void erase(double x) {
     const std::size_t p = count_below(v_.data(), size_, ordered_key(x));  // its first copy
-    std::copy(v_.begin() + static_cast<std::ptrdiff_t>(p + 1), v_.begin() + static_cast<std::ptrdiff_t>(size_), v_.begin() + static_cast<std::ptrdiff_t>(p));
+    std::copy(v_.begin() + static_cast<std::ptrdiff_t>(p + 1), v_.begin() + static_cast<std::ptrdiff_t>(size_),
+              v_.begin() + static_cast<std::ptrdiff_t>(p));
     --size_;
   }
   void replace(double out, double in) {
@@ -67,7 +66,8 @@ class SortedWindow {
 
 // dev[k] = |y[k] − the median of the 2h + 1 samples centred on k| (shrunk at the ends), for k in
 // [begin, end), one sliding window.
-void sliding_median_deviation(const std::vector<double>& y, std::size_t h, std::size_t begin, std::size_t end, double* dev) {
+void sliding_median_deviation(const std::vector<double>& y, std::size_t h, std::size_t begin, std::size_t end,
+                              double* dev) {
   if (begin >= end) return;
   const std::size_t n = y.size();
   SortedWindow w(2 * h + 1);
@@ -88,7 +88,8 @@ void sliding_median_deviation(const std::vector<double>& y, std::size_t h, std::
 // The same for the `window` (h = window / 2) of the running-median rule: the centres whose window
 // lies inside the log go through the sorting network eight at a time (measured on 11 samples:
 // 27 ns a centre on the sliding window, ~3 ns here), the rest through the sliding window.
-void running_median_deviation(const std::vector<double>& y, std::size_t window, std::size_t begin, std::size_t end, double* dev) {
+void running_median_deviation(const std::vector<double>& y, std::size_t window, std::size_t begin, std::size_t end,
+                              double* dev) {
   const std::size_t h = window / 2, n = y.size();
   std::size_t k = begin;
   const std::size_t inner_begin = std::max(begin, h), inner_end = std::min(end, n > h ? n - h : 0);
@@ -130,14 +131,16 @@ std::vector<bool> outlier_flags(const std::vector<double>& y, const OutlierOptio
   if (o.local_window == 0) {
     // The global rule needs no copy: both medians are selected from values computed on the fly.
     const double med = median_of(n, [&y](std::size_t k) { return y[k]; });
-    return flag_deviations(n, [&y, med](std::size_t k) { return std::abs(y[k] - med); }, o.k_sigma);
+    return flag_deviations(
+        n, [&y, med](std::size_t k) { return std::abs(y[k] - med); }, o.k_sigma);
   }
   scratch.resize(n);
   constexpr std::size_t kChunk = std::size_t{1} << 20;
   parallel_for((n + kChunk - 1) / kChunk, hardware_threads(), [&](std::size_t i, int) {
     running_median_deviation(y, o.local_window, i * kChunk, std::min(n, (i + 1) * kChunk), scratch.data());
   });
-  return flag_deviations(n, [&scratch](std::size_t k) { return scratch[k]; }, o.k_sigma);
+  return flag_deviations(
+      n, [&scratch](std::size_t k) { return scratch[k]; }, o.k_sigma);
 }
 
 CleanedReader::CleanedReader(const std::vector<double>& y, const std::vector<bool>& bad) : y_(y), bad_(bad) {}
@@ -190,18 +193,21 @@ OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& o) {
 }
 
 std::vector<double> sinc_lowpass(double cutoff_hz, double rate_hz, std::size_t taps, Window window) {
-  if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * rate_hz)) throw std::invalid_argument("sinc_lowpass: need 0 < cutoff < rate/2");
+  if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * rate_hz))
+    throw std::invalid_argument("sinc_lowpass: need 0 < cutoff < rate/2");
   if (taps < 3) throw std::invalid_argument("sinc_lowpass: at least 3 taps");
-  if (taps % 2 == 0) ++taps;  // odd: a centre tap, exactly symmetric
+  if (taps % 2 == 0) ++taps;              // odd: a centre tap, exactly symmetric
   const double fc = cutoff_hz / rate_hz;  // cycles per sample
   const auto half = static_cast<long>(taps / 2);
   std::vector<double> h(taps);
   // One half computed, the other mirrored: exactly symmetric taps, exactly zero phase.
   for (long i = 0; i <= half; ++i) {
     const double x = static_cast<double>(i);
-    const double ideal = i == 0 ? 2.0 * fc : std::sin(2.0 * kPi * fc * x) / (kPi * x);  // ideal low-pass impulse response
+    const double ideal =
+        i == 0 ? 2.0 * fc : std::sin(2.0 * kPi * fc * x) / (kPi * x);  // ideal low-pass impulse response
     const double u = 2.0 * kPi * static_cast<double>(i + half) / static_cast<double>(taps - 1);
-    const double w = window == Window::kHamming ? 0.54 - 0.46 * std::cos(u) : 0.42 - 0.5 * std::cos(u) + 0.08 * std::cos(2.0 * u);
+    const double w =
+        window == Window::kHamming ? 0.54 - 0.46 * std::cos(u) : 0.42 - 0.5 * std::cos(u) + 0.08 * std::cos(2.0 * u);
     h[static_cast<std::size_t>(half + i)] = h[static_cast<std::size_t>(half - i)] = ideal * w;
   }
   double sum = 0.0;
@@ -249,7 +255,8 @@ class FftConvolver {
     fft_.fwd(spectrum_, in_);
     for (std::size_t i = 0; i < spectrum_.size(); ++i) spectrum_[i] *= taps_[i];
     fft_.inv(out_, spectrum_);
-    std::copy(out_.begin() + static_cast<std::ptrdiff_t>(taps - 1), out_.begin() + static_cast<std::ptrdiff_t>(taps - 1 + count), out);
+    std::copy(out_.begin() + static_cast<std::ptrdiff_t>(taps - 1),
+              out_.begin() + static_cast<std::ptrdiff_t>(taps - 1 + count), out);
   }
 
  private:
@@ -295,8 +302,10 @@ void filter_zero_phase(std::vector<double>& y, const std::vector<double>& h) {
     } else {
       convolve_direct(x.data(), count, h, out.data());
     }
-    std::copy(y.begin() + static_cast<std::ptrdiff_t>(b + count - half), y.begin() + static_cast<std::ptrdiff_t>(b + count), tail.begin());
-    std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count), y.begin() + static_cast<std::ptrdiff_t>(b));
+    std::copy(y.begin() + static_cast<std::ptrdiff_t>(b + count - half),
+              y.begin() + static_cast<std::ptrdiff_t>(b + count), tail.begin());
+    std::copy(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(count),
+              y.begin() + static_cast<std::ptrdiff_t>(b));
   }
 }
 

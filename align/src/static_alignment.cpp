@@ -36,8 +36,10 @@ std::string divergence_message(const FineConsistency& c) {
 }  // namespace
 
 Validation validate(const AlignmentOptions& o) {
-  if (!(o.coarse.window_s > 0.0) || !std::isfinite(o.coarse.window_s)) return OptionProblem{"coarse.window_s", "must be positive"};
-  if (!(o.coarse.threshold_rad > 0.0) || !std::isfinite(o.coarse.threshold_rad)) return OptionProblem{"coarse.threshold_rad", "must be positive"};
+  if (!(o.coarse.window_s > 0.0) || !std::isfinite(o.coarse.window_s))
+    return OptionProblem{"coarse.window_s", "must be positive"};
+  if (!(o.coarse.threshold_rad > 0.0) || !std::isfinite(o.coarse.threshold_rad))
+    return OptionProblem{"coarse.threshold_rad", "must be positive"};
   if (auto p = check_range("coarse.fixed_duration_s", o.coarse.fixed_duration_s, 0.0, 1e7, true)) return p;
   if (auto p = check_range("inertial_duration_s", o.inertial_duration_s, 0.0, 1e7, true)) return p;
   if (auto p = check_range("fine_duration_s", o.fine_duration_s, 0.0, 1e7, true)) return p;
@@ -46,20 +48,24 @@ Validation validate(const AlignmentOptions& o) {
   if (o.taps && (*o.taps < 3 || *o.taps > static_cast<std::size_t>(kMaxTaps) || *o.taps % 2 == 0))
     return OptionProblem{"taps", "must be odd and lie in 3..100001 (got " + std::to_string(*o.taps) + ")"};
   if (auto p = check_range("fine.update_rate_hz", o.fine.update_rate_hz, 0.0, 100.0)) return p;
-  if (!(o.fine.zupt_sigma_mps > 0.0) || !std::isfinite(o.fine.zupt_sigma_mps)) return OptionProblem{"fine.zupt_sigma_mps", "must be positive"};
+  if (!(o.fine.zupt_sigma_mps > 0.0) || !std::isfinite(o.fine.zupt_sigma_mps))
+    return OptionProblem{"fine.zupt_sigma_mps", "must be positive"};
   if (auto p = check_range("disturbance_factor", o.disturbance_factor, 1.0, 1e6, true)) return p;
   return std::nullopt;
 }
 
-StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& in, const AlignmentOptions& options) {
-  if (const Validation p = validate(options)) throw std::invalid_argument("AlignmentOptions." + p->option + " " + p->reason);
-  if (!log.has_gyro() || !log.has_accel()) throw InputError(log.source, 0, 0, "alignment needs all six channels (gx..az)");
+StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& in,
+                             const AlignmentOptions& options) {
+  if (const Validation p = validate(options))
+    throw std::invalid_argument("AlignmentOptions." + p->option + " " + p->reason);
+  if (!log.has_gyro() || !log.has_accel())
+    throw InputError(log.source, 0, 0, "alignment needs all six channels (gx..az)");
   if (log.size() < 3) throw InsufficientDataError(log.source + ": alignment needs more than two samples");
   log = to_rates(std::move(log));
   apply_calibrations(log, in.noise.calibrations);
   counts_to_nominal_si(log, in.noise.profile ? &*in.noise.profile : nullptr);  // a triad no calibration covered
   NoiseDescription noise = in.noise;
-  if (noise.needs_log_noise()) noise.log_noise = white_noise_from_log(log);   // only when nothing else gives it
+  if (noise.needs_log_noise()) noise.log_noise = white_noise_from_log(log);  // only when nothing else gives it
 
   StaticAlignment out;
   out.model = fine_model(noise);
@@ -88,7 +94,8 @@ StaticAlignment align_static(ImuLog log, const SiteReference& site, const Static
   if (in.reference) {
     out.evaluation = evaluate(out.result, t0_s, *in.reference);
     if (out.evaluation->fine.samples == 0)
-      throw InputError(in.reference->source, 0, 0, "the reference does not overlap the log's time span (times are in the log's clock)");
+      throw InputError(in.reference->source, 0, 0,
+                       "the reference does not overlap the log's time span (times are in the log's clock)");
   }
   return out;
 }

@@ -2,9 +2,12 @@
 // -o DIR`: parses, calls align::align_static (the stage), writes alignment.json, alignment.csv and
 // preprocessing.csv (DESIGN), all three or none.
 #include <inswb/align/static_alignment.hpp>
+#include <inswb/app/align_output.hpp>
 #include <inswb/app/calibration_io.hpp>
 #include <inswb/app/exit_codes.hpp>
+#include <inswb/app/history_json.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/noise_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/grade.hpp>
@@ -14,11 +17,8 @@
 #include <memory>
 #include <ostream>
 
-#include <inswb/app/align_output.hpp>
 #include "commands.hpp"
 #include "input_options.hpp"
-#include <inswb/app/history_json.hpp>
-#include <inswb/app/noise_io.hpp>
 
 namespace inswb::app::detail {
 namespace {
@@ -28,22 +28,31 @@ struct AlignArgs {
   SiteArgs site;
   std::vector<std::string> calibrations;
   std::string noise, reference, out_dir, grade, unit_history;
-  align::AlignmentOptions options;   // numbers bound directly: the library's defaults are the CLI's
+  align::AlignmentOptions options;  // numbers bound directly: the library's defaults are the CLI's
   std::optional<std::string> method, window, outlier_rule;
   std::optional<double> coarse_threshold_deg;
   std::optional<long long> taps;
   bool no_outliers = false, force_heading = false, require_heading = false;
 };
 
-const std::pair<const char*, align::CoarseMethod> kMethods[] = {
-    {"auto", align::CoarseMethod::kAuto}, {"analytic", align::CoarseMethod::kAnalytic}, {"inertial", align::CoarseMethod::kInertial}};
-const std::pair<const char*, align::OutlierRule> kOutlierRules[] = {
-    {"auto", align::OutlierRule::kAuto}, {"global", align::OutlierRule::kGlobal}, {"local", align::OutlierRule::kLocal}, {"none", align::OutlierRule::kNone}};
-const std::pair<const char*, align::Window> kWindows[] = {{"blackman", align::Window::kBlackman}, {"hamming", align::Window::kHamming}};
-const std::pair<const char*, const char*> kFlags[] = {
-    {"coarse.window_s", "--coarse-window"}, {"coarse.threshold_rad", "--coarse-threshold"}, {"coarse.fixed_duration_s", "--coarse-duration"},
-    {"inertial_duration_s", "--inertial-duration"}, {"fine_duration_s", "--fine-duration"}, {"cutoff_hz", "--cutoff"}, {"taps", "--taps"},
-    {"fine.update_rate_hz", "--update-rate"}, {"fine.zupt_sigma_mps", "--zupt-sigma"}};
+const std::pair<const char*, align::CoarseMethod> kMethods[] = {{"auto", align::CoarseMethod::kAuto},
+                                                                {"analytic", align::CoarseMethod::kAnalytic},
+                                                                {"inertial", align::CoarseMethod::kInertial}};
+const std::pair<const char*, align::OutlierRule> kOutlierRules[] = {{"auto", align::OutlierRule::kAuto},
+                                                                    {"global", align::OutlierRule::kGlobal},
+                                                                    {"local", align::OutlierRule::kLocal},
+                                                                    {"none", align::OutlierRule::kNone}};
+const std::pair<const char*, align::Window> kWindows[] = {{"blackman", align::Window::kBlackman},
+                                                          {"hamming", align::Window::kHamming}};
+const std::pair<const char*, const char*> kFlags[] = {{"coarse.window_s", "--coarse-window"},
+                                                      {"coarse.threshold_rad", "--coarse-threshold"},
+                                                      {"coarse.fixed_duration_s", "--coarse-duration"},
+                                                      {"inertial_duration_s", "--inertial-duration"},
+                                                      {"fine_duration_s", "--fine-duration"},
+                                                      {"cutoff_hz", "--cutoff"},
+                                                      {"taps", "--taps"},
+                                                      {"fine.update_rate_hz", "--update-rate"},
+                                                      {"fine.zupt_sigma_mps", "--zupt-sigma"}};
 
 // --grade: a name of the Grade table (devices/grade.hpp).
 Grade grade_of(const std::string& word) {
@@ -92,16 +101,22 @@ nlohmann::json options_json(const AlignArgs& a, const align::AlignmentOptions& o
 }
 
 nlohmann::json model_json(const align::SourcedFineModel& m) {
-  return {{"gyro_white", m.gyro_white_source}, {"accel_white", m.accel_white_source}, {"gyro_bias_prior", m.gyro_bias_source},
-          {"accel_bias_prior", m.accel_bias_source}, {"gyro_white_rad_s_rthz", m.model.gyro.white}, {"accel_white_mps2_rthz", m.model.accel.white},
-          {"gyro_bias_sigma_rad_s", m.model.gyro.bias_sigma}, {"accel_bias_sigma_mps2", m.model.accel.bias_sigma}};
+  return {{"gyro_white", m.gyro_white_source},
+          {"accel_white", m.accel_white_source},
+          {"gyro_bias_prior", m.gyro_bias_source},
+          {"accel_bias_prior", m.accel_bias_source},
+          {"gyro_white_rad_s_rthz", m.model.gyro.white},
+          {"accel_white_mps2_rthz", m.model.accel.white},
+          {"gyro_bias_sigma_rad_s", m.model.gyro.bias_sigma},
+          {"accel_bias_sigma_mps2", m.model.accel.bias_sigma}};
 }
 
 int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const align::AlignmentOptions options = options_of(a);
   const ResolvedInput in = resolve_input(a.input);
   ImuLog log = read_imu_log(a.input.log, in.read);
-  const SiteReference site = site_reference(require_site(a.site, log, "give the site: --lat DEG [--height M] (the log carries none)"));
+  const SiteReference site =
+      site_reference(require_site(a.site, log, "give the site: --lat DEG [--height M] (the log carries none)"));
   // On the log as read, so that a unit option that turned rates into increments is named as such.
   const nlohmann::json input_checks = check_input_units(log, a.input, in, site.position, err);
   align::StaticAlignmentInputs inputs;
@@ -114,7 +129,8 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   inputs.force_heading = a.force_heading;
 
   const nlohmann::json log_info = log_json(log);
-  const align::StaticAlignment run = align::align_static(std::move(log), site, inputs, options);  // moved: one copy of a long log
+  const align::StaticAlignment run =
+      align::align_static(std::move(log), site, inputs, options);  // moved: one copy of a long log
   if (!run.ok()) throw InsufficientDataError(run.message);
   if (run.status == align::AlignmentStatus::kLevelled && a.require_heading)
     throw InsufficientDataError(run.message + " (--require-heading: no result without a heading)");
@@ -150,34 +166,49 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
 Runner add_align_command(CLI::App& app) {
   auto a = std::make_shared<AlignArgs>();
   align::AlignmentOptions& o = a->options;
-  CLI::App* cmd = app.add_subcommand("align", "static initial alignment: outliers, sinc low-pass, coarse with automatic stop, 21-state EKF");
+  CLI::App* cmd = app.add_subcommand(
+      "align", "static initial alignment: outliers, sinc low-pass, coarse with automatic stop, 21-state EKF");
   add_input_options(*cmd, a->input);
   add_force_option(*cmd, a->input);
   add_site_options(*cmd, a->site);
-  cmd->add_option("--calibration", a->calibrations, "accel_calibration.json and/or gyro_calibration.json (applied to the raw data first)");
-  cmd->add_option("--grade", a->grade, "navigation|tactical|industrial|consumer: typical bias priors when no calibration or profile gives them")
-;
+  cmd->add_option("--calibration", a->calibrations,
+                  "accel_calibration.json and/or gyro_calibration.json (applied to the raw data first)");
+  cmd->add_option(
+      "--grade", a->grade,
+      "navigation|tactical|industrial|consumer: typical bias priors when no calibration or profile gives them");
   cmd->add_option("--noise", a->noise, "noise.json of `inswb allan` (else the profile's spec sheet)");
   cmd->add_option("--reference", a->reference, "reference attitude CSV t,roll,pitch,yaw [s, deg]");
   cmd->add_option("--unit-history", a->unit_history,
-                  "`inswb history SERIAL --json` of this unit: with 5 or more sessions, the bias prior comes from its measured turn-on repeatability");
-  cmd->add_option("-o,--output", a->out_dir, "output folder (alignment.json, alignment.csv, preprocessing.csv)")->required();
+                  "`inswb history SERIAL --json` of this unit: with 5 or more sessions, the bias prior comes from its "
+                  "measured turn-on repeatability");
+  cmd->add_option("-o,--output", a->out_dir, "output folder (alignment.json, alignment.csv, preprocessing.csv)")
+      ->required();
   cmd->add_option("--method", a->method, "coarse method: auto (default: by the disturbance check), analytic, inertial");
   cmd->add_option("--coarse-window", o.coarse.window_s, "sliding window of the stop rule [s]")->capture_default_str();
   cmd->add_option("--coarse-threshold", a->coarse_threshold_deg,
-                  "yaw standard deviation that stops the coarse stage [deg] (default " + std::to_string(units::rad_to_deg(o.coarse.threshold_rad)) + ")");
-  cmd->add_option("--coarse-duration", o.coarse.fixed_duration_s, "fixed coarse duration [s] instead of the rule (0: the rule)")->capture_default_str();
-  cmd->add_option("--inertial-duration", o.inertial_duration_s, "averaging of the inertial-frame coarse method [s] (0: 90 % of the log)")->capture_default_str();
-  cmd->add_option("--outlier-rule", a->outlier_rule, "auto (default: global 3-sigma on a quiet base, none on a disturbed one), global, local (running median), none");
+                  "yaw standard deviation that stops the coarse stage [deg] (default " +
+                      std::to_string(units::rad_to_deg(o.coarse.threshold_rad)) + ")");
+  cmd->add_option("--coarse-duration", o.coarse.fixed_duration_s,
+                  "fixed coarse duration [s] instead of the rule (0: the rule)")
+      ->capture_default_str();
+  cmd->add_option("--inertial-duration", o.inertial_duration_s,
+                  "averaging of the inertial-frame coarse method [s] (0: 90 % of the log)")
+      ->capture_default_str();
+  cmd->add_option(
+      "--outlier-rule", a->outlier_rule,
+      "auto (default: global 3-sigma on a quiet base, none on a disturbed one), global, local (running median), none");
   cmd->add_option("--cutoff", o.cutoff_hz,
                   "sinc low-pass cutoff [Hz] (0: none; default 5, or 0.4 x Nyquist where 5 Hz is above it)");
   cmd->add_option("--taps", a->taps,
                   "sinc filter length, odd (default: about one second of samples, at least 31; 601 at 600 Hz)");
   cmd->add_option("--window", a->window, "sinc window: blackman (default) or hamming");
   cmd->add_flag("--no-outliers", a->no_outliers, "skip the 3-sigma outlier removal");
-  cmd->add_option("--fine-duration", o.fine_duration_s, "stop the EKF this long after the coarse stage [s] (0: end of log)")->capture_default_str();
+  cmd->add_option("--fine-duration", o.fine_duration_s,
+                  "stop the EKF this long after the coarse stage [s] (0: end of log)")
+      ->capture_default_str();
   cmd->add_option("--update-rate", o.fine.update_rate_hz, "EKF covariance and update rate [Hz]")->capture_default_str();
-  cmd->add_option("--zupt-sigma", o.fine.zupt_sigma_mps, "zero-velocity measurement sigma [m/s]")->capture_default_str();
+  cmd->add_option("--zupt-sigma", o.fine.zupt_sigma_mps, "zero-velocity measurement sigma [m/s]")
+      ->capture_default_str();
   cmd->add_flag("--force-heading", a->force_heading,
                 "give a heading even where it is not observable (flagged, with its true large sigma)");
   cmd->add_flag("--require-heading", a->require_heading,

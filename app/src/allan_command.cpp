@@ -1,5 +1,7 @@
 // `inswb allan LOG -o DIR`: noise.json, allan.csv and imu.yaml (DESIGN), a console summary and
 // the spec check against the profile.
+#include <array>
+#include <inswb/app/allan_output.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/characterize.hpp>
@@ -7,12 +9,9 @@
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/mapped_log.hpp>
-
-#include <array>
 #include <memory>
 #include <ostream>
 
-#include <inswb/app/allan_output.hpp>
 #include "commands.hpp"
 #include "input_options.hpp"
 #include "interrupt.hpp"
@@ -22,21 +21,25 @@ namespace {
 
 struct AllanArgs {
   InputArgs input;
-  SiteArgs site;   // for the unit check at rest only (else 45° N is assumed and said)
+  SiteArgs site;  // for the unit check at rest only (else 45° N is assumed and said)
   std::string out_dir, axes, require;
   std::optional<std::string> statistic, grid;
-  calib::AllanOptions options;   // numbers bound directly: the library's defaults are the CLI's
+  calib::AllanOptions options;  // numbers bound directly: the library's defaults are the CLI's
   bool fail_on_spec = false, progress = false;
 };
 
 const std::pair<const char*, calib::Statistic> kStats[] = {
     {"oadev", calib::Statistic::kOadev}, {"adev", calib::Statistic::kAdev}, {"mdev", calib::Statistic::kMdev},
     {"tdev", calib::Statistic::kTdev},   {"hdev", calib::Statistic::kHdev}, {"ohdev", calib::Statistic::kOhdev}};
-const std::pair<const char*, calib::TauGrid> kGrids[] = {
-    {"log", calib::TauGrid::kLog}, {"octave", calib::TauGrid::kOctave}, {"decade", calib::TauGrid::kDecade}, {"all", calib::TauGrid::kAll}};
-const std::pair<const char*, calib::Term> kTerms[] = {
-    {"quantization", calib::kQuantization}, {"white", calib::kWhite}, {"bias_instability", calib::kBiasInstability},
-    {"random_walk", calib::kRandomWalk}, {"rate_ramp", calib::kRateRamp}};
+const std::pair<const char*, calib::TauGrid> kGrids[] = {{"log", calib::TauGrid::kLog},
+                                                         {"octave", calib::TauGrid::kOctave},
+                                                         {"decade", calib::TauGrid::kDecade},
+                                                         {"all", calib::TauGrid::kAll}};
+const std::pair<const char*, calib::Term> kTerms[] = {{"quantization", calib::kQuantization},
+                                                      {"white", calib::kWhite},
+                                                      {"bias_instability", calib::kBiasInstability},
+                                                      {"random_walk", calib::kRandomWalk},
+                                                      {"rate_ramp", calib::kRateRamp}};
 
 // --axes gx,gz: the channels to analyse.
 std::array<bool, kChannelCount> channels_of(const std::string& axes) {
@@ -100,13 +103,19 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
     }
   }
   progress.finish();
-  const std::vector<calib::SpecLine> spec = in.profile ? calib::spec_check(result, in.profile->spec) : std::vector<calib::SpecLine>{};
+  const std::vector<calib::SpecLine> spec =
+      in.profile ? calib::spec_check(result, in.profile->spec) : std::vector<calib::SpecLine>{};
   nlohmann::json j = noise_json(result, spec);
   std::vector<std::filesystem::path> inputs = {a.input.log};
   if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
   nlohmann::json options = input_options_json(a.input, a.site);
-  options.update({{"statistic", word_of(base.statistic, kStats)}, {"grid", word_of(base.grid.grid, kGrids)}, {"per_decade", base.grid.per_decade}, {"threads", base.threads},
-                  {"axes", a.axes}, {"require", a.require}, {"fail_on_spec", a.fail_on_spec}});
+  options.update({{"statistic", word_of(base.statistic, kStats)},
+                  {"grid", word_of(base.grid.grid, kGrids)},
+                  {"per_decade", base.grid.per_decade},
+                  {"threads", base.threads},
+                  {"axes", a.axes},
+                  {"require", a.require},
+                  {"fail_on_spec", a.fail_on_spec}});
   if (base.fixed_alpha) options["alpha"] = *base.fixed_alpha;
   add_site_input(inputs, a.site);
   std::map<std::filesystem::path, std::string> digests;
@@ -120,14 +129,16 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
     AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
     noise.stream() << dump_json(j) << '\n';
     // The plain files carry their provenance as comment lines (DESIGN: every result file does).
-    const std::string header = provenance_comment_lines(j["provenance"], std::string("allan; statistic ") + word_of(base.statistic, kStats));
+    const std::string header =
+        provenance_comment_lines(j["provenance"], std::string("allan; statistic ") + word_of(base.statistic, kStats));
     csv.stream() << header << allan_csv(result);
     yaml.stream() << header << kalibr_yaml(result);
     commit_all({&noise, &csv, &yaml});
   }
   print_summary(out, result, spec);
   out << "wrote " << (dir / "noise.json").string() << ", allan.csv, imu.yaml\n";
-  const bool failed = std::any_of(spec.begin(), spec.end(), [](const calib::SpecLine& s) { return s.verdict == calib::SpecVerdict::kFail; });
+  const bool failed = std::any_of(spec.begin(), spec.end(),
+                                  [](const calib::SpecLine& s) { return s.verdict == calib::SpecVerdict::kFail; });
   return a.fail_on_spec && failed ? kExitSpecFailed : kExitOk;
 }
 
@@ -143,8 +154,10 @@ Runner add_allan_command(CLI::App& app) {
   cmd->add_flag("--fail-on-spec", a->fail_on_spec, "exit with 4 when a term is outside the profile's spec sheet");
   cmd->add_option("--statistic", a->statistic, "oadev (default), adev, mdev, tdev, hdev, ohdev");
   cmd->add_option("--grid", a->grid, "log (default), octave, decade, all");
-  cmd->add_option("--per-decade", a->options.grid.per_decade, "tau values per decade of the log grid")->capture_default_str();
-  cmd->add_option("--alpha", a->options.fixed_alpha, "assume this power-law noise type for the confidence (-2..2) instead of identifying it");
+  cmd->add_option("--per-decade", a->options.grid.per_decade, "tau values per decade of the log grid")
+      ->capture_default_str();
+  cmd->add_option("--alpha", a->options.fixed_alpha,
+                  "assume this power-law noise type for the confidence (-2..2) instead of identifying it");
   cmd->add_option("--axes", a->axes, "subset of gx,gy,gz,ax,ay,az (default: every axis present)");
   cmd->add_option("--require", a->require, "terms that must be resolved, else exit 3 with how long to record");
   cmd->add_option("--threads", a->options.threads, "worker threads")->capture_default_str();

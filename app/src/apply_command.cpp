@@ -4,7 +4,6 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
-
 #include <memory>
 #include <ostream>
 

@@ -1,19 +1,17 @@
 // `inswb calibrate accel LOG -o DIR`: accelerometer calibration from static poses of unknown
 // orientation (docs/calibration.md); accel_calibration.json as DESIGN specifies.
+#include <cstdio>
+#include <inswb/app/calibration_io.hpp>
+#include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/accel_stage.hpp>
-#include <inswb/app/config_yaml.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cstdio>
 #include <memory>
 #include <ostream>
-
-#include <inswb/app/calibration_io.hpp>
 
 #include "commands.hpp"
 #include "gyro_command.hpp"
@@ -33,30 +31,33 @@ struct CalibrateArgs {
 void print_summary(std::ostream& out, const calib::AccelSession& s, bool counts) {
   const auto& c = s.calibration;
   char buf[256];
-  out << "calibrate accel: " << s.detection.intervals.size() << " static poses (threshold " << s.detection.threshold_factor
-      << " x the quietest decile)\n";
+  out << "calibrate accel: " << s.detection.intervals.size() << " static poses (threshold "
+      << s.detection.threshold_factor << " x the quietest decile)\n";
   for (int a = 0; a < 3; ++a) {
     const double b = c.model.bias[a], sb = c.sigma[calib::kAccelBias + a];
     if (counts) {
       std::snprintf(buf, sizeof buf, "  %c: bias %.2f +- %.2f counts, scale factor %.0f +- %.0f ppm\n", "xyz"[a], b, sb,
                     c.model.scale_factor[a] * 1e6, c.sigma[calib::kAccelScale + a] * 1e6);
     } else {
-      std::snprintf(buf, sizeof buf, "  %c: bias %.1f +- %.1f ug, scale factor %.0f +- %.0f ppm\n", "xyz"[a], units::mps2_to_ug(b),
-                    units::mps2_to_ug(sb), c.model.scale_factor[a] * 1e6, c.sigma[calib::kAccelScale + a] * 1e6);
+      std::snprintf(buf, sizeof buf, "  %c: bias %.1f +- %.1f ug, scale factor %.0f +- %.0f ppm\n", "xyz"[a],
+                    units::mps2_to_ug(b), units::mps2_to_ug(sb), c.model.scale_factor[a] * 1e6,
+                    c.sigma[calib::kAccelScale + a] * 1e6);
     }
     out << buf;
   }
-  std::snprintf(buf, sizeof buf, "  misalignment yx %.1f +- %.1f, zx %.1f +- %.1f, zy %.1f +- %.1f arcsec\n",
-                units::rad_to_arcsec(c.model.misalignment(1, 0)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment]),
-                units::rad_to_arcsec(c.model.misalignment(2, 0)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment + 1]),
-                units::rad_to_arcsec(c.model.misalignment(2, 1)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment + 2]));
+  std::snprintf(
+      buf, sizeof buf, "  misalignment yx %.1f +- %.1f, zx %.1f +- %.1f, zy %.1f +- %.1f arcsec\n",
+      units::rad_to_arcsec(c.model.misalignment(1, 0)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment]),
+      units::rad_to_arcsec(c.model.misalignment(2, 0)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment + 1]),
+      units::rad_to_arcsec(c.model.misalignment(2, 1)), units::rad_to_arcsec(c.sigma[calib::kAccelMisalignment + 2]));
   out << buf;
   std::snprintf(buf, sizeof buf, "  |f| - g at the poses: rms %.1f ug before, %.1f ug after calibration\n",
                 units::mps2_to_ug(c.residual_rms_before_mps2), units::mps2_to_ug(c.residual_rms_mps2));
   out << buf;
 }
 
-const std::pair<const char*, const char*> kFlags[] = {{"threshold_factor", "--threshold"}, {"min_duration_s", "--min-rest"}};
+const std::pair<const char*, const char*> kFlags[] = {{"threshold_factor", "--threshold"},
+                                                      {"min_duration_s", "--min-rest"}};
 
 int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   calib::AccelStageOptions o;
@@ -66,7 +67,8 @@ int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   throw_if_invalid(calib::validate(o), kFlags);
   const ResolvedInput in = resolve_input(a.input);
   const ImuLog log = read_imu_log(a.input.log, in.read);
-  const Geodetic site = require_site(a.site, log, "give --lat and --height: the local gravity sets the scale (it varies by 0.5 % over latitude)");
+  const Geodetic site = require_site(
+      a.site, log, "give --lat and --height: the local gravity sets the scale (it varies by 0.5 % over latitude)");
   const nlohmann::json input_checks = check_input_units(log, a.input, in, site, err);
   if (!a.plan.empty()) o.plan = load_pose_plan(a.plan);
   const calib::AccelStageResult r = calib::calibrate_accel(log, site_reference(site), in.profile_or_null(), o);
@@ -102,31 +104,38 @@ int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
 Runner add_calibrate_command(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
   auto g = std::make_shared<GyroArgs>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "sensor calibration: accelerometers from static poses, gyros on the EVO-20M or from poses");
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "sensor calibration: accelerometers from static poses, gyros on the EVO-20M or from poses");
   cmd->require_subcommand(1);
-  CLI::App* acc = cmd->add_subcommand("accel", "accelerometer bias, scale factor and non-orthogonality from static poses");
+  CLI::App* acc =
+      cmd->add_subcommand("accel", "accelerometer bias, scale factor and non-orthogonality from static poses");
   add_input_options(*acc, a->input);
   add_force_option(*acc, a->input);
   add_site_options(*acc, a->site);
   acc->add_option("-o,--output", a->out_dir, "output folder (accel_calibration.json)")->required();
   acc->add_flag("--robust", a->robust, "Huber loss on the pose residuals");
   acc->add_option("--plan", a->plan, "pose plan YAML with the orientations (e.g. datasets/plans/ferraris_6pose.yaml)");
-  acc->add_option("--threshold", a->threshold, "static threshold, x the quietest decile's window variance (default: searched)");
+  acc->add_option("--threshold", a->threshold,
+                  "static threshold, x the quietest decile's window variance (default: searched)");
   acc->add_option("--min-rest", a->min_rest_s, "shortest rest that counts as a pose [s] (default 3)");
-  CLI::App* gyro = cmd->add_subcommand("gyro", "gyro bias, scale factor and misalignment: EVO-20M runs (--plan) or imu_tk-style poses");
+  CLI::App* gyro = cmd->add_subcommand(
+      "gyro", "gyro bias, scale factor and misalignment: EVO-20M runs (--plan) or imu_tk-style poses");
   gyro->add_option("LOG", g->logs, "one log per planned run (with --plan), or one pose session")->required();
   add_input_options(*gyro, g->input, false);
   add_force_option(*gyro, g->input);
   add_site_options(*gyro, g->site);
   gyro->add_option("-o,--output", g->out_dir, "output folder (gyro_calibration.json)")->required();
   gyro->add_option("--plan", g->plan, "EVO-20M session plan YAML (docs/table.md)");
-  gyro->add_option("--accel-calibration", g->accel_calibration, "accel_calibration.json: defines the body frame (table axis, gravity)");
+  gyro->add_option("--accel-calibration", g->accel_calibration,
+                   "accel_calibration.json: defines the body frame (table axis, gravity)");
   gyro->add_option("--guard", g->guard_s, "seconds trimmed off each plateau and static window (default 1)");
   gyro->add_option("--threshold", g->threshold, "no plan: static threshold, x the quietest decile (default 8)");
   gyro->add_option("--min-rest", g->min_rest_s, "no plan: shortest rest that counts as a pose [s] (default 3)");
-  gyro->add_option("--min-initial-rest", g->min_initial_rest_s, "no plan: shortest first rest, for the bias [s] (default 5)");
+  gyro->add_option("--min-initial-rest", g->min_initial_rest_s,
+                   "no plan: shortest first rest, for the bias [s] (default 5)");
   gyro->add_flag("--robust", g->robust, "Huber loss on the residuals");
-  gyro->add_option("--accel-log", g->accel_log, "no plan: the accelerometer triad from this second file, same time stamps (imu_tk's Xsens)");
+  gyro->add_option("--accel-log", g->accel_log,
+                   "no plan: the accelerometer triad from this second file, same time stamps (imu_tk's Xsens)");
   gyro->add_option("--accel-columns", g->accel_columns, "--columns of the --accel-log file (e.g. t,ax,ay,az)");
   return [a, g, gyro](std::ostream& out, std::ostream& err) {
     if (gyro->parsed()) return g->plan.empty() ? run_gyro_poses(*g, out, err) : run_gyro_table(*g, out, err);

@@ -2,7 +2,6 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
-
 #include <new>
 #include <ostream>
 
@@ -15,10 +14,11 @@ namespace {
 
 // Every subcommand on `app`; the runner of the one that was parsed is picked after parsing.
 std::vector<std::pair<std::string, Runner>> add_commands(CLI::App& app) {
-  return {{"inspect", add_inspect_command(app)}, {"simulate", add_simulate_command(app)}, {"allan", add_allan_command(app)},
-          {"calibrate", add_calibrate_command(app)}, {"apply", add_apply_command(app)},     {"align", add_align_command(app)},
-          {"report", add_report_command(app)},       {"run", add_run_command(app)},           {"demo", add_demo_command(app)},
-          {"history", add_history_command(app)}};
+  return {{"inspect", add_inspect_command(app)}, {"simulate", add_simulate_command(app)},
+          {"allan", add_allan_command(app)},     {"calibrate", add_calibrate_command(app)},
+          {"apply", add_apply_command(app)},     {"align", add_align_command(app)},
+          {"report", add_report_command(app)},   {"run", add_run_command(app)},
+          {"demo", add_demo_command(app)},       {"history", add_history_command(app)}};
 }
 
 // The project's exceptions → the documented exit codes, with one line on `err`.
@@ -65,7 +65,8 @@ std::unique_ptr<Parsed> parse(int argc, const char* const* argv, std::ostream& o
       out << (dynamic_cast<const CLI::CallForVersion*>(&e) ? std::string(e.what()) + "\n" : p->app.help());
       p->code = kExitOk;
     } else {
-      err << "inswb: " << e.what() << "\n" << "run 'inswb --help' for usage\n";
+      err << "inswb: " << e.what() << "\n"
+          << "run 'inswb --help' for usage\n";
       p->code = kExitUsage;
     }
   }

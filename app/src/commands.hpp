@@ -1,7 +1,6 @@
 #pragma once
 // Private: one function per subcommand; each returns an exit code.
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <iosfwd>
 #include <string>

@@ -1,10 +1,9 @@
 #pragma once
 // Private helpers shared by the YAML parsers.
 #include <initializer_list>
-#include <utility>
-
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/rotation_table/table.hpp>
+#include <utility>
 
 #include "strict_yaml.hpp"
 
@@ -14,7 +13,8 @@ namespace inswb::app::detail {
 Signal parse_signal(const StrictMap& m, const char* key, Signal fallback);
 /// The value of whichever one of the keys is present, times its factor to SI; two present is
 /// an error, none gives `fallback`. Negative values are errors.
-double one_of(const StrictMap& m, std::initializer_list<std::pair<const char*, double>> keys_and_factors, double fallback);
+double one_of(const StrictMap& m, std::initializer_list<std::pair<const char*, double>> keys_and_factors,
+              double fallback);
 
 /// A table run (docs/scenarios.md, docs/table.md): zero_azimuth_deg, start_angle_deg,
 /// accel_deg_s2, mounting {up, toward_zero} or {C_b_t}, segments; checked against the EVO-20M.

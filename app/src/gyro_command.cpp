@@ -1,28 +1,28 @@
 // `inswb calibrate gyro LOG... --plan PLAN.yaml -o DIR` (EVO-20M runs) or `inswb calibrate gyro LOG
 // --accel-calibration F -o DIR` (static poses): parses, calls calib::calibrate_gyro (the stage),
 // writes gyro_calibration.json as DESIGN specifies (docs/calibration.md "Gyroscope").
+#include "gyro_command.hpp"
+
+#include <cstdio>
 #include <inswb/app/calibration_io.hpp>
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
+#include <inswb/app/gyro_output.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/gyro_stage.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cstdio>
 #include <ostream>
-
-#include "gyro_command.hpp"
-#include <inswb/app/gyro_output.hpp>
 
 namespace inswb::app::detail {
 namespace {
 
-const std::pair<const char*, const char*> kFlags[] = {
-    {"segmentation.guard_s", "--guard"}, {"threshold_factor", "--threshold"}, {"min_duration_s", "--min-rest"},
-    {"min_initial_rest_s", "--min-initial-rest"}};
+const std::pair<const char*, const char*> kFlags[] = {{"segmentation.guard_s", "--guard"},
+                                                      {"threshold_factor", "--threshold"},
+                                                      {"min_duration_s", "--min-rest"},
+                                                      {"min_initial_rest_s", "--min-initial-rest"}};
 
 void print_notes(std::ostream& err, const std::vector<std::string>& notes) {
   for (const auto& n : notes) err << "inswb: " << n << '\n';
@@ -76,7 +76,10 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   for (const std::string* f : {&a.accel_calibration, &a.input.profile})
     if (!f->empty()) inputs.emplace_back(*f);
   nlohmann::json options = input_options_json(a.input, a.site);
-  options.update({{"plan", a.plan}, {"logs", a.logs}, {"accel_calibration", a.accel_calibration}, {"robust", a.robust},
+  options.update({{"plan", a.plan},
+                  {"logs", a.logs},
+                  {"accel_calibration", a.accel_calibration},
+                  {"robust", a.robust},
                   {"guard_s", o.segmentation.guard_s}});
   add_site_input(inputs, a.site);
   j["provenance"] = provenance("calibrate gyro", inputs, options);
@@ -96,9 +99,12 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   if (a.min_rest_s) o.detection.min_duration_s = *a.min_rest_s;
   if (a.min_initial_rest_s) o.min_initial_rest_s = *a.min_initial_rest_s;
   throw_if_invalid(calib::validate(o), kFlags);
-  if (a.logs.size() != 1) throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
+  if (a.logs.size() != 1)
+    throw InputError("without --plan, give one log (and --accel-log for a separate accelerometer file)");
   if (a.accel_calibration.empty())
-    throw InputError("without a table the gravity direction is the reference: give --accel-calibration (inswb calibrate accel first)");
+    throw InputError(
+        "without a table the gravity direction is the reference: give --accel-calibration (inswb calibrate accel "
+        "first)");
   const TriadCalibration accel = load_calibration(a.accel_calibration);
   InputArgs in_args = a.input;
   in_args.log = a.logs.front();
@@ -110,9 +116,11 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
     acc_args.options.columns = a.accel_columns;
     log = merge_triads(log, read_imu_log(a.accel_log, resolve_input(acc_args).read));
   }
-  const Geodetic site = require_site(a.site, log, "give --lat: the Earth rate's vertical part is taken out of the initial rest");
+  const Geodetic site =
+      require_site(a.site, log, "give --lat: the Earth rate's vertical part is taken out of the initial rest");
   const nlohmann::json input_checks = check_input_units(log, in_args, in, site, err);
-  const calib::GyroPosesStageResult r = calib::calibrate_gyro(log, accel, site_reference(site), in.profile_or_null(), o);
+  const calib::GyroPosesStageResult r =
+      calib::calibrate_gyro(log, accel, site_reference(site), in.profile_or_null(), o);
   print_notes(err, r.notes);
   if (!r.status().usable()) throw InsufficientDataError(r.status().message);
   const calib::GyroPoseCalibration& g = r.calibration;
@@ -121,11 +129,18 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   nlohmann::json j = gyro_model_json(g.model, g.covariance, r.nominal.counts);
   nlohmann::json motions = nlohmann::json::array();
   for (const auto& m : g.motions) {
-    motions.push_back({{"from_pose", m.from}, {"to_pose", m.to}, {"t_begin_s", det.intervals[m.from].t_end_s}, {"t_end_s", det.intervals[m.to].t_begin_s},
-                       {"gravity_turned_deg", units::rad_to_deg(m.rotation_rad)}, {"residual_rad", m.residual_rad},
-                       {"residual_before_rad", m.before_rad}, {"sigma_rad", m.sigma_rad}});
+    motions.push_back({{"from_pose", m.from},
+                       {"to_pose", m.to},
+                       {"t_begin_s", det.intervals[m.from].t_end_s},
+                       {"t_end_s", det.intervals[m.to].t_begin_s},
+                       {"gravity_turned_deg", units::rad_to_deg(m.rotation_rad)},
+                       {"residual_rad", m.residual_rad},
+                       {"residual_before_rad", m.before_rad},
+                       {"sigma_rad", m.sigma_rad}});
   }
-  j.update({{"method", "static poses: rotations between them integrated and matched to the change of the gravity direction (imu_tk style)"},
+  j.update({{"method",
+             "static poses: rotations between them integrated and matched to the change of the gravity direction "
+             "(imu_tk style)"},
             {"initial_rest_s", g.initial_rest_s},
             {"earth_rate_vertical_removed_rad_s", g.earth_rate_removed_rad_s},
             {"residual_rms_rad", g.residual_rms_rad},
@@ -139,8 +154,12 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   for (const std::string* f : {&a.accel_log, &a.input.profile})
     if (!f->empty()) inputs.emplace_back(*f);
   nlohmann::json options = input_options_json(in_args, a.site);
-  options.update({{"accel_calibration", a.accel_calibration}, {"accel_log", a.accel_log}, {"accel_columns", a.accel_columns}, {"robust", a.robust},
-                  {"threshold", o.detection.threshold_or_default()}, {"min_initial_rest_s", o.min_initial_rest_s}});
+  options.update({{"accel_calibration", a.accel_calibration},
+                  {"accel_log", a.accel_log},
+                  {"accel_columns", a.accel_columns},
+                  {"robust", a.robust},
+                  {"threshold", o.detection.threshold_or_default()},
+                  {"min_initial_rest_s", o.min_initial_rest_s}});
   if (a.min_rest_s) options["min_rest_s"] = *a.min_rest_s;
   add_site_input(inputs, a.site);
   j["provenance"] = provenance("calibrate gyro", inputs, options);
@@ -150,11 +169,12 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   create_output_folder(a.out_dir);
   write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
   char b[256];
-  std::snprintf(b, sizeof b, "calibrate gyro: %zu static poses (initial rest %.1f s), %zu motions\n", det.intervals.size(), g.initial_rest_s, g.motions.size());
+  std::snprintf(b, sizeof b, "calibrate gyro: %zu static poses (initial rest %.1f s), %zu motions\n",
+                det.intervals.size(), g.initial_rest_s, g.motions.size());
   out << b;
   print_gyro_model(out, g.model, g.sigma, r.nominal.counts);
-  std::snprintf(b, sizeof b, "  gravity direction after each motion: rms %.3f deg before, %.3f deg after calibration\n", units::rad_to_deg(g.residual_rms_before_rad),
-                units::rad_to_deg(g.residual_rms_rad));
+  std::snprintf(b, sizeof b, "  gravity direction after each motion: rms %.3f deg before, %.3f deg after calibration\n",
+                units::rad_to_deg(g.residual_rms_before_rad), units::rad_to_deg(g.residual_rms_rad));
   out << b;
   out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
   return kExitOk;

@@ -10,7 +10,7 @@
 namespace inswb::app::detail {
 
 struct GyroArgs {
-  InputArgs input;                   // every option but LOG, shared by all logs
+  InputArgs input;  // every option but LOG, shared by all logs
   SiteArgs site;
   std::vector<std::string> logs;
   std::string plan, accel_calibration, out_dir;

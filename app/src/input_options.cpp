@@ -1,13 +1,11 @@
-#include <nlohmann/json.hpp>
-
 #include "input_options.hpp"
 
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
-
-#include <ostream>
 #include <inswb/devices/units.hpp>
+#include <nlohmann/json.hpp>
+#include <ostream>
 
 namespace inswb::app::detail {
 
@@ -38,7 +36,8 @@ void add_site_options(CLI::App& cmd, SiteArgs& s) {
 }
 
 void add_force_option(CLI::App& cmd, InputArgs& a) {
-  cmd.add_flag("--force", a.force, "compute even when the input checks name a unit mix-up (the result records the override)");
+  cmd.add_flag("--force", a.force,
+               "compute even when the input checks name a unit mix-up (the result records the override)");
 }
 
 namespace {
@@ -58,9 +57,11 @@ nlohmann::json unit_check_outcome(const std::vector<Finding>& found, const std::
   if (!a.force) {
     std::string what;
     for (const Finding& f : failed) what += (what.empty() ? "" : "; ") + f.check + ": " + f.message;
-    throw InputError(source, 0, 0, "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
+    throw InputError(source, 0, 0,
+                     "the input checks failed (fix the option they name, or give --force to compute anyway): " + what);
   }
-  for (const Finding& f : failed) err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
+  for (const Finding& f : failed)
+    err << "inswb: warning: --force overrides the failed input check " << f.check << ": " << f.message << '\n';
   return {{"status", "overridden"}, {"findings", findings}};
 }
 
@@ -73,14 +74,14 @@ InspectOptions unit_check_options(const ResolvedInput& in, const std::optional<G
 
 }  // namespace
 
-nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in, const std::optional<Geodetic>& site,
-                                 std::ostream& err) {
+nlohmann::json check_input_units(const ImuLog& log, const InputArgs& a, const ResolvedInput& in,
+                                 const std::optional<Geodetic>& site, std::ostream& err) {
   for (const std::string& note : log.notes) err << "inswb: warning: " << log.source << ": " << note << '\n';
   return unit_check_outcome(unit_check_findings(log, unit_check_options(in, site)), log.source, a, err);
 }
 
-nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& a, const ResolvedInput& in,
-                                 const std::optional<Geodetic>& site, std::ostream& err) {
+nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& a,
+                                 const ResolvedInput& in, const std::optional<Geodetic>& site, std::ostream& err) {
   return unit_check_outcome(unit_check_findings(view, std::nullopt, unit_check_options(in, site)), source, a, err);
 }
 
@@ -99,9 +100,12 @@ std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& a, const Resolved
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs) {
   std::error_code ec;
   for (const auto& in : inputs) {
-    const bool same = std::filesystem::exists(output, ec) ? std::filesystem::equivalent(output, in, ec)
-                                                          : std::filesystem::weakly_canonical(output, ec) == std::filesystem::weakly_canonical(in, ec);
-    if (same) throw InputError(output.string(), 0, 0, "the output would replace the input " + in.string() + ": choose another output path");
+    const bool same = std::filesystem::exists(output, ec)
+                          ? std::filesystem::equivalent(output, in, ec)
+                          : std::filesystem::weakly_canonical(output, ec) == std::filesystem::weakly_canonical(in, ec);
+    if (same)
+      throw InputError(output.string(), 0, 0,
+                       "the output would replace the input " + in.string() + ": choose another output path");
   }
 }
 
@@ -129,8 +133,12 @@ Geodetic require_site(const SiteArgs& s, const ImuLog& log, const std::string& w
 
 nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   nlohmann::json j = {{"log", a.log}};
-  auto put = [&](const char* k, const std::string& v) { if (!v.empty()) j[k] = v; };
-  auto put_num = [&](const char* k, const std::optional<double>& v) { if (v) j[k] = *v; };
+  auto put = [&](const char* k, const std::string& v) {
+    if (!v.empty()) j[k] = v;
+  };
+  auto put_num = [&](const char* k, const std::optional<double>& v) {
+    if (v) j[k] = *v;
+  };
   const InputOptions& o = a.options;
   put("format", o.format);
   put("columns", o.columns);
@@ -151,9 +159,13 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   put_num("end_gps_s", o.end_gps_s);
   if (s.fix) {
     const SiteFix& f = *s.fix;
-    j["site_from_fix"] = {{"records", f.kind}, {"fixes", f.fixes}, {"without_solution", f.without_solution},
-                          {"lat_deg", units::rad_to_deg(f.position.lat_rad)}, {"lon_deg", units::rad_to_deg(f.position.lon_rad)},
-                          {"height_m", f.position.h_m}, {"horizontal_spread_m", f.horizontal_spread_m},
+    j["site_from_fix"] = {{"records", f.kind},
+                          {"fixes", f.fixes},
+                          {"without_solution", f.without_solution},
+                          {"lat_deg", units::rad_to_deg(f.position.lat_rad)},
+                          {"lon_deg", units::rad_to_deg(f.position.lon_rad)},
+                          {"height_m", f.position.h_m},
+                          {"horizontal_spread_m", f.horizontal_spread_m},
                           {"vertical_spread_m", f.vertical_spread_m}};
     if (f.skipped_bytes > 0) j["site_from_fix"]["skipped_bytes"] = f.skipped_bytes;
   }

@@ -2,13 +2,7 @@
 // Private: the input options every LOG takes (DESIGN "Command line and files"), bound to the
 // library's InputOptions and SiteCoordinates; devices (input_resolution.hpp) resolves them.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <cstddef>
-#include <optional>
-#include <string>
-#include <utility>
-
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/input_resolution.hpp>
@@ -17,8 +11,11 @@
 #include <inswb/devices/options.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/site_source.hpp>
-
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
 
 namespace inswb::app::detail {
 
@@ -26,12 +23,12 @@ struct InputArgs {
   std::string log;
   InputOptions options;  // bound directly: the library resolves them (resolve_read_options)
   std::string profile;
-  bool force = false;   // compute even when the unit checks fail (the result records it)
+  bool force = false;  // compute even when the unit checks fail (the result records it)
 };
 
 struct SiteArgs {
   SiteCoordinates coordinates;  // --lat/--lon/--height, bound directly
-  std::string site_from;   // a receiver's file: BESTPOS/INSPVAX records or NMEA GGA
+  std::string site_from;        // a receiver's file: BESTPOS/INSPVAX records or NMEA GGA
   /// The fix read from `site_from` by resolve_site, kept for the provenance (read once).
   mutable std::shared_ptr<const SiteFix> fix;
 };
@@ -60,8 +57,8 @@ std::optional<Geodetic> resolve_site(const SiteArgs& args);
 nlohmann::json check_input_units(const ImuLog& log, const InputArgs& args, const ResolvedInput& in,
                                  const std::optional<Geodetic>& site, std::ostream& err);
 /// The same on a memory-mapped log, read where it lies (`source` names it in the error).
-nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& args, const ResolvedInput& in,
-                                 const std::optional<Geodetic>& site, std::ostream& err);
+nlohmann::json check_input_units(const LogView& view, const std::string& source, const InputArgs& args,
+                                 const ResolvedInput& in, const std::optional<Geodetic>& site, std::ostream& err);
 /// The binary log `args` names, memory-mapped, when it can be used as it lies: a file (not a
 /// stream) in the binary format, with no axis remapping, slicing, topic or counts to convert.
 /// Otherwise nullptr (read it with read_imu_log).

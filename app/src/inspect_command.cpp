@@ -1,12 +1,11 @@
 // `inswb inspect LOG`: checks one log and says what is wrong with it, for humans or as JSON.
+#include <cstdio>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cstdio>
 #include <memory>
 #include <ostream>
 
@@ -21,7 +20,7 @@ struct InspectArgs {
   SiteArgs site;
   bool json = false;
   std::string out_dir;
-  InspectOptions options;   // numbers bound directly: the library's defaults are the CLI's
+  InspectOptions options;  // numbers bound directly: the library's defaults are the CLI's
 };
 
 std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
@@ -32,9 +31,12 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double 
 
 const char* unit_of(Signal s, bool gyro) {
   switch (s) {
-    case Signal::kRate: return gyro ? "rad/s" : "m/s^2";
-    case Signal::kIncrement: return gyro ? "rad" : "m/s";
-    case Signal::kCounts: return "counts";
+    case Signal::kRate:
+      return gyro ? "rad/s" : "m/s^2";
+    case Signal::kIncrement:
+      return gyro ? "rad" : "m/s";
+    case Signal::kCounts:
+      return "counts";
   }
   return "";
 }
@@ -45,46 +47,50 @@ void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, co
   for (const std::string& note : log.notes) out << "  note       " << note << '\n';
   if (log.time_base == TimeBase::kGps) {
     const GpsWeekTime a = gps_week_time(log.t_ns.front()), b = gps_week_time(log.t_ns.back());
-    out << fmt("  GPS time   week %.0f ", double(a.week)) << fmt("%.3f s to ", a.seconds) << fmt("week %.0f ", double(b.week))
-        << fmt("%.3f s (no leap seconds)\n", b.seconds);
+    out << fmt("  GPS time   week %.0f ", double(a.week)) << fmt("%.3f s to ", a.seconds)
+        << fmt("week %.0f ", double(b.week)) << fmt("%.3f s (no leap seconds)\n", b.seconds);
   }
   out << fmt("  samples    %.0f over %.6g s at %.6g Hz\n", double(r.n_samples), r.duration_s, r.rate_hz);
-  out << fmt("  dt         median %.6g ms, mean %.6g ms, min %.6g ms, max %.6g ms", r.dt.median_s * 1e3, r.dt.mean_s * 1e3,
-             r.dt.min_s * 1e3, r.dt.max_s * 1e3)
+  out << fmt("  dt         median %.6g ms, mean %.6g ms, min %.6g ms, max %.6g ms", r.dt.median_s * 1e3,
+             r.dt.mean_s * 1e3, r.dt.min_s * 1e3, r.dt.max_s * 1e3)
       << fmt(", std %.3g us\n", r.dt.std_s * 1e6);
   out << "  dt histogram [ms]\n";
   std::size_t peak = 1;
   for (auto c : r.histogram.counts) peak = std::max(peak, c);
   for (std::size_t i = 0; i < r.histogram.counts.size(); ++i) {
     if (r.histogram.counts[i] == 0) continue;
-    out << fmt("    %9.4f - %9.4f %10.0f ", r.histogram.edges_s[i] * 1e3, r.histogram.edges_s[i + 1] * 1e3, double(r.histogram.counts[i]))
+    out << fmt("    %9.4f - %9.4f %10.0f ", r.histogram.edges_s[i] * 1e3, r.histogram.edges_s[i + 1] * 1e3,
+               double(r.histogram.counts[i]))
         << std::string(1 + 40 * r.histogram.counts[i] / peak, '#') << '\n';
   }
   if (r.histogram.above) out << fmt("    longer (gaps)         %10.0f\n", double(r.histogram.above));
   out << "  channel          min            max           mean            std  saturated  longest flat [s]\n";
   for (const auto& c : r.channels) {
     const bool gyro = static_cast<int>(c.channel) < 3;
-    out << "  " << channel_name(c.channel) << "    "
-        << fmt(" %14.7g %14.7g %14.7g", c.min, c.max, c.mean) << fmt(" %14.7g %10.0f %17.4g", c.std, double(c.saturated), c.longest_flat_s)
-        << "  " << unit_of(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
+    out << "  " << channel_name(c.channel) << "    " << fmt(" %14.7g %14.7g %14.7g", c.min, c.max, c.mean)
+        << fmt(" %14.7g %10.0f %17.4g", c.std, double(c.saturated), c.longest_flat_s) << "  "
+        << unit_of(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
   }
   if (!r.stretches.empty()) {
     out << "  stretches ";
     const std::size_t shown = std::min<std::size_t>(r.stretches.size(), 12);
     for (std::size_t i = 0; i < shown; ++i) {
       const auto& s = r.stretches[i];
-      out << fmt(" %.1f-%.1f s ", s.t_begin_s, s.t_end_s) << (s.moving ? "moving" : "static") << (i + 1 < shown ? ";" : "");
+      out << fmt(" %.1f-%.1f s ", s.t_begin_s, s.t_end_s) << (s.moving ? "moving" : "static")
+          << (i + 1 < shown ? ";" : "");
     }
     if (shown < r.stretches.size()) out << " ... (" << r.stretches.size() << " in all)";
     out << '\n';
   }
-  for (const auto& f : r.findings) out << "  " << verdict_name(f.verdict) << "  " << f.check << ": " << f.message << '\n';
+  for (const auto& f : r.findings)
+    out << "  " << verdict_name(f.verdict) << "  " << f.check << ": " << f.message << '\n';
   std::size_t fails = 0, warns = 0;
   for (const auto& f : r.findings) {
     fails += f.verdict == Verdict::kFail;
     warns += f.verdict == Verdict::kWarn;
   }
-  out << (fails ? "verdict: FAILED (" + std::to_string(fails) + " failed checks" : "verdict: OK (" + std::to_string(warns) + " warnings")
+  out << (fails ? "verdict: FAILED (" + std::to_string(fails) + " failed checks"
+                : "verdict: OK (" + std::to_string(warns) + " warnings")
       << (fails && warns ? ", " + std::to_string(warns) + " warnings" : "") << ")\n";
 }
 
@@ -113,8 +119,10 @@ int run(const InspectArgs& a, std::ostream& out) {
     read = read_imu_log_lenient(a.input.log, in.read);
   }
   const std::size_t samples = mapped ? mapped->view().size : read.log.size();
-  if (samples < 2) throw InputError(a.input.log, 0, 0, samples == 0 ? "the log holds no samples" : "the log holds a single sample");
-  const InspectReport report = mapped ? inspect(mapped->view(), std::nullopt, 0, {}, opts) : inspect(read.log, read.anomalies, opts);
+  if (samples < 2)
+    throw InputError(a.input.log, 0, 0, samples == 0 ? "the log holds no samples" : "the log holds a single sample");
+  const InspectReport report =
+      mapped ? inspect(mapped->view(), std::nullopt, 0, {}, opts) : inspect(read.log, read.anomalies, opts);
   nlohmann::json j = to_json(report, read.log);
   j["format"] = format_name(read.format);
   j["source"] = a.input.log;

@@ -12,9 +12,7 @@ namespace {
 void (*g_previous_int)(int) = SIG_DFL;
 void (*g_previous_term)(int) = SIG_DFL;
 void on_signal(int) { request_cancel(); }
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
@@ -28,8 +26,8 @@ InterruptGuard::~InterruptGuard() {
   std::signal(SIGTERM, g_previous_term);
 }
 
-
-ProgressLine::ProgressLine(const char* what, bool force) : what_(what), enabled_(force || ::isatty(2)), start_s_(now_s()) {}
+ProgressLine::ProgressLine(const char* what, bool force)
+    : what_(what), enabled_(force || ::isatty(2)), start_s_(now_s()) {}
 
 void ProgressLine::update(double fraction, const std::string& detail) {
   throw_if_cancelled();

@@ -4,7 +4,6 @@
 // Cancelled, so that no result file is replaced and every temporary one is removed. The CLI
 // boundary maps Cancelled to exit 130.
 #include <inswb/devices/cancel.hpp>
-
 #include <string>
 
 namespace inswb::app::detail {

@@ -1,7 +1,6 @@
-#include <inswb/app/cli.hpp>
-
 #include <glog/logging.h>
 
+#include <inswb/app/cli.hpp>
 #include <iostream>
 
 int main(int argc, char** argv) {

@@ -1,11 +1,10 @@
 // `inswb report DIR [-o DIR/report.pdf]`: the PDF and DIR/figures/*.png from the result files
 // (docs/report.md), headless.
+#include <chrono>
+#include <cstdio>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <chrono>
-#include <cstdio>
 #include <memory>
 #include <ostream>
 
@@ -45,7 +44,8 @@ int run(const ReportArgs& a, std::ostream& out) {
 
 Runner add_report_command(CLI::App& app) {
   auto a = std::make_shared<ReportArgs>();
-  CLI::App* cmd = app.add_subcommand("report", "PDF report and PNG figures from the result files of a folder, with no display needed");
+  CLI::App* cmd = app.add_subcommand(
+      "report", "PDF report and PNG figures from the result files of a folder, with no display needed");
   cmd->add_option("DIR", a->dir, "folder with the result files")->required();
   cmd->add_option("-o,--output", a->pdf, "PDF file (default DIR/report.pdf)");
   cmd->add_option("--backend", a->backend, "auto (X when DISPLAY is set, else EGL), egl, x");

@@ -41,7 +41,8 @@ BuildFn load() {
   const auto build = reinterpret_cast<BuildFn>(::dlsym(handle, "inswb_report_build"));
   if (!abi || !build) refuse(path, "has no inswb_report_abi or inswb_report_build");
   if (abi() != report::kModuleAbi)
-    refuse(path, "is from another build (interface " + std::to_string(abi()) + ", this inswb needs " + std::to_string(report::kModuleAbi) + ")");
+    refuse(path, "is from another build (interface " + std::to_string(abi()) + ", this inswb needs " +
+                     std::to_string(report::kModuleAbi) + ")");
   return build;
 }
 

@@ -21,7 +21,8 @@ struct RunArgs {
 };
 
 std::optional<Stage> stage_word(const std::string& word, bool given, const char* option) {
-  if (given && word.empty()) throw InputError(std::string(option) + " needs a stage name (" + session::stage_list() + ")");
+  if (given && word.empty())
+    throw InputError(std::string(option) + " needs a stage name (" + session::stage_list() + ")");
   if (word.empty()) return std::nullopt;
   if (const auto s = session::stage_from_name(word)) return s;
   throw InputError(std::string(option) + " '" + word + "' is not one of: " + session::stage_list());
@@ -51,7 +52,8 @@ int run_session(const RunArgs& a, std::ostream& out, std::ostream& err) {
 void add_session_options(CLI::App& cmd, RunArgs& a) {
   cmd.add_flag("--force", a.force, "re-run the selected stages even when nothing changed");
   cmd.add_option("--junit", a.junit, "write the stages' verdicts and the spec checks as JUnit XML");
-  cmd.add_option("--db", a.db, "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
+  cmd.add_option("--db", a.db,
+                 "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
   cmd.add_flag("--no-db", a.no_db, "do not record the session in the history");
 }
 
@@ -59,7 +61,8 @@ void add_session_options(CLI::App& cmd, RunArgs& a) {
 
 Runner add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand("run", "a lab session: every stage of one unit from a session file, incremental (docs/sessions.md)");
+  CLI::App* cmd = app.add_subcommand(
+      "run", "a lab session: every stage of one unit from a session file, incremental (docs/sessions.md)");
   cmd->add_option("SESSION", a->session, "session YAML (docs/sessions.md)")->required();
   cmd->add_option("-o,--output", a->out_dir, "output folder: results, manifest.json, report.pdf")->required();
   add_session_options(*cmd, *a);
@@ -76,9 +79,11 @@ Runner add_demo_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   a->session = (fs::path(INSWB_SOURCE_DIR) / "datasets/demo/session.yaml").string();
   a->out_dir = "out/demo";
-  CLI::App* cmd = app.add_subcommand("demo", "the bundled demo session: simulate one IMU500, run the three stages and the report");
+  CLI::App* cmd =
+      app.add_subcommand("demo", "the bundled demo session: simulate one IMU500, run the three stages and the report");
   cmd->add_option("-o,--output", a->out_dir, "output folder (default out/demo)");
-  cmd->add_option("--session", a->session, "the demo's session file (default: datasets/demo/session.yaml of the source tree)");
+  cmd->add_option("--session", a->session,
+                  "the demo's session file (default: datasets/demo/session.yaml of the source tree)");
   add_session_options(*cmd, *a);
   return [a](std::ostream& out, std::ostream& err) { return run_session(*a, out, err); };
 }

@@ -1,4 +1,6 @@
 // The session file (docs/sessions.md) → the command line of each stage.
+#include "session_yaml.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <inswb/app/config_yaml.hpp>
@@ -6,7 +8,6 @@
 #include <inswb/devices/log_io.hpp>
 #include <sstream>
 
-#include "session_yaml.hpp"
 #include "strict_yaml.hpp"
 
 namespace inswb::app::detail {
@@ -65,7 +66,8 @@ std::optional<double> number_in(const StrictMap& m, const char* key, double lo, 
 
 // The `input:` options of a log, as the CLI words every LOG takes.
 void add_input_options(const StrictMap& stage, CommandLine& args) {
-  const std::optional<StrictMap> in = stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit", "start_s", "end_s"});
+  const std::optional<StrictMap> in =
+      stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit", "start_s", "end_s"});
   if (!in) return;
   if (const auto v = in->text_opt("format")) check_word(*in, "format", *v, parse_log_format);
   if (const auto v = in->text_opt("gyro_unit")) check_word(*in, "gyro_unit", *v, parse_gyro_unit);
@@ -75,16 +77,21 @@ void add_input_options(const StrictMap& stage, CommandLine& args) {
   if (start && end && *end <= *start)
     in->fail(in->node("end_s"), "'" + in->where("end_s") + "' (" + number_word(*end) +
                                     " s) must be later than 'start_s' (" + number_word(*start) + " s)");
-  for (const auto& [key, flag] : {std::pair<const char*, const char*>{"format", "--format"}, {"columns", "--columns"}, {"gyro_unit", "--gyro-unit"},
+  for (const auto& [key, flag] : {std::pair<const char*, const char*>{"format", "--format"},
+                                  {"columns", "--columns"},
+                                  {"gyro_unit", "--gyro-unit"},
                                   {"accel_unit", "--accel-unit"}})
     if (const auto v = in->text_opt(key)) args.option(flag, *v);
-  for (const auto& [key, flag] : {std::pair<const char*, const char*>{"rate_hz", "--rate"}, {"start_s", "--start"}, {"end_s", "--end"}})
+  for (const auto& [key, flag] :
+       {std::pair<const char*, const char*>{"rate_hz", "--rate"}, {"start_s", "--start"}, {"end_s", "--end"}})
     if (const auto v = in->number_opt(key)) args.option(flag, number_word(*v));
 }
 
-SessionLog log_of(const StrictMap& m, const YAML::Node& node, const fs::path& base, const fs::path& out_dir, const std::string& where) {
+SessionLog log_of(const StrictMap& m, const YAML::Node& node, const fs::path& base, const fs::path& out_dir,
+                  const std::string& where) {
   SessionLog l;
-  if (!node.IsDefined() || node.IsNull()) throw InputError(m.file(), 0, 0, "missing key '" + where + "' (a log file, or {scenario: FILE})");
+  if (!node.IsDefined() || node.IsNull())
+    throw InputError(m.file(), 0, 0, "missing key '" + where + "' (a log file, or {scenario: FILE})");
   if (node.IsScalar()) {
     l.file = resolve(base, node.as<std::string>());
     return l;
@@ -110,7 +117,12 @@ struct Context {
 };
 
 SessionStage accel_stage(const StrictMap& s, const Context& c) {
-  SessionStage st{Stage::kAccel, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {}, {"accel_calibration.json"}, {}};
+  SessionStage st{Stage::kAccel,
+                  {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
+                  {},
+                  {},
+                  {"accel_calibration.json"},
+                  {}};
   CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"calibrate", "accel"},
                                                std::vector<std::string>{st.logs[0].file.string()});
   if (const auto plan = s.text_opt("plan")) {
@@ -125,7 +137,8 @@ SessionStage accel_stage(const StrictMap& s, const Context& c) {
 SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
   SessionStage st{Stage::kGyro, {}, {}, {}, {"gyro_calibration.json"}, {}};
   const YAML::Node logs = s.node("logs");
-  if (!logs || !logs.IsSequence() || logs.size() == 0) s.fail(s.node("plan"), "'stages.gyro.logs' must list the run logs");
+  if (!logs || !logs.IsSequence() || logs.size() == 0)
+    s.fail(s.node("plan"), "'stages.gyro.logs' must list the run logs");
   std::vector<std::string> files;
   for (std::size_t i = 0; i < logs.size(); ++i) {
     st.logs.push_back(log_of(s, logs[i], c.base, c.out_dir, s.where("logs") + "[" + std::to_string(i) + "]"));
@@ -147,8 +160,9 @@ SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
 
 // --calibration for each calibration stage of the session, which the stage then depends on.
 void add_calibrations(const Context& c, bool accel, bool gyro, CommandLine& args, SessionStage& st) {
-  for (const auto& [present, stage, file] : {std::tuple<bool, Stage, const char*>{accel, Stage::kAccel, "accel_calibration.json"},
-                                             {gyro, Stage::kGyro, "gyro_calibration.json"}})
+  for (const auto& [present, stage, file] :
+       {std::tuple<bool, Stage, const char*>{accel, Stage::kAccel, "accel_calibration.json"},
+        {gyro, Stage::kGyro, "gyro_calibration.json"}})
     if (present) {
       args.option("--calibration", (c.out_dir / file).string());
       st.upstream.push_back(stage);
@@ -159,18 +173,27 @@ void add_calibrations(const Context& c, bool accel, bool gyro, CommandLine& args
 // characterized in SI.
 SessionStage allan_stage(const StrictMap& s, const Context& c, bool accel, bool gyro) {
   const bool corrected = flag_of(s, "corrected");
-  SessionStage st{Stage::kAllan, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {},
-                  {"noise.json", "allan.csv", "imu.yaml"}, {}};
+  SessionStage st{Stage::kAllan,
+                  {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
+                  {},
+                  {},
+                  {"noise.json", "allan.csv", "imu.yaml"},
+                  {}};
   if (corrected) {
-    if (!accel && !gyro) s.fail(s.node("corrected"), "'stages.allan.corrected' needs an accel or gyro stage to correct with");
-    CommandLine& apply = st.commands.emplace_back(std::vector<std::string>{"apply"}, std::vector<std::string>{st.logs[0].file.string()});
+    if (!accel && !gyro)
+      s.fail(s.node("corrected"), "'stages.allan.corrected' needs an accel or gyro stage to correct with");
+    CommandLine& apply =
+        st.commands.emplace_back(std::vector<std::string>{"apply"}, std::vector<std::string>{st.logs[0].file.string()});
     add_calibrations(c, accel, gyro, apply, st);
     add_input_options(s, apply);
     st.outputs.insert(st.outputs.begin(), "allan_corrected.csv");
-    st.commands.emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{(c.out_dir / "allan_corrected.csv").string()})
+    st.commands
+        .emplace_back(std::vector<std::string>{"allan"},
+                      std::vector<std::string>{(c.out_dir / "allan_corrected.csv").string()})
         .options({"--gyro-unit", "rad/s", "--accel-unit", "m/s^2"});
   } else {
-    add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{st.logs[0].file.string()}));
+    add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"allan"},
+                                                  std::vector<std::string>{st.logs[0].file.string()}));
   }
   return st;
 }
@@ -209,8 +232,7 @@ void add_align_options(const StrictMap& s, CommandLine& args) {
                   {"update_rate_hz", "--update-rate", 0.0, 100.0, false, "Hz"},
                   {"zupt_sigma_mps", "--zupt-sigma", 0.0, 1e3, false, "m/s"}};
   for (const auto& n : kNumbers)
-    if (const auto v = number_in(s, n.key, n.lo, n.hi, n.lo_allowed, n.unit))
-      args.option(n.flag, number_word(*v));
+    if (const auto v = number_in(s, n.key, n.lo, n.hi, n.lo_allowed, n.unit)) args.option(n.flag, number_word(*v));
   if (const auto taps = s.number_opt("taps")) {
     if (*taps < 3 || *taps > 100001 || std::floor(*taps) != *taps || std::fmod(*taps, 2.0) == 0.0)
       s.fail(s.node("taps"),
@@ -223,9 +245,15 @@ void add_align_options(const StrictMap& s, CommandLine& args) {
 }
 
 SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool gyro, bool allan) {
-  SessionStage st{Stage::kAlign, {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))}, {}, {}, {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"}, {}};
+  SessionStage st{Stage::kAlign,
+                  {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
+                  {},
+                  {},
+                  {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"},
+                  {}};
   const std::vector<std::string> log = {st.logs[0].file.string()};
-  add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"inspect"}, log));   // inspect.json for the report's log page
+  add_input_options(
+      s, st.commands.emplace_back(std::vector<std::string>{"inspect"}, log));  // inspect.json for the report's log page
   CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"align"}, log);
   add_calibrations(c, accel, gyro, args, st);
   if (allan) {
@@ -237,7 +265,7 @@ SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool 
     args.option("--reference", st.inputs.back().string());
   }
   if (const auto grade = s.text_opt("grade")) {
-    if (!grade_from_name(*grade))   // the one Grade table's names
+    if (!grade_from_name(*grade))  // the one Grade table's names
       s.fail(s.node("grade"), "'" + s.where("grade") + "' is '" + *grade + "', not one of: " + grade_names());
     args.option("--grade", *grade);
   }
@@ -293,7 +321,8 @@ void check_date(const StrictMap& root, const std::string& d) {
 
 Session parse(const fs::path& path, const fs::path& out_dir) {
   const YAML::Node doc = load_yaml(path);
-  const StrictMap root(doc, path.string(), "", {"schema_version", "description", "unit", "site", "operator", "date", "stages"});
+  const StrictMap root(doc, path.string(), "",
+                       {"schema_version", "description", "unit", "site", "operator", "date", "stages"});
   if (root.number("schema_version") != 1.0) root.fail(root.node("schema_version"), "schema_version must be 1");
   Session s;
   s.file = fs::absolute(path);
@@ -315,8 +344,10 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
     // `from`: a receiver's BESTPOS/INSPVAX/GGA file (relative to the session file); with lat_deg
     // too, both must agree within a metre (the commands check it).
     if (const auto from = site->text_opt("from")) c.site = {"--site-from", resolve(c.base, *from).string()};
-    if (const auto lat = site->number_opt("lat_deg")) c.site.insert(c.site.end(), {"--lat", number_word(*lat)});
-    else if (!site->has("from")) site->fail(root.node("site"), "'site' needs lat_deg or from");
+    if (const auto lat = site->number_opt("lat_deg"))
+      c.site.insert(c.site.end(), {"--lat", number_word(*lat)});
+    else if (!site->has("from"))
+      site->fail(root.node("site"), "'site' needs lat_deg or from");
     if (const auto lon = site->number_opt("lon_deg")) c.site.insert(c.site.end(), {"--lon", number_word(*lon)});
     if (const auto h = site->number_opt("height_m")) c.site.insert(c.site.end(), {"--height", number_word(*h)});
   }
@@ -347,7 +378,7 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   for (SessionStage& st : s.stages) {
     if (st.stage == Stage::kReport) continue;
     for (CommandLine& args : st.commands) {
-      if (args.command() == "apply") {   // apply takes no site, and its output is a file
+      if (args.command() == "apply") {  // apply takes no site, and its output is a file
         args.options(c.profile).output((c.out_dir / "allan_corrected.csv").string());
         continue;
       }

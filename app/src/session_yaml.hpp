@@ -4,7 +4,6 @@
 // stage, so that `inswb run` computes exactly what the single commands compute (same parsing,
 // checks, messages and result files).
 #include <filesystem>
-
 #include <inswb/session/session.hpp>
 
 namespace inswb::app::detail {

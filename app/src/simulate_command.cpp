@@ -5,7 +5,6 @@
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
-
 #include <memory>
 #include <ostream>
 
@@ -36,7 +35,7 @@ int run(const SimulateArgs& a, std::ostream& out) {
   w.psins_site = s.config.site;
   w.novatel_imu = s.output.novatel_imu;
   w.novatel_ascii = s.output.novatel_ascii;
-  w.novatel_site = s.config.site;   // the receiver's BESTPOS: the log carries its site
+  w.novatel_site = s.config.site;  // the receiver's BESTPOS: the log carries its site
   write_imu_log(sim.log, staged, s.output.format, w);
   try {
     write_json(dir / "truth.json", truth);
@@ -45,8 +44,8 @@ int run(const SimulateArgs& a, std::ostream& out) {
     throw;
   }
   std::filesystem::rename(staged, log_path);
-  out << "simulated " << sim.truth.n_samples << " samples (" << s.kind << ", " << s.config.rate_hz << " Hz, seed " << s.config.seed
-      << ") -> " << log_path.string() << " and " << (dir / "truth.json").string() << '\n';
+  out << "simulated " << sim.truth.n_samples << " samples (" << s.kind << ", " << s.config.rate_hz << " Hz, seed "
+      << s.config.seed << ") -> " << log_path.string() << " and " << (dir / "truth.json").string() << '\n';
   return kExitOk;
 }
 

@@ -23,7 +23,8 @@ YAML::Node load_yaml(const std::filesystem::path& path) {
 StrictMap::StrictMap(const YAML::Node& node, std::string file, std::string context,
                      const std::vector<const char*>& allowed)
     : node_(node), file_(std::move(file)), where_(std::move(context)) {
-  if (!node_.IsMap()) fail(node_, (where_.empty() ? std::string("the document") : "'" + where_ + "'") + " must be a mapping");
+  if (!node_.IsMap())
+    fail(node_, (where_.empty() ? std::string("the document") : "'" + where_ + "'") + " must be a mapping");
   std::vector<std::pair<std::string, YAML::Mark>> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
@@ -106,7 +107,8 @@ std::optional<Eigen::Vector3d> StrictMap::vec3_opt(const char* key) const {
 std::optional<Eigen::Matrix3d> StrictMap::mat3_opt(const char* key) const {
   const YAML::Node n = node_[key];
   if (!n) return std::nullopt;
-  if (!n.IsSequence() || n.size() != 3) fail(n, "'" + where(key) + "' must be a 3x3 matrix: three rows of three numbers");
+  if (!n.IsSequence() || n.size() != 3)
+    fail(n, "'" + where(key) + "' must be a 3x3 matrix: three rows of three numbers");
   Eigen::Matrix3d m;
   for (std::size_t i = 0; i < 3; ++i) {
     if (!n[i].IsSequence() || n[i].size() != 3) fail(n[i], "'" + where(key) + "': each row needs three numbers");

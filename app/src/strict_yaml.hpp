@@ -1,12 +1,12 @@
 #pragma once
 // Private: a YAML mapping that knows its valid keys and reports problems as InputError with the
 // file, line and column of the offending node.
-#include <inswb/app/text.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
 #include <filesystem>
 #include <initializer_list>
+#include <inswb/app/text.hpp>
 #include <inswb/devices/error.hpp>
 #include <optional>
 #include <string>
@@ -23,7 +23,8 @@ auto yaml_guard(const std::filesystem::path& path, F&& load) -> decltype(load())
   try {
     return load();
   } catch (const YAML::Exception& e) {
-    throw InputError(path.string(), e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0, "YAML: " + e.msg);
+    throw InputError(path.string(), e.mark.line >= 0 ? e.mark.line + 1 : 0, e.mark.column >= 0 ? e.mark.column + 1 : 0,
+                     "YAML: " + e.msg);
   }
 }
 
@@ -35,9 +36,9 @@ class StrictMap {
   StrictMap(const YAML::Node& node, std::string file, std::string where, const std::vector<const char*>& allowed);
 
   bool has(const char* key) const;
-  double number(const char* key) const;                    // required
+  double number(const char* key) const;  // required
   std::optional<double> number_opt(const char* key) const;
-  std::string text(const char* key) const;                  // required
+  std::string text(const char* key) const;  // required
   std::optional<std::string> text_opt(const char* key) const;
   std::optional<Eigen::Vector3d> vec3_opt(const char* key) const;
   std::optional<Eigen::Matrix3d> mat3_opt(const char* key) const;

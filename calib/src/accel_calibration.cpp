@@ -1,12 +1,10 @@
-#include <inswb/calib/accel_calibration.hpp>
-#include <inswb/devices/units.hpp>
-
-#include <Eigen/SVD>
 #include <ceres/ceres.h>
 
-
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <inswb/calib/accel_calibration.hpp>
+#include <inswb/devices/units.hpp>
 
 #include "accel_residual.hpp"
 #include "conditioning.hpp"
@@ -16,7 +14,7 @@
 namespace inswb::calib {
 namespace {
 
-constexpr double kPlanMatchDeg = 30.0;   // a rest belongs to the planned pose within this angle
+constexpr double kPlanMatchDeg = 30.0;  // a rest belongs to the planned pose within this angle
 
 TriadModel model_of(const double* p, double sensitivity) {
   TriadModel m;
@@ -49,8 +47,8 @@ std::string coverage_problem(const std::vector<StaticInterval>& poses, const Acc
       hi = std::max(hi, c);
     }
     if (hi - lo < 1.0)
-      return std::string("the poses put gravity on the ") + kAxes[a] + " axis only between " + std::to_string(lo) + " g and " +
-             std::to_string(hi) + " g: add poses with " + kAxes[a] + " up and " + kAxes[a] + " down";
+      return std::string("the poses put gravity on the ") + kAxes[a] + " axis only between " + std::to_string(lo) +
+             " g and " + std::to_string(hi) + " g: add poses with " + kAxes[a] + " up and " + kAxes[a] + " down";
   }
   return "";
 }
@@ -67,8 +65,8 @@ bool fill_covariance(ceres::Problem& problem, const double* p, AccelCalibration&
 }
 
 // |f| − g at every pose after calibration and with the nominal model, and their rms.
-void fill_pose_fits(const std::vector<StaticInterval>& poses, const std::vector<double>& sigmas, const AccelCalibrationOptions& o,
-                    AccelCalibration& out) {
+void fill_pose_fits(const std::vector<StaticInterval>& poses, const std::vector<double>& sigmas,
+                    const AccelCalibrationOptions& o, AccelCalibration& out) {
   double ss = 0.0, ss0 = 0.0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     PoseFit f;
@@ -86,7 +84,8 @@ void fill_pose_fits(const std::vector<StaticInterval>& poses, const std::vector<
 }  // namespace
 
 const char* accel_parameter_name(int i) {
-  static const char* kNames[] = {"bias_x", "bias_y", "bias_z", "scale_factor_x", "scale_factor_y", "scale_factor_z",
+  static const char* kNames[] = {"bias_x",          "bias_y",          "bias_z",
+                                 "scale_factor_x",  "scale_factor_y",  "scale_factor_z",
                                  "misalignment_yx", "misalignment_zx", "misalignment_zy"};
   return kNames[i];
 }
@@ -123,8 +122,8 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
   out.condition_number = detail::scaled_condition_number(problem);
   if (!(out.condition_number < detail::kMaxConditionNumber)) {
     out.status = {SolveStatus::Code::kInsufficientData,
-                  "the poses do not determine all nine parameters (condition number " + std::to_string(out.condition_number) +
-                      "): add poses with every axis up, down and tilted"};
+                  "the poses do not determine all nine parameters (condition number " +
+                      std::to_string(out.condition_number) + "): add poses with every axis up, down and tilted"};
     return out;
   }
 
@@ -133,8 +132,9 @@ AccelCalibration calibrate_accel(const std::vector<StaticInterval>& poses, const
     return out;
   }
   fill_pose_fits(poses, sigmas, o, out);
-  out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{}
-                                                              : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
+  out.status = summary.termination_type == ceres::CONVERGENCE
+                   ? SolveStatus{}
+                   : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
   return out;
 }
 
@@ -155,9 +155,9 @@ PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std:
       }
     }
     if (best_cos < min_cos) {
-      m.problems.push_back("the rest at " + std::to_string(intervals[i].t_begin_s) + " s matches no planned pose (nearest " +
-                           plan[best].name + ", " + std::to_string(units::rad_to_deg(std::acos(std::max(-1.0, best_cos)))) +
-                           " deg away)");
+      m.problems.push_back("the rest at " + std::to_string(intervals[i].t_begin_s) +
+                           " s matches no planned pose (nearest " + plan[best].name + ", " +
+                           std::to_string(units::rad_to_deg(std::acos(std::max(-1.0, best_cos)))) + " deg away)");
       m.pose_of_interval.push_back(plan.size());
       continue;
     }
@@ -170,11 +170,13 @@ PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std:
   return m;
 }
 
-AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses, const std::vector<Eigen::Vector3d>& up_b,
-                                         const AccelCalibrationOptions& o, Eigen::Vector3d* fixture_rotation) {
+AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses,
+                                         const std::vector<Eigen::Vector3d>& up_b, const AccelCalibrationOptions& o,
+                                         Eigen::Vector3d* fixture_rotation) {
   AccelCalibration out;
   if (poses.size() < 6 || up_b.size() != poses.size()) {
-    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " planned poses found; 12 unknowns need at least 6"};
+    out.status = {SolveStatus::Code::kInsufficientData,
+                  std::to_string(poses.size()) + " planned poses found; 12 unknowns need at least 6"};
     return out;
   }
   double p[kAccelParams] = {o.initial_bias.x(), o.initial_bias.y(), o.initial_bias.z(), 0, 0, 0, 0, 0, 0};
@@ -184,9 +186,10 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const double s = pose_sigma(poses[i], o.sensitivity, o.g_mps2);
     sigmas.push_back(s);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<detail::AccelPlannedResidual, 3, kAccelParams, 3>(
-                                 new detail::AccelPlannedResidual(poses[i].accel_mean, up_b[i], o.g_mps2, 1.0 / s, 1.0 / o.sensitivity)),
-                             o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, p, delta);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<detail::AccelPlannedResidual, 3, kAccelParams, 3>(
+            new detail::AccelPlannedResidual(poses[i].accel_mean, up_b[i], o.g_mps2, 1.0 / s, 1.0 / o.sensitivity)),
+        o.robust ? new ceres::HuberLoss(detail::kHuberScale) : nullptr, p, delta);
   }
   const ceres::Solver::Options so = detail::calibration_solver_options();
   ceres::Solver::Summary summary;
@@ -201,11 +204,14 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
   }
   fill_pose_fits(poses, sigmas, o, out);
   if (fixture_rotation) *fixture_rotation = Eigen::Vector3d(delta[0], delta[1], delta[2]);
-  out.status = summary.termination_type == ceres::CONVERGENCE ? SolveStatus{} : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
+  out.status = summary.termination_type == ceres::CONVERGENCE
+                   ? SolveStatus{}
+                   : SolveStatus{SolveStatus::Code::kNotConverged, out.solver};
   return out;
 }
 
-AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& o, const StaticDetectionOptions& d) {
+AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& o,
+                                  const StaticDetectionOptions& d) {
   std::vector<double> factors = {2, 3, 4, 6, 8, 12, 16, 24, 32};
   if (d.threshold_factor) factors = {*d.threshold_factor};
   AccelSession best;

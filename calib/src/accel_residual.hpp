@@ -3,9 +3,9 @@
 //   r = (|K (u − b)| − g) / σ,   K = (N (I + S)(I + M))⁻¹,
 // M unit lower triangular: (I + M)⁻¹ = [[1,0,0], [−m10,1,0], [m10·m21 − m20, −m21, 1]].
 // Parameters p: b_x b_y b_z, s_x s_y s_z, m10 m20 m21.
-#include <Eigen/Core>
 #include <ceres/rotation.h>
 
+#include <Eigen/Core>
 #include <cmath>
 
 namespace inswb::calib::detail {
@@ -31,7 +31,8 @@ struct AccelPoseResidual {
 // Known orientation (eq. A2): r = (K (u − b) − g R(δ) up) / σ, three components; p as above, then
 // δ (angle-axis, rad).
 struct AccelPlannedResidual {
-  AccelPlannedResidual(const Eigen::Vector3d& u, const Eigen::Vector3d& up, double g, double inv_sigma, double inv_sensitivity)
+  AccelPlannedResidual(const Eigen::Vector3d& u, const Eigen::Vector3d& up, double g, double inv_sigma,
+                       double inv_sensitivity)
       : u(u), up(up), g(g), inv_sigma(inv_sigma), inv_n(inv_sensitivity) {}
   template <typename T>
   bool operator()(const T* p, const T* delta, T* r) const {

@@ -1,14 +1,14 @@
 #include <inswb/calib/accel_stage.hpp>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/error.hpp>
-
 #include <sstream>
 
 namespace inswb::calib {
 namespace {
 
 // With a plan: every rest matched to its planned pose; poses that match none are left out.
-AccelSession planned_session(const ImuLog& log, const AccelStageOptions& o, const AccelCalibrationOptions& fit, AccelStageResult& out) {
+AccelSession planned_session(const ImuLog& log, const AccelStageOptions& o, const AccelCalibrationOptions& fit,
+                             AccelStageResult& out) {
   AccelSession s;
   s.detection = detect_static(log, o.detection.threshold_or_default(), o.detection);
   const PlannedMatch m = match_plan(s.detection.intervals, o.plan, fit);
@@ -38,13 +38,16 @@ void set_nominal(const ImuLog& log, const DeviceProfile* profile, const AccelSta
   const StaticDetection rests = detect_static(log, o.detection.threshold_or_default(), o.detection);
   const std::optional<NominalFromData> n = nominal_from_poses(rests.intervals, out.fit.g_mps2);
   if (!n)
-    throw InsufficientDataError(log.source + ": raw counts without a --profile, and the rests do not span enough orientations to find the "
-                                             "nominal sensitivity from the data (need 4 or more poses, not all in one plane)");
+    throw InsufficientDataError(
+        log.source +
+        ": raw counts without a --profile, and the rests do not span enough orientations to find the "
+        "nominal sensitivity from the data (need 4 or more poses, not all in one plane)");
   out.fit.sensitivity = n->sensitivity;
   out.fit.initial_bias = n->offset;
   out.nominal_source = "from the data (sphere through the pose means; no --profile): scale factors are relative to it";
   std::ostringstream note;
-  note << "raw counts without a profile: nominal sensitivity " << n->sensitivity << " counts/(m/s^2) found from the data";
+  note << "raw counts without a profile: nominal sensitivity " << n->sensitivity
+       << " counts/(m/s^2) found from the data";
   out.notes.push_back(note.str());
 }
 
@@ -52,11 +55,12 @@ void set_nominal(const ImuLog& log, const DeviceProfile* profile, const AccelSta
 
 Validation validate(const AccelStageOptions& o) { return validate(o.detection); }
 
-AccelStageResult calibrate_accel(ImuLog log, const SiteReference& site, const DeviceProfile* profile, const AccelStageOptions& o) {
+AccelStageResult calibrate_accel(ImuLog log, const SiteReference& site, const DeviceProfile* profile,
+                                 const AccelStageOptions& o) {
   if (const Validation p = validate(o)) throw std::invalid_argument("AccelStageOptions." + p->option + " " + p->reason);
   if (!log.has_accel()) throw InputError(log.source, 0, 0, "no accelerometer triad (ax, ay, az) to calibrate");
   AccelStageResult out;
-  out.fit.g_mps2 = site.g_mps2;   // the local gravity sets the scale (it varies by 0.5 % over latitude)
+  out.fit.g_mps2 = site.g_mps2;  // the local gravity sets the scale (it varies by 0.5 % over latitude)
   out.fit.robust = o.robust;
   out.nominal_source = "SI input";
   if (log.accel_signal == Signal::kIncrement) {
@@ -65,7 +69,8 @@ AccelStageResult calibrate_accel(ImuLog log, const SiteReference& site, const De
   }
   out.counts = log.accel_signal == Signal::kCounts;
   if (out.counts) set_nominal(log, profile, o, out);
-  out.session = o.plan.empty() ? calibrate_accel_auto(log, out.fit, o.detection) : planned_session(log, o, out.fit, out);
+  out.session =
+      o.plan.empty() ? calibrate_accel_auto(log, out.fit, o.detection) : planned_session(log, o, out.fit, out);
   return out;
 }
 

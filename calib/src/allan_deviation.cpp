@@ -5,21 +5,19 @@
 //   TDEV:  τ/√3 · MDEV
 //   OHDEV: Σ_{i=0}^{N−3m−1} (x_{i+3m} − 3x_{i+2m} + 3x_{i+m} − x_i)² / (6 τ² (N − 3m))
 //   HDEV:  the same over i = 0, m, 2m, ...
-#include <inswb/calib/allan.hpp>
-#include <inswb/devices/memory.hpp>
-#include <inswb/devices/parallel.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <inswb/calib/allan.hpp>
+#include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
+#include <inswb/devices/vector_clones.hpp>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
-
-#include <inswb/devices/vector_clones.hpp>
 
 namespace inswb::calib {
 namespace {
@@ -41,7 +39,8 @@ inline Lanes load_lanes(const double* p) {
 // points it at the next window it will read from memory, which the hardware prefetcher cannot
 // guess. (The test is hoisted out of the loop.)
 INSWB_VECTOR_CLONES
-double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end, const double* ahead) {
+double second_difference_block(const double* x, std::size_t m, std::size_t begin, std::size_t end,
+                               const double* ahead) {
   const double* a = x;
   const double* b = x + m;
   const double* c = x + 2 * m;
@@ -80,7 +79,8 @@ long double folded_sum(const T* x, std::size_t K, std::size_t m,
   long double total = 0.0L;
   for (std::size_t r0 = 0; r0 < m && r0 < K; r0 += kBlock) {
     const std::size_t width = std::min(kBlock, m - r0);
-    for (std::size_t k0 = r0; k0 < K; k0 += m) total += static_cast<long double>(block(x, m, k0, std::min(K, k0 + width), x + 3 * m + k0));
+    for (std::size_t k0 = r0; k0 < K; k0 += m)
+      total += static_cast<long double>(block(x, m, k0, std::min(K, k0 + width), x + 3 * m + k0));
   }
   return total;
 }
@@ -108,7 +108,8 @@ double fixed_second_difference_block(const std::int32_t* q, std::size_t m, std::
   for (; k + 16 <= end; k += 16) {
     __builtin_prefetch(ahead + (k - begin));
     const Lanes d0 = __builtin_convertvector(load_ints(c + k) - 2 * load_ints(b + k) + load_ints(a + k), Lanes);
-    const Lanes d1 = __builtin_convertvector(load_ints(c + k + 8) - 2 * load_ints(b + k + 8) + load_ints(a + k + 8), Lanes);
+    const Lanes d1 =
+        __builtin_convertvector(load_ints(c + k + 8) - 2 * load_ints(b + k + 8) + load_ints(a + k + 8), Lanes);
     s0 += d0 * d0;
     s1 += d1 * d1;
   }
@@ -247,12 +248,17 @@ void oadev_small_factors(const std::vector<double>& x, const std::vector<std::si
 VarianceSum one_sum(const std::vector<double>& x, Statistic s, std::size_t m) {
   const std::size_t n = x.size();
   switch (s) {
-    case Statistic::kOadev: return second_difference_sum(x.data(), n, m, 1);
-    case Statistic::kAdev: return second_difference_sum(x.data(), n, m, m);
+    case Statistic::kOadev:
+      return second_difference_sum(x.data(), n, m, 1);
+    case Statistic::kAdev:
+      return second_difference_sum(x.data(), n, m, m);
     case Statistic::kMdev:
-    case Statistic::kTdev: return modified_sum(x.data(), n, m);
-    case Statistic::kOhdev: return third_difference_sum(x.data(), n, m, 1);
-    case Statistic::kHdev: return third_difference_sum(x.data(), n, m, m);
+    case Statistic::kTdev:
+      return modified_sum(x.data(), n, m);
+    case Statistic::kOhdev:
+      return third_difference_sum(x.data(), n, m, 1);
+    case Statistic::kHdev:
+      return third_difference_sum(x.data(), n, m, m);
   }
   return {};
 }
@@ -261,10 +267,13 @@ std::size_t max_factor(std::size_t n_phase, Statistic s) {
   if (n_phase < 3) return 0;
   switch (s) {
     case Statistic::kMdev:
-    case Statistic::kTdev: return n_phase / 3;
+    case Statistic::kTdev:
+      return n_phase / 3;
     case Statistic::kOhdev:
-    case Statistic::kHdev: return (n_phase - 1) / 3;
-    default: return (n_phase - 1) / 2;
+    case Statistic::kHdev:
+      return (n_phase - 1) / 3;
+    default:
+      return (n_phase - 1) / 2;
   }
 }
 
@@ -272,12 +281,18 @@ std::size_t max_factor(std::size_t n_phase, Statistic s) {
 
 const char* statistic_name(Statistic s) {
   switch (s) {
-    case Statistic::kAdev: return "adev";
-    case Statistic::kOadev: return "oadev";
-    case Statistic::kMdev: return "mdev";
-    case Statistic::kTdev: return "tdev";
-    case Statistic::kHdev: return "hdev";
-    case Statistic::kOhdev: return "ohdev";
+    case Statistic::kAdev:
+      return "adev";
+    case Statistic::kOadev:
+      return "oadev";
+    case Statistic::kMdev:
+      return "mdev";
+    case Statistic::kTdev:
+      return "tdev";
+    case Statistic::kHdev:
+      return "hdev";
+    case Statistic::kOhdev:
+      return "ohdev";
   }
   return "?";
 }
@@ -381,8 +396,10 @@ ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vecto
     } else if (n >= 2 * ms[idx] + 1) {
       const std::size_t K = n - 2 * ms[idx];
       const long double sum_q = folded_sum(fixed->q, K, ms[idx], fixed_second_difference_block);
-      if (fixed_point_is_exact_enough(sum_q, K)) out[idx] = VarianceSum{std::ldexp(sum_q, 2 * fixed->exponent), K};
-      else redo[idx] = 1;
+      if (fixed_point_is_exact_enough(sum_q, K))
+        out[idx] = VarianceSum{std::ldexp(sum_q, 2 * fixed->exponent), K};
+      else
+        redo[idx] = 1;
     }
     const std::size_t d = ++finished;
     if (progress) {
@@ -397,13 +414,13 @@ ConsumedSums sums_of(const std::vector<double>& x, Statistic s, const std::vecto
 
 }  // namespace
 
-std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
-                                       const std::function<void(std::size_t, std::size_t)>& progress) {
+std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
+                                       int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
   return sums_of(x, s, ms, threads, progress, nullptr).sums;
 }
 
-ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads,
-                                     const std::function<void(std::size_t, std::size_t)>& progress) {
+ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
+                                     int threads, const std::function<void(std::size_t, std::size_t)>& progress) {
   return sums_of(x, s, ms, threads, progress, &x);
 }
 
@@ -413,11 +430,15 @@ double deviation(const VarianceSum& v, Statistic s, std::size_t m, double tau0) 
   const long double mean = v.sum / static_cast<long double>(v.terms);
   switch (s) {
     case Statistic::kAdev:
-    case Statistic::kOadev: return static_cast<double>(std::sqrt(mean / (2.0L * tau * tau)));
-    case Statistic::kMdev: return static_cast<double>(std::sqrt(mean / (2.0L * m * m * tau * tau)));
-    case Statistic::kTdev: return static_cast<double>(tau / std::sqrt(3.0L) * std::sqrt(mean / (2.0L * m * m * tau * tau)));
+    case Statistic::kOadev:
+      return static_cast<double>(std::sqrt(mean / (2.0L * tau * tau)));
+    case Statistic::kMdev:
+      return static_cast<double>(std::sqrt(mean / (2.0L * m * m * tau * tau)));
+    case Statistic::kTdev:
+      return static_cast<double>(tau / std::sqrt(3.0L) * std::sqrt(mean / (2.0L * m * m * tau * tau)));
     case Statistic::kHdev:
-    case Statistic::kOhdev: return static_cast<double>(std::sqrt(mean / (6.0L * tau * tau)));
+    case Statistic::kOhdev:
+      return static_cast<double>(std::sqrt(mean / (6.0L * tau * tau)));
   }
   return 0.0;
 }

@@ -166,7 +166,8 @@ std::optional<double> spectral_line(const double* y, std::size_t n, double dt) {
     double mean = 0.0;
     for (std::size_t k = 0; k < kSeg; ++k) mean += x[k];
     mean /= kSeg;
-    for (std::size_t k = 0; k < kSeg; ++k) seg[k] = (x[k] - mean) * (0.5 - 0.5 * std::cos(2.0 * units::kPi * static_cast<double>(k) / kSeg));
+    for (std::size_t k = 0; k < kSeg; ++k)
+      seg[k] = (x[k] - mean) * (0.5 - 0.5 * std::cos(2.0 * units::kPi * static_cast<double>(k) / kSeg));
     fft.fwd(spec, seg);
     for (std::size_t f = 0; f < power.size(); ++f) power[f] += std::norm(spec[f]);
   }
@@ -196,7 +197,8 @@ bool constant_channel(const double* y, std::size_t n) {
 
 // A zero deviation has no logarithm and no χ² interval: such points say "no change", not noise.
 void drop_zero_deviations(std::vector<AllanPoint>& pts) {
-  pts.erase(std::remove_if(pts.begin(), pts.end(), [](const AllanPoint& p) { return !(p.dev > 0.0) || !std::isfinite(p.dev); }),
+  pts.erase(std::remove_if(pts.begin(), pts.end(),
+                           [](const AllanPoint& p) { return !(p.dev > 0.0) || !std::isfinite(p.dev); }),
             pts.end());
 }
 
@@ -205,14 +207,15 @@ void drop_zero_deviations(std::vector<AllanPoint>& pts) {
 std::vector<NoiseType> identify_all(const std::vector<double>& x, const std::vector<std::size_t>& ms, int threads) {
   std::vector<NoiseType> ids(ms.size());
   std::vector<std::vector<double>> scratch(static_cast<std::size_t>(parallel_workers(ms.size(), threads)));
-  parallel_for(ms.size(), threads, [&](std::size_t i, int w) { ids[i] = identify_noise(x, ms[i], scratch[static_cast<std::size_t>(w)]); });
+  parallel_for(ms.size(), threads,
+               [&](std::size_t i, int w) { ids[i] = identify_noise(x, ms[i], scratch[static_cast<std::size_t>(w)]); });
   return ids;
 }
 
 // `phases` are consumed (overwritten by the variance sums); `rebuild(i, x)` writes stretch i's
 // phase again for the rare factor the fixed-point pass hands back.
-std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const AllanOptions& o, int threads, double tau0,
-                                 const std::function<void(std::size_t, std::size_t)>& progress,
+std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const AllanOptions& o, int threads,
+                                 double tau0, const std::function<void(std::size_t, std::size_t)>& progress,
                                  const std::function<void(std::size_t, std::vector<double>&)>& rebuild) {
   std::size_t longest = 0;
   for (const auto& x : phases) longest = std::max(longest, x.size());
@@ -220,9 +223,10 @@ std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const
   std::vector<VarianceSum> total(ms.size());
   std::vector<double> edf(ms.size(), 0.0);
   std::vector<int> alpha(ms.size(), 0);
-  const auto& x_main = *std::max_element(phases.begin(), phases.end(),
-                                         [](const auto& a, const auto& b) { return a.size() < b.size(); });
-  const std::vector<NoiseType> ids = o.fixed_alpha ? std::vector<NoiseType>(ms.size()) : identify_all(x_main, ms, threads);
+  const auto& x_main =
+      *std::max_element(phases.begin(), phases.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  const std::vector<NoiseType> ids =
+      o.fixed_alpha ? std::vector<NoiseType>(ms.size()) : identify_all(x_main, ms, threads);
   for (std::size_t i = 0; i < ms.size(); ++i) {
     alpha[i] = o.fixed_alpha ? *o.fixed_alpha : ids[i].alpha;
     if (!o.fixed_alpha && i > 0) {
@@ -276,9 +280,12 @@ constexpr double kPoorFitChi2 = 10.0;
 
 std::string seconds(double s) {
   char buf[64];
-  if (s >= 7200) std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
-  else if (s >= 100) std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else std::snprintf(buf, sizeof buf, "%.3g s", s);
+  if (s >= 7200)
+    std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
+  else if (s >= 100)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g s", s);
   return buf;
 }
 
@@ -289,7 +296,8 @@ std::string how_long_for(const NoiseFit& fit, Term t, double tau_max) {
     const double total = model_deviation(fit, tau);
     TermEstimate only = fit.terms[t];
     for (int j = 0; j < kTermCount; ++j) probe.terms[j].value = j == t ? std::max(only.hi, only.value) : 0.0;
-    if (model_deviation(probe, tau) >= 0.7 * total && t != kQuantization) return "record at least " + seconds(10.0 * tau);
+    if (model_deviation(probe, tau) >= 0.7 * total && t != kQuantization)
+      return "record at least " + seconds(10.0 * tau);
   }
   return t == kQuantization ? "record at a higher rate (quantization shows at the shortest tau)" : "record much longer";
 }
@@ -301,7 +309,9 @@ std::string axis_name(Channel c) {
   return kNames[static_cast<int>(c)];
 }
 
-AllanResult characterize_noise(const ImuLog& log, const AllanOptions& o) { return characterize_noise(view_of(log), o, log.source); }
+AllanResult characterize_noise(const ImuLog& log, const AllanOptions& o) {
+  return characterize_noise(view_of(log), o, log.source);
+}
 
 namespace {
 
@@ -388,7 +398,8 @@ void fit_axis(const LogView& log, const double* y, bool increments, const DataCh
 
 // One axis from its samples to its fit. `phases` is the worker's reused buffer per stretch.
 AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, const AllanOptions& o, int threads,
-                         std::vector<std::vector<double>>& phases, const std::function<void(std::size_t, std::size_t)>& progress) {
+                         std::vector<std::vector<double>>& phases,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
   AxisOutcome out;
   PhaseSource src;
   src.y = log.channel[static_cast<int>(ch)];
@@ -422,13 +433,14 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
   drop_zero_deviations(a.points);
   if (computed >= 3 && a.points.size() < computed / 2) {
     out.stuck = true;
-    out.notes.push_back(axis_name(ch) + ": stuck: the deviation is exactly zero at " + std::to_string(computed - a.points.size()) + " of " +
-                        std::to_string(computed) + " averaging times (a sensor that rarely changes value); not analysed");
+    out.notes.push_back(axis_name(ch) + ": stuck: the deviation is exactly zero at " +
+                        std::to_string(computed - a.points.size()) + " of " + std::to_string(computed) +
+                        " averaging times (a sensor that rarely changes value); not analysed");
     return out;
   }
   if (a.points.size() < 3)
-    throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " + seconds(c.duration_s) +
-                                ": record at least " + seconds(1000.0 * c.tau0_s));
+    throw InsufficientDataError("only " + std::to_string(a.points.size()) + " averaging times fit in " +
+                                seconds(c.duration_s) + ": record at least " + seconds(1000.0 * c.tau0_s));
   fit_axis(log, src.y, increments, c, o, a);
   out.axis = std::move(a);
   return out;
@@ -437,14 +449,16 @@ AxisOutcome analyse_axis(const LogView& log, Channel ch, const DataCheck& c, con
 // The axes shared out over the threads, one axis per worker (each axis' serial parts, the phase,
 // the noise identification and the fit, then overlap); with fewer axes than threads, the spare
 // threads work inside each axis. Outcomes come back in axis order, whatever finished first.
-std::vector<AxisOutcome> analyse_axes(const LogView& log, const std::vector<Channel>& axes, const DataCheck& c, const AllanOptions& o) {
+std::vector<AxisOutcome> analyse_axes(const LogView& log, const std::vector<Channel>& axes, const DataCheck& c,
+                                      const AllanOptions& o) {
   const int workers = parallel_workers(axes.size(), o.threads);
   const int inner = std::max(1, o.threads / workers);
   std::vector<AxisOutcome> out(axes.size());
   std::vector<double> fraction(axes.size(), 0.0);
   std::mutex report;
-  std::vector<std::vector<std::vector<double>>> phases(static_cast<std::size_t>(workers),
-                                                       std::vector<std::vector<double>>(c.stretches.size()));  // reused across a worker's axes
+  std::vector<std::vector<std::vector<double>>> phases(
+      static_cast<std::size_t>(workers),
+      std::vector<std::vector<double>>(c.stretches.size()));  // reused across a worker's axes
   parallel_for(axes.size(), workers, [&](std::size_t i, int w) {
     auto progress = [&, i](std::size_t d, std::size_t n) {
       if (!o.progress) return;
@@ -468,7 +482,8 @@ void check_timing(const LogView& log, const AllanOptions& o, DataCheck& c) {
   c.stretches = contiguous_stretches(log, c.tau0_s, o.gap_factor);
   log.done_with(log.t_ns, log.size * sizeof(std::int64_t));
   if (c.stretches.size() > 1)
-    c.notes.push_back(std::to_string(c.stretches.size() - 1) + " gaps: computed per contiguous stretch and combined (never across a gap)");
+    c.notes.push_back(std::to_string(c.stretches.size() - 1) +
+                      " gaps: computed per contiguous stretch and combined (never across a gap)");
 }
 
 // Why a moving log's rest cannot be characterized, and what to record instead.
@@ -513,7 +528,8 @@ void exclude_motion(const LogView& log, const AllanOptions& o, const std::string
 std::vector<Channel> channels_to_analyse(const LogView& log, const AllanOptions& o, const std::string& source) {
   std::vector<Channel> axes;
   for (int ch = 0; ch < kChannelCount; ++ch) {
-    if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)]) axes.push_back(static_cast<Channel>(ch));
+    if (log.has(static_cast<Channel>(ch)) && o.channels[static_cast<std::size_t>(ch)])
+      axes.push_back(static_cast<Channel>(ch));
   }
   if (axes.empty()) throw InputError(source, 0, 0, "no channel left to analyse");
   return axes;
@@ -564,8 +580,8 @@ void add_result_notes(AllanResult& r) {
     if (a.model_rejected) c.notes.push_back(rejection_note(a));
     for (int t = 0; t < kTermCount; ++t) {
       if (!a.fit.terms[t].identifiable && (t == kWhite || t == kBiasInstability || t == kRandomWalk))
-        c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note + "; " +
-                          how_long_for(a.fit, static_cast<Term>(t), a.points.back().tau_s));
+        c.notes.push_back(axis_name(a.channel) + " " + term_name(static_cast<Term>(t)) + ": " + a.fit.terms[t].note +
+                          "; " + how_long_for(a.fit, static_cast<Term>(t), a.points.back().tau_s));
     }
   }
 }
@@ -597,9 +613,12 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const 
 
 const char* spec_verdict_name(SpecVerdict v) {
   switch (v) {
-    case SpecVerdict::kPass: return "PASS";
-    case SpecVerdict::kMarginal: return "MARGINAL";
-    case SpecVerdict::kFail: return "FAIL";
+    case SpecVerdict::kPass:
+      return "PASS";
+    case SpecVerdict::kMarginal:
+      return "MARGINAL";
+    case SpecVerdict::kFail:
+      return "FAIL";
   }
   return "?";
 }
@@ -622,14 +641,17 @@ Headline headline(const AxisResult& a, Term term) {
   if (term == kBiasInstability) {
     // The flat floor σ_min = 0.664 B bounds B whatever else the curve holds (IEEE 952 C.4).
     const AllanPoint& m = nearest(a.points, r.tau_at_minimum_s);
-    h = {m.dev / kFlickerFloor, r.minimum_is_interior ? m.lo / kFlickerFloor : 0.0, m.hi / kFlickerFloor, r.minimum_is_interior,
-         (r.minimum_is_interior ? "read off the floor at tau = " : "upper bound from the lowest point, tau = ") + seconds(m.tau_s)};
+    h = {m.dev / kFlickerFloor, r.minimum_is_interior ? m.lo / kFlickerFloor : 0.0, m.hi / kFlickerFloor,
+         r.minimum_is_interior,
+         (r.minimum_is_interior ? "read off the floor at tau = " : "upper bound from the lowest point, tau = ") +
+             seconds(m.tau_s)};
   } else if (term == kWhite && r.white) {
     const AllanPoint& p = nearest(a.points, 1.0);
     h = {*r.white, *r.white * p.lo / p.dev, *r.white * p.hi / p.dev, true, "read off the -1/2 slope (at tau = 1 s)"};
   } else if (term == kRandomWalk && r.random_walk) {
     const AllanPoint& p = nearest(a.points, 3.0);
-    h = {*r.random_walk, *r.random_walk * p.lo / p.dev, *r.random_walk * p.hi / p.dev, true, "read off the +1/2 slope (at tau = 3 s)"};
+    h = {*r.random_walk, *r.random_walk * p.lo / p.dev, *r.random_walk * p.hi / p.dev, true,
+         "read off the +1/2 slope (at tau = 3 s)"};
   } else {
     h.source = "IEEE 952 fit (model rejected: indicative only)";
     h.identifiable = false;
@@ -649,10 +671,13 @@ std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
     for (const auto& [term, limit] : limits) {
       if (!(limit > 0.0)) continue;
       const Headline h = headline(a, term);
-      SpecLine l{axis_name(a.channel), term, h.value, h.lo, h.hi, limit, SpecVerdict::kFail, false, h.identifiable, h.source};
+      SpecLine l{axis_name(a.channel), term,  h.value,        h.lo,    h.hi, limit,
+                 SpecVerdict::kFail,   false, h.identifiable, h.source};
       // An unresolved term is only bounded from above: within spec if even the bound is.
-      if (h.hi <= limit) l.verdict = SpecVerdict::kPass;
-      else if (!h.identifiable || h.lo <= limit) l.verdict = SpecVerdict::kMarginal;
+      if (h.hi <= limit)
+        l.verdict = SpecVerdict::kPass;
+      else if (!h.identifiable || h.lo <= limit)
+        l.verdict = SpecVerdict::kMarginal;
       l.pass = l.verdict == SpecVerdict::kPass;
       out.push_back(l);
     }
@@ -680,7 +705,8 @@ FilterNoise filter_noise(const AllanResult& r) {
 Validation validate(const AllanOptions& o) {
   if (o.grid.per_decade < 1 || o.grid.per_decade > 100) return OptionProblem{"grid.per_decade", "must lie in 1..100"};
   if (o.threads < 1 || o.threads > 64) return OptionProblem{"threads", "must lie in 1..64"};
-  if (o.fixed_alpha && (*o.fixed_alpha < -2 || *o.fixed_alpha > 2)) return OptionProblem{"fixed_alpha", "must lie in -2..2"};
+  if (o.fixed_alpha && (*o.fixed_alpha < -2 || *o.fixed_alpha > 2))
+    return OptionProblem{"fixed_alpha", "must lie in -2..2"};
   return check_range("gap_factor", o.gap_factor, 1.0, 1e6);
 }
 

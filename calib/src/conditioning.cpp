@@ -1,9 +1,9 @@
 #include "conditioning.hpp"
-#include "solver_options.hpp"
 
 #include <Eigen/SVD>
-
 #include <cmath>
+
+#include "solver_options.hpp"
 
 namespace inswb::calib::detail {
 

@@ -7,10 +7,9 @@
 // (Gauss–Legendre) instead of tabulating. When r ≤ d + 1 the problem is rescaled to J = 100
 // terms with stride J/r. Unmodified flicker and white PM (α = 1, 2) have no F = ∞ limit and
 // are summed exactly with F = m. Checked against every Stable32 bound table in shared/data.
-#include <inswb/calib/confidence.hpp>
-
 #include <array>
 #include <cmath>
+#include <inswb/calib/confidence.hpp>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -25,16 +24,26 @@ constexpr int kJmax = 100;
 double sw(double t, int alpha) {
   const double a = std::abs(t);
   switch (alpha) {
-    case 2: return -a;
-    case 1: return a == 0.0 ? 0.0 : t * t * std::log(a);
-    case 0: return a * a * a;
-    case -1: return a == 0.0 ? 0.0 : std::pow(t, 4) * std::log(a);
-    case -2: return std::pow(a, 5);
-    case -3: return a == 0.0 ? 0.0 : std::pow(t, 6) * std::log(a);
-    case -4: return std::pow(a, 7);
-    case -5: return a == 0.0 ? 0.0 : std::pow(t, 8) * std::log(a);
-    case -6: return std::pow(a, 9);
-    default: throw std::invalid_argument("greenhall_edf: alpha out of range");
+    case 2:
+      return -a;
+    case 1:
+      return a == 0.0 ? 0.0 : t * t * std::log(a);
+    case 0:
+      return a * a * a;
+    case -1:
+      return a == 0.0 ? 0.0 : std::pow(t, 4) * std::log(a);
+    case -2:
+      return std::pow(a, 5);
+    case -3:
+      return a == 0.0 ? 0.0 : std::pow(t, 6) * std::log(a);
+    case -4:
+      return std::pow(a, 7);
+    case -5:
+      return a == 0.0 ? 0.0 : std::pow(t, 8) * std::log(a);
+    case -6:
+      return std::pow(a, 9);
+    default:
+      throw std::invalid_argument("greenhall_edf: alpha out of range");
   }
 }
 

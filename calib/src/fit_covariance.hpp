@@ -5,7 +5,6 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <vector>
 

@@ -1,13 +1,10 @@
-#include <inswb/calib/gyro_calibration.hpp>
-
 #include <ceres/ceres.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
+#include <inswb/calib/gyro_calibration.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
@@ -36,7 +33,8 @@ struct WindowResidual {
     const T e[3] = {c * w_ie.x() + s * w_ie.y(), -s * w_ie.x() + c * w_ie.y(), T(w_ie.z())};
     T om[3];
     for (int i = 0; i < 3; ++i) om[i] = T(w_nb[i]) + T(IC(i, 0)) * e[0] + T(IC(i, 1)) * e[1] + T(IC(i, 2)) * e[2];
-    const T v[3] = {om[0] + p[6] * om[1] + p[7] * om[2], p[8] * om[0] + om[1] + p[9] * om[2], p[10] * om[0] + p[11] * om[1] + om[2]};
+    const T v[3] = {om[0] + p[6] * om[1] + p[7] * om[2], p[8] * om[0] + om[1] + p[9] * om[2],
+                    p[10] * om[0] + p[11] * om[1] + om[2]};
     for (int i = 0; i < 3; ++i) r[i] = (T(u_mean[i]) - (T(N) * (T(1.0) + p[3 + i]) * v[i] + p[i])) * T(inv_sigma[i]);
     return true;
   }
@@ -76,7 +74,10 @@ rotation_table::TableRun refined_plan(const GyroRun& run, const GyroTableOptions
   const Eigen::Vector3d up = f.normalized();  // at rest f points up
   const double angle = std::acos(std::clamp(up.dot(nominal), -1.0, 1.0));
   if (angle > 5.0 * kPi / 180.0)
-    throw InputError(run.name, 0, 0, fmt("the accelerometers see the table axis %.1f deg away from the planned mounting: check the plan's 'mounting'", angle * 180.0 / kPi));
+    throw InputError(run.name, 0, 0,
+                     fmt("the accelerometers see the table axis %.1f deg away from the planned mounting: check the "
+                         "plan's 'mounting'",
+                         angle * 180.0 / kPi));
   const Eigen::Matrix3d R_fix = Eigen::Quaterniond::FromTwoVectors(up, nominal).toRotationMatrix();
   plan.mounting.C_b_t = plan.mounting.C_b_t * R_fix;
   *axis_b = up;
@@ -98,7 +99,8 @@ std::string coverage_problem(const std::vector<Eigen::Vector3d>& axes, const std
   return "";
 }
 
-void fill_sf_linearity(const std::vector<Eigen::Vector3d>& axes, GyroCalibration& out, const std::vector<Eigen::Vector3d>& omegas) {
+void fill_sf_linearity(const std::vector<Eigen::Vector3d>& axes, GyroCalibration& out,
+                       const std::vector<Eigen::Vector3d>& omegas) {
   for (int a = 0; a < 3; ++a) {
     double worst = 0.0, pos = 0.0, neg = 0.0;
     int n = 0, np = 0, nn = 0;

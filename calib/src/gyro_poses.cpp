@@ -1,16 +1,13 @@
-#include <inswb/calib/gyro_poses.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
+#include <inswb/calib/gyro_poses.hpp>
 #include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 
 #include "conditioning.hpp"
 #include "fit_covariance.hpp"
@@ -27,17 +24,18 @@ constexpr int kPoseParams = kGyroParams - kGyroScale;
 // vertical part, up carried along as the body turns; the horizontal part is unknown without a
 // heading and left out) sample by sample, and compare Rᵀ g_from with g_to, unit vectors in b.
 struct MotionResidual {
-  std::vector<Eigen::Vector3d> u;    // (u − b)/N [rad/s]
+  std::vector<Eigen::Vector3d> u;  // (u − b)/N [rad/s]
   std::vector<double> dt;
   Eigen::Vector3d g_from, g_to;
-  double earth_up = 0.0;             // Ω sin L [rad/s]
+  double earth_up = 0.0;  // Ω sin L [rad/s]
   double inv_sigma = 1.0;
 
   template <typename T>
   bool operator()(const T* p, T* r) const {
     Eigen::Matrix<T, 3, 3> A;
     A << T(1.0), p[3], p[4], p[5], T(1.0), p[6], p[7], p[8], T(1.0);
-    const Eigen::Matrix<T, 3, 3> F = Eigen::Matrix<T, 3, 1>(T(1.0) + p[0], T(1.0) + p[1], T(1.0) + p[2]).asDiagonal() * A;
+    const Eigen::Matrix<T, 3, 3> F =
+        Eigen::Matrix<T, 3, 1>(T(1.0) + p[0], T(1.0) + p[1], T(1.0) + p[2]).asDiagonal() * A;
     const Eigen::Matrix<T, 3, 3> K = F.inverse();
     T q[4] = {T(1.0), T(0.0), T(0.0), T(0.0)};
     for (std::size_t k = 0; k < u.size(); ++k) {
@@ -45,7 +43,8 @@ struct MotionResidual {
       const T up0[3] = {T(g_from.x()), T(g_from.y()), T(g_from.z())};
       T up[3];
       ceres::UnitQuaternionRotatePoint(qc, up0, up);  // the start's up, in the body at k
-      const Eigen::Matrix<T, 3, 1> th = (K * u[k].cast<T>() - T(earth_up) * Eigen::Matrix<T, 3, 1>(up[0], up[1], up[2])) * T(dt[k]);
+      const Eigen::Matrix<T, 3, 1> th =
+          (K * u[k].cast<T>() - T(earth_up) * Eigen::Matrix<T, 3, 1>(up[0], up[1], up[2])) * T(dt[k]);
       T dq[4], qn[4];
       ceres::AngleAxisToQuaternion(th.data(), dq);
       ceres::QuaternionProduct(q, dq, qn);  // body at k relative to the body at the start
@@ -54,14 +53,17 @@ struct MotionResidual {
     T R[9];
     ceres::QuaternionToRotation(q, R);  // row-major: v_from = R v_to
     for (int i = 0; i < 3; ++i) {
-      const T pred = R[0 * 3 + i] * T(g_from.x()) + R[1 * 3 + i] * T(g_from.y()) + R[2 * 3 + i] * T(g_from.z());  // Rᵀ g_from
+      const T pred =
+          R[0 * 3 + i] * T(g_from.x()) + R[1 * 3 + i] * T(g_from.y()) + R[2 * 3 + i] * T(g_from.z());  // Rᵀ g_from
       r[i] = (T(g_to[i]) - pred) * T(inv_sigma);
     }
     return true;
   }
 };
 
-Eigen::Vector3d gravity_direction(const StaticInterval& iv, const TriadModel& accel) { return correct(accel, iv.accel_mean).normalized(); }
+Eigen::Vector3d gravity_direction(const StaticInterval& iv, const TriadModel& accel) {
+  return correct(accel, iv.accel_mean).normalized();
+}
 
 double direction_sigma(const StaticInterval& iv, const TriadModel& accel) {
   const double n = static_cast<double>(std::max<std::size_t>(1, iv.end - iv.begin));
@@ -70,18 +72,23 @@ double direction_sigma(const StaticInterval& iv, const TriadModel& accel) {
   return std::max(s / f.norm(), 1e-9);
 }
 
-double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 // At least six poses, and a first rest long enough for the bias; false (and the status set) if not.
 bool check_session(const std::vector<StaticInterval>& poses, const GyroPosesOptions& o, GyroPoseCalibration& out) {
   if (poses.size() < 6) {
-    out.status = {SolveStatus::Code::kInsufficientData, std::to_string(poses.size()) + " static poses: at least 6 (12 or more recommended) are needed"};
+    out.status = {SolveStatus::Code::kInsufficientData,
+                  std::to_string(poses.size()) + " static poses: at least 6 (12 or more recommended) are needed"};
     return false;
   }
   out.initial_rest_s = poses.front().t_end_s - poses.front().t_begin_s;
   if (out.initial_rest_s < o.min_initial_rest_s) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "the first rest lasts %.1f s: the gyro bias needs at least %.1f s of rest at the start", out.initial_rest_s, o.min_initial_rest_s);
+    std::snprintf(buf, sizeof buf,
+                  "the first rest lasts %.1f s: the gyro bias needs at least %.1f s of rest at the start",
+                  out.initial_rest_s, o.min_initial_rest_s);
     out.status = {SolveStatus::Code::kInsufficientData, buf};
     return false;
   }
@@ -297,12 +304,14 @@ GyroPoseCalibration calibrate_gyro_poses(const ImuLog& in, const std::vector<Sta
   return out;
 }
 
-std::optional<double> gyro_nominal_from_poses(const ImuLog& log, const std::vector<StaticInterval>& poses, const TriadModel& accel) {
+std::optional<double> gyro_nominal_from_poses(const ImuLog& log, const std::vector<StaticInterval>& poses,
+                                              const TriadModel& accel) {
   if (poses.size() < 3 || !log.has_gyro()) return std::nullopt;
   const Eigen::Vector3d b = poses.front().gyro_mean;
   std::vector<double> ratios;
   for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
-    const Eigen::Vector3d g0 = correct(accel, poses[i].accel_mean).normalized(), g1 = correct(accel, poses[i + 1].accel_mean).normalized();
+    const Eigen::Vector3d g0 = correct(accel, poses[i].accel_mean).normalized(),
+                          g1 = correct(accel, poses[i + 1].accel_mean).normalized();
     const double angle = std::acos(std::clamp(g0.dot(g1), -1.0, 1.0));
     if (angle < units::deg_to_rad(20.0)) continue;
     double turned = 0.0;

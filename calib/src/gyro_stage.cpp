@@ -1,8 +1,7 @@
+#include <cmath>
 #include <inswb/calib/gyro_stage.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/rotation_table/segmentation.hpp>
-
-#include <cmath>
 #include <sstream>
 
 namespace inswb::calib {
@@ -20,11 +19,14 @@ GyroNominal nominal_of_profile(const DeviceProfile& p) {
 }
 
 // Table runs: the profile's nominal, else the fastest plateau of the run's plan.
-GyroNominal table_nominal(const ImuLog& log, const DeviceProfile* profile, const rotation_table::TableRun& run, std::vector<std::string>& notes) {
+GyroNominal table_nominal(const ImuLog& log, const DeviceProfile* profile, const rotation_table::TableRun& run,
+                          std::vector<std::string>& notes) {
   if (log.gyro_signal != Signal::kCounts) return {};
   if (profile_counts(profile)) return nominal_of_profile(*profile);
   const auto n = rotation_table::gyro_nominal_from_run(log, run);
-  if (!n) throw InputError(log.source, 0, 0, "raw counts without a --profile, and the run's plan has no rate plateau to find the scale from");
+  if (!n)
+    throw InputError(log.source, 0, 0,
+                     "raw counts without a --profile, and the run's plan has no rate plateau to find the scale from");
   GyroNominal g;
   g.counts = true;
   g.sensitivity = n->sensitivity;
@@ -32,7 +34,8 @@ GyroNominal table_nominal(const ImuLog& log, const DeviceProfile* profile, const
   g.from_data = true;
   g.source = "from the data (the first run's fastest plateau; no --profile): scale factors are relative to it";
   std::ostringstream note;
-  note << log.source << ": raw counts without a profile: nominal sensitivity " << n->sensitivity << " counts/(rad/s) from the plan's fastest plateau";
+  note << log.source << ": raw counts without a profile: nominal sensitivity " << n->sensitivity
+       << " counts/(rad/s) from the plan's fastest plateau";
   notes.push_back(note.str());
   return g;
 }
@@ -43,7 +46,8 @@ void require_same_units(const ImuLog& log, const TriadCalibration& accel) {
 }
 
 void require_accelerometer(const TriadCalibration& accel) {
-  if (accel.triad != Triad::kAccel) throw InputError(accel.source, 0, 0, "--accel-calibration needs an accelerometer calibration");
+  if (accel.triad != Triad::kAccel)
+    throw InputError(accel.source, 0, 0, "--accel-calibration needs an accelerometer calibration");
 }
 
 // The data's nominal is only a start (hand-made motions turn further than gravity shows): the fit
@@ -64,15 +68,20 @@ void reanchor_nominal(GyroPoseCalibration& g) {
 
 double accel_axis_sigma_rad(const TriadCalibration& a, double g_mps2) {
   const double bias_tilt = a.bias_sigma_rms_si() / g_mps2;  // a bias b tilts the sensed gravity by b / g
-  return std::sqrt(a.misalignment_sigma_rms() * a.misalignment_sigma_rms() + bias_tilt * bias_tilt + a.scale_factor_sigma.squaredNorm() / 3.0);
+  return std::sqrt(a.misalignment_sigma_rms() * a.misalignment_sigma_rms() + bias_tilt * bias_tilt +
+                   a.scale_factor_sigma.squaredNorm() / 3.0);
 }
 
-Validation validate(const GyroTableStageOptions& o) { return check_range("segmentation.guard_s", o.segmentation.guard_s, 0.0, 1e4, true); }
+Validation validate(const GyroTableStageOptions& o) {
+  return check_range("segmentation.guard_s", o.segmentation.guard_s, 0.0, 1e4, true);
+}
 
-GyroTableStageResult calibrate_gyro(const rotation_table::TablePlan& plan, const std::vector<std::size_t>& run_of_log, const LogReader& read_log,
-                                    const SiteReference& site, const DeviceProfile* profile, const std::optional<TriadCalibration>& accel,
+GyroTableStageResult calibrate_gyro(const rotation_table::TablePlan& plan, const std::vector<std::size_t>& run_of_log,
+                                    const LogReader& read_log, const SiteReference& site, const DeviceProfile* profile,
+                                    const std::optional<TriadCalibration>& accel,
                                     const GyroTableStageOptions& options) {
-  if (const Validation p = validate(options)) throw std::invalid_argument("GyroTableStageOptions." + p->option + " " + p->reason);
+  if (const Validation p = validate(options))
+    throw std::invalid_argument("GyroTableStageOptions." + p->option + " " + p->reason);
   if (run_of_log.size() != plan.runs.size()) throw std::invalid_argument("calibrate_gyro: one log per plan run");
   GyroTableStageResult out;
   GyroTableOptions& o = out.fit;
@@ -115,12 +124,14 @@ Validation validate(const GyroPosesStageOptions& o) {
   return check_range("min_initial_rest_s", o.min_initial_rest_s, 0.0, 1e5);
 }
 
-GyroPosesStageResult calibrate_gyro(const ImuLog& log_as_read, const TriadCalibration& accel, const SiteReference& site, const DeviceProfile* profile,
-                                    const GyroPosesStageOptions& options) {
-  if (const Validation p = validate(options)) throw std::invalid_argument("GyroPosesStageOptions." + p->option + " " + p->reason);
+GyroPosesStageResult calibrate_gyro(const ImuLog& log_as_read, const TriadCalibration& accel, const SiteReference& site,
+                                    const DeviceProfile* profile, const GyroPosesStageOptions& options) {
+  if (const Validation p = validate(options))
+    throw std::invalid_argument("GyroPosesStageOptions." + p->option + " " + p->reason);
   require_accelerometer(accel);
-  const ImuLog log = to_rates(log_as_read);   // increments over their own intervals
-  if (!log.has_gyro() || !log.has_accel()) throw InputError(log.source, 0, 0, "needs both triads (use --accel-log for a separate accelerometer file)");
+  const ImuLog log = to_rates(log_as_read);  // increments over their own intervals
+  if (!log.has_gyro() || !log.has_accel())
+    throw InputError(log.source, 0, 0, "needs both triads (use --accel-log for a separate accelerometer file)");
   require_same_units(log, accel);
   GyroPosesStageResult out;
   GyroPosesOptions o;
@@ -132,14 +143,17 @@ GyroPosesStageResult calibrate_gyro(const ImuLog& log_as_read, const TriadCalibr
   if (log.gyro_signal == Signal::kCounts && !profile_counts(profile)) {
     const std::optional<double> n = gyro_nominal_from_poses(log, out.detection.intervals, accel.model);
     if (!n)
-      throw InsufficientDataError(log.source + ": raw gyro counts without a --profile, and fewer than two motions turn gravity by 20 deg or more: "
-                                               "the scale cannot come from the data");
+      throw InsufficientDataError(
+          log.source +
+          ": raw gyro counts without a --profile, and fewer than two motions turn gravity by 20 deg or more: "
+          "the scale cannot come from the data");
     out.nominal.counts = true;
     out.nominal.sensitivity = *n;
     out.nominal.from_data = true;
     out.nominal.source = "from the data (rotations between poses; no --profile): scale factors are relative to it";
     std::ostringstream note;
-    note << "raw gyro counts without a profile: nominal sensitivity " << *n << " counts/(rad/s) from the rotations between poses";
+    note << "raw gyro counts without a profile: nominal sensitivity " << *n
+         << " counts/(rad/s) from the rotations between poses";
     out.notes.push_back(note.str());
   } else if (log.gyro_signal == Signal::kCounts) {
     out.nominal = nominal_of_profile(*profile);

@@ -1,9 +1,8 @@
-#include <inswb/calib/noise_model.hpp>
-
 #include <ceres/ceres.h>
 
 #include <algorithm>
 #include <cmath>
+#include <inswb/calib/noise_model.hpp>
 #include <optional>
 #include <stdexcept>
 
@@ -103,9 +102,9 @@ Solved solve(const std::vector<AllanPoint>& pts, const std::array<double, kTermC
     if (flicker_raised) g[kBiasInstability] *= 1.0 + flicker_form_excess(p.m);
     for (int j = 0; j < kTermCount; ++j) g[j] *= scale[j];
     const double half_nu = 0.5 * std::max(p.edf, 1.0);
-    auto* cost = new ceres::AutoDiffCostFunction<LogVarianceResidual, 1, kTermCount>(new LogVarianceResidual(
-        g, std::log(p.dev * p.dev) - (digamma(half_nu) - std::log(half_nu)),
-        1.0 / std::sqrt(inflation * trigamma(half_nu) + kModelAccuracy * kModelAccuracy)));
+    auto* cost = new ceres::AutoDiffCostFunction<LogVarianceResidual, 1, kTermCount>(
+        new LogVarianceResidual(g, std::log(p.dev * p.dev) - (digamma(half_nu) - std::log(half_nu)),
+                                1.0 / std::sqrt(inflation * trigamma(half_nu) + kModelAccuracy * kModelAccuracy)));
     problem.AddResidualBlock(cost, nullptr, q);
   }
   std::vector<int> fixed;
@@ -236,7 +235,8 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
   fit.iterations = choice.iterations;
   fit.converged = final_fit.summary.termination_type == ceres::CONVERGENCE;
   fit.solver = final_fit.summary.BriefReport();
-  fit.reduced_chi2 = 2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
+  fit.reduced_chi2 =
+      2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
   fill_terms(pts, final_fit, full_sys, full, supported, fit);
   return fit;
 }

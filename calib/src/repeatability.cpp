@@ -1,20 +1,20 @@
+#include <cmath>
 #include <inswb/calib/confidence.hpp>
 #include <inswb/calib/repeatability.hpp>
-
-#include <cmath>
 #include <stdexcept>
 
 namespace inswb::calib {
 namespace {
 
-constexpr double kLowerTail = 0.158655253931457;   // (1 − 0.6827) / 2: one-sigma tails
+constexpr double kLowerTail = 0.158655253931457;  // (1 − 0.6827) / 2: one-sigma tails
 
 double remove_noise(double total, double noise) { return std::sqrt(std::max(0.0, total * total - noise * noise)); }
 
 }  // namespace
 
 Repeatability repeatability(const std::vector<double>& v, const std::vector<double>& sigmas) {
-  if (!sigmas.empty() && sigmas.size() != v.size()) throw std::invalid_argument("repeatability: one sigma per value, or none");
+  if (!sigmas.empty() && sigmas.size() != v.size())
+    throw std::invalid_argument("repeatability: one sigma per value, or none");
   Repeatability r;
   r.n = v.size();
   if (r.n == 0) {
@@ -38,8 +38,10 @@ Repeatability repeatability(const std::vector<double>& v, const std::vector<doub
   r.lo = remove_noise(total_lo, r.measurement_sigma);
   r.hi = remove_noise(total_hi, r.measurement_sigma);
   r.determined = true;
-  if (r.hi <= 0.0) r.note = "the sessions scatter no more than their own sigma: below the measurement noise";
-  else if (r.n < 5) r.note = "few sessions: the bounds are wide";
+  if (r.hi <= 0.0)
+    r.note = "the sessions scatter no more than their own sigma: below the measurement noise";
+  else if (r.n < 5)
+    r.note = "few sessions: the bounds are wide";
   return r;
 }
 

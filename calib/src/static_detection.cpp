@@ -1,8 +1,7 @@
-#include <inswb/calib/static_detection.hpp>
-#include <inswb/devices/error.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/calib/static_detection.hpp>
+#include <inswb/devices/error.hpp>
 #include <stdexcept>
 
 namespace inswb::calib {
@@ -59,8 +58,11 @@ StaticInterval summarize(const ImuLog& log, std::size_t b, std::size_t e) {
 
 StaticDetection detect_static(const ImuLog& log, double factor, const StaticDetectionOptions& o) {
   if (!log.has_accel()) throw std::invalid_argument("detect_static: needs the three accelerometer channels");
-  if (log.size() < 10) throw InsufficientDataError(log.source + ": " + std::to_string(log.size()) + " samples: too few to find static poses");
-  if (log.accel_signal == Signal::kIncrement) throw std::invalid_argument("detect_static: give accelerometer rates, not increments");
+  if (log.size() < 10)
+    throw InsufficientDataError(log.source + ": " + std::to_string(log.size()) +
+                                " samples: too few to find static poses");
+  if (log.accel_signal == Signal::kIncrement)
+    throw std::invalid_argument("detect_static: give accelerometer rates, not increments");
   const double dt = median_dt_s(log);
   const auto half = static_cast<std::size_t>(std::max(2.0, std::round(0.5 * o.window_s / dt)));
   const std::vector<double> var = window_variance(log, half);

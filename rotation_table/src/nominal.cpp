@@ -1,13 +1,13 @@
-#include <inswb/rotation_table/segmentation.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/rotation_table/segmentation.hpp>
 #include <vector>
 
 namespace inswb::rotation_table {
 
 std::optional<GyroNominalFromRun> gyro_nominal_from_run(const ImuLog& log, const TableRun& plan) {
-  if (!log.has_gyro() || log.size() < 100 || plan.segments.empty() || plan.segments.front().kind != TableSegment::Kind::kStatic)
+  if (!log.has_gyro() || log.size() < 100 || plan.segments.empty() ||
+      plan.segments.front().kind != TableSegment::Kind::kStatic)
     return std::nullopt;
   double fastest = 0.0, at_fastest_s = 0.0, total_s = plan.segments.front().duration_s;
   for (const auto& s : plan.segments) {

@@ -1,8 +1,7 @@
-#include <inswb/rotation_table/segmentation.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <inswb/rotation_table/segmentation.hpp>
 
 namespace inswb::rotation_table {
 namespace {
@@ -18,9 +17,12 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
 
 const char* kind_name(TableSegment::Kind k) {
   switch (k) {
-    case TableSegment::Kind::kStatic: return "static";
-    case TableSegment::Kind::kRate: return "rate";
-    case TableSegment::Kind::kTurn: return "turn";
+    case TableSegment::Kind::kStatic:
+      return "static";
+    case TableSegment::Kind::kRate:
+      return "rate";
+    case TableSegment::Kind::kTurn:
+      return "turn";
   }
   return "?";
 }
@@ -48,8 +50,8 @@ Eigen::Vector3d first_rest(const std::vector<Eigen::Vector3d>& blocks, std::size
 // The block-resolution offset refined to one sample: the rate ramps fix it. A plateau's mean Earth
 // rate depends on where in its turns the window lies, so 5 ms (0.5° of table angle at 100 °/s)
 // left 1e-8 rad/s of misfit on noise-free data.
-double refine_offset(const ImuLog& log, const Trajectory& traj, const Eigen::Vector3d& rest, double sensitivity, double coarse_s,
-                     std::size_t per_block) {
+double refine_offset(const ImuLog& log, const Trajectory& traj, const Eigen::Vector3d& rest, double sensitivity,
+                     double coarse_s, std::size_t per_block) {
   const double dt = median_dt_s(log), t0 = static_cast<double>(log.t_ns.front()) * 1e-9;
   std::vector<double> measured(log.size());
   for (std::size_t k = 0; k < log.size(); ++k) measured[k] = (log.sample(k).gyro - rest).norm() / sensitivity;
@@ -74,7 +76,8 @@ double refine_offset(const ImuLog& log, const Trajectory& traj, const Eigen::Vec
 
 // What the plan says each window must show about the table axis (nominal scale; the output at
 // rest, the mean of the static windows, removed).
-void check_against_plan(RunSegmentation& out, const std::vector<Trajectory::Piece>& pieces, const SegmentationOptions& o) {
+void check_against_plan(RunSegmentation& out, const std::vector<Trajectory::Piece>& pieces,
+                        const SegmentationOptions& o) {
   Eigen::Vector3d rest = Eigen::Vector3d::Zero();
   double weight = 0.0;
   for (const auto& w : out.windows) {
@@ -93,14 +96,17 @@ void check_against_plan(RunSegmentation& out, const std::vector<Trajectory::Piec
     const double T = w.plan_end_s - w.plan_begin_s;
     const std::string what = fmt("segment %.0f (", static_cast<double>(w.segment)) + kind_name(w.kind) + ")";
     if (w.kind == TableSegment::Kind::kStatic && rate_b.norm() > o.rate_floor_rad_s) {
-      out.mismatches.push_back(what + fmt(": the log turns at %.2f deg/s where the plan holds still", rate_b.norm() * kRadToDeg));
+      out.mismatches.push_back(
+          what + fmt(": the log turns at %.2f deg/s where the plan holds still", rate_b.norm() * kRadToDeg));
     } else if (w.kind == TableSegment::Kind::kRate &&
                std::abs(about_axis - w.rate_rad_s) > o.rate_tolerance * std::abs(w.rate_rad_s) + o.rate_floor_rad_s) {
-      out.mismatches.push_back(what + fmt(": planned %.3f deg/s about the table axis, the log shows %.3f deg/s", w.rate_rad_s * kRadToDeg,
-                                          about_axis * kRadToDeg));
+      out.mismatches.push_back(what + fmt(": planned %.3f deg/s about the table axis, the log shows %.3f deg/s",
+                                          w.rate_rad_s * kRadToDeg, about_axis * kRadToDeg));
     } else if (w.kind == TableSegment::Kind::kTurn &&
-               std::abs(about_axis * T - w.angle_rad) > o.rate_tolerance * std::abs(w.angle_rad) + o.rate_floor_rad_s * T) {
-      out.mismatches.push_back(what + fmt(": planned %.1f deg, the log turns %.1f deg", w.angle_rad * kRadToDeg, about_axis * T * kRadToDeg));
+               std::abs(about_axis * T - w.angle_rad) >
+                   o.rate_tolerance * std::abs(w.angle_rad) + o.rate_floor_rad_s * T) {
+      out.mismatches.push_back(what + fmt(": planned %.1f deg, the log turns %.1f deg", w.angle_rad * kRadToDeg,
+                                          about_axis * T * kRadToDeg));
     }
   }
 }
@@ -144,13 +150,15 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
   const Eigen::Vector3d rest0 = first_rest(blocks, static_cast<std::size_t>(std::lround(1.0 / block_s)));
   std::vector<double> measured(blocks.size()), planned(n_plan);
   for (std::size_t i = 0; i < measured.size(); ++i) measured[i] = (blocks[i] - rest0).norm() / o.sensitivity;
-  for (std::size_t j = 0; j < n_plan; ++j) planned[j] = traj.omega_nb_b((static_cast<double>(j) + 0.5) * block_s).norm();
+  for (std::size_t j = 0; j < n_plan; ++j)
+    planned[j] = traj.omega_nb_b((static_cast<double>(j) + 0.5) * block_s).norm();
 
   double best = INFINITY;
   std::size_t best_i = 0;
   for (std::size_t i = 0; i + n_plan <= measured.size(); ++i) {
     double c = 0.0;
-    for (std::size_t j = 0; j < n_plan && c < best; ++j) c += (measured[i + j] - planned[j]) * (measured[i + j] - planned[j]);
+    for (std::size_t j = 0; j < n_plan && c < best; ++j)
+      c += (measured[i + j] - planned[j]) * (measured[i + j] - planned[j]);
     if (c < best) {
       best = c;
       best_i = i;
@@ -160,9 +168,10 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
   out.profile_rms_rad_s = std::sqrt(best / static_cast<double>(n_plan));
   const double peak = *std::max_element(planned.begin(), planned.end());
   if (out.profile_rms_rad_s > 0.1 * peak + o.rate_floor_rad_s)
-    out.mismatches.push_back(fmt("the log does not follow its plan: the best time offset (%.1f s) leaves %.2f deg/s rms between the "
-                                 "planned and the measured rate",
-                                 out.offset_s, out.profile_rms_rad_s * kRadToDeg));
+    out.mismatches.push_back(
+        fmt("the log does not follow its plan: the best time offset (%.1f s) leaves %.2f deg/s rms between the "
+            "planned and the measured rate",
+            out.offset_s, out.profile_rms_rad_s * kRadToDeg));
 
   const double t0 = static_cast<double>(log.t_ns.front()) * 1e-9;
   const auto& pieces = traj.pieces();
@@ -184,11 +193,15 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
       w.plan_end_s = p.t_end + o.guard_s;
     }
     if (w.plan_end_s - w.plan_begin_s < 1.0) {
-      out.mismatches.push_back(fmt("segment %.0f is shorter than 1 s once its %.1f s guards are off", static_cast<double>(i), o.guard_s));
+      out.mismatches.push_back(
+          fmt("segment %.0f is shorter than 1 s once its %.1f s guards are off", static_cast<double>(i), o.guard_s));
       continue;
     }
-    const auto lo = std::lower_bound(log.t_ns.begin(), log.t_ns.end(), static_cast<std::int64_t>(std::llround((t0 + out.offset_s + w.plan_begin_s) * 1e9)));
-    const auto hi = std::upper_bound(log.t_ns.begin(), log.t_ns.end(), static_cast<std::int64_t>(std::llround((t0 + out.offset_s + w.plan_end_s) * 1e9)));
+    const auto lo =
+        std::lower_bound(log.t_ns.begin(), log.t_ns.end(),
+                         static_cast<std::int64_t>(std::llround((t0 + out.offset_s + w.plan_begin_s) * 1e9)));
+    const auto hi = std::upper_bound(log.t_ns.begin(), log.t_ns.end(),
+                                     static_cast<std::int64_t>(std::llround((t0 + out.offset_s + w.plan_end_s) * 1e9)));
     w.begin = static_cast<std::size_t>(lo - log.t_ns.begin());
     w.end = static_cast<std::size_t>(hi - log.t_ns.begin());
     if (w.end < w.begin + 2) {
@@ -197,7 +210,8 @@ RunSegmentation segment_run(const ImuLog& in, const TableRun& plan, const Segmen
     }
     // The window is exactly what its samples cover, (t_begin−1, t_end−1], back in plan time: a turn
     // window's mean times its length is the turned angle only if the two lengths agree.
-    const double t_first = w.begin > 0 ? static_cast<double>(log.t_ns[w.begin - 1]) * 1e-9 : static_cast<double>(log.t_ns[0]) * 1e-9 - dt;
+    const double t_first =
+        w.begin > 0 ? static_cast<double>(log.t_ns[w.begin - 1]) * 1e-9 : static_cast<double>(log.t_ns[0]) * 1e-9 - dt;
     w.plan_begin_s = t_first - t0 - out.offset_s;
     w.plan_end_s = static_cast<double>(log.t_ns[w.end - 1]) * 1e-9 - t0 - out.offset_s;
     const double n = static_cast<double>(w.end - w.begin);

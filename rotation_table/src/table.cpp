@@ -1,10 +1,8 @@
+#include <Eigen/Geometry>
+#include <cmath>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/rotation_table/table.hpp>
-
-#include <Eigen/Geometry>
-
-#include <cmath>
 #include <stdexcept>
 
 namespace inswb::rotation_table {

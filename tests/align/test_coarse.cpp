@@ -4,8 +4,8 @@
 
 #include <inswb/align/coarse.hpp>
 #include <inswb/devices/error.hpp>
-#include <inswb/devices/simulator.hpp>
 #include <inswb/devices/frames.hpp>
+#include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
 
 #include "scenario_builder.hpp"
@@ -62,7 +62,7 @@ TEST(Coarse, EastGyroBiasTurnsTheHeadingByMinusEpsilonOverOmegaCosL) {
   const double expected = -std::atan(eps / (7.292115e-5 * std::cos(L)));
   EXPECT_NEAR(s.euler_nb.yaw_rad, expected, 1e-9);
   EXPECT_NEAR(units::rad_to_deg(s.euler_nb.yaw_rad), -1.2415, 5e-4);  // the note's 1.2415° for 0.3 deg/h
-  EXPECT_NEAR(s.euler_nb.roll_rad, 0.0, kExactTol);                    // the gyros never touch the levelling
+  EXPECT_NEAR(s.euler_nb.roll_rad, 0.0, kExactTol);                   // the gyros never touch the levelling
   EXPECT_NEAR(s.euler_nb.pitch_rad, 0.0, kExactTol);
 }
 
@@ -84,8 +84,10 @@ TEST(Coarse, PoleAndDegenerateInputsAreRefused) {
   EXPECT_THROW(coarse_align(Eigen::Vector3d::Zero(), {1, 0, 0}), InsufficientDataError);
   EXPECT_THROW(coarse_align({0, 0, -9.8}, {0, 0, -7.29e-5}), InsufficientDataError);  // at the pole
   const SiteReference pole = site(89.999);
-  EXPECT_LT(coarse_align(static_f_ib_b(Eigen::Matrix3d::Identity(), pole), static_omega_ib_b(Eigen::Matrix3d::Identity(), pole))
-                .heading_leverage, 1e-4);
+  EXPECT_LT(coarse_align(static_f_ib_b(Eigen::Matrix3d::Identity(), pole),
+                         static_omega_ib_b(Eigen::Matrix3d::Identity(), pole))
+                .heading_leverage,
+            1e-4);
 }
 
 }  // namespace
@@ -117,12 +119,15 @@ TEST(CoarseRun, Imu500StopsByTheRuleWithTheHeadingNoiseOfTheTextbook) {
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const CoarseRun r = run_coarse(simulate(imu500_static(75.0, 120.0, seed, true)).log);
     ASSERT_TRUE(r.stopped_by_rule) << seed;
-    RecordProperty("stop_seed" + std::to_string(seed), std::to_string(r.stop_time_s) + " s, yaw error " +
-                                                          std::to_string(units::rad_to_deg(wrap_pi(r.solution.euler_nb.yaw_rad - units::deg_to_rad(75.0)))) + " deg");
+    RecordProperty(
+        "stop_seed" + std::to_string(seed),
+        std::to_string(r.stop_time_s) + " s, yaw error " +
+            std::to_string(units::rad_to_deg(wrap_pi(r.solution.euler_nb.yaw_rad - units::deg_to_rad(75.0)))) + " deg");
     EXPECT_GT(r.stop_time_s, 5.0);
     EXPECT_LT(r.stop_time_s, 90.0);
     EXPECT_LT(r.history.back().yaw_window_std_rad, units::deg_to_rad(0.1));
-    const double sigma = units::deg_rth_to_rad_s_rthz(0.007) / (7.292115e-5 * std::cos(units::deg_to_rad(23.0)) * std::sqrt(r.stop_time_s));
+    const double sigma = units::deg_rth_to_rad_s_rthz(0.007) /
+                         (7.292115e-5 * std::cos(units::deg_to_rad(23.0)) * std::sqrt(r.stop_time_s));
     EXPECT_NEAR(wrap_pi(r.solution.euler_nb.yaw_rad - units::deg_to_rad(75.0)), 0.0, 4.0 * sigma) << "seed " << seed;
     // Levelling from f alone: VRW / (g √T) per axis.
     const double tilt = units::mps_rth_to_mps2_rthz(0.0288) / (9.788 * std::sqrt(r.stop_time_s));

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <inswb/align/evaluation.hpp>
 #include <inswb/align/pipeline.hpp>
 #include <inswb/devices/error.hpp>
@@ -46,7 +45,8 @@ TEST(Evaluation, ReferenceIsInterpolatedAndReadFromCsv) {
   const ReferenceAttitude ref = read_reference_attitude(dir / "ref.csv");
   ASSERT_EQ(ref.t_s.size(), 2u);
   // At t = 5 s the reference is (0.5, 1, 180): yaw interpolated across ±180 by its wrapped difference.
-  const AttitudeErrors e = evaluate_attitude({5.0, 20.0}, {{deg_to_rad(0.5), deg_to_rad(1.0), deg_to_rad(-179.0)}, {0, 0, 0}}, ref);
+  const AttitudeErrors e =
+      evaluate_attitude({5.0, 20.0}, {{deg_to_rad(0.5), deg_to_rad(1.0), deg_to_rad(-179.0)}, {0, 0, 0}}, ref);
   EXPECT_EQ(e.samples, 1u);  // t = 20 s is outside the reference
   EXPECT_NEAR(rad_to_deg(e.yaw.mean_rad), 1.0, 1e-9);
   EXPECT_NEAR(rad_to_deg(e.roll.mean_rad), 0.0, 1e-12);
@@ -79,14 +79,14 @@ TEST(Evaluation, AlignmentHistoriesAgainstAReferenceInTheLogsClock) {
     r.fine.history.back().euler_nb = {0.0, 0.0, 0.5};
   }
   ReferenceAttitude ref;
-  ref.t_s = {100.0, 111.0};        // the log starts at t = 100 s in the reference's clock
+  ref.t_s = {100.0, 111.0};  // the log starts at t = 100 s in the reference's clock
   ref.euler_nb = {{0.0, 0.0, 0.4}, {0.0, 0.0, 0.4}};
   const ReferenceEvaluation e = evaluate(r, 100.0, ref);
   ASSERT_EQ(e.fine_errors.size(), 3u);
   EXPECT_NEAR(e.fine_errors[0].yaw_rad, 0.1, 1e-12);
-  EXPECT_TRUE(std::isnan(e.fine_errors[2].yaw_rad));   // t = 112 s: past the reference
+  EXPECT_TRUE(std::isnan(e.fine_errors[2].yaw_rad));  // t = 112 s: past the reference
   EXPECT_EQ(e.fine.samples, 2u);
-  EXPECT_TRUE(std::isnan(e.final_error.yaw_rad));   // the last fine epoch lies outside the reference
+  EXPECT_TRUE(std::isnan(e.final_error.yaw_rad));  // the last fine epoch lies outside the reference
   EXPECT_NEAR(e.coarse_errors[1].yaw_rad, 0.1 - 0.4, 1e-12);
 }
 

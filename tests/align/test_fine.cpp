@@ -4,11 +4,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-
 #include <inswb/align/model.hpp>
 #include <inswb/align/pipeline.hpp>
-#include <inswb/devices/error.hpp>
 #include <inswb/devices/det_math.hpp>
+#include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/site.hpp>
@@ -82,7 +81,8 @@ TEST(Fine, NoiseFreeKeepsTheTruthAtLargeTiltsYawNear180AndSouthernLatitudes) {
       const Eigen::Matrix3d C_true = C_b_n_from_euler(e);
       // Attitude to 1e-6° (issue 5). What remains is the 1e-8 rad by which normal gravity at 50 m
       // leans off the ellipsoid normal: the coarse levelling takes f for the vertical.
-      EXPECT_LT(Eigen::AngleAxisd(r.fine.C_b_n * C_true.transpose()).angle(), deg_to_rad(1e-6)) << "lat " << lat << " yaw " << rad_to_deg(e.yaw_rad);
+      EXPECT_LT(Eigen::AngleAxisd(r.fine.C_b_n * C_true.transpose()).angle(), deg_to_rad(1e-6))
+          << "lat " << lat << " yaw " << rad_to_deg(e.yaw_rad);
       EXPECT_LT(r.fine.velocity_n.norm(), 1e-6);
       EXPECT_GT(r.fine.updates, 400u);
     }
@@ -183,7 +183,8 @@ McOutcome monte_carlo(double lat_deg, int runs, CoarseMethod method = CoarseMeth
     for (const auto& u : r.fine.unobservable)
       out.min_unobservable_ratio = std::min(out.min_unobservable_ratio, u.posterior_sigma / u.prior_sigma);
     const EulerZyx& est = r.fine.euler_nb;
-    const Eigen::Vector3d err(wrap_pi(est.roll_rad - e.roll_rad), wrap_pi(est.pitch_rad - e.pitch_rad), wrap_pi(est.yaw_rad - e.yaw_rad));
+    const Eigen::Vector3d err(wrap_pi(est.roll_rad - e.roll_rad), wrap_pi(est.pitch_rad - e.pitch_rad),
+                              wrap_pi(est.yaw_rad - e.yaw_rad));
     const Eigen::Vector3d z = err.cwiseQuotient(r.fine.euler_sigma_rad);
     out.z_rms += z.cwiseAbs2();
     out.z_max = out.z_max.cwiseMax(z.cwiseAbs());
@@ -198,7 +199,8 @@ TEST(Fine, SigmaIsHonestOverMonteCarloRunsNorthAndSouth) {
   for (double lat : {23.0, -35.0}) {
     const McOutcome mc = monte_carlo(lat, 24);
     for (int a = 0; a < 3; ++a) {
-      RecordProperty("z_rms_lat" + std::to_string(static_cast<int>(lat)) + "_axis" + std::to_string(a), std::to_string(mc.z_rms[a]));
+      RecordProperty("z_rms_lat" + std::to_string(static_cast<int>(lat)) + "_axis" + std::to_string(a),
+                     std::to_string(mc.z_rms[a]));
       EXPECT_GT(mc.z_rms[a], 0.66) << "lat " << lat << " axis " << a;
       EXPECT_LT(mc.z_rms[a], 1.31) << "lat " << lat << " axis " << a;
       EXPECT_LT(mc.z_max[a], 4.0) << "lat " << lat << " axis " << a;
@@ -217,7 +219,8 @@ TEST(Fine, DisturbedBasePathIsHonestOnShortAndLongLogs) {
   };
   for (const Case& k : {Case{60.0, 0.0}, Case{240.0, 0.0}, Case{240.0, 25.0}}) {
     const McOutcome mc = monte_carlo(23.0, 24, CoarseMethod::kInertial, k.duration_s, k.vibration_hz);
-    const std::string tag = std::to_string(static_cast<int>(k.duration_s)) + "s_" + std::to_string(static_cast<int>(k.vibration_hz)) + "Hz";
+    const std::string tag =
+        std::to_string(static_cast<int>(k.duration_s)) + "s_" + std::to_string(static_cast<int>(k.vibration_hz)) + "Hz";
     for (int a = 0; a < 3; ++a) {
       RecordProperty("z_rms_inertial_" + tag + "_axis" + std::to_string(a), std::to_string(mc.z_rms[a]));
       EXPECT_GT(mc.z_rms[a], 0.66) << tag << " axis " << a;
@@ -233,7 +236,8 @@ TEST(Fine, RefusesWhatItCannotUse) {
   const Simulation sim = simulate(session({0, 0, 0}, 23.0, 20.0, 100.0));
   FineStart start;
   EXPECT_THROW(run_fine(ImuLog{}, 0, site_reference(site_of(23.0)), start, imu500_model()), std::invalid_argument);
-  EXPECT_THROW(run_fine(sim.log, sim.log.size() - 1, site_reference(site_of(23.0)), start, imu500_model()), std::invalid_argument);
+  EXPECT_THROW(run_fine(sim.log, sim.log.size() - 1, site_reference(site_of(23.0)), start, imu500_model()),
+               std::invalid_argument);
   AlignmentOptions o = fast_options();
   o.coarse.fixed_duration_s = 30.0;  // longer than the log
   EXPECT_THROW(align_static(sim.log, site_reference(site_of(23.0)), imu500_model(), o), InsufficientDataError);
@@ -268,7 +272,8 @@ TEST(Fine, ObservableBiasesConvergeOnNoiseFreeData) {
   // accelerometer error is absorbed by bias and scale factor together (f_z s_az + ∇_z).
   EXPECT_LT(std::abs(rad_to_deg(r.fine.euler_nb.yaw_rad)), 0.3 * 600.0 / 3600.0 + 1e-3);  // ε_D [deg/h] · T [h]
   EXPECT_GT(r.fine.euler_sigma_rad.z(), std::abs(r.fine.euler_nb.yaw_rad));
-  EXPECT_NEAR(r.fine.accel_bias.z() - r.fine.accel_scale.z() * sim.truth.reference.g_mps2, units::ug_to_mps2(60.0), units::ug_to_mps2(1.0));
+  EXPECT_NEAR(r.fine.accel_bias.z() - r.fine.accel_scale.z() * sim.truth.reference.g_mps2, units::ug_to_mps2(60.0),
+              units::ug_to_mps2(1.0));
 }
 
 }  // namespace
@@ -288,7 +293,7 @@ TEST(Fine, EngineVibrationIsFilteredAndTheAttitudeStaysInsideItsSigma) {
   c.vibration.fundamental_hz = 25.0;
   c.vibration.harmonics = {1.0, 0.4};
   c.vibration.gyro_amplitude = Eigen::Vector3d(0.02, 0.02, 0.01);  // rad/s
-  c.vibration.accel_amplitude = Eigen::Vector3d(0.5, 0.5, 1.0);   // m/s²
+  c.vibration.accel_amplitude = Eigen::Vector3d(0.5, 0.5, 1.0);    // m/s²
   const Simulation sim = simulate(c);
   const AlignmentResult r = align_static(sim.log, site_reference(site_of(23.0)), imu500_model(), fast_options());
   ASSERT_TRUE(r.disturbance.has_value());
@@ -311,8 +316,8 @@ namespace {
 TEST(Fine, SigmaIsHonestUnderTheSimulatorsFullBandFlickerWithThe2Point5BPrior) {
   // The flicker of the simulator (band to 1e6 s) leaves each run's bias about 1.75 B off zero and
   // wandering; with no turn-on bias at all, the prior align::fine_model builds from a spec sheet
-  // that states B and no repeatability (2.5 B, docs/alignment.md) must make the heading σ honest. 16 runs: the RMS of N(0, 1) values
-  // lies in [0.57, 1.46] with 99 % probability (χ²₁₆); a prior of B gave 2.2.
+  // that states B and no repeatability (2.5 B, docs/alignment.md) must make the heading σ honest. 16 runs: the RMS of
+  // N(0, 1) values lies in [0.57, 1.46] with 99 % probability (χ²₁₆); a prior of B gave 2.2.
   double z2 = 0.0;
   const int runs = 16;
   for (int i = 0; i < runs; ++i) {
@@ -324,7 +329,7 @@ TEST(Fine, SigmaIsHonestUnderTheSimulatorsFullBandFlickerWithThe2Point5BPrior) {
     c.gyro_noise.bias_instability = kGyroBias;
     c.accel_noise.white = kVrw;
     c.accel_noise.bias_instability = kAccelBias;
-    NoiseDescription known;   // what the spec sheet says: white noise and B, no turn-on repeatability
+    NoiseDescription known;  // what the spec sheet says: white noise and B, no turn-on repeatability
     known.profile = DeviceProfile{};
     known.profile->spec.gyro_arw = kArw;
     known.profile->spec.gyro_bias_instability = kGyroBias;

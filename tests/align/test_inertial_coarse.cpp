@@ -21,7 +21,8 @@ using units::rad_to_deg;
 
 TEST(InertialCoarse, NoiseFreeStaticIsExactAtAnyAttitudeAndLatitude) {
   for (double lat : {-45.0, 23.0, 60.0}) {
-    for (const EulerZyx& e : {EulerZyx{deg_to_rad(20), deg_to_rad(-15), deg_to_rad(179.5)}, EulerZyx{0, 0, deg_to_rad(-60)}}) {
+    for (const EulerZyx& e :
+         {EulerZyx{deg_to_rad(20), deg_to_rad(-15), deg_to_rad(179.5)}, EulerZyx{0, 0, deg_to_rad(-60)}}) {
       const SimulationConfig c =
           ScenarioBuilder().at_rate_hz(100).static_for_s(120).at_site_deg(lat).attitude(e).increments().config();
       const InertialCoarseSolution s = inertial_coarse_align(simulate(c).log, site_reference(c.site));
@@ -46,7 +47,8 @@ TEST(InertialCoarseRealData, LaserGyroOnADisturbedBaseGivesAStableHeading) {
   std::vector<double> heading_deg, analytic_deg;
   for (double w0 = 0.0; w0 + 300.0 <= 1847.0; w0 += 300.0) {
     const ImuLog window = slice_relative(log, w0, w0 + 300.0);
-    heading_deg.push_back(rad_to_deg(wrap_two_pi(inertial_coarse_align(window, site_reference(*log.site)).euler_nb.yaw_rad)));
+    heading_deg.push_back(
+        rad_to_deg(wrap_two_pi(inertial_coarse_align(window, site_reference(*log.site)).euler_nb.yaw_rad)));
     const ImuLog rates = to_rates(window);
     Eigen::Vector3d f = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < rates.size(); ++k) {
@@ -58,7 +60,8 @@ TEST(InertialCoarseRealData, LaserGyroOnADisturbedBaseGivesAStableHeading) {
   ASSERT_EQ(heading_deg.size(), 6u);
   double analytic_spread = 0.0;
   for (std::size_t i = 0; i < heading_deg.size(); ++i) {
-    RecordProperty("window" + std::to_string(i), std::to_string(heading_deg[i]) + " deg (analytic " + std::to_string(analytic_deg[i]) + ")");
+    RecordProperty("window" + std::to_string(i),
+                   std::to_string(heading_deg[i]) + " deg (analytic " + std::to_string(analytic_deg[i]) + ")");
     EXPECT_NEAR(heading_deg[i], 90.6, 0.1) << i;
     if (i > 0) {
       EXPECT_LT(std::abs(heading_deg[i] - heading_deg[i - 1]), 0.05) << "windows " << i - 1 << " and " << i;
@@ -86,7 +89,7 @@ TEST(Disturbance, QuietSimulationAndEngineVibrationAndTheRealDisturbedLog) {
   o.accel_vrw = c.accel_noise.white;
   const DisturbanceReport quiet = detect_disturbance(simulate(c).log, o);
   EXPECT_FALSE(quiet.disturbed) << quiet.summary;
-  EXPECT_NEAR(quiet.gyro_ratio, 1.0, 0.3);   // white noise alone: the expectation itself (119 means: ±13 %)
+  EXPECT_NEAR(quiet.gyro_ratio, 1.0, 0.3);  // white noise alone: the expectation itself (119 means: ±13 %)
   EXPECT_NEAR(quiet.accel_ratio, 1.0, 0.3);
   // A 25 Hz engine averages out within a second: still quiet, which is right for the analytic method.
   c.vibration.fundamental_hz = 25.0;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <inswb/align/model.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
@@ -37,7 +36,7 @@ TEST(FineModelRule, FlickerAloneGivesTwoAndAHalfTimesTheBiasInstability) {
   const SourcedFineModel m = fine_model(d);
   EXPECT_DOUBLE_EQ(m.model.gyro.bias_sigma, 2.5 * deg_h_to_rad_s(0.3));
   EXPECT_DOUBLE_EQ(m.model.accel.bias_sigma, 2.5 * ug_to_mps2(20.0));
-  EXPECT_DOUBLE_EQ(m.model.gyro.scale_sigma, 1e-3);   // 1000 ppm when no calibration says more
+  EXPECT_DOUBLE_EQ(m.model.gyro.scale_sigma, 1e-3);  // 1000 ppm when no calibration says more
   EXPECT_EQ(m.gyro_bias_source, "bias instability (2.5 B)");
   EXPECT_FALSE(m.gyro_bias_defaulted);
 }
@@ -51,13 +50,13 @@ TEST(FineModelRule, CalibrationSigmaAndFlickerAddInQuadrature) {
   EXPECT_NEAR(m.model.gyro.bias_sigma, deg_h_to_rad_s(1.0440307), deg_h_to_rad_s(1e-6));
   EXPECT_DOUBLE_EQ(m.model.gyro.scale_sigma, 50e-6);
   EXPECT_EQ(m.gyro_bias_source, "calibration sigma and bias instability");
-  EXPECT_EQ(m.accel_bias_source, "bias instability (2.5 B)");   // no accelerometer calibration given
+  EXPECT_EQ(m.accel_bias_source, "bias instability (2.5 B)");  // no accelerometer calibration given
 }
 
 TEST(FineModelRule, ACountsCalibrationsSigmaIsDividedByItsSensitivity) {
   NoiseDescription d;
   d.profile = sheet(1e-5, 0.0, 1e-4, 0.0);
-  TriadCalibration c = gyro_calibration(100.0, 1e-4);   // 100 counts at 1e6 counts per rad/s
+  TriadCalibration c = gyro_calibration(100.0, 1e-4);  // 100 counts at 1e6 counts per rad/s
   c.counts_input = true;
   c.model.sensitivity = 1e6;
   d.calibrations = {c};
@@ -76,7 +75,7 @@ TEST(FineModelRule, WhiteNoiseComesFromNoiseJsonThenTheSheetThenTheLog) {
   NoiseDescription d;
   d.profile = sheet(2e-5, 0.0, 3e-4, 0.0);
   d.log_noise = LogNoise{Eigen::Vector3d::Constant(7e-5), Eigen::Vector3d::Constant(7e-4)};
-  d.measured = MeasuredNoise{};   // noise.json with the gyro only: one axis resolved, one bounded
+  d.measured = MeasuredNoise{};  // noise.json with the gyro only: one axis resolved, one bounded
   d.measured->axes.push_back({Triad::kGyro, {1e-5, 1.1e-5, true}, {}});
   d.measured->axes.push_back({Triad::kGyro, {0.0, 1e-5, false}, {}});
   const SourcedFineModel m = fine_model(d);
@@ -89,7 +88,7 @@ TEST(FineModelRule, WhiteNoiseComesFromNoiseJsonThenTheSheetThenTheLog) {
   EXPECT_TRUE(bare.needs_log_noise());
   bare.log_noise = LogNoise{Eigen::Vector3d(1e-5, 2e-5, 2e-5), Eigen::Vector3d::Constant(7e-4)};
   const SourcedFineModel fromlog = fine_model(bare);
-  EXPECT_DOUBLE_EQ(fromlog.model.gyro.white, std::sqrt((1e-10 + 4e-10 + 4e-10) / 3.0));   // RMS over the axes
+  EXPECT_DOUBLE_EQ(fromlog.model.gyro.white, std::sqrt((1e-10 + 4e-10 + 4e-10) / 3.0));  // RMS over the axes
   EXPECT_EQ(fromlog.gyro_white_source, "estimated from the log itself (first differences)");
 }
 
@@ -98,7 +97,7 @@ TEST(FineModelRule, MeasuredFiguresAreTheRmsOverTheAxesWithBoundsForWhatIsUnreso
   m.axes.push_back({Triad::kAccel, {3e-4, 3.1e-4, true}, {2e-5, 3e-5, true}});
   m.axes.push_back({Triad::kAccel, {4e-4, 4.1e-4, true}, {0.0, 1e-5, false}});
   EXPECT_DOUBLE_EQ(m.white(Triad::kAccel), std::sqrt((9e-8 + 16e-8) / 2.0));
-  EXPECT_DOUBLE_EQ(m.bias_instability(Triad::kAccel), std::sqrt((4e-10 + 1e-10) / 2.0));   // the bound, not 0
+  EXPECT_DOUBLE_EQ(m.bias_instability(Triad::kAccel), std::sqrt((4e-10 + 1e-10) / 2.0));  // the bound, not 0
   EXPECT_DOUBLE_EQ(m.white(Triad::kGyro), 0.0);
 }
 
@@ -115,9 +114,7 @@ TEST(FineModelRule, NothingKnownFallsBackToTheWidestGradeAndSaysSo) {
   EXPECT_FALSE(t.gyro_bias_defaulted);
 }
 
-TEST(FineModelRule, NoWhiteNoiseAnywhereIsAnInputError) {
-  EXPECT_THROW(fine_model(NoiseDescription{}), InputError);
-}
+TEST(FineModelRule, NoWhiteNoiseAnywhereIsAnInputError) { EXPECT_THROW(fine_model(NoiseDescription{}), InputError); }
 
 }  // namespace
 }  // namespace inswb::align

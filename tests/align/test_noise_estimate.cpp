@@ -21,8 +21,8 @@ TEST(NoiseFromLog, WhiteNoiseDensityIsRecoveredDespiteBiasAndDrift) {
   c.rate_hz = 400;
   c.duration_s = 300;
   c.site = {units::deg_to_rad(40.0), 0.0, 0.0};
-  c.gyro_noise.white = 2e-4;     // rad/s/√Hz
-  c.accel_noise.white = 5e-4;    // m/s²/√Hz
+  c.gyro_noise.white = 2e-4;        // rad/s/√Hz
+  c.accel_noise.white = 5e-4;       // m/s²/√Hz
   c.gyro_noise.random_walk = 1e-6;  // a slow drift the differences must ignore
   c.errors.gyro.bias = Eigen::Vector3d(1e-3, -2e-3, 5e-4);
   c.seed = 5;

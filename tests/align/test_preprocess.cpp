@@ -2,12 +2,11 @@
 // noise loses its 3σ tail and no more, and the low-pass keeps means and phases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <inswb/align/preprocess.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <numeric>
 
 #include "scenario_builder.hpp"
@@ -68,12 +67,13 @@ TEST(SincLowPass, UnitDcGainAttenuationAndZeroPhase) {
   auto gain = [&](double f) {  // |H(f)| of the symmetric filter
     double re = 0.0;
     const long half = static_cast<long>(h.size() / 2);
-    for (long i = -half; i <= half; ++i) re += h[static_cast<std::size_t>(i + half)] * std::cos(2.0 * 3.14159265358979 * f / rate * i);
+    for (long i = -half; i <= half; ++i)
+      re += h[static_cast<std::size_t>(i + half)] * std::cos(2.0 * 3.14159265358979 * f / rate * i);
     return std::abs(re);
   };
-  EXPECT_NEAR(gain(0.5), 1.0, 1e-3);                  // passband
-  EXPECT_NEAR(gain(fc), 0.5, 0.05);                   // -6 dB at the cutoff (windowed sinc)
-  EXPECT_LT(20.0 * std::log10(gain(25.0)), -60.0);    // engine vibration at 25 Hz: Blackman stop band
+  EXPECT_NEAR(gain(0.5), 1.0, 1e-3);                // passband
+  EXPECT_NEAR(gain(fc), 0.5, 0.05);                 // -6 dB at the cutoff (windowed sinc)
+  EXPECT_LT(20.0 * std::log10(gain(25.0)), -60.0);  // engine vibration at 25 Hz: Blackman stop band
   // A 0.5 Hz sinusoid comes through with no delay: its peak stays where it was.
   std::vector<double> y(6000);
   for (std::size_t k = 0; k < y.size(); ++k) y[k] = std::sin(2.0 * 3.14159265358979 * 0.5 * k / rate) + 0.3;

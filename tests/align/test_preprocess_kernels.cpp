@@ -3,10 +3,9 @@
 // rule against a median taken afresh for every sample, and the replacement of flagged runs.
 #include <gtest/gtest.h>
 
-#include <inswb/align/preprocess.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/align/preprocess.hpp>
 #include <random>
 
 namespace inswb::align {
@@ -66,7 +65,8 @@ std::vector<bool> reference_flags(const std::vector<double>& y, std::size_t wind
   const std::size_t n = y.size(), h = window / 2;
   std::vector<double> dev(n);
   for (std::size_t k = 0; k < n; ++k) {
-    std::vector<double> w(y.begin() + static_cast<long>(k >= h ? k - h : 0), y.begin() + static_cast<long>(std::min(n, k + h + 1)));
+    std::vector<double> w(y.begin() + static_cast<long>(k >= h ? k - h : 0),
+                          y.begin() + static_cast<long>(std::min(n, k + h + 1)));
     std::nth_element(w.begin(), w.begin() + static_cast<long>(w.size() / 2), w.end());
     dev[k] = std::abs(y[k] - w[w.size() / 2]);
   }
@@ -85,8 +85,8 @@ std::vector<bool> reference_flags(const std::vector<double>& y, std::size_t wind
 
 TEST(OutlierStreaming, SlidingMedianRuleFlagsWhatTheFreshMedianRuleFlags) {
   std::vector<double> y = noisy(50'000, 11, 0.0, 1.0);
-  for (std::size_t k = 0; k < y.size(); k += 997) y[k] += 8.0;               // spikes
-  for (std::size_t k = 20'000; k < 20'040; ++k) y[k] = 0.25;                 // a stuck stretch: ties in the window
+  for (std::size_t k = 0; k < y.size(); k += 997) y[k] += 8.0;  // spikes
+  for (std::size_t k = 20'000; k < 20'040; ++k) y[k] = 0.25;    // a stuck stretch: ties in the window
   for (std::size_t k = 40'000; k < 40'500; ++k) y[k] = std::round(4.0 * y[k]) / 4.0;  // coarse quantization: many ties
   for (std::size_t window : {3u, 11u, 12u, 51u}) {
     OutlierOptions o;
@@ -109,7 +109,8 @@ TEST(OutlierStreaming, CleanedReaderInterpolatesEachRunBetweenItsGoodNeighbours)
   const std::vector<double> y = {0.0, 10.0, 99.0, 99.0, 40.0, 50.0, 99.0, 99.0};
   const std::vector<bool> bad = {false, false, true, true, false, false, true, true};
   CleanedReader r(y, bad);
-  const std::vector<double> want = {0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 50.0, 50.0};  // the last run: the nearest good one
+  const std::vector<double> want = {0.0,  10.0, 20.0, 30.0,
+                                    40.0, 50.0, 50.0, 50.0};  // the last run: the nearest good one
   for (std::size_t k = 0; k < y.size(); ++k) EXPECT_DOUBLE_EQ(r(k), want[k]) << k;
   const std::vector<bool> all(3, true);
   const std::vector<double> three = {1.0, 2.0, 3.0};

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <inswb/align/static_alignment.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
@@ -73,7 +72,7 @@ TEST(StaticAlignmentStage, TheCalibrationIsAppliedBeforeTheAlignment) {
 TEST(StaticAlignmentStage, AnUnobservableHeadingStillLevelsAndIsGivenOnlyWhenForced) {
   const Simulation sim = simulate(tactical(40.0, Eigen::Vector3d::Zero()));
   StaticAlignmentInputs in;
-  in.noise = spec_sheet(1000.0);   // a 1000 deg/h turn-on bias: no north from these gyros
+  in.noise = spec_sheet(1000.0);  // a 1000 deg/h turn-on bias: no north from these gyros
   const StaticAlignment levelled = align_static(sim.log, site_reference(kSite), in, fast());
   ASSERT_TRUE(levelled.ok()) << levelled.message;
   EXPECT_EQ(levelled.status, AlignmentStatus::kLevelled);
@@ -103,12 +102,12 @@ TEST(StaticAlignmentStage, InputsThatDoNotFitAreInputErrorsAndShortLogsInsuffici
   StaticAlignmentInputs in;
   in.noise = spec_sheet(0.05);
   ImuLog counts = sim.log;
-  counts.gyro_signal = Signal::kCounts;   // and a profile whose gyros are not counts
+  counts.gyro_signal = Signal::kCounts;  // and a profile whose gyros are not counts
   EXPECT_THROW(align_static(counts, site_reference(kSite), in, fast()), InputError);
   ImuLog no_accel = sim.log;
   for (int i = 3; i < 6; ++i) no_accel.channel[i].clear();
   EXPECT_THROW(align_static(no_accel, site_reference(kSite), in, fast()), InputError);
-  in.reference = ReferenceAttitude{{1e6, 1e6 + 1.0}, {{0, 0, 0}, {0, 0, 0}}, "ref.csv"};   // long after the log
+  in.reference = ReferenceAttitude{{1e6, 1e6 + 1.0}, {{0, 0, 0}, {0, 0, 0}}, "ref.csv"};  // long after the log
   EXPECT_THROW(align_static(sim.log, site_reference(kSite), in, fast()), InputError);
   in.reference.reset();
   SimulationConfig short_cfg = tactical(40.0, Eigen::Vector3d::Zero());

@@ -1,14 +1,12 @@
 #pragma once
 // Runs the inswb command line in-process for the app tests, and reads what it wrote.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <inswb/app/cli.hpp>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <inswb/app/cli.hpp>
 
 namespace inswb::app {
 

@@ -2,19 +2,16 @@
 // truth within the textbook limits, the evaluation tables, exit 3 where heading is unobservable,
 // bad input writing nothing, and the real disturbed-base log giving a stable heading.
 #include <gmock/gmock.h>
-
-#include <fstream>
-#include <iomanip>
-#include <sstream>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <inswb/app/exit_codes.hpp>
-#include <inswb/devices/frames.hpp>
-#include <inswb/devices/units.hpp>
 
 #include <cmath>
 #include <fstream>
+#include <inswb/app/exit_codes.hpp>
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/units.hpp>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_runner.hpp"
 #include "shared_data.hpp"
@@ -33,11 +30,12 @@ class AlignCli : public ::testing::Test {
     dir_ = testsupport::temp_dir("align_cli");
     // 5 minutes of the paper's IMU500 (Table 1 noise) at 200 Hz, 30 S, yaw near ±180°, tilted, with
     // turn-on biases inside the spec sheet and outliers.
-    write_text(dir_ / "s.yaml", "schema_version: 1\nseed: 11\nrate_hz: 200\nprofile: " + imu500() +
-                                    "\nsite: {lat_deg: -30.0, h_m: 100}\noutput: {file: imu.csv}\n"
-                                    "motion: {kind: static, duration_s: 300, attitude_deg: {roll: 12, pitch: -8, yaw: -179.5}}\n"
-                                    "errors: {gyro: {bias_deg_h: [0.2, -0.25, 0.1]}, accel: {bias_ug: [15, -10, 20]}}\n"
-                                    "outliers: {probability: 1e-4, gyro_deg_s: 2.0, accel_mps2: 3.0}\n");
+    write_text(dir_ / "s.yaml",
+               "schema_version: 1\nseed: 11\nrate_hz: 200\nprofile: " + imu500() +
+                   "\nsite: {lat_deg: -30.0, h_m: 100}\noutput: {file: imu.csv}\n"
+                   "motion: {kind: static, duration_s: 300, attitude_deg: {roll: 12, pitch: -8, yaw: -179.5}}\n"
+                   "errors: {gyro: {bias_deg_h: [0.2, -0.25, 0.1]}, accel: {bias_ug: [15, -10, 20]}}\n"
+                   "outliers: {probability: 1e-4, gyro_deg_s: 2.0, accel_mps2: 3.0}\n");
     ASSERT_EQ(inswb({"simulate", (dir_ / "s.yaml").string(), "-o", (dir_ / "sim").string()}).code, kExitOk);
     write_text(dir_ / "ref.csv", "t,roll,pitch,yaw\n0,12,-8,-179.5\n");
   }
@@ -55,10 +53,12 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
   EXPECT_THAT(r.out, HasSubstr("quiet base"));
   EXPECT_THAT(r.out, HasSubstr("boresight"));
   const auto j = read_json(out / "alignment.json");
-  for (const char* key : {"schema_version", "roll_deg", "pitch_deg", "yaw_deg", "sigma_deg", "C_b_n", "method", "heading_observable",
-                          "predicted_sigma_deg", "coarse", "fine", "preprocessing", "errors_vs_reference", "provenance"})
+  for (const char* key :
+       {"schema_version", "roll_deg", "pitch_deg", "yaw_deg", "sigma_deg", "C_b_n", "method", "heading_observable",
+        "predicted_sigma_deg", "coarse", "fine", "preprocessing", "errors_vs_reference", "provenance"})
     EXPECT_TRUE(j.contains(key)) << key;
-  for (const char* key : {"stop_time_s", "roll_deg", "pitch_deg", "yaw_deg", "window_s", "threshold_deg", "stopped_by_rule"})
+  for (const char* key :
+       {"stop_time_s", "roll_deg", "pitch_deg", "yaw_deg", "window_s", "threshold_deg", "stopped_by_rule"})
     EXPECT_TRUE(j["coarse"].contains(key)) << key;
   EXPECT_TRUE(j["heading_observable"].get<bool>());
   EXPECT_TRUE(j["coarse"]["stopped_by_rule"].get<bool>());
@@ -70,7 +70,7 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
   // numbers as notes/alignment-limits.md; the reported σ must not be below the bias floor.
   const double sy = j["predicted_sigma_deg"]["yaw"].get<double>(), sl = j["predicted_sigma_deg"]["roll"].get<double>();
   EXPECT_NEAR(wrap_pi(units::deg_to_rad(yaw - 180.5)), 0.0, units::deg_to_rad(3.0 * sy));
-  EXPECT_NEAR(j["roll_deg"].get<double>(), 12.0, 3.0 * sl + 0.003);   // + the 1000 ppm scale prior at 12° of tilt
+  EXPECT_NEAR(j["roll_deg"].get<double>(), 12.0, 3.0 * sl + 0.003);  // + the 1000 ppm scale prior at 12° of tilt
   EXPECT_NEAR(j["pitch_deg"].get<double>(), -8.0, 3.0 * sl + 0.003);
   EXPECT_GT(j["sigma_deg"]["yaw"].get<double>(), 0.95 * j["predicted_sigma_deg"]["heading_bias_floor"].get<double>());
   // The evaluation: final error = estimate − reference, wrapped; the coarse table has its stats.
@@ -78,7 +78,8 @@ TEST_F(AlignCli, WritesTheThreeFilesWithTheAttitudeInsideTheTextbookLimits) {
   EXPECT_NEAR(e["final"]["yaw"].get<double>(), units::rad_to_deg(wrap_pi(units::deg_to_rad(yaw - 180.5))), 1e-9);
   for (const char* stage : {"coarse", "fine"})
     for (const char* angle : {"roll", "pitch", "yaw"})
-      for (const char* stat : {"mean", "max", "std", "rmse"}) EXPECT_TRUE(e[stage][angle].contains(stat)) << stage << angle << stat;
+      for (const char* stat : {"mean", "max", "std", "rmse"})
+        EXPECT_TRUE(e[stage][angle].contains(stat)) << stage << angle << stat;
   EXPECT_GT(j["preprocessing"]["samples_replaced"].get<int>(), 0);
   // alignment.csv: coarse rows at 10 Hz until the stop, then fine rows; preprocessing.csv decimated.
   std::ifstream csv(out / "alignment.csv");
@@ -141,7 +142,8 @@ TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequir
   EXPECT_EQ(wrong_site.code, kExitNotEnoughData);
   EXPECT_THAT(wrong_site.err, HasSubstr("gyro bias"));
   // Consumer-grade gyros cannot find north at any latitude: levelled, and said why.
-  const CliRun mems = inswb({"align", log(), "--profile", (testsupport::source_dir() / "devices/profiles/generic_consumer_mems.yaml").string(),
+  const CliRun mems = inswb({"align", log(), "--profile",
+                             (testsupport::source_dir() / "devices/profiles/generic_consumer_mems.yaml").string(),
                              "--lat", "23", "-o", (dir_ / "mems").string()});
   ASSERT_EQ(mems.code, kExitOk) << mems.err;
   EXPECT_THAT(mems.out, HasSubstr("cannot find north"));
@@ -149,14 +151,14 @@ TEST_F(AlignCli, HeadingUnobservableNearThePoleLevelsAndExitsThreeOnlyWhenRequir
 
 TEST_F(AlignCli, BadInputIsNamedAndWritesNothing) {
   write_text(dir_ / "bad_ref.csv", "t,roll,pitch,yaw\n0,1,2,3\n0,1,2,3\n");
-  const CliRun ref = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--reference", (dir_ / "bad_ref.csv").string(), "-o",
-                            (dir_ / "b1").string()});
+  const CliRun ref = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--reference",
+                            (dir_ / "bad_ref.csv").string(), "-o", (dir_ / "b1").string()});
   EXPECT_EQ(ref.code, kExitBadInput);
   EXPECT_THAT(ref.err, HasSubstr("bad_ref.csv:3"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "b1/alignment.json"));
   write_text(dir_ / "far_ref.csv", "t,roll,pitch,yaw\n5000,1,2,3\n5001,1,2,3\n");
-  const CliRun far = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--reference", (dir_ / "far_ref.csv").string(), "-o",
-                            (dir_ / "b2").string()});
+  const CliRun far = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--reference",
+                            (dir_ / "far_ref.csv").string(), "-o", (dir_ / "b2").string()});
   EXPECT_EQ(far.code, kExitBadInput);
   EXPECT_THAT(far.err, HasSubstr("does not overlap"));
   // No site, no noise model, a log too short for coarse plus fine.
@@ -167,11 +169,13 @@ TEST_F(AlignCli, BadInputIsNamedAndWritesNothing) {
   EXPECT_EQ(nomodel.code, kExitOk) << nomodel.err;
   EXPECT_THAT(nomodel.out, HasSubstr("give --grade"));
   EXPECT_TRUE(read_json(dir_ / "b4/alignment.json")["yaw_deg"].is_null());
-  const CliRun shortlog = inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--end", "8", "-o", (dir_ / "b5").string()});
+  const CliRun shortlog =
+      inswb({"align", log(), "--profile", imu500(), "--lat", "-30", "--end", "8", "-o", (dir_ / "b5").string()});
   EXPECT_EQ(shortlog.code, kExitNotEnoughData) << shortlog.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "b5/alignment.json"));
   write_text(dir_ / "noise.json", "{\"schema_version\": 1, \"axes\": {\"gyro_x\": {}}}");
-  const CliRun noise = inswb({"align", log(), "--noise", (dir_ / "noise.json").string(), "--lat", "-30", "-o", (dir_ / "b6").string()});
+  const CliRun noise =
+      inswb({"align", log(), "--noise", (dir_ / "noise.json").string(), "--lat", "-30", "-o", (dir_ / "b6").string()});
   EXPECT_EQ(noise.code, kExitBadInput);
   EXPECT_THAT(noise.err, HasSubstr("noise.json: not an inswb noise.json"));
 }
@@ -186,15 +190,18 @@ TEST_F(AlignCli, NoiseJsonOfTheAllanStageDrivesTheFilter) {
                                                 {"bias_instability", {{"value", units::ug_to_mps2(20.0)}}}};
   }
   write_text(dir_ / "n.json", nlohmann::json{{"schema_version", 1}, {"axes", axes}}.dump());
-  const CliRun r = inswb({"align", log(), "--noise", (dir_ / "n.json").string(), "--lat", "-30", "--height", "100", "-o", (dir_ / "n").string()});
+  const CliRun r = inswb({"align", log(), "--noise", (dir_ / "n.json").string(), "--lat", "-30", "--height", "100",
+                          "-o", (dir_ / "n").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const auto j = read_json(dir_ / "n/alignment.json");
   EXPECT_THAT(j["fine"]["model"].get<std::string>(), HasSubstr("noise.json"));
-  EXPECT_NEAR(wrap_pi(units::deg_to_rad(j["yaw_deg"].get<double>() - 180.5)), 0.0, units::deg_to_rad(3.0 * j["sigma_deg"]["yaw"].get<double>()));
+  EXPECT_NEAR(wrap_pi(units::deg_to_rad(j["yaw_deg"].get<double>() - 180.5)), 0.0,
+              units::deg_to_rad(3.0 * j["sigma_deg"]["yaw"].get<double>()));
 }
 
 TEST_F(AlignCli, WithoutAModelTheWhiteNoiseComesFromTheLogAndTheBiasPriorFromTheGrade) {
-  const CliRun r = inswb({"align", log(), "--lat", "-30", "--height", "100", "--grade", "tactical", "--force-heading", "-o", (dir_ / "g").string()});
+  const CliRun r = inswb({"align", log(), "--lat", "-30", "--height", "100", "--grade", "tactical", "--force-heading",
+                          "-o", (dir_ / "g").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("estimated from the log itself"));
   const auto j = read_json(dir_ / "g/alignment.json");
@@ -214,13 +221,15 @@ TEST_F(AlignCli, WithoutAModelTheWhiteNoiseComesFromTheLogAndTheBiasPriorFromThe
 TEST_F(AlignCli, AnUnresolvedBiasInstabilityEntersThroughItsUpperBound) {
   nlohmann::json axes = nlohmann::json::object();
   for (const char* a : {"x", "y", "z"}) {
-    axes[std::string("gyro_") + a]["terms"] = {{"white", {{"value", units::deg_rth_to_rad_s_rthz(0.007)}, {"identifiable", true}}},
-                                               {"bias_instability", {{"value", 0.0}, {"hi", units::deg_h_to_rad_s(0.3)}, {"identifiable", false}}}};
+    axes[std::string("gyro_") + a]["terms"] = {
+        {"white", {{"value", units::deg_rth_to_rad_s_rthz(0.007)}, {"identifiable", true}}},
+        {"bias_instability", {{"value", 0.0}, {"hi", units::deg_h_to_rad_s(0.3)}, {"identifiable", false}}}};
     axes[std::string("accel_") + a]["terms"] = {{"white", {{"value", units::mps_rth_to_mps2_rthz(0.0288)}}},
                                                 {"bias_instability", {{"value", units::ug_to_mps2(20.0)}}}};
   }
   write_text(dir_ / "nu.json", nlohmann::json{{"schema_version", 1}, {"axes", axes}}.dump());
-  const CliRun r = inswb({"align", log(), "--noise", (dir_ / "nu.json").string(), "--lat", "-30", "--height", "100", "-o", (dir_ / "nu").string()});
+  const CliRun r = inswb({"align", log(), "--noise", (dir_ / "nu.json").string(), "--lat", "-30", "--height", "100",
+                          "-o", (dir_ / "nu").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const auto j = read_json(dir_ / "nu/alignment.json");
   EXPECT_NEAR(j["model_sources"]["gyro_bias_sigma_rad_s"].get<double>(), 2.5 * units::deg_h_to_rad_s(0.3), 1e-12);
@@ -240,26 +249,29 @@ TEST_F(AlignCli, DegreesPerSecondReadAsRadiansPerSecondIsRefusedUnlessForced) {
     std::string cell;
     for (int c = 0; std::getline(ss, cell, ','); ++c) {
       out << (c ? "," : "");
-      if (c >= 1 && c <= 3) out << std::setprecision(17) << units::rad_to_deg(std::stod(cell));
-      else out << cell;
+      if (c >= 1 && c <= 3)
+        out << std::setprecision(17) << units::rad_to_deg(std::stod(cell));
+      else
+        out << cell;
     }
     out << '\n';
   }
   out.close();
-  const CliRun r = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "-o", (dir_ / "d").string()});
+  const CliRun r = inswb(
+      {"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "-o", (dir_ / "d").string()});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("deg/s read as rad/s (use --gyro-unit deg/s)"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "d/alignment.json"));
   // Forced through, the mix-up is caught again downstream: 57 × the Earth rate is no bias the
   // filter can hold within its prior, so its consistency test gives no result.
-  const CliRun forced = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--force", "--force-heading",
-                               "-o", (dir_ / "d").string()});
+  const CliRun forced = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--force",
+                               "--force-heading", "-o", (dir_ / "d").string()});
   EXPECT_EQ(forced.code, kExitNotEnoughData) << forced.err;
   EXPECT_THAT(forced.err, HasSubstr("--force overrides"));
   EXPECT_THAT(forced.err, HasSubstr("consistency test"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "d/alignment.json"));
-  const CliRun fixed = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30", "--gyro-unit", "deg/s",
-                              "-o", (dir_ / "d2").string()});
+  const CliRun fixed = inswb({"align", (dir_ / "degs.csv").string(), "--profile", imu500(), "--lat", "-30",
+                              "--gyro-unit", "deg/s", "-o", (dir_ / "d2").string()});
   EXPECT_EQ(fixed.code, kExitBadInput) << "the header's [rad/s] and --gyro-unit disagree: named, not guessed";
 }
 
@@ -311,8 +323,8 @@ TEST(RealDataAlignCli, DisturbedLaserGyroVehicleGivesAStableHeadingOverConsecuti
   double previous = NAN;
   for (int w = 0; w < 1800; w += 300) {
     const auto out = dir / std::to_string(w);
-    const CliRun r = inswb({"align", file.string(), "--profile", profile, "--start", std::to_string(w), "--end", std::to_string(w + 300), "-o",
-                            out.string()});
+    const CliRun r = inswb({"align", file.string(), "--profile", profile, "--start", std::to_string(w), "--end",
+                            std::to_string(w + 300), "-o", out.string()});
     ASSERT_EQ(r.code, kExitOk) << r.err;
     EXPECT_THAT(r.out, HasSubstr("disturbed base"));
     const auto j = read_json(out / "alignment.json");

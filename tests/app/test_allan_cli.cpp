@@ -2,15 +2,14 @@
 // codes of the spec check and of a log too short for what was asked.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <inswb/app/cli.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -47,7 +46,7 @@ std::filesystem::path AllanCli::dir_;
 TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
   const auto out = dir_ / "a";
   const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile",
-                       (testsupport::source_dir() / "devices/profiles/imu500.yaml").string(), "-o", out.string()});
+                          (testsupport::source_dir() / "devices/profiles/imu500.yaml").string(), "-o", out.string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("deg/rt-h"));
   EXPECT_THAT(r.out, HasSubstr("spec check"));
@@ -58,9 +57,11 @@ TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
   for (const char* axis : {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"}) {
     const auto& a = j["axes"][axis];
     ASSERT_TRUE(a.is_object()) << axis;
-    for (const char* key : {"unit", "tau_s", "adev", "adev_lo", "adev_hi", "clusters", "terms"}) EXPECT_TRUE(a.contains(key)) << key;
+    for (const char* key : {"unit", "tau_s", "adev", "adev_lo", "adev_hi", "clusters", "terms"})
+      EXPECT_TRUE(a.contains(key)) << key;
     for (const char* term : {"white", "bias_instability", "random_walk", "quantization", "rate_ramp"}) {
-      for (const char* key : {"value", "lo", "hi", "identifiable"}) EXPECT_TRUE(a["terms"][term].contains(key)) << term << key;
+      for (const char* key : {"value", "lo", "hi", "identifiable"})
+        EXPECT_TRUE(a["terms"][term].contains(key)) << term << key;
       EXPECT_FALSE(a["terms"][term]["value"].is_null());  // never NaN, never missing
     }
     EXPECT_EQ(a["tau_s"].size(), a["adev"].size());
@@ -72,9 +73,11 @@ TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
   EXPECT_TRUE(w["identifiable"].get<bool>());
   EXPECT_NEAR(w["value"].get<double>(), arw, 3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
   const auto& v = j["axes"]["accel_z"]["terms"]["white"];
-  EXPECT_NEAR(v["value"].get<double>(), units::mps_rth_to_mps2_rthz(0.0288), 3.0 * 0.5 * (v["hi"].get<double>() - v["lo"].get<double>()));
+  EXPECT_NEAR(v["value"].get<double>(), units::mps_rth_to_mps2_rthz(0.0288),
+              3.0 * 0.5 * (v["hi"].get<double>() - v["lo"].get<double>()));
   // Bias instability, 0.3 deg/h and 20 ug in Table 1, where the 40 min log resolves it.
-  for (const auto& [axis, truth] : {std::pair<const char*, double>{"gyro_y", units::deg_h_to_rad_s(0.3)}, {"accel_y", units::ug_to_mps2(20.0)}}) {
+  for (const auto& [axis, truth] :
+       {std::pair<const char*, double>{"gyro_y", units::deg_h_to_rad_s(0.3)}, {"accel_y", units::ug_to_mps2(20.0)}}) {
     const auto& b = j["axes"][axis]["terms"]["bias_instability"];
     if (!b["identifiable"].get<bool>()) continue;
     EXPECT_NEAR(b["value"].get<double>(), truth, 3.0 * 0.5 * (b["hi"].get<double>() - b["lo"].get<double>())) << axis;
@@ -92,16 +95,16 @@ TEST_F(AllanCli, WritesNoiseJsonAllanCsvAndKalibrYaml) {
 
 TEST_F(AllanCli, FailOnSpecExitsWithFour) {
   write_text(dir_ / "tight.yaml", "schema_version: 1\nname: tight\ngrade: navigation\ngyro: {arw_deg_rth: 0.001}\n");
-  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile", (dir_ / "tight.yaml").string(), "--fail-on-spec", "--axes",
-                       "gx", "-o", (dir_ / "b").string()});
+  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--profile", (dir_ / "tight.yaml").string(),
+                          "--fail-on-spec", "--axes", "gx", "-o", (dir_ / "b").string()});
   EXPECT_EQ(r.code, kExitSpecFailed) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("FAIL gyro_x white"));
   EXPECT_TRUE(std::filesystem::exists(dir_ / "b/noise.json"));  // the results are still written
 }
 
 TEST_F(AllanCli, TooShortForWhatWasAskedExitsWithThreeAndSaysHowLongToRecord) {
-  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require", "random_walk", "-o",
-                       (dir_ / "c").string()});
+  const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require",
+                          "random_walk", "-o", (dir_ / "c").string()});
   EXPECT_EQ(r.code, kExitNotEnoughData);
   EXPECT_THAT(r.err, HasSubstr("record"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "c/noise.json"));
@@ -126,8 +129,9 @@ TEST_F(AllanCli, LaserGyroOnADisturbedBaseIsRecognisedAsSuch) {
   // short tau that the IEEE model cannot follow (said in the notes), then, because the angle
   // excursions of a base that stays put are bounded, a slope of -1 at long tau.
   INSWB_SHARED_DATA_OR_SKIP(log, "align/psins_lasergyro.imu");
-  const CliRun r = inswb({"allan", log.string(), "--profile", (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(),
-                       "--axes", "gx,gy,gz", "-o", (dir_ / "laser").string()});
+  const CliRun r = inswb({"allan", log.string(), "--profile",
+                          (testsupport::source_dir() / "devices/profiles/psins_lasergyro.yaml").string(), "--axes",
+                          "gx,gy,gz", "-o", (dir_ / "laser").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("the IEEE 952 model is rejected"));
   EXPECT_THAT(r.out, HasSubstr("the values read off the curve lead"));
@@ -207,7 +211,8 @@ TEST_F(AllanCli, ALogTurnedByHandIsCharacterizedOverItsRestAndSaysSo) {
   // the whole log the turns made it 1e5 deg/h/rt-h, "resolved").
   const auto& w = j["axes"]["gyro_z"]["terms"]["white"];
   EXPECT_TRUE(w["identifiable"].get<bool>());
-  EXPECT_NEAR(w["value"].get<double>(), units::deg_rth_to_rad_s_rthz(0.3), 3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
+  EXPECT_NEAR(w["value"].get<double>(), units::deg_rth_to_rad_s_rthz(0.3),
+              3.0 * 0.5 * (w["hi"].get<double>() - w["lo"].get<double>()));
   const auto& k = j["axes"]["gyro_z"]["terms"]["random_walk"];
   if (k["identifiable"].get<bool>()) {
     const double p = std::pow(k["value"].get<double>(), 2), lo = std::pow(k["lo"].get<double>(), 2);
@@ -236,25 +241,32 @@ namespace {
 TEST(CalibrateAccelCli, TwelvePoseSessionWritesTheCalibrationFile) {
   const auto dir = testsupport::temp_dir("calibrate_cli");
   // The dataset's session, white noise only, so that the truth is the constant bias.
-  write_text(dir / "s.yaml", "schema_version: 1\nseed: 4\nrate_hz: 200\nsite: {lat_deg: 23.0293, h_m: 30}\noutput: {file: acc.csv}\n"
-                             "motion:\n  kind: multi_position\n  poses:\n"
-                             "    - {roll_deg: 0, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 180, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n"
-                             "    - {roll_deg: 90, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: -90, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n"
-                             "    - {roll_deg: 0, pitch_deg: 89, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 0, pitch_deg: -89, yaw_deg: 0, hold_s: 15}\n"
-                             "    - {roll_deg: 45, pitch_deg: 30, yaw_deg: 10, hold_s: 15}\n    - {roll_deg: -45, pitch_deg: 30, yaw_deg: 100, hold_s: 15}\n"
-                             "    - {roll_deg: 135, pitch_deg: -30, yaw_deg: 200, hold_s: 15}\n    - {roll_deg: -135, pitch_deg: -30, yaw_deg: 300, hold_s: 15}\n"
-                             "    - {roll_deg: 60, pitch_deg: 60, yaw_deg: 45, hold_s: 15}\n    - {roll_deg: -60, pitch_deg: -60, yaw_deg: 135, hold_s: 15}\n"
-                             "errors: {accel: {bias_ug: [350, -210, 480], scale_factor_ppm: [800, -650, 300],\n"
-                             "  misalignment_arcsec: [[0, 0, 0], [45, 0, 0], [-30, 60, 0]]}}\n"
-                             "noise: {accel: {vrw_mps_rth: 0.0288}}\n");
+  write_text(dir / "s.yaml",
+             "schema_version: 1\nseed: 4\nrate_hz: 200\nsite: {lat_deg: 23.0293, h_m: 30}\noutput: {file: acc.csv}\n"
+             "motion:\n  kind: multi_position\n  poses:\n"
+             "    - {roll_deg: 0, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 180, pitch_deg: 0, yaw_deg: "
+             "0, hold_s: 15}\n"
+             "    - {roll_deg: 90, pitch_deg: 0, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: -90, pitch_deg: 0, yaw_deg: "
+             "0, hold_s: 15}\n"
+             "    - {roll_deg: 0, pitch_deg: 89, yaw_deg: 0, hold_s: 15}\n    - {roll_deg: 0, pitch_deg: -89, yaw_deg: "
+             "0, hold_s: 15}\n"
+             "    - {roll_deg: 45, pitch_deg: 30, yaw_deg: 10, hold_s: 15}\n    - {roll_deg: -45, pitch_deg: 30, "
+             "yaw_deg: 100, hold_s: 15}\n"
+             "    - {roll_deg: 135, pitch_deg: -30, yaw_deg: 200, hold_s: 15}\n    - {roll_deg: -135, pitch_deg: -30, "
+             "yaw_deg: 300, hold_s: 15}\n"
+             "    - {roll_deg: 60, pitch_deg: 60, yaw_deg: 45, hold_s: 15}\n    - {roll_deg: -60, pitch_deg: -60, "
+             "yaw_deg: 135, hold_s: 15}\n"
+             "errors: {accel: {bias_ug: [350, -210, 480], scale_factor_ppm: [800, -650, 300],\n"
+             "  misalignment_arcsec: [[0, 0, 0], [45, 0, 0], [-30, 60, 0]]}}\n"
+             "noise: {accel: {vrw_mps_rth: 0.0288}}\n");
   ASSERT_EQ(inswb({"simulate", (dir / "s.yaml").string(), "-o", (dir / "sim").string()}).code, kExitOk);
-  const CliRun r = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23.0293", "--height", "30", "-o",
-                          (dir / "out").string()});
+  const CliRun r = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23.0293", "--height", "30",
+                          "-o", (dir / "out").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("12 static poses"));
   const auto j = nlohmann::json::parse(read(dir / "out/accel_calibration.json"));
-  for (const char* key : {"bias", "scale_factor", "misalignment", "correction_matrix", "sigma", "covariance", "residual_rms_mps2",
-                          "segments_used", "solver", "provenance"})
+  for (const char* key : {"bias", "scale_factor", "misalignment", "correction_matrix", "sigma", "covariance",
+                          "residual_rms_mps2", "segments_used", "solver", "provenance"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["segments_used"].size(), 12u);
   EXPECT_EQ(j["covariance"]["order"].size(), 9u);
@@ -265,27 +277,31 @@ TEST(CalibrateAccelCli, TwelvePoseSessionWritesTheCalibrationFile) {
   }
   EXPECT_NEAR(j["scale_factor"][0].get<double>(), 800e-6, 4.0 * j["sigma"]["scale_factor"][0].get<double>());
   // Too few poses: exit 3 with the reason; and no site: exit 2.
-  const CliRun few = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23", "--end", "60", "-o", (dir / "few").string()});
+  const CliRun few = inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "--lat", "23", "--end", "60", "-o",
+                            (dir / "few").string()});
   EXPECT_EQ(few.code, kExitNotEnoughData);
   EXPECT_THAT(few.err, HasSubstr("static poses"));
   EXPECT_FALSE(std::filesystem::exists(dir / "few/accel_calibration.json"));
-  EXPECT_EQ(inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "-o", (dir / "x").string()}).code, kExitBadInput);
+  EXPECT_EQ(inswb({"calibrate", "accel", (dir / "sim/acc.csv").string(), "-o", (dir / "x").string()}).code,
+            kExitBadInput);
   // inswb apply: after correction every pose has |f| = g to the noise of its mean.
-  const CliRun ap = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration", (dir / "out/accel_calibration.json").string(), "-o",
-                           (dir / "corrected.csv").string()});
+  const CliRun ap = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration",
+                           (dir / "out/accel_calibration.json").string(), "-o", (dir / "corrected.csv").string()});
   ASSERT_EQ(ap.code, kExitOk) << ap.err;
-  const CliRun again = inswb({"calibrate", "accel", (dir / "corrected.csv").string(), "--lat", "23.0293", "--height", "30", "-o",
-                              (dir / "again").string()});
+  const CliRun again = inswb({"calibrate", "accel", (dir / "corrected.csv").string(), "--lat", "23.0293", "--height",
+                              "30", "-o", (dir / "again").string()});
   ASSERT_EQ(again.code, kExitOk) << again.err;
   const auto j2 = nlohmann::json::parse(read(dir / "again/accel_calibration.json"));
   for (int a = 0; a < 3; ++a) {
-    EXPECT_NEAR(j2["bias"][a].get<double>(), 0.0, 4.0 * j2["sigma"]["bias"][a].get<double>()) << a;  // nothing left to correct
+    EXPECT_NEAR(j2["bias"][a].get<double>(), 0.0, 4.0 * j2["sigma"]["bias"][a].get<double>())
+        << a;  // nothing left to correct
     EXPECT_NEAR(j2["scale_factor"][a].get<double>(), 0.0, 4.0 * j2["sigma"]["scale_factor"][a].get<double>()) << a;
   }
   EXPECT_LT(j2["residual_rms_before_mps2"].get<double>(), 2.0 * j["residual_rms_mps2"].get<double>());
   // A calibration made from SI data does not apply to counts, and a broken file is named.
   write_text(dir / "bad.json", "{\"schema_version\": 1, \"sensor\": \"accelerometer\"}");
-  const CliRun bad = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration", (dir / "bad.json").string(), "-o", (dir / "b.csv").string()});
+  const CliRun bad = inswb({"apply", (dir / "sim/acc.csv").string(), "--calibration", (dir / "bad.json").string(), "-o",
+                            (dir / "b.csv").string()});
   EXPECT_EQ(bad.code, kExitBadInput);
   EXPECT_THAT(bad.err, HasSubstr("bad.json: not an inswb calibration file"));
   EXPECT_FALSE(std::filesystem::exists(dir / "b.csv"));
@@ -301,12 +317,27 @@ namespace {
 TEST(CalibrateAccelCli, ImucalSixPoseSessionNeedsAndUsesItsPlan) {
   INSWB_SHARED_DATA_OR_SKIP(log, "calib/imucal/annotated_session.csv");
   const auto dir = testsupport::temp_dir("plan_cli");
-  const std::vector<std::string> base = {"calibrate", "accel", log.string(), "--columns", "ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z",
-                                         "--rate", "204.8", "--profile", (testsupport::source_dir() / "devices/profiles/imucal_mems.yaml").string(),
-                                         "--lat", "49.6", "--height", "300", "--min-rest", "1", "-o", dir.string()};
+  const std::vector<std::string> base = {"calibrate",
+                                         "accel",
+                                         log.string(),
+                                         "--columns",
+                                         "ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z",
+                                         "--rate",
+                                         "204.8",
+                                         "--profile",
+                                         (testsupport::source_dir() / "devices/profiles/imucal_mems.yaml").string(),
+                                         "--lat",
+                                         "49.6",
+                                         "--height",
+                                         "300",
+                                         "--min-rest",
+                                         "1",
+                                         "-o",
+                                         dir.string()};
   EXPECT_EQ(inswb(base).code, kExitNotEnoughData);  // six poses, nine unknowns
   std::vector<std::string> planned = base;
-  planned.insert(planned.end(), {"--plan", (testsupport::source_dir() / "datasets/plans/ferraris_6pose.yaml").string()});
+  planned.insert(planned.end(),
+                 {"--plan", (testsupport::source_dir() / "datasets/plans/ferraris_6pose.yaml").string()});
   const CliRun r = inswb(planned);
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const auto j = nlohmann::json::parse(read(dir / "accel_calibration.json"));

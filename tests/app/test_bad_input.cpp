@@ -37,7 +37,8 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
     if (!e.is_regular_file()) continue;
     const bool large = e.file_size() > (64u << 20);
     m[fs::relative(e.path(), dir).string()] =
-        large ? std::to_string(e.file_size()) + "@" + std::to_string(e.last_write_time().time_since_epoch().count()) : slurp(e.path());
+        large ? std::to_string(e.file_size()) + "@" + std::to_string(e.last_write_time().time_since_epoch().count())
+              : slurp(e.path());
   }
   return m;
 }
@@ -72,19 +73,25 @@ class BadInput : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = testsupport::temp_dir("bad_input");
     // 60 s of the IMU500 at rest, 100 Hz, at 23° N, the base of every variant.
-    write_text(dir_ / "s.yaml", "schema_version: 1\nseed: 4\nrate_hz: 100\nprofile: " + profile() +
-                                    "\nsite: {lat_deg: 23.0, h_m: 30}\noutput: {file: base.csv}\n"
-                                    "motion: {kind: static, duration_s: 60, attitude_deg: {roll: 2, pitch: -1, yaw: 40}}\n");
+    write_text(dir_ / "s.yaml",
+               "schema_version: 1\nseed: 4\nrate_hz: 100\nprofile: " + profile() +
+                   "\nsite: {lat_deg: 23.0, h_m: 30}\noutput: {file: base.csv}\n"
+                   "motion: {kind: static, duration_s: 60, attitude_deg: {roll: 2, pitch: -1, yaw: 40}}\n");
     ASSERT_EQ(inswb({"simulate", (dir_ / "s.yaml").string(), "-o", (dir_ / "sim").string()}).code, kExitOk);
     const fs::path base = dir_ / "sim/base.csv";
     const std::string hdr = "t,gx,gy,gz,ax,ay,az";
     rewrite(base, dir_ / "plain.csv", hdr, [](int, const std::string& c) { return c; });
-    rewrite(base, dir_ / "g_as_si.csv", hdr, [](int i, const std::string& c) { return i >= 4 ? scaled(c, 1.0 / units::kStandardGravity) : c; });
-    rewrite(base, dir_ / "degs_as_rads.csv", hdr, [](int i, const std::string& c) { return i >= 1 && i <= 3 ? scaled(c, units::kRadToDeg) : c; });
+    rewrite(base, dir_ / "g_as_si.csv", hdr,
+            [](int i, const std::string& c) { return i >= 4 ? scaled(c, 1.0 / units::kStandardGravity) : c; });
+    rewrite(base, dir_ / "degs_as_rads.csv", hdr,
+            [](int i, const std::string& c) { return i >= 1 && i <= 3 ? scaled(c, units::kRadToDeg) : c; });
     rewrite(base, dir_ / "ms_as_s.csv", hdr, [](int i, const std::string& c) { return i == 0 ? scaled(c, 1e3) : c; });
     // Every channel stuck, at values that pass the unit checks (no rotation, gravity on z).
-    rewrite(base, dir_ / "stuck.csv", hdr, [](int i, const std::string& c) { return i == 0 ? c : i == 6 ? std::string("-9.79") : std::string("0"); });
-    rewrite(base, dir_ / "no_time.csv", "gx,gy,gz,ax,ay,az", [](int, const std::string& c) { return c; }, ',', true);
+    rewrite(base, dir_ / "stuck.csv", hdr, [](int i, const std::string& c) {
+      return i == 0 ? c : i == 6 ? std::string("-9.79") : std::string("0");
+    });
+    rewrite(
+        base, dir_ / "no_time.csv", "gx,gy,gz,ax,ay,az", [](int, const std::string& c) { return c; }, ',', true);
     std::string no_t = slurp(dir_ / "no_time.csv");
     {  // the time column dropped, as a headerless file
       std::ofstream out(dir_ / "notime_body.csv");
@@ -93,22 +100,33 @@ class BadInput : public ::testing::Test {
       std::getline(ss, line);
       while (std::getline(ss, line)) out << line << '\n';
     }
-    rewrite(base, dir_ / "semicolon.txt", "", [](int, const std::string& c) { return c; }, ';');
-    rewrite(base, dir_ / "tabs.txt", "", [](int, const std::string& c) { return c; }, '\t');
-    rewrite(base, dir_ / "commas.txt", "", [](int, const std::string& c) { return c; }, ',');
+    rewrite(
+        base, dir_ / "semicolon.txt", "", [](int, const std::string& c) { return c; }, ';');
+    rewrite(
+        base, dir_ / "tabs.txt", "", [](int, const std::string& c) { return c; }, '\t');
+    rewrite(
+        base, dir_ / "commas.txt", "", [](int, const std::string& c) { return c; }, ',');
     write_text(dir_ / "bom.csv", "\xEF\xBB\xBF" + slurp(dir_ / "plain.csv"));
-    write_text(dir_ / "overflow.csv", "t[ns],gx,gy,gz,ax,ay,az\n-9000000000000000000,0,0,0,0,0,-9.8\n9000000000000000000,0,0,0,0,0,-9.8\n");
-    write_text(dir_ / "psins_95.imu", "% PSINS SIMU\n0 0 0 0 0 0\n95 0 0 0 10 9.79\n0.01 0.01 0.01 1 1 1\n1 2 3 4 5 6\n1 2 3 4 5 6\n");
+    write_text(dir_ / "overflow.csv",
+               "t[ns],gx,gy,gz,ax,ay,az\n-9000000000000000000,0,0,0,0,0,-9.8\n9000000000000000000,0,0,0,0,0,-9.8\n");
+    write_text(dir_ / "psins_95.imu",
+               "% PSINS SIMU\n0 0 0 0 0 0\n95 0 0 0 10 9.79\n0.01 0.01 0.01 1 1 1\n1 2 3 4 5 6\n1 2 3 4 5 6\n");
     {  // a 2 GB sparse file of NUL bytes
       std::ofstream(dir_ / "sparse.csv").close();
       fs::resize_file(dir_ / "sparse.csv", 2ull << 30);
     }
     write_text(dir_ / "long_line.csv", "t,gx\n" + std::string(20'000'000, '1') + "\n");
-    write_text(dir_ / "cal_overflow.json", "{\"schema_version\": 1, \"sensor\": \"accelerometer\", \"bias\": [1e400, 0, 0]}");
-    write_text(dir_ / "empty_file.yaml", "schema_version: 1\nseed: 1\nrate_hz: 100\nsite: {lat_deg: 0}\noutput: {file: \"\"}\n"
-                                         "motion: {kind: static, duration_s: 1}\n");
-    write_text(dir_ / "huge.yaml", "schema_version: 1\nseed: 1\nrate_hz: 100\nsite: {lat_deg: 0}\nmotion: {kind: static, duration_s: 1e12}\n");
-    const std::string plan_head = "schema_version: 1\nruns:\n  - name: z\n    mounting: {up: -z, toward_zero: x}\n    segments:\n      - {static_s: 10}\n";
+    write_text(dir_ / "cal_overflow.json",
+               "{\"schema_version\": 1, \"sensor\": \"accelerometer\", \"bias\": [1e400, 0, 0]}");
+    write_text(dir_ / "empty_file.yaml",
+               "schema_version: 1\nseed: 1\nrate_hz: 100\nsite: {lat_deg: 0}\noutput: {file: \"\"}\n"
+               "motion: {kind: static, duration_s: 1}\n");
+    write_text(
+        dir_ / "huge.yaml",
+        "schema_version: 1\nseed: 1\nrate_hz: 100\nsite: {lat_deg: 0}\nmotion: {kind: static, duration_s: 1e12}\n");
+    const std::string plan_head =
+        "schema_version: 1\nruns:\n  - name: z\n    mounting: {up: -z, toward_zero: x}\n    segments:\n      - "
+        "{static_s: 10}\n";
     write_text(dir_ / "plan_rate0.yaml", plan_head + "      - {rate_deg_s: 0, hold_s: 10}\n");
     write_text(dir_ / "plan_neghold.yaml", plan_head + "      - {rate_deg_s: 10, hold_s: -5}\n");
     // Earlier results in the output folder: every failing case must leave them as they are.
@@ -123,7 +141,7 @@ fs::path BadInput::dir_;
 
 struct Case {
   const char* name;
-  std::vector<std::string> args;   // "@x" is dir_/x
+  std::vector<std::string> args;  // "@x" is dir_/x
   int code;
   const char* fragment;
 };
@@ -131,40 +149,81 @@ struct Case {
 TEST_F(BadInput, EveryCaseExitsAsDocumentedNamesTheProblemAndChangesNothing) {
   const std::string site[] = {"--lat", "23", "--height", "30"};
   const std::vector<Case> cases = {
-      {"stuck channels everywhere", {"allan", "@stuck.csv", "-o", "@results"}, kExitNotEnoughData, "every channel is stuck"},
+      {"stuck channels everywhere",
+       {"allan", "@stuck.csv", "-o", "@results"},
+       kExitNotEnoughData,
+       "every channel is stuck"},
       {"time stamps 18e9 s apart", {"inspect", "@overflow.csv"}, kExitBadInput, "corrupted time stamp"},
-      {"deg/s read as rad/s (align)", {"align", "@degs_as_rads.csv", "--profile", profile(), site[0], site[1], "-o", "@results"}, kExitBadInput,
+      {"deg/s read as rad/s (align)",
+       {"align", "@degs_as_rads.csv", "--profile", profile(), site[0], site[1], "-o", "@results"},
+       kExitBadInput,
        "deg/s read as rad/s (use --gyro-unit deg/s)"},
       {"g read as m/s^2 (calibrate accel --plan)",
-       {"calibrate", "accel", "@g_as_si.csv", "--plan", (testsupport::source_dir() / "datasets/plans/ferraris_6pose.yaml").string(), site[0], site[1],
-        "-o", "@results"},
-       kExitBadInput, "g read as m/s^2 (use --accel-unit g)"},
-      {"milliseconds read as seconds (allan)", {"allan", "@ms_as_s.csv", "-o", "@results"}, kExitBadInput, "milliseconds read as seconds"},
-      {"milliseconds read as seconds (calibrate)", {"calibrate", "accel", "@ms_as_s.csv", site[0], site[1], "-o", "@results"}, kExitBadInput,
+       {"calibrate", "accel", "@g_as_si.csv", "--plan",
+        (testsupport::source_dir() / "datasets/plans/ferraris_6pose.yaml").string(), site[0], site[1], "-o",
+        "@results"},
+       kExitBadInput,
+       "g read as m/s^2 (use --accel-unit g)"},
+      {"milliseconds read as seconds (allan)",
+       {"allan", "@ms_as_s.csv", "-o", "@results"},
+       kExitBadInput,
        "milliseconds read as seconds"},
-      {"allan into its input", {"allan", "@plain.csv", "-o", "@plain.csv"}, kExitBadInput, "is a file, not an output folder"},
-      {"inspect into its input", {"inspect", "@plain.csv", "-o", "@plain.csv"}, kExitBadInput, "is a file, not an output folder"},
-      {"apply onto its input", {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@plain.csv"}, kExitBadInput,
+      {"milliseconds read as seconds (calibrate)",
+       {"calibrate", "accel", "@ms_as_s.csv", site[0], site[1], "-o", "@results"},
+       kExitBadInput,
+       "milliseconds read as seconds"},
+      {"allan into its input",
+       {"allan", "@plain.csv", "-o", "@plain.csv"},
+       kExitBadInput,
+       "is a file, not an output folder"},
+      {"inspect into its input",
+       {"inspect", "@plain.csv", "-o", "@plain.csv"},
+       kExitBadInput,
+       "is a file, not an output folder"},
+      {"apply onto its input",
+       {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@plain.csv"},
+       kExitBadInput,
        "would replace the input"},
-      {"JSON number out of range", {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@results/x.csv"}, kExitBadInput,
+      {"JSON number out of range",
+       {"apply", "@plain.csv", "--calibration", "@cal_overflow.json", "-o", "@results/x.csv"},
+       kExitBadInput,
        "number overflow"},
-      {"a folder as a file", {"apply", "@plain.csv", "--calibration", "@results", "-o", "@results/x.csv"}, kExitBadInput, "is a folder"},
+      {"a folder as a file",
+       {"apply", "@plain.csv", "--calibration", "@results", "-o", "@results/x.csv"},
+       kExitBadInput,
+       "is a folder"},
       {"a folder as a profile", {"inspect", "@plain.csv", "--profile", "@results"}, kExitBadInput, "is a folder"},
       {"scenario output.file empty", {"simulate", "@empty_file.yaml", "-o", "@results"}, kExitBadInput, "output.file"},
       {"scenario of 1e12 s", {"simulate", "@huge.yaml", "-o", "@results"}, kExitBadInput, "2^30"},
-      {"plan with a zero rate", {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "-o", "@results"}, kExitBadInput,
+      {"plan with a zero rate",
+       {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "-o", "@results"},
+       kExitBadInput,
        "rate_deg_s"},
-      {"plan with a negative hold", {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_neghold.yaml", site[0], site[1], "-o", "@results"},
-       kExitBadInput, "hold_s"},
+      {"plan with a negative hold",
+       {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_neghold.yaml", site[0], site[1], "-o", "@results"},
+       kExitBadInput,
+       "hold_s"},
       {"report into a missing folder", {"report", "@results", "-o", "@missing/r.pdf"}, kExitBadInput, "does not exist"},
       {"report with an unknown backend", {"report", "@results", "--backend", "vulkan"}, kExitBadInput, "--backend"},
-      {"--taps -1", {"align", "@plain.csv", "--profile", profile(), site[0], site[1], "--taps", "-1", "-o", "@results"}, kExitBadInput, "--taps"},
+      {"--taps -1",
+       {"align", "@plain.csv", "--profile", profile(), site[0], site[1], "--taps", "-1", "-o", "@results"},
+       kExitBadInput,
+       "--taps"},
       {"--rate 0", {"inspect", "@no_time.csv", "--rate", "0"}, kExitBadInput, "--rate"},
-      {"--threshold -3", {"calibrate", "accel", "@plain.csv", site[0], site[1], "--threshold", "-3", "-o", "@results"}, kExitBadInput, "--threshold"},
-      {"--guard -1", {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "--guard", "-1", "-o", "@results"},
-       kExitBadInput, "--guard"},
+      {"--threshold -3",
+       {"calibrate", "accel", "@plain.csv", site[0], site[1], "--threshold", "-3", "-o", "@results"},
+       kExitBadInput,
+       "--threshold"},
+      {"--guard -1",
+       {"calibrate", "gyro", "@plain.csv", "--plan", "@plan_rate0.yaml", site[0], site[1], "--guard", "-1", "-o",
+        "@results"},
+       kExitBadInput,
+       "--guard"},
       {"--window 0", {"inspect", "@plain.csv", "--window", "0"}, kExitBadInput, "--window"},
-      {"--grade unknown", {"align", "@plain.csv", site[0], site[1], "--grade", "military", "-o", "@results"}, kExitBadInput, "--grade"},
+      {"--grade unknown",
+       {"align", "@plain.csv", site[0], site[1], "--grade", "military", "-o", "@results"},
+       kExitBadInput,
+       "--grade"},
       {"2 GB of NUL bytes as CSV", {"inspect", "@sparse.csv", "--format", "csv"}, kExitBadInput, "not a text log"},
       {"2 GB of NUL bytes", {"inspect", "@sparse.csv"}, kExitBadInput, "binary file"},
       {"a 20 MB line", {"inspect", "@long_line.csv"}, kExitBadInput, "line longer than"},
@@ -359,7 +418,8 @@ TEST_F(BadInput, ReportWritesBesideItsPdfAndNothingOnFailure) {
   const CliRun bad = inswb({"report", p("rep_in"), "-o", p("rep_bad.pdf")});
   EXPECT_EQ(bad.code, kExitBadInput) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "rep_bad.pdf"));
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".figures"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".figures"), std::string::npos) << e.path();
 }
 
 }  // namespace

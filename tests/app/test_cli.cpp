@@ -1,16 +1,15 @@
 // The inswb command line end to end: exit codes, messages, files written or not written.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <inswb/app/cli.hpp>
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -48,7 +47,8 @@ TEST_F(Cli, VersionHelpAndUsageErrors) {
 
 TEST_F(Cli, EveryBundledScenarioSimulatesAndInspectsClean) {
   for (const char* scenario : {"datasets/demo/imu500_static.yaml", "datasets/scenarios/imu500_accel_12pos.yaml",
-                               "datasets/scenarios/evo20m_gyro_run_z.yaml", "datasets/scenarios/evo20m_gyro_run_x.yaml", "datasets/scenarios/vehicle_engine_on.yaml"}) {
+                               "datasets/scenarios/evo20m_gyro_run_z.yaml", "datasets/scenarios/evo20m_gyro_run_x.yaml",
+                               "datasets/scenarios/vehicle_engine_on.yaml"}) {
     const std::string out = path(std::filesystem::path(scenario).stem().string());
     CliRun r = inswb({"simulate", (source_dir() / scenario).string(), "-o", out});
     ASSERT_EQ(r.code, kExitOk) << scenario << ": " << r.err;
@@ -56,7 +56,8 @@ TEST_F(Cli, EveryBundledScenarioSimulatesAndInspectsClean) {
     EXPECT_EQ(truth["schema_version"], 1);
     EXPECT_EQ(truth["provenance"]["inputs"][0]["sha256"].get<std::string>().size(), 64u);
     const std::string log = (std::filesystem::path(out) / truth["output"]["file"].get<std::string>()).string();
-    r = inswb({"inspect", log, "--profile", profile("imu500.yaml"), "--lat", "23.0293", "--height", "30", "--json", "-o", out});
+    r = inswb({"inspect", log, "--profile", profile("imu500.yaml"), "--lat", "23.0293", "--height", "30", "--json",
+               "-o", out});
     EXPECT_EQ(r.code, kExitOk) << scenario << ":\n" << r.out;
     const auto report = nlohmann::json::parse(r.out);
     EXPECT_NEAR(report["rate_hz"].get<double>(), truth["rate_hz"].get<double>(), 1e-9);
@@ -73,30 +74,39 @@ TEST_F(Cli, SimulationTruthMatchesTheScenario) {
   EXPECT_EQ(t["n_samples"], 360000);
   EXPECT_NEAR(t["errors"]["gyro"]["bias"][0].get<double>(), units::deg_h_to_rad_s(0.8), 1e-18);
   EXPECT_NEAR(t["errors"]["accel"]["scale_factor"][0].get<double>(), 200e-6, 1e-18);
-  EXPECT_NEAR(t["noise"]["gyro"]["white"].get<double>(), units::deg_rth_to_rad_s_rthz(0.007), 1e-18);  // from the profile
+  EXPECT_NEAR(t["noise"]["gyro"]["white"].get<double>(), units::deg_rth_to_rad_s_rthz(0.007),
+              1e-18);  // from the profile
   EXPECT_NEAR(t["segments"][0]["attitude_begin"]["yaw_deg"].get<double>(), 75.0, 1e-9);
   // Same seed, same bytes.
   const std::string again = path("static2");
-  ASSERT_EQ(inswb({"simulate", (source_dir() / "datasets/demo/imu500_static.yaml").string(), "-o", again}).code, kExitOk);
-  std::ifstream a(std::filesystem::path(out) / "imu500_static.csv"), b(std::filesystem::path(again) / "imu500_static.csv");
+  ASSERT_EQ(inswb({"simulate", (source_dir() / "datasets/demo/imu500_static.yaml").string(), "-o", again}).code,
+            kExitOk);
+  std::ifstream a(std::filesystem::path(out) / "imu500_static.csv"),
+      b(std::filesystem::path(again) / "imu500_static.csv");
   EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), {}, std::istreambuf_iterator<char>(b)));
 }
 
 TEST_F(Cli, BadScenariosNameFileLineAndReasonAndWriteNothing) {
-  const std::string base = "schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: static, duration_s: 1}\n";
+  const std::string base =
+      "schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: static, duration_s: 1}\n";
   struct Case {
     std::string yaml, expect;
   } cases[] = {
       {base + "colour: blue\n", "bad.yaml:5:1: unknown key 'colour'; valid keys here: schema_version"},
-      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 100}\nmotion: {kind: static, duration_s: 1}\n", "latitude must lie in [-90, 90]"},
-      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: spiral, duration_s: 1}\n", "bad.yaml:4:16: 'motion.kind' must be one of"},
-      {"schema_version: 1\nrate_hz: fast\nsite: {lat_deg: 10}\nmotion: {kind: static, duration_s: 1}\n", "bad.yaml:2:10: 'rate_hz' must be a number"},
+      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 100}\nmotion: {kind: static, duration_s: 1}\n",
+       "latitude must lie in [-90, 90]"},
+      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: spiral, duration_s: 1}\n",
+       "bad.yaml:4:16: 'motion.kind' must be one of"},
+      {"schema_version: 1\nrate_hz: fast\nsite: {lat_deg: 10}\nmotion: {kind: static, duration_s: 1}\n",
+       "bad.yaml:2:10: 'rate_hz' must be a number"},
       {base + "noise: {gyro: {arw_deg_rth: -1}}\n", "must not be negative"},
       {base + "errors: {gyro: {bias_deg_h: [1, 2]}}\n", "must have 3 numbers"},
       {base + "errors: {accel: {misalignment_arcsec: [[1,0,0],[0,0,0],[0,0,0]]}}\n", "zero diagonal"},
       {base + "output: {format: xls}\n", "--format 'xls' is not one of"},
       {base + "output: {gyro: counts}\n", "counts output needs a gyro sensitivity"},
-      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: table, segments: [{rate_deg_s: 4000, hold_s: 1}]}\n", "3000 deg/s"},
+      {"schema_version: 1\nrate_hz: 100\nsite: {lat_deg: 10}\nmotion: {kind: table, segments: [{rate_deg_s: 4000, "
+       "hold_s: 1}]}\n",
+       "3000 deg/s"},
       {base + "profile: nowhere.yaml\n", "nowhere.yaml: no such file"},
       {"schema_version: 1\nrate_hz: [100\n", "YAML syntax"},
   };
@@ -136,7 +146,8 @@ TEST_F(Cli, ShippedProfilesAllLoad) {
   }
   const DeviceProfile imu500 = load_profile(profile("imu500.yaml"));  // paper Table 1
   EXPECT_DOUBLE_EQ(imu500.rate_hz, 600.0);
-  EXPECT_NEAR(imu500.spec.gyro_bias_instability, 0.3 * units::kDegToRad / 3600.0, 1e-15 * std::abs(0.3 * units::kDegToRad / 3600.0));
+  EXPECT_NEAR(imu500.spec.gyro_bias_instability, 0.3 * units::kDegToRad / 3600.0,
+              1e-15 * std::abs(0.3 * units::kDegToRad / 3600.0));
   EXPECT_NEAR(imu500.spec.gyro_arw, 0.007 * units::kDegToRad / 60.0, 1e-15 * std::abs(0.007 * units::kDegToRad / 60.0));
   EXPECT_NEAR(imu500.spec.accel_vrw, 0.0288 / 60.0, 1e-15 * std::abs(0.0288 / 60.0));
   EXPECT_NEAR(imu500.spec.accel_bias_instability, 20e-6 * 9.80665, 1e-15 * std::abs(20e-6 * 9.80665));
@@ -162,7 +173,8 @@ TEST_F(Cli, InspectExitCodesForBadLogs) {
   write_text(dir_ / "one.csv", "t,gx\n0,1\n");
   EXPECT_THAT(inswb({"inspect", path("one.csv")}).err, HasSubstr("a single sample"));
   EXPECT_THAT(inswb({"inspect", path("one.csv"), "--lat", "91"}).err, HasSubstr("latitude must lie in"));
-  EXPECT_THAT(inswb({"inspect", path("one.csv"), "--gyro-unit", "rpm"}).err, HasSubstr("gyro unit 'rpm' is not one of"));
+  EXPECT_THAT(inswb({"inspect", path("one.csv"), "--gyro-unit", "rpm"}).err,
+              HasSubstr("gyro unit 'rpm' is not one of"));
 }
 
 // The verdicts on every real IMU log in shared/data: right rate, duration and units when read
@@ -179,11 +191,26 @@ TEST(RealDataCli, InspectGivesTheRightRateDurationAndUnitVerdict) {
   const std::string imucal_map = "ax=acc_x,ay=acc_y,az=acc_z,gx=gyr_x,gy=gyr_y,gz=gyr_z";
   const std::vector<RealLog> logs = {
       {"align/psins_lasergyro.imu", {"--profile", profile("psins_lasergyro.yaml")}, 100.0, 1847.18},
-      {"calib/imu_tk_xsens/xsens_acc.mat", {"--columns", "t,ax,ay,az", "--profile", profile("xsens_mti_imutk.yaml")}, 100.0, 0.0},
-      {"calib/imu_tk_xsens/xsens_gyro.mat", {"--columns", "t,gx,gy,gz", "--profile", profile("xsens_mti_imutk.yaml")}, 100.0, 0.0},
-      {"calib/imucal/annotated_session.csv", {"--columns", imucal_map, "--rate", "204.8", "--profile", profile("imucal_mems.yaml")}, 204.8, 9414 / 204.8},
-      {"calib/imucal/example_ferraris_session.csv", {"--columns", imucal_map, "--rate", "102.4", "--gyro-unit", "deg/s"}, 102.4, 10376 / 102.4},
-      {"calib/mikoff_mpu9150/imu0.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--profile", profile("mpu9150_mikoff.yaml")}, 100.0, 159.69},
+      {"calib/imu_tk_xsens/xsens_acc.mat",
+       {"--columns", "t,ax,ay,az", "--profile", profile("xsens_mti_imutk.yaml")},
+       100.0,
+       0.0},
+      {"calib/imu_tk_xsens/xsens_gyro.mat",
+       {"--columns", "t,gx,gy,gz", "--profile", profile("xsens_mti_imutk.yaml")},
+       100.0,
+       0.0},
+      {"calib/imucal/annotated_session.csv",
+       {"--columns", imucal_map, "--rate", "204.8", "--profile", profile("imucal_mems.yaml")},
+       204.8,
+       9414 / 204.8},
+      {"calib/imucal/example_ferraris_session.csv",
+       {"--columns", imucal_map, "--rate", "102.4", "--gyro-unit", "deg/s"},
+       102.4,
+       10376 / 102.4},
+      {"calib/mikoff_mpu9150/imu0.log",
+       {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--profile", profile("mpu9150_mikoff.yaml")},
+       100.0,
+       159.69},
       {"calib/mikoff_mpu9150/imu1.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100"}, 100.0, 0.0},
       {"calib/mikoff_mpu9150/imu2.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100"}, 100.0, 0.0},
       {"calib/mikoff_mpu9150/imu3.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100"}, 100.0, 0.0},
@@ -215,11 +242,17 @@ TEST(RealDataCli, InspectGivesTheRightRateDurationAndUnitVerdict) {
     const char* expect;
   };
   const std::vector<Wrong> wrong = {
-      {"calib/imucal/example_ferraris_session.csv", {"--columns", imucal_map, "--rate", "102.4"}, "deg/s read as rad/s"},
+      {"calib/imucal/example_ferraris_session.csv",
+       {"--columns", imucal_map, "--rate", "102.4"},
+       "deg/s read as rad/s"},
       {"calib/imucal/annotated_session.csv", {"--columns", imucal_map, "--rate", "204.8"}, "raw counts read as SI"},
       {"calib/imu_tk_xsens/xsens_acc.mat", {"--columns", "t,ax,ay,az"}, "raw counts read as SI"},
-      {"calib/mikoff_mpu9150/imu0.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--accel-unit", "g"}, "m/s^2 read as g"},
-      {"calib/mikoff_mpu9150/imu0.log", {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--accel-unit", "m/s"}, "rates read as increments"},
+      {"calib/mikoff_mpu9150/imu0.log",
+       {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--accel-unit", "g"},
+       "m/s^2 read as g"},
+      {"calib/mikoff_mpu9150/imu0.log",
+       {"--columns", "ax,ay,az,gx,gy,gz", "--rate", "100", "--accel-unit", "m/s"},
+       "rates read as increments"},
       {"align/psins_lasergyro.imu", {"--profile", profile("imu500.yaml")}, "profile_rate"},
   };
   for (const auto& w : wrong) {

@@ -1,11 +1,10 @@
 // The inputs' SHA-256 (provenance), hashed in place or beside the computation.
 #include <gtest/gtest.h>
 
-#include <inswb/app/digest.hpp>
-#include <inswb/devices/error.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <inswb/app/digest.hpp>
+#include <inswb/devices/error.hpp>
 #include <string>
 
 namespace inswb::app {
@@ -14,8 +13,9 @@ namespace {
 class Digest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("inswb_digest_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                                     "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() /
+           ("inswb_digest_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

@@ -31,7 +31,8 @@ std::string read_file(const fs::path& p) {
 void scenario_as(const fs::path& from, const fs::path& to, const std::string& output) {
   std::string text = read_file(from);
   text = std::regex_replace(text, std::regex("\noutput: .*\n"), "\noutput: " + output + "\n");
-  text = std::regex_replace(text, std::regex("profile: \\.\\./\\.\\./"), "profile: " + testsupport::source_dir().string() + "/");
+  text = std::regex_replace(text, std::regex("profile: \\.\\./\\.\\./"),
+                            "profile: " + testsupport::source_dir().string() + "/");
   write_text(to, text);
 }
 
@@ -70,19 +71,22 @@ class FormatsCli : public ::testing::Test {
       write_imu_log(read_imu_log(p, {}), fs::path(p).replace_extension(".samples.csv"), LogFormat::kCsv);
     }
     // A ROS user's profile: no `axes`, so that the bag's REP-103 axes are mapped to FRD.
-    write_text(dir_ / "imu500_ros.yaml", std::regex_replace(read_file(testsupport::source_dir() / "devices/profiles/imu500.yaml"),
-                                                            std::regex("\naxes:[^\n]*"), ""));
+    write_text(dir_ / "imu500_ros.yaml",
+               std::regex_replace(read_file(testsupport::source_dir() / "devices/profiles/imu500.yaml"),
+                                  std::regex("\naxes:[^\n]*"), ""));
     const std::string script = (testsupport::source_dir() / "tests/support/csv_to_rosbag.py").string();
-    for (const auto& [csv, bag] : {std::pair<const char*, const char*>{"static_csv/static.csv", "static.bag"}, {"accel_csv/accel.csv", "accel.bag"}}) {
-      const std::string cmd = "/usr/bin/python3 " + script + " " + (dir_ / csv).string() + " " + (dir_ / bag).string() + " --compression lz4";
+    for (const auto& [csv, bag] : {std::pair<const char*, const char*>{"static_csv/static.csv", "static.bag"},
+                                   {"accel_csv/accel.csv", "accel.bag"}}) {
+      const std::string cmd = "/usr/bin/python3 " + script + " " + (dir_ / csv).string() + " " + (dir_ / bag).string() +
+                              " --compression lz4";
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   // Runs `args` on each log, into its own folder, and expects equal `result` files.
-  static void expect_same(const std::vector<std::string>& args, const std::string& result, const fs::path& a, const fs::path& b,
-                          const std::vector<std::string>& extra = {}) {
+  static void expect_same(const std::vector<std::string>& args, const std::string& result, const fs::path& a,
+                          const fs::path& b, const std::vector<std::string>& extra = {}) {
     nlohmann::json first;
     for (const fs::path& log : {a, b}) {
       const fs::path out = dir_ / ("out_" + args[0] + "_" + log.filename().string());
@@ -96,7 +100,8 @@ class FormatsCli : public ::testing::Test {
       if (log == a) {
         first = j;
       } else {
-        EXPECT_EQ(j, first) << args[0] << " on " << b << " differs from " << a << ":\n" << nlohmann::json::diff(first, j).dump(1);
+        EXPECT_EQ(j, first) << args[0] << " on " << b << " differs from " << a << ":\n"
+                            << nlohmann::json::diff(first, j).dump(1);
       }
     }
   }
@@ -115,8 +120,8 @@ TEST_F(FormatsCli, NovatelBinaryAndAsciiGiveTheCsvResults) {
     expect_same({"align"}, "alignment.json", log, csv, {"--site-from", log.string(), "--profile", kProfile()});
   }
   const fs::path accel = dir_ / "accel_nov/accel.gps";
-  expect_same({"calibrate", "accel"}, "accel_calibration.json", accel, fs::path(accel).replace_extension(".samples.csv"),
-              {"--site-from", accel.string()});
+  expect_same({"calibrate", "accel"}, "accel_calibration.json", accel,
+              fs::path(accel).replace_extension(".samples.csv"), {"--site-from", accel.string()});
 }
 
 TEST_F(FormatsCli, RosBagGivesTheCsvResults) {
@@ -131,7 +136,8 @@ TEST_F(FormatsCli, RosBagGivesTheCsvResults) {
   expect_same({"calibrate", "accel"}, "accel_calibration.json", dir_ / "accel_csv/accel.csv", dir_ / "accel.bag", site);
   // A profile that declares its axes overrides REP-103: the bag is then read as given, and the
   // alignment sees the unit upside down (roll near 180°), as that profile says.
-  const CliRun r = inswb({"align", bag.string(), "--lat", "23.0293", "--profile", kProfile(), "-o", (dir_ / "flu").string()});
+  const CliRun r =
+      inswb({"align", bag.string(), "--lat", "23.0293", "--profile", kProfile(), "-o", (dir_ / "flu").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_GT(std::abs(read_json(dir_ / "flu/alignment.json")["roll_deg"].get<double>()), 170.0);
 }
@@ -146,7 +152,7 @@ TEST_F(FormatsCli, ProvenanceKeepsGpsTimeAndTheSiteSource) {
   EXPECT_THAT(p["log"]["device"].get<std::string>(), HasSubstr("hg1700-ag58"));
   EXPECT_EQ(p["options"]["site_from_fix"]["records"], "BESTPOS");
   EXPECT_NEAR(p["options"]["site_from_fix"]["lat_deg"].get<double>(), 23.0293, 1e-9);
-  ASSERT_EQ(p["inputs"].size(), 2u);   // the log, and the site file (the same file, hashed as an input)
+  ASSERT_EQ(p["inputs"].size(), 2u);  // the log, and the site file (the same file, hashed as an input)
 }
 
 TEST_F(FormatsCli, SiteFromAndLatMustAgreeWithinAMetre) {
@@ -161,7 +167,8 @@ TEST_F(FormatsCli, SiteFromAndLatMustAgreeWithinAMetre) {
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("--height differs by 2.00 m"));
   // A CSV has no receiver records: --site-from it names the file and the reason.
-  r = inswb({"inspect", (dir_ / "static_csv/static.csv").string(), "--site-from", (dir_ / "static_csv/static.csv").string()});
+  r = inswb(
+      {"inspect", (dir_ / "static_csv/static.csv").string(), "--site-from", (dir_ / "static_csv/static.csv").string()});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err,
               HasSubstr("static.csv: no NovAtel or NMEA record at all"));  // its bytes are skipped as a capture's are
@@ -216,14 +223,16 @@ TEST_F(FormatsCli, StartGpsNeedsGpsTime) {
   const CliRun r = inswb({"inspect", (dir_ / "static_csv/static.csv").string(), "--start-gps", "100"});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("need a log with GPS time"));
-  const CliRun ok = inswb({"inspect", (dir_ / "static_nov/static.gps").string(), "--start-gps", "3700", "--end-gps", "3760"});
+  const CliRun ok =
+      inswb({"inspect", (dir_ / "static_nov/static.gps").string(), "--start-gps", "3700", "--end-gps", "3760"});
   ASSERT_EQ(ok.code, kExitOk) << ok.err;
   EXPECT_THAT(ok.out, HasSubstr("over 60"));
   // Options of one format on another are mix-ups, refused rather than ignored.
   const CliRun topic = inswb({"inspect", (dir_ / "static_csv/static.csv").string(), "--topic", "/imu"});
   EXPECT_EQ(topic.code, kExitBadInput);
   EXPECT_THAT(topic.err, HasSubstr("--topic is for ROS bags"));
-  const CliRun type = inswb({"allan", (dir_ / "static.bag").string(), "--imu-type", "stim300", "-o", (dir_ / "x").string()});
+  const CliRun type =
+      inswb({"allan", (dir_ / "static.bag").string(), "--imu-type", "stim300", "-o", (dir_ / "x").string()});
   EXPECT_EQ(type.code, kExitBadInput);
   EXPECT_THAT(type.err, HasSubstr("--imu-type is for NovAtel logs"));
 }

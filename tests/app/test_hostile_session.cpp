@@ -26,8 +26,8 @@
 namespace inswb::app {
 namespace {
 
-using testsupport::slurp;
 using testsupport::count;
+using testsupport::slurp;
 
 namespace fs = std::filesystem;
 using nlohmann::json;

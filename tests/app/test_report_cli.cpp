@@ -3,10 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <inswb/app/exit_codes.hpp>
-
 #include <cstdlib>
 #include <fstream>
+#include <inswb/app/exit_codes.hpp>
 
 #include "cli_runner.hpp"
 #include "shared_data.hpp"
@@ -32,8 +31,10 @@ TEST(ReportCli, FullSessionWithoutADisplay) {
   const std::string pdf = slurp(dir / "report.pdf");
   ASSERT_GT(pdf.size(), 10000u);
   EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
-  for (const char* png : {"allan_gyro.png", "allan_accel.png", "calibration_accel_residuals.png", "calibration_gyro_residuals.png", "calibration_gyro_plateaus.png", "preprocessing_gx.png",
-                          "preprocessing_az.png", "coarse_yaw_window_std.png", "coarse_yaw.png", "fine_yaw.png", "dt_histogram.png"}) {
+  for (const char* png :
+       {"allan_gyro.png", "allan_accel.png", "calibration_accel_residuals.png", "calibration_gyro_residuals.png",
+        "calibration_gyro_plateaus.png", "preprocessing_gx.png", "preprocessing_az.png", "coarse_yaw_window_std.png",
+        "coarse_yaw.png", "fine_yaw.png", "dt_histogram.png"}) {
     const std::string bytes = slurp(dir / "figures" / png);
     ASSERT_GT(bytes.size(), 5000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
@@ -48,8 +49,10 @@ TEST(ReportCli, PartialFolderListsWhatIsLeftOutAndBadFoldersAreNamed) {
   const auto dir = testsupport::temp_dir("report_partial");
   // Only an accelerometer calibration.
   const auto sim = dir / "sim";
-  ASSERT_EQ(inswb({"simulate", (source_dir() / "datasets/demo/accel_12pos.yaml").string(), "-o", sim.string()}).code, kExitOk);
-  ASSERT_EQ(inswb({"calibrate", "accel", (sim / "accel_12pos.csv").string(), "--lat", "23", "-o", dir.string()}).code, kExitOk);
+  ASSERT_EQ(inswb({"simulate", (source_dir() / "datasets/demo/accel_12pos.yaml").string(), "-o", sim.string()}).code,
+            kExitOk);
+  ASSERT_EQ(inswb({"calibrate", "accel", (sim / "accel_12pos.csv").string(), "--lat", "23", "-o", dir.string()}).code,
+            kExitOk);
   const CliRun r = inswb({"report", dir.string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_THAT(r.out, HasSubstr("left out: Allan characterization (noise.json)"));

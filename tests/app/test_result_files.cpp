@@ -13,11 +13,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <regex>
-#include <set>
-#include <sstream>
-
 #include <inswb/app/align_output.hpp>
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/calibration_io.hpp>
@@ -25,6 +20,10 @@
 #include <inswb/app/history_json.hpp>
 #include <inswb/app/noise_io.hpp>
 #include <inswb/devices/units.hpp>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
 
 #include "cli_runner.hpp"
 #include "shared_data.hpp"
@@ -44,17 +43,25 @@ void schema_of(const json& j, const std::string& path, std::set<std::string>& ou
   switch (j.type()) {
     case json::value_t::object:
       out.insert(path + " object");
-      for (const auto& [k, v] : j.items())   // a key that is a file path is data (where the test ran)
+      for (const auto& [k, v] : j.items())  // a key that is a file path is data (where the test ran)
         schema_of(v, path + "/" + (k.rfind('/', 0) == 0 ? std::string("<path>") : k), out);
       return;
     case json::value_t::array:
       out.insert(path + " array");
       for (const auto& v : j) schema_of(v, path + "/[]", out);
       return;
-    case json::value_t::string: out.insert(path + " string"); return;
-    case json::value_t::boolean: out.insert(path + " boolean"); return;
-    case json::value_t::null: out.insert(path + " null"); return;
-    default: out.insert(path + " number"); return;
+    case json::value_t::string:
+      out.insert(path + " string");
+      return;
+    case json::value_t::boolean:
+      out.insert(path + " boolean");
+      return;
+    case json::value_t::null:
+      out.insert(path + " null");
+      return;
+    default:
+      out.insert(path + " number");
+      return;
   }
 }
 
@@ -95,24 +102,27 @@ class ResultFiles : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new fs::path(testsupport::temp_dir("result_files"));
     const fs::path demo = source_dir() / "datasets/demo";
-    for (const char* f : {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml", "imu500_static.yaml",
-                          "evo20m_plan.yaml"}) {
-      std::string s = slurp(demo / f);   // the scenarios name their profile relative to datasets/demo
+    for (const char* f : {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml",
+                          "imu500_static.yaml", "evo20m_plan.yaml"}) {
+      std::string s = slurp(demo / f);  // the scenarios name their profile relative to datasets/demo
       s = std::regex_replace(s, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
       write_text(*dir_ / f, s);
     }
     write_text(*dir_ / "reference.csv", "t,roll,pitch,yaw\n0,1.5,-0.8,75\n");
     write_text(*dir_ / "session.yaml",
                "schema_version: 1\n"
-               "unit: {serial: SN-G, name: golden unit, profile: " + (source_dir() / "devices/profiles/imu500.yaml").string() + "}\n"
-               "site: {lat_deg: 23.0293, lon_deg: 120.2203, height_m: 30}\n"
-               "date: 2026-12-24\n"
-               "stages:\n"
-               "  accel: {log: {scenario: accel_12pos.yaml}}\n"
-               "  gyro: {plan: evo20m_plan.yaml, logs: [{scenario: gyro_run_z.yaml}, {scenario: gyro_run_x.yaml}, {scenario: gyro_run_y.yaml}]}\n"
-               "  allan: {log: {scenario: imu500_static.yaml}}\n"
-               "  align: {log: {scenario: imu500_static.yaml}, reference: reference.csv}\n"
-               "  report: {enabled: false}\n");
+               "unit: {serial: SN-G, name: golden unit, profile: " +
+                   (source_dir() / "devices/profiles/imu500.yaml").string() +
+                   "}\n"
+                   "site: {lat_deg: 23.0293, lon_deg: 120.2203, height_m: 30}\n"
+                   "date: 2026-12-24\n"
+                   "stages:\n"
+                   "  accel: {log: {scenario: accel_12pos.yaml}}\n"
+                   "  gyro: {plan: evo20m_plan.yaml, logs: [{scenario: gyro_run_z.yaml}, {scenario: gyro_run_x.yaml}, "
+                   "{scenario: gyro_run_y.yaml}]}\n"
+                   "  allan: {log: {scenario: imu500_static.yaml}}\n"
+                   "  align: {log: {scenario: imu500_static.yaml}, reference: reference.csv}\n"
+                   "  report: {enabled: false}\n");
     const std::string db = (*dir_ / "history.sqlite").string();
     run_ = new CliRun(inswb({"run", (*dir_ / "session.yaml").string(), "-o", (*dir_ / "out").string(), "--db", db}));
     history_ = new CliRun(inswb({"history", "SN-G", "--json", "--db", db}));
@@ -148,7 +158,7 @@ TEST_F(ResultFiles, TheCalibrationReaderGivesBackWhatTheWriterWrote) {
     const TriadCalibration c = load_calibration(out(f));
     EXPECT_EQ(c.counts_input, j["input_unit"] == "counts");
     for (int a = 0; a < 3; ++a) {
-      EXPECT_EQ(c.bias_si()[a], j["bias"][a].get<double>()) << f;   // an SI calibration: no division
+      EXPECT_EQ(c.bias_si()[a], j["bias"][a].get<double>()) << f;  // an SI calibration: no division
       EXPECT_EQ(c.bias_sigma_si()[a], j["sigma"]["bias"][a].get<double>()) << f;
       EXPECT_EQ(c.model.scale_factor[a], j["scale_factor"][a].get<double>()) << f;
     }
@@ -160,8 +170,8 @@ TEST_F(ResultFiles, TheNoiseReaderGivesBackWhatTheWriterWrote) {
   const NoiseRecord n = load_noise(out("noise.json"));
   ASSERT_EQ(n.axes.size(), j["axes"].size());
   for (const NoiseAxisRecord& a : n.axes)
-    for (const auto& [term, t] : {std::pair<const char*, const NoiseTermRecord&>{"white", a.white},
-                                  {"bias_instability", a.bias_instability}}) {
+    for (const auto& [term, t] :
+         {std::pair<const char*, const NoiseTermRecord&>{"white", a.white}, {"bias_instability", a.bias_instability}}) {
       const json& w = j["axes"][a.axis]["terms"][term];
       EXPECT_EQ(t.value, w["value"].get<double>()) << a.axis << " " << term;
       EXPECT_EQ(t.lo, w["lo"].get<double>());
@@ -184,7 +194,7 @@ TEST_F(ResultFiles, TheAlignmentReaderGivesBackWhatTheWriterWrote) {
   EXPECT_EQ(r.status, j["status"].get<std::string>());
   EXPECT_DOUBLE_EQ(r.roll_rad, units::deg_to_rad(j["roll_deg"].get<double>()));
   EXPECT_DOUBLE_EQ(r.pitch_sigma_rad, units::deg_to_rad(j["sigma_deg"]["pitch"].get<double>()));
-  ASSERT_TRUE(r.yaw_rad.has_value());   // the demo's static log at 23° N determines its heading
+  ASSERT_TRUE(r.yaw_rad.has_value());  // the demo's static log at 23° N determines its heading
   EXPECT_DOUBLE_EQ(*r.yaw_rad, units::deg_to_rad(j["yaw_deg"].get<double>()));
   for (int a = 0; a < 3; ++a) EXPECT_EQ(r.gyro_bias_rad_s[a], j["fine"]["gyro_bias"][a].get<double>());
 }

@@ -3,15 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <regex>
-
+#include <filesystem>
+#include <fstream>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/devices/units.hpp>
+#include <regex>
 
 #include "cli_runner.hpp"
 #include "shared_data.hpp"
@@ -19,8 +18,8 @@
 namespace inswb::app {
 namespace {
 
-using testsupport::slurp;
 using testsupport::count;
+using testsupport::slurp;
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -36,10 +35,12 @@ class SessionCli : public ::testing::Test {
   void SetUp() override {
     dir_ = testsupport::temp_dir("session_cli");
     const fs::path demo = source_dir() / "datasets/demo";
-    for (const char* f : {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml", "imu500_static.yaml", "evo20m_plan.yaml"})
+    for (const char* f : {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml",
+                          "imu500_static.yaml", "evo20m_plan.yaml"})
       fs::copy_file(demo / f, dir_ / f);
     // The scenarios name their profile relative to datasets/demo.
-    for (const char* f : {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml", "imu500_static.yaml"}) {
+    for (const char* f :
+         {"accel_12pos.yaml", "gyro_run_z.yaml", "gyro_run_x.yaml", "gyro_run_y.yaml", "imu500_static.yaml"}) {
       std::string s = slurp(dir_ / f);
       s = std::regex_replace(s, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
       write_text(dir_ / f, s);
@@ -47,18 +48,22 @@ class SessionCli : public ::testing::Test {
     write_text(dir_ / "reference.csv", "t,roll,pitch,yaw\n0,1.5,-0.8,75\n");
     write_text(dir_ / "session.yaml",
                "schema_version: 1\n"
-               "unit: {serial: SN-7, name: test unit, profile: " + (source_dir() / "devices/profiles/imu500.yaml").string() + "}\n"
-               "site: {lat_deg: 23.0293, lon_deg: 120.2203, height_m: 30}\n"
-               "stages:\n"
-               "  accel: {log: {scenario: accel_12pos.yaml}}\n"
-               "  gyro: {plan: evo20m_plan.yaml, logs: [{scenario: gyro_run_z.yaml}, {scenario: gyro_run_x.yaml}, {scenario: gyro_run_y.yaml}]}\n"
-               "  align: {log: {scenario: imu500_static.yaml}, reference: reference.csv}\n"
-               "  report: {enabled: false}\n");
+               "unit: {serial: SN-7, name: test unit, profile: " +
+                   (source_dir() / "devices/profiles/imu500.yaml").string() +
+                   "}\n"
+                   "site: {lat_deg: 23.0293, lon_deg: 120.2203, height_m: 30}\n"
+                   "stages:\n"
+                   "  accel: {log: {scenario: accel_12pos.yaml}}\n"
+                   "  gyro: {plan: evo20m_plan.yaml, logs: [{scenario: gyro_run_z.yaml}, {scenario: gyro_run_x.yaml}, "
+                   "{scenario: gyro_run_y.yaml}]}\n"
+                   "  align: {log: {scenario: imu500_static.yaml}, reference: reference.csv}\n"
+                   "  report: {enabled: false}\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
   CliRun run(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"run", (dir_ / "session.yaml").string(), "-o", (dir_ / "out").string(), "--junit", (dir_ / "j.xml").string(),
-                                     "--db", (dir_ / "history.sqlite").string()};
+    std::vector<std::string> args = {
+        "run",     (dir_ / "session.yaml").string(), "-o",   (dir_ / "out").string(),
+        "--junit", (dir_ / "j.xml").string(),        "--db", (dir_ / "history.sqlite").string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return inswb(args);
   }
@@ -69,7 +74,8 @@ TEST_F(SessionCli, FirstRunComputesEveryStageAndAnUnchangedRerunSkipsThemAll) {
   const CliRun first = run();
   ASSERT_EQ(first.code, kExitOk) << first.out << first.err;
   EXPECT_EQ(count(first.out, ": running"), 3u);
-  for (const char* f : {"accel_calibration.json", "gyro_calibration.json", "inspect.json", "alignment.json", "manifest.json"})
+  for (const char* f :
+       {"accel_calibration.json", "gyro_calibration.json", "inspect.json", "alignment.json", "manifest.json"})
     EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
   EXPECT_FALSE(fs::exists(dir_ / "out/report.pdf"));
   // The chain is the single commands': the gyro fit used the session's accelerometer calibration.
@@ -112,14 +118,15 @@ TEST_F(SessionCli, FirstRunComputesEveryStageAndAnUnchangedRerunSkipsThemAll) {
 TEST_F(SessionCli, AFailedStageBlocksWhatNeedsItAndGivesTheSessionItsExitCode) {
   write_text(dir_ / "broken.csv", "t,gx,gy,gz,ax,ay,az\n0,0,0,0,0,0,-9.8\n0.01,x,0,0,0,0,-9.8\n");
   std::string s = slurp(dir_ / "session.yaml");
-  s = std::regex_replace(s, std::regex("accel: \\{log: \\{scenario: accel_12pos.yaml\\}\\}"), "accel: {log: broken.csv}");
+  s = std::regex_replace(s, std::regex("accel: \\{log: \\{scenario: accel_12pos.yaml\\}\\}"),
+                         "accel: {log: broken.csv}");
   write_text(dir_ / "session.yaml", s);
   const CliRun r = run();
   EXPECT_EQ(r.code, kExitBadInput) << r.out;
   EXPECT_THAT(r.err, HasSubstr("broken.csv:3"));
   EXPECT_THAT(r.out, HasSubstr("gyro: not run: the accel stage failed"));
   EXPECT_THAT(r.out, HasSubstr("align: not run: the accel stage failed"));
-  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("report:")));   // left out by this session file
+  EXPECT_THAT(r.out, ::testing::Not(HasSubstr("report:")));  // left out by this session file
   const std::string junit = slurp(dir_ / "j.xml");
   EXPECT_EQ(count(junit, "<failure"), 1u);
   EXPECT_EQ(count(junit, "<skipped"), 2u);
@@ -148,9 +155,11 @@ TEST_F(SessionCli, AllanOnTheCorrectedLogWhenAsked) {
 // with the σ that follows (hundreds of degrees), never a small one.
 TEST_F(SessionCli, ARecordedVehicleLogGivesTheLevelAndAnHonestlyUnobservableHeading) {
   INSWB_SHARED_DATA_OR_SKIP(log, "align/psins_lasergyro.imu");
-  const std::string base = "schema_version: 1\nunit: {serial: PSINS-1, profile: " + (source_dir() / "devices/profiles/psins_lasergyro.yaml").string() +
-                           "}\nstages:\n  allan: {log: " + log.string() + "}\n  report: {enabled: false}\n  align: {log: " + log.string();
-  write_text(dir_ / "v.yaml", base + ", require_heading: true}\n");   // levelling alone is exit 0 (docs/alignment.md)
+  const std::string base = "schema_version: 1\nunit: {serial: PSINS-1, profile: " +
+                           (source_dir() / "devices/profiles/psins_lasergyro.yaml").string() +
+                           "}\nstages:\n  allan: {log: " + log.string() +
+                           "}\n  report: {enabled: false}\n  align: {log: " + log.string();
+  write_text(dir_ / "v.yaml", base + ", require_heading: true}\n");  // levelling alone is exit 0 (docs/alignment.md)
   const CliRun refused = inswb({"run", (dir_ / "v.yaml").string(), "-o", (dir_ / "v").string(), "--no-db"});
   EXPECT_EQ(refused.code, kExitNotEnoughData);
   EXPECT_THAT(refused.err, HasSubstr("heading is not observable"));
@@ -160,7 +169,7 @@ TEST_F(SessionCli, ARecordedVehicleLogGivesTheLevelAndAnHonestlyUnobservableHead
   EXPECT_THAT(forced.out, HasSubstr("allan: unchanged"));
   const auto a = read_json(dir_ / "v/alignment.json");
   EXPECT_FALSE(a["heading_observable"].get<bool>());
-  EXPECT_GT(a["sigma_deg"]["yaw"].get<double>(), 10.0);   // the bias term alone exceeds the 10° observability limit
+  EXPECT_GT(a["sigma_deg"]["yaw"].get<double>(), 10.0);  // the bias term alone exceeds the 10° observability limit
   EXPECT_LT(a["sigma_deg"]["roll"].get<double>(), 0.1);
 }
 
@@ -175,8 +184,10 @@ std::string gga_line(const std::string& fields) {
 TEST_F(SessionCli, TheSiteFromTheReceiversGgaFileIsUsedRecordedAndFingerprinted) {
   // 23°01.758' N, 120°13.218' E: 20 m above the geoid, the geoid 10 m above the ellipsoid.
   write_text(dir_ / "site.nmea", gga_line("GPGGA,120000.00,2301.7580,N,12013.2180,E,1,10,0.9,20.0,M,10.0,M,,"));
-  write_text(dir_ / "g.yaml", "schema_version: 1\nunit: {serial: SN-8, profile: " + (source_dir() / "devices/profiles/imu500.yaml").string() +
-                                  "}\nsite: {from: site.nmea}\nstages:\n  align: {log: {scenario: imu500_static.yaml}}\n  report: {enabled: false}\n");
+  write_text(dir_ / "g.yaml", "schema_version: 1\nunit: {serial: SN-8, profile: " +
+                                  (source_dir() / "devices/profiles/imu500.yaml").string() +
+                                  "}\nsite: {from: site.nmea}\nstages:\n  align: {log: {scenario: "
+                                  "imu500_static.yaml}}\n  report: {enabled: false}\n");
   const CliRun first = inswb({"run", (dir_ / "g.yaml").string(), "-o", (dir_ / "g").string(), "--no-db"});
   ASSERT_EQ(first.code, kExitOk) << first.err;
   const auto fix = read_json(dir_ / "g/alignment.json")["provenance"]["options"]["site_from_fix"];
@@ -188,7 +199,8 @@ TEST_F(SessionCli, TheSiteFromTheReceiversGgaFileIsUsedRecordedAndFingerprinted)
   const CliRun second = inswb({"run", (dir_ / "g.yaml").string(), "-o", (dir_ / "g").string(), "--no-db"});
   ASSERT_EQ(second.code, kExitOk) << second.err;
   EXPECT_THAT(second.out, ::testing::Not(HasSubstr("align: unchanged")));
-  EXPECT_NEAR(read_json(dir_ / "g/alignment.json")["provenance"]["options"]["site_from_fix"]["height_m"].get<double>(), 30.5, 1e-9);
+  EXPECT_NEAR(read_json(dir_ / "g/alignment.json")["provenance"]["options"]["site_from_fix"]["height_m"].get<double>(),
+              30.5, 1e-9);
 }
 
 TEST_F(SessionCli, SessionFilesAreStrict) {
@@ -196,8 +208,9 @@ TEST_F(SessionCli, SessionFilesAreStrict) {
   const CliRun r = inswb({"run", (dir_ / "bad.yaml").string(), "-o", (dir_ / "o").string()});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_THAT(r.err, HasSubstr("bad.yaml:4:3: unknown key 'stages.acel'"));
-  write_text(dir_ / "nolog.yaml", "schema_version: 1\nunit: {serial: X}\nsite: {lat_deg: 45}\nstages:\n  accel: {log: missing.csv}\n"
-                                  "  report: {enabled: false}\n");
+  write_text(dir_ / "nolog.yaml",
+             "schema_version: 1\nunit: {serial: X}\nsite: {lat_deg: 45}\nstages:\n  accel: {log: missing.csv}\n"
+             "  report: {enabled: false}\n");
   const CliRun missing = inswb({"run", (dir_ / "nolog.yaml").string(), "-o", (dir_ / "o2").string(), "--no-db"});
   EXPECT_EQ(missing.code, kExitBadInput);
   EXPECT_THAT(missing.err, HasSubstr("missing.csv"));
@@ -206,7 +219,8 @@ TEST_F(SessionCli, SessionFilesAreStrict) {
   const CliRun nokey = inswb({"run", (dir_ / "nokey.yaml").string(), "-o", (dir_ / "o3").string(), "--no-db"});
   EXPECT_EQ(nokey.code, kExitBadInput);
   EXPECT_THAT(nokey.err, HasSubstr("missing key 'stages.allan.log'"));
-  const CliRun onto = inswb({"run", (dir_ / "session.yaml").string(), "-o", (dir_ / "reference.csv").string(), "--no-db"});
+  const CliRun onto =
+      inswb({"run", (dir_ / "session.yaml").string(), "-o", (dir_ / "reference.csv").string(), "--no-db"});
   EXPECT_EQ(onto.code, kExitBadInput);
   EXPECT_THAT(onto.err, HasSubstr("reference.csv: is a file, not an output folder"));
   const CliRun only = run({"--only", "allan2"});
@@ -228,7 +242,7 @@ namespace {
 // six land, and the repeatability the history derives holds τ.
 TEST(SessionHistory, ConcurrentRunsOfOneUnitAllLandAndTheRepeatabilityHoldsTheTurnOnSpread) {
   const fs::path dir = testsupport::temp_dir("session_history");
-  const double tau_ug = 200.0;   // far above the calibration's own σ (≈ 8 µg)
+  const double tau_ug = 200.0;  // far above the calibration's own σ (≈ 8 µg)
   std::string script;
   const int sessions = 6;
   for (int i = 0; i < sessions; ++i) {
@@ -238,15 +252,20 @@ TEST(SessionHistory, ConcurrentRunsOfOneUnitAllLandAndTheRepeatabilityHoldsTheTu
     sc += "noise:\n  accel: {turn_on_ug: " + std::to_string(tau_ug) + "}\n";
     const std::string n = std::to_string(i);
     write_text(dir / ("poses" + n + ".yaml"), sc);
-    write_text(dir / ("s" + n + ".yaml"), "schema_version: 1\nunit: {serial: RPT-1, name: repeat unit}\nsite: {lat_deg: 23.0293, height_m: 30}\n"
-                                            "date: 2026-01-0" + std::to_string(i + 1) + "\nstages:\n  accel: {log: {scenario: poses" + n + ".yaml}}\n"
-                                            "  report: {enabled: false}\n");
-    script += std::string(INSWB_EXE) + " run " + (dir / ("s" + n + ".yaml")).string() + " -o " + (dir / ("out" + n)).string() + " --db " +
-              (dir / "h.sqlite").string() + " > " + (dir / ("log" + n)).string() + " 2>&1 & ";
+    write_text(dir / ("s" + n + ".yaml"),
+               "schema_version: 1\nunit: {serial: RPT-1, name: repeat unit}\nsite: {lat_deg: 23.0293, height_m: 30}\n"
+               "date: 2026-01-0" +
+                   std::to_string(i + 1) + "\nstages:\n  accel: {log: {scenario: poses" + n +
+                   ".yaml}}\n"
+                   "  report: {enabled: false}\n");
+    script += std::string(INSWB_EXE) + " run " + (dir / ("s" + n + ".yaml")).string() + " -o " +
+              (dir / ("out" + n)).string() + " --db " + (dir / "h.sqlite").string() + " > " +
+              (dir / ("log" + n)).string() + " 2>&1 & ";
   }
   script += "wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
-  for (int i = 0; i < sessions; ++i) EXPECT_THAT(slurp(dir / ("log" + std::to_string(i))), HasSubstr("history: recorded as session #")) << i;
+  for (int i = 0; i < sessions; ++i)
+    EXPECT_THAT(slurp(dir / ("log" + std::to_string(i))), HasSubstr("history: recorded as session #")) << i;
   const CliRun h = inswb({"history", "RPT-1", "--db", (dir / "h.sqlite").string(), "--json"});
   ASSERT_EQ(h.code, kExitOk) << h.err;
   const nlohmann::json j = nlohmann::json::parse(h.out);
@@ -254,7 +273,8 @@ TEST(SessionHistory, ConcurrentRunsOfOneUnitAllLandAndTheRepeatabilityHoldsTheTu
   const nlohmann::json& bx = j["parameters"]["accel.bias_x"];
   ASSERT_EQ(bx["n"], sessions);
   const double tau = units::ug_to_mps2(tau_ug);
-  const double r = bx["repeatability"].get<double>(), lo = bx["repeatability_lo"].get<double>(), hi = bx["repeatability_hi"].get<double>();
+  const double r = bx["repeatability"].get<double>(), lo = bx["repeatability_lo"].get<double>(),
+               hi = bx["repeatability_hi"].get<double>();
   EXPECT_LE(lo, r);
   EXPECT_LE(r, hi);
   // A 99.9 % χ²(5) interval around the estimate must hold τ (a 68 % one would fail one run in three).
@@ -270,28 +290,36 @@ TEST(SessionHistory, ConcurrentRunsOfOneUnitAllLandAndTheRepeatabilityHoldsTheTu
   }
   std::sort(recorded.begin(), recorded.end());
   std::sort(truth.begin(), truth.end());
-  for (int i = 0; i < sessions; ++i) EXPECT_NEAR(recorded[static_cast<std::size_t>(i)], truth[static_cast<std::size_t>(i)], units::ug_to_mps2(40.0));
+  for (int i = 0; i < sessions; ++i)
+    EXPECT_NEAR(recorded[static_cast<std::size_t>(i)], truth[static_cast<std::size_t>(i)], units::ug_to_mps2(40.0));
   // A seventh session of the unit aligns with the accelerometer prior from the six before it.
   std::string al = slurp(source_dir() / "datasets/demo/imu500_static.yaml");
   al = std::regex_replace(al, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
   al = std::regex_replace(al, std::regex("duration_s: 600"), "duration_s: 120");
   write_text(dir / "align.yaml", al);
-  write_text(dir / "s6.yaml", "schema_version: 1\nunit: {serial: RPT-1, name: repeat unit, profile: " + (source_dir() / "devices/profiles/imu500.yaml").string() +
-                                  "}\nsite: {lat_deg: 23.0293, height_m: 30}\ndate: 2026-01-07\nstages:\n  accel: {log: {scenario: poses0.yaml}}\n"
+  write_text(dir / "s6.yaml", "schema_version: 1\nunit: {serial: RPT-1, name: repeat unit, profile: " +
+                                  (source_dir() / "devices/profiles/imu500.yaml").string() +
+                                  "}\nsite: {lat_deg: 23.0293, height_m: 30}\ndate: 2026-01-07\nstages:\n  accel: "
+                                  "{log: {scenario: poses0.yaml}}\n"
                                   "  align: {log: {scenario: align.yaml}}\n  report: {enabled: false}\n");
-  const CliRun seventh = inswb({"run", (dir / "s6.yaml").string(), "-o", (dir / "out6").string(), "--db", (dir / "h.sqlite").string()});
+  const CliRun seventh =
+      inswb({"run", (dir / "s6.yaml").string(), "-o", (dir / "out6").string(), "--db", (dir / "h.sqlite").string()});
   ASSERT_EQ(seventh.code, kExitOk) << seventh.out << seventh.err;
   const auto alignment = read_json(dir / "out6/alignment.json");
-  EXPECT_THAT(alignment["model_sources"]["accel_bias_prior"].get<std::string>(), HasSubstr("over 6 sessions (history)"));
-  EXPECT_THAT(alignment["model_sources"]["gyro_bias_prior"].get<std::string>(), ::testing::Not(HasSubstr("history")));   // no gyro calibrations in it
-  const CliRun again = inswb({"run", (dir / "s6.yaml").string(), "-o", (dir / "out6").string(), "--db", (dir / "h.sqlite").string()});
-  EXPECT_EQ(count(again.out, ": skipped"), 2u) << "recording the seventh session must not change what its own alignment read";
+  EXPECT_THAT(alignment["model_sources"]["accel_bias_prior"].get<std::string>(),
+              HasSubstr("over 6 sessions (history)"));
+  EXPECT_THAT(alignment["model_sources"]["gyro_bias_prior"].get<std::string>(),
+              ::testing::Not(HasSubstr("history")));  // no gyro calibrations in it
+  const CliRun again =
+      inswb({"run", (dir / "s6.yaml").string(), "-o", (dir / "out6").string(), "--db", (dir / "h.sqlite").string()});
+  EXPECT_EQ(count(again.out, ": skipped"), 2u)
+      << "recording the seventh session must not change what its own alignment read";
   // The report's unit-history page, from the history as `inswb history --json` gives it.
   write_text(dir / "out6/history.json", inswb({"history", "RPT-1", "--db", (dir / "h.sqlite").string(), "--json"}).out);
   ::unsetenv("DISPLAY");
   const CliRun report = inswb({"report", (dir / "out6").string()});
   ASSERT_EQ(report.code, kExitOk) << report.err;
-  EXPECT_THAT(report.out, ::testing::Not(HasSubstr("unit history")));   // not left out
+  EXPECT_THAT(report.out, ::testing::Not(HasSubstr("unit history")));  // not left out
   const std::string png = slurp(dir / "out6/figures/history_accel_bias.png");
   ASSERT_GT(png.size(), 5000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");

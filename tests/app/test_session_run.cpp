@@ -7,13 +7,12 @@
 
 #include <filesystem>
 #include <functional>
-#include <map>
-#include <sstream>
-
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
 #include <inswb/session/run.hpp>
+#include <map>
+#include <sstream>
 
 #include "shared_data.hpp"
 
@@ -30,7 +29,9 @@ using testsupport::write_text;
 // Hand-written result files of the shape inswb writes, with figures the history picks up.
 std::string noise_json(double white) {
   return R"j({"schema_version": 1, "axes": {"gyro_x": {"terms": {)j"
-         R"j("white": {"value": )j" + std::to_string(white) + R"j(, "lo": 1e-6, "hi": 3e-6, "identifiable": true, "unit": "rad/s/sqrt(Hz)"},)j"
+         R"j("white": {"value": )j" +
+         std::to_string(white) +
+         R"j(, "lo": 1e-6, "hi": 3e-6, "identifiable": true, "unit": "rad/s/sqrt(Hz)"},)j"
          R"j("bias_instability": {"value": 1e-7, "lo": 0, "hi": 2e-7, "identifiable": false, "unit": "rad/s"}}}}})j";
 }
 std::string alignment_json(double roll_deg) {
@@ -43,14 +44,15 @@ std::string alignment_json(double roll_deg) {
 // it is told to into the -o folder and returns the exit code it is told to.
 struct FakeCli {
   std::vector<std::vector<std::string>> calls;
-  std::map<std::string, int> code;                          // by subcommand; 0 when absent
-  std::map<std::string, std::map<std::string, std::string>> writes;   // subcommand -> file -> content
+  std::map<std::string, int> code;                                   // by subcommand; 0 when absent
+  std::map<std::string, std::map<std::string, std::string>> writes;  // subcommand -> file -> content
 
   int operator()(const std::vector<std::string>& argv, std::ostream&, std::ostream& err) {
     calls.push_back(argv);
     const auto o = std::find(argv.begin(), argv.end(), "-o");
-    const fs::path dir = o != argv.end() && o + 1 != argv.end() ? fs::path(*(o + 1)) : fs::path(argv.at(1));  // report DIR
-    for (const auto& [file, text] : writes[argv.front()]) {   // as every inswb command: a new file renamed into place
+    const fs::path dir =
+        o != argv.end() && o + 1 != argv.end() ? fs::path(*(o + 1)) : fs::path(argv.at(1));  // report DIR
+    for (const auto& [file, text] : writes[argv.front()]) {  // as every inswb command: a new file renamed into place
       write_text(dir / (file + ".tmp"), text);
       fs::rename(dir / (file + ".tmp"), dir / file);
     }
@@ -77,10 +79,12 @@ class SessionRunner : public ::testing::Test {
     session_.serial = "SN-1";
     session_.name = "unit";
     SessionStage allan{Stage::kAllan, {{dir_ / "static.csv", {}}}, {}, {}, {"noise.json"}, {}};
-    allan.commands.emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{(dir_ / "static.csv").string()})
+    allan.commands
+        .emplace_back(std::vector<std::string>{"allan"}, std::vector<std::string>{(dir_ / "static.csv").string()})
         .output(out_.string());
     SessionStage align{Stage::kAlign, {{dir_ / "align.csv", {}}}, {}, {}, {"alignment.json"}, {Stage::kAllan}};
-    align.commands.emplace_back(std::vector<std::string>{"align"}, std::vector<std::string>{(dir_ / "align.csv").string()})
+    align.commands
+        .emplace_back(std::vector<std::string>{"align"}, std::vector<std::string>{(dir_ / "align.csv").string()})
         .option("--noise", (out_ / "noise.json").string())
         .output(out_.string());
     SessionStage report{Stage::kReport, {}, {}, {}, {"report.pdf"}, {Stage::kAllan, Stage::kAlign}};
@@ -135,7 +139,7 @@ TEST(WorstExitCode, AnInterruptionOverAFailureOverAFailedSpecOverSuccess) {
   using namespace app;
   EXPECT_EQ(worst_exit_code({}), kExitOk);
   EXPECT_EQ(worst_exit_code({kExitOk, kExitSpecFailed}), kExitSpecFailed);
-  EXPECT_EQ(worst_exit_code({kExitSpecFailed, kExitBadInput}), kExitBadInput);   // 4 is not "worse" than 2
+  EXPECT_EQ(worst_exit_code({kExitSpecFailed, kExitBadInput}), kExitBadInput);  // 4 is not "worse" than 2
   EXPECT_EQ(worst_exit_code({kExitNotEnoughData, kExitBadInput}), kExitNotEnoughData);
   EXPECT_EQ(worst_exit_code({kExitInternal, kExitInterrupted, kExitBadInput}), kExitInterrupted);
 }
@@ -143,8 +147,8 @@ TEST(WorstExitCode, AnInterruptionOverAFailureOverAFailedSpecOverSuccess) {
 TEST_F(SessionRunner, RunsEveryStageInOrderThenSkipsThemAllWhenNothingChanged) {
   ASSERT_EQ(run(), app::kExitOk) << errors_;
   EXPECT_THAT(cli_.commands(), ElementsAre("allan", "align", "report"));
-  EXPECT_THAT(cli_.calls[1], ElementsAre("align", (dir_ / "align.csv").string(), "--noise", (out_ / "noise.json").string(),
-                                         "-o", out_.string()));
+  EXPECT_THAT(cli_.calls[1], ElementsAre("align", (dir_ / "align.csv").string(), "--noise",
+                                         (out_ / "noise.json").string(), "-o", out_.string()));
   ASSERT_EQ(run(), app::kExitOk) << errors_;
   EXPECT_TRUE(cli_.calls.empty()) << said_;
   EXPECT_EQ(count(said_, ": unchanged since "), 3u) << said_;
@@ -171,14 +175,14 @@ TEST_F(SessionRunner, AFailedStageBlocksTheStagesThatReadItButNotTheReportAndLea
   ASSERT_EQ(run(), app::kExitOk);
   const std::string good = slurp(out_ / "noise.json");
   write_text(dir_ / "static.csv", "t,gx\n0,9\n");
-  cli_.writes["allan"] = {{"noise.json", "{half a file"}};   // written, then the command fails
+  cli_.writes["allan"] = {{"noise.json", "{half a file"}};  // written, then the command fails
   cli_.code["allan"] = app::kExitNotEnoughData;
   EXPECT_EQ(run(), app::kExitNotEnoughData);
   // The alignment is blocked; the report, which shows what the folder holds, runs again: its
   // upstream allan stage now has no result.
   EXPECT_THAT(cli_.commands(), ElementsAre("allan", "report"));
   EXPECT_THAT(said_, HasSubstr("[2/3] align: not run: the allan stage failed"));
-  EXPECT_EQ(slurp(out_ / "noise.json"), good);   // no half of a stage
+  EXPECT_EQ(slurp(out_ / "noise.json"), good);  // no half of a stage
   // Once the log is good again, the allan stage runs and everything after it is whole.
   cli_.code.clear();
   cli_.writes["allan"] = {{"noise.json", noise_json(2e-6)}};
@@ -213,7 +217,7 @@ TEST_F(SessionRunner, AnInterruptedStageEndsTheSessionAndKeepsWhatFinished) {
   EXPECT_FALSE(fs::exists(out_ / "alignment.json"));
   cli_.code.clear();
   EXPECT_EQ(run(), app::kExitOk);
-  EXPECT_THAT(cli_.commands(), ElementsAre("align", "report"));   // the allan result was kept
+  EXPECT_THAT(cli_.commands(), ElementsAre("align", "report"));  // the allan result was kept
 }
 
 TEST_F(SessionRunner, TheHistoryRecordsOnlyWhatChangedSinceTheFolderLastRecorded) {
@@ -227,7 +231,7 @@ TEST_F(SessionRunner, TheHistoryRecordsOnlyWhatChangedSinceTheFolderLastRecorded
                                    "align.yaw", "align.gyro_bias_x", "align.gyro_bias_y", "align.gyro_bias_z"));
   EXPECT_TRUE(h[0].figures[1].bound_only);
   EXPECT_DOUBLE_EQ(h[0].figures[1].value, 2e-7);
-  EXPECT_DOUBLE_EQ(h[0].figures[0].sigma, 1e-6);   // half the 68 % interval [1, 3] µ
+  EXPECT_DOUBLE_EQ(h[0].figures[0].sigma, 1e-6);  // half the 68 % interval [1, 3] µ
   // Nothing changed: not a new measurement, nothing recorded.
   ASSERT_EQ(run(), app::kExitOk);
   EXPECT_THAT(said_, HasSubstr("history: these results are already recorded"));

@@ -14,14 +14,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <string>
-
 #include <inswb/app/json_io.hpp>
 #include <inswb/calib/characterize.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
+#include <string>
 
 namespace {
 using namespace inswb;
@@ -66,11 +65,14 @@ int allan(const char* file) {
   const auto r = calib::characterize_noise(log.view(), o, file);
   const double t = now_s() - t0;
   const double data_gb = static_cast<double>(std::filesystem::file_size(file)) / (1024.0 * 1024.0 * 1024.0);
-  std::printf("allan: %zu axes x %zu taus (%.1f per decade) in %.2f s; peak RSS %.2f GiB = %.2f x the float64 data (%.2f GiB)\n",
-              r.axes.size(), r.axes[0].points.size(), 10.0, t, peak_rss_gb(), peak_rss_gb() / data_gb, data_gb);
+  std::printf(
+      "allan: %zu axes x %zu taus (%.1f per decade) in %.2f s; peak RSS %.2f GiB = %.2f x the float64 data (%.2f "
+      "GiB)\n",
+      r.axes.size(), r.axes[0].points.size(), 10.0, t, peak_rss_gb(), peak_rss_gb() / data_gb, data_gb);
   const auto& g = r.axes[0].fit.terms;
   std::printf("allan: gyro_x ARW %.5f deg/rt-h, BI %.4f deg/h (truth 0.007, 0.3)\n",
-              units::rad_s_rthz_to_deg_rth(g[calib::kWhite].value), units::rad_s_to_deg_h(g[calib::kBiasInstability].value));
+              units::rad_s_rthz_to_deg_rth(g[calib::kWhite].value),
+              units::rad_s_to_deg_h(g[calib::kBiasInstability].value));
   return 0;
 }
 
@@ -99,8 +101,9 @@ int plain(const char* file) {
       check += std::sqrt(s / (2.0 * m * m * tau0 * tau0 * static_cast<double>(x.size() - 2 * m)));
     }
   }
-  std::printf("plain: 6 axes x %zu taus in %.2f s (single thread, vectors, long double phase); peak RSS %.2f GiB (%.3g)\n", ms.size(),
-              now_s() - t0, peak_rss_gb(), check);
+  std::printf(
+      "plain: 6 axes x %zu taus in %.2f s (single thread, vectors, long double phase); peak RSS %.2f GiB (%.3g)\n",
+      ms.size(), now_s() - t0, peak_rss_gb(), check);
   return 0;
 }
 
@@ -118,7 +121,8 @@ int sha(const char* file) {
   const double t0 = now_s();
   const std::string h = app::sha256_file(file);
   const double t = now_s() - t0;
-  std::printf("sha256: %.2f GB in %.2f s = %.2f GB/s (%s...)\n", static_cast<double>(std::filesystem::file_size(file)) / 1e9, t,
+  std::printf("sha256: %.2f GB in %.2f s = %.2f GB/s (%s...)\n",
+              static_cast<double>(std::filesystem::file_size(file)) / 1e9, t,
               static_cast<double>(std::filesystem::file_size(file)) / 1e9 / t, h.substr(0, 12).c_str());
   return 0;
 }

@@ -38,8 +38,8 @@ std::vector<Stable32Row> read_stable32(const std::filesystem::path& path) {
     std::stringstream ss(line);
     std::string f[7];
     for (auto& x : f) std::getline(ss, x, ',');
-    rows.push_back({std::stoul(f[0]), std::stod(f[1]), std::stoul(f[2]), std::stoi(f[3]), std::stod(f[4]), std::stod(f[5]),
-                    std::stod(f[6])});
+    rows.push_back({std::stoul(f[0]), std::stod(f[1]), std::stoul(f[2]), std::stoi(f[3]), std::stod(f[4]),
+                    std::stod(f[5]), std::stod(f[6])});
   }
   return rows;
 }

@@ -1,6 +1,7 @@
 // Accelerometer calibration against simulated sessions of known truth, and on real logs.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <inswb/calib/accel_calibration.hpp>
 #include <inswb/calib/accel_stage.hpp>
 #include <inswb/devices/error.hpp>
@@ -8,8 +9,6 @@
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <Eigen/Geometry>
 
 #include "scenario_builder.hpp"
 #include "shared_data.hpp"
@@ -21,8 +20,9 @@ using units::deg_to_rad;
 
 // Twelve poses: each axis up and down, and six tilted (datasets/scenarios/imu500_accel_12pos.yaml).
 Motion twelve_poses() {
-  const double poses[12][3] = {{0, 0, 0},     {180, 0, 0},   {90, 0, 0},     {-90, 0, 0},    {0, 89, 0},   {0, -89, 0},
-                               {45, 30, 10},  {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}};
+  const double poses[12][3] = {{0, 0, 0},       {180, 0, 0},      {90, 0, 0},   {-90, 0, 0},
+                               {0, 89, 0},      {0, -89, 0},      {45, 30, 10}, {-45, 30, 100},
+                               {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}};
   std::vector<Eigen::Matrix3d> C;
   for (const auto& p : poses) C.push_back(C_b_n_from_euler({deg_to_rad(p[0]), deg_to_rad(p[1]), deg_to_rad(p[2])}));
   return multi_position(C, std::vector<double>(12, 20.0), deg_to_rad(30), deg_to_rad(90));
@@ -79,8 +79,8 @@ TEST(AccelCalibration, NoiseFreeSessionGivesTheTruthToSolverPrecision) {
   ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
   EXPECT_EQ(s.detection.intervals.size(), 12u);
   const auto est = params(s.calibration.model), truth = params(sim.log.size() ? truth_model(1.0) : TriadModel{});
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);          // m/s²
-  for (int i = 3; i < 9; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);          // dimensionless
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);  // m/s²
+  for (int i = 3; i < 9; ++i) EXPECT_NEAR(est[i], truth[i], 1e-9) << accel_parameter_name(i);  // dimensionless
   EXPECT_LT(s.calibration.residual_rms_mps2, 1e-9);
   EXPECT_GT(s.calibration.residual_rms_before_mps2, 1e-3);  // uncalibrated, the poses disagree by mg
 }
@@ -157,12 +157,12 @@ TEST(AccelCalibrationRealData, FiveMpu9150SensorsGivePlausibleConsistentParamete
     ASSERT_TRUE(s.calibration.status.usable()) << path << ": " << s.calibration.status.message;
     const auto& m = s.calibration.model;
     RecordProperty("imu" + std::to_string(i), "poses " + std::to_string(s.detection.intervals.size()) + " rms before " +
-                                                    std::to_string(s.calibration.residual_rms_before_mps2) + " after " +
-                                                    std::to_string(s.calibration.residual_rms_mps2));
-    EXPECT_GE(s.detection.intervals.size(), 15u) << path;      // 22–26 rotations, each followed by a rest
-    EXPECT_LT(m.scale_factor.cwiseAbs().maxCoeff(), 0.02) << path;   // MEMS: a few tenths of a percent to 1 %
+                                                  std::to_string(s.calibration.residual_rms_before_mps2) + " after " +
+                                                  std::to_string(s.calibration.residual_rms_mps2));
+    EXPECT_GE(s.detection.intervals.size(), 15u) << path;           // 22–26 rotations, each followed by a rest
+    EXPECT_LT(m.scale_factor.cwiseAbs().maxCoeff(), 0.02) << path;  // MEMS: a few tenths of a percent to 1 %
     EXPECT_LT(units::rad_to_deg(m.misalignment.cwiseAbs().maxCoeff()), 1.0) << path;
-    EXPECT_LT(m.bias.cwiseAbs().maxCoeff(), 1.0) << path;      // under 0.1 g
+    EXPECT_LT(m.bias.cwiseAbs().maxCoeff(), 1.0) << path;  // under 0.1 g
     EXPECT_LT(s.calibration.residual_rms_mps2, 0.5 * s.calibration.residual_rms_before_mps2) << path;
   }
 }
@@ -189,7 +189,7 @@ TEST(AccelCalibrationRealData, XsensRawCountsOfImuTk) {
   ASSERT_TRUE(s.calibration.status.usable()) << s.calibration.status.message;
   EXPECT_GE(s.detection.intervals.size(), 30u);
   EXPECT_LT(s.calibration.model.scale_factor.cwiseAbs().maxCoeff(), 0.01);                       // within 1 % of 415
-  EXPECT_LT((s.calibration.model.bias - o.initial_bias).cwiseAbs().maxCoeff(), 0.05 * 32768.0);   // near mid-scale
+  EXPECT_LT((s.calibration.model.bias - o.initial_bias).cwiseAbs().maxCoeff(), 0.05 * 32768.0);  // near mid-scale
   EXPECT_LT(s.calibration.residual_rms_mps2, units::ug_to_mps2(300.0));
   EXPECT_GT(s.calibration.residual_rms_before_mps2, 100.0 * s.calibration.residual_rms_mps2);
   // A 0.3 % error in the assumed g moves only the common scale, not the pose residuals.
@@ -219,15 +219,16 @@ namespace inswb::calib {
 namespace {
 
 // The six Ferraris poses: each body axis up, then down (f_b = g·up_b).
-const Eigen::Vector3d kUps[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                 -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+const Eigen::Vector3d kUps[6] = {Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                 -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
 
 // Fixture attitudes that put each up_b up (pitch +90° lifts x; roll −90° lifts y; roll 180° lifts z),
 // and the body rotated in the fixture by δ: C_b_n = C_fixture_n · R(δ)ᵀ.
 SimulationConfig six_pose_session(const Eigen::Vector3d& delta) {
   const EulerZyx fixture[6] = {{0, deg_to_rad(90), 0}, {0, deg_to_rad(-90), 0}, {deg_to_rad(-90), 0, 0},
                                {deg_to_rad(90), 0, 0}, {deg_to_rad(180), 0, 0}, {0, 0, 0}};
-  const Eigen::Matrix3d R = delta.norm() > 0 ? rotation_about(delta.normalized(), delta.norm()) : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d R =
+      delta.norm() > 0 ? rotation_about(delta.normalized(), delta.norm()) : Eigen::Matrix3d::Identity();
   SimulationConfig c;
   c.rate_hz = 100;
   // At h = 0 normal gravity is normal to the ellipsoid; above it, it tilts north (1.7e-6 m/s² at
@@ -294,7 +295,7 @@ TEST(AccelPlannedRealData, ImucalFerrarisSessionCalibratesWithItsPlan) {
   INSWB_SHARED_DATA_OR_SKIP(file, "calib/imucal/annotated_session.csv");
   const ReadOptions r = imucal_read_options();
   AccelCalibrationOptions o;
-  o.sensitivity = 2048.0 / units::kStandardGravity;  // 2048 LSB/g (data README)
+  o.sensitivity = 2048.0 / units::kStandardGravity;                  // 2048 LSB/g (data README)
   o.g_mps2 = site_reference({deg_to_rad(49.6), 0.0, 300.0}).g_mps2;  // Erlangen, the data's lab
   StaticDetectionOptions d;
   d.min_duration_s = 1.0;
@@ -303,15 +304,16 @@ TEST(AccelPlannedRealData, ImucalFerrarisSessionCalibratesWithItsPlan) {
   const AccelCalibration cal = planned_fit(read_imu_log(file, r), o, d, &delta, &problems);
   ASSERT_TRUE(cal.status.usable()) << cal.status.message;
   EXPECT_TRUE(problems.empty()) << problems.front();
-  EXPECT_LT(cal.model.scale_factor.cwiseAbs().maxCoeff(), 0.05);              // MEMS: within a few percent of 2048 LSB/g
-  EXPECT_LT(cal.model.bias.cwiseAbs().maxCoeff(), 0.1 * 2048.0);             // under 100 mg
-  EXPECT_LT(units::rad_to_deg(delta.norm()), 10.0);                            // a hand-held cube, not askew by much
+  EXPECT_LT(cal.model.scale_factor.cwiseAbs().maxCoeff(), 0.05);  // MEMS: within a few percent of 2048 LSB/g
+  EXPECT_LT(cal.model.bias.cwiseAbs().maxCoeff(), 0.1 * 2048.0);  // under 100 mg
+  EXPECT_LT(units::rad_to_deg(delta.norm()), 10.0);               // a hand-held cube, not askew by much
   EXPECT_LT(cal.residual_rms_mps2, 0.2 * cal.residual_rms_before_mps2);
-  RecordProperty("imucal", "sf " + std::to_string(cal.model.scale_factor.x()) + " " + std::to_string(cal.model.scale_factor.y()) + " " +
-                               std::to_string(cal.model.scale_factor.z()) + " bias " + std::to_string(cal.model.bias.x()) + " " +
-                               std::to_string(cal.model.bias.y()) + " " + std::to_string(cal.model.bias.z()) + " rms " +
-                               std::to_string(cal.residual_rms_before_mps2) + " -> " + std::to_string(cal.residual_rms_mps2) +
-                               " delta_deg " + std::to_string(units::rad_to_deg(delta.norm())));
+  RecordProperty("imucal",
+                 "sf " + std::to_string(cal.model.scale_factor.x()) + " " + std::to_string(cal.model.scale_factor.y()) +
+                     " " + std::to_string(cal.model.scale_factor.z()) + " bias " + std::to_string(cal.model.bias.x()) +
+                     " " + std::to_string(cal.model.bias.y()) + " " + std::to_string(cal.model.bias.z()) + " rms " +
+                     std::to_string(cal.residual_rms_before_mps2) + " -> " + std::to_string(cal.residual_rms_mps2) +
+                     " delta_deg " + std::to_string(units::rad_to_deg(delta.norm())));
 }
 
 }  // namespace

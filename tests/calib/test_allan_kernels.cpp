@@ -2,15 +2,14 @@
 // large-factor pass, the blocked small-factor pass, the thread split over axes.
 #include <gtest/gtest.h>
 
-#include <inswb/calib/allan.hpp>
-#include <inswb/calib/characterize.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/mapped_log.hpp>
-#include <inswb/devices/log_io.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <inswb/calib/allan.hpp>
+#include <inswb/calib/characterize.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/mapped_log.hpp>
 #include <random>
 
 namespace inswb::calib {
@@ -85,7 +84,8 @@ int fixed_exponent(const std::vector<double>& x) {
 // so a deviation moves by at most 2^(e+1)·√K / ‖d‖ of itself (the triangle inequality on ‖d‖).
 double rounding_bound(const std::vector<double>& x, std::size_t m) {
   const std::size_t K = x.size() - 2 * m;
-  return std::ldexp(1.0, fixed_exponent(x) + 1) * std::sqrt(static_cast<double>(K) / static_cast<double>(textbook_sum(x, m)));
+  return std::ldexp(1.0, fixed_exponent(x) + 1) *
+         std::sqrt(static_cast<double>(K) / static_cast<double>(textbook_sum(x, m)));
 }
 
 TEST(AllanKernels, TheFixedPointPassStaysWithinItsRoundingBound) {
@@ -156,9 +156,11 @@ TEST(AllanKernels, TheCommandComputesAHandedBackFactorInDouble) {
   ASSERT_EQ(r.axes.size(), 1u);
   const auto x = phase_from_rate(log.channel[0].data(), n, r.check.tau0_s);
   ASSERT_GT(rounding_bound(x, period), 1e-3);
-  const auto p = std::find_if(r.axes[0].points.begin(), r.axes[0].points.end(), [&](const AllanPoint& q) { return q.m == period; });
+  const auto p = std::find_if(r.axes[0].points.begin(), r.axes[0].points.end(),
+                              [&](const AllanPoint& q) { return q.m == period; });
   ASSERT_NE(p, r.axes[0].points.end());
-  const double exact = deviation(variance_sums(x, Statistic::kOadev, {period})[0], Statistic::kOadev, period, r.check.tau0_s);
+  const double exact =
+      deviation(variance_sums(x, Statistic::kOadev, {period})[0], Statistic::kOadev, period, r.check.tau0_s);
   EXPECT_NEAR(p->dev / exact, 1.0, 1e-12);
 }
 

@@ -2,10 +2,9 @@
 // shared/data/allan (its README explains each table and the tolerances used here).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <inswb/calib/allan.hpp>
 #include <inswb/calib/confidence.hpp>
-
-#include <cmath>
 #include <map>
 
 #include "reference_data.hpp"
@@ -62,20 +61,22 @@ TEST(AllanReference, Nbs14ThousandPoint) {
   const auto y = read_values(file);
   ASSERT_EQ(y.size(), 1000u);
   const auto x = phase_from_rate(y.data(), y.size(), 1.0);  // the mean removed: no effect on differences
-  const std::map<std::string, std::array<double, 3>> expected = {  // NIST SP 1065 p. 108, tau 1, 10, 100
+  const std::map<std::string, std::array<double, 3>> expected = {
+      // NIST SP 1065 p. 108, tau 1, 10, 100
       {"adev", {2.922319e-01, 9.965736e-02, 3.897804e-02}}, {"oadev", {2.922319e-01, 9.159953e-02, 3.241343e-02}},
       {"mdev", {2.922319e-01, 6.172376e-02, 2.170921e-02}}, {"hdev", {2.943883e-01, 1.052754e-01, 3.910860e-02}},
       {"tdev", {1.687202e-01, 3.563623e-01, 1.253382e+00}}, {"ohdev", {2.943883e-01, 9.581083e-02, 3.237638e-02}}};
   for (const auto& [name, v] : expected) {
     const std::size_t ms[3] = {1, 10, 100};
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(dev_at(x, statistic_named(name), ms[i], 1.0) / v[i], 1.0, kNistTol) << name << " m " << ms[i];
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(dev_at(x, statistic_named(name), ms[i], 1.0) / v[i], 1.0, kNistTol) << name << " m " << ms[i];
   }
 }
 
 struct Table {
   const char* file;
   const char* data;
-  bool frequency;       // the data are frequency values (converted to phase), else phase
+  bool frequency;  // the data are frequency values (converted to phase), else phase
   double tau0;
   double scale_offset;  // OCXO: y = (f − offset)/offset
   Statistic stat;
@@ -127,7 +128,8 @@ void check_table(const Table& t, bool check_bounds, bool check_noise_id) {
 TEST(AllanReference, Stable32PhaseDatEveryStatisticOctaveWithBoundsAndAllTau) {
   INSWB_SHARED_DATA_OR_SKIP(file, "allan/phasedat_phase.txt");
   for (const char* s : {"adev", "oadev", "mdev", "tdev", "hdev", "ohdev"}) {
-    const std::string octave = std::string("phasedat_") + s + "_octave.csv", all = std::string("phasedat_") + s + "_all.csv";
+    const std::string octave = std::string("phasedat_") + s + "_octave.csv",
+                      all = std::string("phasedat_") + s + "_all.csv";
     check_table({octave.c_str(), "phasedat_phase.txt", false, 1.0, 0.0, statistic_named(s), kStable32Tol}, true, false);
     check_table({all.c_str(), "phasedat_phase.txt", false, 1.0, 0.0, statistic_named(s), kStable32Tol}, false, false);
   }
@@ -135,8 +137,10 @@ TEST(AllanReference, Stable32PhaseDatEveryStatisticOctaveWithBoundsAndAllTau) {
 
 TEST(AllanReference, Stable32GpsWithNoiseIdAndBounds) {
   INSWB_SHARED_DATA_OR_SKIP(file, "allan/gps_1pps_phase.txt.gz");
-  check_table({"gps_adev_decade.csv", "gps_1pps_phase.txt.gz", false, 1.0, 0.0, Statistic::kAdev, kStable32Tol}, true, false);
-  check_table({"gps_oadev_octave.csv", "gps_1pps_phase.txt.gz", false, 1.0, 0.0, Statistic::kOadev, kStable32Tol}, true, true);
+  check_table({"gps_adev_decade.csv", "gps_1pps_phase.txt.gz", false, 1.0, 0.0, Statistic::kAdev, kStable32Tol}, true,
+              false);
+  check_table({"gps_oadev_octave.csv", "gps_1pps_phase.txt.gz", false, 1.0, 0.0, Statistic::kOadev, kStable32Tol}, true,
+              true);
   for (const char* s : {"mdev", "tdev", "hdev", "ohdev"}) {
     const std::string f = std::string("gps_") + s + "_octave.csv";
     check_table({f.c_str(), "gps_1pps_phase.txt.gz", false, 1.0, 0.0, statistic_named(s), kStable32Tol}, true, false);
@@ -158,7 +162,8 @@ TEST(AllanReference, Stable32PinkNoiseAtA42SecondInterval) {
     const std::string f = std::string("pink_") + s + "_all_tau0_42s.csv";
     check_table({f.c_str(), "pink_frequency.txt", true, 42.0, 0.0, statistic_named(s), kStable32Tol}, false, false);
   }
-  check_table({"pink_oadev_octave_tau0_1s.csv", "pink_frequency.txt", true, 1.0, 0.0, Statistic::kOadev, kStable32Tol}, true, true);
+  check_table({"pink_oadev_octave_tau0_1s.csv", "pink_frequency.txt", true, 1.0, 0.0, Statistic::kOadev, kStable32Tol},
+              true, true);
 }
 
 TEST(AllanReference, SyntheticGyroRegressionAnchor) {
@@ -167,8 +172,11 @@ TEST(AllanReference, SyntheticGyroRegressionAnchor) {
   ASSERT_EQ(y.size(), 65536u);
   const auto x = phase_from_rate(y.data(), y.size(), 0.02);
   // allantools' OADEV of these printed values (synth_gyro_50hz_expected.csv, first rows).
-  const std::pair<std::size_t, double> anchor[] = {{1, 7.1798979577e-04}, {2, 5.0933531249e-04}, {4, 3.6614797741e-04},
-                                                   {64, 1.3074546915e-04}, {256, 1.1628778697e-04}};
+  const std::pair<std::size_t, double> anchor[] = {{1, 7.1798979577e-04},
+                                                   {2, 5.0933531249e-04},
+                                                   {4, 3.6614797741e-04},
+                                                   {64, 1.3074546915e-04},
+                                                   {256, 1.1628778697e-04}};
   for (const auto& [m, v] : anchor) EXPECT_NEAR(dev_at(x, Statistic::kOadev, m, 0.02) / v, 1.0, 1e-9) << m;
 }
 
@@ -211,7 +219,7 @@ TEST(Confidence, Chi2QuantilesAndGreenhallLimits) {
   }
   EXPECT_NEAR(greenhall_edf(0, 2, 8, 200001, true, false) / greenhall_edf(0, 2, 8, 100001, true, false), 2.0, 1e-3);
   EXPECT_THROW(greenhall_edf(-3, 2, 1, 100, true, false), std::invalid_argument);  // α + 2d ≤ 1
-  EXPECT_THROW(greenhall_edf(0, 2, 60, 100, true, false), std::invalid_argument);   // no term
+  EXPECT_THROW(greenhall_edf(0, 2, 60, 100, true, false), std::invalid_argument);  // no term
 }
 
 }  // namespace
@@ -223,9 +231,9 @@ namespace {
 TEST(Confidence, LongTauOfWhitePhaseNoiseStaysCheapAndContinuous) {
   // 24 h at 600 Hz: 51.84 M phase points. At m = 10^6 the exact sum would need 3·10^6 terms; the
   // scaled evaluation must agree with the exact one where both are affordable and be quick here.
-  const double exact = greenhall_edf(2, 2, 300000, 15000000, true, false);     // 9·10^5 terms: exact
-  const double scaled = greenhall_edf(2, 2, 400000, 20000000, true, false);    // 1.2·10^6 terms: scaled
-  EXPECT_NEAR(scaled / exact, 20000000.0 / 15000000.0, 0.01 * 4.0 / 3.0);      // white PM: EDF ∝ M
+  const double exact = greenhall_edf(2, 2, 300000, 15000000, true, false);   // 9·10^5 terms: exact
+  const double scaled = greenhall_edf(2, 2, 400000, 20000000, true, false);  // 1.2·10^6 terms: scaled
+  EXPECT_NEAR(scaled / exact, 20000000.0 / 15000000.0, 0.01 * 4.0 / 3.0);    // white PM: EDF ∝ M
   const double big = greenhall_edf(2, 2, 10000000, 51840000, true, false);
   EXPECT_GT(big, 0.0);
   EXPECT_TRUE(std::isfinite(big));

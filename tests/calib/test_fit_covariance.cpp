@@ -1,12 +1,10 @@
 // The covariance every calibration fit reports (calib/src/fit_covariance.hpp), on linear
 // least-squares problems small enough to solve by hand: the numbers below are derived in the
 // comments, not read from the code.
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
-#include <ceres/ceres.h>
-
 #include <Eigen/Core>
-
 #include <vector>
 
 #include "../../calib/src/fit_covariance.hpp"  // private to calib: no include path reaches it

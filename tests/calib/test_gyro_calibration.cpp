@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <inswb/calib/gyro_calibration.hpp>
 #include <inswb/calib/gyro_poses.hpp>
 #include <inswb/devices/frames.hpp>
@@ -27,7 +26,8 @@ const Geodetic kSite{deg_to_rad(23.0293), deg_to_rad(120.2203), 30.0};
 
 TableRun run_with(const char* up, const char* zero, double lead_static_s) {
   TableRun r;
-  r.mounting = rotation_table::mounting_from_axes(rotation_table::parse_signed_axis(up), rotation_table::parse_signed_axis(zero));
+  r.mounting = rotation_table::mounting_from_axes(rotation_table::parse_signed_axis(up),
+                                                  rotation_table::parse_signed_axis(zero));
   r.zero_azimuth_rad = deg_to_rad(30.0);
   const auto seg = [](TableSegment::Kind k, double dur, double rate_deg, double angle_deg) {
     TableSegment s;
@@ -38,9 +38,18 @@ TableRun run_with(const char* up, const char* zero, double lead_static_s) {
     return s;
   };
   using K = TableSegment::Kind;
-  r.segments = {seg(K::kStatic, lead_static_s, 0, 0), seg(K::kRate, 20, 10, 0),   seg(K::kStatic, 8, 0, 0),  seg(K::kRate, 20, -10, 0),
-                seg(K::kStatic, 8, 0, 0),             seg(K::kRate, 15, 100, 0),  seg(K::kStatic, 8, 0, 0),  seg(K::kRate, 15, -100, 0),
-                seg(K::kStatic, 8, 0, 0),             seg(K::kTurn, 0, 20, 720),  seg(K::kStatic, 8, 0, 0),  seg(K::kTurn, 0, 20, -450),
+  r.segments = {seg(K::kStatic, lead_static_s, 0, 0),
+                seg(K::kRate, 20, 10, 0),
+                seg(K::kStatic, 8, 0, 0),
+                seg(K::kRate, 20, -10, 0),
+                seg(K::kStatic, 8, 0, 0),
+                seg(K::kRate, 15, 100, 0),
+                seg(K::kStatic, 8, 0, 0),
+                seg(K::kRate, 15, -100, 0),
+                seg(K::kStatic, 8, 0, 0),
+                seg(K::kTurn, 0, 20, 720),
+                seg(K::kStatic, 8, 0, 0),
+                seg(K::kTurn, 0, 20, -450),
                 seg(K::kStatic, 15, 0, 0)};
   return r;
 }
@@ -49,8 +58,8 @@ ImuCalibration truth_errors() {
   ImuCalibration e;
   e.gyro.bias = Eigen::Vector3d(units::deg_h_to_rad_s(2.0), units::deg_h_to_rad_s(-1.5), units::deg_h_to_rad_s(0.7));
   e.gyro.scale_factor = Eigen::Vector3d(300e-6, -200e-6, 150e-6);
-  e.gyro.misalignment << 0, units::arcsec_to_rad(20), units::arcsec_to_rad(-15), units::arcsec_to_rad(10), 0, units::arcsec_to_rad(30),
-      units::arcsec_to_rad(-25), units::arcsec_to_rad(5), 0;
+  e.gyro.misalignment << 0, units::arcsec_to_rad(20), units::arcsec_to_rad(-15), units::arcsec_to_rad(10), 0,
+      units::arcsec_to_rad(30), units::arcsec_to_rad(-25), units::arcsec_to_rad(5), 0;
   return e;
 }
 
@@ -79,7 +88,9 @@ std::vector<GyroRun> session(bool noisy, std::uint64_t seed, double arw_deg_rth 
 TEST(GyroSegmentation, FindsThePlanInTheLogWithItsOffset) {
   const std::vector<GyroRun> runs = session(true, 1);
   for (const auto& r : runs) {
-    EXPECT_TRUE(r.segmentation.mismatches.empty()) << r.name << ": " << r.segmentation.mismatches.front() << " offset " << r.segmentation.offset_s << " rms " << r.segmentation.profile_rms_rad_s;
+    EXPECT_TRUE(r.segmentation.mismatches.empty())
+        << r.name << ": " << r.segmentation.mismatches.front() << " offset " << r.segmentation.offset_s << " rms "
+        << r.segmentation.profile_rms_rad_s;
     EXPECT_NEAR(r.segmentation.offset_s, 7.0, 0.1) << r.name;
     EXPECT_EQ(r.segmentation.windows.size(), 13u);
   }
@@ -98,7 +109,8 @@ TEST(GyroSegmentation, ALogThatDoesNotMatchItsPlanIsNamed) {
   EXPECT_TRUE(named) << seg.mismatches.front();
   // Too short a log.
   c.duration_s = 30.0;
-  const rotation_table::RunSegmentation short_seg = rotation_table::segment_run(simulate(c).log, run_with("-z", "x", 20.0));
+  const rotation_table::RunSegmentation short_seg =
+      rotation_table::segment_run(simulate(c).log, run_with("-z", "x", 20.0));
   ASSERT_FALSE(short_seg.mismatches.empty());
   EXPECT_THAT(short_seg.mismatches.front(), HasSubstr("shorter than its plan"));
 }
@@ -162,11 +174,11 @@ TEST(GyroCalibrationTable, NoisyRunsGiveTheTruthWithinAnHonestSigma) {
     const GyroCalibration g = calibrate_gyro_table(session(true, seed * 7), o);
     ASSERT_TRUE(g.status.usable()) << g.status.message;
     Eigen::Matrix<double, kGyroParams, 1> truth;
-    truth << t.gyro.bias, t.gyro.scale_factor, t.gyro.misalignment(0, 1), t.gyro.misalignment(0, 2), t.gyro.misalignment(1, 0),
-        t.gyro.misalignment(1, 2), t.gyro.misalignment(2, 0), t.gyro.misalignment(2, 1);
+    truth << t.gyro.bias, t.gyro.scale_factor, t.gyro.misalignment(0, 1), t.gyro.misalignment(0, 2),
+        t.gyro.misalignment(1, 0), t.gyro.misalignment(1, 2), t.gyro.misalignment(2, 0), t.gyro.misalignment(2, 1);
     Eigen::Matrix<double, kGyroParams, 1> est;
-    est << g.model.bias, g.model.scale_factor, g.model.misalignment(0, 1), g.model.misalignment(0, 2), g.model.misalignment(1, 0),
-        g.model.misalignment(1, 2), g.model.misalignment(2, 0), g.model.misalignment(2, 1);
+    est << g.model.bias, g.model.scale_factor, g.model.misalignment(0, 1), g.model.misalignment(0, 2),
+        g.model.misalignment(1, 0), g.model.misalignment(1, 2), g.model.misalignment(2, 0), g.model.misalignment(2, 1);
     for (int i = 0; i < kGyroParams; ++i) {
       const double z = (est[i] - truth[i]) / g.sigma[i];
       z2 += z * z;
@@ -195,7 +207,6 @@ TEST(GyroCalibrationTable, OneAxisTurnedOnlyIsRefusedWithTheAxisNamed) {
 }  // namespace
 }  // namespace inswb::calib
 
-
 namespace inswb::calib {
 namespace {
 
@@ -204,9 +215,9 @@ namespace {
 Simulation pose_session(double lat_deg, bool noisy, std::uint64_t seed) {
   std::vector<Eigen::Matrix3d> att;
   std::vector<double> hold;
-  const double poses[15][3] = {{0, 0, 0},     {90, 0, 0},    {180, 0, 30},  {-90, 0, 60}, {0, 90 - 1, 0}, {0, -89, 45}, {45, 30, 10},
-                               {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300}, {60, 60, 45}, {-60, -60, 135}, {30, -45, 250},
-                               {170, 20, 80}, {10, 10, 10}};
+  const double poses[15][3] = {{0, 0, 0},    {90, 0, 0},      {180, 0, 30},   {-90, 0, 60},    {0, 90 - 1, 0},
+                               {0, -89, 45}, {45, 30, 10},    {-45, 30, 100}, {135, -30, 200}, {-135, -30, 300},
+                               {60, 60, 45}, {-60, -60, 135}, {30, -45, 250}, {170, 20, 80},   {10, 10, 10}};
   for (int i = 0; i < 15; ++i) {
     att.push_back(C_b_n_from_euler({deg_to_rad(poses[i][0]), deg_to_rad(poses[i][1]), deg_to_rad(poses[i][2])}));
     hold.push_back(i == 0 ? 20.0 : 6.0);
@@ -252,10 +263,10 @@ TEST(GyroCalibrationPoses, NoisyMemsSessionsAreWithinAnHonestSigma) {
     const GyroPoseCalibration g = fit_poses(pose_session(45.0, true, seed * 13), 45.0);
     ASSERT_TRUE(g.status.usable()) << g.status.message;
     Eigen::Matrix<double, kGyroParams, 1> truth, est;
-    truth << t.gyro.bias, t.gyro.scale_factor, t.gyro.misalignment(0, 1), t.gyro.misalignment(0, 2), t.gyro.misalignment(1, 0),
-        t.gyro.misalignment(1, 2), t.gyro.misalignment(2, 0), t.gyro.misalignment(2, 1);
-    est << g.model.bias, g.model.scale_factor, g.model.misalignment(0, 1), g.model.misalignment(0, 2), g.model.misalignment(1, 0),
-        g.model.misalignment(1, 2), g.model.misalignment(2, 0), g.model.misalignment(2, 1);
+    truth << t.gyro.bias, t.gyro.scale_factor, t.gyro.misalignment(0, 1), t.gyro.misalignment(0, 2),
+        t.gyro.misalignment(1, 0), t.gyro.misalignment(1, 2), t.gyro.misalignment(2, 0), t.gyro.misalignment(2, 1);
+    est << g.model.bias, g.model.scale_factor, g.model.misalignment(0, 1), g.model.misalignment(0, 2),
+        g.model.misalignment(1, 0), g.model.misalignment(1, 2), g.model.misalignment(2, 0), g.model.misalignment(2, 1);
     for (int i = 3; i < kGyroParams; ++i) {  // S and M; the bias σ is mostly the unknown Earth rate
       const double z = (est[i] - truth[i]) / g.sigma[i];
       z2 += z * z;
@@ -265,7 +276,7 @@ TEST(GyroCalibrationPoses, NoisyMemsSessionsAreWithinAnHonestSigma) {
   }
   const double rms = std::sqrt(z2 / n);
   RecordProperty("z_rms_poses", std::to_string(rms));
-  EXPECT_GT(rms, 0.6);   // 72 values: 99 % band about [0.78, 1.21]; the model floor widens it
+  EXPECT_GT(rms, 0.6);  // 72 values: 99 % band about [0.78, 1.21]; the model floor widens it
   EXPECT_LT(rms, 1.35);
 }
 

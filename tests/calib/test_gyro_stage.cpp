@@ -3,9 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <string>
-
 #include <inswb/calib/gyro_stage.hpp>
+#include <string>
 
 namespace inswb::calib {
 namespace {
@@ -13,8 +12,9 @@ namespace {
 TEST(GyroStage, AccelerometerFrameSigmaAddsMisalignmentTiltAndScaleInQuadrature) {
   TriadCalibration a;
   a.triad = Triad::kAccel;
-  a.misalignment_sigma(1, 0) = a.misalignment_sigma(2, 0) = a.misalignment_sigma(2, 1) = 1e-4;   // RMS 1e-4 over 3 angles
-  a.bias_sigma = Eigen::Vector3d::Constant(9.8e-4);       // m/s²: a tilt of 1e-4 rad at g = 9.8
+  a.misalignment_sigma(1, 0) = a.misalignment_sigma(2, 0) = a.misalignment_sigma(2, 1) =
+      1e-4;                                          // RMS 1e-4 over 3 angles
+  a.bias_sigma = Eigen::Vector3d::Constant(9.8e-4);  // m/s²: a tilt of 1e-4 rad at g = 9.8
   a.scale_factor_sigma = Eigen::Vector3d::Constant(1e-4);
   EXPECT_NEAR(accel_axis_sigma_rad(a, 9.8), std::sqrt(3.0) * 1e-4, 1e-15);
   // The local gravity, not g0: the same bias tilts less where gravity is stronger.
@@ -33,7 +33,8 @@ TEST(GyroStage, NamedIndicesFollowTheParameterOrder) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       if (r != c) {
-        EXPECT_EQ(std::string(gyro_parameter_name(gyro_misalignment_index(r, c))), std::string("misalignment_") + axes[r] + axes[c]);
+        EXPECT_EQ(std::string(gyro_parameter_name(gyro_misalignment_index(r, c))),
+                  std::string("misalignment_") + axes[r] + axes[c]);
       }
 }
 

@@ -1,12 +1,11 @@
 // Noise terms recovered from simulated logs of known truth, and the honesty of their bounds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <inswb/calib/characterize.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
 
 #include "scenario_builder.hpp"
 
@@ -50,7 +49,7 @@ TEST(NoiseFit, WhiteNoiseAloneGivesNAndFlagsTheRest) {
   const auto& w = r.axes[0].fit.terms[kWhite];
   EXPECT_TRUE(w.identifiable);
   EXPECT_NEAR(w.value / N, 1.0, 3.0 * (w.hi - w.lo) / 2.0 / N);  // within 3σ of its own bounds
-  EXPECT_LT(std::abs(w.value / N - 1.0), 0.02);                   // and within 2 %: 360 000 samples
+  EXPECT_LT(std::abs(w.value / N - 1.0), 0.02);                  // and within 2 %: 360 000 samples
   EXPECT_FALSE(r.axes[0].fit.terms[kRateRamp].identifiable);
   EXPECT_FALSE(r.axes[0].fit.terms[kRateRamp].note.empty());
   ASSERT_TRUE(r.axes[0].read_offs.white.has_value());
@@ -97,7 +96,8 @@ TEST(NoiseFit, Imu500RecoversArwBiasInstabilityAndRandomWalk) {
     const auto& e = f.terms[term];
     EXPECT_TRUE(e.identifiable) << term_name(term) << " " << e.note;
     const double sigma = 0.5 * (e.hi - e.lo);
-    EXPECT_NEAR(e.value, truth[term], 3.0 * sigma) << term_name(term) << " value " << e.value << " truth " << truth[term];
+    EXPECT_NEAR(e.value, truth[term], 3.0 * sigma)
+        << term_name(term) << " value " << e.value << " truth " << truth[term];
   }
 }
 
@@ -180,7 +180,8 @@ TEST(Characterize, WarmUpTransientIsDetected) {
   auto sim = simulate(gyro_log({1e-4, 0.0, 0.0}, 3000.0, 20.0, 9));
   ImuLog log = sim.log;
   for (int c = 1; c < 6; ++c) log.channel[c].clear();
-  for (std::size_t k = 0; k < log.size(); ++k) log[Channel::kGx][k] += 2e-4 * std::exp(-static_cast<double>(k) / 20.0 / 60.0);
+  for (std::size_t k = 0; k < log.size(); ++k)
+    log[Channel::kGx][k] += 2e-4 * std::exp(-static_cast<double>(k) / 20.0 / 60.0);
   const AllanResult r = characterize(log);
   ASSERT_TRUE(r.check.warmup_end_s.has_value());
   EXPECT_GT(*r.check.warmup_end_s, 60.0);
@@ -224,8 +225,8 @@ TEST(Characterize, AStuckChannelIsReportedAndSkippedAndAllStuckIsRefused) {
   SimulationConfig c = gyro_log({1e-3, 0.0, 0.0}, 200.0, 50.0, 3);
   c.accel_noise.white = 1e-3;
   ImuLog log = simulate(c).log;
-  std::fill(log[Channel::kGz].begin(), log[Channel::kGz].end(), 0.0);   // a dead gyro
-  std::fill(log[Channel::kAz].begin(), log[Channel::kAz].end(), 1.0);   // an accelerometer stuck at 1.0
+  std::fill(log[Channel::kGz].begin(), log[Channel::kGz].end(), 0.0);  // a dead gyro
+  std::fill(log[Channel::kAz].begin(), log[Channel::kAz].end(), 1.0);  // an accelerometer stuck at 1.0
   const AllanResult r = characterize(log);
   EXPECT_EQ(r.check.stuck, (std::vector<Channel>{Channel::kGz, Channel::kAz}));
   EXPECT_EQ(r.axes.size(), 4u);
@@ -246,7 +247,8 @@ TEST(Characterize, ASpectralLineIsNamedOnlyWhenThereIsOne) {
   EXPECT_NEAR(*r.axes[0].spectral_line_hz, 7.0, 100.0 / 1024.0);  // one bin of the 1024-point periodogram
   // A warm-up drift rejects the model too, but is no spectral line.
   ImuLog warm = one_gyro_axis(gyro_log({1e-4, 0.0, 0.0}, 3000.0, 20.0, 9));
-  for (std::size_t k = 0; k < warm.size(); ++k) warm[Channel::kGx][k] += 5e-4 * std::exp(-static_cast<double>(k) / 20.0 / 300.0);
+  for (std::size_t k = 0; k < warm.size(); ++k)
+    warm[Channel::kGx][k] += 5e-4 * std::exp(-static_cast<double>(k) / 20.0 / 300.0);
   const AllanResult w = characterize(warm);
   EXPECT_FALSE(w.axes[0].spectral_line_hz.has_value());
 }
@@ -257,7 +259,7 @@ TEST(SpecCheck, ALimitInsideTheBoundsIsMarginalAndTheVerdictsFollowTheBounds) {
   const TermEstimate& w = r.axes[0].fit.terms[kWhite];
   ASSERT_TRUE(w.identifiable);
   NoiseSpec spec;
-  spec.gyro_arw = 0.5 * (w.lo + w.hi);    // inside the bounds
+  spec.gyro_arw = 0.5 * (w.lo + w.hi);  // inside the bounds
   EXPECT_EQ(spec_check(r, spec).at(0).verdict, SpecVerdict::kMarginal);
   spec.gyro_arw = 1.01 * w.hi;
   EXPECT_EQ(spec_check(r, spec).at(0).verdict, SpecVerdict::kPass);
@@ -286,7 +288,7 @@ TEST(FilterNoise, TheLargestAxisOfEachTriadAndBoundsForWhatTheLogCouldNotResolve
     r.axes.push_back(a);
   }
   r.axes[0].fit.terms[kWhite] = {1e-5, 0.9e-5, 1.1e-5, true, ""};
-  r.axes[1].fit.terms[kWhite] = {0.0, 0.0, 3e-5, false, ""};    // unresolved: its bound leads
+  r.axes[1].fit.terms[kWhite] = {0.0, 0.0, 3e-5, false, ""};  // unresolved: its bound leads
   r.axes[0].fit.terms[kRandomWalk] = {2e-7, 1e-7, 3e-7, true, ""};
   r.axes[2].fit.terms[kWhite] = {4e-4, 3.9e-4, 4.1e-4, true, ""};
   const FilterNoise n = filter_noise(r);

@@ -3,14 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/error.hpp>
 
 namespace inswb {
 namespace {
 
-ImuLog one_sample(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, Signal gyro_signal = Signal::kRate, Signal accel_signal = Signal::kRate) {
+ImuLog one_sample(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, Signal gyro_signal = Signal::kRate,
+                  Signal accel_signal = Signal::kRate) {
   ImuLog log;
   log.source = "log.csv";
   log.t_ns = {0};
@@ -34,8 +34,8 @@ TEST(Calibration, CorrectionIsKTimesOutputMinusBias) {
   c.correction = Eigen::Vector3d(0.5, 0.5, 0.5).asDiagonal();
   ImuLog log = one_sample({0.1, 0.2, 0.3}, {3, 5, 7});
   apply_calibrations(log, {c});
-  EXPECT_EQ(accel_of(log), Eigen::Vector3d(1, 2, 3));   // 0.5 · ((3, 5, 7) − 1)
-  EXPECT_EQ(gyro_of(log), Eigen::Vector3d(0.1, 0.2, 0.3));   // the other triad untouched
+  EXPECT_EQ(accel_of(log), Eigen::Vector3d(1, 2, 3));         // 0.5 · ((3, 5, 7) − 1)
+  EXPECT_EQ(gyro_of(log), Eigen::Vector3d(0.1, 0.2, 0.3));    // the other triad untouched
   EXPECT_THROW(apply_calibrations(log, {c, c}), InputError);  // a second accelerometer calibration
 }
 
@@ -71,20 +71,20 @@ TEST(Calibration, CountsBecomeNominalSiThroughTheProfileInBodyAxes) {
   EXPECT_TRUE(accel_of(log).isApprox(Eigen::Vector3d(2, 1, -3), 1e-15)) << accel_of(log).transpose();
   EXPECT_EQ(log.accel_signal, Signal::kRate);
   ImuLog counts = one_sample({5, 5, 5}, {0, 0, 0}, Signal::kCounts);
-  EXPECT_THROW(counts_to_nominal_si(counts, &p), InputError);   // the profile's gyros are not counts
+  EXPECT_THROW(counts_to_nominal_si(counts, &p), InputError);  // the profile's gyros are not counts
   EXPECT_THROW(counts_to_nominal_si(counts, nullptr), InputError);
 }
 
 TEST(Calibration, SigmaSummariesCountOnlyTheFittedAngles) {
   TriadCalibration g;
   g.triad = Triad::kGyro;
-  g.misalignment_sigma << 0, 1, 1, 1, 0, 1, 1, 1, 0;   // six angles of 1
+  g.misalignment_sigma << 0, 1, 1, 1, 0, 1, 1, 1, 0;  // six angles of 1
   EXPECT_DOUBLE_EQ(g.misalignment_sigma_rms(), 1.0);
   TriadCalibration a;
   a.triad = Triad::kAccel;
-  a.misalignment_sigma(1, 0) = 3.0;   // yx; zx and zy 0: RMS over three angles
+  a.misalignment_sigma(1, 0) = 3.0;  // yx; zx and zy 0: RMS over three angles
   EXPECT_DOUBLE_EQ(a.misalignment_sigma_rms(), std::sqrt(3.0));
-  a.bias_sigma = Eigen::Vector3d(300, 0, 0);   // counts at 100 counts per m/s²
+  a.bias_sigma = Eigen::Vector3d(300, 0, 0);  // counts at 100 counts per m/s²
   a.model.sensitivity = 100.0;
   EXPECT_DOUBLE_EQ(a.bias_sigma_rms_si(), std::sqrt(3.0));
 }

@@ -4,14 +4,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/memory.hpp>
-
-#include <algorithm>
-#include <cstdio>
-#include <cstdint>
-#include <functional>
 #include <string>
 
 #include "read_error.hpp"
@@ -27,8 +26,8 @@ constexpr int kRows = 150'000;  // ≈ 16 MB
 // Row k of the test log: time k/600 s, values that tell the row and the column apart.
 std::string row(int k, char sep = ',') {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%.9f%c%.17g%c%.17g%c%.17g%c%.17g%c%.17g%c%.17g", k / 600.0, sep, 1e-5 * k, sep, -2e-5 * k, sep,
-                3e-7 * k, sep, 0.01 + 1e-9 * k, sep, -0.02, sep, -9.8 - 1e-8 * k);
+  std::snprintf(buf, sizeof buf, "%.9f%c%.17g%c%.17g%c%.17g%c%.17g%c%.17g%c%.17g", k / 600.0, sep, 1e-5 * k, sep,
+                -2e-5 * k, sep, 3e-7 * k, sep, 0.01 + 1e-9 * k, sep, -0.02, sep, -9.8 - 1e-8 * k);
   return buf;
 }
 
@@ -58,7 +57,8 @@ class CsvChunks : public ::testing::Test {
 // the source given back as soon as it is copied; every value arrives, in order, whatever the
 // source's alignment against the 2 MB pages (two sizes of element, sources of 0 to 12 pieces).
 TEST(AppendReleasing, EveryValueArrivesInOrderAndTheSourceIsLeftEmpty) {
-  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{262'143}, std::size_t{262'145}, std::size_t{3'000'001}}) {
+  for (const std::size_t n :
+       {std::size_t{0}, std::size_t{1}, std::size_t{262'143}, std::size_t{262'145}, std::size_t{3'000'001}}) {
     std::vector<double> into(1000, -1.0), from(n);
     for (std::size_t k = 0; k < n; ++k) from[k] = 0.5 * static_cast<double>(k);
     append_releasing(into, from);
@@ -81,7 +81,9 @@ TEST_F(CsvChunks, EverySampleIsReadInOrder) {
     for (int k = 0; k < kRows; k += 997) {
       double t = 0, gx = 0;
       std::sscanf(row(k).c_str(), "%lf,%lf", &t, &gx);
-      ASSERT_EQ(log.t_ns[k], static_cast<std::int64_t>(std::llround(std::stod(row(k).substr(0, row(k).find(','))) * 1e9))) << k;
+      ASSERT_EQ(log.t_ns[k],
+                static_cast<std::int64_t>(std::llround(std::stod(row(k).substr(0, row(k).find(','))) * 1e9)))
+          << k;
       ASSERT_EQ(log[Channel::kGx][k], gx) << k;  // correctly rounded, as the text's one pass gives it
       ASSERT_EQ(log[Channel::kAz][k], -9.8 - 1e-8 * k) << k;
     }
@@ -92,8 +94,8 @@ TEST_F(CsvChunks, EverySampleIsReadInOrder) {
 TEST_F(CsvChunks, AnErrorLateInTheFileNamesItsLineAndColumn) {
   const int bad = kRows * 4 / 5;
   const auto p = file("late.csv", log_text([&](int k, std::string& line) {
-    if (k == bad) line.replace(line.find(',', line.find(',') + 1) + 1, 4, "x.yz");  // gy
-  }));
+                        if (k == bad) line.replace(line.find(',', line.find(',') + 1) + 1, 4, "x.yz");  // gy
+                      }));
   const std::string e = testsupport::read_error(p);
   EXPECT_THAT(e, HasSubstr("late.csv:" + std::to_string(bad + 2) + ":")) << e;
   EXPECT_THAT(e, HasSubstr("column 'gy'")) << e;
@@ -102,9 +104,9 @@ TEST_F(CsvChunks, AnErrorLateInTheFileNamesItsLineAndColumn) {
 TEST_F(CsvChunks, TheFirstErrorInTheFileIsTheOneReported) {
   const int early = kRows / 5, late = kRows * 4 / 5;
   const auto p = file("two.csv", log_text([&](int k, std::string& line) {
-    if (k == early) line += ",1";             // a field too many
-    if (k == late) line = line.substr(0, 20);  // cut short
-  }));
+                        if (k == early) line += ",1";              // a field too many
+                        if (k == late) line = line.substr(0, 20);  // cut short
+                      }));
   const std::string e = testsupport::read_error(p);
   EXPECT_THAT(e, HasSubstr("two.csv:" + std::to_string(early + 2) + ": expected 7 fields")) << e;
 }
@@ -112,9 +114,9 @@ TEST_F(CsvChunks, TheFirstErrorInTheFileIsTheOneReported) {
 TEST_F(CsvChunks, CommentsAndBlankLinesKeepTheLineNumbers) {
   const int bad = kRows * 3 / 4;
   const auto p = file("comments.csv", log_text([&](int k, std::string& line) {
-    if (k % 1000 == 500) line = "# a comment\n\n  \n" + line;  // three more lines before this row
-    if (k == bad) line += "junk";
-  }));
+                        if (k % 1000 == 500) line = "# a comment\n\n  \n" + line;  // three more lines before this row
+                        if (k == bad) line += "junk";
+                      }));
   const int extra = 3 * (bad / 1000 + (bad % 1000 >= 500 ? 1 : 0));
   const std::string e = testsupport::read_error(p);
   EXPECT_THAT(e, HasSubstr("comments.csv:" + std::to_string(bad + 2 + extra) + ":")) << e;
@@ -127,14 +129,19 @@ TEST_F(CsvChunks, TimeAnomaliesAreTheOnesOnePassFinds) {
   // The row where two threads cut the body: the first after its middle byte.
   const std::string plain = log_text();
   const std::size_t body = plain.find('\n') + 1;
-  const int cut = static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
-                                              plain.begin() + static_cast<std::ptrdiff_t>(body + (plain.size() - body) / 2), '\n'));
+  const int cut =
+      static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
+                                  plain.begin() + static_cast<std::ptrdiff_t>(body + (plain.size() - body) / 2), '\n'));
   auto edits = [cut](bool one_pass) {
     return [one_pass, cut](int k, std::string& line) {
-      auto time_of = [](int j) { const std::string r = row(j); return r.substr(0, r.find(',')); };
+      auto time_of = [](int j) {
+        const std::string r = row(j);
+        return r.substr(0, r.find(','));
+      };
       if (one_pass && k == 0) line.insert(line.find(',') + 1, " ");
-      if (k > cut - 300 && k < cut + 300) line = time_of(cut - 300) + line.substr(line.find(','));  // 599 duplicates, the cut among them
-      if (k == 1000 || k == kRows - 10) line = time_of(k - 10) + line.substr(line.find(','));      // steps back
+      if (k > cut - 300 && k < cut + 300)
+        line = time_of(cut - 300) + line.substr(line.find(','));  // 599 duplicates, the cut among them
+      if (k == 1000 || k == kRows - 10) line = time_of(k - 10) + line.substr(line.find(','));  // steps back
       if (k == kRows / 3) line.replace(line.rfind(',') + 1, std::string::npos, "nan");
     };
   };
@@ -161,8 +168,9 @@ TEST_F(CsvChunks, AWindowsEdgeIsInvisible) {
   const std::string plain = log_text();
   const std::size_t body = plain.find('\n') + 1;
   const std::size_t last_newline = plain.rfind('\n', body + (std::size_t{256} << 10) - 1);
-  const int first_of_next = static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
-                                                        plain.begin() + static_cast<std::ptrdiff_t>(last_newline) + 1, '\n'));
+  const int first_of_next =
+      static_cast<int>(std::count(plain.begin() + static_cast<std::ptrdiff_t>(body),
+                                  plain.begin() + static_cast<std::ptrdiff_t>(last_newline) + 1, '\n'));
   ASSERT_GT(first_of_next, 1000);
   ASSERT_LT(first_of_next, kRows / 2) << "the edge must lie inside the first chunk";
   const ImuLog log = read_imu_log(file("edge.csv", plain), {});
@@ -173,8 +181,8 @@ TEST_F(CsvChunks, AWindowsEdgeIsInvisible) {
   }
   for (int bad : {first_of_next - 1, first_of_next}) {
     const auto p = file("edge_bad.csv", log_text([&](int k, std::string& line) {
-      if (k == bad) line += ",1";  // a field too many
-    }));
+                          if (k == bad) line += ",1";  // a field too many
+                        }));
     const std::string e = testsupport::read_error(p);
     EXPECT_THAT(e, HasSubstr("edge_bad.csv:" + std::to_string(bad + 2) + ": expected 7 fields")) << e;
   }
@@ -183,11 +191,13 @@ TEST_F(CsvChunks, AWindowsEdgeIsInvisible) {
 TEST_F(CsvChunks, RowsThatAreNotPlainReadTheSame) {
   // Blanks after the commas and a '+' sign: every row takes the general path, with the same values.
   const ImuLog plain = read_imu_log(file("plain.csv", log_text()), {});
-  const ImuLog spaced = read_imu_log(file("spaced.csv", log_text([](int k, std::string& line) {
-                                       for (std::size_t i = line.find(','); i != std::string::npos; i = line.find(',', i + 2)) line.insert(i + 1, " ");
-                                       if (k % 2) line.insert(line.find(',') + 2, "+");
-                                     })),
-                                     {});
+  const ImuLog spaced =
+      read_imu_log(file("spaced.csv", log_text([](int k, std::string& line) {
+                          for (std::size_t i = line.find(','); i != std::string::npos; i = line.find(',', i + 2))
+                            line.insert(i + 1, " ");
+                          if (k % 2) line.insert(line.find(',') + 2, "+");
+                        })),
+                   {});
   EXPECT_EQ(plain.t_ns, spaced.t_ns);
   EXPECT_EQ(plain[Channel::kGx], spaced[Channel::kGx]);
   EXPECT_EQ(plain[Channel::kAz], spaced[Channel::kAz]);

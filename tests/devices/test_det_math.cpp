@@ -1,9 +1,8 @@
 // The bit-reproducible math: accuracy against the libm, and the engine pinned by the standard.
 #include <gtest/gtest.h>
 
-#include <inswb/devices/det_math.hpp>
-
 #include <cmath>
+#include <inswb/devices/det_math.hpp>
 #include <random>
 
 namespace inswb {
@@ -49,10 +48,10 @@ TEST(DetMath, GaussianMomentsAndTail) {
     beyond3 += std::abs(g) > 3.0;
   }
   const double mean = sum / n, var = sum2 / n - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));                 // 5σ of the sample mean
-  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));            // 5σ of the sample variance
-  EXPECT_NEAR(sum4 / n, 3.0, 5.0 * std::sqrt(96.0 / n));      // kurtosis of a normal is 3
-  const double p3 = 0.0026997960632601866;                     // P(|Z| > 3)
+  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));             // 5σ of the sample mean
+  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));        // 5σ of the sample variance
+  EXPECT_NEAR(sum4 / n, 3.0, 5.0 * std::sqrt(96.0 / n));  // kurtosis of a normal is 3
+  const double p3 = 0.0026997960632601866;                // P(|Z| > 3)
   EXPECT_NEAR(beyond3 / double(n), p3, 5.0 * std::sqrt(p3 / n));
 }
 

@@ -1,12 +1,10 @@
 // Direction tests for every frame convention (docs/conventions.md), hand-computed.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <Eigen/Geometry>
-
-#include <cmath>
 
 namespace inswb {
 namespace {
@@ -52,9 +50,10 @@ TEST(Frames, EulerRoundTripIncludingYawNear180) {
 
 TEST(Frames, MatchesEigenAngleAxisComposition) {
   const double r = 0.3, p = -0.4, y = 2.5;
-  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_LT((C_b_n_from_euler({r, p, y}) - expected).norm(), kExactTol);
 }
 

@@ -7,7 +7,6 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/input_resolution.hpp>
 #include <inswb/devices/units.hpp>
-
 #include <string>
 
 namespace inswb {

@@ -70,9 +70,11 @@ TEST(Inspect, CleanTacticalLogPassesEveryCheck) {
   for (const auto& f : r.findings) EXPECT_EQ(f.verdict, Verdict::kPass) << f.check << ": " << f.message;
   EXPECT_NEAR(r.rest.f_mps2 / r.rest.g_mps2, 1.0, 1e-4);
   // |ω| at rest: Earth rate plus the injected bias, within the ARW of a 60 s mean.
-  const Eigen::Vector3d w_true = static_omega_ib_b(sim.log.site ? C_b_n_from_euler({deg_to_rad(2), deg_to_rad(-1), deg_to_rad(75)})
-                                                                 : Eigen::Matrix3d::Identity(), sim.truth.reference) +
-                                 Eigen::Vector3d(1, -2, 0.5) * units::deg_h_to_rad_s(1.0);
+  const Eigen::Vector3d w_true =
+      static_omega_ib_b(sim.log.site ? C_b_n_from_euler({deg_to_rad(2), deg_to_rad(-1), deg_to_rad(75)})
+                                     : Eigen::Matrix3d::Identity(),
+                        sim.truth.reference) +
+      Eigen::Vector3d(1, -2, 0.5) * units::deg_h_to_rad_s(1.0);
   EXPECT_NEAR(r.rest.omega_rad_s, w_true.norm(), 5 * units::deg_rth_to_rad_s_rthz(0.007) / std::sqrt(59.0));
   EXPECT_DOUBLE_EQ(r.static_fraction, 1.0);
 }

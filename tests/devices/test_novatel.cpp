@@ -28,10 +28,13 @@ using testsupport::write_text;
 
 // The ASCII examples of the OEM7 RAWIMUSX, RAWIMUS and RAWIMUX log pages (docs.novatel.com).
 const char* kDocRawImuSx =
-    "%RAWIMUSXA,2209,491674.014;04,41,2209,491674.013699,ea59fe00,329308016,-2706935,4508389,196192,417138,-1000837*038422a7";
-const char* kDocRawImuS = "%RAWIMUSA,2209,491612.254;2209,491612.253588,ea5afe00,329303960,-2512321,4410363,309705,607017,-1009773*1fb76c28";
+    "%RAWIMUSXA,2209,491674.014;04,41,2209,491674.013699,ea59fe00,329308016,-2706935,4508389,196192,417138,-1000837*"
+    "038422a7";
+const char* kDocRawImuS =
+    "%RAWIMUSA,2209,491612.254;2209,491612.253588,ea5afe00,329303960,-2512321,4410363,309705,607017,-1009773*1fb76c28";
 const char* kDocRawImuX =
-    "#RAWIMUXA,USB1,0,64.5,FINESTEERING,2209,491740.110,02000020,0dc5,16809;04,41,2209,491740.109817,ea57fe00,329394068,-2396829,"
+    "#RAWIMUXA,USB1,0,64.5,FINESTEERING,2209,491740.110,02000020,0dc5,16809;04,41,2209,491740.109817,ea57fe00,"
+    "329394068,-2396829,"
     "4481425,321199,257329,-936077*cf9c035d";
 
 std::uint32_t crc_of_ascii(const std::string& line) {
@@ -39,7 +42,9 @@ std::uint32_t crc_of_ascii(const std::string& line) {
   return novatel_crc32(line.data() + 1, star - 1);
 }
 
-std::string error_of(const std::filesystem::path& p, const ReadOptions& o = {}) { return testsupport::read_error(p, o); }
+std::string error_of(const std::filesystem::path& p, const ReadOptions& o = {}) {
+  return testsupport::read_error(p, o);
+}
 
 TEST(NovatelCrc, MatchesNovatelsPublishedRecords) {
   EXPECT_EQ(crc_of_ascii(kDocRawImuSx), 0x038422a7u);
@@ -51,13 +56,14 @@ TEST(NovatelCrc, MatchesNovatelsPublishedRecords) {
 
 TEST(NovatelScale, TableEntriesAreNovatelsFactors) {
   // Hand-typed from "Table: Raw IMU Scale Factors", not from novatel.cpp.
-  EXPECT_DOUBLE_EQ(novatel_imu(32).gyro_rad_per_lsb, std::pow(2.0, -21) * M_PI / 180.0);     // STIM300: 2^-21 deg
-  EXPECT_DOUBLE_EQ(novatel_imu(32).accel_mps_per_lsb, std::pow(2.0, -22));                    // 2^-22 m/s
-  EXPECT_DOUBLE_EQ(novatel_imu(11).accel_mps_per_lsb, std::pow(2.0, -27) * 0.3048);           // HG1700-AG58: 2^-27 ft/s
-  EXPECT_DOUBLE_EQ(novatel_imu(8).gyro_rad_per_lsb, std::pow(2.0, -19));                      // LN-200: 2^-19 rad
-  EXPECT_DOUBLE_EQ(novatel_imu(26).accel_mps_per_lsb, 2.0e-8);                                // ISA-100C: 2.0e-8 m/s
-  EXPECT_DOUBLE_EQ(novatel_imu(31).gyro_rad_per_lsb, 720.0 / std::pow(2.0, 31) * M_PI / 180); // ADIS16488: 720/2^31 deg
-  EXPECT_DOUBLE_EQ(novatel_imu(33).accel_mps_per_lsb, 0.05 / std::pow(2.0, 15));              // KVH1750: 0.05/2^15 m/s
+  EXPECT_DOUBLE_EQ(novatel_imu(32).gyro_rad_per_lsb, std::pow(2.0, -21) * M_PI / 180.0);  // STIM300: 2^-21 deg
+  EXPECT_DOUBLE_EQ(novatel_imu(32).accel_mps_per_lsb, std::pow(2.0, -22));                // 2^-22 m/s
+  EXPECT_DOUBLE_EQ(novatel_imu(11).accel_mps_per_lsb, std::pow(2.0, -27) * 0.3048);       // HG1700-AG58: 2^-27 ft/s
+  EXPECT_DOUBLE_EQ(novatel_imu(8).gyro_rad_per_lsb, std::pow(2.0, -19));                  // LN-200: 2^-19 rad
+  EXPECT_DOUBLE_EQ(novatel_imu(26).accel_mps_per_lsb, 2.0e-8);                            // ISA-100C: 2.0e-8 m/s
+  EXPECT_DOUBLE_EQ(novatel_imu(31).gyro_rad_per_lsb,
+                   720.0 / std::pow(2.0, 31) * M_PI / 180);                       // ADIS16488: 720/2^31 deg
+  EXPECT_DOUBLE_EQ(novatel_imu(33).accel_mps_per_lsb, 0.05 / std::pow(2.0, 15));  // KVH1750: 0.05/2^15 m/s
   EXPECT_EQ(parse_novatel_imu("epson-g320").code, 41);
   EXPECT_EQ(parse_novatel_imu("32").word, std::string("stim300"));
   EXPECT_THROW(parse_novatel_imu("hg9999"), InputError);
@@ -75,8 +81,8 @@ TEST(NovatelReader, DecodesNovatelsExampleRecord) {
   EXPECT_EQ(r.log.gyro_signal, Signal::kIncrement);
   // Epson G320 at 125 Hz: 0.2 mG per 2^16 counts of rate, so an increment of counts·(0.2/2^16)·g0·1e-3/125.
   const double accel_lsb = 0.2 / 65536.0 * 9.80665e-3 / 125.0, gyro_lsb = 0.008 / 65536.0 * M_PI / 180.0 / 125.0;
-  EXPECT_DOUBLE_EQ(r.log[Channel::kAz][0], 329308016 * accel_lsb);   // field "Z accel": z
-  EXPECT_DOUBLE_EQ(r.log[Channel::kAy][0], 2706935 * accel_lsb);     // field "-(Y accel)": −(−2706935)
+  EXPECT_DOUBLE_EQ(r.log[Channel::kAz][0], 329308016 * accel_lsb);  // field "Z accel": z
+  EXPECT_DOUBLE_EQ(r.log[Channel::kAy][0], 2706935 * accel_lsb);    // field "-(Y accel)": −(−2706935)
   EXPECT_DOUBLE_EQ(r.log[Channel::kAx][0], 4508389 * accel_lsb);
   EXPECT_DOUBLE_EQ(r.log[Channel::kGz][0], 196192 * gyro_lsb);
   EXPECT_DOUBLE_EQ(r.log[Channel::kGy][0], -417138 * gyro_lsb);
@@ -85,7 +91,7 @@ TEST(NovatelReader, DecodesNovatelsExampleRecord) {
   EXPECT_NEAR(r.log[Channel::kAz][0] * 125.0, 9.855, 0.001);
   ASSERT_EQ(r.log.imu_status.size(), 1u);
   EXPECT_EQ(r.log.imu_status[0], 0xea59fe00u);
-  EXPECT_EQ(r.log.imu_error[0], 0);   // IMU Info 04: bit 0 clear
+  EXPECT_EQ(r.log.imu_error[0], 0);  // IMU Info 04: bit 0 clear
   EXPECT_THAT(r.log.device, HasSubstr("epson-g320"));
   std::filesystem::remove_all(dir);
 }
@@ -111,7 +117,7 @@ SimulationConfig quiet_static(double seconds, double rate_hz) {
   c.site = {units::deg_to_rad(47.4), units::deg_to_rad(8.5), 440.0};
   c.seed = 3;
   c.motion.segments.push_back({MotionSegment::Kind::kHold, seconds});
-  c.gyro_noise.white = 1e-4;      // [rad/s/√Hz]: enough to exercise the counts
+  c.gyro_noise.white = 1e-4;  // [rad/s/√Hz]: enough to exercise the counts
   c.accel_noise.white = 1e-3;
   return c;
 }
@@ -195,7 +201,7 @@ TEST(NovatelReader, BrokenFilesNameTheRecord) {
   write_text(dir / "trunc.gps", bin.substr(0, bin.size() - 7));
   EXPECT_THAT(error_of(dir / "trunc.gps"), HasSubstr("truncated NovAtel binary record"));
   std::string flipped = bin;
-  flipped[56 * 4 + 30] ^= 0x10;   // inside the fifth record's increments
+  flipped[56 * 4 + 30] ^= 0x10;  // inside the fifth record's increments
   write_text(dir / "flip.gps", flipped);
   EXPECT_THAT(error_of(dir / "flip.gps"), HasSubstr("flip.gps:5:"));
   // Garbage between records is skipped and counted (issue 24), as NovAtel's decoder skips it.
@@ -215,7 +221,7 @@ TEST(NovatelReader, WindowInGpsSecondsOfWeek) {
   w.novatel_start_gps_ns = (2301LL * 604800 - 2) * 1'000'000'000LL;
   write_imu_log(sim, dir / "imu.gps", LogFormat::kNovatel, w);
   ReadOptions o;
-  o.start_gps_s = 3.0;   // seconds into week 2301
+  o.start_gps_s = 3.0;  // seconds into week 2301
   o.end_gps_s = 5.0;
   const ImuLog log = read_imu_log(dir / "imu.gps", o);
   EXPECT_EQ(gps_week_time(log.t_ns.front()).week, 2301);
@@ -237,15 +243,16 @@ TEST(SiteSource, InspvaxWhenThereIsNoBestpos) {
   const std::string head = "INSPVAXA,COM1,0,73.5,FINESTEERING,2300,3600.000,02000000,0000,16809;";
   std::string text = novatel_ascii(head + "INS_ALIGNING,NONE,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,00000000,0");
   for (int k = 0; k < 3; ++k)
-    text += novatel_ascii(head + "INS_SOLUTION_GOOD,INS_PSRSP,51.11637873403,-114.03825114994,1063.6093,-16.9000,0.0,0.0,0.0,"
-                                 "0.1,0.2,191.2,0.9,0.8,1.5,0.01,0.01,0.01,0.02,0.02,0.05,00000000,0");
+    text += novatel_ascii(head +
+                          "INS_SOLUTION_GOOD,INS_PSRSP,51.11637873403,-114.03825114994,1063.6093,-16.9000,0.0,0.0,0.0,"
+                          "0.1,0.2,191.2,0.9,0.8,1.5,0.01,0.01,0.01,0.02,0.02,0.05,00000000,0");
   write_text(dir / "ins.asc", text);
   const SiteFix fix = read_site_fix(dir / "ins.asc");
   EXPECT_EQ(fix.kind, "INSPVAX");
   EXPECT_EQ(fix.fixes, 3u);
-  EXPECT_EQ(fix.without_solution, 1u);   // still aligning: no position yet
+  EXPECT_EQ(fix.without_solution, 1u);  // still aligning: no position yet
   EXPECT_NEAR(units::rad_to_deg(fix.position.lat_rad), 51.11637873403, 1e-12);
-  EXPECT_NEAR(fix.position.h_m, 1063.6093 - 16.9, 1e-9);   // above the geoid + undulation
+  EXPECT_NEAR(fix.position.h_m, 1063.6093 - 16.9, 1e-9);  // above the geoid + undulation
   std::filesystem::remove_all(dir);
 }
 
@@ -263,7 +270,7 @@ TEST(SiteSource, GgaGivesEllipsoidalHeightFromAltitudeAndSeparation) {
   std::string text;
   for (int k = 0; k < 5; ++k)
     text += gga("GNGGA,1200" + std::to_string(10 + k) + ".00,4724.0000,N,00830.6000,E,1,12,0.8,392.1,M,48.3,M,,");
-  text += gga("GPGGA,120020.00,,,,,0,00,99.0,,M,,M,,");   // no fix: skipped
+  text += gga("GPGGA,120020.00,,,,,0,00,99.0,,M,,M,,");  // no fix: skipped
   write_text(dir / "site.nmea", text);
   const SiteFix fix = read_site_fix(dir / "site.nmea");
   EXPECT_EQ(fix.kind, "GGA");

@@ -2,10 +2,9 @@
 // ties, values packed within a few ulps (every pass used), negatives and signed zeros, integers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/rank_select.hpp>
-
-#include <algorithm>
 #include <random>
 
 namespace inswb {
@@ -24,7 +23,8 @@ void expect_ranks(const std::vector<double>& v) {
 }
 
 TEST(RankSelect, OrderedKeyKeepsTheOrderOfDoubles) {
-  const std::vector<double> xs = {-INFINITY, -1e300, -2.5, -1e-310, -0.0, 0.0, 1e-310, 1.0, 1.0000000000000002, 3e300, INFINITY};
+  const std::vector<double> xs = {-INFINITY,          -1e300, -2.5,    -1e-310, -0.0, 0.0, 1e-310, 1.0,
+                                  1.0000000000000002, 3e300,  INFINITY};
   for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
     EXPECT_LT(ordered_key(xs[i]), ordered_key(xs[i + 1])) << xs[i];
     EXPECT_EQ(from_ordered_key(ordered_key(xs[i])), xs[i]);
@@ -39,8 +39,8 @@ TEST(RankSelect, EqualsNthElement) {
     std::vector<double> noise(n), ties(n), packed(n), mixed(n);
     for (std::size_t i = 0; i < n; ++i) {
       noise[i] = g(rng);
-      ties[i] = std::round(4.0 * g(rng)) / 4.0;                         // few distinct values
-      packed[i] = 9.80665 + static_cast<double>(rng() % 64) * 1e-15;   // within a few ulps: all four passes
+      ties[i] = std::round(4.0 * g(rng)) / 4.0;                       // few distinct values
+      packed[i] = 9.80665 + static_cast<double>(rng() % 64) * 1e-15;  // within a few ulps: all four passes
       mixed[i] = (i % 5 == 0) ? -0.0 : (i % 5 == 1 ? 0.0 : -g(rng));
     }
     expect_ranks(noise);
@@ -55,8 +55,9 @@ TEST(RankSelect, AMisleadingSampleFallsBackToTheExactSelect) {
   const std::size_t n = std::size_t{1} << 20;  // a sampling stride of 16
   std::vector<double> periodic(n), crowded(n);
   for (std::size_t i = 0; i < n; ++i) {
-    periodic[i] = i % 16 == 0 ? 0.0 : 1.0 + static_cast<double>(i) * 1e-9;              // the sample sees zeros only
-    crowded[i] = i % 16 == 0 ? static_cast<double>(i) / n : 0.5 + static_cast<double>(i % 977) * 1e-12;  // most of it inside the bracket
+    periodic[i] = i % 16 == 0 ? 0.0 : 1.0 + static_cast<double>(i) * 1e-9;  // the sample sees zeros only
+    crowded[i] = i % 16 == 0 ? static_cast<double>(i) / n
+                             : 0.5 + static_cast<double>(i % 977) * 1e-12;  // most of it inside the bracket
   }
   expect_ranks(periodic);
   expect_ranks(crowded);
@@ -74,7 +75,8 @@ TEST(RankSelect, MedianIntervalOfAJitteredLogWithAGap) {
   for (std::size_t k = 1; k < log.t_ns.size(); ++k) dt.push_back(log.t_ns[k] - log.t_ns[k - 1]);
   std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
   EXPECT_EQ(median_dt_s(log), static_cast<double>(dt[dt.size() / 2]) * 1e-9);
-  EXPECT_EQ(median_dt_s(log.t_ns.data(), 3), static_cast<double>(std::max(log.t_ns[1] - log.t_ns[0], log.t_ns[2] - log.t_ns[1])) * 1e-9);
+  EXPECT_EQ(median_dt_s(log.t_ns.data(), 3),
+            static_cast<double>(std::max(log.t_ns[1] - log.t_ns[0], log.t_ns[2] - log.t_ns[1])) * 1e-9);
 }
 
 TEST(ToRates, InPlaceEqualsTheCopy) {

@@ -3,13 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cstdlib>
-#include <fstream>
 
 #include "read_error.hpp"
 #include "shared_data.hpp"
@@ -19,7 +18,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string error_of(const std::filesystem::path& p, const ReadOptions& o = {}) { return testsupport::read_error(p, o); }
+std::string error_of(const std::filesystem::path& p, const ReadOptions& o = {}) {
+  return testsupport::read_error(p, o);
+}
 
 class Rosbag : public ::testing::Test {
  protected:
@@ -37,7 +38,8 @@ class Rosbag : public ::testing::Test {
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
   static int to_bag(const std::string& name, const std::string& args) {
-    const std::string cmd = "/usr/bin/python3 " + (testsupport::source_dir() / "tests/support/csv_to_rosbag.py").string() + " " +
+    const std::string cmd = "/usr/bin/python3 " +
+                            (testsupport::source_dir() / "tests/support/csv_to_rosbag.py").string() + " " +
                             (dir_ / "imu.csv").string() + " " + (dir_ / name).string() + " " + args;
     return std::system(cmd.c_str());
   }
@@ -59,7 +61,8 @@ TEST_F(Rosbag, SameSamplesInFrdAtEveryCompression) {
     EXPECT_EQ(r.log.t_ns.front(), 1'700'000'000'000'000'000LL + log_.t_ns.front());
     for (std::size_t k = 0; k < log_.size(); k += 37) {
       EXPECT_EQ(r.log.t_ns[k] - r.log.t_ns[0], log_.t_ns[k] - log_.t_ns[0]);
-      for (int c = 0; c < kChannelCount; ++c) EXPECT_EQ(r.log.channel[c][k], log_.channel[c][k]) << compression << " " << c;
+      for (int c = 0; c < kChannelCount; ++c)
+        EXPECT_EQ(r.log.channel[c][k], log_.channel[c][k]) << compression << " " << c;
     }
     // FRD level: the specific force points up, −g on z, whatever REP-103 said in the bag.
     EXPECT_LT(r.log[Channel::kAz][0], -9.7);
@@ -69,7 +72,8 @@ TEST_F(Rosbag, SameSamplesInFrdAtEveryCompression) {
 TEST_F(Rosbag, ZeroStampsFallBackToRecordTimeAndSayIt) {
   ASSERT_EQ(to_bag("zero.bag", "--zero-stamps"), 0);
   const ImuLog log = read_imu_log(dir_ / "zero.bag", {});
-  EXPECT_EQ(log.t_ns.front(), 1'700'000'000'000'000'000LL + log_.t_ns.front() + 1'000'000);   // record time = stamp + 1 ms
+  EXPECT_EQ(log.t_ns.front(),
+            1'700'000'000'000'000'000LL + log_.t_ns.front() + 1'000'000);  // record time = stamp + 1 ms
   ASSERT_EQ(log.notes.size(), 1u);
   EXPECT_THAT(log.notes[0], HasSubstr("record times"));
 }

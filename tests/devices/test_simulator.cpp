@@ -4,7 +4,6 @@
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
 #include <numeric>
 
 #include "allan_reference.hpp"
@@ -272,10 +271,10 @@ TEST(Simulator, TurnOnBiasIsOneConstantPerSessionAndLeavesTheOtherStreamsAlone) 
   const Simulation with = simulate(c);
   for (int a = 0; a < 3; ++a) {
     const double d0 = with.log.channel[a][0] - before.log.channel[a][0];
-    EXPECT_NEAR(d0, with.truth.turn_on_gyro[a], 1e-15);   // the same noise, shifted by the drawn constant
+    EXPECT_NEAR(d0, with.truth.turn_on_gyro[a], 1e-15);  // the same noise, shifted by the drawn constant
     EXPECT_NEAR(with.log.channel[a][1999] - before.log.channel[a][1999], d0, 1e-15);
   }
-  EXPECT_EQ(with.log.channel[3], before.log.channel[3]);   // the accelerometers untouched
+  EXPECT_EQ(with.log.channel[3], before.log.channel[3]);  // the accelerometers untouched
   // Over seeds the drawn constants scatter with the given σ: 300 draws, the sample σ within 10 %.
   double s2 = 0.0;
   for (int seed = 0; seed < 100; ++seed) {

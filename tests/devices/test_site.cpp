@@ -1,11 +1,10 @@
 // The site model pinned against GeographicLib's own WGS84 normal gravity.
 #include <gtest/gtest.h>
 
-#include <inswb/devices/site.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/NormalGravity.hpp>
+#include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 
 namespace inswb {
 namespace {
@@ -21,8 +20,8 @@ TEST(Site, NormalGravityMatchesGeographicLibAtTwoLatitudesAndOneHeight) {
       const Eigen::Vector3d g_n = gravity_n({units::deg_to_rad(lat_deg), 0.0, h_m});
       EXPECT_NEAR(g_n.x(), gy, kGravityTol);
       EXPECT_NEAR(g_n.y(), 0.0, 0.0);
-      EXPECT_NEAR(g_n.z(), -gz, kGravityTol);   // NED down = −(ENU up)
-      EXPECT_GT(g_n.z(), 9.7);                   // points down
+      EXPECT_NEAR(g_n.z(), -gz, kGravityTol);  // NED down = −(ENU up)
+      EXPECT_GT(g_n.z(), 9.7);                 // points down
     }
   }
 }
@@ -43,7 +42,7 @@ TEST(Site, EarthRateProjection) {
   EXPECT_NEAR(w.x(), 7.292115e-5 * std::cos(lat), 1e-18);
   EXPECT_EQ(w.y(), 0.0);
   EXPECT_NEAR(w.z(), -7.292115e-5 * std::sin(lat), 1e-18);  // northern hemisphere: points up
-  EXPECT_GT(omega_ie_n({-lat, 0.0, 0.0}).z(), 0.0);  // southern hemisphere: points down
+  EXPECT_GT(omega_ie_n({-lat, 0.0, 0.0}).z(), 0.0);         // southern hemisphere: points down
 }
 
 TEST(Site, RadiiOfCurvature) {

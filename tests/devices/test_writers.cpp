@@ -2,15 +2,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
-#include <fstream>
 
 #include "shared_data.hpp"
 
@@ -99,11 +98,11 @@ TEST_F(Writers, BinaryLayoutIsAsDocumented) {
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_EQ(bytes.size(), 64u + 2 * 8 + 2 * 8);
   EXPECT_EQ(bytes.substr(0, 8), "INSWBLOG");
-  EXPECT_EQ(bytes[8], 1);                    // version, little-endian uint32
-  EXPECT_EQ(bytes[12], 2);                   // channel mask: bit 1 = gy
-  EXPECT_EQ(bytes[16], 1);                   // gyro signal: increment
-  EXPECT_EQ(bytes[24], 2);                   // sample count
-  EXPECT_EQ(bytes[64], 10);                  // t_ns[0]
+  EXPECT_EQ(bytes[8], 1);    // version, little-endian uint32
+  EXPECT_EQ(bytes[12], 2);   // channel mask: bit 1 = gy
+  EXPECT_EQ(bytes[16], 1);   // gyro signal: increment
+  EXPECT_EQ(bytes[24], 2);   // sample count
+  EXPECT_EQ(bytes[64], 10);  // t_ns[0]
   double v = 0;
   std::memcpy(&v, bytes.data() + 80 + 8, 8);
   EXPECT_EQ(v, -2.0);
@@ -139,8 +138,10 @@ TEST_F(Writers, AMappedLogReadsTheSameAfterItsPagesAreDropped) {
   ASSERT_EQ(v.size, n);
   ASSERT_TRUE(v.residency);
   for (int pass = 0; pass < 2; ++pass) {  // dropped, then read back from the file; then paged in first
-    if (pass == 0) v.done_with(v.channel[0], n * sizeof(double));
-    else v.will_read(v.channel[0], n * sizeof(double));
+    if (pass == 0)
+      v.done_with(v.channel[0], n * sizeof(double));
+    else
+      v.will_read(v.channel[0], n * sizeof(double));
     v.done_with(v.t_ns, n * sizeof(std::int64_t));
     for (std::size_t k = 0; k < n; k += 997) {
       ASSERT_EQ(v.t_ns[k], log.t_ns[k]) << k;
@@ -266,7 +267,8 @@ TEST_F(Writers, AMappedLogNamesItsFirstBadRecordAcrossChunks) {
   };
   const double nan = std::nan(""), inf = INFINITY;
   const std::size_t late = 2 * (std::size_t{1} << 21) + 10, early = (std::size_t{1} << 21) + 5;
-  EXPECT_THAT(error_of(patched("a.bin", az + 8 * early, &inf)), testing::HasSubstr("record " + std::to_string(early + 1) + ", channel az"));
+  EXPECT_THAT(error_of(patched("a.bin", az + 8 * early, &inf)),
+              testing::HasSubstr("record " + std::to_string(early + 1) + ", channel az"));
   const std::filesystem::path two = patched("b.bin", az + 8 * early, &nan);
   {  // and gx later in its own array: gx is named first (channel order, as a sequential check)
     std::fstream f(two, std::ios::in | std::ios::out | std::ios::binary);
@@ -275,9 +277,11 @@ TEST_F(Writers, AMappedLogNamesItsFirstBadRecordAcrossChunks) {
   }
   EXPECT_THAT(error_of(two), testing::HasSubstr("record " + std::to_string(late + 1) + ", channel gx"));
   const std::int64_t back = static_cast<std::int64_t>(late - 2) * 1'000'000;
-  EXPECT_THAT(error_of(patched("c.bin", 64 + 8 * late, &back)), testing::HasSubstr("record " + std::to_string(late + 1) + ": time does not increase"));
+  EXPECT_THAT(error_of(patched("c.bin", 64 + 8 * late, &back)),
+              testing::HasSubstr("record " + std::to_string(late + 1) + ": time does not increase"));
   const std::int64_t far = std::int64_t{200} * 365 * 86400 * 1000000000;  // the last stamp 200 years on
-  EXPECT_THAT(error_of(patched("d.bin", 64 + 8 * (n - 1), &far)), testing::HasSubstr("record " + std::to_string(n) + ": time does not increase, or lies"));
+  EXPECT_THAT(error_of(patched("d.bin", 64 + 8 * (n - 1), &far)),
+              testing::HasSubstr("record " + std::to_string(n) + ": time does not increase, or lies"));
   EXPECT_EQ(error_of(dir_ / "ok.bin"), "no error");
 }
 

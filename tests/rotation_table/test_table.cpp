@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
@@ -42,11 +41,12 @@ TEST(Table, PlateauRateAppearsOnTheAxisAlongTheTable) {
   // Body x up along the table axis; a +10°/s plateau is sensed as +10°/s on gx (plus Earth rate).
   TableRun run;
   run.mounting = mounting_from_axes(parse_signed_axis("x"), parse_signed_axis("y"));
-  run.segments = {{TableSegment::Kind::kStatic, 1.0, 0.0, 0.0}, {TableSegment::Kind::kRate, 4.0, deg_to_rad(10.0), 0.0}};
+  run.segments = {{TableSegment::Kind::kStatic, 1.0, 0.0, 0.0},
+                  {TableSegment::Kind::kRate, 4.0, deg_to_rad(10.0), 0.0}};
   const auto sim =
       simulate(testsupport::ScenarioBuilder().at_rate_hz(100).at_site_deg(45.0).moving(table_motion(run)).config());
   const double up_earth = 7.292115e-5 * std::sin(deg_to_rad(45.0));  // Earth rate along up
-  const std::size_t k = 100 + 50 + 200;  // inside the plateau (1 s hold + 0.1 s ramp + 2 s)
+  const std::size_t k = 100 + 50 + 200;                              // inside the plateau (1 s hold + 0.1 s ramp + 2 s)
   EXPECT_NEAR(sim.log[Channel::kGx][k], deg_to_rad(10.0) + up_earth, 1e-12);
   EXPECT_THROW(table_motion(TableRun{run.mounting, 0, 0, 0, {}}), std::invalid_argument);
   EXPECT_FALSE(validate(run));

@@ -1,10 +1,9 @@
 #pragma once
 // The message of the InputError a read gives, for the reader tests.
 #include <filesystem>
-#include <string>
-
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
+#include <string>
 
 namespace inswb::testsupport {
 

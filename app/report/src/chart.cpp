@@ -1,7 +1,5 @@
 #include "chart.hpp"
 
-#include <inswb/devices/cancel.hpp>
-
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
@@ -20,6 +18,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <cmath>
+#include <inswb/devices/cancel.hpp>
 
 #include "offscreen.hpp"
 
@@ -38,7 +37,7 @@ void font(vtkTextProperty* p, double size) {
 }  // namespace
 
 std::array<unsigned char, 3> palette(int i) {
-  static const std::array<unsigned char, 3> kColors[] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44},
+  static const std::array<unsigned char, 3> kColors[] = {{31, 119, 180},  {214, 39, 40},  {44, 160, 44},
                                                          {148, 103, 189}, {255, 127, 14}, {23, 190, 207}};
   return kColors[i % 6];
 }
@@ -79,7 +78,7 @@ void ChartRenderer::render(const ChartSpec& spec, const std::filesystem::path& p
   for (const Series& s : spec.series) {
     vtkNew<vtkTable> table;
     vtkNew<vtkDoubleArray> xs, ys;
-    xs->SetName("inswb:x");   // never a legend entry: a series named "x" must not clash with it
+    xs->SetName("inswb:x");  // never a legend entry: a series named "x" must not clash with it
     ys->SetName(s.name.empty() ? " " : s.name.c_str());
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
@@ -108,8 +107,9 @@ void ChartRenderer::render(const ChartSpec& spec, const std::filesystem::path& p
   if (legend) {
     font(chart->GetLegend()->GetLabelProperties(), 11 * scale_);
     using L = ChartSpec::Legend;
-    chart->GetLegend()->SetHorizontalAlignment(spec.legend == L::kBottomLeft ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
-    chart->GetLegend()->SetVerticalAlignment(spec.legend == L::kTopRight     ? vtkChartLegend::TOP
+    chart->GetLegend()->SetHorizontalAlignment(spec.legend == L::kBottomLeft ? vtkChartLegend::LEFT
+                                                                             : vtkChartLegend::RIGHT);
+    chart->GetLegend()->SetVerticalAlignment(spec.legend == L::kTopRight      ? vtkChartLegend::TOP
                                              : spec.legend == L::kCenterRight ? vtkChartLegend::CENTER
                                                                               : vtkChartLegend::BOTTOM);
   }

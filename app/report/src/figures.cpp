@@ -1,11 +1,10 @@
 #include "figures.hpp"
-#include <inswb/calib/noise_model.hpp>
-#include <inswb/devices/units.hpp>
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/calib/noise_model.hpp>
+#include <inswb/devices/units.hpp>
 #include <map>
 #include <optional>
 
@@ -28,9 +27,10 @@ double term(const json& axis, const char* name) {
 
 // The IEEE 952 model σ²(τ) = 3Q²/τ² + N²/τ + (0.664 B)² + K²τ/3 + R²τ²/2 of the fitted terms.
 double model(const json& axis, double tau) {
-  const double Q = term(axis, "quantization"), N = term(axis, "white"), B = term(axis, "bias_instability"), K = term(axis, "random_walk"),
-               R = term(axis, "rate_ramp");
-  return std::sqrt(3 * Q * Q / (tau * tau) + N * N / tau + std::pow(kFlickerFloor * B, 2) + K * K * tau / 3 + R * R * tau * tau / 2);
+  const double Q = term(axis, "quantization"), N = term(axis, "white"), B = term(axis, "bias_instability"),
+               K = term(axis, "random_walk"), R = term(axis, "rate_ramp");
+  return std::sqrt(3 * Q * Q / (tau * tau) + N * N / tau + std::pow(kFlickerFloor * B, 2) + K * K * tau / 3 +
+                   R * R * tau * tau / 2);
 }
 
 std::vector<double> scaled(const json& a, double k) {
@@ -91,7 +91,8 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
     if (N > 0) {
       const double shown = N * (gyro ? kRadToDeg * 60.0 : 60.0);
       char label[96];
-      std::snprintf(label, sizeof label, "slope −½: N = %.3g %s at τ = 1 s (%s)", shown, unit.c_str(), first_name.c_str());
+      std::snprintf(label, sizeof label, "slope −½: N = %.3g %s at τ = 1 s (%s)", shown, unit.c_str(),
+                    first_name.c_str());
       c.series.push_back({label, span, {N * k / std::sqrt(span[0]), N * k / std::sqrt(span[1])}, kGray, 1.2});
       c.series.push_back({"", {1.0}, {N * k}, kGray, 1.0, false, true});
     }
@@ -112,15 +113,18 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
     }
     const std::string axis_name = first_name;
     if (const auto Ns = spec_limit(noise, axis_name, "white"))
-      c.series.push_back({"spec sheet N", span, {*Ns * k / std::sqrt(span[0]), *Ns * k / std::sqrt(span[1])}, kRed, 1.4, true});
+      c.series.push_back(
+          {"spec sheet N", span, {*Ns * k / std::sqrt(span[0]), *Ns * k / std::sqrt(span[1])}, kRed, 1.4, true});
     if (const auto Bs = spec_limit(noise, axis_name, "bias_instability"))
-      c.series.push_back({"spec sheet 0.664·B", span, {kFlickerFloor * *Bs * k, kFlickerFloor * *Bs * k}, kRed, 1.4, true});
+      c.series.push_back(
+          {"spec sheet 0.664·B", span, {kFlickerFloor * *Bs * k, kFlickerFloor * *Bs * k}, kRed, 1.4, true});
   }
   const auto png = dir / (gyro ? "allan_gyro.png" : "allan_accel.png");
   r.render(c, png);
   return {"characterization", png,
           std::string("Allan deviation of the ") + (gyro ? "gyroscopes" : "accelerometers") +
-              " with 68 % bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, and the spec sheet."};
+              " with 68 % bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, "
+              "and the spec sheet."};
 }
 
 void preprocessing_figures(const Csv& p, ChartRenderer& r, const std::filesystem::path& dir, std::vector<Figure>& out) {
@@ -139,11 +143,15 @@ void preprocessing_figures(const Csv& p, ChartRenderer& r, const std::filesystem
     c.series.push_back({"sinc low-pass", t, scaled(p.col(s + "_lowpassed"), k), palette(1), 2.0});
     const auto png = dir / ("preprocessing_" + s + ".png");
     r.render(c, png);
-    out.push_back({"alignment", png, "Channel " + s + " of the alignment log: raw, after the 3σ outlier removal, and after the windowed-sinc low-pass."});
+    out.push_back(
+        {"alignment", png,
+         "Channel " + s +
+             " of the alignment log: raw, after the 3σ outlier removal, and after the windowed-sinc low-pass."});
   }
 }
 
-void alignment_figures(const json& a, const Csv& csv, ChartRenderer& r, const std::filesystem::path& dir, std::vector<Figure>& out) {
+void alignment_figures(const json& a, const Csv& csv, ChartRenderer& r, const std::filesystem::path& dir,
+                       std::vector<Figure>& out) {
   const std::vector<double>& t = csv.col("t_s");
   {
     ChartSpec c;
@@ -163,7 +171,9 @@ void alignment_figures(const json& a, const Csv& csv, ChartRenderer& r, const st
     c.series.push_back({label, {stop, stop}, {thr / 10, top}, kBlack, 1.5});
     const auto png = dir / "coarse_yaw_window_std.png";
     r.render(c, png);
-    out.push_back({"alignment", png, "The automatic stop: the standard deviation of the running coarse yaw over the last window falls below the threshold."});
+    out.push_back({"alignment", png,
+                   "The automatic stop: the standard deviation of the running coarse yaw over the last window falls "
+                   "below the threshold."});
   }
   const bool ref = csv.has("yaw_error_deg");
   const char* angles[3] = {"roll", "pitch", "yaw"};
@@ -195,7 +205,9 @@ void alignment_figures(const json& a, const Csv& csv, ChartRenderer& r, const st
     c.x_label = "time [s]";
     const auto png = dir / ("coarse_" + ang + ".png");
     r.render(c, png);
-    out.push_back({"alignment", png, ref ? "Error of the " + ang + " estimate against the reference, coarse stage then fine stage." : "The running coarse " + ang + "."});
+    out.push_back({"alignment", png,
+                   ref ? "Error of the " + ang + " estimate against the reference, coarse stage then fine stage."
+                       : "The running coarse " + ang + "."});
   }
   for (int i = 0; i < 3; ++i) {
     const std::string ang = angles[i];
@@ -246,13 +258,15 @@ Figure accel_residuals(const json& j, ChartRenderer& r, const std::filesystem::p
   c.x_max = static_cast<double>(idx.size()) + 0.5;
   const auto png = dir / "calibration_accel_residuals.png";
   r.render(c, png);
-  return {"calibration", png, "Residual of |f| against local gravity at every static pose, with the nominal model and after calibration."};
+  return {"calibration", png,
+          "Residual of |f| against local gravity at every static pose, with the nominal model and after calibration."};
 }
 
 Figure gyro_residuals(const json& j, ChartRenderer& r, const std::filesystem::path& dir) {
   ChartSpec c;
   const bool table = j.contains("table");
-  c.title = table ? "Gyro calibration: residual per window (static, rate plateaus, turns)" : "Gyro calibration: gravity direction after each motion";
+  c.title = table ? "Gyro calibration: residual per window (static, rate plateaus, turns)"
+                  : "Gyro calibration: gravity direction after each motion";
   c.x_label = table ? "window" : "motion";
   c.y_label = table ? "|residual| [°/h]" : "direction misfit [°]";
   c.log_y = true;
@@ -279,8 +293,10 @@ Figure gyro_residuals(const json& j, ChartRenderer& r, const std::filesystem::pa
   c.x_max = static_cast<double>(idx.size()) + 0.5;
   const auto png = dir / "calibration_gyro_residuals.png";
   r.render(c, png);
-  return {"calibration", png, table ? "Residual of each table window (rate plateaus, static positions, turns) with the nominal model and after calibration."
-                                    : "Misfit of the gravity direction after each motion between poses, nominal and calibrated."};
+  return {"calibration", png,
+          table ? "Residual of each table window (rate plateaus, static positions, turns) with the nominal model and "
+                  "after calibration."
+                : "Misfit of the gravity direction after each motion between poses, nominal and calibrated."};
 }
 
 // Per rate plateau, the residual along the table axis as a scale-factor error: the linearity of
@@ -289,7 +305,9 @@ std::optional<Figure> gyro_plateaus(const json& j, ChartRenderer& r, const std::
   if (!j.contains("runs") || !j.contains("table")) return std::nullopt;
   std::map<std::string, Eigen::Vector3d> axis_of;
   for (const auto& run : j["runs"])
-    axis_of[run.value("name", "")] = Eigen::Vector3d(run["table_axis_b"][0].get<double>(), run["table_axis_b"][1].get<double>(), run["table_axis_b"][2].get<double>());
+    axis_of[run.value("name", "")] =
+        Eigen::Vector3d(run["table_axis_b"][0].get<double>(), run["table_axis_b"][1].get<double>(),
+                        run["table_axis_b"][2].get<double>());
   ChartSpec c;
   c.title = "Gyro calibration: scale-factor error at each rate plateau";
   c.x_label = "table rate [°/s]";
@@ -302,7 +320,8 @@ std::optional<Figure> gyro_plateaus(const json& j, ChartRenderer& r, const std::
     const auto it = axis_of.find(run);
     if (it == axis_of.end()) continue;
     const double rate_deg = s.value("rate_deg_s", 0.0);
-    const Eigen::Vector3d res(s["residual_rad_s"][0].get<double>(), s["residual_rad_s"][1].get<double>(), s["residual_rad_s"][2].get<double>());
+    const Eigen::Vector3d res(s["residual_rad_s"][0].get<double>(), s["residual_rad_s"][1].get<double>(),
+                              s["residual_rad_s"][2].get<double>());
     auto& series = by_run[run];
     if (series.name.empty()) series = {"run " + run, {}, {}, palette(i++), 1.2, false, true};
     series.x.push_back(rate_deg);
@@ -319,15 +338,17 @@ std::optional<Figure> gyro_plateaus(const json& j, ChartRenderer& r, const std::
   c.x_max = hi + 0.08 * (hi - lo);
   const auto png = dir / "calibration_gyro_plateaus.png";
   r.render(c, png);
-  return Figure{"calibration", png,
-                "Residual along the table axis at every rate plateau, as a scale-factor error, per run: the ± plateaus give the "
-                "scale-factor nonlinearity and asymmetry."};
+  return Figure{
+      "calibration", png,
+      "Residual along the table axis at every rate plateau, as a scale-factor error, per run: the ± plateaus give the "
+      "scale-factor nonlinearity and asymmetry."};
 }
 
 Figure dt_histogram(const json& inspect, ChartRenderer& r, const std::filesystem::path& dir) {
   ChartSpec c;
   const json& h = inspect.at("dt_histogram");
-  const double median = inspect.contains("dt_s") && inspect["dt_s"].contains("median") ? inspect["dt_s"]["median"].get<double>() : 0.0;
+  const double median =
+      inspect.contains("dt_s") && inspect["dt_s"].contains("median") ? inspect["dt_s"]["median"].get<double>() : 0.0;
   char title[128];
   std::snprintf(title, sizeof title, "Sampling interval Δt of the log (median %.6g ms)", median * 1e3);
   c.title = title;
@@ -337,7 +358,8 @@ Figure dt_histogram(const json& inspect, ChartRenderer& r, const std::filesystem
   const auto& edges = h.at("edges_s");
   const auto& counts = h.at("counts");
   for (std::size_t i = 0; i + 1 < edges.size() && i < counts.size(); ++i) {
-    const double a = (edges[i].get<double>() - median) * 1e6, b = (edges[i + 1].get<double>() - median) * 1e6, n = counts[i].get<double>();
+    const double a = (edges[i].get<double>() - median) * 1e6, b = (edges[i + 1].get<double>() - median) * 1e6,
+                 n = counts[i].get<double>();
     x.insert(x.end(), {a, a, b, b});
     y.insert(y.end(), {0.0, n, n, 0.0});
   }
@@ -348,8 +370,8 @@ Figure dt_histogram(const json& inspect, ChartRenderer& r, const std::filesystem
 }
 
 // One figure of the unit's history: the three axes of a figure against the session, ±1σ bars.
-std::optional<Figure> history_figure(const json& h, const char* key, const char* what, const char* unit, double k, ChartRenderer& r,
-                                     const std::filesystem::path& dir) {
+std::optional<Figure> history_figure(const json& h, const char* key, const char* what, const char* unit, double k,
+                                     ChartRenderer& r, const std::filesystem::path& dir) {
   const json& p = h.at("parameters");
   ChartSpec c;
   c.title = std::string(what) + " of unit " + h.value("serial", std::string()) + " over its sessions (±1σ)";
@@ -364,9 +386,10 @@ std::optional<Figure> history_figure(const json& h, const char* key, const char*
     const auto values = p.at(name).at("values").get<std::vector<double>>();
     const auto sigmas = p.at(name).at("sigmas").get<std::vector<double>>();
     sessions = std::max(sessions, values.size());
-    Series pts{std::string("xyz").substr(static_cast<std::size_t>(a), 1) + " axis", {}, {}, palette(a), 2.0, false, true};
+    Series pts{
+        std::string("xyz").substr(static_cast<std::size_t>(a), 1) + " axis", {}, {}, palette(a), 2.0, false, true};
     for (std::size_t i = 0; i < values.size(); ++i) {
-      const double x = static_cast<double>(i + 1) + 0.08 * (a - 1);   // the three axes side by side
+      const double x = static_cast<double>(i + 1) + 0.08 * (a - 1);  // the three axes side by side
       pts.x.push_back(x);
       pts.y.push_back(values[i] * k);
       c.series.push_back({"", {x, x}, {(values[i] - sigmas[i]) * k, (values[i] + sigmas[i]) * k}, palette(a), 1.2});
@@ -377,7 +400,7 @@ std::optional<Figure> history_figure(const json& h, const char* key, const char*
   }
   if (sessions < 2) return std::nullopt;
   const double span = hi > lo ? hi - lo : std::max(1e-9, std::abs(hi));
-  c.y_min = lo - 0.1 * span;   // room above the points for the legend
+  c.y_min = lo - 0.1 * span;  // room above the points for the legend
   c.y_max = hi + 0.45 * span;
   c.x_min = 0.5;
   c.x_max = static_cast<double>(sessions) + 0.5;
@@ -386,8 +409,10 @@ std::optional<Figure> history_figure(const json& h, const char* key, const char*
     if (ch == '.') ch = '_';
   const auto file = dir / ("history_" + file_key + ".png");
   r.render(c, file);
-  return Figure{"history", file, std::string(what) + " of each session's calibration with its 1σ (history.json); the scatter beyond the bars is the "
-                                 "unit's turn-on repeatability, tabulated above."};
+  return Figure{"history", file,
+                std::string(what) +
+                    " of each session's calibration with its 1σ (history.json); the scatter beyond the bars is the "
+                    "unit's turn-on repeatability, tabulated above."};
 }
 
 void history_figures(const json& h, ChartRenderer& r, const std::filesystem::path& dir, std::vector<Figure>& out) {
@@ -397,8 +422,10 @@ void history_figures(const json& h, ChartRenderer& r, const std::filesystem::pat
     const char* what;
     const char* unit;
     double k;
-  } kShown[] = {{"gyro.bias", "Gyro bias", "°/h", kRadSToDegH}, {"accel.bias", "Accelerometer bias", "µg", kMps2ToUg},
-                {"gyro.scale_factor", "Gyro scale factor", "ppm", 1e6}, {"accel.scale_factor", "Accelerometer scale factor", "ppm", 1e6}};
+  } kShown[] = {{"gyro.bias", "Gyro bias", "°/h", kRadSToDegH},
+                {"accel.bias", "Accelerometer bias", "µg", kMps2ToUg},
+                {"gyro.scale_factor", "Gyro scale factor", "ppm", 1e6},
+                {"accel.scale_factor", "Accelerometer scale factor", "ppm", 1e6}};
   for (const auto& s : kShown)
     if (auto f = history_figure(h, s.key, s.what, s.unit, s.k, r, dir)) out.push_back(*f);
 }
@@ -410,7 +437,8 @@ std::vector<Figure> render_figures(const Results& res, ChartRenderer& r, const s
   if (res.noise) {
     for (bool gyro : {true, false}) {
       bool any = false;
-      for (const char* a : {"x", "y", "z"}) any = any || res.noise->at("axes").contains(std::string(gyro ? "gyro_" : "accel_") + a);
+      for (const char* a : {"x", "y", "z"})
+        any = any || res.noise->at("axes").contains(std::string(gyro ? "gyro_" : "accel_") + a);
       if (any) out.push_back(allan_figure(*res.noise, gyro, r, dir));
     }
   }

@@ -10,12 +10,13 @@
 namespace inswb::report::detail {
 
 struct Figure {
-  std::string section;       // "characterization", "calibration", "alignment", "log"
+  std::string section;  // "characterization", "calibration", "alignment", "log"
   std::filesystem::path png;
   std::string caption;
 };
 
 /// Renders every figure the results allow into `figures_dir`; returns them in report order.
-std::vector<Figure> render_figures(const Results& results, ChartRenderer& renderer, const std::filesystem::path& figures_dir);
+std::vector<Figure> render_figures(const Results& results, ChartRenderer& renderer,
+                                   const std::filesystem::path& figures_dir);
 
 }  // namespace inswb::report::detail

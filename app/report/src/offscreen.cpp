@@ -2,7 +2,6 @@
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -21,23 +20,40 @@ struct EglContext {
   EGLContext context = EGL_NO_CONTEXT;
 
   EglContext() {
-    const auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    const auto get_display =
+        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
     if (!get_display) throw std::runtime_error("EGL: eglGetPlatformDisplayEXT is missing (install libegl-mesa0)");
     display = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr))
       throw std::runtime_error("EGL: no surfaceless Mesa display (install libegl-mesa0 and libgl1-mesa-dri)");
     if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: desktop OpenGL is not available");
-    const EGLint config_attr[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8,
-                                  EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24, EGL_NONE};
+    const EGLint config_attr[] = {EGL_SURFACE_TYPE,
+                                  EGL_PBUFFER_BIT,
+                                  EGL_RENDERABLE_TYPE,
+                                  EGL_OPENGL_BIT,
+                                  EGL_RED_SIZE,
+                                  8,
+                                  EGL_GREEN_SIZE,
+                                  8,
+                                  EGL_BLUE_SIZE,
+                                  8,
+                                  EGL_ALPHA_SIZE,
+                                  8,
+                                  EGL_DEPTH_SIZE,
+                                  24,
+                                  EGL_NONE};
     EGLConfig config;
     EGLint n = 0;
-    if (!eglChooseConfig(display, config_attr, &config, 1, &n) || n < 1) throw std::runtime_error("EGL: no RGBA8 pbuffer configuration");
+    if (!eglChooseConfig(display, config_attr, &config, 1, &n) || n < 1)
+      throw std::runtime_error("EGL: no RGBA8 pbuffer configuration");
     const EGLint pbuffer[] = {EGL_WIDTH, 16, EGL_HEIGHT, 16, EGL_NONE};  // VTK draws into its own framebuffers
     surface = eglCreatePbufferSurface(display, config, pbuffer);
-    const EGLint context_attr[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                   EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint context_attr[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 2, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attr);
-    if (surface == EGL_NO_SURFACE || context == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create an OpenGL 3.2 core context");
+    if (surface == EGL_NO_SURFACE || context == EGL_NO_CONTEXT)
+      throw std::runtime_error("EGL: cannot create an OpenGL 3.2 core context");
     eglMakeCurrent(display, surface, surface, context);
   }
 };
@@ -50,11 +66,20 @@ EglContext& egl() {
 void on_window_event(vtkObject*, unsigned long event, void*, void* data) {
   EglContext& c = egl();
   switch (event) {
-    case vtkCommand::WindowMakeCurrentEvent: eglMakeCurrent(c.display, c.surface, c.surface, c.context); break;
-    case vtkCommand::WindowIsCurrentEvent: *static_cast<bool*>(data) = eglGetCurrentContext() == c.context; break;
-    case vtkCommand::WindowSupportsOpenGLEvent: *static_cast<int*>(data) = 1; break;
-    case vtkCommand::WindowIsDirectEvent: *static_cast<int*>(data) = 1; break;
-    default: break;  // frame: nothing to swap off-screen
+    case vtkCommand::WindowMakeCurrentEvent:
+      eglMakeCurrent(c.display, c.surface, c.surface, c.context);
+      break;
+    case vtkCommand::WindowIsCurrentEvent:
+      *static_cast<bool*>(data) = eglGetCurrentContext() == c.context;
+      break;
+    case vtkCommand::WindowSupportsOpenGLEvent:
+      *static_cast<int*>(data) = 1;
+      break;
+    case vtkCommand::WindowIsDirectEvent:
+      *static_cast<int*>(data) = 1;
+      break;
+    default:
+      break;  // frame: nothing to swap off-screen
   }
 }
 
@@ -62,7 +87,8 @@ void on_window_event(vtkObject*, unsigned long event, void*, void* data) {
 
 vtkSmartPointer<vtkRenderWindow> make_offscreen_window(int width, int height, const std::string& backend) {
   const char* display = std::getenv("DISPLAY");
-  if (backend != "auto" && backend != "egl" && backend != "x") throw std::runtime_error("--backend must be auto, egl or x");
+  if (backend != "auto" && backend != "egl" && backend != "x")
+    throw std::runtime_error("--backend must be auto, egl or x");
   if (backend == "x" || (backend == "auto" && display && *display)) {
     auto win = vtkSmartPointer<vtkRenderWindow>::New();
     win->SetOffScreenRendering(1);
@@ -73,8 +99,8 @@ vtkSmartPointer<vtkRenderWindow> make_offscreen_window(int width, int height, co
   auto win = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
   vtkNew<vtkCallbackCommand> callback;
   callback->SetCallback(on_window_event);
-  for (auto e : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent, vtkCommand::WindowSupportsOpenGLEvent,
-                 vtkCommand::WindowIsDirectEvent, vtkCommand::WindowFrameEvent})
+  for (auto e : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent,
+                 vtkCommand::WindowSupportsOpenGLEvent, vtkCommand::WindowIsDirectEvent, vtkCommand::WindowFrameEvent})
     win->AddObserver(e, callback);
   win->SetOffScreenRendering(1);
   win->SetMapped(1);

@@ -3,10 +3,10 @@
 // EGL surfaceless context handed to vtkGenericOpenGLRenderWindow. With DISPLAY set, `auto` uses
 // stock VTK on X instead. Create one window and reuse it for every figure: a window per figure
 // leaks (X client limit, or 7 MB each on EGL).
-#include <string>
-
 #include <vtkRenderWindow.h>
 #include <vtkSmartPointer.h>
+
+#include <string>
 
 namespace inswb::report::detail {
 

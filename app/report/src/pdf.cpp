@@ -12,7 +12,8 @@ namespace {
 constexpr double kWidth = 595.28, kHeight = 841.89, kMargin = 46.0;  // A4 in points
 
 void set_font(cairo_t* cr, double size, bool bold, bool mono) {
-  cairo_select_font_face(cr, mono ? "DejaVu Sans Mono" : "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, mono ? "DejaVu Sans Mono" : "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
 }
 
@@ -54,7 +55,8 @@ std::string fit_line(cairo_t* cr, const std::string& text, double width, std::st
 PdfDocument::PdfDocument(const std::filesystem::path& path) {
   surface_ = cairo_pdf_surface_create(path.string().c_str(), kWidth, kHeight);
   cr_ = cairo_create(surface_);
-  if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot create " + path.string());
+  if (cairo_surface_status(surface_) != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cannot create " + path.string());
   cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_TITLE, "inswb characterization report");
   cairo_pdf_surface_set_metadata(surface_, CAIRO_PDF_METADATA_CREATOR, "inswb");
   y_ = kMargin;
@@ -83,9 +85,7 @@ double PdfDocument::text_line(const std::string& text, double x, double size, bo
   return size * 1.35;
 }
 
-void PdfDocument::title(const std::string& text) {
-  y_ += text_line(text, kMargin, 22, true, false) + 10;
-}
+void PdfDocument::title(const std::string& text) { y_ += text_line(text, kMargin, 22, true, false) + 10; }
 
 void PdfDocument::heading(const std::string& text) {
   need(120);
@@ -112,7 +112,8 @@ void PdfDocument::paragraph(const std::string& text, double size, bool mono) {
   y_ += 3;
 }
 
-void PdfDocument::table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows, const std::vector<double>& widths) {
+void PdfDocument::table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+                        const std::vector<double>& widths) {
   const double size = 8.5, row_h = size * 1.55;
   const auto draw_row = [&](const std::vector<std::string>& cells, bool bold) {
     need(row_h);

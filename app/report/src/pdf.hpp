@@ -17,10 +17,11 @@ class PdfDocument {
   PdfDocument(const PdfDocument&) = delete;
   PdfDocument& operator=(const PdfDocument&) = delete;
 
-  void title(const std::string& text);                 // large, on the current page
-  void heading(const std::string& text);               // starts a section (new page if little room)
+  void title(const std::string& text);    // large, on the current page
+  void heading(const std::string& text);  // starts a section (new page if little room)
   void paragraph(const std::string& text, double size = 9.5, bool mono = false);
-  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows, const std::vector<double>& widths_pt);
+  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+             const std::vector<double>& widths_pt);
   void figure(const std::filesystem::path& png, const std::string& caption);
   void new_page();
   /// Closes the file; throws std::runtime_error when cairo reports an error.

@@ -1,10 +1,9 @@
 #include "results.hpp"
 
-#include <inswb/devices/error.hpp>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <inswb/devices/error.hpp>
 #include <stdexcept>
 
 namespace inswb::report::detail {
@@ -71,7 +70,8 @@ Csv read_csv(const std::filesystem::path& path) {
       continue;
     }
     if (f.size() != c.header.size())
-      throw InputError(path.string(), n, 0, std::to_string(f.size()) + " fields where the header has " + std::to_string(c.header.size()));
+      throw InputError(path.string(), n, 0,
+                       std::to_string(f.size()) + " fields where the header has " + std::to_string(c.header.size()));
     for (std::size_t i = 0; i < f.size(); ++i) {
       double v = std::nan("");
       if (!f[i].empty()) {
@@ -410,7 +410,8 @@ Results load_results(const std::filesystem::path& dir) {
   r.history = json_if(dir / "history.json", r.files);
   if (r.files.empty())
     throw InputError(dir.string(), 0, 0,
-                     "no result file (noise.json, allan.csv, accel_calibration.json, gyro_calibration.json, alignment.json, alignment.csv, "
+                     "no result file (noise.json, allan.csv, accel_calibration.json, gyro_calibration.json, "
+                     "alignment.json, alignment.csv, "
                      "preprocessing.csv, inspect.json)");
   validate_results(r);
   return r;

@@ -1,8 +1,7 @@
 #pragma once
 // Private: the result files of a folder (DESIGN "Command line and files"), read as they are.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +21,7 @@ Csv read_csv(const std::filesystem::path& path);
 struct Results {
   std::filesystem::path dir;
   std::optional<nlohmann::json> noise, accel, gyro, alignment, inspect;
-  std::optional<nlohmann::json> history;     // history.json: the unit's sessions (inswb run)
+  std::optional<nlohmann::json> history;  // history.json: the unit's sessions (inswb run)
   std::optional<Csv> allan, alignment_csv, preprocessing;
   std::vector<std::filesystem::path> files;  // the result files read
 };

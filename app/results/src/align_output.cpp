@@ -1,12 +1,10 @@
-#include <inswb/app/align_output.hpp>
-
-#include <inswb/app/json_io.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <inswb/app/align_output.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/units.hpp>
 #include <ostream>
 
 namespace inswb::app {
@@ -29,12 +27,17 @@ std::string num(double v) {
 }
 
 json euler_json(const EulerZyx& e) {
-  return {{"roll_deg", rad_to_deg(e.roll_rad)}, {"pitch_deg", rad_to_deg(e.pitch_rad)}, {"yaw_deg", heading_deg(e.yaw_rad)}};
+  return {{"roll_deg", rad_to_deg(e.roll_rad)},
+          {"pitch_deg", rad_to_deg(e.pitch_rad)},
+          {"yaw_deg", heading_deg(e.yaw_rad)}};
 }
 
 json stats_json(const align::AttitudeErrors& e) {
   const auto one = [](const align::AngleStats& s) {
-    return json{{"mean", rad_to_deg(s.mean_rad)}, {"max", rad_to_deg(s.max_rad)}, {"std", rad_to_deg(s.std_rad)}, {"rmse", rad_to_deg(s.rmse_rad)}};
+    return json{{"mean", rad_to_deg(s.mean_rad)},
+                {"max", rad_to_deg(s.max_rad)},
+                {"std", rad_to_deg(s.std_rad)},
+                {"rmse", rad_to_deg(s.rmse_rad)}};
   };
   return {{"unit", "deg"}, {"samples", e.samples}, {"roll", one(e.roll)}, {"pitch", one(e.pitch)}, {"yaw", one(e.yaw)}};
 }
@@ -61,22 +64,32 @@ json alignment_json(const AlignmentReportInputs& in) {
   j["heading_forced"] = in.run.heading_forced;
   if (in.run.status == align::AlignmentStatus::kLevelled) j["heading_unobservable_message"] = in.run.message;
   const align::Feasibility& p = in.run.final_prediction;
-  j["predicted_sigma_deg"] = {{"roll", rad_to_deg(p.level_sigma_rad.back())}, {"pitch", rad_to_deg(p.level_sigma_rad.back())},
-                              {"yaw", rad_to_deg(p.heading_sigma_rad.back())}, {"at_s", p.time_s.back()},
-                              {"heading_bias_floor", rad_to_deg(p.heading_bias_floor_rad)}, {"crossover_s", p.crossover_s}};
+  j["predicted_sigma_deg"] = {{"roll", rad_to_deg(p.level_sigma_rad.back())},
+                              {"pitch", rad_to_deg(p.level_sigma_rad.back())},
+                              {"yaw", rad_to_deg(p.heading_sigma_rad.back())},
+                              {"at_s", p.time_s.back()},
+                              {"heading_bias_floor", rad_to_deg(p.heading_bias_floor_rad)},
+                              {"crossover_s", p.crossover_s}};
   if (!p.reason.empty()) j["heading_unobservable_reason"] = p.reason;
   json coarse = euler_json(r.coarse_used.euler_nb);
-  coarse.update({{"stop_time_s", r.coarse_end_s}, {"window_s", in.options.coarse.window_s},
-                 {"threshold_deg", rad_to_deg(in.options.coarse.threshold_rad)}, {"fixed_duration_s", in.options.coarse.fixed_duration_s}, {"stopped_by_rule", r.coarse.stopped_by_rule},
-                 {"method", align::method_name(r.method)}, {"rule_time_s", r.coarse.stop_time_s}});
+  coarse.update({{"stop_time_s", r.coarse_end_s},
+                 {"window_s", in.options.coarse.window_s},
+                 {"threshold_deg", rad_to_deg(in.options.coarse.threshold_rad)},
+                 {"fixed_duration_s", in.options.coarse.fixed_duration_s},
+                 {"stopped_by_rule", r.coarse.stopped_by_rule},
+                 {"method", align::method_name(r.method)},
+                 {"rule_time_s", r.coarse.stop_time_s}});
   if (r.disturbance) {
-    coarse["disturbance"] = {{"disturbed", r.disturbance->disturbed}, {"gyro_ratio", r.disturbance->gyro_ratio},
-                             {"accel_ratio", r.disturbance->accel_ratio}, {"summary", r.disturbance->summary}};
+    coarse["disturbance"] = {{"disturbed", r.disturbance->disturbed},
+                             {"gyro_ratio", r.disturbance->gyro_ratio},
+                             {"accel_ratio", r.disturbance->accel_ratio},
+                             {"summary", r.disturbance->summary}};
   }
   if (r.inertial) coarse["inertial_fit_residual"] = r.inertial->fit_residual;
   j["coarse"] = coarse;
   json unobs = json::object();
-  for (const auto& s : f.unobservable) unobs[s.name] = {{"prior_sigma", s.prior_sigma}, {"posterior_sigma", s.posterior_sigma}};
+  for (const auto& s : f.unobservable)
+    unobs[s.name] = {{"prior_sigma", s.prior_sigma}, {"posterior_sigma", s.posterior_sigma}};
   const align::FineConsistency& c = f.consistency;
   const align::DataGyroBias& d = r.gyro_bias_start;
   j["fine"] = {{"consistency",
@@ -120,7 +133,9 @@ json alignment_json(const AlignmentReportInputs& in) {
                         {"window", in.options.window == align::Window::kBlackman ? "blackman" : "hamming"}};
   if (in.run.evaluation) {
     const align::ReferenceEvaluation& e = *in.run.evaluation;
-    json fin = {{"unit", "deg"}, {"roll", rad_to_deg(e.final_error.roll_rad)}, {"pitch", rad_to_deg(e.final_error.pitch_rad)},
+    json fin = {{"unit", "deg"},
+                {"roll", rad_to_deg(e.final_error.roll_rad)},
+                {"pitch", rad_to_deg(e.final_error.pitch_rad)},
                 {"yaw", rad_to_deg(e.final_error.yaw_rad)}};
     j["errors_vs_reference"] = {{"coarse", stats_json(e.coarse)}, {"fine", stats_json(e.fine)}, {"final", fin}};
   }
@@ -162,8 +177,11 @@ AlignmentRecord load_alignment(const std::filesystem::path& path) {
 
 std::string alignment_csv(const AlignmentReportInputs& in) {
   const align::AlignmentResult& r = in.run.result;
-  std::string s = "t_s,coarse_roll_deg,coarse_pitch_deg,coarse_yaw_deg,coarse_roll_sigma_deg,coarse_pitch_sigma_deg,coarse_yaw_sigma_deg,"
-                  "yaw_window_std_deg,fine_roll_deg,fine_pitch_deg,fine_yaw_deg,fine_roll_sigma_deg,fine_pitch_sigma_deg,fine_yaw_sigma_deg";
+  std::string s =
+      "t_s,coarse_roll_deg,coarse_pitch_deg,coarse_yaw_deg,coarse_roll_sigma_deg,coarse_pitch_sigma_deg,coarse_yaw_"
+      "sigma_deg,"
+      "yaw_window_std_deg,fine_roll_deg,fine_pitch_deg,fine_yaw_deg,fine_roll_sigma_deg,fine_pitch_sigma_deg,fine_yaw_"
+      "sigma_deg";
   const bool ref = in.run.evaluation.has_value();
   if (ref) s += ",roll_error_deg,pitch_error_deg,yaw_error_deg";
   s += '\n';
@@ -172,10 +190,12 @@ std::string alignment_csv(const AlignmentReportInputs& in) {
   };
   for (std::size_t k = 0; k < r.coarse.history.size(); ++k) {
     const align::CoarseSample& c = r.coarse.history[k];
-    const double level = in.run.coarse_prediction.level_sigma_rad[k], head = in.run.coarse_prediction.heading_sigma_rad[k];
+    const double level = in.run.coarse_prediction.level_sigma_rad[k],
+                 head = in.run.coarse_prediction.heading_sigma_rad[k];
     s += num(c.t_s) + "," + num(rad_to_deg(c.euler_nb.roll_rad)) + "," + num(rad_to_deg(c.euler_nb.pitch_rad)) + "," +
-         num(heading_deg(c.euler_nb.yaw_rad)) + "," + num(rad_to_deg(level)) + "," + num(rad_to_deg(level)) + "," + num(rad_to_deg(head)) + "," +
-         (c.yaw_window_std_rad >= 0.0 ? num(rad_to_deg(c.yaw_window_std_rad)) : "") + ",,,,,,";
+         num(heading_deg(c.euler_nb.yaw_rad)) + "," + num(rad_to_deg(level)) + "," + num(rad_to_deg(level)) + "," +
+         num(rad_to_deg(head)) + "," + (c.yaw_window_std_rad >= 0.0 ? num(rad_to_deg(c.yaw_window_std_rad)) : "") +
+         ",,,,,,";
     if (ref) s += errors(in.run.evaluation->coarse_errors[k]);
     s += '\n';
   }
@@ -214,17 +234,23 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   std::size_t removed = 0;
   for (std::size_t n : r.outliers.removed) removed += n;
   if (r.outlier_rule == align::OutlierRule::kNone) {
-    out << "preprocessing: no outlier removal" << (r.method == align::CoarseMethod::kInertial ? " (disturbed base: it would cut real motion out of the strapdown integration)" : "") << '\n';
+    out << "preprocessing: no outlier removal"
+        << (r.method == align::CoarseMethod::kInertial
+                ? " (disturbed base: it would cut real motion out of the strapdown integration)"
+                : "")
+        << '\n';
   } else {
-    std::snprintf(b, sizeof b, "preprocessing: %zu outlier values replaced in %zu samples (%s rule)\n", removed, r.outliers.samples.size(),
+    std::snprintf(b, sizeof b, "preprocessing: %zu outlier values replaced in %zu samples (%s rule)\n", removed,
+                  r.outliers.samples.size(),
                   r.outlier_rule == align::OutlierRule::kLocal ? "running-median" : "global 3-sigma");
     out << b;
   }
   const char* how = r.method == align::CoarseMethod::kInertial ? "inertial-frame fit up to"
                     : r.coarse.stopped_by_rule                 ? "stopped by the rule at"
                                                                : "rule did not fire, handed over at";
-  std::snprintf(b, sizeof b, "coarse (%s): %s %.1f s: roll %.4f  pitch %.4f  yaw %.4f deg\n", align::method_name(r.method), how, r.coarse_end_s,
-                rad_to_deg(r.coarse_used.euler_nb.roll_rad), rad_to_deg(r.coarse_used.euler_nb.pitch_rad), heading_deg(r.coarse_used.euler_nb.yaw_rad));
+  std::snprintf(b, sizeof b, "coarse (%s): %s %.1f s: roll %.4f  pitch %.4f  yaw %.4f deg\n",
+                align::method_name(r.method), how, r.coarse_end_s, rad_to_deg(r.coarse_used.euler_nb.roll_rad),
+                rad_to_deg(r.coarse_used.euler_nb.pitch_rad), heading_deg(r.coarse_used.euler_nb.yaw_rad));
   out << b;
   if (!r.filter_note.empty()) out << "low-pass: " << r.filter_note << '\n';
   if (r.gyro_bias_start.used) {
@@ -256,8 +282,9 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
                 rad_to_deg(p.level_sigma_rad.back()), rad_to_deg(p.heading_sigma_rad.back()),
                 rad_to_deg(p.heading_bias_floor_rad), in.run.heading_observable ? "" : "  [heading NOT observable]");
   out << b;
-  std::snprintf(b, sizeof b, "estimated biases: gyro %.3f %.3f %.3f deg/h, accel %.1f %.1f %.1f ug\n", units::rad_s_to_deg_h(f.gyro_bias.x()),
-                units::rad_s_to_deg_h(f.gyro_bias.y()), units::rad_s_to_deg_h(f.gyro_bias.z()), units::mps2_to_ug(f.accel_bias.x()),
+  std::snprintf(b, sizeof b, "estimated biases: gyro %.3f %.3f %.3f deg/h, accel %.1f %.1f %.1f ug\n",
+                units::rad_s_to_deg_h(f.gyro_bias.x()), units::rad_s_to_deg_h(f.gyro_bias.y()),
+                units::rad_s_to_deg_h(f.gyro_bias.z()), units::mps2_to_ug(f.accel_bias.x()),
                 units::mps2_to_ug(f.accel_bias.y()), units::mps2_to_ug(f.accel_bias.z()));
   out << b << "not observable on a static base (they keep their priors):";
   for (const auto& s : f.unobservable) {
@@ -269,8 +296,8 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
   const align::ReferenceEvaluation& e = *in.run.evaluation;
   out << "errors against the reference [deg]     mean       max       std      rmse\n";
   const auto row = [&](const char* stage, const char* angle, const align::AngleStats& s) {
-    std::snprintf(b, sizeof b, "  %-6s %-5s %25.4f %9.4f %9.4f %9.4f\n", stage, angle, rad_to_deg(s.mean_rad), rad_to_deg(s.max_rad),
-                  rad_to_deg(s.std_rad), rad_to_deg(s.rmse_rad));
+    std::snprintf(b, sizeof b, "  %-6s %-5s %25.4f %9.4f %9.4f %9.4f\n", stage, angle, rad_to_deg(s.mean_rad),
+                  rad_to_deg(s.max_rad), rad_to_deg(s.std_rad), rad_to_deg(s.rmse_rad));
     out << b;
   };
   for (const auto* st : {&e.coarse, &e.fine}) {
@@ -279,18 +306,22 @@ void print_alignment_summary(std::ostream& out, const AlignmentReportInputs& in)
     row(name, "pitch", st->pitch);
     row(name, "yaw", st->yaw);
   }
-  std::snprintf(b, sizeof b, "  final: roll %.4f  pitch %.4f  yaw %.4f deg\n", rad_to_deg(e.final_error.roll_rad), rad_to_deg(e.final_error.pitch_rad),
-                rad_to_deg(e.final_error.yaw_rad));
+  std::snprintf(b, sizeof b, "  final: roll %.4f  pitch %.4f  yaw %.4f deg\n", rad_to_deg(e.final_error.roll_rad),
+                rad_to_deg(e.final_error.pitch_rad), rad_to_deg(e.final_error.yaw_rad));
   out << b;
-  out << "note: a constant offset between the IMU case and the reference (mounting boresight) shows as the mean with no std;\n"
+  out << "note: a constant offset between the IMU case and the reference (mounting boresight) shows as the mean with "
+         "no std;\n"
          "      the std is what the alignment itself scatters\n";
   const Eigen::Vector3d sigma = r.fine.euler_sigma_rad;
   const double final_e[3] = {e.final_error.roll_rad, e.final_error.pitch_rad, e.final_error.yaw_rad};
   const char* names[3] = {"roll", "pitch", "yaw"};
   for (int a = 0; a < 3; ++a) {
     if (std::abs(final_e[a]) > 3.0 * sigma[a]) {
-      std::snprintf(b, sizeof b, "note: the final %s error is %.1f reported sigma: a boresight, or sensor errors beyond the model's priors "
-                    "(calibrate, or give --noise / a profile with the bias repeatability)\n", names[a], std::abs(final_e[a]) / sigma[a]);
+      std::snprintf(
+          b, sizeof b,
+          "note: the final %s error is %.1f reported sigma: a boresight, or sensor errors beyond the model's priors "
+          "(calibrate, or give --noise / a profile with the bias repeatability)\n",
+          names[a], std::abs(final_e[a]) / sigma[a]);
       out << b;
     }
   }

@@ -1,12 +1,10 @@
-#include <inswb/app/allan_output.hpp>
-
-#include <inswb/app/json_io.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <inswb/app/allan_output.hpp>
+#include <inswb/app/json_io.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/units.hpp>
 
 namespace inswb::app {
 namespace {
@@ -30,19 +28,29 @@ Edge edge_unit(Term t, bool gyro) {
   using namespace units;
   if (gyro) {
     switch (t) {
-      case calib::kQuantization: return {1.0 / kArcsecToRad, "arcsec"};
-      case calib::kWhite: return {rad_s_rthz_to_deg_rth(1.0), "deg/rt-h"};
-      case calib::kBiasInstability: return {rad_s_to_deg_h(1.0), "deg/h"};
-      case calib::kRandomWalk: return {1.0 / deg_h_rth_to_rad_s2_rthz(1.0), "deg/h/rt-h"};
-      default: return {rad_s_to_deg_h(1.0) * 3600.0, "deg/h^2"};
+      case calib::kQuantization:
+        return {1.0 / kArcsecToRad, "arcsec"};
+      case calib::kWhite:
+        return {rad_s_rthz_to_deg_rth(1.0), "deg/rt-h"};
+      case calib::kBiasInstability:
+        return {rad_s_to_deg_h(1.0), "deg/h"};
+      case calib::kRandomWalk:
+        return {1.0 / deg_h_rth_to_rad_s2_rthz(1.0), "deg/h/rt-h"};
+      default:
+        return {rad_s_to_deg_h(1.0) * 3600.0, "deg/h^2"};
     }
   }
   switch (t) {
-    case calib::kQuantization: return {1.0, "m/s"};
-    case calib::kWhite: return {mps2_rthz_to_mps_rth(1.0), "(m/s)/rt-h"};
-    case calib::kBiasInstability: return {mps2_to_ug(1.0), "ug"};
-    case calib::kRandomWalk: return {mps2_to_ug(1.0) * 60.0, "ug/rt-h"};
-    default: return {mps2_to_ug(1.0) * 3600.0, "ug/h"};
+    case calib::kQuantization:
+      return {1.0, "m/s"};
+    case calib::kWhite:
+      return {mps2_rthz_to_mps_rth(1.0), "(m/s)/rt-h"};
+    case calib::kBiasInstability:
+      return {mps2_to_ug(1.0), "ug"};
+    case calib::kRandomWalk:
+      return {mps2_to_ug(1.0) * 60.0, "ug/rt-h"};
+    default:
+      return {mps2_to_ug(1.0) * 3600.0, "ug/h"};
   }
 }
 
@@ -78,32 +86,57 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
     json terms = json::object();
     for (int t = 0; t < calib::kTermCount; ++t) {
       const auto& e = a.fit.terms[t];
-      terms[calib::term_name(static_cast<Term>(t))] = {{"value", e.value}, {"lo", e.lo}, {"hi", e.hi},
-                                                       {"identifiable", e.identifiable}, {"unit", si_unit(static_cast<Term>(t), gyro)},
+      terms[calib::term_name(static_cast<Term>(t))] = {{"value", e.value},
+                                                       {"lo", e.lo},
+                                                       {"hi", e.hi},
+                                                       {"identifiable", e.identifiable},
+                                                       {"unit", si_unit(static_cast<Term>(t), gyro)},
                                                        {"note", e.note}};
     }
-    json read_offs = {{"tau_at_minimum_s", a.read_offs.tau_at_minimum_s}, {"minimum_is_interior", a.read_offs.minimum_is_interior}};
+    json read_offs = {{"tau_at_minimum_s", a.read_offs.tau_at_minimum_s},
+                      {"minimum_is_interior", a.read_offs.minimum_is_interior}};
     if (a.read_offs.white) read_offs["white"] = *a.read_offs.white;
     if (a.read_offs.bias_instability) read_offs["bias_instability"] = *a.read_offs.bias_instability;
     if (a.read_offs.random_walk) read_offs["random_walk"] = *a.read_offs.random_walk;
-    axes[calib::axis_name(a.channel)] = {{"unit", gyro ? "rad/s" : "m/s^2"}, {"tau_s", tau}, {"adev", dev}, {"adev_lo", lo},
-                                          {"adev_hi", hi}, {"clusters", clusters}, {"edf", edf}, {"alpha", alpha},
-                                          {"terms", terms}, {"ieee_read_offs", read_offs},
-                                          {"model_rejected", a.model_rejected},
-                                          {"spectral_line_hz", a.spectral_line_hz ? json(*a.spectral_line_hz) : json(nullptr)},
-                                          {"fit", {{"reduced_chi2", a.fit.reduced_chi2}, {"converged", a.fit.converged},
-                                                   {"iterations", a.fit.iterations}, {"solver", a.fit.solver}}}};
+    axes[calib::axis_name(a.channel)] = {
+        {"unit", gyro ? "rad/s" : "m/s^2"},
+        {"tau_s", tau},
+        {"adev", dev},
+        {"adev_lo", lo},
+        {"adev_hi", hi},
+        {"clusters", clusters},
+        {"edf", edf},
+        {"alpha", alpha},
+        {"terms", terms},
+        {"ieee_read_offs", read_offs},
+        {"model_rejected", a.model_rejected},
+        {"spectral_line_hz", a.spectral_line_hz ? json(*a.spectral_line_hz) : json(nullptr)},
+        {"fit",
+         {{"reduced_chi2", a.fit.reduced_chi2},
+          {"converged", a.fit.converged},
+          {"iterations", a.fit.iterations},
+          {"solver", a.fit.solver}}}};
   }
   json spec_lines = json::array();
   for (const auto& s : spec)
-    spec_lines.push_back({{"axis", s.axis}, {"term", calib::term_name(s.term)}, {"measured", s.measured}, {"measured_hi", s.measured_hi},
-                          {"measured_lo", s.lo}, {"limit", s.limit}, {"margin", s.margin()},
-                          {"pass", s.pass}, {"verdict", calib::spec_verdict_name(s.verdict)}, {"source", s.source},
+    spec_lines.push_back({{"axis", s.axis},
+                          {"term", calib::term_name(s.term)},
+                          {"measured", s.measured},
+                          {"measured_hi", s.measured_hi},
+                          {"measured_lo", s.lo},
+                          {"limit", s.limit},
+                          {"margin", s.margin()},
+                          {"pass", s.pass},
+                          {"verdict", calib::spec_verdict_name(s.verdict)},
+                          {"source", s.source},
                           {"identifiable", s.identifiable}});
   json stretches = json::array();
   for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
-  json check = {{"tau0_s", r.check.tau0_s}, {"tau_min_s", r.check.tau_min_s}, {"tau_max_s", r.check.tau_max_s},
-                {"stretches", stretches}, {"notes", r.check.notes}};
+  json check = {{"tau0_s", r.check.tau0_s},
+                {"tau_min_s", r.check.tau_min_s},
+                {"tau_max_s", r.check.tau_max_s},
+                {"stretches", stretches},
+                {"notes", r.check.notes}};
   json stuck = json::array();
   for (Channel c : r.check.stuck) stuck.push_back(calib::axis_name(c));
   check["stuck_channels"] = stuck;
@@ -116,8 +149,12 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
                      {"rest_s", r.check.motion.rest_s},
                      {"moving", moving}};
   if (r.check.warmup_end_s) check["warmup_end_s"] = *r.check.warmup_end_s;
-  json j = {{"schema_version", 1}, {"sample_rate_hz", r.sample_rate_hz}, {"duration_s", r.check.duration_s},
-            {"statistic", calib::statistic_name(r.statistic)}, {"confidence", 0.682689492137086}, {"axes", axes},
+  json j = {{"schema_version", 1},
+            {"sample_rate_hz", r.sample_rate_hz},
+            {"duration_s", r.check.duration_s},
+            {"statistic", calib::statistic_name(r.statistic)},
+            {"confidence", 0.682689492137086},
+            {"axes", axes},
             {"data_check", check}};
   if (!spec.empty()) j["spec_check"] = spec_lines;
   return j;
@@ -138,9 +175,9 @@ NoiseTermRecord term_record(const json& terms, const char* name) {
 }
 
 SpecRecord spec_record(const json& s) {
-  return {s.value("axis", std::string()), s.value("term", std::string()), s.value("verdict", std::string()),
-          s.value("source", std::string()), s.value("measured", 0.0), s.value("measured_lo", 0.0),
-          s.value("measured_hi", 0.0), s.value("limit", 0.0)};
+  return {s.value("axis", std::string()),   s.value("term", std::string()), s.value("verdict", std::string()),
+          s.value("source", std::string()), s.value("measured", 0.0),       s.value("measured_lo", 0.0),
+          s.value("measured_hi", 0.0),      s.value("limit", 0.0)};
 }
 
 }  // namespace
@@ -176,7 +213,8 @@ std::string allan_csv(const calib::AllanResult& r) {
   for (const auto& pt : ref) {
     s += num(pt.tau_s);
     for (const auto& a : r.axes) {
-      const auto p = std::find_if(a.points.begin(), a.points.end(), [&](const calib::AllanPoint& q) { return q.m == pt.m; });
+      const auto p =
+          std::find_if(a.points.begin(), a.points.end(), [&](const calib::AllanPoint& q) { return q.m == pt.m; });
       s += p == a.points.end() ? std::string(",,,") : "," + num(p->dev) + "," + num(p->lo) + "," + num(p->hi);
     }
     s += '\n';
@@ -187,15 +225,21 @@ std::string allan_csv(const calib::AllanResult& r) {
 std::string kalibr_yaml(const calib::AllanResult& r) {
   const calib::FilterNoise n = calib::filter_noise(r);
   const auto bound = [](bool b) { return std::string(b ? " (upper bound: not resolved by the log)" : ""); };
-  std::string s = "# Kalibr IMU noise model written by inswb allan: continuous-time densities, the largest of the\n"
-                  "# three axes of each triad, for the sample rate below (" + num(r.sample_rate_hz) + " Hz).\n";
+  std::string s =
+      "# Kalibr IMU noise model written by inswb allan: continuous-time densities, the largest of the\n"
+      "# three axes of each triad, for the sample rate below (" +
+      num(r.sample_rate_hz) + " Hz).\n";
   if (n.accel.present) {
-    s += "accelerometer_noise_density: " + num(n.accel.white) + "   # [m/s^2/sqrt(Hz)] white noise (VRW)" + bound(n.accel.white_bounded) + "\n";
-    s += "accelerometer_random_walk: " + num(n.accel.random_walk) + "   # [m/s^3/sqrt(Hz)] rate random walk" + bound(n.accel.random_walk_bounded) + "\n";
+    s += "accelerometer_noise_density: " + num(n.accel.white) + "   # [m/s^2/sqrt(Hz)] white noise (VRW)" +
+         bound(n.accel.white_bounded) + "\n";
+    s += "accelerometer_random_walk: " + num(n.accel.random_walk) + "   # [m/s^3/sqrt(Hz)] rate random walk" +
+         bound(n.accel.random_walk_bounded) + "\n";
   }
   if (n.gyro.present) {
-    s += "gyroscope_noise_density: " + num(n.gyro.white) + "   # [rad/s/sqrt(Hz)] white noise (ARW)" + bound(n.gyro.white_bounded) + "\n";
-    s += "gyroscope_random_walk: " + num(n.gyro.random_walk) + "   # [rad/s^2/sqrt(Hz)] rate random walk" + bound(n.gyro.random_walk_bounded) + "\n";
+    s += "gyroscope_noise_density: " + num(n.gyro.white) + "   # [rad/s/sqrt(Hz)] white noise (ARW)" +
+         bound(n.gyro.white_bounded) + "\n";
+    s += "gyroscope_random_walk: " + num(n.gyro.random_walk) + "   # [rad/s^2/sqrt(Hz)] rate random walk" +
+         bound(n.gyro.random_walk_bounded) + "\n";
   }
   s += "update_rate: " + num(r.sample_rate_hz) + "   # [Hz]\n";
   return s;
@@ -205,7 +249,9 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
   out << fmt("allan: %.6g Hz, %.6g s, ", r.sample_rate_hz, r.check.duration_s) << calib::statistic_name(r.statistic)
       << fmt(" from %.4g s to %.4g s\n", r.check.tau_min_s, r.check.tau_max_s);
   const Term shown[] = {calib::kWhite, calib::kBiasInstability, calib::kRandomWalk, calib::kQuantization};
-  out << "  axis     " << "white (ARW/VRW)                       bias instability                      rate random walk                      quantization\n";
+  out << "  axis     "
+      << "white (ARW/VRW)                       bias instability                      rate random walk                 "
+         "     quantization\n";
   for (const auto& a : r.axes) {
     const bool gyro = is_gyro(a.channel);
     out << "  " << calib::axis_name(a.channel) << (gyro ? "   " : "  ");
@@ -213,8 +259,9 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
       const Edge u = edge_unit(t, gyro);
       // A rejected model leads with what the curve shows (calib::headline); the fit stays in noise.json.
       const calib::Headline h = calib::headline(a, t);
-      std::string cell = h.identifiable ? fmt("%.4g [%.3g, %.3g] ", h.value * u.factor, h.lo * u.factor, h.hi * u.factor)
-                                        : fmt("< %.3g (unresolved) ", h.hi * u.factor);
+      std::string cell = h.identifiable
+                             ? fmt("%.4g [%.3g, %.3g] ", h.value * u.factor, h.lo * u.factor, h.hi * u.factor)
+                             : fmt("< %.3g (unresolved) ", h.hi * u.factor);
       if (a.model_rejected) cell = (h.identifiable ? "~" : "") + cell;
       cell += u.unit;
       cell.resize(std::max<std::size_t>(cell.size() + 2, 38), ' ');
@@ -229,9 +276,11 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
     const Edge u = edge_unit(s.term, s.axis.rfind("gyro", 0) == 0);
     out << "    " << calib::spec_verdict_name(s.verdict) << " " << s.axis << " " << calib::term_name(s.term)
         << fmt(": measured %.4g, limit %.4g ", s.measured * u.factor, s.limit * u.factor) << u.unit
-        << fmt(", margin %+.0f %%", 100.0 * s.margin())
-        << (s.identifiable ? "" : " (upper bound)") << (s.source == "IEEE 952 fit" ? "" : " [" + s.source + "]")
-        << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi ? " (the limit lies within the 68 % bounds)" : "") << '\n';
+        << fmt(", margin %+.0f %%", 100.0 * s.margin()) << (s.identifiable ? "" : " (upper bound)")
+        << (s.source == "IEEE 952 fit" ? "" : " [" + s.source + "]")
+        << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi ? " (the limit lies within the 68 % bounds)"
+                                                                          : "")
+        << '\n';
   }
 }
 

@@ -1,9 +1,8 @@
-#include <inswb/app/digest.hpp>
-#include <inswb/devices/error.hpp>
-
 #include <openssl/evp.h>
 
 #include <fstream>
+#include <inswb/app/digest.hpp>
+#include <inswb/devices/error.hpp>
 #include <memory>
 #include <vector>
 

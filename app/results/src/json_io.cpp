@@ -1,12 +1,10 @@
+#include <fstream>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/units.hpp>
-
-
-#include <fstream>
 #include <memory>
 
 namespace inswb::app {
@@ -15,27 +13,38 @@ using nlohmann::json;
 
 json euler_deg(const Eigen::Matrix3d& C) {
   const EulerZyx e = euler_from_C_b_n(C);
-  return {{"roll_deg", units::rad_to_deg(e.roll_rad)}, {"pitch_deg", units::rad_to_deg(e.pitch_rad)},
+  return {{"roll_deg", units::rad_to_deg(e.roll_rad)},
+          {"pitch_deg", units::rad_to_deg(e.pitch_rad)},
           {"yaw_deg", units::rad_to_deg(wrap_two_pi(e.yaw_rad))}};
 }
 
 json triad_model(const TriadModel& m) {
-  return {{"bias", json_vec(m.bias)}, {"scale_factor", json_vec(m.scale_factor)}, {"misalignment_rad", json_mat(m.misalignment)},
-          {"sensitivity_counts_per_si", m.sensitivity}, {"correction_matrix", json_mat(m.correction_matrix())}};
+  return {{"bias", json_vec(m.bias)},
+          {"scale_factor", json_vec(m.scale_factor)},
+          {"misalignment_rad", json_mat(m.misalignment)},
+          {"sensitivity_counts_per_si", m.sensitivity},
+          {"correction_matrix", json_mat(m.correction_matrix())}};
 }
 
 json triad_noise(const TriadNoise& n, bool gyro) {
-  return {{"white", n.white}, {"bias_instability", n.bias_instability}, {"flicker_band_s", {n.flicker_tau_min_s, n.flicker_tau_max_s}},
-          {"random_walk", n.random_walk}, {"quantization", n.quantization},
-          {"units", gyro ? "white rad/s/sqrt(Hz), bias_instability rad/s, random_walk rad/s^2/sqrt(Hz), quantization rad"
-                         : "white m/s^2/sqrt(Hz), bias_instability m/s^2, random_walk m/s^3/sqrt(Hz), quantization m/s"}};
+  return {
+      {"white", n.white},
+      {"bias_instability", n.bias_instability},
+      {"flicker_band_s", {n.flicker_tau_min_s, n.flicker_tau_max_s}},
+      {"random_walk", n.random_walk},
+      {"quantization", n.quantization},
+      {"units", gyro ? "white rad/s/sqrt(Hz), bias_instability rad/s, random_walk rad/s^2/sqrt(Hz), quantization rad"
+                     : "white m/s^2/sqrt(Hz), bias_instability m/s^2, random_walk m/s^3/sqrt(Hz), quantization m/s"}};
 }
 
 const char* kind_name(MotionSegment::Kind k) {
   switch (k) {
-    case MotionSegment::Kind::kHold: return "hold";
-    case MotionSegment::Kind::kRotate: return "rotate";
-    case MotionSegment::Kind::kSpin: return "spin";
+    case MotionSegment::Kind::kHold:
+      return "hold";
+    case MotionSegment::Kind::kRotate:
+      return "rotate";
+    case MotionSegment::Kind::kSpin:
+      return "spin";
   }
   return "?";
 }
@@ -56,7 +65,8 @@ std::string provenance_comment_lines(const json& prov, const std::string& title)
   std::string header = std::string("# inswb ") + version() + " " + title + "\n";
   for (const auto& f : prov.at("inputs"))
     header += "# input " + f.at("path").get<std::string>() + " sha256 " +
-              (f.at("sha256").is_string() ? f.at("sha256").get<std::string>() : std::string("(stream, not hashed)")) + "\n";
+              (f.at("sha256").is_string() ? f.at("sha256").get<std::string>() : std::string("(stream, not hashed)")) +
+              "\n";
   return header;
 }
 
@@ -65,7 +75,9 @@ json provenance(const std::string& command, const std::vector<std::filesystem::p
   json in = json::array();
   for (const auto& p : inputs) {
     if (is_stream_source(p)) {  // read once, as a stream: there is nothing left to hash
-      in.push_back({{"path", p == "-" ? "(standard input)" : p.string()}, {"sha256", nullptr}, {"note", "a stream, read once: not hashed"}});
+      in.push_back({{"path", p == "-" ? "(standard input)" : p.string()},
+                    {"sha256", nullptr},
+                    {"note", "a stream, read once: not hashed"}});
     } else {
       const auto known = digests.find(p);
       in.push_back({{"path", p.string()}, {"sha256", known != digests.end() ? known->second : sha256_file(p)}});
@@ -76,22 +88,35 @@ json provenance(const std::string& command, const std::vector<std::filesystem::p
 
 json to_json(const InspectReport& r, const ImuLog& log) {
   json findings = json::array();
-  for (const auto& f : r.findings) findings.push_back({{"check", f.check}, {"verdict", verdict_name(f.verdict)}, {"message", f.message}});
+  for (const auto& f : r.findings)
+    findings.push_back({{"check", f.check}, {"verdict", verdict_name(f.verdict)}, {"message", f.message}});
   json channels = json::array();
   for (const auto& c : r.channels)
-    channels.push_back({{"channel", channel_name(c.channel)}, {"min", c.min}, {"max", c.max}, {"mean", c.mean}, {"std", c.std},
-                        {"saturated", c.saturated}, {"longest_flat_s", c.longest_flat_s}});
+    channels.push_back({{"channel", channel_name(c.channel)},
+                        {"min", c.min},
+                        {"max", c.max},
+                        {"mean", c.mean},
+                        {"std", c.std},
+                        {"saturated", c.saturated},
+                        {"longest_flat_s", c.longest_flat_s}});
   json gaps = json::array();
   for (const auto& g : r.gaps) gaps.push_back({{"t_s", g.t_s}, {"length_s", g.length_s}, {"index", g.index}});
   json stretches = json::array();
-  for (const auto& s : r.stretches) stretches.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"moving", s.moving}});
+  for (const auto& s : r.stretches)
+    stretches.push_back({{"t_begin_s", s.t_begin_s}, {"t_end_s", s.t_end_s}, {"moving", s.moving}});
   return {{"schema_version", 1},
           {"n_samples", r.n_samples},
           {"rate_hz", r.rate_hz},
           {"duration_s", r.duration_s},
           {"signals", {{"gyro", signal_name(log.gyro_signal)}, {"accel", signal_name(log.accel_signal)}}},
-          {"dt_s", {{"median", r.dt.median_s}, {"mean", r.dt.mean_s}, {"min", r.dt.min_s}, {"max", r.dt.max_s}, {"std", r.dt.std_s}}},
-          {"dt_histogram", {{"edges_s", r.histogram.edges_s}, {"counts", r.histogram.counts}, {"above_last_edge", r.histogram.above}}},
+          {"dt_s",
+           {{"median", r.dt.median_s},
+            {"mean", r.dt.mean_s},
+            {"min", r.dt.min_s},
+            {"max", r.dt.max_s},
+            {"std", r.dt.std_s}}},
+          {"dt_histogram",
+           {{"edges_s", r.histogram.edges_s}, {"counts", r.histogram.counts}, {"above_last_edge", r.histogram.above}}},
           {"gaps", gaps},
           {"time_not_increasing", r.time_not_increasing},
           {"time_duplicated", r.time_duplicated},
@@ -104,9 +129,14 @@ json to_json(const InspectReport& r, const ImuLog& log) {
           {"channels", channels},
           {"stretches", stretches},
           {"static_fraction", r.static_fraction},
-          {"rest", {{"available", r.rest.available}, {"f_mps2", r.rest.f_mps2}, {"g_mps2", r.rest.g_mps2},
-                    {"omega_rad_s", r.rest.omega_rad_s}, {"omega_band_rad_s", {r.rest.omega_lo_rad_s, r.rest.omega_hi_rad_s}},
-                    {"static_stretch_s", r.rest.duration_s}, {"site_assumed", r.rest.site_assumed}}},
+          {"rest",
+           {{"available", r.rest.available},
+            {"f_mps2", r.rest.f_mps2},
+            {"g_mps2", r.rest.g_mps2},
+            {"omega_rad_s", r.rest.omega_rad_s},
+            {"omega_band_rad_s", {r.rest.omega_lo_rad_s, r.rest.omega_hi_rad_s}},
+            {"static_stretch_s", r.rest.duration_s},
+            {"site_assumed", r.rest.site_assumed}}},
           {"findings", findings},
           {"ok", !r.has_failures()}};
 }
@@ -115,9 +145,14 @@ json truth_json(const SimulationConfig& c, const TruthLabels& s, const Simulatio
   const SiteReference& ref = sim.truth.reference;
   json segments = json::array();
   for (const auto& seg : sim.truth.segments) {
-    json j = {{"kind", kind_name(seg.kind)}, {"t_begin_s", seg.t_begin_s}, {"t_end_s", seg.t_end_s},
-              {"C_b_n_begin", json_mat(seg.C_b_n_begin)}, {"C_b_n_end", json_mat(seg.C_b_n_end)}, {"attitude_begin", euler_deg(seg.C_b_n_begin)},
-              {"angle_rad", seg.angle_rad}, {"axis_n", json_vec(seg.axis_n)}};
+    json j = {{"kind", kind_name(seg.kind)},
+              {"t_begin_s", seg.t_begin_s},
+              {"t_end_s", seg.t_end_s},
+              {"C_b_n_begin", json_mat(seg.C_b_n_begin)},
+              {"C_b_n_end", json_mat(seg.C_b_n_end)},
+              {"attitude_begin", euler_deg(seg.C_b_n_begin)},
+              {"angle_rad", seg.angle_rad},
+              {"axis_n", json_vec(seg.axis_n)}};
     if (seg.kind == MotionSegment::Kind::kHold) {  // what an error-free IMU senses there
       j["f_ib_b_true"] = json_vec(static_f_ib_b(seg.C_b_n_begin, ref));
       j["omega_ib_b_true"] = json_vec(static_omega_ib_b(seg.C_b_n_begin, ref));
@@ -125,7 +160,8 @@ json truth_json(const SimulationConfig& c, const TruthLabels& s, const Simulatio
     segments.push_back(j);
   }
   json outliers_per_channel = json::object();
-  for (int ch = 0; ch < kChannelCount; ++ch) outliers_per_channel[channel_name(static_cast<Channel>(ch))] = sim.truth.outliers_per_channel[ch];
+  for (int ch = 0; ch < kChannelCount; ++ch)
+    outliers_per_channel[channel_name(static_cast<Channel>(ch))] = sim.truth.outliers_per_channel[ch];
   return {{"schema_version", 1},
           {"kind", s.kind},
           {"seed", c.seed},
@@ -134,20 +170,38 @@ json truth_json(const SimulationConfig& c, const TruthLabels& s, const Simulatio
           {"n_samples", sim.truth.n_samples},
           {"initial_attitude", {{"C_b_n", json_mat(c.motion.C_b_n0)}, {"euler", euler_deg(c.motion.C_b_n0)}}},
           {"duration_s", static_cast<double>(sim.truth.n_samples) / c.rate_hz},
-          {"site", {{"lat_deg", units::rad_to_deg(c.site.lat_rad)}, {"lon_deg", units::rad_to_deg(c.site.lon_rad)}, {"h_m", c.site.h_m}}},
-          {"reference", {{"g_n_mps2", json_vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", json_vec(ref.omega_ie_n)}}},
-          {"output", {{"file", s.file}, {"format", format_name(s.format)}, {"gyro", signal_name(c.gyro_output)},
-                      {"accel", signal_name(c.accel_output)}}},
-          {"errors", {{"model", "u = N (I + S)(I + M) x + b + w; x = K (u - b), K = correction_matrix"},
-                      {"gyro", triad_model(c.errors.gyro)}, {"accel", triad_model(c.errors.accel)}}},
+          {"site",
+           {{"lat_deg", units::rad_to_deg(c.site.lat_rad)},
+            {"lon_deg", units::rad_to_deg(c.site.lon_rad)},
+            {"h_m", c.site.h_m}}},
+          {"reference",
+           {{"g_n_mps2", json_vec(ref.g_n)}, {"g_mps2", ref.g_mps2}, {"omega_ie_n_rad_s", json_vec(ref.omega_ie_n)}}},
+          {"output",
+           {{"file", s.file},
+            {"format", format_name(s.format)},
+            {"gyro", signal_name(c.gyro_output)},
+            {"accel", signal_name(c.accel_output)}}},
+          {"errors",
+           {{"model", "u = N (I + S)(I + M) x + b + w; x = K (u - b), K = correction_matrix"},
+            {"gyro", triad_model(c.errors.gyro)},
+            {"accel", triad_model(c.errors.accel)}}},
           {"noise", {{"gyro", triad_noise(c.gyro_noise, true)}, {"accel", triad_noise(c.accel_noise, false)}}},
-          {"turn_on_bias", {{"gyro_rad_s", json_vec(sim.truth.turn_on_gyro)}, {"accel_mps2", json_vec(sim.truth.turn_on_accel)},
-                            {"gyro_sigma_rad_s", c.gyro_noise.turn_on}, {"accel_sigma_mps2", c.accel_noise.turn_on}}},
-          {"vibration", {{"fundamental_hz", c.vibration.fundamental_hz}, {"harmonics", c.vibration.harmonics},
-                         {"gyro_amplitude_rad_s", json_vec(c.vibration.gyro_amplitude)}, {"accel_amplitude_mps2", json_vec(c.vibration.accel_amplitude)}}},
-          {"outliers", {{"probability", c.outliers.probability}, {"gyro_amplitude_rad_s", c.outliers.gyro_amplitude},
-                        {"accel_amplitude_mps2", c.outliers.accel_amplitude}, {"per_channel", outliers_per_channel},
-                        {"samples", sim.truth.outlier_samples}}},
+          {"turn_on_bias",
+           {{"gyro_rad_s", json_vec(sim.truth.turn_on_gyro)},
+            {"accel_mps2", json_vec(sim.truth.turn_on_accel)},
+            {"gyro_sigma_rad_s", c.gyro_noise.turn_on},
+            {"accel_sigma_mps2", c.accel_noise.turn_on}}},
+          {"vibration",
+           {{"fundamental_hz", c.vibration.fundamental_hz},
+            {"harmonics", c.vibration.harmonics},
+            {"gyro_amplitude_rad_s", json_vec(c.vibration.gyro_amplitude)},
+            {"accel_amplitude_mps2", json_vec(c.vibration.accel_amplitude)}}},
+          {"outliers",
+           {{"probability", c.outliers.probability},
+            {"gyro_amplitude_rad_s", c.outliers.gyro_amplitude},
+            {"accel_amplitude_mps2", c.outliers.accel_amplitude},
+            {"per_channel", outliers_per_channel},
+            {"samples", sim.truth.outlier_samples}}},
           {"segments", segments}};
 }
 

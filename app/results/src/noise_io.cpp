@@ -1,13 +1,9 @@
-#include <inswb/app/noise_io.hpp>
-
+#include <cmath>
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/noise_io.hpp>
 #include <inswb/devices/error.hpp>
-
 #include <nlohmann/json.hpp>
-
-#include <cmath>
-
 
 namespace inswb::app {
 namespace {

@@ -3,7 +3,6 @@
 #include <inswb/app/digest.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
-
 #include <nlohmann/json.hpp>
 
 namespace inswb::session::detail {

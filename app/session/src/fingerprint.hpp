@@ -2,11 +2,10 @@
 // Private: what makes a stage's result what it is, and whether the result in the folder is still
 // that result.
 #include <filesystem>
-#include <map>
-#include <string>
-
 #include <inswb/session/manifest.hpp>
 #include <inswb/session/session.hpp>
+#include <map>
+#include <string>
 
 namespace inswb::session::detail {
 
@@ -25,7 +24,8 @@ class FileHashes {
 
 /// sha256 of the version, the stage's command lines, its logs' and inputs' content and its upstream
 /// stages' recorded results.
-std::string fingerprint(const SessionStage& stage, FileHashes& hashes, const std::map<std::string, StageRecord>& stages);
+std::string fingerprint(const SessionStage& stage, FileHashes& hashes,
+                        const std::map<std::string, StageRecord>& stages);
 
 /// Every result file of the stage is in `dir` with the content the record holds.
 bool outputs_intact(const SessionStage& stage, const StageRecord& record, const std::filesystem::path& dir);

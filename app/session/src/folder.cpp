@@ -76,8 +76,7 @@ FolderLock::FolderLock(const fs::path& dir) {
     const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
     ::close(fd_);
     std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string();
-    holder.erase(std::remove_if(holder.begin(), holder.end(), [](char c) { return c < '0' || c > '9'; }),
-                 holder.end());
+    holder.erase(std::remove_if(holder.begin(), holder.end(), [](char c) { return c < '0' || c > '9'; }), holder.end());
     if (e == EWOULDBLOCK)
       throw InputError(dir.string(), 0, 0,
                        "another inswb run" + (holder.empty() ? std::string() : " (process " + holder + ")") +

@@ -2,10 +2,9 @@
 // Private: the rules of the output folder: one run at a time, a stage all or nothing, and no
 // result written over an input.
 #include <filesystem>
+#include <inswb/session/session.hpp>
 #include <string>
 #include <vector>
-
-#include <inswb/session/session.hpp>
 
 namespace inswb::session::detail {
 

@@ -1,10 +1,8 @@
 // The key figures of a session's result files, and where the history lives by default.
 #include <cstdlib>
-
 #include <inswb/app/align_output.hpp>
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/calibration_io.hpp>
-
 #include <inswb/session/history_store.hpp>
 
 namespace inswb::session {
@@ -28,8 +26,8 @@ void calibration_figures(const TriadCalibration& c, const std::string& stage, co
   const Eigen::Vector3d bias = c.bias_si(), bias_sigma = c.bias_sigma_si();
   for (int a = 0; a < 3; ++a) {
     out.push_back({stage, std::string("bias_") + kAxes[a], unit, bias[a], bias_sigma[a]});
-    out.push_back({stage, std::string("scale_factor_") + kAxes[a], "1", c.model.scale_factor[a],
-                   c.scale_factor_sigma[a]});
+    out.push_back(
+        {stage, std::string("scale_factor_") + kAxes[a], "1", c.model.scale_factor[a], c.scale_factor_sigma[a]});
   }
   for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k) {
@@ -41,8 +39,8 @@ void calibration_figures(const TriadCalibration& c, const std::string& stage, co
 
 void noise_figures(const NoiseRecord& n, std::vector<HistoryFigure>& out) {
   for (const NoiseAxisRecord& a : n.axes)
-    for (const auto& [term, t] : {std::pair<const char*, const NoiseTermRecord&>{"white", a.white},
-                                  {"bias_instability", a.bias_instability}}) {
+    for (const auto& [term, t] :
+         {std::pair<const char*, const NoiseTermRecord&>{"white", a.white}, {"bias_instability", a.bias_instability}}) {
       // An unresolved term enters through its upper bound, flagged as such.
       const bool resolved = t.identifiable;
       out.push_back({"allan", a.axis + "." + term, t.unit, resolved ? t.value : t.hi,
@@ -53,10 +51,11 @@ void noise_figures(const NoiseRecord& n, std::vector<HistoryFigure>& out) {
 void alignment_figures(const AlignmentRecord& al, std::vector<HistoryFigure>& out) {
   out.push_back({"align", "roll", "rad", al.roll_rad, al.roll_sigma_rad});
   out.push_back({"align", "pitch", "rad", al.pitch_rad, al.pitch_sigma_rad});
-  if (al.yaw_rad) out.push_back({"align", "yaw", "rad", *al.yaw_rad, al.yaw_sigma_rad.value_or(0.0)});  // levelled: none
+  if (al.yaw_rad)
+    out.push_back({"align", "yaw", "rad", *al.yaw_rad, al.yaw_sigma_rad.value_or(0.0)});  // levelled: none
   for (int a = 0; a < 3; ++a)
-    out.push_back({"align", std::string("gyro_bias_") + kAxes[a], "rad/s", al.gyro_bias_rad_s[a],
-                   al.gyro_bias_sigma_rad_s[a]});
+    out.push_back(
+        {"align", std::string("gyro_bias_") + kAxes[a], "rad/s", al.gyro_bias_rad_s[a], al.gyro_bias_sigma_rad_s[a]});
 }
 
 }  // namespace
@@ -70,8 +69,10 @@ fs::path default_history_path() {
 
 std::vector<HistoryFigure> figures_of(const fs::path& dir) {
   std::vector<HistoryFigure> out;
-  if (const fs::path a = dir / "accel_calibration.json"; present(a)) calibration_figures(app::load_calibration(a), "accel", "m/s^2", out);
-  if (const fs::path g = dir / "gyro_calibration.json"; present(g)) calibration_figures(app::load_calibration(g), "gyro", "rad/s", out);
+  if (const fs::path a = dir / "accel_calibration.json"; present(a))
+    calibration_figures(app::load_calibration(a), "accel", "m/s^2", out);
+  if (const fs::path g = dir / "gyro_calibration.json"; present(g))
+    calibration_figures(app::load_calibration(g), "gyro", "rad/s", out);
   if (const fs::path n = dir / "noise.json"; present(n)) noise_figures(app::load_noise(n), out);
   if (const fs::path al = dir / "alignment.json"; present(al)) alignment_figures(app::load_alignment(al), out);
   return out;

@@ -6,14 +6,13 @@
 
 #include <cstdio>
 #include <inswb/devices/error.hpp>
-#include <unordered_map>
-
 #include <inswb/session/history_store.hpp>
+#include <unordered_map>
 
 namespace inswb::session {
 namespace {
 
-constexpr int kBusyTimeoutMs = 30000;   // concurrent writers wait for each other this long
+constexpr int kBusyTimeoutMs = 30000;  // concurrent writers wait for each other this long
 
 const char* kSchema =
     "PRAGMA journal_mode=WAL;"
@@ -38,7 +37,8 @@ const char* kOfUnit = "serial IN (?1, CAST(?1 AS BLOB))";
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql, const std::string& file) : file_(file) {
-    if (sqlite3_prepare_v2(db, sql, -1, &st_, nullptr) != SQLITE_OK) throw InputError(file_, 0, 0, std::string("history: ") + sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(db, sql, -1, &st_, nullptr) != SQLITE_OK)
+      throw InputError(file_, 0, 0, std::string("history: ") + sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(st_); }
   Statement(const Statement&) = delete;
@@ -111,14 +111,23 @@ class SqliteHistory final : public HistoryStore {
 
  public:
   long long record(const HistorySession& s) override {
-    exec("BEGIN IMMEDIATE");   // takes the write lock now: a concurrent writer waits (busy timeout), never deadlocks
+    exec("BEGIN IMMEDIATE");  // takes the write lock now: a concurrent writer waits (busy timeout), never deadlocks
     try {
       Statement ins(db_,
-                    "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code)"
+                    "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, "
+                    "inswb_version, exit_code)"
                     " VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)",
                     file_);
-      ins.text(1, s.serial).text(2, s.name).text(3, s.date).text(4, s.operator_name).text(5, s.recorded_at).text(6, s.session_file)
-          .text(7, s.out_dir).text(8, s.inswb_version).integer(9, s.exit_code).step();
+      ins.text(1, s.serial)
+          .text(2, s.name)
+          .text(3, s.date)
+          .text(4, s.operator_name)
+          .text(5, s.recorded_at)
+          .text(6, s.session_file)
+          .text(7, s.out_dir)
+          .text(8, s.inswb_version)
+          .integer(9, s.exit_code)
+          .step();
       const long long id = sqlite3_last_insert_rowid(db_);
       for (const HistoryStage& st : s.stages) {
         Statement q(db_, "INSERT INTO stages VALUES(?, ?, ?, ?, ?)", file_);
@@ -126,7 +135,14 @@ class SqliteHistory final : public HistoryStore {
       }
       for (const HistoryFigure& f : s.figures) {
         Statement q(db_, "INSERT INTO figures VALUES(?, ?, ?, ?, ?, ?, ?)", file_);
-        q.integer(1, id).text(2, f.stage).text(3, f.name).text(4, f.unit).real(5, f.value).real(6, f.sigma).integer(7, f.bound_only).step();
+        q.integer(1, id)
+            .text(2, f.stage)
+            .text(3, f.name)
+            .text(4, f.unit)
+            .real(5, f.value)
+            .real(6, f.sigma)
+            .integer(7, f.bound_only)
+            .step();
       }
       exec("COMMIT");
       return id;

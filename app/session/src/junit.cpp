@@ -1,12 +1,10 @@
-#include <inswb/session/junit.hpp>
-
 #include <cstdio>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/text.hpp>
 #include <inswb/devices/atomic_file.hpp>
+#include <inswb/session/junit.hpp>
 #include <sstream>
 #include <string_view>
-
-#include <inswb/app/text.hpp>
 
 namespace inswb::session {
 namespace {
@@ -33,11 +31,21 @@ std::string xml(const std::string& s) {
       continue;
     }
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
       default:
         if (c >= 0x20 || c == '\n' || c == '\t' || c == '\r') o += static_cast<char>(c);
     }
@@ -53,11 +61,18 @@ std::string seconds(double s) {
 }
 
 std::string stage_case(const std::string& serial, const StageOutcome& o) {
-  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".stages\" name=\"" + xml(stage_name(o.stage)) + "\" time=\"" + seconds(o.seconds) + "\">";
+  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".stages\" name=\"" + xml(stage_name(o.stage)) +
+                  "\" time=\"" + seconds(o.seconds) + "\">";
   switch (o.kind) {
-    case StageOutcome::Kind::kNotSelected: s += "<skipped message=\"not selected (--only/--from)\"/>"; break;
-    case StageOutcome::Kind::kBlocked: s += "<skipped message=\"" + xml(o.message) + "\"/>"; break;
-    case StageOutcome::Kind::kUnchanged: s += "<system-out>" + xml(o.message) + "</system-out>"; break;
+    case StageOutcome::Kind::kNotSelected:
+      s += "<skipped message=\"not selected (--only/--from)\"/>";
+      break;
+    case StageOutcome::Kind::kBlocked:
+      s += "<skipped message=\"" + xml(o.message) + "\"/>";
+      break;
+    case StageOutcome::Kind::kUnchanged:
+      s += "<system-out>" + xml(o.message) + "</system-out>";
+      break;
     case StageOutcome::Kind::kRan:
       if (o.code != 0) s += "<failure message=\"exit " + std::to_string(o.code) + "\">" + xml(o.message) + "</failure>";
   }
@@ -67,10 +82,14 @@ std::string stage_case(const std::string& serial, const StageOutcome& o) {
 std::string spec_case(const std::string& serial, const SpecRecord& o) {
   std::ostringstream what;
   what.precision(6);
-  what << o.verdict << ": measured " << o.measured << " [" << o.lo << ", " << o.hi << "], limit " << o.limit << " (SI; " << o.source << ")";
-  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".spec\" name=\"" + xml(o.axis + " " + o.term) + "\" time=\"0\">";
-  if (o.verdict == "FAIL") s += "<failure message=\"" + xml(what.str()) + "\"/>";
-  else s += "<system-out>" + xml(what.str()) + "</system-out>";
+  what << o.verdict << ": measured " << o.measured << " [" << o.lo << ", " << o.hi << "], limit " << o.limit << " (SI; "
+       << o.source << ")";
+  std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".spec\" name=\"" + xml(o.axis + " " + o.term) +
+                  "\" time=\"0\">";
+  if (o.verdict == "FAIL")
+    s += "<failure message=\"" + xml(what.str()) + "\"/>";
+  else
+    s += "<system-out>" + xml(what.str()) + "</system-out>";
   return s + "</testcase>\n";
 }
 
@@ -94,9 +113,11 @@ void write_junit(const std::filesystem::path& path, const std::string& serial, c
   for (const auto& s : spec) failures += s.verdict == "FAIL";
   AtomicFile f(path);
   f.stream() << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-             << "<testsuites name=\"inswb\" tests=\"" << stages.size() + spec.size() << "\" failures=\"" << failures << "\">\n"
-             << "  <testsuite name=\"inswb session " << xml(serial) << "\" tests=\"" << stages.size() + spec.size() << "\" failures=\"" << failures
-             << "\" errors=\"0\" skipped=\"" << skipped << "\" time=\"" << seconds(time) << "\">\n";
+             << "<testsuites name=\"inswb\" tests=\"" << stages.size() + spec.size() << "\" failures=\"" << failures
+             << "\">\n"
+             << "  <testsuite name=\"inswb session " << xml(serial) << "\" tests=\"" << stages.size() + spec.size()
+             << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"" << skipped << "\" time=\"" << seconds(time)
+             << "\">\n";
   for (const auto& s : stages) f.stream() << stage_case(serial, s);
   for (const auto& s : spec) f.stream() << spec_case(serial, s);
   f.stream() << "  </testsuite>\n</testsuites>\n";

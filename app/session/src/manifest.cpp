@@ -1,11 +1,8 @@
-#include <inswb/session/manifest.hpp>
-
+#include <algorithm>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
-
+#include <inswb/session/manifest.hpp>
 #include <nlohmann/json.hpp>
-
-#include <algorithm>
 #include <ostream>
 
 namespace inswb::session {
@@ -91,7 +88,7 @@ StageRecord stage_record(const json& j) {
 FileRecord file_record(const json& j) {
   FileRecord f;
   f.size = j.contains("size") && j.at("size").is_number_unsigned() ? j.at("size").get<std::uint64_t>()
-                                                                   : UINT64_MAX;   // no size: never matches a file
+                                                                   : UINT64_MAX;  // no size: never matches a file
   // Nanoseconds since the epoch need all 64 bits: read as an integer, never through a double.
   f.mtime = j.contains("mtime") && j.at("mtime").is_number_integer() ? j.at("mtime").get<long long>() : 0;
   f.sha256 = j.at("sha256").get<std::string>();
@@ -103,7 +100,8 @@ Manifest from_json(const json& j) {
   m.session = member(j, "session", std::string());
   m.serial = member(j, "serial", std::string());
   m.inswb_version = member(j, "inswb_version", std::string());
-  const json stages = j.value("stages", json::object()), files = j.value("files", json::object());  // kept: items() refers to them
+  const json stages = j.value("stages", json::object()),
+             files = j.value("files", json::object());  // kept: items() refers to them
   for (const auto& [name, st] : stages.items()) m.stages[name] = stage_record(st);
   m.simulations = member(j, "simulations", std::map<std::string, std::string>());
   for (const auto& [path, f] : files.items()) m.files[path] = file_record(f);
@@ -139,9 +137,9 @@ void save_manifest(const fs::path& path, const Manifest& m) {
   json stages = json::object(), files = json::object();
   for (const auto& [name, r] : m.stages) stages[name] = to_json(r);
   for (const auto& [p, f] : m.files) files[p] = {{"size", f.size}, {"mtime", f.mtime}, {"sha256", f.sha256}};
-  const json j = {{"schema_version", 1}, {"session", m.session},         {"serial", m.serial},
-                  {"inswb_version", app::version()}, {"stages", stages}, {"simulations", m.simulations},
-                  {"files", files},                  {"recorded", m.recorded}};
+  const json j = {
+      {"schema_version", 1}, {"session", m.session},         {"serial", m.serial}, {"inswb_version", app::version()},
+      {"stages", stages},    {"simulations", m.simulations}, {"files", files},     {"recorded", m.recorded}};
   app::write_json(path, j);
 }
 

@@ -1,7 +1,5 @@
 // The session runner (docs/sessions.md): the rules that decide, per stage, whether it is not
 // selected, blocked, unchanged or run, and what of the run the history records.
-#include <inswb/session/run.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <inswb/session/history_store.hpp>
 #include <inswb/session/junit.hpp>
 #include <inswb/session/manifest.hpp>
+#include <inswb/session/run.hpp>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -61,15 +60,21 @@ bool selected(Stage stage, const RunOptions& a) {
 
 const char* verdict_of(const StageOutcome& o) {
   switch (o.kind) {
-    case StageOutcome::Kind::kUnchanged: return "unchanged";
-    case StageOutcome::Kind::kBlocked: return "blocked";
-    case StageOutcome::Kind::kNotSelected: return "not selected";
-    case StageOutcome::Kind::kRan: return o.code == kExitOk ? "ok" : o.code == kExitSpecFailed ? "spec failed" : "failed";
+    case StageOutcome::Kind::kUnchanged:
+      return "unchanged";
+    case StageOutcome::Kind::kBlocked:
+      return "blocked";
+    case StageOutcome::Kind::kNotSelected:
+      return "not selected";
+    case StageOutcome::Kind::kRan:
+      return o.code == kExitOk ? "ok" : o.code == kExitSpecFailed ? "spec failed" : "failed";
   }
   return "?";
 }
 
-bool has(const std::vector<Stage>& stages, Stage s) { return std::find(stages.begin(), stages.end(), s) != stages.end(); }
+bool has(const std::vector<Stage>& stages, Stage s) {
+  return std::find(stages.begin(), stages.end(), s) != stages.end();
+}
 
 // One history row per session whose results differ from the last ones recorded from this folder,
 // holding the figures of the stages whose results changed: an unchanged stage is not a new
@@ -162,14 +167,14 @@ class SessionRun {
     for (std::size_t i = 0; i < session_.stages.size(); ++i) {
       throw_if_cancelled();
       SessionStage st = session_.stages[i];
-      if (st.stage == Stage::kReport) {   // the history first, so that the report shows this session among the unit's
+      if (st.stage == Stage::kReport) {  // the history first, so that the report shows this session among the unit's
         record();
         write_history_for_report(st);
       }
       char head[64];
       std::snprintf(head, sizeof head, "[%zu/%zu] %s: ", i + 1, session_.stages.size(), st.name());
       const StageOutcome o = stage(st, head);
-      if (o.code == kExitInterrupted) return kExitInterrupted;   // the stage said so; the manifest keeps what finished
+      if (o.code == kExitInterrupted) return kExitInterrupted;  // the stage said so; the manifest keeps what finished
       code_of_[st.stage] = o.code;
       outcomes_.push_back(o);
     }
@@ -194,7 +199,7 @@ class SessionRun {
     std::string fp;
     try {
       fp = detail::fingerprint(st, hashes_, manifest_.stages);
-    } catch (const InputError& e) {   // an input that is not there fails its stage, not the session
+    } catch (const InputError& e) {  // an input that is not there fails its stage, not the session
       o.code = kExitBadInput;
       o.message = std::string("inswb: error: ") + e.what() + "\n";
       err_ << o.message;
@@ -223,8 +228,8 @@ class SessionRun {
 
   bool unchanged(const SessionStage& st, const std::string& fp) const {
     const auto it = manifest_.stages.find(st.name());
-    return !a_.force && it != manifest_.stages.end() && it->second.fingerprint == fp && it->second.exit_code == kExitOk &&
-           detail::outputs_intact(st, it->second, dir_);
+    return !a_.force && it != manifest_.stages.end() && it->second.fingerprint == fp &&
+           it->second.exit_code == kExitOk && detail::outputs_intact(st, it->second, dir_);
   }
 
   void remember(const SessionStage& st, const std::string& fp, const StageOutcome& o) {
@@ -246,7 +251,8 @@ class SessionRun {
       std::ostringstream sim_out;
       const int rc = runner_({"simulate", l.scenario.string(), "-o", l.file.parent_path().string()}, sim_out, err_);
       if (rc != kExitOk)
-        throw InputError(l.scenario.string(), 0, 0, "the session's scenario did not simulate (exit " + std::to_string(rc) + ")");
+        throw InputError(l.scenario.string(), 0, 0,
+                         "the session's scenario did not simulate (exit " + std::to_string(rc) + ")");
       out_ << "  " << sim_out.str();
       manifest_.simulations[l.file.string()] = fp;
     }
@@ -287,11 +293,12 @@ class SessionRun {
     const fs::path file = dir_ / "history.json";
     std::error_code ec;
     if (!a_.record_history || !fs::exists(a_.history_db, ec)) {
-      fs::remove(file, ec);   // a stale page from another history must not appear
+      fs::remove(file, ec);  // a stale page from another history must not appear
       return;
     }
-    write_json(file, unit_history_json(session_.serial,
-                                       open_sqlite_history(a_.history_db, HistoryAccess::kRead)->sessions(session_.serial)));
+    write_json(file,
+               unit_history_json(session_.serial,
+                                 open_sqlite_history(a_.history_db, HistoryAccess::kRead)->sessions(session_.serial)));
     report.inputs.push_back(file);
   }
 
@@ -326,7 +333,8 @@ class SessionRun {
   int finish() {
     int worst = worst_of(outcomes_);
     const std::vector<SpecRecord> spec = spec_outcomes(dir_ / "noise.json");
-    const bool spec_failed = std::any_of(spec.begin(), spec.end(), [](const SpecRecord& s) { return s.verdict == "FAIL"; });
+    const bool spec_failed =
+        std::any_of(spec.begin(), spec.end(), [](const SpecRecord& s) { return s.verdict == "FAIL"; });
     if (!a_.junit.empty()) write_junit(a_.junit, session_.serial, outcomes_, spec);
     if (a_.fail_on_spec && spec_failed && worst == kExitOk) worst = kExitSpecFailed;
     record();
@@ -359,9 +367,10 @@ void check_selection(const RunOptions& a, const Session& s) {
   if (a.only && a.from) throw InputError("give --only or --from, not both");
   std::string present;
   for (const SessionStage& st : s.stages) present += (present.empty() ? "" : ", ") + std::string(st.name());
-  for (const auto& [stage, option] : {std::pair<std::optional<Stage>, const char*>{a.only, "--only"}, {a.from, "--from"}}) {
+  for (const auto& [stage, option] :
+       {std::pair<std::optional<Stage>, const char*>{a.only, "--only"}, {a.from, "--from"}}) {
     if (!stage) continue;
-    const Stage wanted = *stage;   // a structured binding cannot be captured before C++20 (clang refuses)
+    const Stage wanted = *stage;  // a structured binding cannot be captured before C++20 (clang refuses)
     if (std::none_of(s.stages.begin(), s.stages.end(), [wanted](const SessionStage& st) { return st.stage == wanted; }))
       throw InputError(s.file.string(), 0, 0,
                        std::string(option) + " " + stage_name(wanted) + ": this session has no " + stage_name(wanted) +

@@ -4,11 +4,16 @@ namespace inswb::session {
 
 const char* stage_name(Stage stage) {
   switch (stage) {
-    case Stage::kAccel: return "accel";
-    case Stage::kGyro: return "gyro";
-    case Stage::kAllan: return "allan";
-    case Stage::kAlign: return "align";
-    case Stage::kReport: return "report";
+    case Stage::kAccel:
+      return "accel";
+    case Stage::kGyro:
+      return "gyro";
+    case Stage::kAllan:
+      return "allan";
+    case Stage::kAlign:
+      return "align";
+    case Stage::kReport:
+      return "report";
   }
   return "?";
 }

@@ -1,15 +1,14 @@
+#include <unistd.h>
+
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <unistd.h>
 
 namespace inswb {
 
 AtomicFile::AtomicFile(std::filesystem::path final_path, bool binary)
     : final_(std::move(final_path)),
-      temp_(final_.parent_path() /
-            ("." + final_.filename().string() + ".inswb-tmp-" + std::to_string(::getpid()))) {
+      temp_(final_.parent_path() / ("." + final_.filename().string() + ".inswb-tmp-" + std::to_string(::getpid()))) {
   out_.open(temp_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
   if (!out_) throw InputError(final_.string(), 0, 0, "cannot create the output file (does the folder exist?)");
 }

@@ -1,7 +1,6 @@
+#include <cmath>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/error.hpp>
-
-#include <cmath>
 
 namespace inswb {
 namespace {
@@ -24,12 +23,16 @@ double TriadCalibration::misalignment_sigma_rms() const {
 
 void apply_calibration(ImuLog& log, const TriadCalibration& c) {
   const char* what = triad_name(c.triad);
-  if (!has_triad(log, c.triad)) throw InputError(log.source, 0, 0, std::string("the log has no ") + what + " triad to correct");
+  if (!has_triad(log, c.triad))
+    throw InputError(log.source, 0, 0, std::string("the log has no ") + what + " triad to correct");
   Signal& sig = signal_of(log, c.triad);
-  if (sig == Signal::kIncrement) throw InputError(log.source, 0, 0, "increments: apply calibrations to rates or counts");
+  if (sig == Signal::kIncrement)
+    throw InputError(log.source, 0, 0, "increments: apply calibrations to rates or counts");
   if (c.counts_input != (sig == Signal::kCounts))
-    throw InputError(c.source, 0, 0, std::string("the calibration maps ") + (c.counts_input ? "raw counts" : "SI rates") + " but the log holds " +
-                                         signal_name(sig) + ": read it with the unit the calibration was made from");
+    throw InputError(c.source, 0, 0,
+                     std::string("the calibration maps ") + (c.counts_input ? "raw counts" : "SI rates") +
+                         " but the log holds " + signal_name(sig) +
+                         ": read it with the unit the calibration was made from");
   const int o = first_channel(c.triad);
   for (std::size_t k = 0; k < log.size(); ++k) {
     const Eigen::Vector3d u(log.channel[o][k], log.channel[o + 1][k], log.channel[o + 2][k]);
@@ -59,9 +62,11 @@ void counts_to_nominal_si(ImuLog& log, const DeviceProfile* profile) {
     if (sig != Signal::kCounts) continue;
     const TriadNominal* nom = profile ? &(t == Triad::kGyro ? profile->gyro : profile->accel) : nullptr;
     if (!nom || nom->output != Signal::kCounts)
-      throw InputError(log.source, 0, 0, std::string("raw counts (") + triad_name(t) + "): give a --profile with the nominal sensitivity");
+      throw InputError(
+          log.source, 0, 0,
+          std::string("raw counts (") + triad_name(t) + "): give a --profile with the nominal sensitivity");
     // The log is in body axes; the profile's offset is in sensor axes (v_b = C_s_b v_s).
-    const Eigen::Matrix3d C_b_s = profile->C_s_b.transpose();   // a signed permutation
+    const Eigen::Matrix3d C_b_s = profile->C_s_b.transpose();  // a signed permutation
     const int o = first_channel(t);
     for (std::size_t k = 0; k < log.size(); ++k) {
       const Eigen::Vector3d u_b(log.channel[o][k], log.channel[o + 1][k], log.channel[o + 2][k]);

@@ -1,6 +1,5 @@
-#include <inswb/devices/cancel.hpp>
-
 #include <csignal>
+#include <inswb/devices/cancel.hpp>
 
 namespace inswb {
 namespace {

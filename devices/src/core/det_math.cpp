@@ -1,6 +1,5 @@
-#include <inswb/devices/det_math.hpp>
-
 #include <cmath>
+#include <inswb/devices/det_math.hpp>
 
 namespace inswb::det {
 namespace {
@@ -18,24 +17,24 @@ constexpr double kTwoPi = 6.28318530717958647693;
 // Taylor series of sin and cos on |r| ≤ π/4: the first omitted terms are below 1e-19.
 double sin_kernel(double r) {
   const double z = r * r;
-  double p = 1.0 / 355687428096000.0;           // 1/17!
-  p = p * z - 1.0 / 1307674368000.0;            // 1/15!
-  p = p * z + 1.0 / 6227020800.0;               // 1/13!
-  p = p * z - 1.0 / 39916800.0;                 // 1/11!
-  p = p * z + 1.0 / 362880.0;                   // 1/9!
-  p = p * z - 1.0 / 5040.0;                     // 1/7!
+  double p = 1.0 / 355687428096000.0;  // 1/17!
+  p = p * z - 1.0 / 1307674368000.0;   // 1/15!
+  p = p * z + 1.0 / 6227020800.0;      // 1/13!
+  p = p * z - 1.0 / 39916800.0;        // 1/11!
+  p = p * z + 1.0 / 362880.0;          // 1/9!
+  p = p * z - 1.0 / 5040.0;            // 1/7!
   p = p * z + 1.0 / 120.0;
   p = p * z - 1.0 / 6.0;
   return r + r * z * p;
 }
 double cos_kernel(double r) {
   const double z = r * r;
-  double p = -1.0 / 6402373705728000.0;         // −1/18!
-  p = p * z + 1.0 / 20922789888000.0;           // 1/16!
-  p = p * z - 1.0 / 87178291200.0;              // −1/14!
-  p = p * z + 1.0 / 479001600.0;                // 1/12!
-  p = p * z - 1.0 / 3628800.0;                  // −1/10!
-  p = p * z + 1.0 / 40320.0;                    // 1/8!
+  double p = -1.0 / 6402373705728000.0;  // −1/18!
+  p = p * z + 1.0 / 20922789888000.0;    // 1/16!
+  p = p * z - 1.0 / 87178291200.0;       // −1/14!
+  p = p * z + 1.0 / 479001600.0;         // 1/12!
+  p = p * z - 1.0 / 3628800.0;           // −1/10!
+  p = p * z + 1.0 / 40320.0;             // 1/8!
   p = p * z - 1.0 / 720.0;
   p = p * z + 1.0 / 24.0;
   return 1.0 - 0.5 * z + z * z * p;
@@ -74,10 +73,22 @@ void sincos(double x, double* s, double* c) {
   const double cr = cos_kernel(r);
   const long q = static_cast<long>(std::fmod(k, 4.0) + 4.0) % 4;
   switch (q) {
-    case 0: *s = sr; *c = cr; break;
-    case 1: *s = cr; *c = -sr; break;
-    case 2: *s = -sr; *c = -cr; break;
-    default: *s = -cr; *c = sr; break;
+    case 0:
+      *s = sr;
+      *c = cr;
+      break;
+    case 1:
+      *s = cr;
+      *c = -sr;
+      break;
+    case 2:
+      *s = -sr;
+      *c = -cr;
+      break;
+    default:
+      *s = -cr;
+      *c = sr;
+      break;
   }
 }
 

@@ -14,7 +14,10 @@ std::string located(const std::string& file, long line, long column, const std::
 }  // namespace
 
 InputError::InputError(const std::string& file, long line, long column, const std::string& reason)
-    : std::runtime_error(located(file, line, column, reason)), file_(file), reason_(reason), line_(line),
+    : std::runtime_error(located(file, line, column, reason)),
+      file_(file),
+      reason_(reason),
+      line_(line),
       column_(column) {}
 
 InputError::InputError(const std::string& reason) : std::runtime_error(located("", 0, 0, reason)), reason_(reason) {}

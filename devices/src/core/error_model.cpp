@@ -1,7 +1,6 @@
+#include <Eigen/LU>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/error_model.hpp>
-
-#include <Eigen/LU>
 
 namespace inswb {
 

@@ -1,10 +1,8 @@
+#include <Eigen/LU>
+#include <cmath>
 #include <inswb/devices/det_math.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <Eigen/LU>
-
-#include <cmath>
 
 namespace inswb {
 
@@ -13,9 +11,8 @@ Eigen::Matrix3d C_b_n_from_euler(const EulerZyx& e) {
   const double cp = std::cos(e.pitch_rad), sp = std::sin(e.pitch_rad);
   const double cy = std::cos(e.yaw_rad), sy = std::sin(e.yaw_rad);
   Eigen::Matrix3d C;  // Rz(yaw) Ry(pitch) Rx(roll), Groves (2013) eq. 2.22 transposed
-  C << cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy,
-       cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy,
-       -sp, sr * cp, cr * cp;
+  C << cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy, cp * sy, cr * cy + sr * sp * sy,
+      -sr * cy + cr * sp * sy, -sp, sr * cp, cr * cp;
   return C;
 }
 
@@ -50,7 +47,7 @@ Eigen::Matrix3d rotation_about(const Eigen::Vector3d& axis, double angle_rad) {
 Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& phi_rad) {
   const double a2 = phi_rad.squaredNorm();
   double s = 1.0, c = 0.5;  // sin(a)/a and (1 − cos a)/a²
-  if (a2 < 1e-4) {  // Taylor to a⁶: the first term left out is below a⁸/9! < 3e-22
+  if (a2 < 1e-4) {          // Taylor to a⁶: the first term left out is below a⁸/9! < 3e-22
     s = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0));
     c = 0.5 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0)));
   } else {
@@ -62,9 +59,8 @@ Eigen::Matrix3d rotation_from_vector(const Eigen::Vector3d& phi_rad) {
   // Rodrigues: exp([φ×]) = I + s [φ×] + c [φ×]², with [φ×]² = φφᵀ − a² I written out.
   const double x = phi_rad.x(), y = phi_rad.y(), z = phi_rad.z();
   Eigen::Matrix3d C;
-  C << 1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
-       c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x,
-       c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y);
+  C << 1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y, c * x * y + s * z, 1.0 - c * (x * x + z * z),
+      c * y * z - s * x, c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y);
   return C;
 }
 

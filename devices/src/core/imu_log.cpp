@@ -1,19 +1,20 @@
+#include <algorithm>
+#include <cstdlib>
+#include <inswb/devices/error.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/rank_select.hpp>
-#include <inswb/devices/error.hpp>
-
-#include <cstdlib>
-
-#include <algorithm>
 #include <stdexcept>
 
 namespace inswb {
 
 const char* time_base_name(TimeBase b) {
   switch (b) {
-    case TimeBase::kUnspecified: return "unspecified";
-    case TimeBase::kGps: return "gps";
-    case TimeBase::kUnix: return "unix";
+    case TimeBase::kUnspecified:
+      return "unspecified";
+    case TimeBase::kGps:
+      return "gps";
+    case TimeBase::kUnix:
+      return "unix";
   }
   return "?";
 }
@@ -42,9 +43,12 @@ const char* channel_name(Channel c) {
 
 const char* signal_name(Signal s) {
   switch (s) {
-    case Signal::kRate: return "rate";
-    case Signal::kIncrement: return "increment";
-    case Signal::kCounts: return "counts";
+    case Signal::kRate:
+      return "rate";
+    case Signal::kIncrement:
+      return "increment";
+    case Signal::kCounts:
+      return "counts";
   }
   return "?";
 }
@@ -61,7 +65,8 @@ ImuSample ImuLog::sample(std::size_t i) const {
 
 double median_dt_s(const std::int64_t* t_ns, std::size_t n) {
   if (n < 2) throw std::invalid_argument("median_dt_s: log has fewer than two samples");
-  const std::uint64_t key = select_key(n - 1, (n - 1) / 2, [t_ns](std::size_t k) { return ordered_key(t_ns[k + 1] - t_ns[k]); });
+  const std::uint64_t key =
+      select_key(n - 1, (n - 1) / 2, [t_ns](std::size_t k) { return ordered_key(t_ns[k + 1] - t_ns[k]); });
   return static_cast<double>(static_cast<std::int64_t>(key ^ (std::uint64_t{1} << 63))) * 1e-9;
 }
 
@@ -88,10 +93,10 @@ ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   if (e <= b) return out;
   out.t_ns.assign(log.t_ns.begin() + b, log.t_ns.begin() + e);
   for (int c = 0; c < kChannelCount; ++c) {
-    if (!log.channel[c].empty())
-      out.channel[c].assign(log.channel[c].begin() + b, log.channel[c].begin() + e);
+    if (!log.channel[c].empty()) out.channel[c].assign(log.channel[c].begin() + b, log.channel[c].begin() + e);
   }
-  if (log.imu_status.size() == log.size()) out.imu_status.assign(log.imu_status.begin() + b, log.imu_status.begin() + e);
+  if (log.imu_status.size() == log.size())
+    out.imu_status.assign(log.imu_status.begin() + b, log.imu_status.begin() + e);
   if (log.imu_error.size() == log.size()) out.imu_error.assign(log.imu_error.begin() + b, log.imu_error.begin() + e);
   return out;
 }
@@ -137,10 +142,13 @@ ImuLog merge_triads(const ImuLog& gyro, const ImuLog& accel) {
   if (!gyro.has_gyro()) throw InputError(gyro.source, 0, 0, "no gyro triad to merge");
   if (!accel.has_accel()) throw InputError(accel.source, 0, 0, "no accelerometer triad to merge");
   if (gyro.size() != accel.size())
-    throw InputError(both + ": " + std::to_string(gyro.size()) + " and " + std::to_string(accel.size()) + " samples: the files must share their time stamps");
+    throw InputError(both + ": " + std::to_string(gyro.size()) + " and " + std::to_string(accel.size()) +
+                     " samples: the files must share their time stamps");
   for (std::size_t k = 0; k < gyro.size(); ++k) {
     if (std::llabs(gyro.t_ns[k] - accel.t_ns[k]) > 1000)
-      throw InputError(accel.source, static_cast<long>(k + 1), 0, "time differs from " + gyro.source + " at sample " + std::to_string(k + 1) + ": the files must share their time stamps");
+      throw InputError(accel.source, static_cast<long>(k + 1), 0,
+                       "time differs from " + gyro.source + " at sample " + std::to_string(k + 1) +
+                           ": the files must share their time stamps");
   }
   ImuLog m = gyro;
   for (int c = 3; c < kChannelCount; ++c) m.channel[c] = accel.channel[c];

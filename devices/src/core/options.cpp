@@ -1,6 +1,5 @@
-#include <inswb/devices/options.hpp>
-
 #include <cmath>
+#include <inswb/devices/options.hpp>
 #include <sstream>
 
 namespace inswb {

@@ -1,8 +1,7 @@
-#include <inswb/devices/parallel.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <inswb/devices/parallel.hpp>
 #include <thread>
 #include <vector>
 
@@ -11,7 +10,8 @@ namespace inswb {
 int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 int parallel_workers(std::size_t n, int threads) {
-  return static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n)));
+  return static_cast<int>(
+      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n)));
 }
 
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t item, int worker)>& job) {

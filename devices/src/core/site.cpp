@@ -1,12 +1,10 @@
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/site.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <GeographicLib/Constants.hpp>
 #include <GeographicLib/Ellipsoid.hpp>
 #include <GeographicLib/NormalGravity.hpp>
-
 #include <cmath>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/site.hpp>
+#include <inswb/devices/units.hpp>
 
 namespace inswb {
 
@@ -14,8 +12,7 @@ double earth_rate_rad_s() { return GeographicLib::Constants::WGS84_omega(); }
 
 Eigen::Vector3d gravity_n(const Geodetic& site) {
   double gamma_north = 0.0, gamma_up = 0.0;  // GeographicLib: ENU components, gamma_up < 0
-  GeographicLib::NormalGravity::WGS84().Gravity(units::rad_to_deg(site.lat_rad), site.h_m,
-                                                gamma_north, gamma_up);
+  GeographicLib::NormalGravity::WGS84().Gravity(units::rad_to_deg(site.lat_rad), site.h_m, gamma_north, gamma_up);
   return Eigen::Vector3d(gamma_north, 0.0, -gamma_up);
 }
 

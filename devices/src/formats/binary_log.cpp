@@ -1,13 +1,13 @@
 // Raw binary log: a 64-byte header, then N int64 t_ns, then N float64 per present channel
 // (column-major, each array 8-byte aligned: memory-mappable, one axis streamed at a time).
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/memory.hpp>
+#include "binary_log.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
 
-#include "binary_log.hpp"
 #include "text_readers.hpp"
 #include "text_scan.hpp"
 
@@ -45,8 +45,9 @@ void read_binary(const std::filesystem::path& path, const ReadOptions& options, 
   const std::uint64_t n = h.sample_count;
   const std::uint64_t expected = kBinaryHeaderBytes + 8ull * n * (1ull + n_channels);
   if (n > (1ull << 36) || file_bytes != expected)
-    fail(path, 0, 0, "binary log should hold " + std::to_string(expected) + " bytes for " + std::to_string(n) +
-                         " samples, but has " + std::to_string(file_bytes) + (file_bytes < expected ? " (truncated)" : ""));
+    fail(path, 0, 0,
+         "binary log should hold " + std::to_string(expected) + " bytes for " + std::to_string(n) +
+             " samples, but has " + std::to_string(file_bytes) + (file_bytes < expected ? " (truncated)" : ""));
   auto& log = out.log;
   reserve_with_huge_pages(log.t_ns, n);
   log.t_ns.resize(n);
@@ -62,9 +63,9 @@ void read_binary(const std::filesystem::path& path, const ReadOptions& options, 
   for (std::size_t k = 1; k < n; ++k) {
     check_time_span(path, static_cast<long>(k + 1), 1, log.t_ns[k], log.t_ns[0]);
     if (log.t_ns[k] <= log.t_ns[k - 1])
-      out.anomalies.push_back({log.t_ns[k] == log.t_ns[k - 1] ? LogAnomaly::Kind::kTimeDuplicated
-                                                              : LogAnomaly::Kind::kTimeNotIncreasing,
-                               k, static_cast<long>(k + 1), 0, log.t_ns[k], log.t_ns[k - 1]});
+      out.anomalies.push_back(
+          {log.t_ns[k] == log.t_ns[k - 1] ? LogAnomaly::Kind::kTimeDuplicated : LogAnomaly::Kind::kTimeNotIncreasing, k,
+           static_cast<long>(k + 1), 0, log.t_ns[k], log.t_ns[k - 1]});
   }
   for (int c = 0; c < kChannelCount; ++c) {
     const auto& v = log.channel[c];

@@ -8,15 +8,15 @@ inline constexpr char kBinaryMagic[8] = {'I', 'N', 'S', 'W', 'B', 'L', 'O', 'G'}
 inline constexpr std::uint32_t kBinaryVersion = 1;
 inline constexpr std::size_t kBinaryHeaderBytes = 64;
 
-struct BinaryHeader {           // 64 bytes, little-endian
-  char magic[8];                // "INSWBLOG"
-  std::uint32_t version;        // 1
-  std::uint32_t channel_mask;   // bit c set: channel c (gx gy gz ax ay az) present
-  std::uint8_t gyro_signal;     // 0 rate, 1 increment, 2 counts
+struct BinaryHeader {          // 64 bytes, little-endian
+  char magic[8];               // "INSWBLOG"
+  std::uint32_t version;       // 1
+  std::uint32_t channel_mask;  // bit c set: channel c (gx gy gz ax ay az) present
+  std::uint8_t gyro_signal;    // 0 rate, 1 increment, 2 counts
   std::uint8_t accel_signal;
   std::uint8_t reserved0[6];
-  std::uint64_t sample_count;   // N
-  double nominal_rate_hz;       // 0 when unknown
+  std::uint64_t sample_count;  // N
+  double nominal_rate_hz;      // 0 when unknown
   std::uint8_t reserved1[24];
 };
 static_assert(sizeof(BinaryHeader) == kBinaryHeaderBytes, "binary header must be 64 bytes");

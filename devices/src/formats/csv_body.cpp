@@ -2,15 +2,14 @@
 
 #include <fast_float/fast_float.h>
 
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/memory.hpp>
-#include <inswb/devices/parallel.hpp>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
 #include <optional>
 
 namespace inswb::detail {
@@ -35,8 +34,9 @@ std::vector<int> field_targets(const RowLayout& layout, std::size_t n_fields) {
 // else (a comment, blanks around a number, a leading '+', a wrong field count, a bad number, a NUL)
 // returns nullptr, and the line reader's general path gives the line its lenient reading or its
 // exact error. Returns where the next line starts.
-const char* parse_plain_row(const char* line, const char* end, char delimiter, const std::vector<int>& target, const RowLayout& layout,
-                            std::int64_t& t_ns, long& t_column, double* values, long* columns) {
+const char* parse_plain_row(const char* line, const char* end, char delimiter, const std::vector<int>& target,
+                            const RowLayout& layout, std::int64_t& t_ns, long& t_column, double* values,
+                            long* columns) {
   const char* p = line;
   const std::size_t last = target.size() - 1;
   const fast_float::parse_options decimal(fast_float::chars_format::general, layout.decimal_point);
@@ -44,19 +44,24 @@ const char* parse_plain_row(const char* line, const char* end, char delimiter, c
     const int where = target[i];
     const char* q;
     if (where >= 0) {
-      const auto number = fast_float::from_chars_advanced(p, end, values[where], decimal);  // parse_decimal, inlined: the hottest call
+      const auto number =
+          fast_float::from_chars_advanced(p, end, values[where], decimal);  // parse_decimal, inlined: the hottest call
       if (number.ec != std::errc()) return nullptr;
       q = number.ptr;
       columns[where] = static_cast<long>(p - line) + 1;
-    } else if (where == kTimeField && layout.ns_per_unit == 1e9 && (q = parse_plain_seconds(p, end, t_ns, layout.decimal_point)) &&
+    } else if (where == kTimeField && layout.ns_per_unit == 1e9 &&
+               (q = parse_plain_seconds(p, end, t_ns, layout.decimal_point)) &&
                (q == end || *q == delimiter || *q == '\n' || *q == '\r')) {
       t_column = static_cast<long>(p - line) + 1;  // digits to the field's end: what parse_time_ns would read
     } else {
       q = p;
       // Blank-delimited rows split at tabs too (split_whitespace): a tab ends the field here as well.
-      while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0' && !(delimiter == ' ' && *q == '\t')) ++q;
+      while (q < end && *q != delimiter && *q != '\n' && *q != '\r' && *q != '\0' && !(delimiter == ' ' && *q == '\t'))
+        ++q;
       if (where == kTimeField) {
-        if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns, layout.decimal_point)) return nullptr;
+        if (!parse_time_ns(std::string_view(p, static_cast<std::size_t>(q - p)), layout.ns_per_unit, t_ns,
+                           layout.decimal_point))
+          return nullptr;
         t_column = static_cast<long>(p - line) + 1;
       }
     }
@@ -85,9 +90,9 @@ struct Chunk {
 };
 
 // The lines of `text` (whole lines), numbered on from `number`; returns the last line's number.
-long parse_rows(const std::filesystem::path& path, std::string_view text_view, long number, char delimiter, std::size_t n_fields,
-                const RowLayout& layout, const std::vector<int>& target, std::vector<FieldRef>& fields, std::int64_t& row, double* values,
-                long* columns, LogBuilder& builder) {
+long parse_rows(const std::filesystem::path& path, std::string_view text_view, long number, char delimiter,
+                std::size_t n_fields, const RowLayout& layout, const std::vector<int>& target,
+                std::vector<FieldRef>& fields, std::int64_t& row, double* values, long* columns, LogBuilder& builder) {
   const char* const text = text_view.data();
   const char* p = text;
   const char* const end = p + text_view.size();
@@ -110,20 +115,22 @@ long parse_rows(const std::filesystem::path& path, std::string_view text_view, l
     if (is_blank_or_comment(line.text, "#")) continue;
     split_fields(line.text, delimiter, fields);
     if (fields.size() != n_fields)
-      fail(path, line.number, 0, "expected " + std::to_string(n_fields) + " fields as in the header, found " + std::to_string(fields.size()) +
-                                     (fields.size() < n_fields ? " (truncated line?)" : ""));
+      fail(path, line.number, 0,
+           "expected " + std::to_string(n_fields) + " fields as in the header, found " + std::to_string(fields.size()) +
+               (fields.size() < n_fields ? " (truncated line?)" : ""));
     parse_row(path, line, fields, layout, row++, builder);
   }
   return number;
 }
 
-constexpr std::size_t kPieceBytes = std::size_t{256} << 10;  // a window of a chunk read with read(2): parsed while in L2
+constexpr std::size_t kPieceBytes = std::size_t{256}
+                                    << 10;  // a window of a chunk read with read(2): parsed while in L2
 
 // The rows of a chunk. With `copy`, the chunk is read a window at a time (kPieceBytes, cut after
 // its last newline) into a buffer instead of through the mapping; the lines keep one count.
-void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& into, char delimiter, std::size_t n_fields,
-                 const RowLayout& layout, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
-                 std::optional<std::int64_t> first_t_ns, const TextCopy& copy) {
+void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& into, char delimiter,
+                 std::size_t n_fields, const RowLayout& layout, const std::array<bool, kChannelCount>& present,
+                 std::size_t expected_rows, std::optional<std::int64_t> first_t_ns, const TextCopy& copy) {
   LogBuilder builder(into, present, expected_rows, first_t_ns);
   const std::vector<int> target = field_targets(layout, n_fields);
   std::vector<FieldRef> fields;
@@ -141,12 +148,14 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
       copy(rest.data(), take, piece.data());
       std::size_t length = take;
       if (take < rest.size()) {  // no newline in a window: a line too long, which the line reader names
-        if (const void* nl = ::memrchr(piece.data(), '\n', take)) length = static_cast<std::size_t>(static_cast<const char*>(nl) - piece.data()) + 1;
+        if (const void* nl = ::memrchr(piece.data(), '\n', take))
+          length = static_cast<std::size_t>(static_cast<const char*>(nl) - piece.data()) + 1;
       }
       window = std::string_view(piece.data(), length);
     }
     rest.remove_prefix(window.size());
-    number = parse_rows(path, window, number, delimiter, n_fields, layout, target, fields, row, values, columns, builder);
+    number =
+        parse_rows(path, window, number, delimiter, n_fields, layout, target, fields, row, values, columns, builder);
   }
   chunk.lines = number;
   chunk.first_line = builder.first_line();
@@ -154,7 +163,8 @@ void parse_chunk(const std::filesystem::path& path, Chunk& chunk, ReadResult& in
 }
 
 // The parts after the first moved to the end of `out`, one array per thread.
-void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out) {
+void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount>& present, int threads,
+                ReadResult& out) {
   ImuLog& log = out.log;
   std::size_t total = log.t_ns.size();
   for (std::size_t i = 1; i < chunks.size(); ++i) total += chunks[i].part.log.t_ns.size();
@@ -173,7 +183,8 @@ void join_parts(std::vector<Chunk>& chunks, const std::array<bool, kChannelCount
 
 // The time of the body's first data row, for the span check of the later chunks; nullopt when
 // that row is not plain (the sequential pass will say why).
-std::optional<std::int64_t> first_time(std::string_view body, char delimiter, std::size_t n_fields, const RowLayout& layout) {
+std::optional<std::int64_t> first_time(std::string_view body, char delimiter, std::size_t n_fields,
+                                       const RowLayout& layout) {
   const std::vector<int> target = field_targets(layout, n_fields);
   double values[kChannelCount] = {};
   long columns[kChannelCount] = {};
@@ -191,13 +202,15 @@ std::optional<std::int64_t> first_time(std::string_view body, char delimiter, st
 
 }  // namespace
 
-void parse_csv_body(const std::filesystem::path& path, std::string_view body, long lines_before, char delimiter, std::size_t n_fields,
-                    const RowLayout& layout, const std::array<bool, kChannelCount>& present, int threads, ReadResult& out,
-                    const TextCopy& copy) {
+void parse_csv_body(const std::filesystem::path& path, std::string_view body, long lines_before, char delimiter,
+                    std::size_t n_fields, const RowLayout& layout, const std::array<bool, kChannelCount>& present,
+                    int threads, ReadResult& out, const TextCopy& copy) {
   const std::size_t expected_rows = body.size() / std::max<std::size_t>(16, n_fields * 8);
-  std::size_t n_chunks = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), std::max<std::size_t>(1, body.size() / kMinChunkBytes));
+  std::size_t n_chunks = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)),
+                                               std::max<std::size_t>(1, body.size() / kMinChunkBytes));
   // Rows timed by --rate need the row count of every earlier chunk: such a body is read in one pass.
-  const std::optional<std::int64_t> t_first = n_chunks > 1 && layout.time_index >= 0 ? first_time(body, delimiter, n_fields, layout) : std::nullopt;
+  const std::optional<std::int64_t> t_first =
+      n_chunks > 1 && layout.time_index >= 0 ? first_time(body, delimiter, n_fields, layout) : std::nullopt;
   if (!t_first) n_chunks = 1;
   std::vector<Chunk> chunks(n_chunks);
   std::size_t begin = 0;
@@ -214,30 +227,35 @@ void parse_csv_body(const std::filesystem::path& path, std::string_view body, lo
     Chunk& c = chunks[i];
     try {
       c.part.log.source = out.log.source;
-      if (!copy) advise_mapped_pages(c.text.data(), c.text.size(), true);  // a stream's heap copy is not a mapping: harmless
-      parse_chunk(path, c, i == 0 ? out : c.part, delimiter, n_fields, layout, present, i == 0 ? expected_rows : expected_rows / n_chunks + 1,
-                  t_first, copy);
+      if (!copy)
+        advise_mapped_pages(c.text.data(), c.text.size(), true);  // a stream's heap copy is not a mapping: harmless
+      parse_chunk(path, c, i == 0 ? out : c.part, delimiter, n_fields, layout, present,
+                  i == 0 ? expected_rows : expected_rows / n_chunks + 1, t_first, copy);
     } catch (const InputError& e) {
       c.error = e;
     } catch (...) {
       c.failure = std::current_exception();
     }
   };
-  parallel_for(n_chunks, static_cast<int>(n_chunks), [&](std::size_t i, int) { run(i); });  // run keeps each chunk's problem
+  parallel_for(n_chunks, static_cast<int>(n_chunks),
+               [&](std::size_t i, int) { run(i); });  // run keeps each chunk's problem
   // In file order: the first problem is the one a sequential pass would have met.
   long offset = lines_before;
-  std::size_t count = 0;                 // samples before the chunk
+  std::size_t count = 0;                  // samples before the chunk
   std::optional<std::int64_t> last_t_ns;  // the time of the last of them
   for (std::size_t i = 0; i < n_chunks; ++i) {
     Chunk& c = chunks[i];
     if (c.failure) std::rethrow_exception(c.failure);
-    if (c.error) throw InputError(c.error->file(), c.error->line() > 0 ? c.error->line() + offset : 0, c.error->column(), c.error->reason());
+    if (c.error)
+      throw InputError(c.error->file(), c.error->line() > 0 ? c.error->line() + offset : 0, c.error->column(),
+                       c.error->reason());
     const std::vector<std::int64_t>& t = i == 0 ? out.log.t_ns : c.part.log.t_ns;
     if (i == 0) {
       for (LogAnomaly& an : out.anomalies) an.line += offset;
     } else if (!t.empty()) {
       if (last_t_ns && t.front() <= *last_t_ns) {  // the joint between two chunks, checked as every other pair
-        const auto kind = t.front() == *last_t_ns ? LogAnomaly::Kind::kTimeDuplicated : LogAnomaly::Kind::kTimeNotIncreasing;
+        const auto kind =
+            t.front() == *last_t_ns ? LogAnomaly::Kind::kTimeDuplicated : LogAnomaly::Kind::kTimeNotIncreasing;
         out.anomalies.push_back({kind, count, c.first_line + offset, c.first_t_column, t.front(), *last_t_ns});
       }
       for (LogAnomaly an : c.part.anomalies) {

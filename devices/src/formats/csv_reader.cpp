@@ -1,15 +1,14 @@
 // Generic CSV (DESIGN "Generic CSV"): '#' comments, a header naming t,gx,gy,gz,ax,ay,az in any
 // order with optional [unit], extra columns ignored, one sample per line; delimited by ',', ';',
 // tabs or blanks, with decimal points or (not delimited by ',') decimal commas.
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/parallel.hpp>
-
 #include <algorithm>
 #include <cctype>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/parallel.hpp>
 #include <optional>
 
-#include "text_readers.hpp"
 #include "csv_body.hpp"
+#include "text_readers.hpp"
 #include "text_scan.hpp"
 
 namespace inswb::detail {
@@ -30,9 +29,9 @@ std::string lower(std::string_view s) {
 }
 
 Field default_field(const std::string& name) {
-  static const std::pair<const char*, Field> kNames[] = {
-      {"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy}, {"gz", Field::kGz},
-      {"ax", Field::kAx},  {"ay", Field::kAy}, {"az", Field::kAz}};
+  static const std::pair<const char*, Field> kNames[] = {{"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy},
+                                                         {"gz", Field::kGz},  {"ax", Field::kAx}, {"ay", Field::kAy},
+                                                         {"az", Field::kAz}};
   for (const auto& [n, f] : kNames) {
     if (lower(name) == n) return f;
   }
@@ -59,8 +58,10 @@ bool is_unit_of(Field field, const std::string& word) {
   if (field == Field::kSkip) return false;
   if (field == Field::kTime) return time_unit_of(word).has_value();
   try {
-    if (field == Field::kGx || field == Field::kGy || field == Field::kGz) parse_gyro_unit(word);
-    else parse_accel_unit(word);
+    if (field == Field::kGx || field == Field::kGy || field == Field::kGz)
+      parse_gyro_unit(word);
+    else
+      parse_accel_unit(word);
     return true;
   } catch (const InputError&) {
     return false;
@@ -75,8 +76,8 @@ std::string names_of(const std::vector<HeaderColumn>& cols) {
   return names;
 }
 
-std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line,
-                                       const ReadOptions& options, char delimiter) {
+std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const Line& line, const ReadOptions& options,
+                                       char delimiter) {
   std::vector<FieldRef> fields;
   split_fields(line.text, delimiter, fields);
   std::vector<HeaderColumn> cols;
@@ -93,8 +94,8 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
       if (close == std::string_view::npos || close + 1 != text.size())
         fail(path, line.number, f.column, "header '" + quote(text) + "': unit needs a closing ']'");
       hc.unit = std::string(trim(text.substr(open + 1, close - open - 1)));
-    } else if (const std::size_t paren = text.rfind('('); paren != std::string_view::npos && paren > 0 && text.back() == ')' &&
-                                                          !mapped(options, name)) {
+    } else if (const std::size_t paren = text.rfind('(');
+               paren != std::string_view::npos && paren > 0 && text.back() == ')' && !mapped(options, name)) {
       // "gx (deg/s)", as pandas and LabVIEW exports write units. Only a unit of the column's kind
       // counts: "gx (raw)" beside a gx stays an extra column, a name --columns maps whole stays whole.
       const std::string inner(trim(text.substr(paren + 1, text.size() - paren - 2)));
@@ -121,15 +122,17 @@ std::vector<HeaderColumn> parse_header(const std::filesystem::path& path, const 
   const std::string names = names_of(cols);
   for (std::size_t m = 0; m < map_used.size(); ++m) {
     if (!map_used[m])
-      fail(path, line.number, 0, "--columns maps to '" + options.columns.header_map[m].second +
-                                     "' but the header has no such column (it has: " + names + ")");
+      fail(path, line.number, 0,
+           "--columns maps to '" + options.columns.header_map[m].second +
+               "' but the header has no such column (it has: " + names + ")");
   }
   const bool any_channel = std::any_of(cols.begin(), cols.end(), [](const HeaderColumn& c) {
     return c.field != Field::kSkip && c.field != Field::kTime;
   });
   if (!any_channel)
-    fail(path, line.number, 0, "header names none of gx,gy,gz,ax,ay,az (it has: " + names +
-                                   "); map foreign names with --columns gx=NAME,...");
+    fail(
+        path, line.number, 0,
+        "header names none of gx,gy,gz,ax,ay,az (it has: " + names + "); map foreign names with --columns gx=NAME,...");
   return cols;
 }
 
@@ -151,7 +154,8 @@ std::optional<TimeUnit> declared_time_unit(const std::filesystem::path& path, co
 // "[deg/s]" or "(deg/s)" -> "deg/s": a units row's field, bracketed or not.
 std::string_view unit_word(std::string_view field) {
   field = unquote(trim(field));
-  if (field.size() >= 2 && ((field.front() == '[' && field.back() == ']') || (field.front() == '(' && field.back() == ')')))
+  if (field.size() >= 2 &&
+      ((field.front() == '[' && field.back() == ']') || (field.front() == '(' && field.back() == ')')))
     field = trim(field.substr(1, field.size() - 2));
   return field;
 }
@@ -159,7 +163,8 @@ std::string_view unit_word(std::string_view field) {
 // A row of units under the header ("s,deg/s,deg/s,deg/s,g,g,g"), as loggers and spreadsheets write
 // them: a line with a field per header column and no number among them. Its units become the
 // header's [unit]s (a column given both must agree); returns whether `line` was one.
-bool take_units_row(const std::filesystem::path& path, const Line& line, char delimiter, std::vector<HeaderColumn>& cols) {
+bool take_units_row(const std::filesystem::path& path, const Line& line, char delimiter,
+                    std::vector<HeaderColumn>& cols) {
   std::vector<FieldRef> fields;
   split_fields(line.text, delimiter, fields);
   if (fields.size() != cols.size()) return false;
@@ -174,8 +179,9 @@ bool take_units_row(const std::filesystem::path& path, const Line& line, char de
     const std::string word(unit_word(fields[i].text));
     if (cols[i].field == Field::kSkip || word.empty()) continue;
     if (!cols[i].unit.empty() && cols[i].unit != word)
-      fail(path, line.number, fields[i].column, "the row of units gives '" + quote(word) + "' for '" + quote(cols[i].name) +
-                                                    "', whose header says [" + cols[i].unit + "]");
+      fail(path, line.number, fields[i].column,
+           "the row of units gives '" + quote(word) + "' for '" + quote(cols[i].name) + "', whose header says [" +
+               cols[i].unit + "]");
     cols[i].unit = word;
     cols[i].unit_line = line.number;
     cols[i].unit_column = fields[i].column;
@@ -208,8 +214,8 @@ char decimal_point(std::string_view body, char delimiter) {
 
 }  // namespace
 
-void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
-              ReadResult& out, const TextCopy& copy) {
+void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options, ReadResult& out,
+              const TextCopy& copy) {
   LineReader reader(data, path);
   Line line;
   bool have_header = false;
@@ -243,8 +249,9 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   }
   const int t_index = index_of[static_cast<int>(Field::kTime)];
   if (t_index < 0 && !options.rate_hz)
-    fail(path, header_line, 0, "no time column 't' in the header (it has: " + names_of(cols) +
-                                   "): map a time column named otherwise with --columns t=NAME, or give --rate HZ");
+    fail(path, header_line, 0,
+         "no time column 't' in the header (it has: " + names_of(cols) +
+             "): map a time column named otherwise with --columns t=NAME, or give --rate HZ");
   if (t_index >= 0 && options.rate_hz)
     fail(path, header_line, cols[t_index].column,
          "the file has a time column 't' and --rate was given: use one or the other (a time column in ms, us or ns: "
@@ -270,8 +277,7 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
     std::optional<UnitFactor> uf;
     if (!cols[i].unit.empty()) {
       try {
-        uf = gyro ? gyro_unit_factor(parse_gyro_unit(cols[i].unit))
-                  : accel_unit_factor(parse_accel_unit(cols[i].unit));
+        uf = gyro ? gyro_unit_factor(parse_gyro_unit(cols[i].unit)) : accel_unit_factor(parse_accel_unit(cols[i].unit));
       } catch (const InputError& e) {
         fail(path, cols[i].unit_line, cols[i].unit_column, e.what());
       }
@@ -281,8 +287,8 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
              : (options.accel_unit ? std::optional(accel_unit_factor(*options.accel_unit)) : std::nullopt);
     if (uf && from_option && (uf->factor != from_option->factor || uf->signal != from_option->signal))
       fail(path, cols[i].unit_line, cols[i].unit_column,
-           std::string(cols[i].unit_line == header_line ? "the header gives the unit [" : "the row of units gives [") + cols[i].unit + "] and " +
-               (gyro ? "--gyro-unit" : "--accel-unit") + " says otherwise");
+           std::string(cols[i].unit_line == header_line ? "the header gives the unit [" : "the row of units gives [") +
+               cols[i].unit + "] and " + (gyro ? "--gyro-unit" : "--accel-unit") + " says otherwise");
     const UnitFactor u = uf ? *uf : from_option.value_or(UnitFactor{});
     factor[c] = u.factor;
     const int triad = gyro ? 0 : 1;
@@ -301,7 +307,8 @@ void read_csv(const std::filesystem::path& path, std::string_view data, const Re
   layout.rate_hz = options.rate_hz.value_or(0.0);
   for (int c = 0; c < kChannelCount; ++c) layout.channel_index[c] = present[c] ? index_of[c + 1] : -1;
   const int threads = std::min(hardware_threads(), 8);
-  parse_csv_body(path, data.substr(after_header), lines_before, delimiter, cols.size(), layout, present, threads, out, copy);
+  parse_csv_body(path, data.substr(after_header), lines_before, delimiter, cols.size(), layout, present, threads, out,
+                 copy);
   finish_log(out, options, factor, signal[0], signal[1]);
   out.log.time_unit = time_unit;
 }

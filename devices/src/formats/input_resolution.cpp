@@ -1,10 +1,9 @@
+#include <cmath>
+#include <cstdio>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/input_resolution.hpp>
 #include <inswb/devices/novatel.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
-#include <cstdio>
 
 namespace inswb {
 

@@ -1,14 +1,13 @@
 // Writers of every readable format (docs/formats.md). Each goes through AtomicFile.
-#include <inswb/devices/cancel.hpp>
-#include <inswb/devices/atomic_file.hpp>
-#include <inswb/devices/log_io.hpp>
-#include <inswb/devices/novatel.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <inswb/devices/atomic_file.hpp>
+#include <inswb/devices/cancel.hpp>
+#include <inswb/devices/log_io.hpp>
+#include <inswb/devices/novatel.hpp>
+#include <inswb/devices/units.hpp>
 #include <stdexcept>
 
 #include "binary_log.hpp"
@@ -36,9 +35,12 @@ void append_time(std::string& out, std::int64_t t_ns) {
 
 const char* unit_word(Signal s, bool gyro) {
   switch (s) {
-    case Signal::kRate: return gyro ? "rad/s" : "m/s^2";
-    case Signal::kIncrement: return gyro ? "rad" : "m/s";
-    case Signal::kCounts: return "counts";
+    case Signal::kRate:
+      return gyro ? "rad/s" : "m/s^2";
+    case Signal::kIncrement:
+      return gyro ? "rad" : "m/s";
+    case Signal::kCounts:
+      return "counts";
   }
   return "";
 }
@@ -84,8 +86,7 @@ void write_text(const ImuLog& log, std::ofstream& out, char sep, bool header) {
 
 // KF-GINS and PSINS hold increments: rates times their interval (first: the median interval).
 ImuLog as_increments(const ImuLog& log, const char* format) {
-  if (!log.has_gyro() || !log.has_accel())
-    throw std::invalid_argument(std::string(format) + " needs all six channels");
+  if (!log.has_gyro() || !log.has_accel()) throw std::invalid_argument(std::string(format) + " needs all six channels");
   if (log.gyro_signal == Signal::kCounts || log.accel_signal == Signal::kCounts)
     throw std::invalid_argument(std::string(format) + " cannot hold raw counts");
   ImuLog out = log;
@@ -126,7 +127,7 @@ void write_psins(const ImuLog& in, std::ofstream& out, const WriteOptions& o) {
   for (std::size_t k = 0; k < log.size(); ++k) {
     if ((k & 0xFFFF) == 0) throw_if_cancelled();
     for (int c = 0; c < kChannelCount; ++c) {
-      residue[c] += log.channel[c][k] / step[c / 3];   // carry the quantization residue
+      residue[c] += log.channel[c][k] / step[c / 3];  // carry the quantization residue
       const double count = std::nearbyint(residue[c]);
       residue[c] -= count;
       if (c) buf += ' ';
@@ -141,7 +142,9 @@ void write_psins(const ImuLog& in, std::ofstream& out, const WriteOptions& o) {
 // NovAtel OEM7 records (docs/formats.md "NovAtel"): short-header RAWIMUSX and long-header BESTPOS.
 void put_bytes(std::string& b, const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); }
 template <typename T>
-void put(std::string& b, T v) { put_bytes(b, &v, sizeof v); }
+void put(std::string& b, T v) {
+  put_bytes(b, &v, sizeof v);
+}
 
 std::string hex8(std::uint32_t v) {
   char buf[16];
@@ -155,11 +158,12 @@ void write_novatel_bestpos(std::string& buf, const WriteOptions& o, std::int64_t
   const double hgt = g.h_m - o.novatel_undulation_m;
   if (o.novatel_ascii) {
     char body[512];
-    std::snprintf(body, sizeof body,
-                  "BESTPOSA,COM1,0,80.0,FINESTEERING,%lld,%.3f,02000000,b1f6,16809;SOL_COMPUTED,SINGLE,%.11f,%.11f,%.4f,%.4f,"
-                  "WGS84,1.2000,1.1000,2.5000,\"\",0.000,0.000,12,12,12,12,00,06,00,01",
-                  static_cast<long long>(w.week), w.seconds, units::rad_to_deg(g.lat_rad), units::rad_to_deg(g.lon_rad), hgt,
-                  o.novatel_undulation_m);
+    std::snprintf(
+        body, sizeof body,
+        "BESTPOSA,COM1,0,80.0,FINESTEERING,%lld,%.3f,02000000,b1f6,16809;SOL_COMPUTED,SINGLE,%.11f,%.11f,%.4f,%.4f,"
+        "WGS84,1.2000,1.1000,2.5000,\"\",0.000,0.000,12,12,12,12,00,06,00,01",
+        static_cast<long long>(w.week), w.seconds, units::rad_to_deg(g.lat_rad), units::rad_to_deg(g.lon_rad), hgt,
+        o.novatel_undulation_m);
     buf += '#';
     buf += body;
     buf += '*' + hex8(novatel_crc32(body, std::strlen(body))) + "\r\n";
@@ -169,29 +173,29 @@ void write_novatel_bestpos(std::string& buf, const WriteOptions& o, std::int64_t
   const unsigned char sync[3] = {0xAA, 0x44, 0x12};
   put_bytes(r, sync, 3);
   put<std::uint8_t>(r, 28);
-  put<std::uint16_t>(r, 42);    // BESTPOS
-  put<std::uint8_t>(r, 0);      // binary
-  put<std::uint8_t>(r, 0x20);   // COM1
+  put<std::uint16_t>(r, 42);   // BESTPOS
+  put<std::uint8_t>(r, 0);     // binary
+  put<std::uint8_t>(r, 0x20);  // COM1
   put<std::uint16_t>(r, 72);
   put<std::uint16_t>(r, 0);
   put<std::uint8_t>(r, 0);
-  put<std::uint8_t>(r, 180);    // FINESTEERING
+  put<std::uint8_t>(r, 180);  // FINESTEERING
   put<std::uint16_t>(r, static_cast<std::uint16_t>(w.week));
   put<std::uint32_t>(r, static_cast<std::uint32_t>(std::llround(w.seconds * 1000.0)));
   put<std::uint32_t>(r, 0x02000000);
   put<std::uint16_t>(r, 0);
   put<std::uint16_t>(r, 16809);
-  put<std::uint32_t>(r, 0);     // SOL_COMPUTED
-  put<std::uint32_t>(r, 16);    // SINGLE
+  put<std::uint32_t>(r, 0);   // SOL_COMPUTED
+  put<std::uint32_t>(r, 16);  // SINGLE
   put(r, units::rad_to_deg(g.lat_rad));
   put(r, units::rad_to_deg(g.lon_rad));
   put(r, hgt);
   put(r, static_cast<float>(o.novatel_undulation_m));
-  put<std::uint32_t>(r, 61);    // WGS84
+  put<std::uint32_t>(r, 61);  // WGS84
   put(r, 1.2f);
   put(r, 1.1f);
   put(r, 2.5f);
-  r.append(4, '\0');            // station ID
+  r.append(4, '\0');  // station ID
   put(r, 0.0f);
   put(r, 0.0f);
   for (int i = 0; i < 8; ++i) put<std::uint8_t>(r, i < 4 ? 12 : 0);
@@ -216,9 +220,10 @@ void write_novatel(const ImuLog& in, std::ofstream& out, const WriteOptions& o) 
     }
     std::int32_t count[kChannelCount];
     for (int c = 0; c < kChannelCount; ++c) {
-      residue[c] += log.channel[c][k] / step[c / 3];   // carry the quantization residue
+      residue[c] += log.channel[c][k] / step[c / 3];  // carry the quantization residue
       const double n = std::nearbyint(residue[c]);
-      if (!(std::abs(n) < 2147483647.0)) throw std::invalid_argument("NovAtel: an increment overflows the 32-bit count");
+      if (!(std::abs(n) < 2147483647.0))
+        throw std::invalid_argument("NovAtel: an increment overflows the 32-bit count");
       residue[c] -= n;
       count[c] = static_cast<std::int32_t>(n);
     }
@@ -229,9 +234,11 @@ void write_novatel(const ImuLog& in, std::ofstream& out, const WriteOptions& o) 
     const std::uint8_t info = k < in.imu_error.size() && in.imu_error[k] ? 1 : 0;
     if (o.novatel_ascii) {
       char body[400];
-      int n = std::snprintf(body, sizeof body, "RAWIMUSXA,%lld,%.3f;%02x,%d,%lld,%.9f,%08x", static_cast<long long>(w.week),
-                            w.seconds, info, imu.code, static_cast<long long>(w.week), w.seconds, status);
-      for (const std::int32_t f : fields) n += std::snprintf(body + n, sizeof body - static_cast<std::size_t>(n), ",%d", f);
+      int n =
+          std::snprintf(body, sizeof body, "RAWIMUSXA,%lld,%.3f;%02x,%d,%lld,%.9f,%08x", static_cast<long long>(w.week),
+                        w.seconds, info, imu.code, static_cast<long long>(w.week), w.seconds, status);
+      for (const std::int32_t f : fields)
+        n += std::snprintf(body + n, sizeof body - static_cast<std::size_t>(n), ",%d", f);
       buf += '%';
       buf.append(body, static_cast<std::size_t>(n));
       buf += '*' + hex8(novatel_crc32(body, static_cast<std::size_t>(n))) + "\r\n";
@@ -240,7 +247,7 @@ void write_novatel(const ImuLog& in, std::ofstream& out, const WriteOptions& o) 
       const unsigned char sync[3] = {0xAA, 0x44, 0x13};
       put_bytes(r, sync, 3);
       put<std::uint8_t>(r, 40);
-      put<std::uint16_t>(r, 1462);   // RAWIMUSX
+      put<std::uint16_t>(r, 1462);  // RAWIMUSX
       put<std::uint16_t>(r, static_cast<std::uint16_t>(w.week));
       put<std::uint32_t>(r, static_cast<std::uint32_t>(std::llround(w.seconds * 1000.0)));
       put<std::uint8_t>(r, info);
@@ -277,16 +284,30 @@ void write_binary(const ImuLog& log, std::ofstream& out) {
 void write_imu_log(const ImuLog& log, const std::filesystem::path& path, LogFormat format,
                    const WriteOptions& options) {
   if (present_channels(log).empty()) throw std::invalid_argument("write_imu_log: the log has no channels");
-  if (format == LogFormat::kRosbag) throw std::invalid_argument("write_imu_log: ROS bags are written by ROS's own tools");
+  if (format == LogFormat::kRosbag)
+    throw std::invalid_argument("write_imu_log: ROS bags are written by ROS's own tools");
   AtomicFile file(path, format == LogFormat::kBinary || format == LogFormat::kNovatel);
   switch (format) {
-    case LogFormat::kCsv: write_text(log, file.stream(), ',', true); break;
-    case LogFormat::kColumns: write_text(log, file.stream(), ' ', false); break;
-    case LogFormat::kKfGins: write_kfgins(log, file.stream()); break;
-    case LogFormat::kPsins: write_psins(log, file.stream(), options); break;
-    case LogFormat::kBinary: write_binary(log, file.stream()); break;
-    case LogFormat::kNovatel: write_novatel(log, file.stream(), options); break;
-    case LogFormat::kRosbag: break;
+    case LogFormat::kCsv:
+      write_text(log, file.stream(), ',', true);
+      break;
+    case LogFormat::kColumns:
+      write_text(log, file.stream(), ' ', false);
+      break;
+    case LogFormat::kKfGins:
+      write_kfgins(log, file.stream());
+      break;
+    case LogFormat::kPsins:
+      write_psins(log, file.stream(), options);
+      break;
+    case LogFormat::kBinary:
+      write_binary(log, file.stream());
+      break;
+    case LogFormat::kNovatel:
+      write_novatel(log, file.stream(), options);
+      break;
+    case LogFormat::kRosbag:
+      break;
   }
   file.commit();
 }

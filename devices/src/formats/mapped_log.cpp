@@ -1,8 +1,3 @@
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/mapped_log.hpp>
-#include <inswb/devices/memory.hpp>
-#include <inswb/devices/parallel.hpp>
-
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -12,6 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/memory.hpp>
+#include <inswb/devices/parallel.hpp>
 #include <utility>
 #include <vector>
 

@@ -1,20 +1,19 @@
 // NovAtel's CRC and raw IMU scale factors. Sources: OEM7 Commands and Logs Reference, "32-Bit
 // CRC" and RAWIMUSX "Table: Raw IMU Scale Factors" (docs.novatel.com/OEM7/Content/SPAN_Logs/
 // RAWIMUSX.htm); cross-checked against NovAtel's own ROS driver (novatel_oem7_driver oem7_imu.cpp).
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/novatel.hpp>
-
 #include <zlib.h>
 
 #include <cmath>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/novatel.hpp>
 
 namespace inswb {
 namespace {
 
-constexpr double kFoot = 0.3048;                   // international foot [m]
+constexpr double kFoot = 0.3048;  // international foot [m]
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kArcsec = kDeg / 3600.0;
-constexpr double kG0 = 9.80665;                    // the standard g of Epson's mG unit
+constexpr double kG0 = 9.80665;  // the standard g of Epson's mG unit
 double p2(int e) { return std::ldexp(1.0, e); }
 
 std::vector<NovatelImu> make_table() {
@@ -76,9 +75,8 @@ const std::vector<NovatelImu>& novatel_imus() {
 const NovatelImu& novatel_imu(int code) {
   for (const NovatelImu& i : novatel_imus())
     if (i.code == code) return i;
-  throw InputError("NovAtel IMU type " + std::to_string(code) +
-                   " has no scale factors in inswb's table (known: " + known_words() +
-                   "); convert the log to CSV with the factors of your IMU");
+  throw InputError("NovAtel IMU type " + std::to_string(code) + " has no scale factors in inswb's table (known: " +
+                   known_words() + "); convert the log to CSV with the factors of your IMU");
 }
 
 const NovatelImu& parse_novatel_imu(const std::string& word) {

@@ -2,10 +2,9 @@
 // ASCII or binary, mixed with any other logs (skipped, their CRC still checked). Each record is one
 // sample: increments of velocity and angle in counts, ordered Z, −Y, X (OEM7 RAWIMUSX log page).
 // Sample time: the body's GNSS week and seconds (the IMU's own time of validity).
+#include <cmath>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/novatel.hpp>
-
-#include <cmath>
 #include <optional>
 
 #include "novatel_records.hpp"
@@ -16,13 +15,13 @@ namespace inswb::detail {
 namespace {
 
 struct RawImu {
-  bool extended = false;       // SX / X: carries IMU Info and Type
+  bool extended = false;  // SX / X: carries IMU Info and Type
   std::uint8_t info = 0;
   int type = -1;
   std::int64_t week = 0;
   std::int64_t sow_ns = 0;
   std::uint32_t status = 0;
-  long long counts[6] = {};    // az, −ay, ax, gz, −gy, gx as in the log
+  long long counts[6] = {};  // az, −ay, ax, gz, −gy, gx as in the log
 };
 
 bool is_raw_imu(const NovatelRecord& r, bool& extended) {
@@ -58,27 +57,32 @@ RawImu parse_binary(const std::filesystem::path& path, const NovatelRecord& r, b
 
 long long integer_field(const std::filesystem::path& path, const NovatelRecord& r, std::size_t i, const char* what) {
   long long v = 0;
-  if (!parse_integer(r.body[i].text, v)) fail(path, r.number, 0, std::string(what) + " '" + quote(r.body[i].text) + "' is not an integer");
+  if (!parse_integer(r.body[i].text, v))
+    fail(path, r.number, 0, std::string(what) + " '" + quote(r.body[i].text) + "' is not an integer");
   return v;
 }
 
 RawImu parse_ascii(const std::filesystem::path& path, const NovatelRecord& r, bool extended) {
   const std::size_t first = extended ? 2 : 0, expected = first + 9;
   if (r.body.size() != expected)
-    fail(path, r.number, 0, std::string(r.name) + ": " + std::to_string(r.body.size()) + " fields, " +
-                                std::to_string(expected) + " expected");
+    fail(path, r.number, 0,
+         std::string(r.name) + ": " + std::to_string(r.body.size()) + " fields, " + std::to_string(expected) +
+             " expected");
   RawImu s;
   s.extended = extended;
   if (extended) {
     std::uint32_t info = 0;
-    if (!parse_hex(r.body[0].text, info) || info > 0xFF) fail(path, r.number, 0, "IMU Info '" + quote(r.body[0].text) + "' is not a hex byte");
+    if (!parse_hex(r.body[0].text, info) || info > 0xFF)
+      fail(path, r.number, 0, "IMU Info '" + quote(r.body[0].text) + "' is not a hex byte");
     s.info = static_cast<std::uint8_t>(info);
     s.type = static_cast<int>(integer_field(path, r, 1, "IMU Type"));
   }
   s.week = integer_field(path, r, first, "GNSS week");
-  if (!parse_time_ns(r.body[first + 1].text, 1e9, s.sow_ns) || s.sow_ns < 0 || s.sow_ns >= kGpsWeekSeconds * 1'000'000'000LL)
+  if (!parse_time_ns(r.body[first + 1].text, 1e9, s.sow_ns) || s.sow_ns < 0 ||
+      s.sow_ns >= kGpsWeekSeconds * 1'000'000'000LL)
     fail(path, r.number, 0, "seconds of week '" + quote(r.body[first + 1].text) + "' is not a number in [0, 604800)");
-  if (!parse_hex(r.body[first + 2].text, s.status)) fail(path, r.number, 0, "IMU Status '" + quote(r.body[first + 2].text) + "' is not hex");
+  if (!parse_hex(r.body[first + 2].text, s.status))
+    fail(path, r.number, 0, "IMU Status '" + quote(r.body[first + 2].text) + "' is not hex");
   for (int i = 0; i < 6; ++i) {
     s.counts[i] = integer_field(path, r, first + 3 + static_cast<std::size_t>(i), "increment");
     if (s.counts[i] < INT32_MIN || s.counts[i] > INT32_MAX)
@@ -89,9 +93,12 @@ RawImu parse_ascii(const std::filesystem::path& path, const NovatelRecord& r, bo
 
 }  // namespace
 
-void read_novatel(const std::filesystem::path& path, std::string_view data, const ReadOptions& options, ReadResult& out) {
+void read_novatel(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
+                  ReadResult& out) {
   if (options.gyro_unit || options.accel_unit)
-    fail(path, 0, 0, "NovAtel raw IMU logs carry counts of documented scale: drop --gyro-unit/--accel-unit (give --imu-type for RAWIMUS)");
+    fail(path, 0, 0,
+         "NovAtel raw IMU logs carry counts of documented scale: drop --gyro-unit/--accel-unit (give --imu-type for "
+         "RAWIMUS)");
   if (options.rate_hz) fail(path, 0, 0, "NovAtel raw IMU logs carry their own GPS time: drop --rate");
   out.log.time_base = TimeBase::kGps;
   std::array<bool, kChannelCount> present;
@@ -109,14 +116,15 @@ void read_novatel(const std::filesystem::path& path, std::string_view data, cons
     const bool raw = is_raw_imu(r, extended);
     if (!r.crc_ok) {
       // A record that fails its CRC cannot be trusted to be what its name says: no sample.
-      out.anomalies.push_back({LogAnomaly::Kind::kBadChecksum, out.log.size(), r.number, 0,
-                               out.log.size() ? out.log.t_ns.back() : 0, 0});
+      out.anomalies.push_back(
+          {LogAnomaly::Kind::kBadChecksum, out.log.size(), r.number, 0, out.log.size() ? out.log.t_ns.back() : 0, 0});
       continue;
     }
     if (!raw) continue;
     ++raw_records;
     const RawImu s = r.is_binary() ? parse_binary(path, r, extended) : parse_ascii(path, r, extended);
-    if (s.week < 0 || s.week > 9999) fail(path, r.number, 0, "GNSS week " + std::to_string(s.week) + " is not a GPS week number");
+    if (s.week < 0 || s.week > 9999)
+      fail(path, r.number, 0, "GNSS week " + std::to_string(s.week) + " is not a GPS week number");
     if (s.extended) {
       const NovatelImu* found = nullptr;
       try {
@@ -129,8 +137,9 @@ void read_novatel(const std::filesystem::path& path, std::string_view data, cons
       }
       const NovatelImu& declared = *found;
       if (imu && imu->code != declared.code)
-        fail(path, r.number, 0, std::string("the log's IMU Type is ") + declared.word + " (" + std::to_string(declared.code) +
-                                    ")" + (options.novatel_imu ? ", not the --imu-type given" : ", not the type of the records before"));
+        fail(path, r.number, 0,
+             std::string("the log's IMU Type is ") + declared.word + " (" + std::to_string(declared.code) + ")" +
+                 (options.novatel_imu ? ", not the --imu-type given" : ", not the type of the records before"));
       imu = &declared;
     }
     // Z, −Y, X → X, Y, Z (the −Y fields undo their sign).

@@ -109,13 +109,15 @@ void NovatelScanner::read_binary(NovatelRecord& r) {
     body_len = static_cast<unsigned char>(d[3]);
   } else {
     header_len = static_cast<unsigned char>(d[3]);
-    if (header_len < 28) fail(path_, r.number, 0, "NovAtel binary header length " + std::to_string(header_len) + " is below 28" + where);
+    if (header_len < 28)
+      fail(path_, r.number, 0, "NovAtel binary header length " + std::to_string(header_len) + " is below 28" + where);
     body_len = le<std::uint16_t>(d, 8);
   }
   const std::size_t total = header_len + body_len + 4;
   if (d.size() < total)
-    fail(path_, r.number, 0, "truncated NovAtel binary record: " + std::to_string(total) + " bytes announced, " +
-                                 std::to_string(d.size()) + " left in the file" + where);
+    fail(path_, r.number, 0,
+         "truncated NovAtel binary record: " + std::to_string(total) + " bytes announced, " + std::to_string(d.size()) +
+             " left in the file" + where);
   r.kind = shrt ? NovatelRecord::Kind::kBinaryShort : NovatelRecord::Kind::kBinary;
   r.message_id = le<std::uint16_t>(d, 4);
   r.bytes = d.substr(header_len, body_len);
@@ -139,7 +141,8 @@ void NovatelScanner::read_ascii(NovatelRecord& r) {
   if (sync == '$') {
     r.kind = NovatelRecord::Kind::kNmea;
     if (crc_text.size() != 2 || !parse_hex(crc_text, crc))
-      fail(path_, r.number, static_cast<long>(star + 2), "NMEA checksum '" + quote(crc_text) + "' is not two hex digits");
+      fail(path_, r.number, static_cast<long>(star + 2),
+           "NMEA checksum '" + quote(crc_text) + "' is not two hex digits");
     r.crc_ok = nmea_checksum(payload) == crc;
     split_delimited(payload, ',', r.body);
     r.name = r.body.front().text;
@@ -148,7 +151,8 @@ void NovatelScanner::read_ascii(NovatelRecord& r) {
   }
   r.kind = sync == '%' ? NovatelRecord::Kind::kAsciiShort : NovatelRecord::Kind::kAscii;
   if (crc_text.size() != 8 || !parse_hex(crc_text, crc))
-    fail(path_, r.number, static_cast<long>(star + 2), "CRC '" + quote(crc_text) + "' is not eight hex digits (truncated line?)");
+    fail(path_, r.number, static_cast<long>(star + 2),
+         "CRC '" + quote(crc_text) + "' is not eight hex digits (truncated line?)");
   r.crc_ok = novatel_crc32(payload.data(), payload.size()) == crc;
   const std::size_t semi = payload.find(';');
   if (semi == std::string_view::npos) fail(path_, r.number, 0, "no ';' between the NovAtel header and the body");
@@ -158,7 +162,9 @@ void NovatelScanner::read_ascii(NovatelRecord& r) {
   r.header.erase(r.header.begin());
   const std::size_t at = r.kind == NovatelRecord::Kind::kAsciiShort ? 0 : 4;
   long long week = 0;
-  if (r.header.size() >= at + 2 && parse_integer(r.header[at].text, week) && parse_double(r.header[at + 1].text, r.seconds)) r.week = week;
+  if (r.header.size() >= at + 2 && parse_integer(r.header[at].text, week) &&
+      parse_double(r.header[at + 1].text, r.seconds))
+    r.week = week;
   if (r.name.size() < 2 || r.name.back() != 'A')
     fail(path_, r.number, 2, "'" + quote(r.name) + "' is not an ASCII log name (NAME followed by A)");
   r.name.remove_suffix(1);

@@ -15,15 +15,15 @@ namespace inswb::detail {
 struct NovatelRecord {
   enum class Kind { kAscii, kAsciiShort, kNmea, kBinary, kBinaryShort };
   Kind kind = Kind::kAscii;
-  long number = 0;            // 1-based record number (a line of an ASCII file)
-  std::size_t offset = 0;     // byte offset of its first byte
+  long number = 0;         // 1-based record number (a line of an ASCII file)
+  std::size_t offset = 0;  // byte offset of its first byte
   bool crc_ok = false;
-  std::int64_t week = -1;     // the header's GPS week and seconds (−1: not given)
+  std::int64_t week = -1;  // the header's GPS week and seconds (−1: not given)
   double seconds = 0.0;
   // ASCII and NMEA: the log name without its format letter ("RAWIMUSX", "GPGGA"), the header
   // fields (after the name) and the body fields.
   std::string_view name;
-  std::vector<FieldRef> header, body;   // columns count from the payload, not the line
+  std::vector<FieldRef> header, body;  // columns count from the payload, not the line
   // Binary: the message ID and the body bytes.
   int message_id = 0;
   std::string_view bytes;

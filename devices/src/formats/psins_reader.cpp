@@ -1,11 +1,10 @@
 // PSINS "SIMU" text (data/align/README.md): '%' comments, three header lines
 // (attitude/velocity placeholders; lat lon h t0 ts[ms] g; gf[arcsec/count]×3 af[µg·s/count]×3),
 // then six integer increments gx gy gz ax ay az per line; sample k (1-based) at t0 + k·ts.
+#include <cmath>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
 
 #include "text_readers.hpp"
 #include "text_scan.hpp"
@@ -13,26 +12,24 @@
 namespace inswb::detail {
 namespace {
 
-std::array<double, 6> header_numbers(const std::filesystem::path& path, const Line& line,
-                                     const char* what) {
+std::array<double, 6> header_numbers(const std::filesystem::path& path, const Line& line, const char* what) {
   std::vector<FieldRef> f;
   split_whitespace(line.text, f);
   if (f.size() != 6)
-    fail(path, line.number, 0, std::string("PSINS header (") + what + "): expected 6 numbers, found " +
-                                   std::to_string(f.size()));
+    fail(path, line.number, 0,
+         std::string("PSINS header (") + what + "): expected 6 numbers, found " + std::to_string(f.size()));
   std::array<double, 6> v{};
   for (int i = 0; i < 6; ++i) {
     if (!parse_double(f[i].text, v[i]))
-      fail(path, line.number, f[i].column, std::string("PSINS header (") + what + "): '" +
-                                               quote(f[i].text) + "' is not a number");
+      fail(path, line.number, f[i].column,
+           std::string("PSINS header (") + what + "): '" + quote(f[i].text) + "' is not a number");
   }
   return v;
 }
 
 }  // namespace
 
-void read_psins(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
-                ReadResult& out) {
+void read_psins(const std::filesystem::path& path, std::string_view data, const ReadOptions& options, ReadResult& out) {
   if (options.gyro_unit || options.accel_unit)
     fail(path, 0, 0, "PSINS files carry their own scale factors: drop --gyro-unit/--accel-unit");
   if (options.rate_hz) fail(path, 0, 0, "PSINS files carry their own sampling interval: drop --rate");
@@ -76,8 +73,9 @@ void read_psins(const std::filesystem::path& path, std::string_view data, const 
     if (is_blank_or_comment(line.text, "%")) continue;
     split_whitespace(line.text, fields);
     if (fields.size() != 6)
-      fail(path, line.number, 0, "expected 6 integer increments, found " + std::to_string(fields.size()) +
-                                     " columns" + (fields.size() < 6 ? " (truncated line?)" : ""));
+      fail(path, line.number, 0,
+           "expected 6 integer increments, found " + std::to_string(fields.size()) + " columns" +
+               (fields.size() < 6 ? " (truncated line?)" : ""));
     for (int c = 0; c < kChannelCount; ++c) {
       long long count = 0;
       if (!parse_integer(fields[c].text, count))
@@ -86,8 +84,8 @@ void read_psins(const std::filesystem::path& path, std::string_view data, const 
       columns[c] = fields[c].column;
     }
     ++k;
-    builder.add(line.number, t0_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(k) * ts_ms * 1e6)),
-                0, values, columns);
+    builder.add(line.number, t0_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(k) * ts_ms * 1e6)), 0,
+                values, columns);
   }
   finish_log(out, options, factor, Signal::kIncrement, Signal::kIncrement);
 }

@@ -1,12 +1,11 @@
 // Entry points of the readers: the words of the command line, format guessing, and the strict
 // and lenient reads.
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/log_io.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/log_io.hpp>
 #include <stdexcept>
 
 #include "binary_log.hpp"
@@ -38,9 +37,12 @@ std::string head_of(const std::filesystem::path& path, std::size_t bytes) {
 
 std::string describe(const LogAnomaly& a) {
   switch (a.kind) {
-    case LogAnomaly::Kind::kNonFinite: return "value is NaN or infinite";
-    case LogAnomaly::Kind::kTimeDuplicated: return "duplicated time: the same timestamp as the previous sample";
-    case LogAnomaly::Kind::kBadChecksum: return "bad CRC: the record is corrupted";
+    case LogAnomaly::Kind::kNonFinite:
+      return "value is NaN or infinite";
+    case LogAnomaly::Kind::kTimeDuplicated:
+      return "duplicated time: the same timestamp as the previous sample";
+    case LogAnomaly::Kind::kBadChecksum:
+      return "bad CRC: the record is corrupted";
     case LogAnomaly::Kind::kTimeNotIncreasing: {
       return "time goes backwards (" + std::to_string(a.t_ns * 1e-9) + " s after " +
              std::to_string(a.previous_t_ns * 1e-9) + " s)";
@@ -53,39 +55,50 @@ std::string describe(const LogAnomaly& a) {
 
 const char* format_name(LogFormat f) {
   switch (f) {
-    case LogFormat::kCsv: return "csv";
-    case LogFormat::kColumns: return "columns";
-    case LogFormat::kKfGins: return "kfgins";
-    case LogFormat::kPsins: return "psins";
-    case LogFormat::kBinary: return "bin";
-    case LogFormat::kNovatel: return "novatel";
-    case LogFormat::kRosbag: return "rosbag";
+    case LogFormat::kCsv:
+      return "csv";
+    case LogFormat::kColumns:
+      return "columns";
+    case LogFormat::kKfGins:
+      return "kfgins";
+    case LogFormat::kPsins:
+      return "psins";
+    case LogFormat::kBinary:
+      return "bin";
+    case LogFormat::kNovatel:
+      return "novatel";
+    case LogFormat::kRosbag:
+      return "rosbag";
   }
   return "?";
 }
 
 const char* anomaly_name(LogAnomaly::Kind kind) {
   switch (kind) {
-    case LogAnomaly::Kind::kNonFinite: return "non_finite";
-    case LogAnomaly::Kind::kTimeNotIncreasing: return "time_not_increasing";
-    case LogAnomaly::Kind::kTimeDuplicated: return "time_duplicated";
-    case LogAnomaly::Kind::kBadChecksum: return "bad_checksum";
+    case LogAnomaly::Kind::kNonFinite:
+      return "non_finite";
+    case LogAnomaly::Kind::kTimeNotIncreasing:
+      return "time_not_increasing";
+    case LogAnomaly::Kind::kTimeDuplicated:
+      return "time_duplicated";
+    case LogAnomaly::Kind::kBadChecksum:
+      return "bad_checksum";
   }
   return "?";
 }
 
 LogFormat parse_log_format(const std::string& word) {
   static const std::pair<const char*, LogFormat> kTable[] = {
-      {"csv", LogFormat::kCsv}, {"columns", LogFormat::kColumns}, {"kfgins", LogFormat::kKfGins},
-      {"psins", LogFormat::kPsins}, {"bin", LogFormat::kBinary}, {"novatel", LogFormat::kNovatel},
+      {"csv", LogFormat::kCsv},      {"columns", LogFormat::kColumns}, {"kfgins", LogFormat::kKfGins},
+      {"psins", LogFormat::kPsins},  {"bin", LogFormat::kBinary},      {"novatel", LogFormat::kNovatel},
       {"rosbag", LogFormat::kRosbag}};
   return parse_word(word, kTable, "--format");
 }
 
 GyroUnit parse_gyro_unit(const std::string& word) {
-  static const std::pair<const char*, GyroUnit> kTable[] = {
-      {"rad/s", GyroUnit::kRadS}, {"deg/s", GyroUnit::kDegS}, {"deg/h", GyroUnit::kDegH},
-      {"rad", GyroUnit::kRad},    {"deg", GyroUnit::kDeg},    {"counts", GyroUnit::kCounts}};
+  static const std::pair<const char*, GyroUnit> kTable[] = {{"rad/s", GyroUnit::kRadS}, {"deg/s", GyroUnit::kDegS},
+                                                            {"deg/h", GyroUnit::kDegH}, {"rad", GyroUnit::kRad},
+                                                            {"deg", GyroUnit::kDeg},    {"counts", GyroUnit::kCounts}};
   return parse_word(word, kTable, "gyro unit");
 }
 
@@ -98,7 +111,7 @@ AccelUnit parse_accel_unit(const std::string& word) {
 
 ColumnSpec parse_column_spec(const std::string& text) {
   static const std::pair<const char*, Field> kFields[] = {
-      {"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy}, {"gz", Field::kGz}, {"ax", Field::kAx},
+      {"t", Field::kTime}, {"gx", Field::kGx}, {"gy", Field::kGy},  {"gz", Field::kGz},  {"ax", Field::kAx},
       {"ay", Field::kAy},  {"az", Field::kAz}, {"_", Field::kSkip}, {"-", Field::kSkip}, {"skip", Field::kSkip}};
   ColumnSpec spec;
   std::vector<detail::FieldRef> items;
@@ -142,15 +155,17 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   if (head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) return LogFormat::kBinary;
   if (head.substr(0, 13) == "#ROSBAG V2.0\n") return LogFormat::kRosbag;
   if (head.substr(0, 8) == "#ROSBAG ")
-    throw InputError(path.string(), 1, 0, "a ROS bag of version '" + detail::quote(head.substr(8, head.find('\n') - 8)) +
-                                              "': inswb reads ROS 1 bags of version 2.0");
+    throw InputError(path.string(), 1, 0,
+                     "a ROS bag of version '" + detail::quote(head.substr(8, head.find('\n') - 8)) +
+                         "': inswb reads ROS 1 bags of version 2.0");
   if (detail::looks_like_novatel(head)) return LogFormat::kNovatel;
   const std::string ext = path.extension().string();
   if (ext == ".bin") return LogFormat::kBinary;
   if (!head.empty() && head.front() == '%') return LogFormat::kPsins;
   if (head.find('\0') != std::string_view::npos)
     throw InputError(path.string(), 0, 0, "binary file that is not an inswb binary log: cannot read it");
-  detail::LineReader reader(head.substr(0, head.rfind('\n') == std::string_view::npos ? head.size() : head.rfind('\n')), path);
+  detail::LineReader reader(head.substr(0, head.rfind('\n') == std::string_view::npos ? head.size() : head.rfind('\n')),
+                            path);
   detail::Line line;
   while (reader.next(line)) {
     if (detail::is_blank_or_comment(line.text, "#")) continue;
@@ -162,14 +177,16 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
       // A header starts with a name; a headerless file of numbers needs the column list.
       if (!detail::parse_double(f.front().text, first)) return LogFormat::kCsv;
       if (!options.columns.order.empty()) return LogFormat::kColumns;
-      throw InputError(path.string(), line.number, 0,
-                       "a file of numbers with no header: give --columns with the ordered list (e.g. t,gx,gy,gz,ax,ay,az)");
+      throw InputError(
+          path.string(), line.number, 0,
+          "a file of numbers with no header: give --columns with the ordered list (e.g. t,gx,gy,gz,ax,ay,az)");
     }
     if (ext == ".csv") return LogFormat::kCsv;
     if (!options.columns.order.empty()) return LogFormat::kColumns;
     detail::split_whitespace(line.text, f);
     double first = 0.0;
-    if (!f.empty() && !detail::parse_double(detail::unquote(f.front().text), first)) return LogFormat::kCsv;  // a header: tab- or blank-delimited
+    if (!f.empty() && !detail::parse_double(detail::unquote(f.front().text), first))
+      return LogFormat::kCsv;  // a header: tab- or blank-delimited
     if (f.size() == 7) return LogFormat::kKfGins;
     throw InputError(path.string(), line.number, 0,
                      "cannot tell the format of a whitespace-separated file with " + std::to_string(f.size()) +
@@ -184,14 +201,16 @@ bool cr_only_line_ends(std::string_view data) {
   const std::string_view head = data.substr(0, 1 << 16);
   if (head.find('\r') == std::string_view::npos || head.find('\n') != std::string_view::npos) return false;
   if (head.find('\0') != std::string_view::npos || detail::looks_like_novatel(head)) return false;
-  return !(head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) && head.substr(0, 8) != "#ROSBAG ";
+  return !(head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) &&
+         head.substr(0, 8) != "#ROSBAG ";
 }
 
 }  // namespace
 
 LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
   if (is_stream_source(path))
-    throw std::invalid_argument("guess_format: a stream source can be read once only (read_imu_log guesses from what it reads)");
+    throw std::invalid_argument(
+        "guess_format: a stream source can be read once only (read_imu_log guesses from what it reads)");
   return guess_from_head(path, head_of(path, 1 << 16), options);
 }
 
@@ -219,34 +238,49 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
   // Options of one format given to another are a mix-up, not something to ignore.
   if (!options.topic.empty() && result.format != LogFormat::kRosbag)
-    throw InputError(path.string(), 0, 0, std::string("--topic is for ROS bags; this log is ") + format_name(result.format));
+    throw InputError(path.string(), 0, 0,
+                     std::string("--topic is for ROS bags; this log is ") + format_name(result.format));
   if (options.time_unit && result.format != LogFormat::kCsv && result.format != LogFormat::kColumns)
     throw InputError(path.string(), 0, 0,
                      std::string("--time-unit is for the time column of a CSV or columns file; a ") +
                          format_name(result.format) + " log carries its own time: drop it");
   if (options.novatel_imu && result.format != LogFormat::kNovatel)
-    throw InputError(path.string(), 0, 0, std::string("--imu-type is for NovAtel logs; this log is ") + format_name(result.format));
+    throw InputError(path.string(), 0, 0,
+                     std::string("--imu-type is for NovAtel logs; this log is ") + format_name(result.format));
   if (result.format == LogFormat::kRosbag) {
-    if (is_stream_source(path)) throw InputError(path.string(), 0, 0, "a ROS bag must be a file (it is indexed), not standard input or a pipe");
+    if (is_stream_source(path))
+      throw InputError(path.string(), 0, 0, "a ROS bag must be a file (it is indexed), not standard input or a pipe");
     detail::read_rosbag(path, options, result);
     result.log.source = path.string();
     return result;
   }
   if (result.format == LogFormat::kBinary) {
     if (is_stream_source(path))
-      throw InputError(path.string(), 0, 0, "a binary log must be a file (it is memory-mapped), not standard input or a pipe");
+      throw InputError(path.string(), 0, 0,
+                       "a binary log must be a file (it is memory-mapped), not standard input or a pipe");
     detail::read_binary(path, options, result);
     result.log.source = path.string();
     return result;
   }
   switch (result.format) {
-    case LogFormat::kCsv: detail::read_csv(path, data, options, result, lf_text.empty() ? text.copier() : detail::TextCopy{}); break;
-    case LogFormat::kColumns: detail::read_columns(path, data, options, result); break;
-    case LogFormat::kKfGins: detail::read_kfgins(path, data, options, result); break;
-    case LogFormat::kPsins: detail::read_psins(path, data, options, result); break;
-    case LogFormat::kNovatel: detail::read_novatel(path, data, options, result); break;
+    case LogFormat::kCsv:
+      detail::read_csv(path, data, options, result, lf_text.empty() ? text.copier() : detail::TextCopy{});
+      break;
+    case LogFormat::kColumns:
+      detail::read_columns(path, data, options, result);
+      break;
+    case LogFormat::kKfGins:
+      detail::read_kfgins(path, data, options, result);
+      break;
+    case LogFormat::kPsins:
+      detail::read_psins(path, data, options, result);
+      break;
+    case LogFormat::kNovatel:
+      detail::read_novatel(path, data, options, result);
+      break;
     case LogFormat::kBinary:
-    case LogFormat::kRosbag: break;
+    case LogFormat::kRosbag:
+      break;
   }
   result.log.source = path.string();
   return result;
@@ -261,9 +295,9 @@ ImuLog read_imu_log(const std::filesystem::path& path, const ReadOptions& option
     throw InputError(path.string(), a.line, a.column, reason);
   }
   if (r.log.size() == 0)
-    throw InputError(path.string(), 0, 0, options.start_s || options.end_s
-                                              ? "no samples inside the --start/--end window"
-                                              : "the file holds no samples");
+    throw InputError(
+        path.string(), 0, 0,
+        options.start_s || options.end_s ? "no samples inside the --start/--end window" : "the file holds no samples");
   return std::move(r.log);
 }
 

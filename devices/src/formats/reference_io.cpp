@@ -1,7 +1,6 @@
+#include <cmath>
 #include <inswb/devices/reference_io.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <cmath>
 
 #include "text_scan.hpp"
 
@@ -32,13 +31,16 @@ ReferenceAttitude read_reference_attitude(const std::filesystem::path& path) {
     double v[4];
     for (int i = 0; i < 4; ++i) {
       if (!detail::parse_double(f[i].text, v[i]) || !std::isfinite(v[i]))
-        detail::fail(path, line.number, f[i].column, "'" + std::string(detail::trim(f[i].text)) + "' is not a finite number");
+        detail::fail(path, line.number, f[i].column,
+                     "'" + std::string(detail::trim(f[i].text)) + "' is not a finite number");
     }
-    if (!ref.t_s.empty() && v[0] <= ref.t_s.back()) detail::fail(path, line.number, f[0].column, "time does not increase");
+    if (!ref.t_s.empty() && v[0] <= ref.t_s.back())
+      detail::fail(path, line.number, f[0].column, "time does not increase");
     ref.t_s.push_back(v[0]);
     ref.euler_nb.push_back({units::deg_to_rad(v[1]), units::deg_to_rad(v[2]), units::deg_to_rad(v[3])});
   }
-  if (ref.t_s.empty()) detail::fail(path, line.number, 0, header ? "no reference rows" : "empty file: expected a header t,roll,pitch,yaw");
+  if (ref.t_s.empty())
+    detail::fail(path, line.number, 0, header ? "no reference rows" : "empty file: expected a header t,roll,pitch,yaw");
   return ref;
 }
 

@@ -2,6 +2,8 @@
 // <header_len u32><header: fields <len u32><name=value>><data_len u32><data>. Ops: 0x03 bag
 // header, 0x05 chunk (compression, size), 0x02 message data, 0x04 index data (ver, conn, count;
 // data count × (time u64, offset u32)), 0x06 chunk info (chunk_pos u64), 0x07 connection.
+#include "rosbag_check.hpp"
+
 #include <bzlib.h>
 #include <roslz4/lz4s.h>
 
@@ -13,7 +15,6 @@
 #include <string_view>
 #include <vector>
 
-#include "rosbag_check.hpp"
 #include "text_scan.hpp"
 
 namespace inswb::detail {
@@ -41,7 +42,8 @@ std::string_view Record::field(std::string_view name) const {
   for (std::size_t f = 0; f + 4 <= header.size();) {
     const auto n = get<std::uint32_t>(header, f);
     const std::string_view fv = header.substr(f + 4, n);
-    if (fv.size() > name.size() && fv.substr(0, name.size()) == name && fv[name.size()] == '=') return fv.substr(name.size() + 1);
+    if (fv.size() > name.size() && fv.substr(0, name.size()) == name && fv[name.size()] == '=')
+      return fv.substr(name.size() + 1);
     f += 4 + n;
   }
   return {};
@@ -61,10 +63,12 @@ class Checker {
       r.start = pos;
       if (d.size() - pos < 4) bad("a record is cut before its header length", pos, where);
       const auto hl = get<std::uint32_t>(d, pos);
-      if (hl > d.size() - pos - 4 || d.size() - pos - 4 - hl < 4) bad("a record header of " + std::to_string(hl) + " bytes runs past the end", pos, where);
+      if (hl > d.size() - pos - 4 || d.size() - pos - 4 - hl < 4)
+        bad("a record header of " + std::to_string(hl) + " bytes runs past the end", pos, where);
       r.header = d.substr(pos + 4, hl);
       const auto dl = get<std::uint32_t>(d, pos + 4 + hl);
-      if (dl > d.size() - pos - 8 - hl) bad("record data of " + std::to_string(dl) + " bytes run past the end", pos, where);
+      if (dl > d.size() - pos - 8 - hl)
+        bad("record data of " + std::to_string(dl) + " bytes run past the end", pos, where);
       r.data = d.substr(pos + 8 + hl, dl);
       for (std::size_t f = 0; f + 4 <= r.header.size();) {
         const auto n = get<std::uint32_t>(r.header, f);
@@ -110,21 +114,32 @@ class Checker {
       plain.assign(chunk.data);
     } else {
       plain.resize(size);
-      std::vector<char> in(chunk.data.begin(), chunk.data.end());   // the decompressors take non-const input
+      std::vector<char> in(chunk.data.begin(), chunk.data.end());  // the decompressors take non-const input
       unsigned int got = size;
       int rc = 0;
-      if (compression == "bz2") rc = BZ2_bzBuffToBuffDecompress(plain.data(), &got, in.data(), static_cast<unsigned>(in.size()), 0, 0) == BZ_OK ? 0 : -1;
-      else if (compression == "lz4") rc = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned>(in.size()), plain.data(), &got) == ROSLZ4_OK ? 0 : -1;
-      else bad("chunk compression '" + std::string(compression.substr(0, 20)) + "' is not none, bz2 or lz4", chunk.start);
-      if (rc != 0 || got != size) bad("a " + std::string(compression) + " chunk does not decompress to its announced size", chunk.start);
+      if (compression == "bz2")
+        rc = BZ2_bzBuffToBuffDecompress(plain.data(), &got, in.data(), static_cast<unsigned>(in.size()), 0, 0) == BZ_OK
+                 ? 0
+                 : -1;
+      else if (compression == "lz4")
+        rc = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned>(in.size()), plain.data(), &got) == ROSLZ4_OK
+                 ? 0
+                 : -1;
+      else
+        bad("chunk compression '" + std::string(compression.substr(0, 20)) + "' is not none, bz2 or lz4", chunk.start);
+      if (rc != 0 || got != size)
+        bad("a " + std::string(compression) + " chunk does not decompress to its announced size", chunk.start);
     }
     std::vector<std::uint32_t> messages;
     for (const Record& r : records(plain, 0, "inside the chunk at ")) {
-      if (r.op == 0x02) messages.push_back(static_cast<std::uint32_t>(r.start));
-      else if (r.op == 0x07) check_fields(r.data, chunk.start);
-      else bad("a chunk holds a record of op " + std::to_string(r.op), chunk.start);
+      if (r.op == 0x02)
+        messages.push_back(static_cast<std::uint32_t>(r.start));
+      else if (r.op == 0x07)
+        check_fields(r.data, chunk.start);
+      else
+        bad("a chunk holds a record of op " + std::to_string(r.op), chunk.start);
     }
-    return messages;   // ascending: the walk is in order
+    return messages;  // ascending: the walk is in order
   }
 
  private:
@@ -143,7 +158,7 @@ void check_bag_structure(const std::filesystem::path& path) {
     starts.push_back(r.start);
     if (r.op == 0x05) chunks.push_back(r.start);
   }
-  std::vector<std::uint32_t> messages;   // of the last chunk: its index records follow it
+  std::vector<std::uint32_t> messages;  // of the last chunk: its index records follow it
   bool after_chunk = false;
   for (const Record& r : top) {
     if (r.op == 0x03) {
@@ -155,13 +170,16 @@ void check_bag_structure(const std::filesystem::path& path) {
       after_chunk = true;
     } else if (r.op == 0x04) {
       const std::uint32_t count = c.u32_field(r, "count");
-      if (!after_chunk || static_cast<std::uint64_t>(count) * 12 != r.data.size()) c.bad("an index record does not match its chunk", r.start);
+      if (!after_chunk || static_cast<std::uint64_t>(count) * 12 != r.data.size())
+        c.bad("an index record does not match its chunk", r.start);
       for (std::size_t k = 0; k < count; ++k)
         if (!std::binary_search(messages.begin(), messages.end(), get<std::uint32_t>(r.data, 12 * k + 8)))
           c.bad("an index entry points at no message of its chunk", r.start);
     } else if (r.op == 0x06) {
-      if (!std::binary_search(chunks.begin(), chunks.end(), c.u64_field(r, "chunk_pos"))) c.bad("a chunk-info record points at no chunk", r.start);
-      if (static_cast<std::uint64_t>(c.u32_field(r, "count")) * 8 != r.data.size()) c.bad("a chunk-info record's count disagrees with its data", r.start);
+      if (!std::binary_search(chunks.begin(), chunks.end(), c.u64_field(r, "chunk_pos")))
+        c.bad("a chunk-info record points at no chunk", r.start);
+      if (static_cast<std::uint64_t>(c.u32_field(r, "count")) * 8 != r.data.size())
+        c.bad("a chunk-info record's count disagrees with its data", r.start);
       after_chunk = false;
     } else if (r.op == 0x07) {
       c.check_fields(r.data, r.start);

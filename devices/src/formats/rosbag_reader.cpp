@@ -5,9 +5,8 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 
-#include <inswb/devices/error.hpp>
-
 #include <cstring>
+#include <inswb/devices/error.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,11 +21,13 @@ namespace {
 constexpr const char* kImuType = "sensor_msgs/Imu";
 std::string topic_list(const std::vector<const rosbag::ConnectionInfo*>& connections) {
   std::string s;
-  for (const rosbag::ConnectionInfo* c : connections) s += (s.empty() ? "" : ", ") + c->topic + " (" + c->datatype + ")";
+  for (const rosbag::ConnectionInfo* c : connections)
+    s += (s.empty() ? "" : ", ") + c->topic + " (" + c->datatype + ")";
   return s.empty() ? "none" : s;
 }
 
-const rosbag::ConnectionInfo* pick_topic(const std::filesystem::path& path, const rosbag::Bag& bag, const std::string& topic) {
+const rosbag::ConnectionInfo* pick_topic(const std::filesystem::path& path, const rosbag::Bag& bag,
+                                         const std::string& topic) {
   rosbag::View all(bag);
   const std::vector<const rosbag::ConnectionInfo*> connections = all.getConnections();
   std::vector<const rosbag::ConnectionInfo*> imu;
@@ -42,7 +43,8 @@ const rosbag::ConnectionInfo* pick_topic(const std::filesystem::path& path, cons
     return named;
   }
   if (imu.empty()) fail(path, 0, 0, "the bag holds no sensor_msgs/Imu topic; its topics: " + topic_list(connections));
-  if (imu.size() > 1) fail(path, 0, 0, "the bag holds several sensor_msgs/Imu topics: give --topic, one of " + topic_list(imu));
+  if (imu.size() > 1)
+    fail(path, 0, 0, "the bag holds several sensor_msgs/Imu topics: give --topic, one of " + topic_list(imu));
   return imu.front();
 }
 
@@ -71,7 +73,8 @@ std::string not_an_imu(const rosbag::MessageInstance& m, long number, const std:
 }
 
 // Returns false when the header stamps are zero and the bag's record times were used instead.
-bool read_messages(const std::filesystem::path& path, const rosbag::Bag& bag, const rosbag::ConnectionInfo& c, ReadResult& out) {
+bool read_messages(const std::filesystem::path& path, const rosbag::Bag& bag, const rosbag::ConnectionInfo& c,
+                   ReadResult& out) {
   if (c.md5sum != ros::message_traits::MD5Sum<sensor_msgs::Imu>::value())
     fail(path, 0, 0, "topic '" + c.topic + "' has sensor_msgs/Imu of another definition (MD5 " + c.md5sum + ")");
   rosbag::View view(bag, rosbag::TopicQuery(c.topic));
@@ -119,10 +122,12 @@ void read_rosbag(const std::filesystem::path& path, const ReadOptions& options, 
     const rosbag::ConnectionInfo* c = pick_topic(path, bag, options.topic);
     out.log.device = "ROS topic " + c->topic;
     if (!read_messages(path, bag, *c, out))
-      out.log.notes.push_back("topic '" + c->topic + "': header.stamp is zero, so the bag's record times are used; they carry the recorder's delay and jitter");
+      out.log.notes.push_back(
+          "topic '" + c->topic +
+          "': header.stamp is zero, so the bag's record times are used; they carry the recorder's delay and jitter");
   } catch (const rosbag::BagUnindexedException&) {
     fail(path, 0, 0, "the bag is unindexed (recording interrupted?): run `rosbag reindex` on a copy first");
-  } catch (const ros::Exception& e) {   // rosbag's BagException and roscpp's serialization errors
+  } catch (const ros::Exception& e) {  // rosbag's BagException and roscpp's serialization errors
     fail(path, 0, 0, std::string("not a readable ROS 1 bag: ") + e.what());
   }
   if (out.log.size() == 0) return;

@@ -1,12 +1,11 @@
 // BESTPOS (ID 42), INSPVAX (ID 1465) and NMEA GGA fixes. Field layouts: OEM7 Commands and Logs
 // Reference, BESTPOS and INSPVAX log pages (height: above mean sea level, with the undulation);
 // NMEA 0183 GGA (altitude above the geoid, geoid separation: h = altitude + separation).
+#include <algorithm>
+#include <cmath>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/site_source.hpp>
 #include <inswb/devices/units.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include "novatel_records.hpp"
@@ -35,8 +34,9 @@ double number(const std::filesystem::path& path, const NovatelRecord& r, std::si
 
 void need_fields(const std::filesystem::path& path, const NovatelRecord& r, std::size_t n) {
   if (r.body.size() < n)
-    detail::fail(path, r.number, 0, std::string(r.name) + ": " + std::to_string(r.body.size()) + " fields, at least " +
-                                        std::to_string(n) + " expected (truncated record?)");
+    detail::fail(path, r.number, 0,
+                 std::string(r.name) + ": " + std::to_string(r.body.size()) + " fields, at least " + std::to_string(n) +
+                     " expected (truncated record?)");
 }
 
 std::optional<GpsWeekTime> header_time(const NovatelRecord& r) {
@@ -56,7 +56,8 @@ std::optional<Geodetic> novatel_fix(const std::filesystem::path& path, const Nov
     const bool solved = kind == kBest ? status == 0 : (status == 2 || status == 3 || status == 6 || status == 7);
     if (!solved || pos_type == 0) return std::nullopt;
     const double und = detail::le<float>(r.bytes, 32);
-    return from_degrees(detail::le<double>(r.bytes, 8), detail::le<double>(r.bytes, 16), detail::le<double>(r.bytes, 24) + und);
+    return from_degrees(detail::le<double>(r.bytes, 8), detail::le<double>(r.bytes, 16),
+                        detail::le<double>(r.bytes, 24) + und);
   }
   need_fields(path, r, 6);
   const std::string_view status = r.body[0].text;
@@ -80,12 +81,16 @@ double nmea_angle(const std::filesystem::path& path, const NovatelRecord& r, std
 
 std::optional<Geodetic> gga_fix(const std::filesystem::path& path, const NovatelRecord& r) {
   need_fields(path, r, 12);
-  if (r.body[5].text.empty() || r.body[5].text == "0") return std::nullopt;   // fix quality 0: no fix
+  if (r.body[5].text.empty() || r.body[5].text == "0") return std::nullopt;  // fix quality 0: no fix
   double lat = nmea_angle(path, r, 1, 2), lon = nmea_angle(path, r, 3, 3);
-  if (r.body[2].text == "S") lat = -lat;
-  else if (r.body[2].text != "N") detail::fail(path, r.number, 0, "GGA: latitude hemisphere '" + detail::quote(r.body[2].text) + "' is not N or S");
-  if (r.body[4].text == "W") lon = -lon;
-  else if (r.body[4].text != "E") detail::fail(path, r.number, 0, "GGA: longitude hemisphere '" + detail::quote(r.body[4].text) + "' is not E or W");
+  if (r.body[2].text == "S")
+    lat = -lat;
+  else if (r.body[2].text != "N")
+    detail::fail(path, r.number, 0, "GGA: latitude hemisphere '" + detail::quote(r.body[2].text) + "' is not N or S");
+  if (r.body[4].text == "W")
+    lon = -lon;
+  else if (r.body[4].text != "E")
+    detail::fail(path, r.number, 0, "GGA: longitude hemisphere '" + detail::quote(r.body[4].text) + "' is not E or W");
   const double altitude = number(path, r, 8, "altitude");
   if (r.body[10].text.empty()) {
     // --height alone is refused (it needs --lat) and --site-from reads this same sentence: the
@@ -131,7 +136,9 @@ SiteFix read_site_fix(const std::filesystem::path& path) {
     ++records;
     const int kind = kind_of(r);
     if (kind < 0) continue;
-    if (!r.crc_ok) detail::fail(path, r.number, 0, std::string(kKindName[kind]) + (kind == kGga ? ": bad NMEA checksum" : ": bad CRC"));
+    if (!r.crc_ok)
+      detail::fail(path, r.number, 0,
+                   std::string(kKindName[kind]) + (kind == kGga ? ": bad NMEA checksum" : ": bad CRC"));
     const std::optional<Geodetic> g = kind == kGga ? gga_fix(path, r) : novatel_fix(path, r, static_cast<Kind>(kind));
     if (!g) {
       ++fixes.skipped[kind];
@@ -179,8 +186,10 @@ SiteFix read_site_fix(const std::filesystem::path& path) {
     fix.vertical_spread_m = std::max(fix.vertical_spread_m, std::abs(d.z()));
   }
   if (fix.horizontal_spread_m > kMaxSiteSpreadM || fix.vertical_spread_m > kMaxSiteSpreadM)
-    detail::fail(path, 0, 0, "the " + fix.kind + " fixes spread over " + std::to_string(std::lround(std::max(fix.horizontal_spread_m, fix.vertical_spread_m))) +
-                                 " m: the receiver moved; a static site is needed (give --lat/--lon/--height)");
+    detail::fail(path, 0, 0,
+                 "the " + fix.kind + " fixes spread over " +
+                     std::to_string(std::lround(std::max(fix.horizontal_spread_m, fix.vertical_spread_m))) +
+                     " m: the receiver moved; a static site is needed (give --lat/--lon/--height)");
   return fix;
 }
 

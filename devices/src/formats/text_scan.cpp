@@ -1,12 +1,6 @@
 #include "text_scan.hpp"
 
 #include <fast_float/fast_float.h>
-
-#include <inswb/devices/cancel.hpp>
-#include <inswb/devices/error.hpp>
-#include <inswb/devices/memory.hpp>
-#include <inswb/devices/units.hpp>
-
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -14,21 +8,24 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <cmath>
 #include <fstream>
+#include <inswb/devices/cancel.hpp>
+#include <inswb/devices/error.hpp>
+#include <inswb/devices/memory.hpp>
+#include <inswb/devices/units.hpp>
 
-namespace inswb::detail {
-
-}  // namespace inswb::detail
+namespace inswb::detail {}  // namespace inswb::detail
 
 namespace inswb {
 bool is_stream_source(const std::filesystem::path& path) {
   if (path == "-") return true;
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
-  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_directory(st);
+  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+         !std::filesystem::is_directory(st);
 }
 }  // namespace inswb
 
@@ -92,7 +89,8 @@ MappedText::~MappedText() {
 TextCopy MappedText::copier() const {
   if (fd_ < 0) return {};
   return [fd = fd_, base = static_cast<const char*>(base_), path = path_](const char* from, std::size_t n, char* into) {
-    if (!pread_fully(fd, into, n, static_cast<off_t>(from - base))) fail(path, 0, 0, "cannot read the file again (did it change while being read?)");
+    if (!pread_fully(fd, into, n, static_cast<off_t>(from - base)))
+      fail(path, 0, 0, "cannot read the file again (did it change while being read?)");
   };
 }
 
@@ -104,7 +102,8 @@ bool LineReader::next(Line& line) {
   std::size_t end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data_.data()) : pos_ + window;
   if (!nl && pos_ + window < data_.size()) {
     line.number = ++number_;
-    fail(path_, line.number, 0, "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
+    fail(path_, line.number, 0,
+         "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
   }
   std::size_t stop = end;
   if (stop > pos_ && data_[stop - 1] == '\r') --stop;
@@ -120,9 +119,11 @@ bool LineReader::next(Line& line) {
   line.number = ++number_;
   pos_ = end + 1;
   if (line.text.size() > kMaxLineBytes)
-    fail(path_, line.number, 0, "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
+    fail(path_, line.number, 0,
+         "line longer than " + std::to_string(kMaxLineBytes) + " characters: not a text log (binary or corrupted?)");
   if (first_nul_ >= begin && first_nul_ < stop)
-    fail(path_, line.number, static_cast<long>(first_nul_ - begin) + 1, "NUL byte: not a text log (binary or corrupted?)");
+    fail(path_, line.number, static_cast<long>(first_nul_ - begin) + 1,
+         "NUL byte: not a text log (binary or corrupted?)");
   return true;
 }
 
@@ -164,8 +165,10 @@ void split_delimited(std::string_view line, char delimiter, std::vector<FieldRef
 }
 
 void split_fields(std::string_view line, char delimiter, std::vector<FieldRef>& out) {
-  if (delimiter == ' ') split_whitespace(line, out);
-  else split_delimited(line, delimiter, out);
+  if (delimiter == ' ')
+    split_whitespace(line, out);
+  else
+    split_delimited(line, delimiter, out);
 }
 
 std::string_view unquote(std::string_view field) {
@@ -195,7 +198,8 @@ bool parse_double(std::string_view field, double& value, char decimal_point) {
 }
 
 const char* parse_decimal(const char* begin, const char* end, double& value, char decimal_point) {
-  const auto r = fast_float::from_chars_advanced(begin, end, value, fast_float::parse_options(fast_float::chars_format::general, decimal_point));
+  const auto r = fast_float::from_chars_advanced(
+      begin, end, value, fast_float::parse_options(fast_float::chars_format::general, decimal_point));
   return r.ec == std::errc() ? r.ptr : nullptr;
 }
 
@@ -235,7 +239,8 @@ bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_n
   return true;
 }
 
-void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns) {
+void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns,
+                     std::int64_t t_first_ns) {
   if (checked_span_ns(t_ns, t_first_ns)) return;
   // Signed, and said in words: the difference may not fit int64, so it is taken in long double.
   const long double d_s = (static_cast<long double>(t_ns) - static_cast<long double>(t_first_ns)) * 1e-9L;
@@ -251,29 +256,40 @@ void check_time_span(const std::filesystem::path& path, long line, long column, 
 
 UnitFactor gyro_unit_factor(GyroUnit unit) {
   switch (unit) {
-    case GyroUnit::kRadS: return {Signal::kRate, 1.0};
-    case GyroUnit::kDegS: return {Signal::kRate, units::kDegToRad};
-    case GyroUnit::kDegH: return {Signal::kRate, units::deg_h_to_rad_s(1.0)};
-    case GyroUnit::kRad: return {Signal::kIncrement, 1.0};
-    case GyroUnit::kDeg: return {Signal::kIncrement, units::kDegToRad};
-    case GyroUnit::kCounts: return {Signal::kCounts, 1.0};
+    case GyroUnit::kRadS:
+      return {Signal::kRate, 1.0};
+    case GyroUnit::kDegS:
+      return {Signal::kRate, units::kDegToRad};
+    case GyroUnit::kDegH:
+      return {Signal::kRate, units::deg_h_to_rad_s(1.0)};
+    case GyroUnit::kRad:
+      return {Signal::kIncrement, 1.0};
+    case GyroUnit::kDeg:
+      return {Signal::kIncrement, units::kDegToRad};
+    case GyroUnit::kCounts:
+      return {Signal::kCounts, 1.0};
   }
   return {};
 }
 
 UnitFactor accel_unit_factor(AccelUnit unit) {
   switch (unit) {
-    case AccelUnit::kMps2: return {Signal::kRate, 1.0};
-    case AccelUnit::kG: return {Signal::kRate, units::kStandardGravity};
-    case AccelUnit::kMg: return {Signal::kRate, 1e-3 * units::kStandardGravity};
-    case AccelUnit::kMps: return {Signal::kIncrement, 1.0};
-    case AccelUnit::kCounts: return {Signal::kCounts, 1.0};
+    case AccelUnit::kMps2:
+      return {Signal::kRate, 1.0};
+    case AccelUnit::kG:
+      return {Signal::kRate, units::kStandardGravity};
+    case AccelUnit::kMg:
+      return {Signal::kRate, 1e-3 * units::kStandardGravity};
+    case AccelUnit::kMps:
+      return {Signal::kIncrement, 1.0};
+    case AccelUnit::kCounts:
+      return {Signal::kCounts, 1.0};
   }
   return {};
 }
 
-LogBuilder::LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
-                       std::size_t expected_rows, std::optional<std::int64_t> log_first_t_ns)
+LogBuilder::LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
+                       std::optional<std::int64_t> log_first_t_ns)
     : out_(out), present_(present), t_first_ns_(log_first_t_ns) {
   reserve_with_huge_pages(out_.log.t_ns, expected_rows);
   for (int c = 0; c < kChannelCount; ++c) {
@@ -287,7 +303,8 @@ namespace {
 std::string separator_hint(std::string_view field, char decimal_point) {
   const char other = decimal_point == '.' ? ',' : '.';
   if (field.find(other) == std::string_view::npos) return "";
-  return decimal_point == '.' ? " (a decimal comma? inswb reads them where the first data row has them and no points, in a file not delimited by ',')"
+  return decimal_point == '.' ? " (a decimal comma? inswb reads them where the first data row has them and no points, "
+                                "in a file not delimited by ',')"
                               : " (a decimal point in a file whose first data row has decimal commas)";
 }
 
@@ -302,7 +319,8 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
     const std::string_view text = unquote(trim(f.text));
     t_col = f.column;
     if (!parse_time_ns(text, layout.ns_per_unit, t_ns, layout.decimal_point))
-      fail(path, line.number, t_col, "time '" + quote(text) + "' is not a finite number" + separator_hint(text, layout.decimal_point));
+      fail(path, line.number, t_col,
+           "time '" + quote(text) + "' is not a finite number" + separator_hint(text, layout.decimal_point));
   } else {
     t_ns = sample_time_ns(row, layout.rate_hz);
   }
@@ -314,14 +332,15 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
     const std::string_view text = unquote(trim(f.text));
     columns[c] = f.column;
     if (!parse_double(text, values[c], layout.decimal_point))
-      fail(path, line.number, f.column, std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" + quote(text) +
-                                            "' is not a number" + separator_hint(text, layout.decimal_point));
+      fail(path, line.number, f.column,
+           std::string("column '") + channel_name(static_cast<Channel>(c)) + "': '" + quote(text) +
+               "' is not a number" + separator_hint(text, layout.decimal_point));
   }
   builder.add(line.number, t_ns, t_col, values, columns);
 }
 
-void finish_log(ReadResult& result, const ReadOptions& options,
-                const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel) {
+void finish_log(ReadResult& result, const ReadOptions& options, const std::array<double, kChannelCount>& factor,
+                Signal gyro, Signal accel) {
   auto& log = result.log;
   for (int c = 0; c < kChannelCount; ++c) {
     if (factor[c] == 1.0) continue;
@@ -334,8 +353,9 @@ void finish_log(ReadResult& result, const ReadOptions& options,
   if (options.start_gps_s || options.end_gps_s) {
     if (start_s || end_s) throw InputError("give --start/--end or --start-gps/--end-gps, not both");
     if (log.time_base != TimeBase::kGps)
-      throw InputError(log.source, 0, 0, "--start-gps/--end-gps need a log with GPS time (NovAtel); this one has " +
-                                             std::string(time_base_name(log.time_base)) + " time: use --start/--end");
+      throw InputError(log.source, 0, 0,
+                       "--start-gps/--end-gps need a log with GPS time (NovAtel); this one has " +
+                           std::string(time_base_name(log.time_base)) + " time: use --start/--end");
     if (log.size() > 0) {
       if (options.start_gps_s) start_s = gps_seconds_after_first(log, *options.start_gps_s);
       if (options.end_gps_s) end_s = gps_seconds_after_first(log, *options.end_gps_s);
@@ -353,7 +373,8 @@ double gps_seconds_after_first(const ImuLog& log, double seconds_of_week) {
   // A log that runs across the end of its first week: a time of week before the first sample's
   // belongs to the next week.
   const double span_s = static_cast<double>(log.t_ns.back() - log.t_ns.front()) * 1e-9;
-  if (after < 0.0 && after + static_cast<double>(kGpsWeekSeconds) <= span_s) after += static_cast<double>(kGpsWeekSeconds);
+  if (after < 0.0 && after + static_cast<double>(kGpsWeekSeconds) <= span_s)
+    after += static_cast<double>(kGpsWeekSeconds);
   return after;
 }
 

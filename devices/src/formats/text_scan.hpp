@@ -6,13 +6,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <inswb/devices/cancel.hpp>
+#include <inswb/devices/log_io.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <inswb/devices/cancel.hpp>
-#include <inswb/devices/log_io.hpp>
 
 namespace inswb::detail {
 
@@ -38,9 +37,9 @@ class MappedText {
   std::size_t size_ = 0;
   void* base_ = nullptr;
   std::size_t mapped_ = 0;
-  int fd_ = -1;         // a mapped file's, kept for copier()
+  int fd_ = -1;  // a mapped file's, kept for copier()
   std::filesystem::path path_;
-  std::string owned_;   // a stream source's bytes
+  std::string owned_;  // a stream source's bytes
 };
 
 struct Line {
@@ -107,7 +106,8 @@ bool parse_hex(std::string_view field, std::uint32_t& value);
 /// Seconds written [+-]d*[.d*], with a digit at least, as integer nanoseconds without rounding
 /// through a double: the first nine decimals are exact, the tenth rounds half up, later ones are
 /// dropped. Where the digits stop, or nullptr (no digit; beyond 9e9 s, about 285 years).
-inline const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns, char decimal_point = '.') {
+inline const char* parse_plain_seconds(const char* begin, const char* end, std::int64_t& t_ns,
+                                       char decimal_point = '.') {
   constexpr std::int64_t kPow10[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
   constexpr std::int64_t kMaxSeconds = 9'000'000'000LL;
   const char* p = begin;
@@ -124,8 +124,10 @@ inline const char* parse_plain_seconds(const char* begin, const char* end, std::
     int round_up = 0;
     for (; p != end && static_cast<unsigned char>(*p - '0') <= 9; ++p) {
       const long i = p - fraction;
-      if (i < 9) fraction_ns = fraction_ns * 10 + (*p - '0');
-      else if (i == 9) round_up = *p >= '5';
+      if (i < 9)
+        fraction_ns = fraction_ns * 10 + (*p - '0');
+      else if (i == 9)
+        round_up = *p >= '5';
     }
     const long n = p - fraction;
     if (n < 9) fraction_ns *= kPow10[9 - n];
@@ -142,7 +144,8 @@ inline const char* parse_plain_seconds(const char* begin, const char* end, std::
 bool parse_time_ns(std::string_view field, double ns_per_unit, std::int64_t& t_ns, char decimal_point = '.');
 
 /// InputError when t_ns lies further than kMaxLogSpanNs from the first sample's time.
-void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns, std::int64_t t_first_ns);
+void check_time_span(const std::filesystem::path& path, long line, long column, std::int64_t t_ns,
+                     std::int64_t t_first_ns);
 
 /// Unit word -> (signal, factor to SI).
 struct UnitFactor {
@@ -157,8 +160,8 @@ UnitFactor accel_unit_factor(AccelUnit unit);
 /// check); its first sample's line and time column let the chunks be joined in order.
 class LogBuilder {
  public:
-  LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present,
-             std::size_t expected_rows, std::optional<std::int64_t> log_first_t_ns = std::nullopt);
+  LogBuilder(ReadResult& out, const std::array<bool, kChannelCount>& present, std::size_t expected_rows,
+             std::optional<std::int64_t> log_first_t_ns = std::nullopt);
   void add(long line, std::int64_t t_ns, long t_column, const double* values, const long* columns);
   long first_line() const { return first_line_; }
   long first_t_column() const { return first_t_column_; }
@@ -180,10 +183,11 @@ inline void LogBuilder::add(long line, std::int64_t t_ns, long t_column, const d
     first_t_column_ = t_column;
   }
   if ((index & 0xFFFF) == 0) throw_if_cancelled();
-  if (!checked_span_ns(t_ns, *t_first_ns_)) check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);  // throws: the path is built only then
+  if (!checked_span_ns(t_ns, *t_first_ns_))
+    check_time_span(log.source, line, t_column, t_ns, *t_first_ns_);  // throws: the path is built only then
   if (index > 0 && t_ns <= log.t_ns.back()) {
-    const auto kind = t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated
-                                              : LogAnomaly::Kind::kTimeNotIncreasing;
+    const auto kind =
+        t_ns == log.t_ns.back() ? LogAnomaly::Kind::kTimeDuplicated : LogAnomaly::Kind::kTimeNotIncreasing;
     out_.anomalies.push_back({kind, index, line, t_column, t_ns, log.t_ns.back()});
   }
   log.t_ns.push_back(t_ns);
@@ -210,14 +214,13 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
 
 /// Applies unit factors, the axis map and the time window (--start/--end, or --start-gps/--end-gps
 /// for a log with GPS time); sets the signals.
-void finish_log(ReadResult& result, const ReadOptions& options,
-                const std::array<double, kChannelCount>& factor, Signal gyro, Signal accel);
+void finish_log(ReadResult& result, const ReadOptions& options, const std::array<double, kChannelCount>& factor,
+                Signal gyro, Signal accel);
 
 /// GPS seconds of week → seconds after the log's first sample, in the week that puts the time
 /// inside the log when the log runs across a week boundary.
 double gps_seconds_after_first(const ImuLog& log, double seconds_of_week);
 
-[[noreturn]] void fail(const std::filesystem::path& path, long line, long column,
-                       const std::string& reason);
+[[noreturn]] void fail(const std::filesystem::path& path, long line, long column, const std::string& reason);
 
 }  // namespace inswb::detail

@@ -13,7 +13,7 @@ struct Layout {
   std::array<double, kChannelCount> factor{};
   Signal gyro = Signal::kRate;
   Signal accel = Signal::kRate;
-  bool whitespace_only = false;   // KF-GINS: blanks and tabs only
+  bool whitespace_only = false;  // KF-GINS: blanks and tabs only
 };
 
 void read_whitespace(const std::filesystem::path& path, std::string_view data, const Layout& layout,
@@ -24,8 +24,7 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
     if (layout.order[i] != Field::kSkip) index_of[static_cast<int>(layout.order[i])] = static_cast<int>(i);
   }
   const int t_index = index_of[static_cast<int>(Field::kTime)];
-  if (t_index < 0 && !options.rate_hz)
-    fail(path, 0, 0, "the column list has no time column 't': give --rate HZ");
+  if (t_index < 0 && !options.rate_hz) fail(path, 0, 0, "the column list has no time column 't': give --rate HZ");
   if (t_index >= 0 && options.rate_hz)
     fail(path, 0, 0, "the column list has a time column 't' and --rate was given: use one or the other");
   if (t_index < 0 && options.time_unit)
@@ -47,12 +46,14 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
   while (reader.next(line)) {
     if (is_blank_or_comment(line.text, "#%")) continue;
     if (!delimiter) delimiter = layout.whitespace_only ? ' ' : column_delimiter(line.text);
-    if (delimiter == ' ') split_whitespace(line.text, fields);
-    else split_delimited(line.text, delimiter, fields);
+    if (delimiter == ' ')
+      split_whitespace(line.text, fields);
+    else
+      split_delimited(line.text, delimiter, fields);
     if (fields.size() != layout.order.size())
-      fail(path, line.number, 0, "expected " + std::to_string(layout.order.size()) + " columns, found " +
-                                     std::to_string(fields.size()) +
-                                     (fields.size() < layout.order.size() ? " (truncated line?)" : ""));
+      fail(path, line.number, 0,
+           "expected " + std::to_string(layout.order.size()) + " columns, found " + std::to_string(fields.size()) +
+               (fields.size() < layout.order.size() ? " (truncated line?)" : ""));
     parse_row(path, line, fields, rows, row++, builder);
   }
   finish_log(out, options, layout.factor, layout.gyro, layout.accel);
@@ -61,8 +62,8 @@ void read_whitespace(const std::filesystem::path& path, std::string_view data, c
 
 }  // namespace
 
-void read_columns(const std::filesystem::path& path, std::string_view data,
-                  const ReadOptions& options, ReadResult& out) {
+void read_columns(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
+                  ReadResult& out) {
   if (options.columns.order.empty())
     fail(path, 0, 0, "a columns file has no header: give --columns with the ordered list, e.g. t,ax,ay,az");
   Layout layout;
@@ -75,8 +76,8 @@ void read_columns(const std::filesystem::path& path, std::string_view data,
   read_whitespace(path, data, layout, options, out);
 }
 
-void read_kfgins(const std::filesystem::path& path, std::string_view data,
-                 const ReadOptions& options, ReadResult& out) {
+void read_kfgins(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
+                 ReadResult& out) {
   if ((options.gyro_unit && *options.gyro_unit != GyroUnit::kRad) ||
       (options.accel_unit && *options.accel_unit != AccelUnit::kMps))
     fail(path, 0, 0, "KF-GINS files hold increments in rad and m/s: drop --gyro-unit/--accel-unit");

@@ -1,6 +1,5 @@
-#include <inswb/devices/inspect.hpp>
-
 #include <algorithm>
+#include <inswb/devices/inspect.hpp>
 #include <stdexcept>
 
 #include "inspect_parts.hpp"
@@ -9,10 +8,14 @@ namespace inswb {
 
 const char* verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::kPass: return "PASS";
-    case Verdict::kWarn: return "WARN";
-    case Verdict::kFail: return "FAIL";
-    case Verdict::kSkipped: return "SKIP";
+    case Verdict::kPass:
+      return "PASS";
+    case Verdict::kWarn:
+      return "WARN";
+    case Verdict::kFail:
+      return "FAIL";
+    case Verdict::kSkipped:
+      return "SKIP";
   }
   return "?";
 }
@@ -73,8 +76,8 @@ std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions
   return unit_check_failures(view_of(log), log.site, with_time_unit(log, options), max_samples);
 }
 
-std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
-                                         std::size_t max_samples) {
+std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site,
+                                         const InspectOptions& options, std::size_t max_samples) {
   std::vector<Finding> out = unit_check_findings(view, log_site, options, max_samples);
   out.erase(std::remove_if(out.begin(), out.end(), [](const Finding& f) { return f.verdict != Verdict::kFail; }),
             out.end());

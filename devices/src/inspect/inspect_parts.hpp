@@ -3,7 +3,6 @@
 // that a memory-mapped log is checked where it lies and a log in memory is never copied.
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/mapped_log.hpp>
-
 #include <optional>
 
 namespace inswb::detail {
@@ -19,7 +18,8 @@ struct CheckedLog {
   void done_with(std::size_t begin, std::size_t end) const;
 };
 
-void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o, InspectReport& r);
+void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o,
+                  InspectReport& r);
 void check_channels(const CheckedLog& log, const InspectOptions& o, double median_dt, InspectReport& r);
 /// Static/moving stretches and the magnitudes at rest against gravity and Earth rate.
 void check_rest(const CheckedLog& log, const InspectOptions& o, double median_dt, InspectReport& r);

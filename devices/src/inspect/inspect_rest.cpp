@@ -35,7 +35,7 @@ double percentile(std::vector<double> v, double p) {
 // a 24 h log is 2.9 GB, and no copy of it is made.
 struct SiTriads {
   const LogView* view = nullptr;
-  double dt_first = 1.0;                    // the first increment's interval: the median one
+  double dt_first = 1.0;  // the first increment's interval: the median one
   std::array<double, kChannelCount> offset{}, scale{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   bool gyro_si = true, accel_si = true;
   bool gyro_whole = false, accel_whole = false;  // every value a whole number: raw counts
@@ -67,7 +67,8 @@ bool whole_numbers(const LogView& log, int first) {
 SiTriads si_rates(const LogView& log, const InspectOptions& o) {
   SiTriads out;
   out.view = &log;
-  if (log.gyro_signal == Signal::kIncrement || log.accel_signal == Signal::kIncrement) out.dt_first = median_dt_s(log.t_ns, log.size);
+  if (log.gyro_signal == Signal::kIncrement || log.accel_signal == Signal::kIncrement)
+    out.dt_first = median_dt_s(log.t_ns, log.size);
   out.gyro_whole = log.gyro_signal != Signal::kCounts && whole_numbers(log, 0);
   out.accel_whole = log.accel_signal != Signal::kCounts && whole_numbers(log, 3);
   out.gyro_signal = log.gyro_signal;
@@ -141,7 +142,8 @@ void classify(std::vector<Window>& w, const InspectOptions& o, const SiTriads& d
   Eigen::Vector3d rest_g = Eigen::Vector3d::Zero();
   for (int a = 0; a < 3; ++a) {
     std::vector<double> m;
-    for (const auto& x : w) if (x.std_g <= quiet) m.push_back(x.mean_g[a]);
+    for (const auto& x : w)
+      if (x.std_g <= quiet) m.push_back(x.mean_g[a]);
     rest_g[a] = percentile(m, 0.5);
   }
   const double shift_lim = std::max(lim_g, d.gyro_si ? units::deg_s_to_rad_s(0.5) : 0.5);
@@ -169,7 +171,7 @@ double accel_tolerance(const InspectOptions& o, double g) {
 }
 
 struct Candidate {
-  double factor;       // what the value becomes if the file meant the other unit
+  double factor;  // what the value becomes if the file meant the other unit
   const char* what;
 };
 
@@ -181,39 +183,47 @@ Finding unit_verdict(const char* check, double value, double lo, double hi, cons
   // smaller miss is a device outside its profile (a larger bias) or a log not quite at rest.
   // Without one the band is already the widest plausible, so there is no such margin.
   if (profile_band && value >= lo / 3.0 && value <= 3.0 * hi)
-    return {check, Verdict::kWarn, value_text + ": outside the plausible band but within a factor 3 of it: a bias beyond the "
-                                                "profile's, or not at rest (not a unit mix-up)"};
-  if (whole) return {check, Verdict::kFail, value_text + ": every value is a whole number, so these look like raw counts read as SI (" +
-                                               counts_hint + " and a --profile with the sensitivity)"};
+    return {check, Verdict::kWarn,
+            value_text +
+                ": outside the plausible band but within a factor 3 of it: a bias beyond the "
+                "profile's, or not at rest (not a unit mix-up)"};
+  if (whole)
+    return {check, Verdict::kFail,
+            value_text + ": every value is a whole number, so these look like raw counts read as SI (" + counts_hint +
+                " and a --profile with the sensitivity)"};
   std::string explained;
   for (const auto& c : cands) {  // every explanation that fits, the most likely first
     const double v = value * c.factor;
     if (v >= lo && v <= hi) explained += (explained.empty() ? "" : "; or ") + std::string(c.what);
   }
   if (!explained.empty()) return {check, Verdict::kFail, value_text + ": " + explained};
-  return {check, Verdict::kFail, value_text + ": implausible at rest for this device (wrong unit or scale, or not at rest)"};
+  return {check, Verdict::kFail,
+          value_text + ": implausible at rest for this device (wrong unit or scale, or not at rest)"};
 }
 
 void accel_check(const InspectOptions& o, const SiTriads& d, double dt, InspectReport& r) {
   RestSummary& rest = r.rest;
   if (!d.accel_si) {
-    r.findings.push_back({"accel_units", Verdict::kSkipped, "raw counts without a --profile: the nominal scale is unknown"});
+    r.findings.push_back(
+        {"accel_units", Verdict::kSkipped, "raw counts without a --profile: the nominal scale is unknown"});
     return;
   }
   const double ratio = rest.f_mps2 / rest.g_mps2;
   const double tol = accel_tolerance(o, rest.g_mps2);
   const double g0 = units::kStandardGravity;
   std::vector<Candidate> cands;
-  if (d.accel_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --accel-unit m/s^2)"});
+  if (d.accel_signal == Signal::kIncrement)
+    cands.push_back({dt, "looks like rates read as increments (use --accel-unit m/s^2)"});
   cands.insert(cands.end(), {{g0, "looks like g read as m/s^2 (use --accel-unit g)"},
                              {g0 * 1e-3, "looks like mg read as m/s^2 (use --accel-unit mg)"},
                              {1.0 / g0, "looks like m/s^2 read as g (use --accel-unit m/s^2)"}});
-  if (d.accel_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"});
-  const std::string value_text = fmt("|f| at rest is %.6g m/s^2 against local gravity %.6g m/s^2 (ratio %.4g)",
-                                     rest.f_mps2, rest.g_mps2, ratio);
-  Finding f = unit_verdict("accel_units", ratio, 1.0 - tol, 1.0 + tol, cands,
-                           value_text + fmt(", within %.0f %%", 100 * tol), value_text, d.accel_whole, "use --accel-unit counts",
-                           o.profile.has_value());
+  if (d.accel_signal == Signal::kRate)
+    cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --accel-unit m/s)"});
+  const std::string value_text =
+      fmt("|f| at rest is %.6g m/s^2 against local gravity %.6g m/s^2 (ratio %.4g)", rest.f_mps2, rest.g_mps2, ratio);
+  Finding f =
+      unit_verdict("accel_units", ratio, 1.0 - tol, 1.0 + tol, cands, value_text + fmt(", within %.0f %%", 100 * tol),
+                   value_text, d.accel_whole, "use --accel-unit counts", o.profile.has_value());
   if (f.verdict == Verdict::kFail && ratio > 20.0 && f.message.find("look") == std::string::npos)
     f.message += "; large values suggest raw counts read as SI (use --accel-unit counts and a --profile)";
   if (rest.site_assumed) f.message += " [site unknown: 45 deg N assumed; give --lat/--height]";
@@ -223,7 +233,8 @@ void accel_check(const InspectOptions& o, const SiTriads& d, double dt, InspectR
 void gyro_check(const InspectOptions& o, const SiTriads& d, double dt, InspectReport& r) {
   RestSummary& rest = r.rest;
   if (!d.gyro_si) {
-    r.findings.push_back({"gyro_units", Verdict::kSkipped, "raw counts without a --profile: the nominal scale is unknown"});
+    r.findings.push_back(
+        {"gyro_units", Verdict::kSkipped, "raw counts without a --profile: the nominal scale is unknown"});
     return;
   }
   const double W = earth_rate_rad_s();
@@ -233,18 +244,21 @@ void gyro_check(const InspectOptions& o, const SiTriads& d, double dt, InspectRe
   rest.omega_lo_rad_s = std::max(0.0, W - b - noise);
   rest.omega_hi_rad_s = W + b + noise;
   std::vector<Candidate> cands;
-  if (d.gyro_signal == Signal::kIncrement) cands.push_back({dt, "looks like rates read as increments (use --gyro-unit rad/s)"});
+  if (d.gyro_signal == Signal::kIncrement)
+    cands.push_back({dt, "looks like rates read as increments (use --gyro-unit rad/s)"});
   cands.insert(cands.end(), {{units::kDegToRad, "looks like deg/s read as rad/s (use --gyro-unit deg/s)"},
                              {units::kRadToDeg, "looks like rad/s read as deg/s (use --gyro-unit rad/s)"},
                              {units::deg_h_to_rad_s(1.0), "looks like deg/h read as rad/s (use --gyro-unit deg/h)"}});
-  if (d.gyro_signal == Signal::kRate) cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"});
+  if (d.gyro_signal == Signal::kRate)
+    cands.push_back({1.0 / dt, "looks like per-sample increments read as rates (use --gyro-unit rad)"});
   const double to_deg_h = units::rad_s_to_deg_h(1.0);
-  const std::string value_text = fmt("|omega| at rest is %.4g deg/h (%.4g rad/s)", rest.omega_rad_s * to_deg_h, rest.omega_rad_s);
-  const std::string band = fmt("; plausible band [%.4g, %.4g] deg/h = Earth rate %.4g deg/h -/+ bias bound", rest.omega_lo_rad_s * to_deg_h,
-                               rest.omega_hi_rad_s * to_deg_h, W * to_deg_h);
-  Finding f = unit_verdict("gyro_units", rest.omega_rad_s, rest.omega_lo_rad_s, rest.omega_hi_rad_s, cands,
-                           value_text + band, value_text + band, d.gyro_whole, "use --gyro-unit counts",
-                           o.profile.has_value());
+  const std::string value_text =
+      fmt("|omega| at rest is %.4g deg/h (%.4g rad/s)", rest.omega_rad_s * to_deg_h, rest.omega_rad_s);
+  const std::string band = fmt("; plausible band [%.4g, %.4g] deg/h = Earth rate %.4g deg/h -/+ bias bound",
+                               rest.omega_lo_rad_s * to_deg_h, rest.omega_hi_rad_s * to_deg_h, W * to_deg_h);
+  Finding f =
+      unit_verdict("gyro_units", rest.omega_rad_s, rest.omega_lo_rad_s, rest.omega_hi_rad_s, cands, value_text + band,
+                   value_text + band, d.gyro_whole, "use --gyro-unit counts", o.profile.has_value());
   if (!o.profile) f.message += " [no --profile: only a loose upper bound is checked]";
   r.findings.push_back(f);
 }
@@ -285,9 +299,10 @@ void check_rest(const CheckedLog& log, const InspectOptions& o, double dt, Inspe
   r.static_fraction = static_cast<double>(n_static) / static_cast<double>(w.size());
   std::size_t n_moving_stretches = 0;
   for (const auto& s : r.stretches) n_moving_stretches += s.moving;
-  r.findings.push_back({"motion", Verdict::kPass,
-                        fmt("static %.1f %% of the time; %.0f moving stretches; longest rest %.4g s", 100.0 * r.static_fraction,
-                            double(n_moving_stretches), double(best_e - best_b) * width * dt)});
+  r.findings.push_back(
+      {"motion", Verdict::kPass,
+       fmt("static %.1f %% of the time; %.0f moving stretches; longest rest %.4g s", 100.0 * r.static_fraction,
+           double(n_moving_stretches), double(best_e - best_b) * width * dt)});
   if (n_static == 0) {
     r.findings.push_back({"units", Verdict::kSkipped, "no static stretch: the magnitudes at rest cannot be checked"});
     return;
@@ -298,7 +313,8 @@ void check_rest(const CheckedLog& log, const InspectOptions& o, double dt, Inspe
   rest.site_assumed = !o.site && !log.site;
   rest.g_mps2 = site_reference(site).g_mps2;
   std::vector<double> f_norms;
-  for (const auto& x : w) if (!x.moving) f_norms.push_back(x.mean_a.norm());
+  for (const auto& x : w)
+    if (!x.moving) f_norms.push_back(x.mean_a.norm());
   if (log.has_accel()) {
     rest.f_mps2 = percentile(f_norms, 0.5);
     accel_check(o, d, dt, r);

@@ -1,9 +1,8 @@
 // Timing and per-channel checks of `inspect`.
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-
 #include <inswb/devices/rank_select.hpp>
 
 #include "inspect_parts.hpp"
@@ -31,7 +30,10 @@ DtHistogram histogram_of(std::size_t n, const Dt& dt, double lo_dt, double hi_dt
     const double d = dt(k);
     const double pos = (d - start) / width;
     if (pos >= bins) {
-      if (d <= hi) ++h.counts.back(); else ++h.above;
+      if (d <= hi)
+        ++h.counts.back();
+      else
+        ++h.above;
     } else {
       ++h.counts[static_cast<std::size_t>(std::max(0.0, pos))];
     }
@@ -109,7 +111,8 @@ Finding time_unit_finding(double rate_hz, const InspectOptions& o) {
 
 }  // namespace
 
-void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o, InspectReport& r) {
+void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& o,
+                  InspectReport& r) {
   const std::int64_t* t = log.view.t_ns;
   const std::size_t n = log.view.size - 1;  // intervals, computed where they are needed: no copy
   const auto dt = [t](std::size_t k) { return static_cast<double>(t[k + 1] - t[k]) * 1e-9; };
@@ -135,7 +138,8 @@ void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalie
       ++ordinary;
     }
   }
-  r.rate_hz = ordinary > 0 && ordinary_ns > 0 ? static_cast<double>(ordinary) * 1e9 / static_cast<double>(ordinary_ns) : 0.0;
+  r.rate_hz =
+      ordinary > 0 && ordinary_ns > 0 ? static_cast<double>(ordinary) * 1e9 / static_cast<double>(ordinary_ns) : 0.0;
   r.duration_s = static_cast<double>(t[n] - t[0]) * 1e-9 + (r.rate_hz > 0.0 ? 1.0 / r.rate_hz : 0.0);
   r.histogram = histogram_of(n, dt, lo, hi, median);
   for (std::size_t k = 0; k < n; ++k) {
@@ -162,12 +166,14 @@ void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalie
                           fmt("%.0f samples go backwards in time and %.0f repeat a timestamp (first at line %.0f)",
                               double(r.time_not_increasing), double(r.time_duplicated), double(first_time_line))});
   } else {
-    r.findings.push_back({"time", Verdict::kPass, fmt("strictly increasing; rate %.6g Hz, dt jitter (std) %.3g us",
-                                                      r.rate_hz, r.dt.std_s * 1e6)});
+    r.findings.push_back(
+        {"time", Verdict::kPass,
+         fmt("strictly increasing; rate %.6g Hz, dt jitter (std) %.3g us", r.rate_hz, r.dt.std_s * 1e6)});
   }
   if (r.gaps.empty()) {
-    r.findings.push_back({"gaps", Verdict::kPass, fmt("no gaps (largest dt %.4g ms, %.3g x the median)", r.dt.max_s * 1e3,
-                                                      r.dt.max_s / median)});
+    r.findings.push_back(
+        {"gaps", Verdict::kPass,
+         fmt("no gaps (largest dt %.4g ms, %.3g x the median)", r.dt.max_s * 1e3, r.dt.max_s / median)});
   } else {
     double missing = 0.0;
     for (const auto& g : r.gaps) missing += g.length_s / median - 1.0;
@@ -175,25 +181,29 @@ void check_timing(const CheckedLog& log, const std::vector<LogAnomaly>& anomalie
                                           [](const Gap& a, const Gap& b) { return a.length_s < b.length_s; });
     r.findings.push_back({"gaps", Verdict::kWarn,
                           fmt("%.0f gaps, about %.0f samples missing; the longest lasts %.4g s", double(r.gaps.size()),
-                              missing, worst.length_s) + fmt(" at t = %.3f s", worst.t_s)});
+                              missing, worst.length_s) +
+                              fmt(" at t = %.3f s", worst.t_s)});
   }
   if (r.non_finite > 0) {
-    r.findings.push_back({"non_finite", Verdict::kFail, fmt("%.0f NaN or infinite values (first at line %.0f)",
-                                                            double(r.non_finite), double(first_nan_line))});
+    r.findings.push_back(
+        {"non_finite", Verdict::kFail,
+         fmt("%.0f NaN or infinite values (first at line %.0f)", double(r.non_finite), double(first_nan_line))});
   } else {
     r.findings.push_back({"non_finite", Verdict::kPass, "no NaN or infinite values"});
   }
   if (r.bad_checksum > 0)
-    r.findings.push_back({"checksum", Verdict::kFail, fmt("%.0f records fail their CRC and were left out (first at record %.0f)",
-                                                          double(r.bad_checksum), double(first_crc_line))});
+    r.findings.push_back({"checksum", Verdict::kFail,
+                          fmt("%.0f records fail their CRC and were left out (first at record %.0f)",
+                              double(r.bad_checksum), double(first_crc_line))});
   r.device_flagged = log.device_flagged;
   if (r.device_flagged > 0)
-    r.findings.push_back({"device_status", Verdict::kWarn, fmt("the device flagged %.0f samples as in error (IMU status word kept in the log)",
-                                                               double(r.device_flagged))});
+    r.findings.push_back({"device_status", Verdict::kWarn,
+                          fmt("the device flagged %.0f samples as in error (IMU status word kept in the log)",
+                              double(r.device_flagged))});
   r.findings.push_back(time_unit_finding(r.rate_hz, o));
   if (o.profile && o.profile->rate_hz > 0.0 && std::abs(r.rate_hz / o.profile->rate_hz - 1.0) > 0.01) {
-    r.findings.push_back({"profile_rate", Verdict::kWarn, fmt("the profile says %.6g Hz but the log runs at %.6g Hz",
-                                                              o.profile->rate_hz, r.rate_hz)});
+    r.findings.push_back({"profile_rate", Verdict::kWarn,
+                          fmt("the profile says %.6g Hz but the log runs at %.6g Hz", o.profile->rate_hz, r.rate_hz)});
   }
 }
 
@@ -240,26 +250,31 @@ void check_channels(const CheckedLog& log, const InspectOptions& o, double media
       }
       const double si = sig == Signal::kIncrement ? v[k] / median_dt : v[k];
       const bool at_range = range > 0.0 && sig != Signal::kCounts && std::abs(si) >= 0.999 * range;
-      const bool clipped = range == 0.0 && hi > lo && (v[k] == hi || v[k] == lo) && k >= 2 && v[k - 1] == v[k] && v[k - 2] == v[k];
+      const bool clipped =
+          range == 0.0 && hi > lo && (v[k] == hi || v[k] == lo) && k >= 2 && v[k - 1] == v[k] && v[k - 2] == v[k];
       s.saturated += at_range || clipped;
     }
     log.view.done_with(v, size * sizeof(double));  // a mapped log keeps none of it resident
     s.longest_flat_s = static_cast<double>(longest) * median_dt;
-    if (s.saturated > 0) saturated_names += std::string(saturated_names.empty() ? "" : ", ") + channel_name(s.channel) +
-                                            " (" + std::to_string(s.saturated) + ")";
+    if (s.saturated > 0)
+      saturated_names += std::string(saturated_names.empty() ? "" : ", ") + channel_name(s.channel) + " (" +
+                         std::to_string(s.saturated) + ")";
     if (s.longest_flat_s >= flat_limit_s)
-      flat_names += std::string(flat_names.empty() ? "" : ", ") + channel_name(s.channel) +
-                    fmt(" (%.3g s)", s.longest_flat_s);
+      flat_names +=
+          std::string(flat_names.empty() ? "" : ", ") + channel_name(s.channel) + fmt(" (%.3g s)", s.longest_flat_s);
     saturated_total += s.saturated;
     r.channels.push_back(s);
   }
   r.findings.push_back(saturated_total == 0
                            ? Finding{"saturation", Verdict::kPass, "no samples at full scale or clipped"}
                            : Finding{"saturation", Verdict::kWarn, "saturated or clipped samples: " + saturated_names});
-  r.findings.push_back(flat_names.empty()
-                           ? Finding{"flat_line", Verdict::kPass, fmt("no channel repeats one value for %.3g s or longer", flat_limit_s)}
-                           : Finding{"flat_line", Verdict::kWarn, "a channel repeats one value for a long time (stuck "
-                                                                  "sensor, or a very coarse quantization): " + flat_names});
+  r.findings.push_back(
+      flat_names.empty()
+          ? Finding{"flat_line", Verdict::kPass, fmt("no channel repeats one value for %.3g s or longer", flat_limit_s)}
+          : Finding{"flat_line", Verdict::kWarn,
+                    "a channel repeats one value for a long time (stuck "
+                    "sensor, or a very coarse quantization): " +
+                        flat_names});
 }
 
 }  // namespace inswb::detail

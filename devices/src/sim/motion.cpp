@@ -1,10 +1,8 @@
-#include <inswb/devices/frames.hpp>
-#include <inswb/devices/motion.hpp>
-
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
+#include <inswb/devices/frames.hpp>
+#include <inswb/devices/motion.hpp>
 #include <stdexcept>
 
 namespace inswb {
@@ -35,7 +33,8 @@ void resolve_timing(Trajectory::Piece& p) {
     }
     case MotionSegment::Kind::kSpin: {
       const double w = std::abs(s.rate_rad_s);
-      if (!(w > 0.0) || !(s.duration_s >= 0.0)) throw std::invalid_argument("motion: a spin needs a rate and a duration");
+      if (!(w > 0.0) || !(s.duration_s >= 0.0))
+        throw std::invalid_argument("motion: a spin needs a rate and a duration");
       p.sign = s.rate_rad_s < 0.0 ? -1.0 : 1.0;
       p.peak_rate = w;
       p.t_ramp = a > 0.0 ? w / a : 0.0;
@@ -48,8 +47,10 @@ void resolve_timing(Trajectory::Piece& p) {
 
 }  // namespace
 
-Motion multi_position(const std::vector<Eigen::Matrix3d>& C_b_n, const std::vector<double>& hold_s, double rate, double accel) {
-  if (C_b_n.empty() || C_b_n.size() != hold_s.size()) throw std::invalid_argument("multi_position: one hold per attitude");
+Motion multi_position(const std::vector<Eigen::Matrix3d>& C_b_n, const std::vector<double>& hold_s, double rate,
+                      double accel) {
+  if (C_b_n.empty() || C_b_n.size() != hold_s.size())
+    throw std::invalid_argument("multi_position: one hold per attitude");
   Motion m;
   m.C_b_n0 = C_b_n.front();
   for (std::size_t i = 0; i < C_b_n.size(); ++i) {
@@ -113,10 +114,10 @@ double Trajectory::rate(const Piece& p, double tau) {
 }
 
 std::size_t Trajectory::piece_at(double t_s) const {
-  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), t_s,
-                                   [](double t, const Piece& p) { return t < p.t_end; });
-  return static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - pieces_.begin(),
-                                                           static_cast<std::ptrdiff_t>(pieces_.size()) - 1));
+  const auto it =
+      std::upper_bound(pieces_.begin(), pieces_.end(), t_s, [](double t, const Piece& p) { return t < p.t_end; });
+  return static_cast<std::size_t>(
+      std::min<std::ptrdiff_t>(it - pieces_.begin(), static_cast<std::ptrdiff_t>(pieces_.size()) - 1));
 }
 
 Eigen::Matrix3d Trajectory::C_b_n(double t_s) const {

@@ -1,10 +1,9 @@
+#include <cmath>
 #include <inswb/devices/cancel.hpp>
-#include <inswb/devices/units.hpp>
 #include <inswb/devices/det_math.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
-
-#include <cmath>
+#include <inswb/devices/units.hpp>
 #include <stdexcept>
 
 namespace inswb {
@@ -56,10 +55,13 @@ class FlickerProcess {
 // source on or off leaves the others' sequences unchanged.
 struct ChannelNoise {
   ChannelNoise(const TriadNoise& n, double dt, std::uint64_t& seeder)
-      : white_rng(det::splitmix64(seeder)), flicker_rng(det::splitmix64(seeder)),
+      : white_rng(det::splitmix64(seeder)),
+        flicker_rng(det::splitmix64(seeder)),
         walk_rng(det::splitmix64(seeder)),
-        flicker(n.bias_instability, n.flicker_tau_min_s > 0.0 ? n.flicker_tau_min_s : 0.5 * dt, n.flicker_tau_max_s, dt, flicker_rng),
-        white_sigma(n.white / std::sqrt(dt)), walk_sigma(n.random_walk * std::sqrt(dt)) {}
+        flicker(n.bias_instability, n.flicker_tau_min_s > 0.0 ? n.flicker_tau_min_s : 0.5 * dt, n.flicker_tau_max_s, dt,
+                flicker_rng),
+        white_sigma(n.white / std::sqrt(dt)),
+        walk_sigma(n.random_walk * std::sqrt(dt)) {}
   double next() {
     double e = white_sigma > 0.0 ? white_sigma * white_rng.gaussian() : 0.0;
     e += flicker.step(flicker_rng);
@@ -109,21 +111,25 @@ Eigen::Vector3d static_omega_ib_b(const Eigen::Matrix3d& C_b_n, const SiteRefere
 Validation validate(const SimulationConfig& c) {
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1e6)) return OptionProblem{"rate_hz", "must lie in (0, 1 MHz]"};
   for (const TriadNoise* n : {&c.gyro_noise, &c.accel_noise}) {
-    if (n->white < 0 || n->bias_instability < 0 || n->random_walk < 0 || n->quantization < 0) return OptionProblem{"noise", "terms must be non-negative"};
+    if (n->white < 0 || n->bias_instability < 0 || n->random_walk < 0 || n->quantization < 0)
+      return OptionProblem{"noise", "terms must be non-negative"};
     if (n->bias_instability > 0 && !(n->flicker_tau_min_s >= 0 && n->flicker_tau_max_s > n->flicker_tau_min_s))
       return OptionProblem{"noise", "the flicker band needs 0 <= tau_min < tau_max"};
     if (!(n->turn_on >= 0.0)) return OptionProblem{"noise", "the turn-on sigma must be non-negative"};
   }
-  if (!(c.outliers.probability >= 0.0 && c.outliers.probability <= 1.0)) return OptionProblem{"outliers.probability", "must lie in [0, 1]"};
+  if (!(c.outliers.probability >= 0.0 && c.outliers.probability <= 1.0))
+    return OptionProblem{"outliers.probability", "must lie in [0, 1]"};
   for (const TriadModel* m : {&c.errors.gyro, &c.errors.accel}) {
     if (!(m->sensitivity > 0.0)) return OptionProblem{"errors.sensitivity", "must be positive"};
-    if (m->misalignment.diagonal().cwiseAbs().maxCoeff() != 0.0) return OptionProblem{"errors.misalignment", "must have a zero diagonal"};
+    if (m->misalignment.diagonal().cwiseAbs().maxCoeff() != 0.0)
+      return OptionProblem{"errors.misalignment", "must have a zero diagonal"};
   }
   const double duration = c.duration_s > 0.0 ? c.duration_s : Trajectory(c.motion).duration_s();
   if (!(duration > 0.0)) return OptionProblem{"duration_s", "nothing to simulate (zero duration)"};
   // 7 columns of 8 bytes per sample are held in memory: 2^30 samples (50 h at 6 kHz) is 60 GB.
   if (!(duration * c.rate_hz < kMaxSimulatedSamples))
-    return OptionProblem{"duration_s", std::to_string(duration * c.rate_hz) + " samples is more than the 2^30 one log may hold in memory"};
+    return OptionProblem{"duration_s", std::to_string(duration * c.rate_hz) +
+                                           " samples is more than the 2^30 one log may hold in memory"};
   if (std::floor(duration * c.rate_hz + 1e-9) < 2.0) return OptionProblem{"duration_s", "fewer than two samples"};
   return std::nullopt;
 }
@@ -171,7 +177,7 @@ Simulation simulate(const SimulationConfig& c) {
     Eigen::Matrix3d int_C_n_b;
     traj.integrate(ta, tb, &dtheta_nb_b, &int_C_n_b);
     const Eigen::Vector3d omega_true = (dtheta_nb_b + int_C_n_b * ref.omega_ie_n) / dt;  // ω_ib_b mean
-    const Eigen::Vector3d f_true = -(int_C_n_b * ref.g_n) / dt;                        // f_ib_b mean
+    const Eigen::Vector3d f_true = -(int_C_n_b * ref.g_n) / dt;                          // f_ib_b mean
     Eigen::Vector3d e_g, e_a;
     for (int a = 0; a < 3; ++a) {
       e_g[a] = noise[a].next() + sim.truth.turn_on_gyro[a];
@@ -194,8 +200,10 @@ Simulation simulate(const SimulationConfig& c) {
       for (int ch = 0; ch < kChannelCount; ++ch) {
         if (spike_rng.uniform() >= c.outliers.probability) continue;
         const double sign = spike_rng.uniform() < 0.5 ? -1.0 : 1.0;
-        if (ch < 3) e_g[ch] += sign * c.outliers.gyro_amplitude;
-        else e_a[ch - 3] += sign * c.outliers.accel_amplitude;
+        if (ch < 3)
+          e_g[ch] += sign * c.outliers.gyro_amplitude;
+        else
+          e_a[ch - 3] += sign * c.outliers.accel_amplitude;
         ++sim.truth.outliers_per_channel[ch];
         hit = true;
       }

@@ -9,11 +9,9 @@
 // Roll and pitch come from f alone, so gyro noise cannot leak into the levelling; the gyros set
 // the heading only. The result is orthonormal by construction.
 #include <Eigen/Core>
-#include <vector>
-
-#include <inswb/devices/imu_log.hpp>
-
 #include <inswb/devices/frames.hpp>
+#include <inswb/devices/imu_log.hpp>
+#include <vector>
 
 namespace inswb::align {
 
@@ -40,13 +38,13 @@ CoarseSolution coarse_align(const Eigen::Vector3d& f_ib_b, const Eigen::Vector3d
 struct CoarseOptions {
   double output_rate_hz = 10.0;
   double window_s = 10.0;
-  double threshold_rad = 0.0017453292519943296;  // 0.1°
-  double fixed_duration_s = 0.0;                 // > 0: stop there, no rule
+  double threshold_rad = 0.0017453292519943296;       // 0.1°
+  double fixed_duration_s = 0.0;                      // > 0: stop there, no rule
   Eigen::Vector3d down_n = Eigen::Vector3d::UnitZ();  // g_n / |g_n| of the site
 };
 
 struct CoarseSample {
-  double t_s = 0.0;             // seconds from the first sample
+  double t_s = 0.0;  // seconds from the first sample
   EulerZyx euler_nb;
   double yaw_window_std_rad = -1.0;  // −1 until a full window exists
 };
@@ -55,7 +53,7 @@ struct CoarseRun {
   std::vector<CoarseSample> history;  // the paper's Figs. 11 and 14–16
   CoarseSolution solution;            // at the stop
   double stop_time_s = 0.0;
-  bool stopped_by_rule = false;       // false: the log ended (or fixed duration) before the rule fired
+  bool stopped_by_rule = false;  // false: the log ended (or fixed duration) before the rule fired
 };
 
 /// Needs rates (increments are divided by their interval) of both triads; throws

@@ -5,10 +5,9 @@
 // expectation decides between the analytic coarse alignment (quiet base) and the inertial-frame
 // one (disturbed base).
 #include <array>
+#include <inswb/devices/imu_log.hpp>
 #include <string>
 #include <vector>
-
-#include <inswb/devices/imu_log.hpp>
 
 namespace inswb::align {
 
@@ -27,7 +26,7 @@ struct DisturbanceReport {
   /// unit turned by hand: tens of degrees).
   double tilt_wander_rad = 0.0;
   double tilt_wander_at_s = 0.0;
-  std::string summary;       // one line for the user
+  std::string summary;  // one line for the user
 };
 
 /// Needs both triads (rates or increments) and at least 10 s; throws std::invalid_argument
@@ -50,6 +49,7 @@ std::vector<double> second_means(std::size_t n, std::size_t per_second, ValueOf&
 /// The judgement from the one-second means of the six channels (gx..az): for a caller that
 /// prepares the channels one at a time instead of holding a second copy of the log. Throws
 /// std::invalid_argument for fewer than 10 means or when neither noise density is given.
-DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChannelCount>& means, const DisturbanceOptions& options);
+DisturbanceReport judge_disturbance(const std::array<std::vector<double>, kChannelCount>& means,
+                                    const DisturbanceOptions& options);
 
 }  // namespace inswb::align

@@ -1,16 +1,15 @@
 #pragma once
 // Alignment accuracy against a reference (the paper's Tables 6–8; DESIGN "errors_vs_reference").
-#include <optional>
-#include <vector>
-
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/reference_io.hpp>
+#include <optional>
+#include <vector>
 
 namespace inswb::align {
 
 struct AngleStats {
   double mean_rad = 0.0;
-  double max_rad = 0.0;   // the signed error of largest magnitude (as the paper's Table 6 prints it)
+  double max_rad = 0.0;  // the signed error of largest magnitude (as the paper's Table 6 prints it)
   double std_rad = 0.0;
   double rmse_rad = 0.0;  // √(mean² + std²): a constant mounting offset shows as the mean
 };
@@ -35,8 +34,8 @@ struct AlignmentResult;
 /// The coarse and fine histories of an alignment against a reference.
 struct ReferenceEvaluation {
   AttitudeErrors coarse, fine;
-  EulerZyx final_error;                                // estimate − reference at the last fine epoch, wrapped
-  std::vector<EulerZyx> coarse_errors, fine_errors;    // per history row, NaN outside the reference
+  EulerZyx final_error;                              // estimate − reference at the last fine epoch, wrapped
+  std::vector<EulerZyx> coarse_errors, fine_errors;  // per history row, NaN outside the reference
 };
 /// `t0_s`: the log's first time stamp in the reference's clock [s].
 ReferenceEvaluation evaluate(const AlignmentResult& result, double t0_s, const ReferenceAttitude& reference);

@@ -15,16 +15,16 @@ namespace inswb::align {
 
 struct FeasibilityInput {
   double lat_rad = 0.0;
-  double g_mps2 = units::kStandardGravity;   // set to the local gravity
-  double gyro_bias = 0.0;   // residual east gyro bias, 1σ [rad/s]
-  double arw = 0.0;         // [rad/s/√Hz]
-  double accel_bias = 0.0;  // residual horizontal accelerometer bias, 1σ [m/s²]
-  double vrw = 0.0;         // [m/s²/√Hz]
+  double g_mps2 = units::kStandardGravity;  // set to the local gravity
+  double gyro_bias = 0.0;                   // residual east gyro bias, 1σ [rad/s]
+  double arw = 0.0;                         // [rad/s/√Hz]
+  double accel_bias = 0.0;                  // residual horizontal accelerometer bias, 1σ [m/s²]
+  double vrw = 0.0;                         // [m/s²/√Hz]
 };
 
 struct Feasibility {
   bool heading_observable = true;
-  std::string reason;                   // why not, when not
+  std::string reason;  // why not, when not
   std::vector<double> time_s;
   std::vector<double> level_sigma_rad;  // at each time
   std::vector<double> heading_sigma_rad;

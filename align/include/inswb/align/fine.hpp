@@ -34,15 +34,15 @@ inline constexpr double kFlickerBiasFactor = 2.5;
 
 /// Stochastic model of one triad, SI, after calibration (1σ).
 struct TriadErrorModel {
-  double white = 0.0;               // ARW [rad/s/√Hz] or VRW [m/s²/√Hz]
-  double bias_sigma = 0.0;          // residual turn-on bias, the prior [rad/s, m/s²]
+  double white = 0.0;       // ARW [rad/s/√Hz] or VRW [m/s²/√Hz]
+  double bias_sigma = 0.0;  // residual turn-on bias, the prior [rad/s, m/s²]
   /// Bias instability B as a Gauss–Markov process of σ = B and correlation time τ: its driving
   /// noise 2B²/τ enters, its decay does not, because the same state carries the constant turn-on
   /// bias; a decaying bias would let the filter believe the unobservable east gyro bias forgets
   /// itself and report a heading below the ε_E/(Ω cos L) floor (docs/alignment.md).
   double bias_instability = 0.0;
   double bias_tau_s = 300.0;
-  double scale_sigma = 1e-3;        // residual scale factor (1000 ppm when nothing better is known)
+  double scale_sigma = 1e-3;  // residual scale factor (1000 ppm when nothing better is known)
 };
 
 struct FineModel {
@@ -67,10 +67,10 @@ struct FineOptions {
 /// Where the fine stage starts: the coarse attitude and what the coarse stage averaged.
 struct FineStart {
   Eigen::Matrix3d C_b_n = Eigen::Matrix3d::Identity();
-  double coarse_duration_s = 0.0;              // averaging time T of the coarse solution
+  double coarse_duration_s = 0.0;  // averaging time T of the coarse solution
   Eigen::Vector3d mean_f_ib_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_omega_ib_b = Eigen::Vector3d::Zero();
-  double noise_inflation = 1.0;                // ≥ 1 on a disturbed base
+  double noise_inflation = 1.0;  // ≥ 1 on a disturbed base
   /// The gyro bias the filter starts from [rad/s]; its 1σ is the model's gyro bias_sigma.
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
   /// How far a disturbed base's level wandered during the coarse window (1 s means of f) [rad]:

@@ -21,13 +21,13 @@ inline constexpr double kDefaultScaleSigma = 1e-3;
 /// One noise term of one axis as the Allan analysis gave it (noise.json).
 struct MeasuredTerm {
   double value = 0.0;
-  double hi = 0.0;              // upper 68 % bound
-  bool identifiable = true;     // false: the log could not resolve it, `hi` bounds it
+  double hi = 0.0;           // upper 68 % bound
+  bool identifiable = true;  // false: the log could not resolve it, `hi` bounds it
 };
 struct MeasuredAxis {
   Triad triad = Triad::kGyro;
-  MeasuredTerm white;              // rad/s/√Hz or m/s²/√Hz
-  MeasuredTerm bias_instability;   // rad/s or m/s²
+  MeasuredTerm white;             // rad/s/√Hz or m/s²/√Hz
+  MeasuredTerm bias_instability;  // rad/s or m/s²
 };
 /// What the Allan analysis measured, axis by axis.
 struct MeasuredNoise {
@@ -41,8 +41,8 @@ struct MeasuredNoise {
 /// What the unit's history measured (docs/sessions.md): the turn-on repeatability of each triad's
 /// bias from its sessions' calibrations (RMS over the axes) and its 68 % upper bound.
 struct UnitRepeatability {
-  double gyro_bias = 0.0, gyro_bias_hi = 0.0;     // rad/s; 0: not measured
-  double accel_bias = 0.0, accel_bias_hi = 0.0;   // m/s²
+  double gyro_bias = 0.0, gyro_bias_hi = 0.0;    // rad/s; 0: not measured
+  double accel_bias = 0.0, accel_bias_hi = 0.0;  // m/s²
   std::size_t gyro_sessions = 0, accel_sessions = 0;
 };
 /// Fewer sessions than this leave the repeatability too loosely known to replace the rule.
@@ -50,12 +50,12 @@ inline constexpr std::size_t kMinHistorySessions = 5;
 
 /// Everything known about the unit's noise and residual biases; each figure may be absent.
 struct NoiseDescription {
-  std::optional<MeasuredNoise> measured;          // noise.json
-  std::optional<DeviceProfile> profile;           // spec sheet and grade
-  std::vector<TriadCalibration> calibrations;     // their bias and scale-factor σ
-  std::optional<LogNoise> log_noise;              // the white noise estimated from the log itself
-  std::optional<Grade> grade;                     // given by the user: typical bias figures
-  std::optional<UnitRepeatability> history;       // the unit's measured turn-on repeatability
+  std::optional<MeasuredNoise> measured;       // noise.json
+  std::optional<DeviceProfile> profile;        // spec sheet and grade
+  std::vector<TriadCalibration> calibrations;  // their bias and scale-factor σ
+  std::optional<LogNoise> log_noise;           // the white noise estimated from the log itself
+  std::optional<Grade> grade;                  // given by the user: typical bias figures
+  std::optional<UnitRepeatability> history;    // the unit's measured turn-on repeatability
   /// True when neither noise.json nor the spec sheet gives a triad's white noise, so the log's
   /// own estimate is needed.
   bool needs_log_noise() const;

@@ -3,9 +3,8 @@
 // from the log itself (docs/alignment.md "Inputs"); the typical biases of a grade are in
 // inswb/devices/grade.hpp.
 #include <Eigen/Core>
-#include <string>
-
 #include <inswb/devices/imu_log.hpp>
+#include <string>
 
 namespace inswb::align {
 

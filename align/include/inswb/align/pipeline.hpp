@@ -3,15 +3,14 @@
 // low-pass, disturbance check, coarse alignment (analytic with the automatic stop, or inertial-frame
 // on a disturbed base), then the 21-state EKF from the coarse stop to the end of the log.
 #include <array>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <inswb/align/coarse.hpp>
 #include <inswb/align/disturbance.hpp>
 #include <inswb/align/fine.hpp>
 #include <inswb/align/inertial_coarse.hpp>
 #include <inswb/align/preprocess.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace inswb::align {
 
@@ -46,8 +45,8 @@ struct AlignmentOptions {
   double inertial_duration_s = 0.0;
   double disturbance_factor = 5.0;
   FineOptions fine;
-  double fine_duration_s = 0.0;       // > 0: stop the EKF this long after the coarse stop
-  std::size_t trace_points = 20000;   // rows of the preprocessing trace (decimated for plotting)
+  double fine_duration_s = 0.0;      // > 0: stop the EKF this long after the coarse stop
+  std::size_t trace_points = 20000;  // rows of the preprocessing trace (decimated for plotting)
 };
 
 /// The signals of the paper's Figs. 6–9, decimated: every `step`-th sample.
@@ -62,15 +61,15 @@ struct AlignmentResult {
   PreprocessTrace trace;
   std::optional<DisturbanceReport> disturbance;  // judged when the model has noise densities
   CoarseMethod method = CoarseMethod::kAnalytic;
-  CoarseRun coarse;                               // always run: its history is the paper's Fig. 11
+  CoarseRun coarse;  // always run: its history is the paper's Fig. 11
   std::optional<InertialCoarseSolution> inertial;
-  CoarseSolution coarse_used;                     // what the fine stage started from
-  double coarse_end_s = 0.0;                      // time of the last sample the coarse stage used
-  double cutoff_hz = 0.0;                         // the low-pass applied (0: none) ...
-  std::size_t taps = 0;                           // ... and its length
-  std::string filter_note;                        // why, when the cutoff or taps followed the rate
-  DataGyroBias gyro_bias_start;                   // what the coarse means said of the gyro bias
-  FineModel model_used;                           // the model the EKF ran with (the data's gyro bias σ)
+  CoarseSolution coarse_used;    // what the fine stage started from
+  double coarse_end_s = 0.0;     // time of the last sample the coarse stage used
+  double cutoff_hz = 0.0;        // the low-pass applied (0: none) ...
+  std::size_t taps = 0;          // ... and its length
+  std::string filter_note;       // why, when the cutoff or taps followed the rate
+  DataGyroBias gyro_bias_start;  // what the coarse means said of the gyro bias
+  FineModel model_used;          // the model the EKF ran with (the data's gyro bias σ)
   FineResult fine;
 };
 
@@ -78,6 +77,7 @@ const char* method_name(CoarseMethod m);
 
 /// `log`: rates, both triads, calibration applied. Throws std::invalid_argument when the log is too
 /// short for the coarse stage plus one fine update, or the coarse stage leaves nothing to the EKF.
-AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineModel& model, const AlignmentOptions& options = {});
+AlignmentResult align_static(ImuLog log, const SiteReference& site, const FineModel& model,
+                             const AlignmentOptions& options = {});
 
 }  // namespace inswb::align

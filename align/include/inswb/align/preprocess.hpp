@@ -3,9 +3,8 @@
 // windowed-sinc low-pass.
 #include <array>
 #include <cstddef>
-#include <vector>
-
 #include <inswb/devices/imu_log.hpp>
+#include <vector>
 
 namespace inswb::align {
 
@@ -34,7 +33,8 @@ OutlierResult remove_outliers(ImuLog& log, const OutlierOptions& options = {});
 
 /// The samples of one channel that remove_outliers replaces, the channel left as it is. `scratch`
 /// (reused between calls) holds the running-median rule's deviations; the global rule needs none.
-std::vector<bool> outlier_flags(const std::vector<double>& y, const OutlierOptions& options, std::vector<double>& scratch);
+std::vector<bool> outlier_flags(const std::vector<double>& y, const OutlierOptions& options,
+                                std::vector<double>& scratch);
 
 /// A channel as remove_outliers leaves it, read sample by sample without changing it: a flagged
 /// sample is interpolated between the good neighbours of its run (the nearest one at an end).

@@ -3,9 +3,6 @@
 // stages produced (calibrations, noise figures) and the options in; the attitude, its σ, the
 // predicted limits and, with a reference, the errors out. `inswb align` and `inswb run` both call
 // this and nothing else of align/.
-#include <optional>
-#include <string>
-
 #include <inswb/align/evaluation.hpp>
 #include <inswb/align/feasibility.hpp>
 #include <inswb/align/model.hpp>
@@ -13,6 +10,8 @@
 #include <inswb/devices/options.hpp>
 #include <inswb/devices/reference_io.hpp>
 #include <inswb/devices/site.hpp>
+#include <optional>
+#include <string>
 
 namespace inswb::align {
 
@@ -36,10 +35,10 @@ inline constexpr double kUniformHeadingSigmaRad = 3.14159265358979323846 / 1.732
 
 struct StaticAlignment {
   AlignmentStatus status = AlignmentStatus::kOk;
-  std::string message;                       // why, when not kOk
+  std::string message;  // why, when not kOk
   SourcedFineModel model;
-  Feasibility final_prediction;              // one time: the whole log, with the model the EKF ran with
-  Feasibility coarse_prediction;             // at the coarse history's times
+  Feasibility final_prediction;   // one time: the whole log, with the model the EKF ran with
+  Feasibility coarse_prediction;  // at the coarse history's times
   bool heading_observable = true;
   bool heading_forced = false;  // a heading given although not observable (--force-heading)
   /// The reported 1σ of roll, pitch and yaw: the EKF's, the heading never below the predicted
@@ -58,6 +57,7 @@ Validation validate(const AlignmentOptions& options);
 /// the log; InsufficientDataError when the log is too short for the stages. Levelling is always
 /// answered: a heading the data cannot determine gives kLevelled, a filter that fails its
 /// consistency test kDiverged.
-StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& inputs, const AlignmentOptions& options);
+StaticAlignment align_static(ImuLog log, const SiteReference& site, const StaticAlignmentInputs& inputs,
+                             const AlignmentOptions& options);
 
 }  // namespace inswb::align

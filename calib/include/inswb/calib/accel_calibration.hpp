@@ -3,13 +3,12 @@
 // |K (u − b)| = g at every pose, K = (N (I + S)(I + M))⁻¹ with M lower triangular (the body frame
 // is defined by the triad: x_b along the x input axis, y_b in the x–y plane), 9 parameters.
 #include <Eigen/Core>
+#include <inswb/calib/static_detection.hpp>
+#include <inswb/devices/error_model.hpp>
 #include <inswb/devices/units.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <inswb/calib/static_detection.hpp>
-#include <inswb/devices/error_model.hpp>
 
 namespace inswb::calib {
 
@@ -20,10 +19,10 @@ inline constexpr int kAccelBias = 0, kAccelScale = 3, kAccelMisalignment = 6;
 const char* accel_parameter_name(int i);
 
 struct AccelCalibrationOptions {
-  double g_mps2 = units::kStandardGravity;   // set to the local gravity at the site
-  double sensitivity = 1.0;      // nominal counts per m/s² (1 for SI logs)
+  double g_mps2 = units::kStandardGravity;                 // set to the local gravity at the site
+  double sensitivity = 1.0;                                // nominal counts per m/s² (1 for SI logs)
   Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();  // e.g. the profile's mid-scale offset
-  bool robust = false;           // Huber loss on the pose residuals
+  bool robust = false;                                     // Huber loss on the pose residuals
 };
 
 struct SolveStatus {
@@ -34,14 +33,15 @@ struct SolveStatus {
 };
 
 struct PoseFit {
-  double residual_mps2 = 0.0;    // |K(u − b)| − g after calibration
-  double before_mps2 = 0.0;      // |(u − b0)/N| − g with the nominal model
-  double sigma_mps2 = 0.0;       // the noise of the pose mean
+  double residual_mps2 = 0.0;  // |K(u − b)| − g after calibration
+  double before_mps2 = 0.0;    // |(u − b0)/N| − g with the nominal model
+  double sigma_mps2 = 0.0;     // the noise of the pose mean
 };
 
 struct AccelCalibration {
-  TriadModel model;              // bias in log units, scale factor and misalignment dimensionless
-  Eigen::Matrix<double, kAccelParams, kAccelParams> covariance = Eigen::Matrix<double, kAccelParams, kAccelParams>::Zero();
+  TriadModel model;  // bias in log units, scale factor and misalignment dimensionless
+  Eigen::Matrix<double, kAccelParams, kAccelParams> covariance =
+      Eigen::Matrix<double, kAccelParams, kAccelParams>::Zero();
   Eigen::Matrix<double, kAccelParams, 1> sigma = Eigen::Matrix<double, kAccelParams, 1>::Zero();
   std::vector<PoseFit> poses;
   double residual_rms_mps2 = 0.0;
@@ -70,7 +70,8 @@ struct PlannedMatch {
 /// Matches each rest to the planned pose nearest its nominal gravity direction (within 30°).
 PlannedMatch match_plan(const std::vector<StaticInterval>& intervals, const std::vector<PlannedPose>& plan,
                         const AccelCalibrationOptions& options);
-AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses, const std::vector<Eigen::Vector3d>& up_b,
+AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& poses,
+                                         const std::vector<Eigen::Vector3d>& up_b,
                                          const AccelCalibrationOptions& options, Eigen::Vector3d* fixture_rotation_rad);
 
 /// The nominal scale of a raw-counts triad from the data itself, when no profile gives it: the
@@ -79,8 +80,8 @@ AccelCalibration calibrate_accel_planned(const std::vector<StaticInterval>& pose
 /// measurement unit", XVII IMEKO 2006). The fit then refines both, so ppm are relative to N.
 /// std::nullopt when the poses do not span the sphere (fewer than 4, or nearly coplanar).
 struct NominalFromData {
-  double sensitivity = 1.0;                        // counts per m/s²
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero(); // counts
+  double sensitivity = 1.0;                          // counts per m/s²
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // counts
 };
 std::optional<NominalFromData> nominal_from_poses(const std::vector<StaticInterval>& poses, double g_mps2);
 
@@ -90,6 +91,7 @@ struct AccelSession {
   StaticDetection detection;
   AccelCalibration calibration;
 };
-AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& options, const StaticDetectionOptions& detection);
+AccelSession calibrate_accel_auto(const ImuLog& log, const AccelCalibrationOptions& options,
+                                  const StaticDetectionOptions& detection);
 
 }  // namespace inswb::calib

@@ -20,7 +20,7 @@ bool is_modified(Statistic s);
 enum class TauGrid { kLog, kOctave, kDecade, kAll };
 struct TauGridOptions {
   TauGrid grid = TauGrid::kLog;
-  int per_decade = 10;   // kLog: averaging factors rounded from 10^(i/per_decade), duplicates removed
+  int per_decade = 10;  // kLog: averaging factors rounded from 10^(i/per_decade), duplicates removed
 };
 
 /// The averaging factors m with at least one term of `s` for N phase points.
@@ -37,7 +37,8 @@ struct VarianceSum {
 /// Work is split over `threads` (≥ 1); `progress(done, total)` is called between averaging
 /// factors and may throw to cancel.
 std::vector<VarianceSum> variance_sums(const std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
-                                       int threads = 1, const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                       int threads = 1,
+                                       const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// variance_sums for a caller done with x, which it overwrites: OADEV factors above 2^18 read a
 /// 32-bit fixed-point phase written over x (half the bytes from memory). Their deviations move by
@@ -48,7 +49,8 @@ struct ConsumedSums {
   std::vector<VarianceSum> sums;
   std::vector<std::size_t> redo;  // indices into the factors
 };
-ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms, int threads = 1,
+ConsumedSums variance_sums_consuming(std::vector<double>& x, Statistic s, const std::vector<std::size_t>& ms,
+                                     int threads = 1,
                                      const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// The deviation from summed terms at τ = m·τ0 (NIST SP 1065 eqs. 10, 14, 15, 17, 18, 20).
@@ -61,7 +63,8 @@ std::vector<double> phase_from_rate(const double* y, std::size_t n, double tau0_
 /// `sum_y`, when the caller knows Σ y already, spares the pass that computes the mean; `read`,
 /// when given, copies y[0, count) from `from` into a buffer (LogView::read_out for a mapped log)
 /// for the pass that builds x, instead of reading y in place.
-void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x, std::optional<double> sum_y = std::nullopt,
+void phase_into(const double* y, std::size_t n, double scale, std::vector<double>& x,
+                std::optional<double> sum_y = std::nullopt,
                 const std::function<void(const double* from, std::size_t count, double* into)>& read = {});
 
 }  // namespace inswb::calib

@@ -2,16 +2,15 @@
 // `inswb allan`: Allan characterization of every axis present in a log (docs/allan.md).
 #include <array>
 #include <functional>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <inswb/calib/allan.hpp>
 #include <inswb/calib/noise_model.hpp>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/mapped_log.hpp>
 #include <inswb/devices/options.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace inswb::calib {
 
@@ -19,10 +18,10 @@ struct AllanOptions {
   Statistic statistic = Statistic::kOadev;
   TauGridOptions grid;
   int threads = 2;
-  double gap_factor = 1.5;                 // Δt > factor · median splits the log into stretches
-  std::optional<int> fixed_alpha;          // else identified per τ (lag-1 ACF)
+  double gap_factor = 1.5;         // Δt > factor · median splits the log into stretches
+  std::optional<int> fixed_alpha;  // else identified per τ (lag-1 ACF)
   NoiseFitOptions fit;
-  std::vector<Term> required;              // terms that must be identifiable, else InsufficientDataError
+  std::vector<Term> required;  // terms that must be identifiable, else InsufficientDataError
   /// The channels to analyse (of those the log has); InputError when none is left.
   std::array<bool, kChannelCount> channels{true, true, true, true, true, true};
   /// Called with the fraction done (0..1); may throw to cancel.
@@ -40,36 +39,36 @@ struct AxisResult {
   /// The IEEE 952 model does not describe the curve (reduced χ² above 10, as warm-up and
   /// temperature drift routinely give): the read-offs lead and the fit is secondary.
   bool model_rejected = false;
-  std::optional<double> spectral_line_hz;   // a line far above the noise floor: periodic motion
+  std::optional<double> spectral_line_hz;  // a line far above the noise floor: periodic motion
 };
 
 struct Stretch {
-  std::size_t begin = 0, end = 0;          // sample indices [begin, end)
+  std::size_t begin = 0, end = 0;  // sample indices [begin, end)
 };
 
 /// Allan assumes a static log: the static/moving test of `inswb inspect` (docs/inspect.md,
 /// "Static and moving", its default 1 s windows and thresholds) is run on every log, and a log
 /// that moves is characterized over its rest stretches only, combined as across gaps.
 struct MotionCheck {
-  bool checked = false;             // false: shorter than two windows, or no gyro nor accelerometer
-  double static_fraction = 1.0;     // of the test's windows
+  bool checked = false;          // false: shorter than two windows, or no gyro nor accelerometer
+  double static_fraction = 1.0;  // of the test's windows
   std::size_t moving_stretches = 0;
-  double rest_s = 0.0;              // the time at rest that was characterized (the whole log when static)
+  double rest_s = 0.0;  // the time at rest that was characterized (the whole log when static)
   struct Span {
     double t_begin_s = 0.0, t_end_s = 0.0;  // seconds from the first sample
   };
-  std::vector<Span> moving;         // the stretches left out
+  std::vector<Span> moving;  // the stretches left out
 };
 
 struct DataCheck {
   double tau0_s = 0.0;
   double duration_s = 0.0;
-  double tau_min_s = 0.0, tau_max_s = 0.0; // the range computed (≥ 1 term)
-  std::vector<Stretch> stretches;          // more than one: the log had gaps or moved, combined per stretch
+  double tau_min_s = 0.0, tau_max_s = 0.0;  // the range computed (≥ 1 term)
+  std::vector<Stretch> stretches;           // more than one: the log had gaps or moved, combined per stretch
   MotionCheck motion;
-  std::optional<double> warmup_end_s;      // a transient at the start, seconds from the first sample
-  std::vector<std::string> notes;          // for humans: what the recording can and cannot support
-  std::vector<Channel> stuck;              // channels that never change (or whose deviation is zero): not fitted
+  std::optional<double> warmup_end_s;  // a transient at the start, seconds from the first sample
+  std::vector<std::string> notes;      // for humans: what the recording can and cannot support
+  std::vector<Channel> stuck;          // channels that never change (or whose deviation is zero): not fitted
 };
 
 struct AllanResult {
@@ -99,19 +98,19 @@ struct Headline {
 Headline headline(const AxisResult& axis, Term term);
 
 enum class SpecVerdict { kPass, kMarginal, kFail };
-const char* spec_verdict_name(SpecVerdict v);   // "PASS", "MARGINAL", "FAIL"
+const char* spec_verdict_name(SpecVerdict v);  // "PASS", "MARGINAL", "FAIL"
 
 struct SpecLine {
-  std::string axis;       // "gyro_x" …
+  std::string axis;  // "gyro_x" …
   Term term = kWhite;
   double measured = 0.0;  // SI
-  double lo = 0.0;         // 68 % bounds of the measurement
+  double lo = 0.0;        // 68 % bounds of the measurement
   double measured_hi = 0.0;
-  double limit = 0.0;     // SI, from the profile
+  double limit = 0.0;  // SI, from the profile
   SpecVerdict verdict = SpecVerdict::kFail;
-  bool pass = false;      // verdict == kPass
+  bool pass = false;  // verdict == kPass
   bool identifiable = false;
-  std::string source;     // "IEEE 952 fit", or the read-off and the τ it was read at
+  std::string source;  // "IEEE 952 fit", or the read-off and the τ it was read at
   /// limit / measured − 1: how far inside (> 0) or beyond (< 0) the limit; 0 without a limit.
   double margin() const;
 };
@@ -130,7 +129,7 @@ std::string axis_name(Channel c);
 struct TriadFilterNoise {
   bool present = false;
   double white = 0.0, random_walk = 0.0;
-  bool white_bounded = false, random_walk_bounded = false;   // an upper bound, not a measurement
+  bool white_bounded = false, random_walk_bounded = false;  // an upper bound, not a measurement
 };
 struct FilterNoise {
   TriadFilterNoise gyro, accel;

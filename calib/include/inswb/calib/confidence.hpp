@@ -4,9 +4,8 @@
 // §5.3), χ² intervals, and power-law noise identification by lag-1 autocorrelation (Riley &
 // Greenhall 2004, "Power law noise identification using the lag 1 autocorrelation").
 #include <cstddef>
-#include <vector>
-
 #include <inswb/calib/allan.hpp>
+#include <vector>
 
 namespace inswb::calib {
 
@@ -31,9 +30,9 @@ struct Interval {
 Interval chi2_interval(double dev, double edf, double confidence = kOneSigma);
 
 struct NoiseType {
-  int alpha = 0;               // rounded power-law exponent of S_y
-  double alpha_estimate = 0.0; // before rounding
-  bool identified = false;     // false: too few points (N/m ≤ 30); alpha is then a fallback
+  int alpha = 0;                // rounded power-law exponent of S_y
+  double alpha_estimate = 0.0;  // before rounding
+  bool identified = false;      // false: too few points (N/m ≤ 30); alpha is then a fallback
 };
 /// Lag-1 ACF identification at averaging factor m from phase x: the frequency averages over m
 /// (first differences of x decimated by m) are differenced until the lag-1 autocorrelation

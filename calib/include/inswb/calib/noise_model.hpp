@@ -20,8 +20,8 @@ struct AllanPoint {
   double dev = 0.0;           // σ(τ)
   double lo = 0.0, hi = 0.0;  // 68.3 % bounds
   double edf = 0.0;
-  int alpha = 0;              // noise type used for the EDF
-  std::size_t terms = 0;      // number of squared differences (overlapping "clusters")
+  int alpha = 0;          // noise type used for the EDF
+  std::size_t terms = 0;  // number of squared differences (overlapping "clusters")
 };
 
 enum Term : int { kQuantization = 0, kWhite, kBiasInstability, kRandomWalk, kRateRamp, kTermCount };
@@ -30,8 +30,9 @@ const char* term_name(Term t);  // "quantization", "white", "bias_instability", 
 struct TermEstimate {
   double value = 0.0;         // best estimate (≥ 0)
   double lo = 0.0, hi = 0.0;  // 68 % bounds
-  bool identifiable = false;  // false: the data cannot support it; `value` is then 0 or the fit's value and `hi` an upper bound
-  std::string note;           // why, when not identifiable
+  bool identifiable =
+      false;         // false: the data cannot support it; `value` is then 0 or the fit's value and `hi` an upper bound
+  std::string note;  // why, when not identifiable
 };
 
 struct NoiseFitOptions {
@@ -42,10 +43,10 @@ struct NoiseFitOptions {
 
 struct NoiseFit {
   std::array<TermEstimate, kTermCount> terms;
-  double reduced_chi2 = 0.0;    // of the log residuals against their EDF-based spread
+  double reduced_chi2 = 0.0;  // of the log residuals against their EDF-based spread
   int iterations = 0;
   bool converged = false;
-  std::string solver;            // Ceres' one-line report
+  std::string solver;  // Ceres' one-line report
 };
 
 /// Weighted least squares of log σ² with non-negative terms (Ceres, bounds), weights from the

@@ -12,13 +12,13 @@ namespace inswb::calib {
 struct Repeatability {
   std::size_t n = 0;
   double mean = 0.0;
-  double std = 0.0;                 // sample standard deviation of the values
-  double measurement_sigma = 0.0;   // RMS of the sessions' own 1σ
+  double std = 0.0;                // sample standard deviation of the values
+  double measurement_sigma = 0.0;  // RMS of the sessions' own 1σ
   /// √max(0, s² − σ̄²): the scatter of the unit itself; lo/hi its 68 % bounds, the χ² bounds of
   /// the total scatter with the same measurement noise removed (lo may be 0).
   double value = 0.0, lo = 0.0, hi = 0.0;
-  bool determined = false;          // n ≥ 2
-  std::string note;                 // why not, or what limits it
+  bool determined = false;  // n ≥ 2
+  std::string note;         // why not, or what limits it
 };
 
 /// `sigmas` may be empty (no measurement σ known) or one per value.

@@ -3,11 +3,10 @@
 // over a sliding window is compared with a threshold; runs of rest longer than a minimum, shrunk
 // by guard bands next to motion, are the poses.
 #include <Eigen/Core>
-#include <optional>
-#include <vector>
-
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/options.hpp>
+#include <optional>
+#include <vector>
 
 namespace inswb::calib {
 
@@ -16,9 +15,9 @@ namespace inswb::calib {
 inline constexpr double kDefaultThresholdFactor = 8.0;
 
 struct StaticDetectionOptions {
-  double window_s = 1.0;         // sliding variance window
-  double min_duration_s = 3.0;   // shorter rests are not poses
-  double guard_s = 0.5;          // trimmed at both ends of a rest, next to motion
+  double window_s = 1.0;        // sliding variance window
+  double min_duration_s = 3.0;  // shorter rests are not poses
+  double guard_s = 0.5;         // trimmed at both ends of a rest, next to motion
   /// Threshold on the window variance, as a multiple of the quietest decile's; absent: chosen
   /// by the calibration that uses the intervals (calibrate_accel_auto).
   std::optional<double> threshold_factor;
@@ -28,17 +27,17 @@ struct StaticDetectionOptions {
 Validation validate(const StaticDetectionOptions& options);
 
 struct StaticInterval {
-  std::size_t begin = 0, end = 0;                          // sample indices [begin, end)
-  double t_begin_s = 0.0, t_end_s = 0.0;                   // seconds from the first sample
-  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();    // log units (SI or counts)
+  std::size_t begin = 0, end = 0;                        // sample indices [begin, end)
+  double t_begin_s = 0.0, t_end_s = 0.0;                 // seconds from the first sample
+  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();  // log units (SI or counts)
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_std = Eigen::Vector3d::Zero();     // per-sample spread
+  Eigen::Vector3d accel_std = Eigen::Vector3d::Zero();  // per-sample spread
 };
 
 struct StaticDetection {
   std::vector<StaticInterval> intervals;
   double threshold_factor = 0.0;
-  double base_variance = 0.0;    // the quietest decile's window variance
+  double base_variance = 0.0;  // the quietest decile's window variance
 };
 
 /// Needs the three accelerometer channels as rates (or counts); throws std::invalid_argument otherwise.

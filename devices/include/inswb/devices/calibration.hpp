@@ -3,29 +3,28 @@
 // gyro_calibration.json"), and applying it to a log: x = K (u − b). calib writes these, align and
 // `inswb apply` consume them; the JSON (de)serialisation lives in app/.
 #include <Eigen/Core>
-#include <string>
-#include <vector>
-
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/error_model.hpp>
 #include <inswb/devices/imu_log.hpp>
+#include <string>
+#include <vector>
 
 namespace inswb {
 
 enum class Triad { kGyro, kAccel };
-const char* triad_name(Triad t);   // "gyro", "accelerometer"
+const char* triad_name(Triad t);  // "gyro", "accelerometer"
 
 struct TriadCalibration {
   Triad triad = Triad::kAccel;
-  bool counts_input = false;        // the calibration maps raw counts
-  TriadModel model;                 // bias, scale factor, misalignment, sensitivity
+  bool counts_input = false;                                 // the calibration maps raw counts
+  TriadModel model;                                          // bias, scale factor, misalignment, sensitivity
   Eigen::Matrix3d correction = Eigen::Matrix3d::Identity();  // K as written in the file
   Eigen::Vector3d bias_sigma = Eigen::Vector3d::Zero();      // 1σ, input units
   Eigen::Vector3d scale_factor_sigma = Eigen::Vector3d::Zero();
   /// 1σ of each misalignment angle M(i, k) [rad], zero where the model holds none (the diagonal;
   /// for the accelerometer, which defines the body frame, the upper triangle).
   Eigen::Matrix3d misalignment_sigma = Eigen::Matrix3d::Zero();
-  std::string source;                                        // the file, for messages
+  std::string source;  // the file, for messages
 
   /// The bias and its 1σ in SI: for a calibration of counts, over the nominal sensitivity.
   Eigen::Vector3d bias_si() const { return model.bias / model.sensitivity; }

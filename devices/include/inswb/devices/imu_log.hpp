@@ -5,11 +5,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <inswb/devices/site.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <inswb/devices/site.hpp>
 
 namespace inswb {
 
@@ -58,11 +57,11 @@ struct GpsWeekTime {
 GpsWeekTime gps_week_time(std::int64_t t_gps_ns);
 
 struct ImuLog {
-  std::vector<std::int64_t> t_ns;                         // strictly increasing, see time_base
-  std::array<std::vector<double>, kChannelCount> channel; // an empty vector: channel absent
+  std::vector<std::int64_t> t_ns;                          // strictly increasing, see time_base
+  std::array<std::vector<double>, kChannelCount> channel;  // an empty vector: channel absent
   Signal gyro_signal = Signal::kRate;
   Signal accel_signal = Signal::kRate;
-  std::optional<Geodetic> site;    // when the file format carries it (PSINS header)
+  std::optional<Geodetic> site;  // when the file format carries it (PSINS header)
   TimeBase time_base = TimeBase::kUnspecified;
   /// The device's status word of each sample when the format carries one (NovAtel's IMU Status),
   /// else empty; `imu_error` marks the samples the device itself flagged (IMU Info bit 0).

@@ -2,13 +2,12 @@
 // What the user said about an input, resolved (docs/cli.md "Input options"): the words of the input
 // options and a device profile become the readers' ReadOptions, and a site given by coordinates is
 // reconciled with a receiver's fix. The CLI binds its options to these structs.
-#include <optional>
-#include <string>
-
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/site.hpp>
 #include <inswb/devices/site_source.hpp>
+#include <optional>
+#include <string>
 
 namespace inswb {
 

@@ -2,25 +2,24 @@
 // Input checks of one log (`inswb inspect`): timing, gaps, anomalies, saturation and flat lines,
 // static and moving stretches, and the magnitudes at rest against physics, which catch wrong
 // units (docs/inspect.md). The findings are data; nothing here prints.
-#include <optional>
-#include <string>
-#include <vector>
-
-#include <inswb/devices/options.hpp>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/mapped_log.hpp>
+#include <inswb/devices/options.hpp>
 #include <inswb/devices/site.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace inswb {
 
 struct InspectOptions {
-  std::optional<Geodetic> site;            // default: the log's own (PSINS header), else 45° N, 0 m
-  std::optional<DeviceProfile> profile;    // ranges, bias bounds, nominal scale of raw counts
-  double window_s = 1.0;                   // analysis window of the static/moving detector
-  double gap_factor = 1.5;                 // Δt > gap_factor · median Δt is a gap
-  double motion_factor = 5.0;              // window std > factor · quiet-window std is motion
+  std::optional<Geodetic> site;          // default: the log's own (PSINS header), else 45° N, 0 m
+  std::optional<DeviceProfile> profile;  // ranges, bias bounds, nominal scale of raw counts
+  double window_s = 1.0;                 // analysis window of the static/moving detector
+  double gap_factor = 1.5;               // Δt > gap_factor · median Δt is a gap
+  double motion_factor = 5.0;            // window std > factor · quiet-window std is motion
   /// The time column's declared unit (default: the log's own, ImuLog::time_unit). A declared unit is
   /// obeyed: a rate outside 5 Hz–50 kHz is then a warning, not a unit mix-up; only a profile's rate
   /// that it misses by a factor of 10^3 (10^6, 10^9) refutes it.
@@ -33,9 +32,9 @@ enum class Verdict { kPass, kWarn, kFail, kSkipped };
 const char* verdict_name(Verdict v);
 
 struct Finding {
-  std::string check;       // "time", "gaps", "accel_units", ...
+  std::string check;  // "time", "gaps", "accel_units", ...
   Verdict verdict = Verdict::kPass;
-  std::string message;     // one line for a human
+  std::string message;  // one line for a human
 };
 
 struct DtStats {
@@ -43,22 +42,22 @@ struct DtStats {
 };
 
 struct DtHistogram {
-  std::vector<double> edges_s;         // bins [edges[i], edges[i+1]); size = counts + 1
+  std::vector<double> edges_s;  // bins [edges[i], edges[i+1]); size = counts + 1
   std::vector<std::size_t> counts;
-  std::size_t above = 0;               // Δt beyond the last edge (gaps)
+  std::size_t above = 0;  // Δt beyond the last edge (gaps)
 };
 
 struct Gap {
-  double t_s = 0.0;                    // start, seconds from the first sample
-  double length_s = 0.0;               // Δt of the gap
-  std::size_t index = 0;               // sample after the gap
+  double t_s = 0.0;       // start, seconds from the first sample
+  double length_s = 0.0;  // Δt of the gap
+  std::size_t index = 0;  // sample after the gap
 };
 
 struct ChannelSummary {
   Channel channel = Channel::kGx;
   double min = 0.0, max = 0.0, mean = 0.0, std = 0.0;  // in the log's units (finite values)
-  std::size_t saturated = 0;           // samples at the profile's range, or clipped at an extreme
-  double longest_flat_s = 0.0;         // longest run of identical consecutive values
+  std::size_t saturated = 0;                           // samples at the profile's range, or clipped at an extreme
+  double longest_flat_s = 0.0;                         // longest run of identical consecutive values
 };
 
 struct Stretch {
@@ -68,11 +67,11 @@ struct Stretch {
 
 struct RestSummary {
   bool available = false;
-  double duration_s = 0.0;             // of the longest static stretch, used for ω
-  double f_mps2 = 0.0;                 // median |mean f| over static windows (SI)
-  double g_mps2 = 0.0;                 // local normal gravity
-  double omega_rad_s = 0.0;            // |mean ω| over the longest static stretch (SI)
-  double omega_lo_rad_s = 0.0;         // plausible band at rest for this device
+  double duration_s = 0.0;      // of the longest static stretch, used for ω
+  double f_mps2 = 0.0;          // median |mean f| over static windows (SI)
+  double g_mps2 = 0.0;          // local normal gravity
+  double omega_rad_s = 0.0;     // |mean ω| over the longest static stretch (SI)
+  double omega_lo_rad_s = 0.0;  // plausible band at rest for this device
   double omega_hi_rad_s = 0.0;
   bool site_assumed = false;
 };
@@ -85,8 +84,8 @@ struct InspectReport {
   DtHistogram histogram;
   std::vector<Gap> gaps;
   std::size_t time_not_increasing = 0, time_duplicated = 0, non_finite = 0;
-  std::size_t bad_checksum = 0;          // records whose CRC failed (no sample from them)
-  std::size_t device_flagged = 0;        // samples the device itself flagged (NovAtel IMU Info bit 0)
+  std::size_t bad_checksum = 0;    // records whose CRC failed (no sample from them)
+  std::size_t device_flagged = 0;  // samples the device itself flagged (NovAtel IMU Info bit 0)
   std::vector<ChannelSummary> channels;
   std::vector<Stretch> stretches;
   double static_fraction = 0.0;
@@ -115,8 +114,8 @@ InspectReport inspect_motion(const LogView& view, const InspectOptions& options)
 std::vector<Finding> unit_check_failures(const ImuLog& log, const InspectOptions& options,
                                          std::size_t max_samples = 2'000'000);
 /// The same through a view: the first samples are read where they lie, not copied.
-std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site, const InspectOptions& options,
-                                         std::size_t max_samples = 2'000'000);
+std::vector<Finding> unit_check_failures(const LogView& view, const std::optional<Geodetic>& log_site,
+                                         const InspectOptions& options, std::size_t max_samples = 2'000'000);
 /// The failures of unit_check_failures and, after them, the warnings of the time check (a declared
 /// time unit giving a rate outside 5 Hz–50 kHz, or far from the profile's with no unit factor to
 /// explain it): every computing command prints those and records them with its result.

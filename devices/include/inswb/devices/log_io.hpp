@@ -5,12 +5,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <inswb/devices/imu_log.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <inswb/devices/imu_log.hpp>
 
 namespace inswb {
 
@@ -27,29 +26,29 @@ struct ColumnSpec {
 };
 
 struct ReadOptions {
-  std::optional<LogFormat> format;          // guessed from the file when absent
+  std::optional<LogFormat> format;  // guessed from the file when absent
   ColumnSpec columns;
-  std::optional<double> rate_hz;            // time = row index / rate when there is no time column
-  std::optional<double> start_s;            // window, seconds from the first sample
+  std::optional<double> rate_hz;  // time = row index / rate when there is no time column
+  std::optional<double> start_s;  // window, seconds from the first sample
   std::optional<double> end_s;
-  std::optional<double> start_gps_s;        // window in GPS seconds of week (logs with GPS time)
+  std::optional<double> start_gps_s;  // window in GPS seconds of week (logs with GPS time)
   std::optional<double> end_gps_s;
   std::optional<GyroUnit> gyro_unit;
   std::optional<AccelUnit> accel_unit;
-  std::optional<TimeUnit> time_unit;  // --time-unit: the time column's unit (csv, columns); a header unit must agree
-  std::optional<Eigen::Matrix3d> C_s_b;     // from the device profile: remap sensor -> body axes
-  std::optional<int> novatel_imu;           // NovAtel IMU Type code (--imu-type): RAWIMUS needs it
-  std::string topic;                        // ROS bag topic; empty: the bag's only sensor_msgs/Imu
+  std::optional<TimeUnit> time_unit;     // --time-unit: the time column's unit (csv, columns); a header unit must agree
+  std::optional<Eigen::Matrix3d> C_s_b;  // from the device profile: remap sensor -> body axes
+  std::optional<int> novatel_imu;        // NovAtel IMU Type code (--imu-type): RAWIMUS needs it
+  std::string topic;                     // ROS bag topic; empty: the bag's only sensor_msgs/Imu
 };
 
 struct LogAnomaly {
   enum class Kind { kNonFinite, kTimeNotIncreasing, kTimeDuplicated, kBadChecksum };
   Kind kind = Kind::kNonFinite;
-  std::size_t index = 0;   // sample index in the file's data
-  long line = 0;           // 1-based line (record number for binary files)
-  long column = 0;         // 1-based character column, 0 when not known
-  std::int64_t t_ns = 0;            // the sample's time
-  std::int64_t previous_t_ns = 0;   // the time before it (time anomalies)
+  std::size_t index = 0;           // sample index in the file's data
+  long line = 0;                   // 1-based line (record number for binary files)
+  long column = 0;                 // 1-based character column, 0 when not known
+  std::int64_t t_ns = 0;           // the sample's time
+  std::int64_t previous_t_ns = 0;  // the time before it (time anomalies)
 };
 const char* anomaly_name(LogAnomaly::Kind kind);
 
@@ -88,8 +87,8 @@ struct WriteOptions {
   // PSINS SIMU text: scale factors of the integer counts.
   double psins_gyro_arcsec_per_count = 0.01;
   double psins_accel_ug_s_per_count = 1.0;
-  double psins_g_mps2 = 9.780327;   // the header g that scales accelerometer counts
-  Geodetic psins_site;              // written into the header
+  double psins_g_mps2 = 9.780327;  // the header g that scales accelerometer counts
+  Geodetic psins_site;             // written into the header
   // NovAtel RAWIMUSX: IMU Type (its scale factors quantize the increments), ASCII or binary
   // short-header records; a log without GPS time starts at `novatel_start_gps_ns`.
   int novatel_imu = 32;

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
-
 #include <inswb/devices/imu_log.hpp>
 
 namespace inswb {
@@ -41,8 +40,10 @@ struct LogView {
   /// Like the view's pointers, valid while the log that set it lives.
   std::function<void(const void* from, std::size_t bytes, void* into)> copy;
   void read_out(const void* from, std::size_t bytes, void* into) const {
-    if (copy) copy(from, bytes, into);
-    else std::memcpy(into, from, bytes);
+    if (copy)
+      copy(from, bytes, into);
+    else
+      std::memcpy(into, from, bytes);
   }
   bool has(Channel c) const { return channel[static_cast<int>(c)] != nullptr; }
   void will_read(const void* data, std::size_t bytes) const {

@@ -48,7 +48,8 @@ void append_releasing(std::vector<T>& into, std::vector<T>& from) {
   for (std::size_t k = 0; k < from.size();) {
     const std::uintptr_t boundary = ((base + k * sizeof(T)) / kHuge + 1) * kHuge;
     const std::size_t end = std::min(from.size(), (boundary - base + sizeof(T) - 1) / sizeof(T));
-    into.insert(into.end(), from.begin() + static_cast<std::ptrdiff_t>(k), from.begin() + static_cast<std::ptrdiff_t>(end));
+    into.insert(into.end(), from.begin() + static_cast<std::ptrdiff_t>(k),
+                from.begin() + static_cast<std::ptrdiff_t>(end));
     release_pages(from.data() + k, (end - k) * sizeof(T));
     k = end;
   }

@@ -11,11 +11,11 @@ namespace inswb {
 struct MotionSegment {
   enum class Kind { kHold, kRotate, kSpin };
   Kind kind = Kind::kHold;
-  double duration_s = 0.0;     // hold: its length; spin: the constant-rate part (ramps add to it)
+  double duration_s = 0.0;  // hold: its length; spin: the constant-rate part (ramps add to it)
   Eigen::Vector3d axis_n = Eigen::Vector3d::UnitZ();  // unit axis in n (rotate, spin)
-  double angle_rad = 0.0;      // rotate: signed angle about axis_n
-  double rate_rad_s = 0.0;     // rotate: peak |rate|; spin: signed constant rate
-  double accel_rad_s2 = 0.0;   // ramp acceleration magnitude; 0 means an instant change of rate
+  double angle_rad = 0.0;                             // rotate: signed angle about axis_n
+  double rate_rad_s = 0.0;                            // rotate: peak |rate|; spin: signed constant rate
+  double accel_rad_s2 = 0.0;                          // ramp acceleration magnitude; 0 means an instant change of rate
 };
 
 struct Motion {
@@ -46,10 +46,10 @@ class Trajectory {
 
   struct Piece {
     MotionSegment segment;
-    double t_begin = 0.0, t_end = 0.0;     // [s]
-    double t_ramp = 0.0, t_const = 0.0;    // ramp and constant-rate durations
-    double peak_rate = 0.0;                // |θ̇| at the plateau
-    double total_angle = 0.0;              // |θ| at the end
+    double t_begin = 0.0, t_end = 0.0;   // [s]
+    double t_ramp = 0.0, t_const = 0.0;  // ramp and constant-rate durations
+    double peak_rate = 0.0;              // |θ̇| at the plateau
+    double total_angle = 0.0;            // |θ| at the end
     double sign = 1.0;
     Eigen::Matrix3d C_b_n_begin = Eigen::Matrix3d::Identity();
     Eigen::Vector3d axis_b = Eigen::Vector3d::Zero();  // C_b_n_beginᵀ a_n

@@ -8,8 +8,8 @@
 namespace inswb {
 
 struct OptionProblem {
-  std::string option;   // the field, e.g. "coarse.window_s"
-  std::string reason;   // e.g. "must be positive (got -1)"
+  std::string option;  // the field, e.g. "coarse.window_s"
+  std::string reason;  // e.g. "must be positive (got -1)"
 };
 using Validation = std::optional<OptionProblem>;
 

@@ -46,7 +46,7 @@ std::uint64_t radix_select_key(std::size_t n, std::size_t rank, const KeyOf& key
     lo = std::min(lo, u);
     hi = std::max(hi, u);
   }
-  if (lo == hi) return lo;  // every value equal (a uniformly sampled log's intervals)
+  if (lo == hi) return lo;               // every value equal (a uniformly sampled log's intervals)
   int known = __builtin_clzll(lo ^ hi);  // high bits shared by every value
   std::uint64_t prefix = known == 0 ? 0 : lo >> (64 - known);
   std::size_t candidates = n;
@@ -108,7 +108,10 @@ std::uint64_t select_key(std::size_t n, std::size_t rank, const KeyOf& key) {
     at_lo += u == lo;
     at_hi += u == hi && hi != lo;
     if (u > lo && u < hi) {
-      if (inside.size() < room) inside.push_back(u); else overflow = true;
+      if (inside.size() < room)
+        inside.push_back(u);
+      else
+        overflow = true;
     }
   }
   std::size_t r = rank;
@@ -125,7 +128,8 @@ std::uint64_t select_key(std::size_t n, std::size_t rank, const KeyOf& key) {
 /// The median as nth_element gives it: the value of rank n/2 (the upper one for even n).
 template <class ValueOf>
 double median_of(std::size_t n, const ValueOf& value) {
-  return from_ordered_key(select_key(n, n / 2, [&](std::size_t i) { return ordered_key(static_cast<double>(value(i))); }));
+  return from_ordered_key(
+      select_key(n, n / 2, [&](std::size_t i) { return ordered_key(static_cast<double>(value(i))); }));
 }
 
 }  // namespace inswb

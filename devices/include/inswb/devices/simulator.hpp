@@ -8,25 +8,24 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <vector>
-
-#include <inswb/devices/options.hpp>
 #include <inswb/devices/error_model.hpp>
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/motion.hpp>
+#include <inswb/devices/options.hpp>
 #include <inswb/devices/site.hpp>
+#include <vector>
 
 namespace inswb {
 
 /// Stochastic errors of one triad, SI, the IEEE Std 952 terms.
 struct TriadNoise {
-  double white = 0.0;             // N: rad/s/√Hz (ARW) or m/s²/√Hz (VRW)
-  double bias_instability = 0.0;  // B: rad/s or m/s²; Allan floor 0.664 B
-  double flicker_tau_min_s = 0.0; // band of the flicker (1/f) process; 0: half the sample interval,
-                                  // which keeps the Allan floor flat (±1.3 %) from 2 τ0 up
+  double white = 0.0;              // N: rad/s/√Hz (ARW) or m/s²/√Hz (VRW)
+  double bias_instability = 0.0;   // B: rad/s or m/s²; Allan floor 0.664 B
+  double flicker_tau_min_s = 0.0;  // band of the flicker (1/f) process; 0: half the sample interval,
+                                   // which keeps the Allan floor flat (±1.3 %) from 2 τ0 up
   double flicker_tau_max_s = 1e6;  // far beyond any log: the floor stays flat at long τ
-  double random_walk = 0.0;       // K: rad/s²/√Hz or m/s³/√Hz
-  double quantization = 0.0;      // Q: rad or m/s; increment step Q·√12 (Allan 3Q²/τ²)
+  double random_walk = 0.0;        // K: rad/s²/√Hz or m/s³/√Hz
+  double quantization = 0.0;       // Q: rad or m/s; increment step Q·√12 (Allan 3Q²/τ²)
   /// σ of the turn-on bias: a constant per axis drawn once per session (per seed), beside the
   /// calibrated bias of the error model and the flicker; rad/s or m/s².
   double turn_on = 0.0;
@@ -34,8 +33,8 @@ struct TriadNoise {
 
 /// Engine-like vibration: harmonics of a fundamental with random phases, per axis.
 struct Vibration {
-  double fundamental_hz = 0.0;             // 0: none
-  std::vector<double> harmonics = {1.0};   // relative amplitude of harmonic 1, 2, ...
+  double fundamental_hz = 0.0;                                // 0: none
+  std::vector<double> harmonics = {1.0};                      // relative amplitude of harmonic 1, 2, ...
   Eigen::Vector3d gyro_amplitude = Eigen::Vector3d::Zero();   // rad/s (harmonic 1)
   Eigen::Vector3d accel_amplitude = Eigen::Vector3d::Zero();  // m/s²
 };
@@ -53,22 +52,22 @@ struct SimulationConfig {
   std::int64_t t0_ns = 0;
   Geodetic site;
   Motion motion;
-  double duration_s = 0.0;                 // 0: the motion's duration
-  ImuCalibration errors;                   // bias (output units), scale factor, misalignment, sensitivity
+  double duration_s = 0.0;  // 0: the motion's duration
+  ImuCalibration errors;    // bias (output units), scale factor, misalignment, sensitivity
   TriadNoise gyro_noise;
   TriadNoise accel_noise;
   Vibration vibration;
   Outliers outliers;
-  Signal gyro_output = Signal::kRate;      // kCounts: N·y + b rounded to whole counts
+  Signal gyro_output = Signal::kRate;  // kCounts: N·y + b rounded to whole counts
   Signal accel_output = Signal::kRate;
 };
 
 struct SegmentTruth {
   MotionSegment::Kind kind = MotionSegment::Kind::kHold;
-  double t_begin_s = 0.0, t_end_s = 0.0;   // log time (t0 + τ)
+  double t_begin_s = 0.0, t_end_s = 0.0;  // log time (t0 + τ)
   Eigen::Matrix3d C_b_n_begin = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d C_b_n_end = Eigen::Matrix3d::Identity();
-  double angle_rad = 0.0;                  // signed rotation about axis_n
+  double angle_rad = 0.0;  // signed rotation about axis_n
   Eigen::Vector3d axis_n = Eigen::Vector3d::Zero();
 };
 
@@ -77,10 +76,10 @@ struct SimulationTruth {
   std::size_t n_samples = 0;
   std::vector<SegmentTruth> segments;
   std::array<std::size_t, kChannelCount> outliers_per_channel{};
-  std::vector<std::size_t> outlier_samples;   // sample indices hit (any channel), at most 10000
+  std::vector<std::size_t> outlier_samples;  // sample indices hit (any channel), at most 10000
   std::array<double, kChannelCount> vibration_phase_turns_h1{};
-  Eigen::Vector3d turn_on_gyro = Eigen::Vector3d::Zero();    // the session's turn-on bias drawn [rad/s]
-  Eigen::Vector3d turn_on_accel = Eigen::Vector3d::Zero();   // [m/s²]
+  Eigen::Vector3d turn_on_gyro = Eigen::Vector3d::Zero();   // the session's turn-on bias drawn [rad/s]
+  Eigen::Vector3d turn_on_accel = Eigen::Vector3d::Zero();  // [m/s²]
 };
 
 struct Simulation {

@@ -15,9 +15,9 @@ struct Geodetic {
 /// (site_reference) and passed down to every stage.
 struct SiteReference {
   Geodetic position;
-  Eigen::Vector3d g_n = Eigen::Vector3d::Zero();           // normal gravity vector [m/s²], NED
-  double g_mps2 = 0.0;                                     // |g_n|
-  Eigen::Vector3d omega_ie_n = Eigen::Vector3d::Zero();    // Earth rate in NED [rad/s]
+  Eigen::Vector3d g_n = Eigen::Vector3d::Zero();         // normal gravity vector [m/s²], NED
+  double g_mps2 = 0.0;                                   // |g_n|
+  Eigen::Vector3d omega_ie_n = Eigen::Vector3d::Zero();  // Earth rate in NED [rad/s]
 };
 
 /// WGS84 Earth rate Ω [rad/s] (GeographicLib::Constants::WGS84_omega(), the defining value).

@@ -3,22 +3,21 @@
 // BESTPOS or INSPVAX (ASCII or binary, in the IMU log itself or beside it) or NMEA GGA.
 #include <cstddef>
 #include <filesystem>
-#include <optional>
-#include <string>
-
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/devices/site.hpp>
+#include <optional>
+#include <string>
 
 namespace inswb {
 
 struct SiteFix {
-  Geodetic position;               // per-coordinate median of the fixes; h above the WGS84 ellipsoid
-  std::string source;              // the file
-  std::string kind;                // "BESTPOS", "INSPVAX" or "GGA": the records used
-  std::size_t fixes = 0;           // records with a position solution
-  std::size_t without_solution = 0;// records of that kind skipped (no solution, INS not aligned)
-  double horizontal_spread_m = 0.0;// largest horizontal distance of a fix from the median
-  double vertical_spread_m = 0.0;  // largest |Δh| of a fix from the median
+  Geodetic position;                     // per-coordinate median of the fixes; h above the WGS84 ellipsoid
+  std::string source;                    // the file
+  std::string kind;                      // "BESTPOS", "INSPVAX" or "GGA": the records used
+  std::size_t fixes = 0;                 // records with a position solution
+  std::size_t without_solution = 0;      // records of that kind skipped (no solution, INS not aligned)
+  double horizontal_spread_m = 0.0;      // largest horizontal distance of a fix from the median
+  double vertical_spread_m = 0.0;        // largest |Δh| of a fix from the median
   std::optional<GpsWeekTime> first_gps;  // GPS time of the first fix used (NovAtel records)
   std::size_t skipped_bytes = 0;         // bytes between records that start none (replies, prompts), skipped
 };

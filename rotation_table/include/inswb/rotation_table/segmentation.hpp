@@ -4,12 +4,11 @@
 // planned static position, rate plateau and position turn gets its window in the log, checked
 // against what the plan says it should show. Mismatches are reported, not guessed around.
 #include <Eigen/Core>
-#include <string>
-#include <optional>
-#include <vector>
-
 #include <inswb/devices/imu_log.hpp>
 #include <inswb/rotation_table/table.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace inswb::rotation_table {
 
@@ -17,24 +16,24 @@ struct SegmentationOptions {
   double guard_s = 1.0;          // trimmed off each end of static and plateau windows; added around turns
   double rate_tolerance = 0.05;  // |measured − planned| rate or angle, relative ...
   double rate_floor_rad_s = 0.0087266462599716;  // ... plus 0.5 °/s (nominal scale, bias unknown)
-  double sensitivity = 1.0;      // nominal counts per rad/s (1 for SI logs)
+  double sensitivity = 1.0;                      // nominal counts per rad/s (1 for SI logs)
 };
 
 struct MatchedWindow {
-  int segment = 0;               // index in the plan's segment list
+  int segment = 0;  // index in the plan's segment list
   TableSegment::Kind kind = TableSegment::Kind::kStatic;
   double plan_begin_s = 0.0, plan_end_s = 0.0;  // plan time of the window
-  double rate_rad_s = 0.0;       // planned plateau rate; turns: the planned angle in angle_rad
+  double rate_rad_s = 0.0;                      // planned plateau rate; turns: the planned angle in angle_rad
   double angle_rad = 0.0;
-  std::size_t begin = 0, end = 0;               // log samples [begin, end)
+  std::size_t begin = 0, end = 0;                             // log samples [begin, end)
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();        // log units
   Eigen::Vector3d gyro_sigma_mean = Eigen::Vector3d::Zero();  // σ of that mean (std/√n)
   Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();       // log units (static windows)
 };
 
 struct RunSegmentation {
-  double offset_s = 0.0;          // log time (from its first sample) = plan time + offset
-  double profile_rms_rad_s = 0.0; // misfit of the planned |ω| profile at that offset
+  double offset_s = 0.0;           // log time (from its first sample) = plan time + offset
+  double profile_rms_rad_s = 0.0;  // misfit of the planned |ω| profile at that offset
   std::vector<MatchedWindow> windows;
   std::vector<std::string> mismatches;  // empty when the log matches its plan
 };

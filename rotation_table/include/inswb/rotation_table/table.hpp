@@ -7,11 +7,10 @@
 // a positive table rate turns the platter counter-clockwise seen from above (right hand about up).
 //   C_b_n(θ) = R(up_n, θ) · C_t_n(0) · C_b_t,  up_n = (0, 0, −1) in NED.
 #include <Eigen/Core>
+#include <inswb/devices/motion.hpp>
+#include <inswb/devices/options.hpp>
 #include <string>
 #include <vector>
-
-#include <inswb/devices/options.hpp>
-#include <inswb/devices/motion.hpp>
 
 namespace inswb::rotation_table {
 
@@ -47,9 +46,9 @@ Eigen::Matrix3d C_t_n(double zero_azimuth_rad, double table_angle_rad);
 struct TableSegment {
   enum class Kind { kStatic, kRate, kTurn };
   Kind kind = Kind::kStatic;
-  double duration_s = 0.0;   // static: the hold; rate: time at the plateau rate
-  double rate_rad_s = 0.0;   // rate: signed plateau rate; turn: |rate| of the turn
-  double angle_rad = 0.0;    // turn: signed angle (±N·2π)
+  double duration_s = 0.0;  // static: the hold; rate: time at the plateau rate
+  double rate_rad_s = 0.0;  // rate: signed plateau rate; turn: |rate| of the turn
+  double angle_rad = 0.0;   // turn: signed angle (±N·2π)
 };
 
 struct TableRun {

@@ -10,21 +10,21 @@
 namespace inswb::report {
 
 struct ReportOptions {
-  std::filesystem::path dir;        // the result files
-  std::filesystem::path pdf;        // default dir/report.pdf
-  std::string backend = "auto";     // auto (X when DISPLAY is set, else EGL), egl, x
-  std::string device, serial;       // for the title page; default from the results' provenance
-  int dpi = 150;                    // figures: A4-width rasters at this resolution
-  std::string version;              // inswb's, for the title page
+  std::filesystem::path dir;     // the result files
+  std::filesystem::path pdf;     // default dir/report.pdf
+  std::string backend = "auto";  // auto (X when DISPLAY is set, else EGL), egl, x
+  std::string device, serial;    // for the title page; default from the results' provenance
+  int dpi = 150;                 // figures: A4-width rasters at this resolution
+  std::string version;           // inswb's, for the title page
   std::function<std::string(const std::filesystem::path&)> sha256;  // of the result files
 };
 
 struct ReportSummary {
   std::filesystem::path pdf;
   std::vector<std::filesystem::path> figures;
-  std::filesystem::path figures_dir;   // beside the PDF
-  std::vector<std::string> sections;   // present
-  std::vector<std::string> missing;    // sections left out, with the file they need
+  std::filesystem::path figures_dir;  // beside the PDF
+  std::vector<std::string> sections;  // present
+  std::vector<std::string> missing;   // sections left out, with the file they need
   int pages = 0;
 };
 

@@ -1,14 +1,12 @@
 #pragma once
 // alignment.json, alignment.csv and preprocessing.csv (DESIGN "alignment.json") and the
 // console summary of `inswb align`.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <inswb/align/static_alignment.hpp>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <inswb/align/static_alignment.hpp>
 
 namespace inswb::app {
 
@@ -21,10 +19,10 @@ nlohmann::json alignment_json(const AlignmentReportInputs& in);
 
 /// What the rest of inswb reads of an alignment.json (SI). A levelled alignment has no heading.
 struct AlignmentRecord {
-  std::string status;                              // ok, levelled
+  std::string status;  // ok, levelled
   double roll_rad = 0.0, pitch_rad = 0.0;
   double roll_sigma_rad = 0.0, pitch_sigma_rad = 0.0;
-  std::optional<double> yaw_rad, yaw_sigma_rad;    // absent when levelled
+  std::optional<double> yaw_rad, yaw_sigma_rad;  // absent when levelled
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero(), gyro_bias_sigma_rad_s = Eigen::Vector3d::Zero();
 };
 /// InputError naming the file for anything but an alignment.json of schema 1.

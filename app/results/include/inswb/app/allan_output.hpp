@@ -1,14 +1,12 @@
 #pragma once
 // The files and the console text of `inswb allan` (DESIGN "noise.json", docs/allan.md), and
 // noise.json read back.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
+#include <inswb/calib/characterize.hpp>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <inswb/calib/characterize.hpp>
 
 namespace inswb::app {
 
@@ -17,16 +15,16 @@ nlohmann::json noise_json(const calib::AllanResult& r, const std::vector<calib::
 /// One fitted term of one axis as noise.json holds it (SI, 68 % bounds).
 struct NoiseTermRecord {
   double value = 0.0, lo = 0.0, hi = 0.0;
-  bool identifiable = true;   // false: the log could not resolve it and `hi` bounds it
+  bool identifiable = true;  // false: the log could not resolve it and `hi` bounds it
   std::string unit;
 };
 struct NoiseAxisRecord {
-  std::string axis;           // gyro_x ... accel_z
+  std::string axis;  // gyro_x ... accel_z
   NoiseTermRecord white, bias_instability;
 };
 /// One line of the spec check (SI).
 struct SpecRecord {
-  std::string axis, term, verdict, source;   // verdict PASS, MARGINAL or FAIL
+  std::string axis, term, verdict, source;  // verdict PASS, MARGINAL or FAIL
   double measured = 0.0, lo = 0.0, hi = 0.0, limit = 0.0;
 };
 /// What the rest of inswb reads of a noise.json: the terms of every axis in the file and the spec

@@ -1,17 +1,15 @@
 #pragma once
 // Machine output: JSON beside the types (nlohmann), the provenance block every result carries,
 // and atomic writing.
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
-#include <map>
-#include <string>
-#include <vector>
-
 #include <inswb/app/digest.hpp>
 #include <inswb/devices/inspect.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 namespace inswb::app {
 
@@ -22,7 +20,8 @@ nlohmann::json json_mat(const Eigen::Matrix3d& m);
 /// {"inswb_version", "command", "inputs": [{"path", "sha256"}], "options": ...}; `digests` holds
 /// hashes already computed (a BackgroundDigest's), the others are computed here.
 nlohmann::json provenance(const std::string& command, const std::vector<std::filesystem::path>& inputs,
-                          const nlohmann::json& options, const std::map<std::filesystem::path, std::string>& digests = {});
+                          const nlohmann::json& options,
+                          const std::map<std::filesystem::path, std::string>& digests = {});
 /// The provenance as '#' comment lines for the plain result files (CSV, YAML): "# inswb VERSION
 /// TITLE" and one "# input PATH sha256 HEX" per input.
 std::string provenance_comment_lines(const nlohmann::json& provenance, const std::string& title);
@@ -31,8 +30,8 @@ nlohmann::json to_json(const InspectReport& report, const ImuLog& log);
 /// What truth.json says of the simulation besides its configuration: the scenario's kind and the
 /// log file it was written to.
 struct TruthLabels {
-  std::string kind;     // static | multi_position | table
-  std::string file;     // relative to the output folder
+  std::string kind;  // static | multi_position | table
+  std::string file;  // relative to the output folder
   LogFormat format = LogFormat::kCsv;
 };
 nlohmann::json truth_json(const SimulationConfig& config, const TruthLabels& labels, const Simulation& sim);

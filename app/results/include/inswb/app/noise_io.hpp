@@ -1,8 +1,7 @@
 #pragma once
 // noise.json (DESIGN "noise.json") read back into the figures the alignment uses.
-#include <string>
-
 #include <inswb/align/model.hpp>
+#include <string>
 
 namespace inswb::app {
 

@@ -2,9 +2,8 @@
 // The units' history (docs/sessions.md "History"): one row per session and stage with
 // the key figures and the result files' hashes. One small interface, so that a server database
 // can follow the embedded SQLite one.
-#include <inswb/app/history_json.hpp>
-
 #include <filesystem>
+#include <inswb/app/history_json.hpp>
 #include <memory>
 #include <string>
 #include <vector>

@@ -2,11 +2,10 @@
 // The session's verdicts as JUnit XML (one testcase per stage and per spec line), the
 // format every CI system shows.
 #include <filesystem>
-#include <string>
-#include <vector>
-
 #include <inswb/app/allan_output.hpp>
 #include <inswb/session/stage.hpp>
+#include <string>
+#include <vector>
 
 namespace inswb::session {
 
@@ -14,8 +13,8 @@ using app::SpecRecord;
 
 struct StageOutcome {
   Stage stage = Stage::kAccel;
-  int code = 0;                 // the stage's exit code
-  std::string message;          // its stderr, or why it did not run
+  int code = 0;         // the stage's exit code
+  std::string message;  // its stderr, or why it did not run
   double seconds = 0.0;
   enum class Kind { kRan, kUnchanged, kBlocked, kNotSelected } kind = Kind::kRan;
 };

@@ -12,12 +12,12 @@ namespace inswb::session {
 
 /// The last run of one stage.
 struct StageRecord {
-  std::string fingerprint;                        // sha256 of what made the result (fingerprint.hpp)
+  std::string fingerprint;  // sha256 of what made the result (fingerprint.hpp)
   int exit_code = -1;
   double seconds = 0.0;
-  std::string finished;                           // ISO 8601 UTC; empty when not known
+  std::string finished;  // ISO 8601 UTC; empty when not known
   std::vector<std::vector<std::string>> commands;
-  std::map<std::string, std::string> outputs;     // result file -> sha256; empty unless exit 0
+  std::map<std::string, std::string> outputs;  // result file -> sha256; empty unless exit 0
 };
 
 /// An input file as last hashed: a file of the same size and modification time is not re-read.

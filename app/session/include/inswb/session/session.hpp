@@ -3,17 +3,16 @@
 // compute it, the files it reads and the results it writes. The session file's parser builds it;
 // the runner (run.hpp) runs it.
 #include <filesystem>
+#include <inswb/session/stage.hpp>
 #include <string>
 #include <vector>
-
-#include <inswb/session/stage.hpp>
 
 namespace inswb::session {
 
 /// A log of the session: a file, or a scenario simulated into DIR/sim/<stem>/ first.
 struct SessionLog {
-  std::filesystem::path file;       // absolute; for a scenario, where the simulation writes it
-  std::filesystem::path scenario;   // absolute; empty for a recorded log
+  std::filesystem::path file;      // absolute; for a scenario, where the simulation writes it
+  std::filesystem::path scenario;  // absolute; empty for a recorded log
 };
 
 struct SessionStage {
@@ -31,8 +30,8 @@ struct SessionStage {
 struct Session {
   std::filesystem::path file;
   std::string serial, name, operator_name, date;
-  std::filesystem::path profile;             // absolute, may be empty
-  std::vector<SessionStage> stages;          // in the order they run
+  std::filesystem::path profile;     // absolute, may be empty
+  std::vector<SessionStage> stages;  // in the order they run
 };
 
 }  // namespace inswb::session
