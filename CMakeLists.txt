@@ -53,7 +53,7 @@ target_include_directories(inswb_geographiclib SYSTEM INTERFACE ${GeographicLib_
 target_link_libraries(inswb_geographiclib INTERFACE ${GeographicLib_LIBRARIES})
 add_library(inswb::geographiclib ALIAS inswb_geographiclib)
 
-# ROS 1 bags (devices/src/rosbag_reader.cpp): Debian's rosbag_storage, whose headers reach into
+# ROS 1 bags (devices/src/formats/rosbag_reader.cpp): Debian's rosbag_storage, whose headers reach into
 # ROS 2's pluginlib/class_loader/rcpputils/ament_index_cpp include folders (no usable
 # pkg-config or CMake config for that chain): found here once.
 find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
