@@ -29,18 +29,6 @@ std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double 
   return buf;
 }
 
-const char* unit_of(Signal s, bool gyro) {
-  switch (s) {
-    case Signal::kRate:
-      return gyro ? "rad/s" : "m/s^2";
-    case Signal::kIncrement:
-      return gyro ? "rad" : "m/s";
-    case Signal::kCounts:
-      return "counts";
-  }
-  return "";
-}
-
 void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, const char* format) {
   out << "inspect " << log.source << " (" << format << ")\n";
   if (!log.device.empty()) out << "  device     " << log.device << '\n';
@@ -69,7 +57,7 @@ void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, co
     const bool gyro = static_cast<int>(c.channel) < 3;
     out << "  " << channel_name(c.channel) << "    " << fmt(" %14.7g %14.7g %14.7g", c.min, c.max, c.mean)
         << fmt(" %14.7g %10.0f %17.4g", c.std, double(c.saturated), c.longest_flat_s) << "  "
-        << unit_of(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
+        << signal_unit(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
   }
   if (!r.stretches.empty()) {
     out << "  stretches ";

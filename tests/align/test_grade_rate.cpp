@@ -132,7 +132,9 @@ TEST(EveryGradeEveryRate, LevelsWithinItsSigmaAndGivesAHeadingOnlyWhereObservabl
     // σ may lie below it (the priors are upper-half figures), an overconfident one never above.
     EXPECT_LT(level.rms(), 1.30) << grade_name(g.grade);
     EXPECT_GT(level.rms(), 0.2) << grade_name(g.grade) << ": a sigma far too wide is no answer either";
-    if (heading.n) EXPECT_LT(heading.rms(), 1.4) << grade_name(g.grade);
+    if (heading.n) {
+      EXPECT_LT(heading.rms(), 1.4) << grade_name(g.grade);
+    }
   }
 }
 

@@ -53,6 +53,18 @@ const char* signal_name(Signal s) {
   return "?";
 }
 
+const char* signal_unit(Signal s, bool gyro) {
+  switch (s) {
+    case Signal::kRate:
+      return gyro ? "rad/s" : "m/s^2";
+    case Signal::kIncrement:
+      return gyro ? "rad" : "m/s";
+    case Signal::kCounts:
+      return "counts";
+  }
+  return "";
+}
+
 ImuSample ImuLog::sample(std::size_t i) const {
   ImuSample s;
   s.t_ns = t_ns[i];

@@ -33,18 +33,6 @@ void append_time(std::string& out, std::int64_t t_ns) {
   out += frac;
 }
 
-const char* unit_word(Signal s, bool gyro) {
-  switch (s) {
-    case Signal::kRate:
-      return gyro ? "rad/s" : "m/s^2";
-    case Signal::kIncrement:
-      return gyro ? "rad" : "m/s";
-    case Signal::kCounts:
-      return "counts";
-  }
-  return "";
-}
-
 std::vector<int> present_channels(const ImuLog& log) {
   std::vector<int> c;
   for (int i = 0; i < kChannelCount; ++i) {
@@ -67,7 +55,7 @@ void write_text(const ImuLog& log, std::ofstream& out, char sep, bool header) {
            signal_name(log.accel_signal) + "\nt[s]";
     for (int c : chans) {
       buf += std::string(",") + channel_name(static_cast<Channel>(c)) + "[" +
-             unit_word(c < 3 ? log.gyro_signal : log.accel_signal, c < 3) + "]";
+             signal_unit(c < 3 ? log.gyro_signal : log.accel_signal, c < 3) + "]";
     }
     buf += '\n';
   }

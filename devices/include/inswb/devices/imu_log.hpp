@@ -23,6 +23,8 @@ const char* channel_name(Channel c);
 ///  kCounts:    raw, uncalibrated rate output in counts (DeviceProfile gives the nominal scale).
 enum class Signal { kRate, kIncrement, kCounts };
 const char* signal_name(Signal s);
+/// The SI unit of a triad's samples of that signal: rad/s or m/s^2, rad or m/s, counts.
+const char* signal_unit(Signal s, bool gyro);
 
 struct ImuSample {
   std::int64_t t_ns = 0;
