@@ -8,6 +8,7 @@
 #include <inswb/app/history_json.hpp>
 #include <inswb/app/json_io.hpp>
 #include <inswb/app/noise_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/grade.hpp>
@@ -149,7 +150,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path dir(a.out_dir);
   create_output_folder(dir);
   {  // all three files or none
-    AtomicFile json_file(dir / "alignment.json"), csv(dir / "alignment.csv"), pre(dir / "preprocessing.csv");
+    AtomicFile json_file(dir / files::kAlignment), csv(dir / files::kAlignmentSeries), pre(dir / files::kPreprocessing);
     json_file.stream() << dump_json(j) << '\n';
     csv.stream() << header << alignment_csv(report);
     pre.stream() << header << preprocessing_csv(run.result);
@@ -157,7 +158,7 @@ int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   }
   print_alignment_summary(out, report);
   out << "model: " << run.model.summary() << '\n';
-  out << "wrote " << (dir / "alignment.json").string() << ", alignment.csv, preprocessing.csv\n";
+  out << "wrote " << (dir / files::kAlignment).string() << ", alignment.csv, preprocessing.csv\n";
   return kExitOk;
 }
 

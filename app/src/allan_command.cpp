@@ -4,6 +4,7 @@
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/calib/characterize.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/calibration.hpp>
@@ -126,7 +127,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path dir(a.out_dir);
   create_output_folder(dir);
   {  // all three files or none
-    AtomicFile noise(dir / "noise.json"), csv(dir / "allan.csv"), yaml(dir / "imu.yaml");
+    AtomicFile noise(dir / files::kNoise), csv(dir / files::kAllanCurves), yaml(dir / files::kKalibrImu);
     noise.stream() << dump_json(j) << '\n';
     // The plain files carry their provenance as comment lines (DESIGN: every result file does).
     const std::string header =
@@ -136,7 +137,7 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
     commit_all({&noise, &csv, &yaml});
   }
   print_summary(out, result, spec);
-  out << "wrote " << (dir / "noise.json").string() << ", allan.csv, imu.yaml\n";
+  out << "wrote " << (dir / files::kNoise).string() << ", allan.csv, imu.yaml\n";
   const bool failed = std::any_of(spec.begin(), spec.end(),
                                   [](const calib::SpecLine& s) { return s.verdict == calib::SpecVerdict::kFail; });
   return a.fail_on_spec && failed ? kExitSpecFailed : kExitOk;

@@ -5,6 +5,7 @@
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/calib/accel_stage.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
@@ -93,9 +94,9 @@ int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   j["provenance"] = provenance("calibrate accel", inputs, options);
   j["provenance"]["log"] = log_json(log);
   create_output_folder(a.out_dir);
-  write_json(std::filesystem::path(a.out_dir) / "accel_calibration.json", j);
+  write_json(std::filesystem::path(a.out_dir) / files::kAccelCalibration, j);
   print_summary(out, r.session, r.counts);
-  out << "wrote " << (std::filesystem::path(a.out_dir) / "accel_calibration.json").string() << '\n';
+  out << "wrote " << (std::filesystem::path(a.out_dir) / files::kAccelCalibration).string() << '\n';
   return kExitOk;
 }
 

@@ -9,6 +9,7 @@
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/gyro_output.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/calib/gyro_stage.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
@@ -86,9 +87,9 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   j["input_checks"] = input_checks;
   if (r.nominal.counts) j["nominal_sensitivity_source"] = r.nominal.source;
   create_output_folder(a.out_dir);
-  write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
+  write_json(std::filesystem::path(a.out_dir) / files::kGyroCalibration, j);
   print_gyro_summary(out, r.calibration, r.runs, r.nominal.counts);
-  out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
+  out << "wrote " << (std::filesystem::path(a.out_dir) / files::kGyroCalibration).string() << '\n';
   return kExitOk;
 }
 
@@ -167,7 +168,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   j["input_checks"] = input_checks;
   if (r.nominal.counts) j["nominal_sensitivity_source"] = r.nominal.source;
   create_output_folder(a.out_dir);
-  write_json(std::filesystem::path(a.out_dir) / "gyro_calibration.json", j);
+  write_json(std::filesystem::path(a.out_dir) / files::kGyroCalibration, j);
   char b[256];
   std::snprintf(b, sizeof b, "calibrate gyro: %zu static poses (initial rest %.1f s), %zu motions\n",
                 det.intervals.size(), g.initial_rest_s, g.motions.size());
@@ -176,7 +177,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   std::snprintf(b, sizeof b, "  gravity direction after each motion: rms %.3f deg before, %.3f deg after calibration\n",
                 units::rad_to_deg(g.residual_rms_before_rad), units::rad_to_deg(g.residual_rms_rad));
   out << b;
-  out << "wrote " << (std::filesystem::path(a.out_dir) / "gyro_calibration.json").string() << '\n';
+  out << "wrote " << (std::filesystem::path(a.out_dir) / files::kGyroCalibration).string() << '\n';
   return kExitOk;
 }
 

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/inspect.hpp>
@@ -124,7 +125,7 @@ int run(const InspectArgs& a, std::ostream& out) {
   j["provenance"]["log"]["samples"] = samples;
   if (!a.out_dir.empty()) {
     create_output_folder(a.out_dir);
-    write_json(std::filesystem::path(a.out_dir) / "inspect.json", j);
+    write_json(std::filesystem::path(a.out_dir) / files::kInspect, j);
   }
   if (a.json) {
     out << dump_json(j) << '\n';

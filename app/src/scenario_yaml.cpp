@@ -2,6 +2,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/frames.hpp>
 #include <inswb/devices/novatel.hpp>
@@ -293,7 +294,7 @@ Scenario load_scenario_unguarded(const std::filesystem::path& path) {
     s.output.file = out->text_opt("file").value_or("imu." + std::string(ext[static_cast<int>(s.output.format)]));
     const std::string& f = s.output.file;
     if (f.empty() || f == "." || f == ".." || f.front() == '.' || std::filesystem::path(f).has_parent_path() ||
-        f == "truth.json")
+        f == files::kTruth)
       out->fail(out->node("file"),
                 "'output.file' is a plain, non-empty file name inside the output folder (not truth.json, not hidden)");
     c.gyro_output = detail::parse_signal(*out, "gyro", c.gyro_output);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <inswb/app/config_yaml.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/grade.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <sstream>
@@ -121,7 +122,7 @@ SessionStage accel_stage(const StrictMap& s, const Context& c) {
                   {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
                   {},
                   {},
-                  {"accel_calibration.json"},
+                  {files::kAccelCalibration},
                   {}};
   CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"calibrate", "accel"},
                                                std::vector<std::string>{st.logs[0].file.string()});
@@ -135,7 +136,7 @@ SessionStage accel_stage(const StrictMap& s, const Context& c) {
 }
 
 SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
-  SessionStage st{Stage::kGyro, {}, {}, {}, {"gyro_calibration.json"}, {}};
+  SessionStage st{Stage::kGyro, {}, {}, {}, {files::kGyroCalibration}, {}};
   const YAML::Node logs = s.node("logs");
   if (!logs || !logs.IsSequence() || logs.size() == 0)
     s.fail(s.node("plan"), "'stages.gyro.logs' must list the run logs");
@@ -150,7 +151,7 @@ SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
     args.option("--plan", st.inputs.back().string());
   }
   if (with_accel) {
-    args.option("--accel-calibration", (c.out_dir / "accel_calibration.json").string());
+    args.option("--accel-calibration", (c.out_dir / files::kAccelCalibration).string());
     st.upstream.push_back(Stage::kAccel);
   }
   if (flag_of(s, "robust")) args.flag("--robust");
@@ -161,8 +162,8 @@ SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel) {
 // --calibration for each calibration stage of the session, which the stage then depends on.
 void add_calibrations(const Context& c, bool accel, bool gyro, CommandLine& args, SessionStage& st) {
   for (const auto& [present, stage, file] :
-       {std::tuple<bool, Stage, const char*>{accel, Stage::kAccel, "accel_calibration.json"},
-        {gyro, Stage::kGyro, "gyro_calibration.json"}})
+       {std::tuple<bool, Stage, const char*>{accel, Stage::kAccel, files::kAccelCalibration},
+        {gyro, Stage::kGyro, files::kGyroCalibration}})
     if (present) {
       args.option("--calibration", (c.out_dir / file).string());
       st.upstream.push_back(stage);
@@ -177,7 +178,7 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, bool accel, bool 
                   {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
                   {},
                   {},
-                  {"noise.json", "allan.csv", "imu.yaml"},
+                  {files::kNoise, files::kAllanCurves, files::kKalibrImu},
                   {}};
   if (corrected) {
     if (!accel && !gyro)
@@ -186,10 +187,10 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, bool accel, bool 
         st.commands.emplace_back(std::vector<std::string>{"apply"}, std::vector<std::string>{st.logs[0].file.string()});
     add_calibrations(c, accel, gyro, apply, st);
     add_input_options(s, apply);
-    st.outputs.insert(st.outputs.begin(), "allan_corrected.csv");
+    st.outputs.insert(st.outputs.begin(), files::kCorrectedLog);
     st.commands
         .emplace_back(std::vector<std::string>{"allan"},
-                      std::vector<std::string>{(c.out_dir / "allan_corrected.csv").string()})
+                      std::vector<std::string>{(c.out_dir / files::kCorrectedLog).string()})
         .options({"--gyro-unit", "rad/s", "--accel-unit", "m/s^2"});
   } else {
     add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"allan"},
@@ -249,7 +250,7 @@ SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool 
                   {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
                   {},
                   {},
-                  {"inspect.json", "alignment.json", "alignment.csv", "preprocessing.csv"},
+                  {files::kInspect, files::kAlignment, files::kAlignmentSeries, files::kPreprocessing},
                   {}};
   const std::vector<std::string> log = {st.logs[0].file.string()};
   add_input_options(
@@ -257,7 +258,7 @@ SessionStage align_stage(const StrictMap& s, const Context& c, bool accel, bool 
   CommandLine& args = st.commands.emplace_back(std::vector<std::string>{"align"}, log);
   add_calibrations(c, accel, gyro, args, st);
   if (allan) {
-    args.option("--noise", (c.out_dir / "noise.json").string());
+    args.option("--noise", (c.out_dir / files::kNoise).string());
     st.upstream.push_back(Stage::kAllan);
   }
   if (const auto ref = s.text_opt("reference")) {
@@ -368,7 +369,7 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   if (align) s.stages.push_back(align_stage(*align, c, accel.has_value(), gyro.has_value(), allan.has_value()));
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
-    SessionStage r{Stage::kReport, {}, {}, {}, {"report.pdf"}, {}};
+    SessionStage r{Stage::kReport, {}, {}, {}, {files::kReport}, {}};
     r.commands.emplace_back(std::vector<std::string>{"report"}, std::vector<std::string>{c.out_dir.string()})
         .flag("--device=" + s.name)
         .flag("--serial=" + s.serial);
@@ -379,7 +380,7 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
     if (st.stage == Stage::kReport) continue;
     for (CommandLine& args : st.commands) {
       if (args.command() == "apply") {  // apply takes no site, and its output is a file
-        args.options(c.profile).output((c.out_dir / "allan_corrected.csv").string());
+        args.options(c.profile).output((c.out_dir / files::kCorrectedLog).string());
         continue;
       }
       args.options(c.site).options(c.profile).output(c.out_dir.string());

@@ -2,6 +2,7 @@
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
@@ -38,14 +39,14 @@ int run(const SimulateArgs& a, std::ostream& out) {
   w.novatel_site = s.config.site;  // the receiver's BESTPOS: the log carries its site
   write_imu_log(sim.log, staged, s.output.format, w);
   try {
-    write_json(dir / "truth.json", truth);
+    write_json(dir / files::kTruth, truth);
   } catch (...) {
     std::filesystem::remove(staged);
     throw;
   }
   std::filesystem::rename(staged, log_path);
   out << "simulated " << sim.truth.n_samples << " samples (" << s.kind << ", " << s.config.rate_hz << " Hz, seed "
-      << s.config.seed << ") -> " << log_path.string() << " and " << (dir / "truth.json").string() << '\n';
+      << s.config.seed << ") -> " << log_path.string() << " and " << (dir / files::kTruth).string() << '\n';
   return kExitOk;
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/error.hpp>
 
 namespace inswb::session::detail {
@@ -55,10 +56,11 @@ std::vector<NamedFile> session_results(const Session& s, const fs::path& dir) {
     for (const SessionLog& l : st.logs)
       if (!l.scenario.empty()) {
         out.push_back({l.file, "the simulation of " + l.scenario.filename().string()});
-        out.push_back({l.file.parent_path() / "truth.json", "the simulation of " + l.scenario.filename().string()});
+        out.push_back(
+            {l.file.parent_path() / app::files::kTruth, "the simulation of " + l.scenario.filename().string()});
       }
   }
-  for (const char* f : {"manifest.json", "history.json", "unit_history.json", ".inswb-run.lock"})
+  for (const char* f : {app::files::kManifest, app::files::kHistory, app::files::kUnitHistory, ".inswb-run.lock"})
     out.push_back({dir / f, std::string("the session's ") + f});
   return out;
 }
@@ -143,7 +145,7 @@ void check_paths(const Session& s, const fs::path& dir, const fs::path& junit_ar
   for (const NamedFile& f : results)
     if (same_file(junit, f.path))
       throw InputError(given, 0, 0, "--junit would overwrite " + f.what + ": give another file name");
-  if (same_file(junit, dir / "report.pdf") || same_file(junit.parent_path(), dir / "figures"))
+  if (same_file(junit, dir / app::files::kReport) || same_file(junit.parent_path(), dir / "figures"))
     throw InputError(given, 0, 0, "--junit would land among the report's files: give another file name");
   if (!db.empty())
     for (const char* suffix : {"", "-wal", "-shm", "-journal"})

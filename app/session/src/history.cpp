@@ -3,6 +3,7 @@
 #include <inswb/app/align_output.hpp>
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/calibration_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/session/history_store.hpp>
 
 namespace inswb::session {
@@ -69,12 +70,12 @@ fs::path default_history_path() {
 
 std::vector<HistoryFigure> figures_of(const fs::path& dir) {
   std::vector<HistoryFigure> out;
-  if (const fs::path a = dir / "accel_calibration.json"; present(a))
+  if (const fs::path a = dir / app::files::kAccelCalibration; present(a))
     calibration_figures(app::load_calibration(a), "accel", "m/s^2", out);
-  if (const fs::path g = dir / "gyro_calibration.json"; present(g))
+  if (const fs::path g = dir / app::files::kGyroCalibration; present(g))
     calibration_figures(app::load_calibration(g), "gyro", "rad/s", out);
-  if (const fs::path n = dir / "noise.json"; present(n)) noise_figures(app::load_noise(n), out);
-  if (const fs::path al = dir / "alignment.json"; present(al)) alignment_figures(app::load_alignment(al), out);
+  if (const fs::path n = dir / app::files::kNoise; present(n)) noise_figures(app::load_noise(n), out);
+  if (const fs::path al = dir / app::files::kAlignment; present(al)) alignment_figures(app::load_alignment(al), out);
   return out;
 }
 

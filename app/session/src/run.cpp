@@ -7,6 +7,7 @@
 #include <inswb/app/digest.hpp>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/json_io.hpp>
+#include <inswb/app/result_files.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
@@ -150,7 +151,7 @@ class SessionRun {
         runner_(runner),
         session_(session),
         dir_(std::move(dir)),
-        manifest_path_(dir_ / "manifest.json"),
+        manifest_path_(dir_ / app::files::kManifest),
         manifest_(load_manifest(manifest_path_, err)),
         hashes_(manifest_.files),
         out_(out),
@@ -290,7 +291,7 @@ class SessionRun {
 
   // DIR/history.json for the report's unit-history page: every session of the unit, this one too.
   void write_history_for_report(SessionStage& report) const {
-    const fs::path file = dir_ / "history.json";
+    const fs::path file = dir_ / app::files::kHistory;
     std::error_code ec;
     if (!a_.record_history || !fs::exists(a_.history_db, ec)) {
       fs::remove(file, ec);  // a stale page from another history must not appear
@@ -311,7 +312,7 @@ class SessionRun {
     for (HistorySession& s : open_sqlite_history(a_.history_db, HistoryAccess::kRead)->sessions(session_.serial))
       if (fs::path(s.out_dir) != dir_) others.push_back(std::move(s));
     if (others.size() < 2) return;
-    const fs::path file = dir_ / "unit_history.json";
+    const fs::path file = dir_ / app::files::kUnitHistory;
     write_json(file, unit_history_json(session_.serial, others));
     align.commands.back().option("--unit-history", file.string());
     align.inputs.push_back(file);
@@ -332,7 +333,7 @@ class SessionRun {
 
   int finish() {
     int worst = worst_of(outcomes_);
-    const std::vector<SpecRecord> spec = spec_outcomes(dir_ / "noise.json");
+    const std::vector<SpecRecord> spec = spec_outcomes(dir_ / app::files::kNoise);
     const bool spec_failed =
         std::any_of(spec.begin(), spec.end(), [](const SpecRecord& s) { return s.verdict == "FAIL"; });
     if (!a_.junit.empty()) write_junit(a_.junit, session_.serial, outcomes_, spec);
