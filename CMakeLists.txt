@@ -38,7 +38,12 @@ find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(ZLIB REQUIRED)
 find_package(FastFloat REQUIRED)                # Debian's libfast-float-dev: decimal parsing of text logs
-find_package(SQLite3 REQUIRED)                  # the units' history (app/), Debian's libsqlite3-dev
+find_package(SQLite3 REQUIRED)                  # the units' history (app/) and rosbag2 bags, libsqlite3-dev
+# ROS 2 storages (devices/src/formats/ros2): MCAP chunks and rosbag2 file compression. Debian's
+# liblz4-dev and libzstd-dev ship pkg-config files only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(inswb_lz4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(inswb_zstd REQUIRED IMPORTED_TARGET libzstd)
 find_package(VTK 9.1 REQUIRED COMPONENTS       # linked by app/report only
   ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
   RenderingCore RenderingOpenGL2 RenderingFreeType IOImage)

@@ -31,6 +31,14 @@ add_library(inswb_devices
   src/formats/reference_io.cpp
   src/formats/rosbag_check.cpp
   src/formats/rosbag_reader.cpp
+  # formats/ros2/: ROS 2 bags without ROS: the MCAP and rosbag2 sqlite3 storages, CDR, the reader
+  src/formats/ros2/cdr.cpp
+  src/formats/ros2/decompress.cpp
+  src/formats/ros2/mcap_records.cpp
+  src/formats/ros2/mcap_source.cpp
+  src/formats/ros2/ros2_reader.cpp
+  src/formats/ros2/rosbag2_metadata.cpp
+  src/formats/ros2/rosbag2_source.cpp
   src/formats/site_source.cpp
   src/formats/text_scan.cpp
   src/formats/whitespace_readers.cpp
@@ -45,4 +53,5 @@ add_library(inswb::devices ALIAS inswb_devices)
 target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices
   PUBLIC Eigen3::Eigen
-  PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB FastFloat::fast_float Threads::Threads inswb_warnings)
+  PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB FastFloat::fast_float Threads::Threads
+          PkgConfig::inswb_lz4 PkgConfig::inswb_zstd SQLite::SQLite3 yaml-cpp inswb_warnings)

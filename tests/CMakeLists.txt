@@ -29,9 +29,14 @@ inswb_add_test(test_devices
   devices/test_inspect.cpp
   devices/test_novatel.cpp
   devices/test_rosbag.cpp
+  devices/test_mcap.cpp
+  devices/test_rosbag2.cpp
+  devices/test_ros2.cpp
   devices/test_input_units.cpp
   devices/test_input_resolution.cpp
 )
+# The ROS 2 storages' tests reach their private interface (devices/src/formats/ros2).
+target_include_directories(test_devices PRIVATE ${PROJECT_SOURCE_DIR}/devices/src)
 target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)

@@ -1,0 +1,2 @@
+// Being written (issue 26).
+#include <gtest/gtest.h>
