@@ -36,9 +36,11 @@ add_library(inswb_devices
   src/formats/ros2/decompress.cpp
   src/formats/ros2/mcap_records.cpp
   src/formats/ros2/mcap_source.cpp
+  src/formats/ros2/msg_definition.cpp
   src/formats/ros2/ros2_reader.cpp
   src/formats/ros2/rosbag2_metadata.cpp
   src/formats/ros2/rosbag2_source.cpp
+  src/formats/ros2/temperature_match.cpp
   src/formats/site_source.cpp
   src/formats/text_scan.cpp
   src/formats/whitespace_readers.cpp

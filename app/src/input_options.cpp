@@ -12,7 +12,8 @@ namespace inswb::app::detail {
 void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
   if (with_log) cmd.add_option("LOG", a.log, "IMU log file")->required();
   InputOptions& o = a.options;
-  cmd.add_option("--format", o.format, "csv|columns|kfgins|psins|bin|novatel|rosbag (guessed when absent)");
+  cmd.add_option("--format", o.format,
+                 "csv|columns|kfgins|psins|bin|novatel|rosbag|rosbag2|mcap (guessed when absent)");
   cmd.add_option("--columns", o.columns, "columns file: ordered list t,ax,ay,az,...; CSV: map ax=acc_x,...");
   cmd.add_option("--rate", o.rate_hz, "sample rate [Hz] when the file has no time column");
   cmd.add_option("--start", o.start_s, "window start [s from the first sample]");
@@ -20,6 +21,7 @@ void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
   cmd.add_option("--start-gps", o.start_gps_s, "window start [GPS seconds of week] (logs with GPS time: NovAtel)");
   cmd.add_option("--end-gps", o.end_gps_s, "window end [GPS seconds of week]");
   cmd.add_option("--topic", o.topic, "ROS bag: the sensor_msgs/Imu topic (default: the only one)");
+  cmd.add_option("--temp-topic", o.temp_topic, "ROS 2 bag: a sensor_msgs/msg/Temperature topic, the log's temperature");
   cmd.add_option("--imu-type", o.imu_type, "NovAtel: the IMU type (stim300, isa100c, ...; needed for RAWIMUS)");
   cmd.add_option("--gyro-unit", o.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
   cmd.add_option("--accel-unit", o.accel_unit, "m/s^2|g|mg|m/s|counts");
@@ -90,7 +92,8 @@ std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& a, const Resolved
   const LogFormat format = in.read.format ? *in.read.format : guess_format(a.log, in.read);
   const bool identity_axes = !in.read.C_s_b || in.read.C_s_b->isIdentity();
   if (format != LogFormat::kBinary || !identity_axes || in.read.start_s || in.read.end_s || in.read.start_gps_s ||
-      in.read.end_gps_s || !in.read.topic.empty() || in.read.novatel_imu || in.read.time_unit)
+      in.read.end_gps_s || !in.read.topic.empty() || !in.read.temp_topic.empty() || in.read.novatel_imu ||
+      in.read.time_unit)
     return nullptr;
   auto mapped = std::make_unique<MappedBinaryLog>(a.log);
   if (mapped->view().gyro_signal == Signal::kCounts || mapped->view().accel_signal == Signal::kCounts) return nullptr;
@@ -154,6 +157,7 @@ nlohmann::json input_options_json(const InputArgs& a, const SiteArgs& s) {
   put_num("height_m", s.coordinates.height_m);
   put("site_from", s.site_from);
   put("topic", o.topic);
+  put("temp_topic", o.temp_topic);
   put("imu_type", o.imu_type);
   put_num("start_gps_s", o.start_gps_s);
   put_num("end_gps_s", o.end_gps_s);

@@ -272,7 +272,7 @@ Scenario load_scenario_unguarded(const std::filesystem::path& path) {
         out->fail(out->node("format"), e.what());
       }
     }
-    if (s.output.format == LogFormat::kRosbag)
+    if (is_ros_bag(s.output.format))
       out->fail(out->node("format"),
                 "the simulator writes csv, columns, kfgins, psins, bin or novatel; ROS bags are written by ROS's tools "
                 "(docs/formats.md)");

@@ -94,6 +94,7 @@ ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   out.device = log.device;
   out.notes = log.notes;
   out.time_unit = log.time_unit;
+  out.stamp_lag = log.stamp_lag;
   if (log.size() == 0) return out;
   const auto t0 = log.t_ns.front();
   // Clamped to the log's possible span, so that no window bound overflows int64 nanoseconds.
@@ -110,6 +111,7 @@ ImuLog slice_relative(const ImuLog& log, double start_s, double end_s) {
   if (log.imu_status.size() == log.size())
     out.imu_status.assign(log.imu_status.begin() + b, log.imu_status.begin() + e);
   if (log.imu_error.size() == log.size()) out.imu_error.assign(log.imu_error.begin() + b, log.imu_error.begin() + e);
+  if (log.temp_degC.size() == log.size()) out.temp_degC.assign(log.temp_degC.begin() + b, log.temp_degC.begin() + e);
   return out;
 }
 

@@ -14,6 +14,8 @@ bool format_carries_units(LogFormat format) {
     case LogFormat::kBinary:
     case LogFormat::kNovatel:
     case LogFormat::kRosbag:
+    case LogFormat::kRosbag2:
+    case LogFormat::kMcap:
       return true;
     case LogFormat::kCsv:
     case LogFormat::kColumns:
@@ -35,6 +37,7 @@ ReadOptions parse_words(const InputOptions& input) {
   r.start_gps_s = input.start_gps_s;
   r.end_gps_s = input.end_gps_s;
   r.topic = input.topic;
+  r.temp_topic = input.temp_topic;
   if (!input.imu_type.empty()) r.novatel_imu = parse_novatel_imu(input.imu_type).code;
   if (!input.gyro_unit.empty()) r.gyro_unit = parse_gyro_unit(input.gyro_unit);
   if (!input.accel_unit.empty()) r.accel_unit = parse_accel_unit(input.accel_unit);

@@ -272,8 +272,7 @@ void write_binary(const ImuLog& log, std::ofstream& out) {
 void write_imu_log(const ImuLog& log, const std::filesystem::path& path, LogFormat format,
                    const WriteOptions& options) {
   if (present_channels(log).empty()) throw std::invalid_argument("write_imu_log: the log has no channels");
-  if (format == LogFormat::kRosbag)
-    throw std::invalid_argument("write_imu_log: ROS bags are written by ROS's own tools");
+  if (is_ros_bag(format)) throw std::invalid_argument("write_imu_log: ROS bags are written by ROS's own tools");
   AtomicFile file(path, format == LogFormat::kBinary || format == LogFormat::kNovatel);
   switch (format) {
     case LogFormat::kCsv:
@@ -295,6 +294,8 @@ void write_imu_log(const ImuLog& log, const std::filesystem::path& path, LogForm
       write_novatel(log, file.stream(), options);
       break;
     case LogFormat::kRosbag:
+    case LogFormat::kRosbag2:
+    case LogFormat::kMcap:
       break;
   }
   file.commit();

@@ -69,9 +69,15 @@ const char* format_name(LogFormat f) {
       return "novatel";
     case LogFormat::kRosbag:
       return "rosbag";
+    case LogFormat::kRosbag2:
+      return "rosbag2";
+    case LogFormat::kMcap:
+      return "mcap";
   }
   return "?";
 }
+
+bool is_ros_bag(LogFormat f) { return f == LogFormat::kRosbag || f == LogFormat::kRosbag2 || f == LogFormat::kMcap; }
 
 const char* anomaly_name(LogAnomaly::Kind kind) {
   switch (kind) {
@@ -89,9 +95,9 @@ const char* anomaly_name(LogAnomaly::Kind kind) {
 
 LogFormat parse_log_format(const std::string& word) {
   static const std::pair<const char*, LogFormat> kTable[] = {
-      {"csv", LogFormat::kCsv},      {"columns", LogFormat::kColumns}, {"kfgins", LogFormat::kKfGins},
-      {"psins", LogFormat::kPsins},  {"bin", LogFormat::kBinary},      {"novatel", LogFormat::kNovatel},
-      {"rosbag", LogFormat::kRosbag}};
+      {"csv", LogFormat::kCsv},       {"columns", LogFormat::kColumns}, {"kfgins", LogFormat::kKfGins},
+      {"psins", LogFormat::kPsins},   {"bin", LogFormat::kBinary},      {"novatel", LogFormat::kNovatel},
+      {"rosbag", LogFormat::kRosbag}, {"rosbag2", LogFormat::kRosbag2}, {"mcap", LogFormat::kMcap}};
   return parse_word(word, kTable, "--format");
 }
 
@@ -154,6 +160,10 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   if (head.size() >= 3 && std::memcmp(head.data(), "\xEF\xBB\xBF", 3) == 0) head.remove_prefix(3);
   if (head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) return LogFormat::kBinary;
   if (head.substr(0, 13) == "#ROSBAG V2.0\n") return LogFormat::kRosbag;
+  if (head.substr(0, detail::kMcapMagic.size()) == detail::kMcapMagic) return LogFormat::kMcap;
+  if (head.substr(0, detail::kSqliteMagic.size()) == detail::kSqliteMagic) return LogFormat::kRosbag2;
+  if (path.filename() == "metadata.yaml" && head.find("rosbag2_bagfile_information") != std::string_view::npos)
+    return LogFormat::kRosbag2;
   if (head.substr(0, 8) == "#ROSBAG ")
     throw InputError(path.string(), 1, 0,
                      "a ROS bag of version '" + detail::quote(head.substr(8, head.find('\n') - 8)) +
@@ -196,18 +206,32 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   throw InputError(path.string(), 0, 0, "the file holds no data lines");
 }
 
+// A folder is a log only as a rosbag2 bag (its metadata.yaml lists the files).
+LogFormat folder_format(const std::filesystem::path& path, const ReadOptions& options) {
+  if (options.format && *options.format != LogFormat::kRosbag2)
+    throw InputError(path.string(), 0, 0,
+                     std::string("is a folder, not a ") + format_name(*options.format) +
+                         " file (a folder is read only as a rosbag2 bag)");
+  if (!std::filesystem::exists(path / "metadata.yaml"))
+    throw InputError(path.string(), 0, 0,
+                     "is a folder without metadata.yaml: not a rosbag2 bag folder (give a log file, or the bag's "
+                     "folder)");
+  return LogFormat::kRosbag2;
+}
+
 // Text (no binary signature, no NUL) whose first 64 KiB hold a CR and no LF.
 bool cr_only_line_ends(std::string_view data) {
   const std::string_view head = data.substr(0, 1 << 16);
   if (head.find('\r') == std::string_view::npos || head.find('\n') != std::string_view::npos) return false;
   if (head.find('\0') != std::string_view::npos || detail::looks_like_novatel(head)) return false;
   return !(head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) &&
-         head.substr(0, 8) != "#ROSBAG ";
+         head.substr(0, 8) != "#ROSBAG " && head.substr(0, detail::kMcapMagic.size()) != detail::kMcapMagic;
 }
 
 }  // namespace
 
 LogFormat guess_format(const std::filesystem::path& path, const ReadOptions& options) {
+  if (std::filesystem::is_directory(path)) return folder_format(path, options);
   if (is_stream_source(path))
     throw std::invalid_argument(
         "guess_format: a stream source can be read once only (read_imu_log guesses from what it reads)");
@@ -223,6 +247,14 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
     if (b && !std::isfinite(*b)) throw InputError("--start/--end must be finite numbers of seconds");
   if (options.start_s && options.end_s && *options.end_s <= *options.start_s)
     throw InputError("--end must be later than --start");
+  if (std::filesystem::is_directory(path)) {
+    result.format = folder_format(path, options);
+    if (options.time_unit || options.novatel_imu)
+      throw InputError(path.string(), 0, 0, "--time-unit and --imu-type are not for ROS 2 bags: drop them");
+    detail::read_ros2(path, options, result);
+    result.log.source = path.string();
+    return result;
+  }
   // One open for every format: the mapping is lazy, so a binary log only has its first page read
   // here; a stream source is read once, into memory.
   const detail::MappedText text(path);
@@ -237,9 +269,13 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   }
   result.format = options.format ? *options.format : guess_from_head(path, data.substr(0, 1 << 16), options);
   // Options of one format given to another are a mix-up, not something to ignore.
-  if (!options.topic.empty() && result.format != LogFormat::kRosbag)
+  if (!options.topic.empty() && !is_ros_bag(result.format))
     throw InputError(path.string(), 0, 0,
                      std::string("--topic is for ROS bags; this log is ") + format_name(result.format));
+  if (!options.temp_topic.empty() && result.format != LogFormat::kRosbag2 && result.format != LogFormat::kMcap)
+    throw InputError(
+        path.string(), 0, 0,
+        std::string("--temp-topic is for ROS 2 bags (rosbag2, mcap); this log is ") + format_name(result.format));
   if (options.time_unit && result.format != LogFormat::kCsv && result.format != LogFormat::kColumns)
     throw InputError(path.string(), 0, 0,
                      std::string("--time-unit is for the time column of a CSV or columns file; a ") +
@@ -247,6 +283,13 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   if (options.novatel_imu && result.format != LogFormat::kNovatel)
     throw InputError(path.string(), 0, 0,
                      std::string("--imu-type is for NovAtel logs; this log is ") + format_name(result.format));
+  if (result.format == LogFormat::kRosbag2 || result.format == LogFormat::kMcap) {
+    if (is_stream_source(path))
+      throw InputError(path.string(), 0, 0, "a ROS 2 bag must be a file or a bag folder, not standard input or a pipe");
+    detail::read_ros2(path, options, result);
+    result.log.source = path.string();
+    return result;
+  }
   if (result.format == LogFormat::kRosbag) {
     if (is_stream_source(path))
       throw InputError(path.string(), 0, 0, "a ROS bag must be a file (it is indexed), not standard input or a pipe");
@@ -280,6 +323,8 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
       break;
     case LogFormat::kBinary:
     case LogFormat::kRosbag:
+    case LogFormat::kRosbag2:
+    case LogFormat::kMcap:
       break;
   }
   result.log.source = path.string();

@@ -8,6 +8,10 @@
 
 namespace inswb::detail {
 
+/// The first bytes of an MCAP file (mcap.dev/spec §Magic) and of an SQLite database (sqlite.org/fileformat.html §1.3).
+inline constexpr std::string_view kMcapMagic{"\x89MCAP0\r\n", 8};
+inline constexpr std::string_view kSqliteMagic{"SQLite format 3\0", 16};
+
 /// `copy` (MappedText::copier), when given, reads the body in pieces instead of through the mapping.
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options, ReadResult& out,
               const TextCopy& copy = {});
@@ -18,6 +22,8 @@ void read_psins(const std::filesystem::path& path, std::string_view data, const 
 void read_novatel(const std::filesystem::path& path, std::string_view data, const ReadOptions& options,
                   ReadResult& out);
 void read_rosbag(const std::filesystem::path& path, const ReadOptions& options, ReadResult& out);
+/// MCAP files and rosbag2 bags (result.format says which storage).
+void read_ros2(const std::filesystem::path& path, const ReadOptions& options, ReadResult& out);
 void read_binary(const std::filesystem::path& path, const ReadOptions& options, ReadResult& out);
 
 }  // namespace inswb::detail

@@ -58,6 +58,14 @@ struct GpsWeekTime {
 };
 GpsWeekTime gps_week_time(std::int64_t t_gps_ns);
 
+/// How far a log's sample stamps lag the recorder's clock (a ROS 2 bag: its log time minus
+/// header.stamp). A lag that varies by more than a sample interval shows a driver that batches
+/// its samples (or stamps them late).
+struct StampLag {
+  double median_s = 0.0, min_s = 0.0, max_s = 0.0, p99_s = 0.0;
+  std::size_t samples = 0;
+};
+
 struct ImuLog {
   std::vector<std::int64_t> t_ns;                          // strictly increasing, see time_base
   std::array<std::vector<double>, kChannelCount> channel;  // an empty vector: channel absent
@@ -69,6 +77,11 @@ struct ImuLog {
   /// else empty; `imu_error` marks the samples the device itself flagged (IMU Info bit 0).
   std::vector<std::uint32_t> imu_status;
   std::vector<std::uint8_t> imu_error;
+  /// The temperature of each sample [°C] when the format carries one (a ROS 2 bag's
+  /// sensor_msgs/msg/Temperature topic, matched by time), else empty.
+  std::vector<double> temp_degC;
+  /// When the format records both a sample's own stamp and the recorder's time (ROS 2 bags).
+  std::optional<StampLag> stamp_lag;
   std::string source;              // file the log came from, for messages
   std::string device;              // what the file says produced it ("NovAtel stim300"), or empty
   std::vector<std::string> notes;  // what the reader had to assume (warned about by every command)

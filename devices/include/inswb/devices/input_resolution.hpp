@@ -13,11 +13,12 @@ namespace inswb {
 
 /// The input options of every log, as the user spells them; an empty word is not given.
 struct InputOptions {
-  std::string format;   // csv|columns|kfgins|psins|bin|novatel|rosbag (else guessed from the file)
+  std::string format;   // csv|columns|kfgins|psins|bin|novatel|rosbag|rosbag2|mcap (else guessed from the file)
   std::string columns;  // parse_column_spec's order or header map
   std::string gyro_unit, accel_unit, time_unit;
-  std::string imu_type;  // NovAtel IMU type (RAWIMUS)
-  std::string topic;     // ROS bag topic
+  std::string imu_type;    // NovAtel IMU type (RAWIMUS)
+  std::string topic;       // ROS bag topic
+  std::string temp_topic;  // ROS 2 bag: its sensor_msgs/msg/Temperature topic
   std::optional<double> rate_hz, start_s, end_s, start_gps_s, end_gps_s;
 };
 

@@ -13,7 +13,9 @@
 
 namespace inswb {
 
-enum class LogFormat { kCsv, kColumns, kKfGins, kPsins, kBinary, kNovatel, kRosbag };
+/// kRosbag: a ROS 1 bag (format 2.0); kRosbag2: a ROS 2 bag of the sqlite3 storage (its folder, its
+/// metadata.yaml or one .db3); kMcap: an MCAP file (ROS 2's default storage since Iron).
+enum class LogFormat { kCsv, kColumns, kKfGins, kPsins, kBinary, kNovatel, kRosbag, kRosbag2, kMcap };
 enum class Field { kTime, kGx, kGy, kGz, kAx, kAy, kAz, kSkip };
 enum class GyroUnit { kRadS, kDegS, kDegH, kRad, kDeg, kCounts };
 enum class AccelUnit { kMps2, kG, kMg, kMps, kCounts };
@@ -39,6 +41,7 @@ struct ReadOptions {
   std::optional<Eigen::Matrix3d> C_s_b;  // from the device profile: remap sensor -> body axes
   std::optional<int> novatel_imu;        // NovAtel IMU Type code (--imu-type): RAWIMUS needs it
   std::string topic;                     // ROS bag topic; empty: the bag's only sensor_msgs/Imu
+  std::string temp_topic;                // ROS 2 bag: a sensor_msgs/msg/Temperature topic, the log's temperature
 };
 
 struct LogAnomaly {
@@ -59,6 +62,8 @@ struct ReadResult {
 };
 
 const char* format_name(LogFormat f);
+/// ROS 1 and ROS 2 bags: their own stamps, SI units and REP-103 axes.
+bool is_ros_bag(LogFormat f);
 /// Parsers of the command-line words; InputError names the valid ones.
 LogFormat parse_log_format(const std::string& word);
 GyroUnit parse_gyro_unit(const std::string& word);

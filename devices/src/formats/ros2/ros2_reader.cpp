@@ -1,1 +1,174 @@
-// Being written (issue 26).
+// ROS 2 bags (MCAP files, rosbag2 sqlite3 bags) as logs: one sensor_msgs/msg/Imu topic, its
+// header.stamp as the time, REP-103 body axes (x forward, y left, z up) mapped to FRD as for ROS
+// 1 bags; a sensor_msgs/msg/Temperature topic, when named, as the log's temperature.
+#include <algorithm>
+#include <inswb/devices/error.hpp>
+#include <string>
+#include <vector>
+
+#include "../text_readers.hpp"
+#include "../text_scan.hpp"
+#include "cdr.hpp"
+#include "message_source.hpp"
+#include "temperature_match.hpp"
+
+namespace inswb::detail {
+namespace {
+
+using ros2::MessageSource;
+using ros2::MessageType;
+using ros2::Topic;
+
+std::string topic_list(const std::vector<Topic>& topics, const std::vector<std::size_t>& which) {
+  std::string s;
+  for (const std::size_t i : which) s += (s.empty() ? "" : ", ") + topics[i].name + " (" + topics[i].type + ")";
+  return s.empty() ? "none" : s;
+}
+
+std::vector<std::size_t> all_of(const std::vector<Topic>& topics) {
+  std::vector<std::size_t> all(topics.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
+
+// The topic named (checked to carry `type`), or the bag's only topic of that type.
+std::size_t pick_topic(const std::filesystem::path& path, const std::vector<Topic>& topics, const std::string& name,
+                       MessageType type, const char* flag) {
+  std::vector<std::size_t> of_type;
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    if (!name.empty() && topics[i].name == name) {
+      if (std::string why = ros2::check_topic(topics[i], type); !why.empty()) fail(path, 0, 0, why);
+      return i;
+    }
+    if (ros2::names_type(topics[i], type)) of_type.push_back(i);
+  }
+  if (!name.empty())
+    fail(path, 0, 0, "the bag has no topic '" + name + "'; its topics: " + topic_list(topics, all_of(topics)));
+  if (of_type.empty())
+    fail(path, 0, 0,
+         std::string("the bag holds no ") + ros2::type_name(type) +
+             " topic; its topics: " + topic_list(topics, all_of(topics)));
+  if (of_type.size() > 1)
+    fail(path, 0, 0,
+         std::string("the bag holds several ") + ros2::type_name(type) + " topics: give " + flag + ", one of " +
+             topic_list(topics, of_type));
+  if (std::string why = ros2::check_topic(topics[of_type.front()], type); !why.empty()) fail(path, 0, 0, why);
+  return of_type.front();
+}
+
+// The lag of the stamps behind the log time [s], kept as float: 4 bytes a sample.
+StampLag lag_summary(std::vector<float>& lag_s) {
+  StampLag s;
+  s.samples = lag_s.size();
+  const auto at = [&](double q) {
+    auto k = lag_s.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(lag_s.size() - 1));
+    std::nth_element(lag_s.begin(), k, lag_s.end());
+    return static_cast<double>(*k);
+  };
+  s.min_s = *std::min_element(lag_s.begin(), lag_s.end());
+  s.max_s = *std::max_element(lag_s.begin(), lag_s.end());
+  s.median_s = at(0.5);
+  s.p99_s = at(0.99);
+  return s;
+}
+
+class Ros2Reading {
+ public:
+  Ros2Reading(const std::filesystem::path& path, MessageSource& source, ReadResult& out)
+      : path_(path), source_(source), out_(out) {}
+
+  void run(std::size_t imu, std::optional<std::size_t> temp) {
+    imu_ = imu;
+    std::array<bool, kChannelCount> present;
+    present.fill(true);
+    LogBuilder builder(out_, present, source_.topics()[imu].message_count);
+    builder_ = &builder;
+    std::vector<std::size_t> wanted{imu};
+    if (temp) wanted.push_back(*temp);
+    source_.read(wanted, [this](const ros2::Message& m) { visit(m); });
+    builder_ = nullptr;
+  }
+
+  bool used_log_time() const { return log_time_; }
+  std::vector<float>& lags() { return lag_s_; }
+  std::vector<TemperatureReading>& temperatures() { return temps_; }
+
+ private:
+  void visit(const ros2::Message& m) {
+    if (m.topic != imu_) return visit_temperature(m);
+    ros2::ImuMessage imu;
+    if (const char* why = ros2::decode(m.data, imu)) bad(m, why, ros2::MessageType::kImu);
+    ++number_;
+    if (number_ == 1 && imu.stamp.is_zero()) log_time_ = true;
+    const std::int64_t t_ns = log_time_ ? m.log_time_ns : imu.stamp.ns();
+    if (!log_time_) lag_s_.push_back(static_cast<float>(static_cast<double>(m.log_time_ns - t_ns) * 1e-9));
+    const double values[kChannelCount] = {imu.angular_velocity[0],    imu.angular_velocity[1],
+                                          imu.angular_velocity[2],    imu.linear_acceleration[0],
+                                          imu.linear_acceleration[1], imu.linear_acceleration[2]};
+    const long columns[kChannelCount] = {};
+    builder_->add(number_, t_ns, 0, values, columns);
+  }
+
+  void visit_temperature(const ros2::Message& m) {
+    ros2::TemperatureMessage temp;
+    if (const char* why = ros2::decode(m.data, temp)) bad(m, why, ros2::MessageType::kTemperature);
+    temps_.push_back({temp.stamp.is_zero() ? m.log_time_ns : temp.stamp.ns(), temp.temperature_degC});
+  }
+
+  [[noreturn]] void bad(const ros2::Message& m, const char* why, MessageType type) const {
+    fail(path_, 0, 0,
+         source_.where(m) + ": topic '" + source_.topics()[m.topic].name + "': " + std::to_string(m.data.size()) +
+             " bytes that are not a " + ros2::type_name(type) + ": " + why);
+  }
+
+  const std::filesystem::path& path_;
+  MessageSource& source_;
+  ReadResult& out_;
+  LogBuilder* builder_ = nullptr;
+  std::size_t imu_ = 0;
+  long number_ = 0;
+  bool log_time_ = false;
+  std::vector<float> lag_s_;
+  std::vector<TemperatureReading> temps_;
+};
+
+std::unique_ptr<MessageSource> open_source(const std::filesystem::path& path, LogFormat format) {
+  return format == LogFormat::kMcap ? ros2::open_mcap(path) : ros2::open_rosbag2(path);
+}
+
+}  // namespace
+
+void read_ros2(const std::filesystem::path& path, const ReadOptions& options, ReadResult& out) {
+  if (options.gyro_unit || options.accel_unit)
+    fail(path, 0, 0, "sensor_msgs/msg/Imu is in rad/s and m/s^2 by definition: drop --gyro-unit/--accel-unit");
+  if (options.rate_hz) fail(path, 0, 0, "a ROS 2 bag carries its own time stamps: drop --rate");
+  out.log.source = path.string();
+  out.log.time_base = TimeBase::kUnix;
+  const std::unique_ptr<MessageSource> source = open_source(path, out.format);
+  const std::vector<Topic>& topics = source->topics();
+  const std::size_t imu = pick_topic(path, topics, options.topic, MessageType::kImu, "--topic");
+  std::optional<std::size_t> temp;
+  if (!options.temp_topic.empty())
+    temp = pick_topic(path, topics, options.temp_topic, MessageType::kTemperature, "--temp-topic");
+  out.log.device = "ROS 2 topic " + topics[imu].name;
+  Ros2Reading reading(path, *source, out);
+  reading.run(imu, temp);
+  for (std::string& note : source->notes()) out.log.notes.push_back(std::move(note));
+  if (reading.used_log_time())
+    out.log.notes.push_back("topic '" + topics[imu].name +
+                            "': header.stamp is zero, so the bag's log times are used; they carry the recorder's "
+                            "delay and jitter");
+  if (!reading.lags().empty()) out.log.stamp_lag = lag_summary(reading.lags());
+  if (temp) {
+    if (std::string note = match_temperature(out.log, reading.temperatures(), topics[*temp].name); !note.empty())
+      out.log.notes.push_back(note);
+  }
+  if (out.log.size() == 0) return;
+  // REP-103 body axes (forward, left, up) to inswb's FRD, unless the profile maps them itself.
+  ReadOptions frd = options;
+  if (!frd.C_s_b) frd.C_s_b = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
+  const std::array<double, kChannelCount> unit{1, 1, 1, 1, 1, 1};
+  finish_log(out, frd, unit, Signal::kRate, Signal::kRate);
+}
+
+}  // namespace inswb::detail
