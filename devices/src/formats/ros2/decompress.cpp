@@ -44,9 +44,15 @@ struct ZstdFree {
 };
 
 void inflate_lz4(std::string_view in, Sink& sink, const std::filesystem::path& file, const std::string& where) {
-  LZ4F_dctx* raw = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) refuse(file, where, "lz4: out of memory");
-  const std::unique_ptr<LZ4F_dctx, Lz4Free> dctx(raw);
+  // One context a thread, reset for each input: a 1 h log has thousands of chunks, and creating
+  // a context for each was a third of the reading time (perf, 115 MB zstd MCAP).
+  thread_local std::unique_ptr<LZ4F_dctx, Lz4Free> dctx;
+  if (!dctx) {
+    LZ4F_dctx* raw = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) refuse(file, where, "lz4: out of memory");
+    dctx.reset(raw);
+  }
+  LZ4F_resetDecompressionContext(dctx.get());
   std::size_t read_bytes = 0;
   std::size_t hint = 0;  // 0 when the last frame ended: another may start, or the input may end there
   while (read_bytes < in.size()) {
@@ -75,8 +81,10 @@ void inflate_lz4(std::string_view in, Sink& sink, const std::filesystem::path& f
 }
 
 void inflate_zstd(std::string_view in, Sink& sink, const std::filesystem::path& file, const std::string& where) {
-  const std::unique_ptr<ZSTD_DCtx, ZstdFree> dctx(ZSTD_createDCtx());
+  thread_local std::unique_ptr<ZSTD_DCtx, ZstdFree> dctx;  // as for lz4: one a thread
+  if (!dctx) dctx.reset(ZSTD_createDCtx());
   if (!dctx) refuse(file, where, "zstd: out of memory");
+  ZSTD_DCtx_reset(dctx.get(), ZSTD_reset_session_only);
   ZSTD_inBuffer src{in.data(), in.size(), 0};
   std::size_t hint = 1;  // 0 once a frame is whole and flushed
   bool window_full = false;
