@@ -9,7 +9,7 @@ seconds="${1:-60}"; shift || true
 [ -x build-sanitize/tests/fuzz/fuzz_csv ] || bash scripts/build_sanitize.sh
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(csv columns kfgins psins bin reference profile scenario plan calibration noise session unit_history novatel rosbag site)
+  targets=(csv columns kfgins psins bin reference profile scenario plan calibration noise session unit_history novatel rosbag site mcap cdr)
 fi
 export ASAN_OPTIONS="detect_leaks=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"

@@ -60,6 +60,14 @@ void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, co
         << fmt(" %14.7g %10.0f %17.4g", c.std, double(c.saturated), c.longest_flat_s) << "  "
         << signal_unit(gyro ? log.gyro_signal : log.accel_signal, gyro) << '\n';
   }
+  if (r.stamp_lag)
+    out << fmt("  stamp lag  log time - header.stamp: median %.4g ms, min %.4g ms, ", r.stamp_lag->median_s * 1e3,
+               r.stamp_lag->min_s * 1e3)
+        << fmt("99 %% below %.4g ms, max %.4g ms\n", r.stamp_lag->p99_s * 1e3, r.stamp_lag->max_s * 1e3);
+  if (r.temperature)
+    out << fmt("  temperature %.3f to %.3f degC, ", r.temperature->min_degC, r.temperature->max_degC)
+        << fmt("mean rate %.3g degC/min, steepest %.3g degC/min over 60 s\n", r.temperature->mean_rate_degC_s * 60.0,
+               r.temperature->max_abs_rate_degC_s * 60.0);
   if (!r.stretches.empty()) {
     out << "  stretches ";
     const std::size_t shown = std::min<std::size_t>(r.stretches.size(), 12);

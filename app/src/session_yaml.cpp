@@ -67,12 +67,13 @@ std::optional<double> number_in(const StrictMap& m, const char* key, double lo, 
 
 // The `input:` options of a log, as the CLI words every LOG takes.
 void add_input_options(const StrictMap& stage, CommandLine& args) {
-  const std::optional<StrictMap> in =
-      stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit", "start_s", "end_s"});
+  const std::optional<StrictMap> in = stage.map_opt("input", {"format", "columns", "rate_hz", "gyro_unit", "accel_unit",
+                                                              "time_unit", "start_s", "end_s", "topic", "temp_topic"});
   if (!in) return;
   if (const auto v = in->text_opt("format")) check_word(*in, "format", *v, parse_log_format);
   if (const auto v = in->text_opt("gyro_unit")) check_word(*in, "gyro_unit", *v, parse_gyro_unit);
   if (const auto v = in->text_opt("accel_unit")) check_word(*in, "accel_unit", *v, parse_accel_unit);
+  if (const auto v = in->text_opt("time_unit")) check_word(*in, "time_unit", *v, parse_time_unit);
   number_in(*in, "rate_hz", 0.0, 1e7, false, "Hz");
   const auto start = in->number_opt("start_s"), end = in->number_opt("end_s");
   if (start && end && *end <= *start)
@@ -81,7 +82,10 @@ void add_input_options(const StrictMap& stage, CommandLine& args) {
   for (const auto& [key, flag] : {std::pair<const char*, const char*>{"format", "--format"},
                                   {"columns", "--columns"},
                                   {"gyro_unit", "--gyro-unit"},
-                                  {"accel_unit", "--accel-unit"}})
+                                  {"accel_unit", "--accel-unit"},
+                                  {"time_unit", "--time-unit"},
+                                  {"topic", "--topic"},
+                                  {"temp_topic", "--temp-topic"}})
     if (const auto v = in->text_opt(key)) args.option(flag, *v);
   for (const auto& [key, flag] :
        {std::pair<const char*, const char*>{"rate_hz", "--rate"}, {"start_s", "--start"}, {"end_s", "--end"}})

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <string>
@@ -18,6 +19,10 @@ namespace {
 
 using ::testing::HasSubstr;
 namespace ros2 = detail::ros2;
+
+std::string error_of(const std::filesystem::path& p, const ReadOptions& o = {}) {
+  return testsupport::read_error(p, o);
+}
 
 // Bytes in a chosen order, written field by field as the CDR rules lay them out.
 struct Bytes {
@@ -150,6 +155,157 @@ TEST(MsgDefinition, TheImuDefinitionPassesAndAnotherIsRefusedByField) {
   ros2::Topic ros1 = imu_topic("");
   ros1.encoding = "ros1";
   EXPECT_THAT(ros2::check_topic(ros1, ros2::MessageType::kImu), HasSubstr("'ros1'-encoded"));
+}
+
+std::filesystem::path fixture(const std::string& name) {
+  return testsupport::source_dir() / "tests/fixtures/ros2" / name;
+}
+
+constexpr std::int64_t kT0Ns = 1'700'000'000'000'000'000LL;  // the fixtures' t0 (their README)
+
+// The MCAP holds the CSV's rows: stamps t0 + t, values the same doubles once FLU is back in FRD.
+void expect_rows_of_csv(const ImuLog& bag, const ImuLog& csv, std::size_t rows, std::int64_t offset_ns = kT0Ns) {
+  ASSERT_EQ(bag.size(), rows);
+  ASSERT_GE(csv.size(), rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    ASSERT_EQ(bag.t_ns[i], csv.t_ns[i] + offset_ns) << i;
+    for (int c = 0; c < kChannelCount; ++c) ASSERT_EQ(bag.channel[c][i], csv.channel[c][i]) << i << " " << c;
+  }
+}
+
+TEST(Ros2Mcap, EveryCompressionReadsAsTheCsvOfItsSamples) {
+  for (const char* log : {"static", "accel"}) {
+    const ImuLog csv = read_imu_log(fixture(std::string(log) + ".csv"), {});
+    for (const char* compression : {"none", "lz4", "zstd"}) {
+      const auto path = fixture(std::string(log) + "_" + compression + ".mcap");
+      const ReadResult r = read_imu_log_lenient(path, {});
+      EXPECT_EQ(r.format, LogFormat::kMcap) << path;
+      EXPECT_TRUE(r.anomalies.empty());
+      EXPECT_TRUE(r.log.notes.empty()) << r.log.notes.front();
+      EXPECT_EQ(r.log.time_base, TimeBase::kUnix);
+      EXPECT_EQ(r.log.device, "ROS 2 topic /imu");
+      expect_rows_of_csv(r.log, csv, csv.size());
+      ASSERT_TRUE(r.log.stamp_lag);  // log_time = stamp + 1 ms in every fixture
+      EXPECT_NEAR(r.log.stamp_lag->median_s, 1e-3, 1e-9);
+      EXPECT_NEAR(r.log.stamp_lag->max_s, 1e-3, 1e-9);
+    }
+  }
+}
+
+TEST(Ros2Mcap, LayoutsAndByteOrdersReadAsTheCsv) {
+  const ImuLog csv = read_imu_log(fixture("static.csv"), {});
+  for (const char* name : {"unchunked.mcap", "nosummary.mcap", "noindex.mcap", "bigendian.mcap"}) {
+    const ReadResult r = read_imu_log_lenient(fixture(name), {});
+    EXPECT_TRUE(r.log.notes.empty()) << name << ": " << r.log.notes.front();
+    expect_rows_of_csv(r.log, csv, 50);
+  }
+}
+
+// REP-103 to FRD pinned by hand: the first static row's FLU message holds (gx, -gy, -gz), so the
+// log gets the CSV's FRD values back; a profile that declares its axes takes the message as is.
+TEST(Ros2Mcap, Rep103AxesBecomeFrdUnlessTheProfileMapsThem) {
+  const ImuLog csv = read_imu_log(fixture("static.csv"), {});
+  ReadOptions as_given;
+  as_given.C_s_b = Eigen::Matrix3d::Identity();
+  const ImuLog raw = read_imu_log(fixture("static_zstd.mcap"), as_given);
+  EXPECT_EQ(raw[Channel::kAx][0], csv[Channel::kAx][0]);
+  EXPECT_EQ(raw[Channel::kAy][0], -csv[Channel::kAy][0]);
+  EXPECT_EQ(raw[Channel::kAz][0], -csv[Channel::kAz][0]);
+  EXPECT_GT(raw[Channel::kAz][0], 9.7);  // FLU at rest, level: +g up
+  EXPECT_EQ(raw[Channel::kGz][0], -csv[Channel::kGz][0]);
+}
+
+TEST(Ros2Mcap, ZeroStampsFallBackToTheLogTimeWithANote) {
+  const ImuLog csv = read_imu_log(fixture("static.csv"), {});
+  const ReadResult r = read_imu_log_lenient(fixture("zerostamps.mcap"), {});
+  ASSERT_EQ(r.log.notes.size(), 1u);
+  EXPECT_THAT(r.log.notes[0], HasSubstr("header.stamp is zero"));
+  expect_rows_of_csv(r.log, csv, 50, kT0Ns + 1'000'000);
+  EXPECT_FALSE(r.log.stamp_lag);
+}
+
+TEST(Ros2Mcap, TopicChoice) {
+  EXPECT_THAT(error_of(fixture("two_imu.mcap")),
+              HasSubstr("several sensor_msgs/msg/Imu topics: give --topic, one of /imu (sensor_msgs/msg/Imu), /imu2"));
+  ReadOptions second;
+  second.topic = "/imu2";
+  EXPECT_EQ(read_imu_log(fixture("two_imu.mcap"), second).size(), 25u);
+  EXPECT_EQ(read_imu_log(fixture("with_string.mcap"), {}).size(), 50u);
+  ReadOptions status;
+  status.topic = "/status";
+  EXPECT_THAT(error_of(fixture("with_string.mcap"), status), HasSubstr("carries std_msgs/msg/String"));
+  ReadOptions missing;
+  missing.topic = "/nope";
+  EXPECT_THAT(error_of(fixture("with_string.mcap"), missing), HasSubstr("no topic '/nope'; its topics: /imu"));
+  EXPECT_THAT(error_of(fixture("wrong_type.mcap")), HasSubstr("no sensor_msgs/msg/Imu topic"));
+  EXPECT_THAT(error_of(fixture("wrong_type.mcap"), missing), HasSubstr("sensor_msgs/msg/MagneticField"));
+  ReadOptions units;
+  units.gyro_unit = GyroUnit::kDegS;
+  EXPECT_THAT(error_of(fixture("static_zstd.mcap"), units), HasSubstr("rad/s and m/s^2 by definition"));
+}
+
+// The fixture's thermometer: 20 + 0.5 N degC at t0 + N s, so a sample at t s reads 20 + 0.5 t.
+TEST(Ros2Mcap, TemperatureTopicBecomesTheTemperatureChannel) {
+  ReadOptions o;
+  o.temp_topic = "/imu/temperature";
+  const ImuLog log = read_imu_log(fixture("with_temp.mcap"), o);
+  ASSERT_EQ(log.temp_degC.size(), log.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const double t_s = static_cast<double>(log.t_ns[i] - kT0Ns) * 1e-9;
+    EXPECT_NEAR(log.temp_degC[i], 20.0 + 0.5 * t_s, 1e-9) << i;
+  }
+  EXPECT_TRUE(log.notes.empty());
+  EXPECT_TRUE(read_imu_log(fixture("with_temp.mcap"), {}).temp_degC.empty());
+  ReadOptions wrong;
+  wrong.temp_topic = "/imu";
+  EXPECT_THAT(error_of(fixture("with_temp.mcap"), wrong), HasSubstr("not sensor_msgs/msg/Temperature"));
+  EXPECT_THAT(error_of(fixture("static.csv"), o), HasSubstr("--temp-topic is for ROS 2 bags"));
+}
+
+TEST(Ros2Mcap, BatchingDriverShowsInItsStampLag) {
+  const ImuLog log = read_imu_log(fixture("batched.mcap"), {});
+  ASSERT_TRUE(log.stamp_lag);
+  EXPECT_NEAR(log.stamp_lag->min_s, 5e-3, 1e-9);
+  EXPECT_NEAR(log.stamp_lag->max_s, 25e-3, 1e-9);
+  EXPECT_EQ(log.stamp_lag->samples, 50u);
+}
+
+// A recorder killed mid-file: every cut either reads a prefix of the samples (with a note) or is
+// refused as bad input; nothing else.
+TEST(Ros2Mcap, AFileCutShortReadsUpToItsLastWholeRecord) {
+  const ImuLog whole = read_imu_log(fixture("static_zstd.mcap"), {});
+  std::ifstream in(fixture("static_zstd.mcap"), std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const auto dir = testsupport::temp_dir("ros2_cut");
+  std::size_t prefixes = 0;
+  for (std::size_t cut = 8; cut < bytes.size(); cut += 997) {
+    const auto p = dir / "cut.mcap";
+    std::ofstream(p, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(cut));
+    try {
+      const ReadResult r = read_imu_log_lenient(p, {});
+      ASSERT_FALSE(r.log.notes.empty()) << cut;
+      EXPECT_THAT(r.log.notes.front(), HasSubstr("forward scan"));
+      ASSERT_LE(r.log.size(), whole.size());
+      for (std::size_t i = 0; i < r.log.size(); ++i) ASSERT_EQ(r.log.t_ns[i], whole.t_ns[i]);
+      ++prefixes;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("cut.mcap")) << cut;
+    }
+  }
+  EXPECT_GT(prefixes, 20u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Ros2Formats, GuessedFromTheBytesAndFoldersAreBagsOnly) {
+  EXPECT_EQ(guess_format(fixture("static_zstd.mcap"), {}), LogFormat::kMcap);
+  EXPECT_EQ(parse_log_format("mcap"), LogFormat::kMcap);
+  EXPECT_EQ(parse_log_format("rosbag2"), LogFormat::kRosbag2);
+  const auto dir = testsupport::temp_dir("ros2_folder");
+  EXPECT_THAT(error_of(dir), HasSubstr("is a folder without metadata.yaml"));
+  ReadOptions csv;
+  csv.format = LogFormat::kCsv;
+  EXPECT_THAT(error_of(dir, csv), HasSubstr("is a folder, not a csv file"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <inswb/devices/site_source.hpp>
 #include <string>
 
+#include "formats/ros2/cdr.hpp"
 #include "session_yaml.hpp"
 
 namespace {
@@ -83,6 +84,26 @@ template <typename F>
   }
 }
 
+// CDR bytes decoded as each message inswb reads, and the same bytes taken as a topic's definition
+// text: the decoders return a reason, the check a message; neither may throw or read out of bounds.
+[[maybe_unused]] void cdr_messages(const std::uint8_t* data, std::size_t size) {
+  namespace ros2 = inswb::detail::ros2;
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  ros2::ImuMessage imu;
+  ros2::TemperatureMessage temp;
+  (void)ros2::decode(bytes, imu);
+  (void)ros2::decode(bytes, temp);
+  ros2::Topic t;
+  t.name = "/imu";
+  t.type = "sensor_msgs/msg/Imu";
+  t.encoding = "cdr";
+  t.schema_encoding = size > 0 && (data[0] & 1) ? "ros2idl" : "ros2msg";
+  t.schema.assign(bytes);
+  (void)ros2::check_topic(t, ros2::MessageType::kImu);
+  t.type = "sensor_msgs/msg/Temperature";
+  (void)ros2::check_topic(t, ros2::MessageType::kTemperature);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -125,6 +146,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   read_log(data, size, LogFormat::kRosbag, "log.bag");
 #elif INSWB_FUZZ_TARGET == 16
   load(data, size, "site.gps", [](const auto& p) { read_site_fix(p); });
+#elif INSWB_FUZZ_TARGET == 17
+  read_log(data, size, LogFormat::kMcap, "log.mcap");
+#elif INSWB_FUZZ_TARGET == 18
+  cdr_messages(data, size);
 #else
 #error "INSWB_FUZZ_TARGET must name a target (tests/fuzz/CMakeLists.txt)"
 #endif

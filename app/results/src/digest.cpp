@@ -1,5 +1,6 @@
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <fstream>
 #include <inswb/app/digest.hpp>
 #include <inswb/devices/error.hpp>
@@ -35,7 +36,32 @@ constexpr std::size_t kChunk = std::size_t{4} << 20;
 // Read in 4 MB pieces into one buffer: resident memory stays at the buffer, and reads beat a
 // mapping here (1.4 against 0.8 GB/s on the 24 h log: faults and page drops cost more than the
 // copy). Returns "" when stopped.
+std::string sha256_until(const std::filesystem::path& path, const std::atomic<bool>* stop);
+
+// A folder (a rosbag2 bag) is hashed as the list of its regular files, each "relative path
+// sha256", in name order: renaming, adding or changing a file changes it.
+std::string sha256_folder(const std::filesystem::path& path, const std::atomic<bool>* stop) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (auto it = std::filesystem::recursive_directory_iterator(path, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_regular_file()) files.push_back(it->path());
+  }
+  if (ec) throw InputError(path.string(), 0, 0, "cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  std::string list;
+  for (const auto& f : files) {
+    const std::string hex = sha256_until(f, stop);
+    if (hex.empty()) return "";
+    list += std::filesystem::relative(f, path).generic_string() + " " + hex + "\n";
+  }
+  const DigestContext ctx = new_sha256();
+  EVP_DigestUpdate(ctx.get(), list.data(), list.size());
+  return hex_digest(ctx.get());
+}
+
 std::string sha256_until(const std::filesystem::path& path, const std::atomic<bool>* stop) {
+  if (std::filesystem::is_directory(path)) return sha256_folder(path, stop);
   const DigestContext ctx = new_sha256();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, 0, "cannot open for reading");

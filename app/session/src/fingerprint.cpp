@@ -12,6 +12,7 @@ namespace fs = std::filesystem;
 std::string FileHashes::of(const fs::path& p) {
   const std::string key = p.string();
   std::error_code ec;
+  if (fs::is_directory(p, ec)) return app::sha256_file(p);  // a bag folder: no size or mtime to cache by
   const auto size = fs::file_size(p, ec);
   if (ec) throw InputError(key, 0, 0, "cannot read: " + ec.message());
   const auto mtime = static_cast<long long>(fs::last_write_time(p, ec).time_since_epoch().count());

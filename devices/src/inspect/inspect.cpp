@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <inswb/devices/inspect.hpp>
 #include <stdexcept>
 
@@ -44,10 +46,51 @@ InspectOptions with_time_unit(const ImuLog& log, const InspectOptions& options) 
   return o;
 }
 
+TemperatureSummary temperature_summary(const ImuLog& log) {
+  TemperatureSummary s;
+  const std::vector<double>& T = log.temp_degC;
+  const auto [lo, hi] = std::minmax_element(T.begin(), T.end());
+  s.min_degC = *lo;
+  s.max_degC = *hi;
+  s.first_degC = T.front();
+  s.last_degC = T.back();
+  const auto span_s = [&](std::size_t a, std::size_t b) {
+    return static_cast<double>(log.t_ns[b] - log.t_ns[a]) * 1e-9;
+  };
+  const double duration_s = span_s(0, T.size() - 1);
+  if (duration_s > 0.0) s.mean_rate_degC_s = (s.last_degC - s.first_degC) / duration_s;
+  constexpr double kWindowS = 60.0;
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < T.size(); ++b) {
+    while (span_s(a, b) > kWindowS) ++a;
+    const double dt = span_s(a, b);
+    if (dt >= std::min(kWindowS, duration_s) && dt > 0.0)
+      s.max_abs_rate_degC_s = std::max(s.max_abs_rate_degC_s, std::abs(T[b] - T[a]) / dt);
+  }
+  return s;
+}
+
+// A driver that stamps at arrival keeps a steady lag; one that batches (or stamps at the start
+// of a USB transfer) makes it vary by more than a sample interval.
+void add_stamp_lag(const StampLag& lag, InspectReport& r) {
+  r.stamp_lag = lag;
+  const double spread_s = lag.p99_s - lag.min_s;
+  if (!(r.dt.median_s > 0.0) || spread_s <= r.dt.median_s) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "header.stamp lags the bag's log time by %.3g ms (median), %.3g to %.3g ms (99 %% below %.3g ms): a "
+                "spread of %.3g sample intervals, as a driver that batches its samples gives",
+                lag.median_s * 1e3, lag.min_s * 1e3, lag.max_s * 1e3, lag.p99_s * 1e3, spread_s / r.dt.median_s);
+  r.findings.push_back({"stamp_lag", Verdict::kWarn, text});
+}
+
 }  // namespace
 
 InspectReport inspect(const ImuLog& log, const std::vector<LogAnomaly>& anomalies, const InspectOptions& options) {
-  return inspect(view_of(log), log.site, log.device_flagged(), anomalies, with_time_unit(log, options));
+  InspectReport r = inspect(view_of(log), log.site, log.device_flagged(), anomalies, with_time_unit(log, options));
+  if (log.stamp_lag && log.stamp_lag->samples > 0) add_stamp_lag(*log.stamp_lag, r);
+  if (log.temp_degC.size() == log.size() && log.size() > 1) r.temperature = temperature_summary(log);
+  return r;
 }
 
 InspectReport inspect(const LogView& view, const std::optional<Geodetic>& log_site, std::size_t device_flagged,

@@ -76,6 +76,13 @@ struct RestSummary {
   bool site_assumed = false;
 };
 
+/// A log's temperature channel (ImuLog::temp_degC).
+struct TemperatureSummary {
+  double min_degC = 0.0, max_degC = 0.0, first_degC = 0.0, last_degC = 0.0;
+  double mean_rate_degC_s = 0.0;     // (last − first) / duration
+  double max_abs_rate_degC_s = 0.0;  // steepest change over 60 s (the whole log when shorter)
+};
+
 struct InspectReport {
   std::size_t n_samples = 0;
   double rate_hz = 0.0;
@@ -90,6 +97,8 @@ struct InspectReport {
   std::vector<Stretch> stretches;
   double static_fraction = 0.0;
   RestSummary rest;
+  std::optional<StampLag> stamp_lag;              // ROS 2 bags: log time − header.stamp
+  std::optional<TemperatureSummary> temperature;  // when the log has a temperature channel
   std::vector<Finding> findings;
 
   bool has_failures() const;

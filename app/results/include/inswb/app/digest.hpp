@@ -8,7 +8,8 @@
 
 namespace inswb::app {
 
-/// Lower-case hex SHA-256 of a file's bytes; InputError when it cannot be read.
+/// Lower-case hex SHA-256 of a file's bytes (of a folder, such as a rosbag2 bag: of the list of its
+/// files' relative paths and hashes, in name order); InputError when it cannot be read.
 std::string sha256_file(const std::filesystem::path& path);
 /// Lower-case hex SHA-256 of a string.
 std::string sha256_text(const std::string& text);
