@@ -63,7 +63,8 @@ nlohmann::json check_input_units(const LogView& view, const std::string& source,
 /// stream) in the binary format, with no axis remapping, slicing, topic or counts to convert.
 /// Otherwise nullptr (read it with read_imu_log).
 std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& args, const ResolvedInput& in);
-/// InputError when `output` names the same file as any of `inputs` (an output never replaces an input).
+/// InputError when `output` names the same file as any of `inputs` (an output never replaces an
+/// input), or lies inside an input that is a folder (a rosbag2 bag: results would change it).
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
 /// The value `word` names in `table`; InputError "OPTION 'word' is not one of: ..." otherwise.
 template <typename E, std::size_t N>

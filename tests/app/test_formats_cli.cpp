@@ -39,7 +39,8 @@ void scenario_as(const fs::path& from, const fs::path& to, const std::string& ou
 // A result without what names its input (paths, hashes, format, the log's own time base).
 nlohmann::json results_of(const fs::path& file) {
   nlohmann::json j = read_json(file);
-  for (const char* k : {"provenance", "source", "format", "device", "time_base"}) j.erase(k);
+  // The lag of a ROS 2 bag's stamps behind its log times is the container's, like its time base.
+  for (const char* k : {"provenance", "source", "format", "device", "time_base", "stamp_lag_s"}) j.erase(k);
   return j;
 }
 
@@ -79,6 +80,14 @@ class FormatsCli : public ::testing::Test {
                                    {"accel_csv/accel.csv", "accel.bag"}}) {
       const std::string cmd = "/usr/bin/python3 " + script + " " + (dir_ / csv).string() + " " + (dir_ / bag).string() +
                               " --compression lz4";
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    }
+    // The same CSVs as rosbag2 bag folders, written by the tests' own Python writer (no inswb code).
+    const std::string ros2 = (testsupport::source_dir() / "tests/support/csv_to_rosbag2.py").string();
+    for (const auto& [csv, bag] : {std::pair<const char*, const char*>{"static_csv/static.csv", "static_bag2"},
+                                   {"accel_csv/accel.csv", "accel_bag2"}}) {
+      const std::string cmd = "/usr/bin/python3 " + ros2 + " " + (dir_ / csv).string() + " " + (dir_ / bag).string() +
+                              " --folder --layout iron";
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
   }
@@ -140,6 +149,53 @@ TEST_F(FormatsCli, RosBagGivesTheCsvResults) {
       inswb({"align", bag.string(), "--lat", "23.0293", "--profile", kProfile(), "-o", (dir_ / "flu").string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_GT(std::abs(read_json(dir_ / "flu/alignment.json")["roll_deg"].get<double>()), 170.0);
+}
+
+// issue 26's bar: a rosbag2 bag folder and its .db3 give the CSV's results, exactly.
+TEST_F(FormatsCli, Rosbag2FolderAndItsDb3GiveTheCsvResults) {
+  const std::vector<std::string> site = {"--lat", "23.0293", "--lon", "120.2203", "--height", "30"};
+  const std::string profile = (dir_ / "imu500_ros.yaml").string();
+  std::vector<std::string> align_args = site;
+  align_args.insert(align_args.end(), {"--profile", profile});
+  const fs::path csv = dir_ / "static_csv/static.csv";
+  fs::path db3;
+  for (const auto& e : fs::directory_iterator(dir_ / "static_bag2"))
+    if (e.path().extension() == ".db3") db3 = e.path();
+  ASSERT_FALSE(db3.empty());
+  for (const fs::path& bag : {dir_ / "static_bag2", db3}) {
+    expect_same({"inspect"}, "inspect.json", csv, bag, site);
+    expect_same({"allan"}, "noise.json", csv, bag, {"--profile", profile});
+    expect_same({"align"}, "alignment.json", csv, bag, align_args);
+  }
+  expect_same({"calibrate", "accel"}, "accel_calibration.json", dir_ / "accel_csv/accel.csv", dir_ / "accel_bag2",
+              site);
+  // Results inside the bag folder would change the bag they came from.
+  const CliRun r = inswb({"inspect", (dir_ / "static_bag2").string(), "-o", (dir_ / "static_bag2/out").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.err, HasSubstr("inside the input bag folder"));
+}
+
+// The MCAP files Foxglove's writer made of the fixtures' CSVs (tests/fixtures/ros2) give the
+// CSV's results, chunks uncompressed, lz4 or zstd.
+TEST_F(FormatsCli, McapOfEveryCompressionGivesTheCsvResults) {
+  const fs::path fixtures = testsupport::source_dir() / "tests/fixtures/ros2";
+  const std::vector<std::string> site = {"--lat", "23.0293", "--lon", "120.2203", "--height", "30"};
+  const std::string profile = (fixtures / "imu500_ros.yaml").string();
+  std::vector<std::string> align_args = site;
+  align_args.insert(align_args.end(), {"--profile", profile});
+  for (const char* compression : {"none", "lz4", "zstd"}) {
+    const fs::path mcap = fixtures / (std::string("static_") + compression + ".mcap");
+    expect_same({"inspect"}, "inspect.json", fixtures / "static.csv", mcap, site);
+    expect_same({"allan"}, "noise.json", fixtures / "static.csv", mcap, {"--profile", profile});
+    expect_same({"align"}, "alignment.json", fixtures / "static.csv", mcap, align_args);
+    expect_same({"calibrate", "accel"}, "accel_calibration.json", fixtures / "accel.csv",
+                fixtures / (std::string("accel_") + compression + ".mcap"), site);
+  }
+  // The bar, in its own words: the attitude of `align` to 1e-6 degree.
+  const nlohmann::json a = read_json(dir_ / "out_align_static.csv/alignment.json");
+  const nlohmann::json b = read_json(dir_ / "out_align_static_zstd.mcap/alignment.json");
+  for (const char* k : {"roll_deg", "pitch_deg", "yaw_deg"})
+    EXPECT_NEAR(a[k].get<double>(), b[k].get<double>(), 1e-6) << k;
 }
 
 TEST_F(FormatsCli, ProvenanceKeepsGpsTimeAndTheSiteSource) {
