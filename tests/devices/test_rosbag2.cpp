@@ -387,6 +387,26 @@ TEST_F(Rosbag2, DecompressedCopiesAreRemovedAlsoOnErrors) {
   }
 }
 
+// A decompressed file that fills zstd's output window exactly (SQLite files are whole pages: 256
+// KiB is two 128 KiB windows) ends with its frame, not inside it.
+TEST_F(Rosbag2, AFileOfWholeZstdWindowsDecompresses) {
+  const fs::path bag = to_bag("pad", "--folder");
+  python(
+      "import os, subprocess\np = sys.argv[1] + '/pad_0.db3'\ndb = sqlite3.connect(p)\n"
+      "db.execute('CREATE TABLE pad(x BLOB)')\ndb.commit()\n"
+      "while os.path.getsize(p) < 262144:\n"
+      "    db.execute('INSERT INTO pad VALUES (zeroblob(3000))')\n    db.commit()\n"
+      "assert os.path.getsize(p) == 262144, os.path.getsize(p)\ndb.close()\n"
+      "subprocess.run(['zstd', '-q', '--rm', '-o', p + '.zstd', p], check=True)\n"
+      "m = open(sys.argv[1] + '/metadata.yaml').read()\n"
+      "m = m.replace('compression_format: \"\"', 'compression_format: zstd')\n"
+      "m = m.replace('compression_mode: \"\"', 'compression_mode: FILE').replace('pad_0.db3', 'pad_0.db3.zstd')\n"
+      "open(sys.argv[1] + '/metadata.yaml', 'w').write(m)\n",
+      bag);
+  ASSERT_TRUE(fs::exists(bag / "pad_0.db3.zstd"));
+  EXPECT_EQ(read_all(*open_rosbag2(bag), {0}).size(), n());
+}
+
 TEST_F(Rosbag2, ReadOnlyFoldersAndUnclosedRecordingsRead) {
   const fs::path bag = to_bag("ro", "--folder --split 150");
   fs::permissions(bag, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::others_read |

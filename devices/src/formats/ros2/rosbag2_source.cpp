@@ -107,7 +107,8 @@ void unzstd_file(const fs::path& in, TempFile& out) {
     ZSTD_inBuffer input{src_buf.data(), static_cast<std::size_t>(src.gcount()), 0};
     read_bytes += input.size;
     ZSTD_outBuffer output{dst_buf.data(), dst_buf.size(), 0};
-    // A full output window may hide more output even when the input is used up (zstd's rule).
+    // A full output window may hide more output even when the input is used up (zstd's rule),
+    // unless the frame just ended: called again, zstd would wait for another frame.
     do {
       output.pos = 0;
       hint = ZSTD_decompressStream(dctx.get(), &output, &input);
@@ -118,7 +119,7 @@ void unzstd_file(const fs::path& in, TempFile& out) {
       if (total_bytes > kMaxFileBytes) refuse(in, "decompresses to more than the 64 GiB a bag file may take");
       if (std::fwrite(dst_buf.data(), 1, output.pos, out.stream()) != output.pos)
         refuse(in, "cannot write its decompressed copy " + out.path().string() + ": " + std::strerror(errno));
-    } while (input.pos < input.size || output.pos == output.size);
+    } while (input.pos < input.size || (output.pos == output.size && hint != 0));
   }
   if (read_bytes == 0) refuse(in, "an empty file, where a zstd-compressed bag file was expected");
   if (hint != 0) refuse(in, "the file ends inside a zstd frame (cut short?)");
@@ -264,12 +265,12 @@ class SqliteFile final : public MessageSource {
       Topic t{column_text(s.get(), 1), column_text(s.get(), 2), column_text(s.get(), 3), "", "", 0};
       if (t.name.empty()) refuse(error_file_, row + "the topic has no name");
       if (t.type.empty()) refuse(error_file_, row + "topic '" + t.name + "' has no type");
-      const auto same = std::find_if(topics_.begin(), topics_.end(), [&](const Topic& o) { return o.name == t.name; });
-      if (same != topics_.end() && same->type != t.type)
-        refuse(error_file_,
-               row + "topic '" + t.name + "' is " + t.type + " here and " + same->type + " in an earlier row");
-      index_of_id_[id] = static_cast<std::size_t>(same - topics_.begin());
-      if (same == topics_.end()) topics_.push_back(std::move(t));
+      const auto [same, is_new] = index_of_name_.emplace(t.name, topics_.size());
+      if (!is_new && topics_[same->second].type != t.type)
+        refuse(error_file_, row + "topic '" + t.name + "' is " + t.type + " here and " + topics_[same->second].type +
+                                " in an earlier row");
+      index_of_id_[id] = same->second;
+      if (is_new) topics_.push_back(std::move(t));
     }
   }
 
@@ -333,7 +334,8 @@ class SqliteFile final : public MessageSource {
   std::unique_ptr<sqlite3, DbClose> db_;
   std::set<std::string> tables_;
   std::vector<Topic> topics_;
-  std::unordered_map<std::int64_t, std::size_t> index_of_id_;  // topics.id -> index in topics_
+  std::unordered_map<std::int64_t, std::size_t> index_of_id_;   // topics.id -> index in topics_
+  std::unordered_map<std::string, std::size_t> index_of_name_;  // a name in several rows is one topic
   std::vector<std::string> notes_;
 };
 
@@ -430,20 +432,21 @@ class Bag final : public MessageSource {
 
  private:
   std::size_t merge(const Topic& t, const std::string& name, const fs::path& path) {
-    const auto same = std::find_if(topics_.begin(), topics_.end(), [&](const Topic& o) { return o.name == t.name; });
-    if (same == topics_.end()) {
+    const auto [at, is_new] = index_of_name_.emplace(t.name, topics_.size());
+    const std::size_t k = at->second;
+    if (is_new) {
       topics_.push_back(t);
       first_named_in_.push_back(name);
-      return topics_.size() - 1;
+      return k;
     }
-    const auto k = static_cast<std::size_t>(same - topics_.begin());
-    if (same->type != t.type)
-      refuse(path, "topic '" + t.name + "' is " + t.type + " here but " + same->type + " in " + first_named_in_[k]);
-    if (same->schema.empty()) {
-      same->schema = t.schema;
-      same->schema_encoding = t.schema_encoding;
+    Topic& same = topics_[k];
+    if (same.type != t.type)
+      refuse(path, "topic '" + t.name + "' is " + t.type + " here but " + same.type + " in " + first_named_in_[k]);
+    if (same.schema.empty()) {
+      same.schema = t.schema;
+      same.schema_encoding = t.schema_encoding;
     }
-    same->message_count += t.message_count;
+    same.message_count += t.message_count;
     return k;
   }
 
@@ -461,6 +464,7 @@ class Bag final : public MessageSource {
   std::vector<std::string> notes_;
   std::vector<Part> parts_;
   std::vector<Topic> topics_;
+  std::unordered_map<std::string, std::size_t> index_of_name_;
   std::vector<std::string> first_named_in_;  // per topic: the file (or metadata.yaml) that named it first
   std::string buffer_;                       // a decompressed message
   bool sniffed_ = false;
