@@ -392,6 +392,48 @@ TEST(McapBuilt, AMessageBeforeItsChannelIsRefused) {
             std::string::npos);
 }
 
+// A file with its footer and a summary that lacks what the reader needs, or lacks a channel.
+std::string with_summary(const std::string& data_records, const std::string& summary) {
+  std::string file = kMagic + kHeader + data_records;
+  file += record(0x0F, le(0, 4));
+  const std::string head = std::string(1, '\x02') + le(20, 8) + le(file.size(), 8) + le(0, 8);
+  return file + summary + head + le(0, 4) + kMagic;
+}
+
+TEST(McapBuilt, ASummaryWithoutChannelsIsReplacedByTheScan) {
+  const std::string data = schema_record(1, "sensor_msgs/msg/Imu", "") + channel_record(3, 1, "/imu") +
+                           message_record(3, 0, 5, "m0") + message_record(3, 1, 6, "m1");
+  // Statistics only (counts 7): the scan finds the channel and counts its messages itself.
+  const std::string counts = le(3, 2) + le(7, 8);
+  const std::string stats = record(0x0B, le(7, 8) + le(1, 2) + le(1, 4) + le(0, 4) + le(0, 4) + le(0, 4) + le(0, 8) +
+                                             le(0, 8) + le(counts.size(), 4) + counts);
+  const Read r = read_all(write_file("stats_only.mcap", with_summary(data, stats)));
+  EXPECT_EQ(r.topics, std::vector<std::string>{"/imu|sensor_msgs/msg/Imu|cdr|ros2msg|2"});
+  EXPECT_EQ(r.payloads, (std::vector<std::string>{"/imu:m0", "/imu:m1"}));
+}
+
+TEST(McapBuilt, AChannelMissingFromTheSummaryIsNotedAndItsMessagesSkipped) {
+  const std::string defs = schema_record(1, "sensor_msgs/msg/Imu", "") + channel_record(3, 1, "/imu");
+  const std::string data =
+      defs + channel_record(4, 0, "/extra") + message_record(4, 0, 5, "e0") + message_record(3, 1, 6, "m1");
+  const Read r = read_all(write_file("partial_summary.mcap", with_summary(data, defs)));
+  EXPECT_EQ(r.topics, std::vector<std::string>{"/imu|sensor_msgs/msg/Imu|cdr|ros2msg|0"});
+  EXPECT_EQ(r.payloads, std::vector<std::string>{"/imu:m1"});
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("channel 4 (/extra) is in the data section but not in the summary"), std::string::npos);
+}
+
+TEST(McapBuilt, AnAttachmentWithAWrongCrcIsRefused) {
+  const std::string fields = le(0, 8) + le(0, 8) + str("cal.yaml") + str("text/yaml") + le(2, 8) + "ok";
+  const std::string good = record(0x09, fields + le(crc_of(fields), 4));
+  std::string file = with_summary(good, "");
+  EXPECT_NO_THROW(read_all(write_file("attachment.mcap", file)));
+  file[file.find("ok")] = 'O';
+  EXPECT_NE(error_of(write_file("attachment.mcap", file))
+                .find("Attachment at byte " + std::to_string(kFirstRecord) + ": its data does not match its CRC-32"),
+            std::string::npos);
+}
+
 // ---- the project's fixtures, written by Foxglove's @mcap/core (tests/fixtures/ros2) ----
 
 fs::path fixture(const std::string& name) { return inswb::testsupport::source_dir() / "tests/fixtures/ros2" / name; }
