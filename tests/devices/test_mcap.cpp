@@ -191,6 +191,25 @@ TEST(Decompress, FramesOfBothFormatsIncludingSeveralAndWithoutContentSize) {
   EXPECT_EQ(out, "abc");
 }
 
+// The output buffer grows by doubling from 64 KiB: an output that ends a frame exactly on a full
+// buffer must not be taken for a frame still going on.
+TEST(Decompress, AnOutputThatFillsTheBufferExactlyIsWhole) {
+  for (const std::size_t n : {std::size_t{65536}, std::size_t{131072}, std::size_t{196608}}) {
+    std::string text(n, 'b');
+    for (std::size_t i = 0; i < n; i += 97) text[i] = static_cast<char>(i);
+    std::string out;
+    for (const std::optional<std::uint64_t> expected :
+         {std::optional<std::uint64_t>{}, std::optional<std::uint64_t>{n}}) {
+      decompress(Compression::kZstd, zstd_of(text), expected, 1 << 20, out, "f", "here");
+      EXPECT_EQ(out, text);
+      decompress(Compression::kZstd, zstd_streamed(text), expected, 1 << 20, out, "f", "here");
+      EXPECT_EQ(out, text);
+      decompress(Compression::kLz4, lz4_of(text), expected, 1 << 20, out, "f", "here");
+      EXPECT_EQ(out, text);
+    }
+  }
+}
+
 TEST(Decompress, RefusesGarbageCutFramesOtherSizesAndTooMuch) {
   const std::string text(100000, 'a');
   std::string out;

@@ -88,7 +88,9 @@ void inflate_zstd(std::string_view in, Sink& sink, const std::filesystem::path& 
   ZSTD_inBuffer src{in.data(), in.size(), 0};
   std::size_t hint = 1;  // 0 once a frame is whole and flushed
   bool window_full = false;
-  while (src.pos < src.size || window_full) {
+  // Called again on a full window only while the frame is unfinished: after its end, zstd waits
+  // for another frame and would answer a hint, not bytes (an output of exactly 64 KiB failed so).
+  while (src.pos < src.size || (window_full && hint != 0)) {
     auto [dst_ptr, dst_bytes] = sink.room();
     ZSTD_outBuffer dst{dst_ptr, dst_bytes, 0};
     hint = ZSTD_decompressStream(dctx.get(), &dst, &src);
