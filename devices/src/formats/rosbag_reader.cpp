@@ -131,11 +131,7 @@ void read_rosbag(const std::filesystem::path& path, const ReadOptions& options, 
     fail(path, 0, 0, std::string("not a readable ROS 1 bag: ") + e.what());
   }
   if (out.log.size() == 0) return;
-  // REP-103 body axes (forward, left, up) to inswb's FRD, unless the profile maps them itself.
-  ReadOptions frd = options;
-  if (!frd.C_s_b) frd.C_s_b = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
-  const std::array<double, kChannelCount> unit{1, 1, 1, 1, 1, 1};
-  finish_log(out, frd, unit, Signal::kRate, Signal::kRate);
+  finish_rep103_log(out, options);
 }
 
 }  // namespace inswb::detail

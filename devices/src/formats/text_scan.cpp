@@ -365,6 +365,14 @@ void finish_log(ReadResult& result, const ReadOptions& options, const std::array
   if (start_s || end_s) log = slice_relative(log, start_s.value_or(0.0), end_s.value_or(1e12));
 }
 
+void finish_rep103_log(ReadResult& result, const ReadOptions& options) {
+  ReadOptions frd = options;
+  if (!frd.C_s_b)
+    frd.C_s_b = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();  // REP-103 §Axis Orientation
+  const std::array<double, kChannelCount> unit{1, 1, 1, 1, 1, 1};
+  finish_log(result, frd, unit, Signal::kRate, Signal::kRate);
+}
+
 double gps_seconds_after_first(const ImuLog& log, double seconds_of_week) {
   if (!(seconds_of_week >= 0.0 && seconds_of_week < static_cast<double>(kGpsWeekSeconds)))
     throw InputError("--start-gps/--end-gps take GPS seconds of week, in [0, 604800)");

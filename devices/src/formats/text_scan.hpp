@@ -214,6 +214,9 @@ void parse_row(const std::filesystem::path& path, const Line& line, const std::v
 
 /// Applies unit factors, the axis map and the time window (--start/--end, or --start-gps/--end-gps
 /// for a log with GPS time); sets the signals.
+/// finish_log for a ROS sensor_msgs/Imu log (SI rates): REP-103 body axes (forward, left, up)
+/// become inswb's FRD, unless the profile maps them itself (options.C_s_b).
+void finish_rep103_log(ReadResult& result, const ReadOptions& options);
 void finish_log(ReadResult& result, const ReadOptions& options, const std::array<double, kChannelCount>& factor,
                 Signal gyro, Signal accel);
 

@@ -164,11 +164,7 @@ void read_ros2(const std::filesystem::path& path, const ReadOptions& options, Re
       out.log.notes.push_back(note);
   }
   if (out.log.size() == 0) return;
-  // REP-103 body axes (forward, left, up) to inswb's FRD, unless the profile maps them itself.
-  ReadOptions frd = options;
-  if (!frd.C_s_b) frd.C_s_b = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
-  const std::array<double, kChannelCount> unit{1, 1, 1, 1, 1, 1};
-  finish_log(out, frd, unit, Signal::kRate, Signal::kRate);
+  finish_rep103_log(out, options);
 }
 
 }  // namespace inswb::detail
