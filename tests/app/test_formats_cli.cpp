@@ -198,6 +198,36 @@ TEST_F(FormatsCli, McapOfEveryCompressionGivesTheCsvResults) {
     EXPECT_NEAR(a[k].get<double>(), b[k].get<double>(), 1e-6) << k;
 }
 
+// A session whose logs are ROS 2 bags: a bag folder (hashed as its files) with its topic named
+// in `input:`, and an MCAP; run twice, the second run reuses both stages; a changed file of the
+// bag makes its stage run again (and align, which takes the allan stage's noise.json).
+TEST_F(FormatsCli, SessionOfRos2BagsIsIncremental) {
+  const fs::path fixtures = testsupport::source_dir() / "tests/fixtures/ros2";
+  const fs::path bag = dir_ / "session_bag2";
+  fs::copy(dir_ / "static_bag2", bag, fs::copy_options::recursive | fs::copy_options::skip_existing);
+  write_text(dir_ / "ros2_session.yaml",
+             "schema_version: 1\nunit: {serial: ROS2-001, profile: " + (dir_ / "imu500_ros.yaml").string() +
+                 "}\nsite: {lat_deg: 23.0293, lon_deg: 120.2203, height_m: 30}\nstages:\n  allan:\n    log: " +
+                 bag.string() + "\n    input: {format: rosbag2, topic: /imu}\n  align:\n    log: " +
+                 (fixtures / "static_zstd.mcap").string() + "\n  report: {enabled: false}\n");
+  const fs::path out = dir_ / "ros2_session_out";
+  const std::vector<std::string> run = {"run",  (dir_ / "ros2_session.yaml").string(), "-o", out.string(),
+                                        "--db", (dir_ / "ros2_history.db").string()};
+  CliRun r = inswb(run);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_TRUE(fs::exists(out / "noise.json"));
+  EXPECT_TRUE(fs::exists(out / "alignment.json"));
+  r = inswb(run);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("allan: unchanged since"));
+  EXPECT_THAT(r.out, HasSubstr("align: unchanged since"));
+  std::ofstream(bag / "metadata.yaml", std::ios::app) << "# touched\n";
+  r = inswb(run);
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("allan: running"));
+  EXPECT_THAT(r.out, HasSubstr("align: running"));  // it takes the new noise.json
+}
+
 TEST_F(FormatsCli, ProvenanceKeepsGpsTimeAndTheSiteSource) {
   const fs::path log = dir_ / "static_nov/static.gps";
   const CliRun r = inswb({"inspect", log.string(), "--site-from", log.string(), "-o", (dir_ / "prov").string()});

@@ -119,7 +119,8 @@ TEST(InputResolution, TheWordsAndNumbersBecomeTypedOptions) {
 TEST(InputResolution, AWordNotKnownIsNamedWithTheValidOnes) {
   InputOptions o;
   o.format = "xlsx";
-  EXPECT_EQ(error_of(o), "--format 'xlsx' is not one of: csv, columns, kfgins, psins, bin, novatel, rosbag");
+  EXPECT_EQ(error_of(o),
+            "--format 'xlsx' is not one of: csv, columns, kfgins, psins, bin, novatel, rosbag, rosbag2, mcap");
   o = {};
   o.gyro_unit = "furlong/s";
   EXPECT_EQ(error_of(o), "gyro unit 'furlong/s' is not one of: rad/s, deg/s, deg/h, rad, deg, counts");
