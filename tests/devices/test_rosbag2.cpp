@@ -283,6 +283,10 @@ TEST_F(Rosbag2, MetadataVersionsAndTheirRefusals) {
   EXPECT_THAT(storage, HasSubstr("storage 'rosbag_v2' is not read"));
   EXPECT_THAT(error_of(to_bag("lz4", "--folder --compression-mode file --compression-format lz4")),
               HasSubstr("compression format 'lz4' is not read"));
+  testsupport::write_text(dir_ / "v9" / "metadata.yaml",
+                          "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
+                          "  compression_mode: FILE\n  relative_file_paths: [v9_0.db3]\n");
+  EXPECT_THAT(error_of(dir_ / "v9"), HasSubstr("compression_mode FILE without a compression_format"));
   testsupport::write_text(dir_ / "v9" / "metadata.yaml", "rosbag2_bagfile_information: [1, 2");
   EXPECT_THAT(error_of(dir_ / "v9"), HasSubstr("YAML syntax"));
   testsupport::write_text(dir_ / "v9" / "metadata.yaml", "rosbag2_bagfile_information:\n  version: 5\n");

@@ -26,7 +26,8 @@ class Fields {
   explicit Fields(const std::filesystem::path& file) : file_(file.string()) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& why) const {
-    const YAML::Mark m = at.Mark();
+    // A key that is absent gives an invalid node, whose Mark() would throw.
+    const YAML::Mark m = at.IsDefined() ? at.Mark() : YAML::Mark::null_mark();
     throw InputError(file_, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0, why);
   }
 
