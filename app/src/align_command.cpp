@@ -115,7 +115,7 @@ nlohmann::json model_json(const align::SourcedFineModel& m) {
 int run(const AlignArgs& a, std::ostream& out, std::ostream& err) {
   const align::AlignmentOptions options = options_of(a);
   const ResolvedInput in = resolve_input(a.input);
-  if (!a.out_dir.empty()) refuse_output_onto_input(a.out_dir, {a.input.log});
+  refuse_output_inside_bag(a.out_dir, a.input.log);
   ImuLog log = read_imu_log(a.input.log, in.read);
   const SiteReference site =
       site_reference(require_site(a.site, log, "give the site: --lat DEG [--height M] (the log carries none)"));

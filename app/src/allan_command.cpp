@@ -80,7 +80,7 @@ calib::AllanOptions options_of(const AllanArgs& a) {
 
 int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
   const ResolvedInput in = resolve_input(a.input);
-  if (!a.out_dir.empty()) refuse_output_onto_input(a.out_dir, {a.input.log});
+  refuse_output_inside_bag(a.out_dir, a.input.log);
   const std::optional<Geodetic> site = resolve_site(a.site);
   const calib::AllanOptions base = options_of(a);
   ProgressLine progress("allan", a.progress);

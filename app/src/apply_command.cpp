@@ -24,6 +24,7 @@ int run(const ApplyArgs& a, std::ostream& out, std::ostream& err) {
   for (const auto& c : a.calibrations) inputs.emplace_back(c);
   if (!a.input.profile.empty()) inputs.emplace_back(a.input.profile);
   refuse_output_onto_input(a.out, inputs);
+  refuse_output_inside_bag(a.out, a.input.log);
   const ResolvedInput in = resolve_input(a.input);
   ImuLog log = read_imu_log(a.input.log, in.read);
   check_input_units(log, a.input, in, std::nullopt, err);

@@ -67,7 +67,7 @@ int run(const CalibrateArgs& a, std::ostream& out, std::ostream& err) {
   if (a.min_rest_s) o.detection.min_duration_s = *a.min_rest_s;
   throw_if_invalid(calib::validate(o), kFlags);
   const ResolvedInput in = resolve_input(a.input);
-  if (!a.out_dir.empty()) refuse_output_onto_input(a.out_dir, {a.input.log});
+  refuse_output_inside_bag(a.out_dir, a.input.log);
   const ImuLog log = read_imu_log(a.input.log, in.read);
   const Geodetic site = require_site(
       a.site, log, "give --lat and --height: the local gravity sets the scale (it varies by 0.5 % over latitude)");

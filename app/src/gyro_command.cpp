@@ -52,7 +52,7 @@ int run_gyro_table(const GyroArgs& a, std::ostream& out, std::ostream& err) {
     InputArgs in_args = a.input;
     in_args.log = a.logs[i];
     const ResolvedInput in = resolve_input(in_args);
-    refuse_output_onto_input(a.out_dir, {a.logs[i]});
+    refuse_output_inside_bag(a.out_dir, a.logs[i]);
     ImuLog log = i == 0 && first ? std::move(*first) : read_imu_log(a.logs[i], in.read);
     input_checks[a.logs[i]] = check_input_units(log, in_args, in, site, err);
     return log;
@@ -111,7 +111,7 @@ int run_gyro_poses(const GyroArgs& a, std::ostream& out, std::ostream& err) {
   InputArgs in_args = a.input;
   in_args.log = a.logs.front();
   const ResolvedInput in = resolve_input(in_args);
-  refuse_output_onto_input(a.out_dir, {a.logs.front()});
+  refuse_output_inside_bag(a.out_dir, a.logs.front());
   ImuLog log = read_imu_log(a.logs.front(), in.read);
   if (!a.accel_log.empty()) {
     InputArgs acc_args = a.input;

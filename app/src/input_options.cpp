@@ -109,16 +109,18 @@ void refuse_output_onto_input(const std::filesystem::path& output, const std::ve
     if (same)
       throw InputError(output.string(), 0, 0,
                        "the output would replace the input " + in.string() + ": choose another output path");
-    // A bag folder is its files: results written into it would change the input they came from.
-    if (std::filesystem::is_directory(in, ec)) {
-      const auto bag = std::filesystem::weakly_canonical(in, ec).generic_string() + "/";
-      const auto out = std::filesystem::weakly_canonical(output, ec).generic_string() + "/";
-      if (out.rfind(bag, 0) == 0)
-        throw InputError(
-            output.string(), 0, 0,
-            "the output would be inside the input bag folder " + in.string() + ": choose another output path");
-    }
   }
+}
+
+void refuse_output_inside_bag(const std::filesystem::path& output, const std::filesystem::path& log) {
+  std::error_code ec;
+  if (output.empty() || !std::filesystem::is_directory(log, ec)) return;
+  const auto bag = std::filesystem::weakly_canonical(log, ec).generic_string() + "/";
+  const auto out = std::filesystem::weakly_canonical(output, ec).generic_string() + "/";
+  if (out.rfind(bag, 0) == 0)
+    throw InputError(
+        output.string(), 0, 0,
+        "the output would be inside the input bag folder " + log.string() + ": choose another output path");
 }
 
 ResolvedInput resolve_input(const InputArgs& a) {

@@ -63,9 +63,11 @@ nlohmann::json check_input_units(const LogView& view, const std::string& source,
 /// stream) in the binary format, with no axis remapping, slicing, topic or counts to convert.
 /// Otherwise nullptr (read it with read_imu_log).
 std::unique_ptr<MappedBinaryLog> map_if_plain(const InputArgs& args, const ResolvedInput& in);
-/// InputError when `output` names the same file as any of `inputs` (an output never replaces an
-/// input), or lies inside an input that is a folder (a rosbag2 bag: results would change it).
+/// InputError when `output` names the same file as any of `inputs` (an output never replaces an input).
 void refuse_output_onto_input(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs);
+/// InputError when the output folder lies inside `log` and `log` is a folder (a rosbag2 bag): the
+/// results would change the bag they came from. Nothing for an empty `output`.
+void refuse_output_inside_bag(const std::filesystem::path& output, const std::filesystem::path& log);
 /// The value `word` names in `table`; InputError "OPTION 'word' is not one of: ..." otherwise.
 template <typename E, std::size_t N>
 E pick(const std::string& word, const std::pair<const char*, E> (&table)[N], const char* option) {

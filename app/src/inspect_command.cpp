@@ -93,7 +93,7 @@ void print_text(std::ostream& out, const InspectReport& r, const ImuLog& log, co
 
 int run(const InspectArgs& a, std::ostream& out) {
   const ResolvedInput in = resolve_input(a.input);
-  if (!a.out_dir.empty()) refuse_output_onto_input(a.out_dir, {a.input.log});
+  refuse_output_inside_bag(a.out_dir, a.input.log);
   InspectOptions opts = a.options;
   opts.site = resolve_site(a.site);
   opts.profile = in.profile;
