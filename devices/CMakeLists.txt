@@ -40,6 +40,7 @@ add_library(inswb_devices
   src/formats/ros2/ros2_reader.cpp
   src/formats/ros2/rosbag2_metadata.cpp
   src/formats/ros2/rosbag2_source.cpp
+  src/formats/ros2/rosbag2_sqlite.cpp
   src/formats/ros2/temperature_match.cpp
   src/formats/site_source.cpp
   src/formats/text_scan.cpp

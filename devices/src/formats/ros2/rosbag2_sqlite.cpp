@@ -1,0 +1,1 @@
+// Being moved here from rosbag2_source.cpp (issue 26).
