@@ -41,8 +41,8 @@ add_library(inswb_devices
   src/formats/ros2/rosbag2_metadata.cpp
   src/formats/ros2/rosbag2_source.cpp
   src/formats/ros2/rosbag2_sqlite.cpp
-  src/formats/ros2/temperature_match.cpp
   src/formats/site_source.cpp
+  src/formats/temperature_match.cpp
   src/formats/text_scan.cpp
   src/formats/whitespace_readers.cpp
   # inspect/: the checks of `inspect` (timing, units and rest, static/moving)

@@ -21,7 +21,8 @@ void add_input_options(CLI::App& cmd, InputArgs& a, bool with_log) {
   cmd.add_option("--start-gps", o.start_gps_s, "window start [GPS seconds of week] (logs with GPS time: NovAtel)");
   cmd.add_option("--end-gps", o.end_gps_s, "window end [GPS seconds of week]");
   cmd.add_option("--topic", o.topic, "ROS bag: the sensor_msgs/Imu topic (default: the only one)");
-  cmd.add_option("--temp-topic", o.temp_topic, "ROS 2 bag: a sensor_msgs/msg/Temperature topic, the log's temperature");
+  cmd.add_option("--temp-topic", o.temp_topic,
+                 "ROS bag: a sensor_msgs/Temperature topic, the log's temperature channel");
   cmd.add_option("--imu-type", o.imu_type, "NovAtel: the IMU type (stim300, isa100c, ...; needed for RAWIMUS)");
   cmd.add_option("--gyro-unit", o.gyro_unit, "rad/s|deg/s|deg/h|rad|deg|counts");
   cmd.add_option("--accel-unit", o.accel_unit, "m/s^2|g|mg|m/s|counts");

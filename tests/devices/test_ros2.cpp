@@ -259,7 +259,7 @@ TEST(Ros2Mcap, TemperatureTopicBecomesTheTemperatureChannel) {
   ReadOptions wrong;
   wrong.temp_topic = "/imu";
   EXPECT_THAT(error_of(fixture("with_temp.mcap"), wrong), HasSubstr("not sensor_msgs/msg/Temperature"));
-  EXPECT_THAT(error_of(fixture("static.csv"), o), HasSubstr("--temp-topic is for ROS 2 bags"));
+  EXPECT_THAT(error_of(fixture("static.csv"), o), HasSubstr("--temp-topic is for ROS bags"));
 }
 
 TEST(Ros2Mcap, BatchingDriverShowsInItsStampLag) {

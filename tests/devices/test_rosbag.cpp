@@ -78,6 +78,25 @@ TEST_F(Rosbag, ZeroStampsFallBackToRecordTimeAndSayIt) {
   EXPECT_THAT(log.notes[0], HasSubstr("record times"));
 }
 
+// The writer's thermometer: 20 + 0.5 N degC at t0 + N s (N = 1 ... 5), so a sample at t s between
+// two readings reads 20 + 0.5 t, and the samples before the first take 20.5.
+TEST_F(Rosbag, TemperatureTopicBecomesTheTemperatureChannel) {
+  ASSERT_EQ(to_bag("temp.bag", "--temp-topic /imu/temperature"), 0);
+  ReadOptions o;
+  o.temp_topic = "/imu/temperature";
+  const ImuLog log = read_imu_log(dir_ / "temp.bag", o);
+  ASSERT_EQ(log.temp_degC.size(), log.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const double t_s = static_cast<double>(log.t_ns[i] - 1'700'000'000'000'000'000LL) * 1e-9;
+    EXPECT_NEAR(log.temp_degC[i], t_s < 1.0 ? 20.5 : 20.0 + 0.5 * t_s, 1e-9) << i;
+  }
+  EXPECT_TRUE(log.notes.empty());
+  o.temp_topic = "/imu";
+  EXPECT_THAT(error_of(dir_ / "temp.bag", o), HasSubstr("carries sensor_msgs/Imu, not sensor_msgs/Temperature"));
+  o.temp_topic = "/nope";
+  EXPECT_THAT(error_of(dir_ / "temp.bag", o), HasSubstr("no topic '/nope'"));
+}
+
 TEST_F(Rosbag, TopicChoice) {
   ASSERT_EQ(to_bag("two.bag", "--extra-topic /imu2"), 0);
   EXPECT_THAT(error_of(dir_ / "two.bag"), HasSubstr("several sensor_msgs/Imu topics"));

@@ -4,14 +4,16 @@ sensor_msgs/Imu through ROS's own python3-rosbag: REP-103 axes (FRD -> FLU: y an
 header.stamp from the time column (t0 offset added), record time = stamp + 1 ms.
 
 usage: csv_to_rosbag.py CSV BAG [--topic /imu] [--compression none|bz2|lz4] [--zero-stamps]
-       [--extra-topic /imu2] [--t0 1700000000]
+       [--extra-topic /imu2] [--t0 1700000000] [--temp-topic /imu/temperature]
+
+--temp-topic: a sensor_msgs/Temperature topic at 1 Hz from t0 on, 20 + 0.5 N degC at t0 + N s.
 """
 import argparse
 import csv
 
 import rosbag
 import rospy
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, Temperature
 from std_msgs.msg import String
 
 
@@ -24,6 +26,7 @@ def main():
     p.add_argument("--zero-stamps", action="store_true")
     p.add_argument("--extra-topic", default="")
     p.add_argument("--t0", type=int, default=1700000000)
+    p.add_argument("--temp-topic", default="")
     a = p.parse_args()
     with open(a.csv) as f, rosbag.Bag(a.bag, "w", compression=a.compression) as bag:
         rows = (r for r in f if r.strip() and not r.startswith("#"))
@@ -51,6 +54,13 @@ def main():
             bag.write(a.topic, m, record)
             if a.extra_topic:
                 bag.write(a.extra_topic, m, record)
+            if a.temp_topic and ns is not None and ns % 10**9 == 0:
+                t = Temperature()
+                t.header.stamp = stamp
+                t.header.frame_id = "imu_link"
+                t.temperature = 20.0 + 0.5 * (ns // 10**9)
+                t.variance = 0.01
+                bag.write(a.temp_topic, t, record)
 
 
 if __name__ == "__main__":

@@ -272,10 +272,9 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   if (!options.topic.empty() && !is_ros_bag(result.format))
     throw InputError(path.string(), 0, 0,
                      std::string("--topic is for ROS bags; this log is ") + format_name(result.format));
-  if (!options.temp_topic.empty() && result.format != LogFormat::kRosbag2 && result.format != LogFormat::kMcap)
-    throw InputError(
-        path.string(), 0, 0,
-        std::string("--temp-topic is for ROS 2 bags (rosbag2, mcap); this log is ") + format_name(result.format));
+  if (!options.temp_topic.empty() && !is_ros_bag(result.format))
+    throw InputError(path.string(), 0, 0,
+                     std::string("--temp-topic is for ROS bags; this log is ") + format_name(result.format));
   if (options.time_unit && result.format != LogFormat::kCsv && result.format != LogFormat::kColumns)
     throw InputError(path.string(), 0, 0,
                      std::string("--time-unit is for the time column of a CSV or columns file; a ") +

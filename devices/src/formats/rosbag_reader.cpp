@@ -4,6 +4,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Temperature.h>
 
 #include <cstring>
 #include <inswb/devices/error.hpp>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "rosbag_check.hpp"
+#include "temperature_match.hpp"
 #include "text_readers.hpp"
 #include "text_scan.hpp"
 
@@ -19,6 +21,7 @@ namespace inswb::detail {
 namespace {
 
 constexpr const char* kImuType = "sensor_msgs/Imu";
+constexpr const char* kTemperatureType = "sensor_msgs/Temperature";
 std::string topic_list(const std::vector<const rosbag::ConnectionInfo*>& connections) {
   std::string s;
   for (const rosbag::ConnectionInfo* c : connections)
@@ -107,6 +110,39 @@ bool read_messages(const std::filesystem::path& path, const rosbag::Bag& bag, co
   return !record_time;
 }
 
+// A sensor_msgs/Temperature topic (--temp-topic) as the log's temperature channel, matched by time
+// (header.stamp, or the record time when it is zero).
+void read_temperature(const std::filesystem::path& path, const rosbag::Bag& bag, const std::string& topic,
+                      ImuLog& log) {
+  rosbag::View all(bag);
+  const rosbag::ConnectionInfo* named = nullptr;
+  for (const rosbag::ConnectionInfo* c : all.getConnections())
+    if (c->topic == topic) named = c;
+  if (!named) fail(path, 0, 0, "the bag has no topic '" + topic + "'; its topics: " + topic_list(all.getConnections()));
+  if (named->datatype != kTemperatureType)
+    fail(path, 0, 0, "topic '" + topic + "' carries " + named->datatype + ", not " + kTemperatureType);
+  std::vector<TemperatureReading> readings;
+  long number = 0;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic))) {
+    ++number;
+    sensor_msgs::Temperature::ConstPtr t;
+    try {
+      t = m.instantiate<sensor_msgs::Temperature>();
+    } catch (const ros::Exception& e) {
+      fail(path, number, 0,
+           "topic '" + topic + "', message " + std::to_string(number) + ": not a " + kTemperatureType +
+               " (roscpp: " + e.what() + ")");
+    }
+    if (!t)
+      fail(path, number, 0,
+           "topic '" + topic + "', message " + std::to_string(number) + ": a " + m.getDataType() + ", where " +
+               kTemperatureType + " was expected");
+    const ros::Time at = t->header.stamp.isZero() ? m.getTime() : t->header.stamp;
+    readings.push_back({static_cast<std::int64_t>(at.toNSec()), t->temperature});
+  }
+  if (std::string note = match_temperature(log, readings, topic); !note.empty()) log.notes.push_back(note);
+}
+
 }  // namespace
 
 void read_rosbag(const std::filesystem::path& path, const ReadOptions& options, ReadResult& out) {
@@ -125,6 +161,7 @@ void read_rosbag(const std::filesystem::path& path, const ReadOptions& options, 
       out.log.notes.push_back(
           "topic '" + c->topic +
           "': header.stamp is zero, so the bag's record times are used; they carry the recorder's delay and jitter");
+    if (!options.temp_topic.empty()) read_temperature(path, bag, options.temp_topic, out.log);
   } catch (const rosbag::BagUnindexedException&) {
     fail(path, 0, 0, "the bag is unindexed (recording interrupted?): run `rosbag reindex` on a copy first");
   } catch (const ros::Exception& e) {  // rosbag's BagException and roscpp's serialization errors

@@ -18,7 +18,7 @@ struct InputOptions {
   std::string gyro_unit, accel_unit, time_unit;
   std::string imu_type;    // NovAtel IMU type (RAWIMUS)
   std::string topic;       // ROS bag topic
-  std::string temp_topic;  // ROS 2 bag: its sensor_msgs/msg/Temperature topic
+  std::string temp_topic;  // ROS bag: its sensor_msgs/Temperature topic
   std::optional<double> rate_hz, start_s, end_s, start_gps_s, end_gps_s;
 };
 

@@ -41,7 +41,7 @@ struct ReadOptions {
   std::optional<Eigen::Matrix3d> C_s_b;  // from the device profile: remap sensor -> body axes
   std::optional<int> novatel_imu;        // NovAtel IMU Type code (--imu-type): RAWIMUS needs it
   std::string topic;                     // ROS bag topic; empty: the bag's only sensor_msgs/Imu
-  std::string temp_topic;                // ROS 2 bag: a sensor_msgs/msg/Temperature topic, the log's temperature
+  std::string temp_topic;                // ROS bag: a sensor_msgs/Temperature topic, the log's temperature
 };
 
 struct LogAnomaly {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "../temperature_match.hpp"
 #include "../text_readers.hpp"
 #include "../text_scan.hpp"
 #include "cdr.hpp"
 #include "message_source.hpp"
-#include "temperature_match.hpp"
 
 namespace inswb::detail {
 namespace {
