@@ -242,7 +242,7 @@ void convolve_direct(const double* x, std::size_t count, const std::vector<doubl
 // outputs, and with symmetric taps the convolution is the centred correlation above.
 class FftConvolver {
  public:
-  FftConvolver(const std::vector<double>& h, std::size_t nfft) : nfft_(nfft), in_(nfft, 0.0), out_(nfft) {
+  FftConvolver(const std::vector<double>& h, std::size_t nfft) : in_(nfft, 0.0), out_(nfft) {
     fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
     std::vector<double> padded(nfft, 0.0);
     std::copy(h.begin(), h.end(), padded.begin());
@@ -260,7 +260,6 @@ class FftConvolver {
   }
 
  private:
-  std::size_t nfft_;
   Eigen::FFT<double> fft_;
   std::vector<std::complex<double>> taps_, spectrum_;
   std::vector<double> in_, out_;
