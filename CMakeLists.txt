@@ -41,6 +41,7 @@ find_package(FastFloat REQUIRED)                # Debian's libfast-float-dev: de
 find_package(SQLite3 REQUIRED)                  # the units' history (app/) and rosbag2 bags, libsqlite3-dev
 # ROS 2 storages (devices/src/formats/ros2): MCAP chunks and rosbag2 file compression. Debian's
 # liblz4-dev and libzstd-dev ship pkg-config files only.
+find_package(fastcdr REQUIRED)                  # CDR of ROS 2 messages: eProsima's, as rmw_fastrtps, libfastcdr-dev
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(inswb_lz4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(inswb_zstd REQUIRED IMPORTED_TARGET libzstd)

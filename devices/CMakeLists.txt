@@ -57,4 +57,4 @@ target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices
   PUBLIC Eigen3::Eigen
   PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB FastFloat::fast_float Threads::Threads
-          PkgConfig::inswb_lz4 PkgConfig::inswb_zstd SQLite::SQLite3 yaml-cpp inswb_warnings)
+          PkgConfig::inswb_lz4 PkgConfig::inswb_zstd SQLite::SQLite3 yaml-cpp fastcdr inswb_warnings)
