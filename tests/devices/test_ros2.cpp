@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <inswb/devices/error.hpp>
@@ -294,6 +296,87 @@ TEST(Ros2Mcap, AFileCutShortReadsUpToItsLastWholeRecord) {
   }
   EXPECT_GT(prefixes, 20u);
   std::filesystem::remove_all(dir);
+}
+
+// Bags the tests' Python writer makes of static.csv, then altered with the sqlite3 shell or a text
+// edit as a foreign or broken recorder would leave them.
+class Ros2Altered : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testsupport::temp_dir("ros2_altered"); }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path bag(const std::string& name, const std::string& args) {
+    const auto out = dir_ / name;
+    const std::string cmd = "/usr/bin/python3 " +
+                            (testsupport::source_dir() / "tests/support/csv_to_rosbag2.py").string() + " " +
+                            fixture("static.csv").string() + " " + out.string() + " " + args;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return out;
+  }
+  static void sql(const std::filesystem::path& db, const std::string& statement) {
+    const std::string cmd = "sqlite3 " + db.string() + " \"" + statement + "\"";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  std::filesystem::path dir_;
+};
+
+// A count from the file is a hint: 2^64 − 1 messages announced for 600 reserves nothing absurd.
+TEST_F(Ros2Altered, AnAbsurdMessageCountIsOnlyAHint) {
+  const auto folder = bag("huge_count", "--folder --layout iron");
+  std::ifstream in(folder / "metadata.yaml");
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  in.close();
+  std::size_t replaced = 0;
+  for (std::size_t at = text.find("message_count: 600"); at != std::string::npos;
+       at = text.find("message_count: 600", at)) {
+    text.replace(at, 18, "message_count: 18446744073709551615");
+    ++replaced;
+  }
+  ASSERT_GT(replaced, 0u);
+  std::ofstream(folder / "metadata.yaml", std::ios::trunc) << text;
+  EXPECT_EQ(read_imu_log(folder, {}).size(), 600u);
+}
+
+// A driver stamping with the time since boot: the lag is ~1.7e9 s, and its jitter of a few
+// microseconds is still seen (the lags are kept relative to the first), with a note.
+TEST_F(Ros2Altered, StampsOnAnotherClockKeepTheirLagResolutionAndSayIt) {
+  const auto db = bag("boot.db3", "--t0 100");
+  sql(db, "UPDATE messages SET timestamp = timestamp + 1700000000000000000 + (id % 3) * 1000");
+  const ImuLog log = read_imu_log(db, {});
+  ASSERT_TRUE(log.stamp_lag);
+  EXPECT_NEAR(log.stamp_lag->min_s, 1.7e9 + 1e-3, 1e-6);
+  EXPECT_NEAR(log.stamp_lag->max_s - log.stamp_lag->min_s, 2e-6, 1e-7);
+  ASSERT_EQ(log.notes.size(), 1u);
+  EXPECT_THAT(log.notes[0], HasSubstr("another clock"));
+  EXPECT_EQ(log.t_ns.front(), 100'100'000'000LL);  // the samples keep their stamps (t0 100 s + 0.1 s)
+}
+
+// CDR of a sensor_msgs/msg/Temperature laid out by hand, as hex for the sqlite3 shell.
+std::string temperature_hex(double degC) {
+  Bytes b{false, std::string("\x00\x01\x00\x00", 4)};
+  b.i32(1700000001);
+  b.u32(0);
+  b.u32(4);
+  b.s += "imu";
+  b.s += '\0';
+  b.f64(degC);
+  b.f64(0.01);
+  static const char* kHex = "0123456789ABCDEF";
+  std::string hex;
+  for (const unsigned char c : b.s) hex += std::string{kHex[c >> 4], kHex[c & 15]};
+  return hex;
+}
+
+TEST_F(Ros2Altered, ATemperatureThatIsNoneIsRefusedByItsMessage) {
+  const auto db = bag("nan_temp.db3", "--temp-topic /imu/temperature");
+  sql(db, "UPDATE messages SET data = X'" + temperature_hex(std::nan("")) +
+              "' WHERE id = (SELECT MIN(m.id) FROM messages m JOIN topics t ON m.topic_id = t.id WHERE t.name = "
+              "'/imu/temperature')");
+  ReadOptions o;
+  o.temp_topic = "/imu/temperature";
+  EXPECT_THAT(error_of(db, o), ::testing::AllOf(HasSubstr("messages row"), HasSubstr("is not a temperature")));
+  sql(db, "UPDATE messages SET data = X'" + temperature_hex(-300.0) +
+              "' WHERE topic_id = (SELECT id FROM topics WHERE name = '/imu/temperature')");
+  EXPECT_THAT(error_of(db, o), HasSubstr("below -273.15"));
 }
 
 TEST(Ros2Formats, GuessedFromTheBytesAndFoldersAreBagsOnly) {

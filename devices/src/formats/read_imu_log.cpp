@@ -162,6 +162,12 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   if (head.substr(0, 13) == "#ROSBAG V2.0\n") return LogFormat::kRosbag;
   if (head.substr(0, detail::kMcapMagic.size()) == detail::kMcapMagic) return LogFormat::kMcap;
   if (head.substr(0, detail::kSqliteMagic.size()) == detail::kSqliteMagic) return LogFormat::kRosbag2;
+  // A rosbag2 file stored compressed (compression_mode FILE) given on its own.
+  if (head.substr(0, 4) == "\x28\xB5\x2F\xFD" && path.string().size() > 9 &&
+      path.string().compare(path.string().size() - 9, 9, ".db3.zstd") == 0)
+    return LogFormat::kRosbag2;
+  if (!head.empty() && head.size() < detail::kMcapMagic.size() && detail::kMcapMagic.substr(0, head.size()) == head)
+    throw InputError(path.string(), 0, 0, "an MCAP file cut inside its 8-byte magic: nothing to read");
   if (path.filename() == "metadata.yaml" && head.find("rosbag2_bagfile_information") != std::string_view::npos)
     return LogFormat::kRosbag2;
   if (head.substr(0, 8) == "#ROSBAG ")

@@ -13,6 +13,8 @@ double held_s(std::int64_t a_ns, std::int64_t b_ns) { return static_cast<double>
 std::string match_temperature(ImuLog& log, std::vector<TemperatureReading>& readings, const std::string& topic) {
   if (log.size() == 0) return {};
   if (readings.empty()) return "temperature topic '" + topic + "' holds no message: the log has no temperature channel";
+  std::size_t backwards = 0;
+  for (std::size_t i = 1; i < readings.size(); ++i) backwards += readings[i].t_ns < readings[i - 1].t_ns;
   std::stable_sort(readings.begin(), readings.end(),
                    [](const TemperatureReading& a, const TemperatureReading& b) { return a.t_ns < b.t_ns; });
   log.temp_degC.resize(log.size());
@@ -34,13 +36,18 @@ std::string match_temperature(ImuLog& log, std::vector<TemperatureReading>& read
   const double before_s = held_s(log.t_ns.front(), readings.front().t_ns);
   const double after_s = held_s(readings.back().t_ns, log.t_ns.back());
   const double limit_s = 2.0 * interval_s;
-  if (readings.size() > 1 && before_s <= limit_s && after_s <= limit_s) return {};
+  std::string order;
+  if (backwards > 0)
+    order = "temperature topic '" + topic + "': its stamps go backwards " + std::to_string(backwards) +
+            " time(s): the readings are matched in time order; ";
+  if (readings.size() > 1 && before_s <= limit_s && after_s <= limit_s)
+    return order.empty() ? order : order.substr(0, order.size() - 2);
   char text[256];
   std::snprintf(text, sizeof text,
                 "temperature topic '%s': %zu reading(s) over the log; %.3g s before the first and %.3g s after the "
                 "last take the nearest reading",
                 topic.c_str(), readings.size(), std::max(before_s, 0.0), std::max(after_s, 0.0));
-  return text;
+  return order + text;
 }
 
 }  // namespace inswb::detail

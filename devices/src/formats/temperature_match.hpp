@@ -16,7 +16,7 @@ struct TemperatureReading {
 /// the readings around it (a thermometer is read far slower than the IMU, and temperature changes
 /// slowly); samples before the first or after the last reading take that reading. Returns a note
 /// when that held value spans more than two reading intervals, or when there is no reading at all
-/// (then temp_degC stays empty).
+/// (then temp_degC stays empty), and when the readings' stamps go backwards (they are sorted).
 std::string match_temperature(ImuLog& log, std::vector<TemperatureReading>& readings, const std::string& topic);
 
 }  // namespace inswb::detail

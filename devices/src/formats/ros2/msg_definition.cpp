@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cdr.hpp"
+#include "mcap_records.hpp"
 
 namespace inswb::detail::ros2 {
 namespace {
@@ -72,7 +73,9 @@ std::map<std::string, Fields> parse_sections(const std::string& text) {
   return sections;
 }
 
-std::string field_text(const std::pair<std::string, std::string>& f) { return f.first + " " + f.second; }
+std::string field_text(const std::pair<std::string, std::string>& f) {
+  return mcap::printable(f.first + " " + f.second);
+}
 
 std::string compare(const std::string& name, const Fields& found, const Fields& expected) {
   for (std::size_t i = 0; i < std::max(found.size(), expected.size()); ++i) {
@@ -118,19 +121,20 @@ const char* type_name(MessageType type) {
 bool names_type(const Topic& topic, MessageType type) { return normalized(topic.type) == normalized(type_name(type)); }
 
 std::string check_topic(const Topic& topic, MessageType type) {
-  const std::string where = "topic '" + topic.name + "' ";
+  using mcap::printable;  // names from the file, fit for a terminal
+  const std::string where = "topic '" + printable(topic.name) + "' ";
   if (!names_type(topic, type))
-    return where + "carries " + (topic.type.empty() ? "messages of no declared type" : topic.type) + ", not " +
-           type_name(type);
+    return where + "carries " + (topic.type.empty() ? "messages of no declared type" : printable(topic.type)) +
+           ", not " + type_name(type);
   if (topic.encoding != "cdr")
-    return where + "holds '" + topic.encoding + "'-encoded messages; inswb reads ROS 2's CDR";
+    return where + "holds '" + printable(topic.encoding) + "'-encoded messages; inswb reads ROS 2's CDR";
   std::string why;
   if (topic.schema_encoding == "ros2msg")
     why = check_ros2msg(topic.schema, type);
   else if (topic.schema_encoding == "ros2idl")
     why = check_ros2idl(topic.schema, type);
   else if (!topic.schema_encoding.empty() || !topic.schema.empty())
-    why = "its definition is in '" + topic.schema_encoding + "', not ROS 2's ros2msg or ros2idl";
+    why = "its definition is in '" + printable(topic.schema_encoding) + "', not ROS 2's ros2msg or ros2idl";
   return why.empty() ? why : where + why;
 }
 
