@@ -350,6 +350,15 @@ TEST_F(Ros2Altered, StampsOnAnotherClockKeepTheirLagResolutionAndSayIt) {
   EXPECT_EQ(log.t_ns.front(), 100'100'000'000LL);  // the samples keep their stamps (t0 100 s + 0.1 s)
 }
 
+// Rows replayed out of their stamps' order (rosbag2 replays by timestamp): the sample that goes back
+// is named by its message number on the topic (row 3 now plays second, so message 3 is row 2, stamped
+// before it), not by a line the bag does not have.
+TEST_F(Ros2Altered, ATimeGoingBackIsNamedByItsMessage) {
+  const auto db = bag("back.db3", "");
+  sql(db, "UPDATE messages SET timestamp = timestamp - 150000000 WHERE id = 3");
+  EXPECT_THAT(error_of(db), HasSubstr("back.db3: ROS 2 topic /imu, message 3: time goes backwards"));
+}
+
 // CDR of a sensor_msgs/msg/Temperature laid out by hand, as hex for the sqlite3 shell.
 std::string temperature_hex(double degC) {
   Bytes b{false, std::string("\x00\x01\x00\x00", 4)};

@@ -342,6 +342,9 @@ ImuLog read_imu_log(const std::filesystem::path& path, const ReadOptions& option
     const LogAnomaly& a = r.anomalies.front();
     std::string reason = describe(a);
     if (r.anomalies.size() > 1) reason += " (and " + std::to_string(r.anomalies.size() - 1) + " more such problems)";
+    // A bag has no lines: its readers number the messages of the topic read (r.log.device names it).
+    if (is_ros_bag(r.format))
+      throw InputError(path.string(), 0, 0, r.log.device + ", message " + std::to_string(a.line) + ": " + reason);
     throw InputError(path.string(), a.line, a.column, reason);
   }
   if (r.log.size() == 0)
