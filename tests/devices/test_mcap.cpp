@@ -442,6 +442,48 @@ TEST(McapBuilt, AChannelMissingFromTheSummaryIsNotedAndItsMessagesSkipped) {
   EXPECT_NE(r.notes[0].find("channel 4 (/extra) is in the data section but not in the summary"), std::string::npos);
 }
 
+// 20000 channels of distinct topics: merged by a map, not by a search of the topic list (65536
+// took 12 s that way).
+std::string many_channels(int n) {
+  std::string data = schema_record(1, "sensor_msgs/msg/Imu", "std_msgs/Header header\n");
+  for (int i = 1; i <= n; ++i) data += channel_record(static_cast<std::uint16_t>(i), 1, "/t" + std::to_string(i));
+  for (int i = 1; i <= n; i += n / 4)
+    data += message_record(static_cast<std::uint16_t>(i), 0, 5, "m" + std::to_string(i));
+  return data;
+}
+
+TEST(McapBuilt, TwentyThousandChannelsOfDistinctTopicsAreListedOnceEach) {
+  const int n = 20000;
+  const Read r =
+      read_all(write_file("channels.mcap", with_summary(many_channels(n) + channel_record(n + 1, 1, "/t7"), "")));
+  ASSERT_EQ(r.topics.size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(r.topics[0], "/t1|sensor_msgs/msg/Imu|cdr|ros2msg|1");
+  EXPECT_EQ(r.topics[6], "/t7|sensor_msgs/msg/Imu|cdr|ros2msg|0");  // channel 20001 joins channel 7's topic
+  EXPECT_EQ(r.topics[n - 1], "/t20000|sensor_msgs/msg/Imu|cdr|ros2msg|0");
+  EXPECT_EQ(r.payloads, (std::vector<std::string>{"/t1:m1", "/t5001:m5001", "/t10001:m10001", "/t15001:m15001"}));
+  EXPECT_TRUE(r.notes.empty());
+}
+
+TEST(McapBuilt, ThousandsOfChannelsMissingFromTheSummaryGiveOneNote) {
+  const std::string summary = schema_record(1, "sensor_msgs/msg/Imu", "") + channel_record(1, 1, "/t1");
+  const Read r = read_all(write_file("skipped.mcap", with_summary(many_channels(20000), summary)));
+  EXPECT_EQ(r.payloads, std::vector<std::string>{"/t1:m1"});
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0],
+            "19999 channels (2 (/t2), 3 (/t3), 4 (/t4), ...) are in the data section but not in the summary: their "
+            "messages were not read");
+}
+
+// Each topic holds its own copy of its schema: many channels of one large schema would make
+// gigabytes of a small file.
+TEST(McapBuilt, CopiesOfALargeSchemaBeyondTheBoundAreRefused) {
+  std::string data = schema_record(1, "sensor_msgs/msg/Imu", std::string(std::size_t{1} << 20, '#'));
+  for (int i = 1; i <= 300; ++i) data += channel_record(static_cast<std::uint16_t>(i), 1, "/t" + std::to_string(i));
+  const std::string why = error_of(write_file("big_schema.mcap", with_summary(data, "")));
+  EXPECT_NE(why.find("Channel at byte "), std::string::npos) << why;
+  EXPECT_NE(why.find("take more than the 256 MiB allowed"), std::string::npos) << why;
+}
+
 TEST(McapBuilt, AnAttachmentWithAWrongCrcIsRefused) {
   const std::string fields = le(0, 8) + le(0, 8) + str("cal.yaml") + str("text/yaml") + le(2, 8) + "ok";
   const std::string good = record(0x09, fields + le(crc_of(fields), 4));

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
+#include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include "mcap_records.hpp"
@@ -26,6 +28,11 @@ constexpr std::uint64_t kCrcStrideBytes = std::uint64_t{1} << 20;
 constexpr std::uint64_t kReleaseStrideBytes = std::uint64_t{32} << 20;
 constexpr std::int32_t kNoTopic = -1;       // no Channel record seen for the id
 constexpr std::int32_t kSkippedTopic = -2;  // a channel of the data section that the summary lacks
+// The schemas and topics held. Every topic holds its own copy of its schema's text (a Topic is
+// plain strings): 65536 channels of one 2.7 kB Imu schema take 180 MB, and of one 1 MB schema they
+// would take 64 GB from a 4 MB file; schemas in compressed chunks are not bounded by the file.
+constexpr std::uint64_t kMaxHeldBytes = std::uint64_t{256} << 20;
+constexpr std::size_t kNamedSkippedChannels = 3;  // the skipped channels a note names; it counts the rest
 
 // The file mapped read-only; pages behind the pass are dropped (MADV_DONTNEED on a private,
 // never written mapping only forgets them: a later access reads the file again).
@@ -96,6 +103,9 @@ class McapSource final : public MessageSource {
   void add_schema(const Record& r, const Place& place);
   bool add_channel(const Record& r, const Place& place, bool scanning);
   void add_note(const std::string& note);
+  void hold(std::uint64_t bytes, const Record& r, const Place& place);
+  void note_skipped_channels();
+  void forget_topics();
   void end_scan_short(std::uint64_t stop);
   [[noreturn]] void refuse_file(const std::string& why) const { throw InputError(path_.string(), 0, 0, why); }
 
@@ -105,6 +115,11 @@ class McapSource final : public MessageSource {
   std::vector<Topic> topics_;
   std::unordered_map<std::uint16_t, SchemaInfo> schemas_;
   std::vector<std::int32_t> topic_of_channel_ = std::vector<std::int32_t>(65536, kNoTopic);
+  // Channels of one topic, type and encoding are one topic to the reader: their index in topics_.
+  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> topic_index_;
+  std::uint64_t held_bytes_ = 0;               // what schemas_ and topics_ hold, bounded by kMaxHeldBytes
+  std::vector<std::string> skipped_channels_;  // "4 (/extra)": the first few the summary lacks
+  std::uint64_t skipped_channel_count_ = 0;
   std::vector<std::string> notes_;
   std::uint64_t header_end_ = 0;
   std::uint64_t data_limit_ = 0;  // the data section's records lie before this offset
@@ -168,9 +183,7 @@ bool McapSource::read_summary() {
       refuse(place_, r.op, pos, "its group lies outside the summary section");
   }
   if (!whole || !any_channel) {
-    topics_.clear();
-    schemas_.clear();
-    std::fill(topic_of_channel_.begin(), topic_of_channel_.end(), kNoTopic);
+    forget_topics();
     return false;
   }
   for (const auto& [channel, count] : counts)
@@ -218,6 +231,7 @@ void McapSource::walk_data(Pass& pass) {
     }
   }
   if (pass.scanning && !has_footer_) end_scan_short(data.size());
+  if (!pass.scanning) note_skipped_channels();
 }
 
 void McapSource::end_scan_short(std::uint64_t stop) {
@@ -253,8 +267,9 @@ void McapSource::on_record(const Record& r, const Place& place, Pass& pass, std:
     const Channel c = parse_channel(r, place);
     if (topic_of_channel_[c.id] == kNoTopic) {
       topic_of_channel_[c.id] = kSkippedTopic;
-      add_note("channel " + std::to_string(c.id) + " (" + printable(c.topic) +
-               ") is in the data section but not in the summary: its messages were not read");
+      if (skipped_channels_.size() < kNamedSkippedChannels)
+        skipped_channels_.push_back(std::to_string(c.id) + " (" + printable(c.topic) + ")");
+      ++skipped_channel_count_;
     }
   } else if (r.op == kMessage) {
     const mcap::Message m = parse_message(r, place);
@@ -276,34 +291,73 @@ void McapSource::on_record(const Record& r, const Place& place, Pass& pass, std:
 void McapSource::add_schema(const Record& r, const Place& place) {
   const Schema s = parse_schema(r, place);
   // §Schema: id 0 is invalid and ignored; copies of a schema are identical.
-  if (s.id != 0)
-    schemas_.try_emplace(s.id, SchemaInfo{std::string(s.name), std::string(s.encoding), std::string(s.data)});
+  if (s.id == 0 || schemas_.count(s.id)) return;
+  hold(sizeof(SchemaInfo) + s.name.size() + s.encoding.size() + s.data.size(), r, place);
+  schemas_.try_emplace(s.id, SchemaInfo{std::string(s.name), std::string(s.encoding), std::string(s.data)});
+}
+
+// Counts what is about to be copied, before the copy.
+void McapSource::hold(std::uint64_t bytes, const Record& r, const Place& place) {
+  held_bytes_ += bytes;
+  if (held_bytes_ > kMaxHeldBytes)
+    refuse(place, r.op, r.offset,
+           "the schemas and topics up to this record, each topic with its copy of its schema, take more than the " +
+               std::to_string(kMaxHeldBytes >> 20) + " MiB allowed");
 }
 
 bool McapSource::add_channel(const Record& r, const Place& place, bool scanning) {
   const Channel c = parse_channel(r, place);
   if (topic_of_channel_[c.id] != kNoTopic) return true;  // a copy (§Channel: copies are identical)
-  Topic topic;
-  topic.name = c.topic;
-  topic.encoding = c.message_encoding;
+  const SchemaInfo* schema = nullptr;
   if (c.schema_id != 0) {  // §Channel: schema_id 0 means the channel has no schema
     const auto it = schemas_.find(c.schema_id);
     if (it == schemas_.end() && !scanning) return false;
     if (it == schemas_.end())
       refuse(place, r.op, r.offset,
              "its schema " + std::to_string(c.schema_id) + " has no Schema record before it (mcap.dev/spec §Schema)");
-    topic.type = it->second.name;
-    topic.schema_encoding = it->second.encoding;
-    topic.schema = it->second.data;
+    schema = &it->second;
   }
-  // Channels of one topic, type and encoding are one topic to the reader.
-  std::size_t t = 0;
-  while (t < topics_.size() &&
-         !(topics_[t].name == topic.name && topics_[t].type == topic.type && topics_[t].encoding == topic.encoding))
-    ++t;
-  if (t == topics_.size()) topics_.push_back(std::move(topic));
-  topic_of_channel_[c.id] = static_cast<std::int32_t>(t);
+  const std::string type = schema ? schema->name : std::string();
+  const auto [at, added] = topic_index_.try_emplace(
+      std::make_tuple(std::string(c.topic), type, std::string(c.message_encoding)), topics_.size());
+  if (added) {
+    hold(sizeof(Topic) + c.topic.size() + type.size() + c.message_encoding.size() +
+             (schema ? schema->encoding.size() + schema->data.size() : 0),
+         r, place);
+    Topic topic;
+    topic.name = c.topic;
+    topic.type = type;
+    topic.encoding = c.message_encoding;
+    if (schema) {
+      topic.schema_encoding = schema->encoding;
+      topic.schema = schema->data;
+    }
+    topics_.push_back(std::move(topic));
+  }
+  topic_of_channel_[c.id] = static_cast<std::int32_t>(at->second);
   return true;
+}
+
+void McapSource::forget_topics() {
+  topics_.clear();
+  topic_index_.clear();
+  held_bytes_ = 0;
+  schemas_.clear();
+  std::fill(topic_of_channel_.begin(), topic_of_channel_.end(), kNoTopic);
+}
+
+// One note for all the channels the summary lacks: a file may have thousands.
+void McapSource::note_skipped_channels() {
+  if (skipped_channel_count_ == 0) return;
+  std::string named;
+  for (const std::string& c : skipped_channels_) named += (named.empty() ? "" : ", ") + c;
+  if (skipped_channel_count_ == 1) {
+    add_note("channel " + named + " is in the data section but not in the summary: its messages were not read");
+  } else {
+    const bool more = skipped_channel_count_ > skipped_channels_.size();
+    add_note(std::to_string(skipped_channel_count_) + " channels (" + named + (more ? ", ..." : "") +
+             ") are in the data section but not in the summary: their messages were not read");
+  }
 }
 
 void McapSource::add_note(const std::string& note) {
