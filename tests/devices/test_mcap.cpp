@@ -442,6 +442,71 @@ TEST(McapBuilt, AChannelMissingFromTheSummaryIsNotedAndItsMessagesSkipped) {
   EXPECT_NE(r.notes[0].find("channel 4 (/extra) is in the data section but not in the summary"), std::string::npos);
 }
 
+// Data records, what follows the Data End, a summary, and a footer whose summary_start is the
+// given offset (the summary's own when ~0, 0 when there is none).
+std::string with_footer_at(const std::string& data, const std::string& after_data_end, const std::string& summary,
+                           std::uint64_t summary_start = ~0ull) {
+  const std::string file = kMagic + kHeader + data + record(0x0F, le(0, 4)) + after_data_end;
+  if (summary_start == ~0ull) summary_start = summary.empty() ? 0 : file.size();
+  return file + summary + record(0x02, le(summary_start, 8) + le(0, 8) + le(0, 4)) + kMagic;
+}
+
+// mcap.dev/spec §File Structure: the summary starts where the data section's Data End ends. One
+// said to start amid the messages made the reader return those before it, without a word.
+TEST(McapBuilt, ASummaryStartInsideTheDataSectionIsRefusedNamingBothOffsets) {
+  const std::string defs = schema_record(1, "sensor_msgs/msg/Imu", "") + channel_record(1, 1, "/imu");
+  std::string messages;
+  for (int i = 0; i < 4; ++i) messages += message_record(1, static_cast<std::uint32_t>(i), 5 + i, "m");
+  const std::uint64_t data_end = kFirstRecord + defs.size() + messages.size();
+  const std::uint64_t footer = data_end + 13 + defs.size();
+  const std::string at = "Footer at byte " + std::to_string(footer) + ": the summary section is said to start at byte ";
+  const std::string inside =
+      ", inside the data section, whose Data End record lies at byte " + std::to_string(data_end);
+  // At the third message, at the first record, and amid a message whose data ends like a Data End.
+  const std::uint64_t third = kFirstRecord + defs.size() + messages.size() / 2;
+  EXPECT_EQ(error_of(write_file("ss.mcap", with_footer_at(defs + messages, "", defs, third))),
+            write_file("ss.mcap", "").string() + ": " + at + std::to_string(third) + inside + " (corrupted?)");
+  EXPECT_NE(error_of(write_file("ss.mcap", with_footer_at(defs + messages, "", defs, kFirstRecord)))
+                .find(at + std::to_string(kFirstRecord) + inside),
+            std::string::npos);
+  const std::string fake = message_record(1, 9, 9, record(0x0F, le(0, 4)));
+  const std::uint64_t after_fake = kFirstRecord + defs.size() + fake.size();
+  const std::string why = error_of(write_file("ss.mcap", with_footer_at(defs + fake + messages, "", defs, after_fake)));
+  EXPECT_NE(why.find("the summary section is said to start at byte " + std::to_string(after_fake) +
+                     ", inside the data section, whose Data End record lies at byte " +
+                     std::to_string(data_end + fake.size())),
+            std::string::npos)
+      << why;
+}
+
+TEST(McapBuilt, AFileWithItsFooterButNoDataEndIsRefused) {
+  const std::string file = kMagic + kHeader + schema_record(1, "x", "") + channel_record(1, 1, "/imu") +
+                           message_record(1, 0, 5, "m") + record(0x02, le(0, 8) + le(0, 8) + le(0, 4)) + kMagic;
+  const std::string why = error_of(write_file("no_data_end.mcap", file));
+  EXPECT_NE(why.find("has no Data End record before the footer at byte " + std::to_string(file.size() - 8 - 29)),
+            std::string::npos)
+      << why;
+}
+
+// Records after the Data End lie in no section: they are not read, and a note says so.
+TEST(McapBuilt, RecordsAfterTheDataEndAreNotedNotRead) {
+  const std::string defs = schema_record(1, "sensor_msgs/msg/Imu", "") + channel_record(1, 1, "/imu");
+  const std::string data = defs + message_record(1, 0, 5, "m0");
+  const std::string after = message_record(1, 1, 6, "m1") + message_record(1, 2, 7, "m2") + "\x03junk";
+  const std::uint64_t data_end = kFirstRecord + data.size(), footer = data_end + 13 + after.size();
+  for (const bool summary : {false, true}) {
+    SCOPED_TRACE(summary ? "before a summary" : "before the footer");
+    const Read r = read_all(write_file("after.mcap", with_footer_at(data, after, summary ? defs : "")));
+    EXPECT_EQ(r.payloads, std::vector<std::string>{"/imu:m0"});
+    ASSERT_EQ(r.notes.size(), 1u);
+    EXPECT_EQ(r.notes[0], "bytes " + std::to_string(data_end + 13) + " to " + std::to_string(footer) +
+                              ", after the Data End record at byte " + std::to_string(data_end) + " and before the " +
+                              (summary ? "summary section" : "footer") +
+                              ", lie in no section of the file (mcap.dev/spec §File Structure): they were not read (2 "
+                              "records, 2 of them Message or Chunk records, then 5 bytes of no record)");
+  }
+}
+
 // 20000 channels of distinct topics: merged by a map, not by a search of the topic list (65536
 // took 12 s that way).
 std::string many_channels(int n) {

@@ -131,6 +131,22 @@ Framing frame(std::string_view bytes, std::uint64_t offset, Record& record) {
   return Framing::kWhole;
 }
 
+RecordRun run_of_records(std::string_view bytes, std::uint64_t from, std::optional<std::uint8_t> stop) {
+  RecordRun run;
+  run.end = from;
+  Record r;
+  while (frame(bytes, run.end, r) == Framing::kWhole && r.op != 0) {
+    ++run.records;
+    if (r.op == kMessage || r.op == kChunk) ++run.data_records;
+    run.end = r.end();
+    if (stop && r.op == *stop) {
+      run.stop = r;
+      break;
+    }
+  }
+  return run;
+}
+
 Header parse_header(const Record& r, const Place& place) {
   Fields f(r, place);
   Header h;

@@ -69,6 +69,16 @@ enum class Framing { kWhole, kAtEnd, kCut };
 /// header or content runs past the end (then `record` holds what was read of its header).
 Framing frame(std::string_view bytes, std::uint64_t offset, Record& record);
 
+/// The records framed one after another from `from`, chunks not entered, while they frame whole
+/// and their opcode is not 0 (no record's, §Records), up to the first of kind `stop` included.
+struct RecordRun {
+  std::uint64_t records = 0;
+  std::uint64_t data_records = 0;  // Message and Chunk records among them
+  std::uint64_t end = 0;           // where the last of them ends (`from` when none)
+  std::optional<Record> stop;      // the first record of kind `stop`, when one was reached
+};
+RecordRun run_of_records(std::string_view bytes, std::uint64_t from, std::optional<std::uint8_t> stop = {});
+
 struct Header {
   std::string_view profile, library;
 };

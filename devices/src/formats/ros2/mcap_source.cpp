@@ -107,6 +107,10 @@ class McapSource final : public MessageSource {
   void note_skipped_channels();
   void forget_topics();
   void end_scan_short(std::uint64_t stop);
+  void check_data_end() const;
+  [[noreturn]] void refuse_data_end(std::uint64_t searched_from) const;
+  void note_after_data_end(const Record& data_end);
+  std::string next_section() const;
   [[noreturn]] void refuse_file(const std::string& why) const { throw InputError(path_.string(), 0, 0, why); }
 
   std::filesystem::path path_;
@@ -146,6 +150,7 @@ McapSource::McapSource(const std::filesystem::path& path) : path_(path), file_(p
     footer_offset_ = at->offset;
     data_limit_ = at->sections_start;
     has_footer_ = true;
+    check_data_end();
   }
   if (!(has_footer_ && footer_.summary_start != 0 && read_summary())) {
     Pass scan;
@@ -201,6 +206,7 @@ void McapSource::walk_data(Pass& pass) {
   Record r;
   for (std::uint64_t pos = header_end_;; pos = r.end()) {
     const Framing f = frame(data, pos, r);
+    if (f == Framing::kAtEnd && has_footer_) refuse_data_end(pos);  // the summary starts amid a data record
     if (f == Framing::kAtEnd) break;
     // Opcode 0 is no record's (§Records): the zeros a killed recorder may leave, or corruption.
     if ((f == Framing::kCut || r.op == 0 || r.op == kFooter) && !has_footer_ && pass.scanning)
@@ -220,6 +226,7 @@ void McapSource::walk_data(Pass& pass) {
       if (!pass.scanning && expected != 0 && expected != crc)
         refuse(place_, r.op, r.offset, "the data section does not match its data_section_crc (corrupted?)");
       if (pass.scanning && !has_footer_) return end_scan_short(r.end());
+      if (r.end() != data.size()) note_after_data_end(r);
       break;
     }
     if (r.op == kChunk) {
@@ -240,6 +247,51 @@ void McapSource::end_scan_short(std::uint64_t stop) {
       "the file ends without its footer (the recorder was stopped?): read by a forward scan, as `mcap recover` "
       "would, up to its last whole record, which ends at byte " +
       std::to_string(stop) + "; " + std::to_string(file_.bytes().size() - stop) + " bytes after it were dropped");
+}
+
+// mcap.dev/spec §File Structure, §Data End: the data section ends with its Data End record where
+// the footer says the next section starts. A summary_start inside the data section made the pass
+// stop there: half the messages gone without a word. The 13 bytes before are looked at, not the
+// data section framed (a page touched a record in an unchunked file); the pass confirms them.
+void McapSource::check_data_end() const {
+  constexpr std::uint64_t kDataEndBytes = kRecordHeaderBytes + 4;
+  Record r;
+  if (data_limit_ >= header_end_ + kDataEndBytes &&
+      frame(file_.bytes().substr(0, data_limit_), data_limit_ - kDataEndBytes, r) == Framing::kWhole &&
+      r.op == kDataEnd)
+    return;
+  const RecordRun run = run_of_records(file_.bytes().substr(0, footer_offset_), header_end_, kDataEnd);
+  if (!run.stop || run.end > data_limit_) refuse_data_end(header_end_);
+  // An earlier Data End: the pass notes what lies after it.
+}
+
+// Searches for the Data End from `searched_from` to the footer, to say where it lies.
+void McapSource::refuse_data_end(std::uint64_t searched_from) const {
+  const RecordRun run = run_of_records(file_.bytes().substr(0, footer_offset_), searched_from, kDataEnd);
+  if (run.stop)
+    refuse(place_, kFooter, footer_offset_,
+           "the " + next_section() + " is said to start at byte " + std::to_string(data_limit_) +
+               ", inside the data section, whose Data End record lies at byte " + std::to_string(run.stop->offset) +
+               " (corrupted?)");
+  refuse_file("the data section, from byte " + std::to_string(header_end_) + ", has no Data End record before the " +
+              next_section() + " at byte " + std::to_string(data_limit_) + " (mcap.dev/spec §Data End): corrupted?");
+}
+
+// §File Structure: no record lies between the data section and the next. Records there (messages
+// written after the Data End, a summary the footer does not point to) are in no section: not read.
+void McapSource::note_after_data_end(const Record& data_end) {
+  const RecordRun run = run_of_records(file_.bytes().substr(0, data_limit_), data_end.end());
+  std::string what = std::to_string(run.records) + " records, " + std::to_string(run.data_records) +
+                     " of them Message or Chunk records";
+  if (run.end != data_limit_) what += ", then " + std::to_string(data_limit_ - run.end) + " bytes of no record";
+  add_note("bytes " + std::to_string(data_end.end()) + " to " + std::to_string(data_limit_) +
+           ", after the Data End record at byte " + std::to_string(data_end.offset) + " and before the " +
+           next_section() + ", lie in no section of the file (mcap.dev/spec §File Structure): they were not read (" +
+           what + ")");
+}
+
+std::string McapSource::next_section() const {
+  return footer_.summary_start ? "summary section" : footer_.summary_offset_start ? "summary offset section" : "footer";
 }
 
 // §Chunk: Schema, Channel and Message records, compressed or not.
