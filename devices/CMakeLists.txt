@@ -34,6 +34,7 @@ add_library(inswb_devices
   # formats/ros2/: ROS 2 bags without ROS: the MCAP and rosbag2 sqlite3 storages, CDR, the reader
   src/formats/ros2/cdr.cpp
   src/formats/ros2/decompress.cpp
+  src/formats/ros2/mcap_file.cpp
   src/formats/ros2/mcap_records.cpp
   src/formats/ros2/mcap_source.cpp
   src/formats/ros2/msg_definition.cpp

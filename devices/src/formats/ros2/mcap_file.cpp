@@ -1,0 +1,1 @@
+// Being moved here from mcap_source.cpp (issue 26).
