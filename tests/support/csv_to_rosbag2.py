@@ -282,6 +282,7 @@ def fake_hash(type_name):
 
 def write_db(path, layout, types, batch):
     db = sqlite3.connect(path)
+    db.execute("PRAGMA synchronous = OFF")  # a test bag: no fsync per file (a split of 1 000 files took 7 s)
     create_tables(db, layout)
     ids = {}
     for name, kind in types.items():
