@@ -1,11 +1,12 @@
+// MCAP's records (mcap.dev/spec §Records, §Serialization): framing, the fields of each record
+// kind read and bounded by the record's content, the CRC-32 the spec names (zlib's, Debian's).
+// Written by hand because Debian 12 packages no MCAP library.
 #include "mcap_records.hpp"
 
 #include <zlib.h>
 
 #include <array>
 #include <inswb/devices/error.hpp>
-
-#include "decompress.hpp"
 
 namespace inswb::detail::ros2::mcap {
 namespace {
@@ -293,60 +294,6 @@ void check_record(const Record& r, const Place& place, std::uint64_t file_bytes)
 std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc) {
   return static_cast<std::uint32_t>(
       ::crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<z_size_t>(bytes.size())));
-}
-
-std::optional<LocatedFooter> read_footer(std::string_view bytes, std::uint64_t header_end, const Place& place) {
-  const std::uint64_t tail_bytes = kRecordHeaderBytes + kFooterContentBytes + kMagic.size();
-  if (bytes.size() < header_end + tail_bytes || bytes.substr(bytes.size() - kMagic.size()) != kMagic) return {};
-  LocatedFooter at;
-  at.offset = bytes.size() - tail_bytes;
-  Record r;
-  if (frame(bytes.substr(0, bytes.size() - kMagic.size()), at.offset, r) != Framing::kWhole || r.op != kFooter ||
-      r.content.size() != kFooterContentBytes)
-    refuse(place, kFooter, at.offset, "the file ends with MCAP's magic but not after a 20-byte Footer record");
-  const Footer f = at.footer = parse_footer(r, place);
-  const auto check_offset = [&](std::uint64_t offset, const char* field) {
-    if (offset != 0 && (offset < header_end || offset > at.offset))
-      refuse(place, kFooter, at.offset,
-             std::string("its ") + field + " " + std::to_string(offset) + " lies outside the file's records (bytes " +
-                 std::to_string(header_end) + " to " + std::to_string(at.offset) + ")");
-  };
-  check_offset(f.summary_start, "summary_start");
-  check_offset(f.summary_offset_start, "summary_offset_start");
-  if (f.summary_start != 0 && f.summary_offset_start != 0 && f.summary_offset_start < f.summary_start)
-    refuse(place, kFooter, at.offset, "its summary offset section starts before its summary section");
-  at.sections_start = f.summary_start ? f.summary_start : f.summary_offset_start ? f.summary_offset_start : at.offset;
-  // The CRC covers the summary and summary offset sections, and the Footer up to the CRC itself.
-  const std::uint64_t crc_bytes = at.offset + kRecordHeaderBytes + 8 + 8 - at.sections_start;
-  if (f.summary_crc != 0 && crc32_of(bytes.substr(at.sections_start, crc_bytes)) != f.summary_crc)
-    refuse(place, kFooter, at.offset, "the summary does not match the footer's summary_crc (corrupted?)");
-  return at;
-}
-
-std::string_view chunk_records(const Record& r, const Chunk& c, const Place& place, std::string& buffer) {
-  if (c.uncompressed_bytes > kMaxChunkBytes)
-    refuse(place, r.op, r.offset,
-           "its uncompressed_size " + std::to_string(c.uncompressed_bytes) + " is more than the " +
-               std::to_string(kMaxChunkBytes) + " bytes this reader allows a chunk");
-  std::string_view records = c.records;
-  if (c.compression.empty()) {
-    if (c.records.size() != c.uncompressed_bytes)
-      refuse(place, r.op, r.offset,
-             "its uncompressed records hold " + std::to_string(c.records.size()) +
-                 " bytes, not its uncompressed_size " + std::to_string(c.uncompressed_bytes));
-  } else {
-    // mcap.dev/spec/registry §Compression formats: lz4 (the frame format) and zstd.
-    if (c.compression != "lz4" && c.compression != "zstd")
-      refuse(
-          place, r.op, r.offset,
-          "its compression '" + printable(c.compression) + "' is not supported (this reader knows lz4, zstd and none)");
-    decompress(c.compression == "lz4" ? Compression::kLz4 : Compression::kZstd, c.records, c.uncompressed_bytes,
-               kMaxChunkBytes, buffer, place.file, describe(place, r.op, r.offset));
-    records = buffer;
-  }
-  if (c.uncompressed_crc != 0 && crc32_of(records) != c.uncompressed_crc)
-    refuse(place, r.op, r.offset, "its records do not match their uncompressed_crc (the chunk is corrupted)");
-  return records;
 }
 
 // A name from the file, fit for a message: printable ASCII kept, other bytes as \xNN, 64 at most.

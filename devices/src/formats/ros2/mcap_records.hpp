@@ -1,7 +1,8 @@
 #pragma once
 // Private: MCAP's record framing and the parsing of each record kind (mcap.dev/spec §Records,
-// §Serialization), every length checked against the record before it is used. The reading
-// itself (summary, forward pass, recovery of a file cut short) is mcap_source.cpp's.
+// §Serialization), every length checked against the record before it is used. The file's layout
+// (footer, data section, chunks' records) is mcap_file's; the reading itself (summary, topics,
+// messages) is mcap_source.cpp's.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -20,8 +21,6 @@ inline constexpr std::uint64_t kRecordHeaderBytes = 9;
 inline constexpr std::uint64_t kMessagePrefixBytes = 2 + 4 + 8 + 8;
 /// A Footer's content: summary_start, summary_offset_start, summary_crc (§Footer).
 inline constexpr std::uint64_t kFooterContentBytes = 8 + 8 + 4;
-/// The most a chunk may decompress to: a bound of ours against a lying uncompressed_size.
-inline constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;
 
 enum Op : std::uint8_t {
   kHeader = 0x01,
@@ -129,21 +128,6 @@ std::uint32_t parse_data_end(const Record& r, const Place& place);
 /// The kinds read only to be checked: Message Index, Chunk Index, Attachment (its crc too),
 /// Attachment Index, Metadata, Metadata Index. `file_bytes` bounds the offsets an index holds.
 void check_record(const Record& r, const Place& place, std::uint64_t file_bytes);
-
-/// A Footer found where §Footer puts it: the last record, before the closing magic.
-struct LocatedFooter {
-  Footer footer;
-  std::uint64_t offset = 0;          // of the Footer record
-  std::uint64_t sections_start = 0;  // where the summary (or summary offset) sections start, else the Footer
-};
-/// The Footer, its offsets checked against the file and its summary_crc when not 0; none when the
-/// file does not end with the magic (a file cut short). A magic after no Footer is refused.
-std::optional<LocatedFooter> read_footer(std::string_view bytes, std::uint64_t header_end, const Place& place);
-
-/// §Chunk: the records of a chunk, decompressed into `buffer` (in place when uncompressed), their
-/// size bounded (kMaxChunkBytes) and equal to uncompressed_size, their uncompressed_crc checked
-/// when not 0. Compressions other than "", "lz4" and "zstd" are refused by name.
-std::string_view chunk_records(const Record& r, const Chunk& c, const Place& place, std::string& buffer);
 
 /// A name from the file, fit for a message: printable ASCII kept, other bytes as \xNN, 64 at most.
 std::string printable(std::string_view s);
