@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <inswb/devices/error.hpp>
@@ -426,7 +427,41 @@ TEST_F(Rosbag2, ReadOnlyFoldersAndUnclosedRecordingsRead) {
       "FROM messages\")\ndb.commit()\nos._exit(0)\n",
       to_bag("wal.db3", "--layout humble"));
   ASSERT_TRUE(fs::exists(dir_ / "wal.db3-wal"));
-  EXPECT_EQ(read_all(*open_rosbag2(dir_ / "wal.db3"), {0}).size(), 2 * n());
+  fs::remove(dir_ / "wal.db3-shm");  // the killed writer's
+  const auto wal = open_rosbag2(dir_ / "wal.db3");
+  EXPECT_EQ(read_all(*wal, {0}).size(), 2 * n());
+  ASSERT_EQ(wal->notes().size(), 1u);
+  EXPECT_THAT(wal->notes()[0], HasSubstr("wal.db3: the recording was not closed (or is still running): its "
+                                         "write-ahead log wal.db3-wal ("));
+  EXPECT_THAT(wal->notes()[0], HasSubstr("was read with it; SQLite created wal.db3-shm beside it"));
+  // An empty -wal (a recording closed in WAL mode) is no reason to write beside the bag.
+  const fs::path closed = to_bag("closed.db3", "--layout iron");
+  testsupport::write_text(dir_ / "closed.db3-wal", "");
+  const auto c = open_rosbag2(closed);
+  EXPECT_EQ(read_all(*c, {0}).size(), n());
+  EXPECT_TRUE(c->notes().empty());
+  EXPECT_FALSE(fs::exists(dir_ / "closed.db3-shm"));
+}
+
+// Iron's message_definitions are matched to the topics by type (10^5 x 10^5 took 53 s pairwise).
+TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
+  const fs::path db3 = to_bag("defs.db3", "--layout iron");
+  python(
+      "db = sqlite3.connect(sys.argv[1])\nn = 50000\n"
+      "db.executemany(\"INSERT INTO topics(name, type, serialization_format, offered_qos_profiles, "
+      "type_description_hash) VALUES (?, ?, 'cdr', '', '')\", ((f'/t{k}', f'pkg/msg/T{k}') for k in range(n)))\n"
+      "db.executemany(\"INSERT INTO message_definitions(topic_type, encoding, encoded_message_definition, "
+      "type_description_hash) VALUES (?, 'ros2msg', ?, '')\", "
+      "((f'pkg/msg/T{k}', f'int32 a{k}') for k in reversed(range(n))))\ndb.commit()\n",
+      db3);
+  const auto start = std::chrono::steady_clock::now();
+  const auto s = open_rosbag2(db3);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(s->topics().size(), 50001u);
+  EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema, "int32 a31415");
+  EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema_encoding, "ros2msg");
+  EXPECT_THAT(s->topics()[topic_index(*s, "/imu")].schema, HasSubstr("MSG: std_msgs/Header"));
+  EXPECT_LT(seconds, 2.0);  // 0.15 s; pairwise (2.5e9 comparisons) took 6 s
 }
 
 }  // namespace

@@ -180,17 +180,22 @@ class SqliteFile final : public MessageSource {
                        "': the topics' definitions were not read");
       return;
     }
+    // By type: a crafted file of 10^5 topics and 10^5 definitions took 53 s matched pairwise.
+    std::unordered_map<std::string, std::vector<std::size_t>> topics_of_type;
+    for (std::size_t k = 0; k < topics_.size(); ++k) topics_of_type[topics_[k].type].push_back(k);
     const Stmt s =
         prepare("SELECT topic_type, encoding, encoded_message_definition FROM message_definitions ORDER BY id");
     for (int rc; (rc = sqlite3_step(s.get())) != SQLITE_DONE;) {
       if (rc != SQLITE_ROW) fail("message_definitions: ");
-      const std::string type = column_text(s.get(), 0), encoding = column_text(s.get(), 1);
-      std::string text = column_text(s.get(), 2);
-      if (text.empty() || encoding.empty() || encoding == "unknown") continue;
-      for (Topic& t : topics_) {
-        if (t.type != type || !t.schema.empty()) continue;
-        t.schema_encoding = encoding;
-        t.schema = text;
+      const auto of_type = topics_of_type.find(column_text(s.get(), 0));
+      const std::string encoding = column_text(s.get(), 1);
+      if (of_type == topics_of_type.end() || encoding.empty() || encoding == "unknown") continue;
+      const std::string text = column_text(s.get(), 2);
+      if (text.empty()) continue;
+      for (const std::size_t k : of_type->second) {
+        if (!topics_[k].schema.empty()) continue;  // the first definition of the type
+        topics_[k].schema_encoding = encoding;
+        topics_[k].schema = text;
       }
     }
   }
@@ -241,13 +246,26 @@ std::unique_ptr<MessageSource> open_db3(const fs::path& path, const fs::path& li
   if (decompressed_copy) return std::make_unique<SqliteFile>(path, listed, SqliteOpen::kReadOnly, count_messages);
   // A recording that did not close (rosbag2's resilient preset writes in WAL mode) leaves its last
   // pages in the -wal file, which an immutable open would ignore.
+  // Reading it takes SQLite's shared-memory index (-shm) beside the file (sqlite.org/wal.html,
+  // "Read-Only Databases"): a read-only open may create it, which is said rather than avoided, as
+  // avoiding it would take a temporary copy of the whole recording. An empty or absent -wal is read immutably: nothing
+  // written beside the bag.
   std::error_code ec;
-  const fs::path wal = path.string() + "-wal";
-  if (fs::exists(wal, ec) && fs::file_size(wal, ec) > 0 && !ec) {
+  const fs::path wal = path.string() + "-wal", shm = path.string() + "-shm";
+  const std::uintmax_t wal_bytes = fs::exists(wal, ec) ? fs::file_size(wal, ec) : 0;
+  if (wal_bytes > 0 && !ec) {
+    const std::string unclosed = name + ": the recording was not closed (or is still running): its write-ahead log " +
+                                 wal.filename().string() + " (" + std::to_string(wal_bytes) + " bytes) ";
+    const bool had_shm = fs::exists(shm, ec);
     try {
-      return std::make_unique<SqliteFile>(path, listed, SqliteOpen::kReadOnly, count_messages);
+      auto db = std::make_unique<SqliteFile>(path, listed, SqliteOpen::kReadOnly, count_messages);
+      notes.push_back(unclosed + "was read with it" +
+                      (!had_shm && fs::exists(shm, ec)
+                           ? "; SQLite created " + shm.filename().string() + " beside it (its index of the log)"
+                           : ""));
+      return db;
     } catch (const InputError& e) {
-      notes.push_back(name + ": its write-ahead log " + wal.filename().string() + " was not read (" + e.reason() + ")");
+      notes.push_back(unclosed + "was not read (" + e.reason() + "): its last messages are missing");
     }
   }
   return std::make_unique<SqliteFile>(path, listed, SqliteOpen::kImmutable, count_messages);

@@ -16,9 +16,10 @@ constexpr std::uint64_t kMaxMessageBytes = 64ull << 20;
 
 /// Opens the .db3 at `path` read-only. `listed` and `name`: the bag's file as listed (the file
 /// InputErrors name and the name notes begin with), also when `path` is its `decompressed_copy`,
-/// which is ours and opened as it is; otherwise a non-empty write-ahead log beside `path` is read,
-/// or noted in `notes` when it cannot be. `count_messages`: the topics' message_count from the
-/// messages table (a bag folder has metadata.yaml's instead).
+/// which is ours and opened as it is; otherwise the file is opened immutable (nothing written beside
+/// it), unless a non-empty write-ahead log (an unclosed recording) is to be read too: a note in
+/// `notes` says so, and whether SQLite created its -shm index beside the file. `count_messages`: the topics'
+/// message_count from the messages table (a bag folder has metadata.yaml's instead).
 std::unique_ptr<MessageSource> open_db3(const std::filesystem::path& path, const std::filesystem::path& listed,
                                         const std::string& name, bool decompressed_copy, bool count_messages,
                                         std::vector<std::string>& notes);
