@@ -74,6 +74,13 @@ std::size_t temp_copies(const fs::path& dir) {
   return n;
 }
 
+// `text` with `from` replaced by `to` (once, where it must be).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
 class Rosbag2 : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -462,6 +469,27 @@ TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
   EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema_encoding, "ros2msg");
   EXPECT_THAT(s->topics()[topic_index(*s, "/imu")].schema, HasSubstr("MSG: std_msgs/Header"));
   EXPECT_LT(seconds, 2.0);  // 0.15 s; pairwise (2.5e9 comparisons) took 6 s
+}
+
+// A file listed twice would be read twice, its times going backwards: refused up front, also
+// through a YAML alias or another spelling; a path out of the bag folder is refused (rosbag2 lists
+// a bag's files relative to it).
+TEST_F(Rosbag2, AFileListedTwiceOrOutsideTheFolderIsRefused) {
+  const fs::path bag = to_bag("twice", "--folder --split 150");
+  const std::string yaml = testsupport::slurp(bag / "metadata.yaml");
+  const std::string two = "    - twice_0.db3\n    - twice_1.db3\n";
+  struct Case {
+    std::string files, error;
+  };
+  for (const Case& c :
+       {Case{"    - twice_0.db3\n    - twice_0.db3\n", "twice_0.db3 is listed twice in metadata.yaml (first at line"},
+        Case{"    - &f twice_0.db3\n    - *f\n", "twice_0.db3 is listed twice in metadata.yaml"},
+        Case{"    - twice_0.db3\n    - sub/../twice_0.db3\n", "sub/../twice_0.db3 is listed twice in metadata.yaml"},
+        Case{"    - /etc/passwd\n", "metadata.yaml:"}, Case{"    - /etc/passwd\n", "'/etc/passwd' is an absolute path"},
+        Case{"    - ../x.db3\n", "'../x.db3' lies outside the bag folder"}}) {
+    testsupport::write_text(bag / "metadata.yaml", replaced(yaml, two, c.files));
+    EXPECT_THAT(error_of(bag), HasSubstr(c.error)) << c.files;
+  }
 }
 
 }  // namespace

@@ -11,9 +11,12 @@
 #include <fstream>
 #include <inswb/devices/error.hpp>
 #include <string_view>
+#include <unordered_map>
 
 namespace inswb::detail::ros2 {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr int kOldestVersion = 4;  // Foxy; before it, relative_file_paths began with the folder's name
 constexpr int kNewestVersion = 9;  // Jazzy
@@ -130,6 +133,23 @@ int version_of(const Fields& f, const YAML::Node& info, std::vector<std::string>
   return static_cast<int>(v);
 }
 
+// rosbag2 lists a bag's files relative to its folder (rosbag2_storage's yaml.hpp, version 4 on):
+// an absolute path, or one that climbs out of the folder, names no file of the bag (a crafted
+// metadata.yaml could otherwise open /etc/passwd). A symlink inside the folder is the user's own.
+// A file listed twice (or through a YAML alias) would be read twice, its times going backwards.
+void check_listed(const Fields& f, const YAML::Node& entry, std::unordered_map<std::string, int>& line_of) {
+  const std::string& listed = entry.Scalar();
+  const fs::path normal = fs::path(listed).lexically_normal();
+  if (normal.has_root_path())
+    f.fail(entry, "'" + listed + "' is an absolute path: rosbag2 lists a bag's files relative to its folder");
+  if (!normal.empty() && *normal.begin() == "..") f.fail(entry, "'" + listed + "' lies outside the bag folder");
+  const int line = entry.Mark().line + 1;  // an alias's is its anchor's
+  const auto [first, is_new] = line_of.emplace(normal.string(), line);
+  if (!is_new)
+    f.fail(entry, listed + " is listed twice in metadata.yaml" +
+                      (first->second != line ? " (first at line " + std::to_string(first->second) + ")" : ""));
+}
+
 }  // namespace
 
 Rosbag2Metadata read_rosbag2_metadata(const std::filesystem::path& metadata_yaml) {
@@ -147,10 +167,12 @@ Rosbag2Metadata read_rosbag2_metadata(const std::filesystem::path& metadata_yaml
            "storage '" + m.storage_identifier + "' is not read (inswb reads rosbag2's sqlite3 and mcap storages)");
   m.compression = compression_of(f, info);
   const YAML::Node files = f.sequence(info, "relative_file_paths", kRoot);
+  std::unordered_map<std::string, int> line_of;  // normalized path -> its line, for a file listed twice
   for (std::size_t k = 0; k < files.size(); ++k) {
     const YAML::Node p = files[k];
     if (!p.IsScalar() || p.Scalar().empty())
       f.fail(p, std::string("'") + kRoot + ".relative_file_paths[" + std::to_string(k) + "]' must be a file name");
+    check_listed(f, p, line_of);
     m.relative_file_paths.push_back(p.Scalar());
   }
   if (m.relative_file_paths.empty()) f.fail(files, "the bag lists no file (relative_file_paths is empty)");

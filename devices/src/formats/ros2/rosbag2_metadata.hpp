@@ -34,7 +34,7 @@ struct Rosbag2Metadata {
 
 /// Reads and checks `metadata_yaml`. InputError(metadata_yaml, line, column, why) for bad YAML, a
 /// missing or mistyped field, a storage other than sqlite3 and mcap, a compression other than
-/// zstd, an empty file list.
+/// zstd, an empty file list, a file listed twice, a path that is absolute or leaves the folder.
 Rosbag2Metadata read_rosbag2_metadata(const std::filesystem::path& metadata_yaml);
 
 }  // namespace inswb::detail::ros2
