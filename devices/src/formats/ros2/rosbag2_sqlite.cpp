@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cctype>
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
 #include <optional>
 #include <set>
@@ -72,7 +73,7 @@ class SqliteFile final : public MessageSource {
 
   const std::vector<Topic>& topics() const override { return topics_; }
   std::vector<std::string> notes() const override { return notes_; }
-  // The bag puts the file's name in front.
+  // A folder's bag puts the file's name in front (a lone file's errors name it already).
   std::string where(const Message& m) const override { return "messages row " + std::to_string(m.position); }
 
   void read(const std::vector<std::size_t>& wanted, const std::function<void(const Message&)>& visit) override {
@@ -85,7 +86,10 @@ class SqliteFile final : public MessageSource {
                            ") OR topic_id NOT IN (SELECT id FROM topics) OR typeof(topic_id) <> 'integer' "
                            "ORDER BY timestamp, id");
     std::optional<std::uint64_t> last_row;
-    for (int rc; (rc = sqlite3_step(s.get())) != SQLITE_DONE;) {
+    for (std::uint64_t k = 0;; ++k) {
+      if ((k & 0xFFFF) == 0) throw_if_cancelled();  // Ctrl-C in a long recording
+      const int rc = sqlite3_step(s.get());
+      if (rc == SQLITE_DONE) break;
       if (rc != SQLITE_ROW) fail(last_row ? "messages (after row " + std::to_string(*last_row) + "): " : "messages: ");
       const Message m = message_of(s.get());
       visit(m);
