@@ -4,14 +4,18 @@
 // compressed; broken bags are refused with a message that names the file and the fault.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/log_io.hpp>
 #include <inswb/devices/simulator.hpp>
 #include <inswb/devices/units.hpp>
+#include <optional>
 
 #include "formats/ros2/message_source.hpp"
 #include "shared_data.hpp"
@@ -81,6 +85,19 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
 
+// TMPDIR (the decompressed copies' folder) set for a scope.
+class ScopedTmpdir {
+ public:
+  explicit ScopedTmpdir(const fs::path& dir) {
+    if (const char* old = std::getenv("TMPDIR")) saved_ = old;
+    setenv("TMPDIR", dir.c_str(), 1);
+  }
+  ~ScopedTmpdir() { saved_ ? setenv("TMPDIR", saved_->c_str(), 1) : unsetenv("TMPDIR"); }
+
+ private:
+  std::optional<std::string> saved_;
+};
+
 class Rosbag2 : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -101,10 +118,10 @@ class Rosbag2 : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
   /// The bag `name` (a folder with --folder, else a .db3) written from the CSV.
-  static fs::path to_bag(const std::string& name, const std::string& args) {
+  static fs::path to_bag(const std::string& name, const std::string& args, const std::string& csv = "imu.csv") {
     const fs::path out = dir_ / name;
     const int rc = run("/usr/bin/python3 " + (testsupport::source_dir() / "tests/support/csv_to_rosbag2.py").string() +
-                       " " + (dir_ / "imu.csv").string() + " " + out.string() + " " + args);
+                       " " + (dir_ / csv).string() + " " + out.string() + " " + args);
     EXPECT_EQ(rc, 0) << name << " " << args;
     return out;
   }
@@ -151,7 +168,7 @@ TEST_F(Rosbag2, EveryLayoutGivesTheTopicsTimesAndBytes) {
       EXPECT_EQ(rows[k].file, 0u);
       EXPECT_EQ(rows[k].position, k + 1);  // messages.id
     }
-    EXPECT_EQ(rows[16].where, std::string(layout) + ".db3: messages row 17");
+    EXPECT_EQ(rows[16].where, "messages row 17");  // a lone file: the error names it already
     EXPECT_TRUE(s->notes().empty());
   }
 }
@@ -324,7 +341,7 @@ TEST_F(Rosbag2, BrokenFoldersAreRefusedByName) {
       mixed / "mixed_2.db3");
   const std::string types = error_of(mixed);
   EXPECT_THAT(types, HasSubstr("mixed_2.db3"));
-  EXPECT_THAT(types, HasSubstr("topic '/imu' is std_msgs/msg/String here but sensor_msgs/msg/Imu in mixed_0.db3"));
+  EXPECT_THAT(types, HasSubstr("topic '/imu' is std_msgs/msg/String here but sensor_msgs/msg/Imu in metadata.yaml"));
 }
 
 TEST_F(Rosbag2, SqliteFilesThatAreNoBagAreRefusedByName) {
@@ -371,20 +388,23 @@ TEST_F(Rosbag2, AMessageOfNoTopicIsNamedByItsRow) {
                                        ": topic_id 99 is in no row of the topics table"));
 }
 
-TEST_F(Rosbag2, DecompressedCopiesAreRemovedAlsoOnErrors) {
+// One part at a time: a bag's FILE-compressed files are decompressed when their turn comes and
+// their copies removed once read (the hostile pass filled TMPDIR with a copy of every file).
+TEST_F(Rosbag2, DecompressedCopiesAreMadeOneAtATimeAndRemovedAlsoOnErrors) {
   const fs::path tmp = dir_ / "tmp";
   fs::create_directories(tmp);
-  const char* old = std::getenv("TMPDIR");
-  const std::string saved = old ? old : "";
-  setenv("TMPDIR", tmp.c_str(), 1);
+  const ScopedTmpdir scoped(tmp);
   const fs::path bag = to_bag("ztemp", "--folder --split 150 --compression-mode file");
   {
     const auto s = open_rosbag2(bag);
-    EXPECT_EQ(temp_copies(tmp), 3u);
-    EXPECT_EQ(read_all(*s, {0}).size(), n());
+    EXPECT_EQ(temp_copies(tmp), 1u);  // the first file, for the topics' definitions
+    std::size_t most = 0, rows = 0;
+    s->read({0}, [&](const Message&) { most = std::max(most, temp_copies(tmp)), ++rows; });
+    EXPECT_EQ(rows, n());
+    EXPECT_EQ(most, 1u);
+    EXPECT_EQ(temp_copies(tmp), 0u);  // all read: none kept
   }
-  EXPECT_EQ(temp_copies(tmp), 0u);
-  // The third file cut short: the first two were decompressed when the third fails.
+  // The third file cut short: the first two were read when the third fails.
   const std::string z = testsupport::slurp(bag / "ztemp_2.db3.zstd");
   testsupport::write_text(bag / "ztemp_2.db3.zstd", z.substr(0, z.size() / 2));
   EXPECT_THAT(error_of(bag), HasSubstr("ztemp_2.db3.zstd: the file ends inside a zstd frame"));
@@ -392,11 +412,42 @@ TEST_F(Rosbag2, DecompressedCopiesAreRemovedAlsoOnErrors) {
   testsupport::write_text(bag / "ztemp_2.db3.zstd", z.substr(0, 4) + std::string(64, 'x'));
   EXPECT_THAT(error_of(bag), HasSubstr("corrupt zstd data"));
   EXPECT_EQ(temp_copies(tmp), 0u);
-  if (old) {
-    setenv("TMPDIR", saved.c_str(), 1);
-  } else {
-    unsetenv("TMPDIR");
+  // Ctrl-C during a decompression: Cancelled, the copy removed.
+  request_cancel();
+  EXPECT_THROW(open_rosbag2(bag), Cancelled);
+  clear_cancel();
+  EXPECT_EQ(temp_copies(tmp), 0u);
+}
+
+// A zstd frame header (RFC 8878 §3.1.1.1) announcing `bytes`, then garbage: refused before any
+// decompression.
+std::string announcing(std::uint64_t bytes) {
+  std::string h("\x28\xB5\x2F\xFD\xC0\x00", 6);  // FCS_Field_Size 8 bytes, window 1 KiB
+  for (int k = 0; k < 8; ++k) h += static_cast<char>((bytes >> (8 * k)) & 0xFF);
+  return h + std::string(64, 'x');
+}
+
+TEST_F(Rosbag2, ACopyOverTheBoundOrTheRoomOfTmpdirIsRefusedUpFront) {
+  const fs::path bag = to_bag("zbound", "--folder --compression-mode file");
+  testsupport::write_text(bag / "zbound_0.db3.zstd", announcing(65ull << 30));
+  EXPECT_THAT(error_of(bag), HasSubstr("zbound_0.db3.zstd: announces 69793218560 bytes decompressed: more than the "
+                                       "64 GiB a bag file may take"));
+  // A copy that would leave less than 1 GiB free in TMPDIR, where the bound allows it.
+  for (const fs::path& tmp : {dir_, fs::path("/dev/shm")}) {
+    std::error_code ec;
+    const std::uintmax_t free_bytes = fs::space(tmp, ec).available;
+    if (ec || free_bytes < (1ull << 30) || free_bytes - (512ull << 20) > (64ull << 30)) continue;
+    testsupport::write_text(bag / "zbound_0.db3.zstd", announcing(free_bytes - (512ull << 20)));
+    const ScopedTmpdir scoped(tmp);
+    const std::string room = error_of(bag);
+    EXPECT_THAT(room, HasSubstr("zbound_0.db3.zstd: its decompressed copy would leave less than 1 GiB free in the "
+                                "temporary folder " +
+                                tmp.string()));
+    EXPECT_THAT(room, HasSubstr("set TMPDIR to a folder with room"));
+    EXPECT_EQ(temp_copies(tmp), 0u);
+    return;
   }
+  GTEST_SKIP() << "no temporary folder of less than 64 GiB free to try the room check on";
 }
 
 // A decompressed file that fills zstd's output window exactly (SQLite files are whole pages: 256
@@ -450,6 +501,107 @@ TEST_F(Rosbag2, ReadOnlyFoldersAndUnclosedRecordingsRead) {
   EXPECT_FALSE(fs::exists(dir_ / "closed.db3-shm"));
 }
 
+// One file open at a time (a day at --max-bag-duration 60 is 1 440 files; with a handle each, 1 024
+// were too many), also while the files list the topics when metadata.yaml does not.
+TEST_F(Rosbag2, ASplitBagOfThousandsOfFilesReadsUnderALowFileLimit) {
+  constexpr std::size_t kFiles = 1100;
+  std::string csv = "t [s],gx [rad/s],gy [rad/s],gz [rad/s],ax [m/s^2],ay [m/s^2],az [m/s^2]\n";
+  for (std::size_t k = 0; k < kFiles; ++k) csv += std::to_string(k * 0.005) + ",0.001,0.002,0.003,0.1,0.2,-9.8\n";
+  testsupport::write_text(dir_ / "long.csv", csv);
+  const fs::path bag = to_bag("thousand", "--folder --split 1", "long.csv");
+  const fs::path no_topics = dir_ / "thousand_nt";
+  fs::create_directories(no_topics);
+  for (std::size_t k = 0; k < kFiles; ++k) {
+    const std::string name = "thousand_" + std::to_string(k) + ".db3";
+    fs::create_symlink(bag / name, no_topics / name);
+  }
+  std::string yaml = testsupport::slurp(bag / "metadata.yaml");
+  const std::size_t from = yaml.find("  topics_with_message_count:\n"), to = yaml.find("  compression_format:");
+  ASSERT_LT(from, to);
+  testsupport::write_text(no_topics / "metadata.yaml",
+                          yaml.replace(from, to - from, "  topics_with_message_count: []\n"));
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &saved), 0);
+  rlimit low = saved;
+  low.rlim_cur = std::min<rlim_t>(saved.rlim_cur, 256);
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
+  for (const fs::path& b : {bag, no_topics}) {
+    try {
+      const auto s = open_rosbag2(b);
+      ASSERT_EQ(s->topics().size(), 1u);
+      EXPECT_EQ(s->topics()[0].message_count, kFiles) << b;  // metadata.yaml's, or COUNT(*) file by file
+      const std::vector<Row> rows = read_all(*s, {0});
+      ASSERT_EQ(rows.size(), kFiles);
+      EXPECT_EQ(rows.back().file, kFiles - 1);
+      EXPECT_EQ(rows.back().where, "thousand_1099.db3: messages row 1");
+    } catch (const InputError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &saved), 0);
+}
+
+// The topics come from metadata.yaml and the first file (before read(), without opening the rest):
+// a later file's topic that metadata.yaml omits is noted, not read.
+TEST_F(Rosbag2, ATopicOnlyALaterFileHoldsIsNotedNotRead) {
+  const fs::path bag = to_bag("renamed", "--folder --split 150");
+  python("db = sqlite3.connect(sys.argv[1])\ndb.execute(\"UPDATE topics SET name = '/other'\")\ndb.commit()\n",
+         bag / "renamed_2.db3");
+  const auto s = open_rosbag2(bag);
+  ASSERT_EQ(s->topics().size(), 1u);
+  EXPECT_EQ(read_all(*s, {0}).size(), 300u);
+  ASSERT_EQ(s->notes().size(), 1u);
+  EXPECT_EQ(s->notes()[0],
+            "renamed_2.db3: topic '/other' (sensor_msgs/msg/Imu) is not among metadata.yaml's topics: not read");
+}
+
+// A file listed twice would be read twice, its times going backwards: refused up front, also
+// through a YAML alias, another spelling or a link.
+TEST_F(Rosbag2, AFileListedTwiceIsRefused) {
+  const fs::path bag = to_bag("twice", "--folder --split 150");
+  const std::string yaml = testsupport::slurp(bag / "metadata.yaml");
+  const std::string two = "    - twice_0.db3\n    - twice_1.db3\n";
+  fs::create_symlink("twice_0.db3", bag / "link.db3");
+  struct Case {
+    std::string files, error;
+  };
+  for (const Case& c :
+       {Case{"    - twice_0.db3\n    - twice_0.db3\n", "twice_0.db3 is listed twice in metadata.yaml (first at line"},
+        Case{"    - &f twice_0.db3\n    - *f\n", "twice_0.db3 is listed twice in metadata.yaml"},
+        Case{"    - twice_0.db3\n    - sub/../twice_0.db3\n", "sub/../twice_0.db3 is listed twice in metadata.yaml"},
+        Case{"    - twice_0.db3\n    - link.db3\n",
+             "link.db3 is listed twice in metadata.yaml: it is the file twice_0.db3 names"}}) {
+    testsupport::write_text(bag / "metadata.yaml", replaced(yaml, two, c.files));
+    EXPECT_THAT(error_of(bag), HasSubstr(c.error)) << c.files;
+  }
+}
+
+// rosbag2 lists a bag's files relative to its folder: a path out of it is refused, a link inside
+// it may point anywhere, and what is no regular file says so (a FIFO would block the read).
+TEST_F(Rosbag2, ListedPathsStayInTheFolderAndAreRegularFiles) {
+  const fs::path bag = to_bag("confined", "--folder");
+  const fs::path elsewhere = to_bag("elsewhere.db3", "");
+  const std::string yaml = testsupport::slurp(bag / "metadata.yaml");
+  fs::create_symlink(elsewhere, bag / "link.db3");
+  fs::create_symlink("/dev/zero", bag / "zero.db3");
+  ASSERT_EQ(::mkfifo((bag / "fifo.db3").c_str(), 0600), 0);
+  fs::create_directories(bag / "dir.db3");
+  struct Case {
+    std::string listed, error;
+  };
+  for (const Case& c :
+       {Case{"/etc/passwd", "metadata.yaml:"}, Case{"/etc/passwd", "'/etc/passwd' is an absolute path"},
+        Case{"../elsewhere.db3", "'../elsewhere.db3' lies outside the bag folder"},
+        Case{"zero.db3", "zero.db3: listed in"}, Case{"zero.db3", "is not a regular file (a device)"},
+        Case{"fifo.db3", "is not a regular file (a FIFO)"}, Case{"dir.db3", "is not a regular file (a folder)"},
+        Case{".", "is not a regular file (a folder)"}, Case{"nowhere.db3", "but missing"},
+        Case{"link.db3", "no error"}}) {
+    testsupport::write_text(bag / "metadata.yaml",
+                            replaced(yaml, "    - confined_0.db3\n", "    - " + c.listed + "\n"));
+    EXPECT_THAT(error_of(bag), HasSubstr(c.error)) << c.listed;
+  }
+}
+
 // Iron's message_definitions are matched to the topics by type (10^5 x 10^5 took 53 s pairwise).
 TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
   const fs::path db3 = to_bag("defs.db3", "--layout iron");
@@ -469,27 +621,6 @@ TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
   EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema_encoding, "ros2msg");
   EXPECT_THAT(s->topics()[topic_index(*s, "/imu")].schema, HasSubstr("MSG: std_msgs/Header"));
   EXPECT_LT(seconds, 2.0);  // 0.15 s; pairwise (2.5e9 comparisons) took 6 s
-}
-
-// A file listed twice would be read twice, its times going backwards: refused up front, also
-// through a YAML alias or another spelling; a path out of the bag folder is refused (rosbag2 lists
-// a bag's files relative to it).
-TEST_F(Rosbag2, AFileListedTwiceOrOutsideTheFolderIsRefused) {
-  const fs::path bag = to_bag("twice", "--folder --split 150");
-  const std::string yaml = testsupport::slurp(bag / "metadata.yaml");
-  const std::string two = "    - twice_0.db3\n    - twice_1.db3\n";
-  struct Case {
-    std::string files, error;
-  };
-  for (const Case& c :
-       {Case{"    - twice_0.db3\n    - twice_0.db3\n", "twice_0.db3 is listed twice in metadata.yaml (first at line"},
-        Case{"    - &f twice_0.db3\n    - *f\n", "twice_0.db3 is listed twice in metadata.yaml"},
-        Case{"    - twice_0.db3\n    - sub/../twice_0.db3\n", "sub/../twice_0.db3 is listed twice in metadata.yaml"},
-        Case{"    - /etc/passwd\n", "metadata.yaml:"}, Case{"    - /etc/passwd\n", "'/etc/passwd' is an absolute path"},
-        Case{"    - ../x.db3\n", "'../x.db3' lies outside the bag folder"}}) {
-    testsupport::write_text(bag / "metadata.yaml", replaced(yaml, two, c.files));
-    EXPECT_THAT(error_of(bag), HasSubstr(c.error)) << c.files;
-  }
 }
 
 }  // namespace

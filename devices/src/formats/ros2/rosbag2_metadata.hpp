@@ -1,7 +1,8 @@
 #pragma once
 // Private: a rosbag2 bag folder's metadata.yaml (rosbag2_storage's BagMetadata, versions 4 to 9),
 // read for what the storage reader needs: the storage, the files in order, the topics and their
-// counts, the compression.
+// counts, the compression; the listed files found in the bag folder, and a FILE-compressed file's
+// decompressed copy.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -32,9 +33,37 @@ struct Rosbag2Metadata {
   std::vector<std::string> notes;  // what was assumed (a version newer than this reader knows)
 };
 
+/// One file of the bag, found.
+struct Rosbag2File {
+  std::string listed;          // as in relative_file_paths: "bag_0.db3"
+  std::filesystem::path path;  // in the bag folder (a FILE bag's plain name may find "<name>.zstd")
+};
+
 /// Reads and checks `metadata_yaml`. InputError(metadata_yaml, line, column, why) for bad YAML, a
 /// missing or mistyped field, a storage other than sqlite3 and mcap, a compression other than
 /// zstd, an empty file list, a file listed twice, a path that is absolute or leaves the folder.
 Rosbag2Metadata read_rosbag2_metadata(const std::filesystem::path& metadata_yaml);
+
+/// The files `meta` lists, found in `folder` (symlinks followed), in order. InputError when one is
+/// missing, is not a regular file (a folder, a FIFO, a device), or is a file listed before it.
+std::vector<Rosbag2File> rosbag2_files(const Rosbag2Metadata& meta, const std::filesystem::path& folder,
+                                       const std::filesystem::path& metadata_yaml);
+
+/// A FILE-compressed bag file (rosbag2_compression's zstd, RFC 8878) decompressed into the
+/// temporary folder (TMPDIR), for SQLite or open_mcap to read as a file; removed with the object,
+/// with what SQLite may add beside it. InputError naming `compressed` when it is corrupt, cut
+/// short, over 64 GiB decompressed, or would leave TMPDIR less than 1 GiB free; Cancelled on
+/// Ctrl-C (looked at every few MiB). Nothing is left behind when the constructor throws.
+class Rosbag2Copy {
+ public:
+  explicit Rosbag2Copy(const std::filesystem::path& compressed);
+  ~Rosbag2Copy();
+  Rosbag2Copy(const Rosbag2Copy&) = delete;
+  Rosbag2Copy& operator=(const Rosbag2Copy&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace inswb::detail::ros2

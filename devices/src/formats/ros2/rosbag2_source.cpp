@@ -1,18 +1,15 @@
 // rosbag2 bags without ROS: a bag folder (metadata.yaml and the files it lists, sqlite3 or mcap
 // storage, zstd file or message compression) or a lone .db3, as one MessageSource. The files are
-// read in metadata.yaml's order (rosbag2_metadata.cpp) and their topics merged by name;
-// compression is rosbag2_compression's zstd (RFC 8878): a FILE bag's files streamed to a temporary
-// copy, a MESSAGE bag's data decompressed message by message. One .db3 is rosbag2_sqlite.cpp's,
-// an mcap-storage file mcap_source.cpp's.
-#include <zstd.h>
-
+// read in metadata.yaml's order (rosbag2_metadata.cpp), one open at a time (a day split by the
+// minute is 1 440 files: a handle each would pass the usual limit of 1 024), their topics merged by
+// name; compression is rosbag2_compression's zstd (RFC 8878): a FILE bag's file streamed to a
+// temporary copy when its turn comes (Rosbag2Copy), removed once it is read, a MESSAGE bag's data
+// decompressed message by message. One .db3 is rosbag2_sqlite.cpp's, an mcap-storage file mcap_source.cpp's.
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
-#include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <inswb/devices/cancel.hpp>
 #include <inswb/devices/error.hpp>
 #include <optional>
 #include <unordered_map>
@@ -28,7 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::uint64_t kMaxFileBytes = 64ull << 30;               // a FILE-compressed bag file, decompressed
+constexpr std::size_t kNoTopic = static_cast<std::size_t>(-1);     // a file's topic that metadata.yaml omits
 constexpr std::string_view kSqliteMagic("SQLite format 3\0", 16);  // sqlite.org/fileformat.html §1.3.1
 constexpr std::string_view kMcapMagic("\x89MCAP0\r\n", 8);         // mcap.dev/spec §Magic
 constexpr std::string_view kZstdMagic("\x28\xB5\x2F\xFD", 4);      // RFC 8878 §3.1.1
@@ -47,99 +44,49 @@ std::string head_of(const fs::path& path, std::size_t bytes) {
 bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
 
 // ---------------------------------------------------------------------------------------------
-// A decompressed copy of a FILE-compressed bag file, removed with the source (also when opening
-// fails half way, as the source's parts are unwound).
-
-class TempFile {
- public:
-  explicit TempFile(const std::string& name) {
-    static std::atomic<unsigned> counter{0};
-    std::error_code ec;
-    const fs::path dir = fs::temp_directory_path(ec);
-    if (ec) refuse(name, "no folder for a temporary file: " + ec.message());
-    // The clock and the counter make the name unlikely to exist; "x" makes an existing one harmless.
-    for (int attempt = 0; attempt < 100 && !stream_; ++attempt) {
-      const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-      path_ = dir / ("inswb-rosbag2-" + std::to_string(now) + "-" + std::to_string(counter++) + "-" + name);
-      stream_ = std::fopen(path_.c_str(), "wbx");  // C11 "x": created here, never an existing file
-    }
-    if (!stream_) refuse(path_, std::string("cannot create a temporary file: ") + std::strerror(errno));
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  ~TempFile() {
-    if (stream_) std::fclose(stream_);
-    std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path_.string() + suffix, ec);
-  }
-  const fs::path& path() const { return path_; }
-  std::FILE* stream() const { return stream_; }
-  void close(const fs::path& source) {
-    const bool ok = std::fclose(stream_) == 0;
-    stream_ = nullptr;
-    if (!ok) refuse(source, "cannot write its decompressed copy " + path_.string() + ": " + std::strerror(errno));
-  }
-
- private:
-  fs::path path_;
-  std::FILE* stream_ = nullptr;
-};
-
-// Streams `in` (zstd frames, RFC 8878) into `out` window by window, so that a bag file of many
-// GiB takes two buffers of memory. decompress() holds its whole output in memory, which suits a
-// message, not a file.
-void unzstd_file(const fs::path& in, TempFile& out) {
-  std::ifstream src(in, std::ios::binary);
-  if (!src) refuse(in, "cannot open the file");
-  std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
-  if (!dctx) refuse(in, "zstd: out of memory");
-  std::vector<char> src_buf(ZSTD_DStreamInSize()), dst_buf(ZSTD_DStreamOutSize());
-  std::uint64_t total_bytes = 0, read_bytes = 0;
-  std::size_t hint = 1;  // 0 once a frame is whole and flushed
-  while (src.read(src_buf.data(), static_cast<std::streamsize>(src_buf.size())) || src.gcount() > 0) {
-    ZSTD_inBuffer input{src_buf.data(), static_cast<std::size_t>(src.gcount()), 0};
-    read_bytes += input.size;
-    ZSTD_outBuffer output{dst_buf.data(), dst_buf.size(), 0};
-    // A full output window may hide more output even when the input is used up (zstd's rule),
-    // unless the frame just ended: called again, zstd would wait for another frame.
-    do {
-      output.pos = 0;
-      hint = ZSTD_decompressStream(dctx.get(), &output, &input);
-      if (ZSTD_isError(hint))
-        refuse(in, "byte " + std::to_string(read_bytes - input.size + input.pos) + ": corrupt zstd data (" +
-                       ZSTD_getErrorName(hint) + ")");
-      total_bytes += output.pos;
-      if (total_bytes > kMaxFileBytes) refuse(in, "decompresses to more than the 64 GiB a bag file may take");
-      if (std::fwrite(dst_buf.data(), 1, output.pos, out.stream()) != output.pos)
-        refuse(in, "cannot write its decompressed copy " + out.path().string() + ": " + std::strerror(errno));
-    } while (input.pos < input.size || (output.pos == output.size && hint != 0));
-  }
-  if (read_bytes == 0) refuse(in, "an empty file, where a zstd-compressed bag file was expected");
-  if (hint != 0) refuse(in, "the file ends inside a zstd frame (cut short?)");
-  out.close(in);
-}
-
-// ---------------------------------------------------------------------------------------------
-// The bag: its files in order, their topics merged by name.
+// The bag: its files in order, one open at a time, their topics merged by name.
 
 struct Part {
-  std::string name;                       // as listed: "bag_0.db3", "bag_0.db3.zstd"
-  fs::path path;                          // the listed file
-  std::unique_ptr<TempFile> copy;         // FILE compression: the decompressed file
+  std::string name;                // as listed: "bag_0.db3", "bag_0.db3.zstd"
+  fs::path path;                   // the listed file
+  std::string storage;             // "sqlite3", "mcap"; "" until a lone file is looked at
+  std::vector<std::string> notes;  // of its last opening and reading, the part's name in front
+};
+
+struct OpenPart {
+  std::uint32_t file = 0;
+  std::unique_ptr<Rosbag2Copy> copy;      // FILE compression: the decompressed file
   std::unique_ptr<MessageSource> source;  // after `copy`: closed before the copy is removed
-  std::vector<std::size_t> bag_topic;     // the part's topic index -> the bag's
-  bool is_copy(const InputError& e) const { return copy && e.file() == copy->path().string(); }
+  std::vector<std::size_t> bag_topic;     // the part's topic index -> the bag's, or kNoTopic
 };
 
 // An error of open_mcap about a decompressed copy names the listed file instead.
 template <class F>
-auto naming_listed_file(const Part& p, F&& f) -> decltype(f()) {
+auto naming_listed_file(const fs::path& listed, const Rosbag2Copy* copy, F&& f) -> decltype(f()) {
   try {
     return f();
   } catch (const InputError& e) {
-    if (!p.is_copy(e)) throw;
-    throw InputError(p.path.string(), e.line(), e.column(), "decompressed: " + e.reason());
+    if (!copy || e.file() != copy->path().string()) throw;
+    throw InputError(listed.string(), e.line(), e.column(), "decompressed: " + e.reason());
   }
+}
+
+OpenPart open_part(std::uint32_t file, Part& p, bool count) {
+  OpenPart o;
+  o.file = file;
+  p.notes.clear();
+  fs::path readable = p.path;
+  if (starts_with(head_of(p.path, kZstdMagic.size()), kZstdMagic)) {
+    o.copy = std::make_unique<Rosbag2Copy>(p.path);
+    readable = o.copy->path();
+  }
+  if (p.storage.empty()) p.storage = starts_with(head_of(readable, kMcapMagic.size()), kMcapMagic) ? "mcap" : "sqlite3";
+  if (p.storage == "mcap") {
+    o.source = naming_listed_file(p.path, o.copy.get(), [&] { return open_mcap(readable); });
+  } else {
+    o.source = open_db3(readable, p.path, p.name, o.copy != nullptr, count, p.notes);
+  }
+  return o;
 }
 
 enum class Blobs {
@@ -150,24 +97,31 @@ enum class Blobs {
 
 class Bag final : public MessageSource {
  public:
-  explicit Bag(Blobs blobs, std::vector<std::string> notes) : blobs_(blobs), notes_(std::move(notes)) {}
+  /// `lone`: a single file given alone, which the errors name already (where() leaves it out).
+  Bag(std::vector<Part> parts, Blobs blobs, bool lone, std::vector<std::string> notes)
+      : parts_(std::move(parts)), blobs_(blobs), lone_(lone), notes_(std::move(notes)) {}
 
-  void add(Part part) {
-    const std::vector<Topic>& topics = part.source->topics();
-    for (const Topic& t : topics) part.bag_topic.push_back(merge(t, part.name, part.path));
-    parts_.push_back(std::move(part));
-  }
-
-  /// metadata.yaml's counts are the bag's; a topic it lists that no file holds is a topic too.
-  void take_counts(const Rosbag2Metadata& meta, const fs::path& metadata_yaml) {
-    for (const Rosbag2TopicInfo& info : meta.topics) {
+  /// The topics metadata.yaml lists, with the bag's counts, and those of the first file, which
+  /// gives their definitions and stays open for read(). A later file's topic that metadata.yaml
+  /// omits is noted when read.
+  void list_topics(const std::vector<Rosbag2TopicInfo>& listed, const fs::path& metadata_yaml) {
+    listing_ = Listing::kTopics;
+    for (const Rosbag2TopicInfo& info : listed) {
       const std::size_t k = merge(Topic{info.name, info.type, info.serialization_format, "", "", 0},
                                   metadata_yaml.filename().string(), metadata_yaml);
       topics_[k].message_count = info.message_count;
     }
+    open(0, false);
+    listing_ = Listing::kDone;
   }
 
-  void note(std::string n) { notes_.push_back(std::move(n)); }
+  /// The topics of every file, each opened in turn (their counts from the files); the last stays
+  /// open.
+  void list_topics_of_files() {
+    listing_ = Listing::kTopicsAndCounts;
+    for (std::uint32_t file = 0; file < parts_.size(); ++file) open(file, true);
+    listing_ = Listing::kDone;
+  }
 
   const std::vector<Topic>& topics() const override { return topics_; }
 
@@ -175,50 +129,85 @@ class Bag final : public MessageSource {
     std::vector<bool> want(topics_.size(), false);
     for (const std::size_t k : wanted)
       if (k < want.size()) want[k] = true;
+    if (std::find(want.begin(), want.end(), true) == want.end()) return;
     for (std::uint32_t file = 0; file < parts_.size(); ++file) {
-      Part& p = parts_[file];
+      throw_if_cancelled();
+      OpenPart& o = open(file, false);
       std::vector<std::size_t> local;
-      for (std::size_t i = 0; i < p.bag_topic.size(); ++i)
-        if (want[p.bag_topic[i]]) local.push_back(i);
-      if (local.empty()) continue;
-      naming_listed_file(p, [&] {
-        p.source->read(local, [&](const Message& m) {
-          Message out = m;
-          out.topic = p.bag_topic[m.topic];
-          out.file = file;
-          out.data = blob(p, m);
-          visit(out);
+      for (std::size_t i = 0; i < o.bag_topic.size(); ++i)
+        if (o.bag_topic[i] != kNoTopic && want[o.bag_topic[i]]) local.push_back(i);
+      const Part& p = parts_[file];
+      if (!local.empty()) {
+        naming_listed_file(p.path, o.copy.get(), [&] {
+          o.source->read(local, [&](const Message& m) {
+            Message out = m;
+            out.topic = o.bag_topic[m.topic];
+            out.file = file;
+            out.data = blob(p, *o.source, m);
+            visit(out);
+          });
         });
-      });
+      }
+      close();
     }
   }
 
   std::string where(const Message& m) const override {
     if (m.file >= parts_.size()) return "message of no file of the bag";
     const Part& p = parts_[m.file];
-    Message inner = m;
-    inner.file = 0;
-    const auto local = std::find(p.bag_topic.begin(), p.bag_topic.end(), m.topic);
-    inner.topic = static_cast<std::size_t>(local - p.bag_topic.begin());
-    return p.name + ": " + p.source->where(inner);
+    std::string at;
+    if (open_ && open_->file == m.file) {
+      Message inner = m;
+      inner.file = 0;
+      const auto local = std::find(open_->bag_topic.begin(), open_->bag_topic.end(), m.topic);
+      inner.topic = static_cast<std::size_t>(local - open_->bag_topic.begin());
+      at = open_->source->where(inner);
+    } else {  // a message of a file read and closed since
+      at = (p.storage == "mcap" ? "record at byte " : "messages row ") + std::to_string(m.position);
+    }
+    return lone_ ? at : p.name + ": " + at;
   }
 
   std::vector<std::string> notes() const override {
     std::vector<std::string> all = notes_;
-    for (const Part& p : parts_)
-      for (const std::string& n : p.source->notes()) all.push_back(p.name + ": " + n);
+    for (const Part& p : parts_) all.insert(all.end(), p.notes.begin(), p.notes.end());
+    if (open_)
+      for (const std::string& n : open_->source->notes()) all.push_back(parts_[open_->file].name + ": " + n);
     return all;
   }
 
  private:
+  OpenPart& open(std::uint32_t file, bool count) {
+    if (open_ && open_->file == file) return *open_;
+    close();
+    Part& p = parts_[file];
+    open_ = open_part(file, p, count);
+    for (const Topic& t : open_->source->topics()) open_->bag_topic.push_back(merge(t, p.name, p.path));
+    return *open_;
+  }
+
+  void close() {
+    if (!open_) return;
+    Part& p = parts_[open_->file];
+    for (const std::string& n : open_->source->notes()) p.notes.push_back(p.name + ": " + n);
+    open_.reset();  // the source, then its copy
+  }
+
+  // A topic not met before is the bag's while listing, else one metadata.yaml omits (not read).
   std::size_t merge(const Topic& t, const std::string& name, const fs::path& path) {
-    const auto [at, is_new] = index_of_name_.emplace(t.name, topics_.size());
-    const std::size_t k = at->second;
-    if (is_new) {
+    const auto at = index_of_name_.find(t.name);
+    if (at == index_of_name_.end() && listing_ == Listing::kDone) {
+      parts_[open_->file].notes.push_back(name + ": topic '" + t.name + "' (" + t.type +
+                                          ") is not among metadata.yaml's topics: not read");
+      return kNoTopic;
+    }
+    if (at == index_of_name_.end()) {
+      index_of_name_.emplace(t.name, topics_.size());
       topics_.push_back(t);
       first_named_in_.push_back(name);
-      return k;
+      return topics_.size() - 1;
     }
+    const std::size_t k = at->second;
     Topic& same = topics_[k];
     if (same.type != t.type)
       refuse(path, "topic '" + t.name + "' is " + t.type + " here but " + same.type + " in " + first_named_in_[k]);
@@ -226,23 +215,26 @@ class Bag final : public MessageSource {
       same.schema = t.schema;
       same.schema_encoding = t.schema_encoding;
     }
-    same.message_count += t.message_count;
+    if (listing_ == Listing::kTopicsAndCounts) same.message_count += t.message_count;
     return k;
   }
 
-  std::string_view blob(const Part& p, const Message& m) {
+  std::string_view blob(const Part& p, const MessageSource& source, const Message& m) {
     if (blobs_ == Blobs::kSniff && !starts_with(m.data, kZstdMagic)) return m.data;
     if (blobs_ == Blobs::kSniff && !sniffed_) {
       sniffed_ = true;
       notes_.push_back(p.name + ": messages stored as zstd frames (a MESSAGE-compressed bag's file): decompressed");
     }
-    decompress(Compression::kZstd, m.data, std::nullopt, kMaxMessageBytes, buffer_, p.path, p.source->where(m));
+    decompress(Compression::kZstd, m.data, std::nullopt, kMaxMessageBytes, buffer_, p.path, source.where(m));
     return buffer_;
   }
 
-  Blobs blobs_;
-  std::vector<std::string> notes_;
   std::vector<Part> parts_;
+  Blobs blobs_;
+  bool lone_;
+  std::vector<std::string> notes_;
+  std::optional<OpenPart> open_;  // the one file open
+  enum class Listing { kTopics, kTopicsAndCounts, kDone } listing_ = Listing::kTopics;
   std::vector<Topic> topics_;
   std::unordered_map<std::string, std::size_t> index_of_name_;
   std::vector<std::string> first_named_in_;  // per topic: the file (or metadata.yaml) that named it first
@@ -252,26 +244,6 @@ class Bag final : public MessageSource {
 
 // ---------------------------------------------------------------------------------------------
 // Opening.
-
-// `storage`: "sqlite3", "mcap", or "" (a lone file: told by its first bytes).
-Part open_part(std::string name, fs::path path, std::string storage, bool count, std::vector<std::string>& notes) {
-  Part p{std::move(name), std::move(path), nullptr, nullptr, {}};
-  fs::path readable = p.path;
-  if (starts_with(head_of(p.path, kZstdMagic.size()), kZstdMagic)) {
-    std::string plain = p.path.filename().string();
-    if (plain.size() > 5 && plain.compare(plain.size() - 5, 5, ".zstd") == 0) plain.resize(plain.size() - 5);
-    p.copy = std::make_unique<TempFile>(plain);
-    unzstd_file(p.path, *p.copy);
-    readable = p.copy->path();
-  }
-  if (storage.empty()) storage = starts_with(head_of(readable, kMcapMagic.size()), kMcapMagic) ? "mcap" : "sqlite3";
-  if (storage == "mcap") {
-    p.source = naming_listed_file(p, [&] { return open_mcap(readable); });
-  } else {
-    p.source = open_db3(readable, p.path, p.name, p.copy != nullptr, count, notes);
-  }
-  return p;
-}
 
 std::string bag_files_hint(const fs::path& folder) {
   std::string files;
@@ -285,22 +257,17 @@ std::string bag_files_hint(const fs::path& folder) {
 
 std::unique_ptr<MessageSource> open_folder(const fs::path& folder, const fs::path& metadata_yaml) {
   const Rosbag2Metadata meta = read_rosbag2_metadata(metadata_yaml);
-  auto bag = std::make_unique<Bag>(meta.compression == Rosbag2Compression::kMessage ? Blobs::kZstd : Blobs::kSniff,
-                                   meta.notes);
-  std::vector<std::string> notes;
-  for (const std::string& listed : meta.relative_file_paths) {
-    fs::path path = fs::path(listed).is_absolute() ? fs::path(listed) : folder / listed;
-    std::error_code ec;
-    // rosbag2 lists a FILE-compressed file by its compressed name; one listed by its plain name is
-    // found too.
-    if (!fs::exists(path, ec) && meta.compression == Rosbag2Compression::kFile &&
-        fs::exists(path.string() + ".zstd", ec))
-      path += ".zstd";
-    if (!fs::is_regular_file(path, ec)) refuse(path, "listed in " + metadata_yaml.string() + " but missing");
-    bag->add(open_part(listed, path, meta.storage_identifier, false, notes));
+  std::vector<Part> parts;
+  for (Rosbag2File& f : rosbag2_files(meta, folder, metadata_yaml))
+    parts.push_back({std::move(f.listed), std::move(f.path), meta.storage_identifier, {}});
+  auto bag = std::make_unique<Bag>(std::move(parts),
+                                   meta.compression == Rosbag2Compression::kMessage ? Blobs::kZstd : Blobs::kSniff,
+                                   false, meta.notes);
+  if (meta.topics.empty()) {
+    bag->list_topics_of_files();
+  } else {
+    bag->list_topics(meta.topics, metadata_yaml);
   }
-  bag->take_counts(meta, metadata_yaml);
-  for (std::string& n : notes) bag->note(std::move(n));
   return bag;
 }
 
@@ -314,16 +281,16 @@ std::unique_ptr<MessageSource> open_rosbag2(const std::filesystem::path& path) {
       refuse(path, "a folder without metadata.yaml is not a rosbag2 bag" + bag_files_hint(path));
     return open_folder(path, yaml);
   }
-  if (!fs::is_regular_file(path, ec)) refuse(path, "no such file or folder");
+  if (!fs::exists(path, ec)) refuse(path, "no such file or folder");
+  if (!fs::is_regular_file(path, ec)) refuse(path, "not a regular file (a FIFO or a device?)");
   if (path.extension() == ".yaml") return open_folder(path.parent_path(), path);  // the bag's metadata.yaml
   const std::string head = head_of(path, kSqliteMagic.size());
   if (starts_with(head, kMcapMagic)) return open_mcap(path);
   if (!starts_with(head, kSqliteMagic) && !starts_with(head, kZstdMagic))
     refuse(path, "not a rosbag2 file: neither a SQLite database (a .db3) nor an MCAP file, and no metadata.yaml");
-  std::vector<std::string> notes;
-  Part p = open_part(path.filename().string(), path, "", true, notes);
-  auto bag = std::make_unique<Bag>(Blobs::kSniff, std::move(notes));
-  bag->add(std::move(p));
+  std::vector<Part> parts{{path.filename().string(), path, "", {}}};
+  auto bag = std::make_unique<Bag>(std::move(parts), Blobs::kSniff, true, std::vector<std::string>{});
+  bag->list_topics_of_files();
   return bag;
 }
 
