@@ -39,6 +39,7 @@ add_library(inswb_devices
   src/formats/ros2/mcap_source.cpp
   src/formats/ros2/msg_definition.cpp
   src/formats/ros2/ros2_reader.cpp
+  src/formats/ros2/rosbag2_copy.cpp
   src/formats/ros2/rosbag2_metadata.cpp
   src/formats/ros2/rosbag2_source.cpp
   src/formats/ros2/rosbag2_sqlite.cpp

@@ -1,8 +1,7 @@
 #pragma once
 // Private: a rosbag2 bag folder's metadata.yaml (rosbag2_storage's BagMetadata, versions 4 to 9),
 // read for what the storage reader needs: the storage, the files in order, the topics and their
-// counts, the compression; the listed files found in the bag folder, and a FILE-compressed file's
-// decompressed copy.
+// counts, the compression; the listed files found in the bag folder.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -48,22 +47,5 @@ Rosbag2Metadata read_rosbag2_metadata(const std::filesystem::path& metadata_yaml
 /// missing, is not a regular file (a folder, a FIFO, a device), or is a file listed before it.
 std::vector<Rosbag2File> rosbag2_files(const Rosbag2Metadata& meta, const std::filesystem::path& folder,
                                        const std::filesystem::path& metadata_yaml);
-
-/// A FILE-compressed bag file (rosbag2_compression's zstd, RFC 8878) decompressed into the
-/// temporary folder (TMPDIR), for SQLite or open_mcap to read as a file; removed with the object,
-/// with what SQLite may add beside it. InputError naming `compressed` when it is corrupt, cut
-/// short, over 64 GiB decompressed, or would leave TMPDIR less than 1 GiB free; Cancelled on
-/// Ctrl-C (looked at every few MiB). Nothing is left behind when the constructor throws.
-class Rosbag2Copy {
- public:
-  explicit Rosbag2Copy(const std::filesystem::path& compressed);
-  ~Rosbag2Copy();
-  Rosbag2Copy(const Rosbag2Copy&) = delete;
-  Rosbag2Copy& operator=(const Rosbag2Copy&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 }  // namespace inswb::detail::ros2

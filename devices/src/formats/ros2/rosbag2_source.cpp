@@ -17,6 +17,7 @@
 
 #include "decompress.hpp"
 #include "message_source.hpp"
+#include "rosbag2_copy.hpp"
 #include "rosbag2_metadata.hpp"
 #include "rosbag2_sqlite.hpp"
 
