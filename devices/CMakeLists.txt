@@ -35,6 +35,7 @@ add_library(inswb_devices
   src/formats/ros2/cdr.cpp
   src/formats/ros2/decompress.cpp
   src/formats/ros2/mcap_file.cpp
+  src/formats/ros2/mcap_prefetch.cpp
   src/formats/ros2/mcap_records.cpp
   src/formats/ros2/mcap_source.cpp
   src/formats/ros2/msg_definition.cpp
@@ -59,4 +60,4 @@ target_include_directories(inswb_devices PUBLIC include PRIVATE src)
 target_link_libraries(inswb_devices
   PUBLIC Eigen3::Eigen
   PRIVATE inswb::geographiclib inswb::rosbag ZLIB::ZLIB FastFloat::fast_float Threads::Threads
-          PkgConfig::inswb_lz4 PkgConfig::inswb_zstd SQLite::SQLite3 yaml-cpp fastcdr inswb_warnings)
+          PkgConfig::inswb_lz4 PkgConfig::inswb_zstd PkgConfig::inswb_deflate SQLite::SQLite3 yaml-cpp fastcdr inswb_warnings)

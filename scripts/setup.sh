@@ -16,8 +16,9 @@ packages=(
   # chain: rcpputils, ament_index_cpp); python3-rosbag writes the tests' bags
   librosbag-storage-dev libsensor-msgs-dev librcpputils-dev libament-index-cpp-dev python3-rosbag python3-sensor-msgs
   # ROS 2 bags: MCAP chunks (lz4 frames, zstd) and rosbag2 file compression; CDR through eProsima's
-  # Fast-CDR (as ROS 2's default middleware); the zstd tool makes the tests' file-compressed bags
-  liblz4-dev libzstd-dev libfastcdr-dev zstd
+  # Fast-CDR (as ROS 2's default middleware); libdeflate's CRC-32; the zstd tool makes the tests'
+  # file-compressed bags
+  liblz4-dev libzstd-dev libfastcdr-dev libdeflate-dev zstd
   # tests and benchmarks; clang with its sanitizer and libFuzzer runtime for the robustness build
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # the style test: the sources stay as clang-format writes them

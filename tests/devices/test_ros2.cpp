@@ -13,6 +13,7 @@
 #include <string>
 
 #include "formats/ros2/cdr.hpp"
+#include "formats/ros2/message_source.hpp"
 #include "read_error.hpp"
 #include "shared_data.hpp"
 
@@ -386,6 +387,44 @@ TEST_F(Ros2Altered, ATemperatureThatIsNoneIsRefusedByItsMessage) {
   sql(db, "UPDATE messages SET data = X'" + temperature_hex(-300.0) +
               "' WHERE topic_id = (SELECT id FROM topics WHERE name = '/imu/temperature')");
   EXPECT_THAT(error_of(db, o), HasSubstr("below -273.15"));
+}
+
+// The chunks are decompressed ahead on a second thread: a corrupted third chunk still lets the
+// messages of the first two through, in order, and its error names that chunk when the pass
+// reaches it.
+TEST(Ros2Mcap, AChunkReadAheadFailsInItsTurn) {
+  std::ifstream in(fixture("static_zstd.mcap"), std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  std::vector<std::uint64_t> chunks, ends;               // Chunk records: where they start and end
+  for (std::uint64_t at = 8; at + 9 <= bytes.size();) {  // after the magic: op u8, length u64, content
+    std::uint64_t length = 0;
+    std::memcpy(&length, &bytes[at + 1], 8);
+    if (static_cast<unsigned char>(bytes[at]) == 0x06) {
+      chunks.push_back(at);
+      ends.push_back(at + 9 + length);
+    }
+    if (static_cast<unsigned char>(bytes[at]) == 0x0F) break;  // Data End
+    at += 9 + length;
+  }
+  ASSERT_GE(chunks.size(), 4u);
+  bytes[ends[2] - 40] ^= 0x5a;  // inside the third chunk's compressed records (its record's end)
+  const auto dir = testsupport::temp_dir("ros2_ahead");
+  const auto p = dir / "bad_third_chunk.mcap";
+  std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const auto source = ros2::open_mcap(p);
+  std::vector<std::int64_t> times;
+  try {
+    source->read({0}, [&](const ros2::Message& m) { times.push_back(m.log_time_ns); });
+    ADD_FAILURE() << "the corrupted chunk was read";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("Chunk at byte " + std::to_string(chunks[2])));
+  }
+  ASSERT_GT(times.size(), 0u);
+  EXPECT_LT(times.size(), 600u);
+  for (std::size_t i = 1; i < times.size(); ++i) ASSERT_LT(times[i - 1], times[i]);
+  const ImuLog whole = read_imu_log(fixture("static_zstd.mcap"), {});
+  EXPECT_EQ(times.front(), whole.t_ns.front() + 1'000'000);  // the first message's log time
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Ros2Formats, GuessedFromTheBytesAndFoldersAreBagsOnly) {

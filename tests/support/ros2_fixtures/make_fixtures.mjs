@@ -399,8 +399,8 @@ export async function openRos2Writer(writable, { compression = "none", chunkSize
 }
 
 // The main fixtures and the benchmark log: one /imu message per row, chunked, full summary.
-export async function writeImuLog(writable, rows, compression) {
-  const out = await openRos2Writer(writable, { compression });
+export async function writeImuLog(writable, rows, compression, chunkSize = CHUNK_SIZE_BYTES) {
+  const out = await openRos2Writer(writable, { compression, chunkSize });
   for await (const row of rows) await out.add(imuMessage(row));
   await out.end();
 }

@@ -1,9 +1,9 @@
 // MCAP's records (mcap.dev/spec §Records, §Serialization): framing, the fields of each record
-// kind read and bounded by the record's content, the CRC-32 the spec names (zlib's, Debian's).
+// kind read and bounded by the record's content, the CRC-32 the spec names (libdeflate's, Debian's).
 // Written by hand because Debian 12 packages no MCAP library.
 #include "mcap_records.hpp"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <array>
 #include <inswb/devices/error.hpp>
@@ -291,9 +291,10 @@ void check_record(const Record& r, const Place& place, std::uint64_t file_bytes)
   }
 }
 
+// libdeflate's CRC-32 (the IEEE polynomial MCAP names, mcap.dev/spec §CRC) folds with PCLMULQDQ:
+// several times zlib 1.2.13's, and the CRCs of a zstd MCAP cover ~5 times its size.
 std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc) {
-  return static_cast<std::uint32_t>(
-      ::crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<z_size_t>(bytes.size())));
+  return static_cast<std::uint32_t>(::libdeflate_crc32(crc, bytes.data(), bytes.size()));
 }
 
 // A name from the file, fit for a message: printable ASCII kept, other bytes as \xNN, 64 at most.

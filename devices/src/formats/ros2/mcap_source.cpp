@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "mcap_file.hpp"
+#include "mcap_prefetch.hpp"
 #include "mcap_records.hpp"
 #include "message_source.hpp"
 
@@ -68,7 +69,7 @@ class McapSource final : public MessageSource {
   std::vector<std::string> skipped_channels_;  // "4 (/extra)": the first few the summary lacks
   std::uint64_t skipped_channel_count_ = 0;
   std::vector<std::string> notes_;
-  std::string chunk_buffer_;  // the decompressed records of the chunk being read, reused
+  ChunkPrefetcher prefetch_{file_.bytes(), file_.place()};  // a chunk decompressed while the one before is read
   std::uint64_t chunk_offset_ = 0;
   std::string_view chunk_records_;  // the records of the chunk being read (buffer or file)
 };
@@ -141,8 +142,7 @@ void McapSource::walk_data(Pass& pass) {
 
 // §Chunk: Schema, Channel and Message records, compressed or not.
 void McapSource::walk_chunk(const Record& r, Pass& pass) {
-  const Chunk c = parse_chunk(r, file_.place());
-  const std::string_view records = chunk_records(r, c, file_.place(), chunk_buffer_);
+  const std::string_view records = prefetch_.records_of(r);
   const Place place{file_.place().file, r.offset, records.size()};
   chunk_offset_ = r.offset;
   chunk_records_ = records;
