@@ -13,6 +13,8 @@
 #include <string>
 
 #include "formats/ros2/cdr.hpp"
+#include "formats/ros2/mcap_file.hpp"
+#include "formats/ros2/mcap_prefetch.hpp"
 #include "formats/ros2/message_source.hpp"
 #include "read_error.hpp"
 #include "shared_data.hpp"
@@ -425,6 +427,34 @@ TEST(Ros2Mcap, AChunkReadAheadFailsInItsTurn) {
   const ImuLog whole = read_imu_log(fixture("static_zstd.mcap"), {});
   EXPECT_EQ(times.front(), whole.t_ns.front() + 1'000'000);  // the first message's log time
   std::filesystem::remove_all(dir);
+}
+
+// The worker's batches, small enough that every hand-over path is taken (one or two chunks a
+// batch, a chunk asked out of turn, the same chunk twice): each chunk's records are the bytes
+// chunk_records gives without it. (ThreadSanitizer runs this too: build-tsan in the note.)
+TEST(Ros2Mcap, ChunksReadAheadAreTheChunksRecords) {
+  namespace mcap = ros2::mcap;
+  std::ifstream in(fixture("static_lz4.mcap"), std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const mcap::Place place{fixture("static_lz4.mcap"), std::nullopt, 0};
+  std::vector<mcap::Record> chunks;
+  mcap::Record r;
+  for (std::uint64_t at = 8; mcap::frame(bytes, at, r) == mcap::Framing::kWhole && r.op != mcap::kDataEnd; at = r.end())
+    if (r.op == mcap::kChunk) chunks.push_back(r);
+  ASSERT_GE(chunks.size(), 5u);
+  std::vector<std::string> expected;
+  for (const mcap::Record& c : chunks) {
+    std::string buffer;
+    expected.emplace_back(mcap::chunk_records(c, mcap::parse_chunk(c, place), place, buffer));
+  }
+  for (const std::uint64_t batch : {std::uint64_t{1}, std::uint64_t{40'000}, std::uint64_t{1} << 20}) {
+    mcap::ChunkPrefetcher prefetch(bytes, place, batch);
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < chunks.size(); ++i) order.push_back(i);
+    order.insert(order.begin() + 3, 1);  // out of turn
+    order.insert(order.begin() + 5, 3);  // the same chunk again
+    for (const std::size_t i : order) ASSERT_EQ(prefetch.records_of(chunks[i]), expected[i]) << batch << " " << i;
+  }
 }
 
 TEST(Ros2Formats, GuessedFromTheBytesAndFoldersAreBagsOnly) {

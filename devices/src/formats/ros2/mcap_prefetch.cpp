@@ -5,7 +5,6 @@
 namespace inswb::detail::ros2::mcap {
 namespace {
 
-constexpr std::uint64_t kBatchBytes = std::uint64_t{1} << 20;  // decompressed, per hand-over
 constexpr std::size_t kMaxBatchChunks = 64;
 // How far past a chunk the next is looked for: message indexes sit between chunks; a file whose
 // chunks lie further apart is read without the worker's help, not slower.
@@ -13,8 +12,8 @@ constexpr int kLookAheadRecords = 64;
 
 }  // namespace
 
-ChunkPrefetcher::ChunkPrefetcher(std::string_view bytes, Place place)
-    : bytes_(bytes), place_(std::move(place)), worker_([this] { work(); }) {}
+ChunkPrefetcher::ChunkPrefetcher(std::string_view bytes, Place place, std::uint64_t batch_bytes)
+    : bytes_(bytes), place_(std::move(place)), batch_bytes_(batch_bytes), worker_([this] { work(); }) {}
 
 ChunkPrefetcher::~ChunkPrefetcher() {
   {
@@ -50,7 +49,7 @@ void ChunkPrefetcher::wait_idle() {
   changed_.wait(lock, [this] { return !busy_; });
 }
 
-// The chunks that follow `from`, up to about kBatchBytes decompressed (a chunk whose header does
+// The chunks that follow `from`, up to about batch_bytes_ decompressed (a chunk whose header does
 // not parse ends the batch: the worker then meets its error, in its turn).
 std::vector<Record> ChunkPrefetcher::chunks_after(std::uint64_t from) const {
   std::vector<Record> chunks;
@@ -69,7 +68,7 @@ std::vector<Record> ChunkPrefetcher::chunks_after(std::uint64_t from) const {
     } catch (const std::exception&) {
       break;
     }
-    if (bytes >= kBatchBytes || chunks.size() == kMaxBatchChunks) break;
+    if (bytes >= batch_bytes_ || chunks.size() == kMaxBatchChunks) break;
   }
   return chunks;
 }

@@ -21,8 +21,9 @@ namespace inswb::detail::ros2::mcap {
 
 class ChunkPrefetcher {
  public:
-  /// `bytes`: the file's; `place`: its records' (for the messages of errors).
-  ChunkPrefetcher(std::string_view bytes, Place place);
+  /// `bytes`: the file's; `place`: its records' (for the messages of errors); `batch_bytes`: the
+  /// decompressed bytes handed over at once.
+  ChunkPrefetcher(std::string_view bytes, Place place, std::uint64_t batch_bytes = std::uint64_t{1} << 20);
   ~ChunkPrefetcher();
   ChunkPrefetcher(const ChunkPrefetcher&) = delete;
   ChunkPrefetcher& operator=(const ChunkPrefetcher&) = delete;
@@ -51,6 +52,7 @@ class ChunkPrefetcher {
 
   std::string_view bytes_;
   Place place_;
+  std::uint64_t batch_bytes_;
   Batch current_;     // the pass's
   Batch ahead_;       // the worker's, while busy_
   std::string lone_;  // a chunk the worker did not expect, decompressed here
