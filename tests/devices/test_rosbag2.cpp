@@ -7,7 +7,6 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <inswb/devices/cancel.hpp>
@@ -602,7 +601,9 @@ TEST_F(Rosbag2, ListedPathsStayInTheFolderAndAreRegularFiles) {
   }
 }
 
-// Iron's message_definitions are matched to the topics by type (10^5 x 10^5 took 53 s pairwise).
+// Iron's message_definitions are matched to the topics by type (10^5 x 10^5 took 53 s pairwise;
+// 50 000 x 50 000 opens in 0.15 s by type). No time is asserted here (speed is the benchmarks'):
+// the case is kept for its matching of many definitions in reverse order.
 TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
   const fs::path db3 = to_bag("defs.db3", "--layout iron");
   python(
@@ -613,14 +614,11 @@ TEST_F(Rosbag2, ManyDefinitionsAreMatchedToManyTopicsByType) {
       "type_description_hash) VALUES (?, 'ros2msg', ?, '')\", "
       "((f'pkg/msg/T{k}', f'int32 a{k}') for k in reversed(range(n))))\ndb.commit()\n",
       db3);
-  const auto start = std::chrono::steady_clock::now();
   const auto s = open_rosbag2(db3);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(s->topics().size(), 50001u);
   EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema, "int32 a31415");
   EXPECT_EQ(s->topics()[topic_index(*s, "/t31415")].schema_encoding, "ros2msg");
   EXPECT_THAT(s->topics()[topic_index(*s, "/imu")].schema, HasSubstr("MSG: std_msgs/Header"));
-  EXPECT_LT(seconds, 2.0);  // 0.15 s; pairwise (2.5e9 comparisons) took 6 s
 }
 
 }  // namespace
