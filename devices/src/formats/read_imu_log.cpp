@@ -10,6 +10,7 @@
 
 #include "binary_log.hpp"
 #include "novatel_records.hpp"
+#include "ros2/message_source.hpp"
 #include "text_readers.hpp"
 #include "text_scan.hpp"
 
@@ -160,13 +161,14 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   if (head.size() >= 3 && std::memcmp(head.data(), "\xEF\xBB\xBF", 3) == 0) head.remove_prefix(3);
   if (head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) return LogFormat::kBinary;
   if (head.substr(0, 13) == "#ROSBAG V2.0\n") return LogFormat::kRosbag;
-  if (head.substr(0, detail::kMcapMagic.size()) == detail::kMcapMagic) return LogFormat::kMcap;
-  if (head.substr(0, detail::kSqliteMagic.size()) == detail::kSqliteMagic) return LogFormat::kRosbag2;
+  if (head.substr(0, detail::ros2::kMcapMagic.size()) == detail::ros2::kMcapMagic) return LogFormat::kMcap;
+  if (head.substr(0, detail::ros2::kSqliteMagic.size()) == detail::ros2::kSqliteMagic) return LogFormat::kRosbag2;
   // A rosbag2 file stored compressed (compression_mode FILE) given on its own.
-  if (head.substr(0, 4) == "\x28\xB5\x2F\xFD" && path.string().size() > 9 &&
+  if (head.substr(0, detail::ros2::kZstdMagic.size()) == detail::ros2::kZstdMagic && path.string().size() > 9 &&
       path.string().compare(path.string().size() - 9, 9, ".db3.zstd") == 0)
     return LogFormat::kRosbag2;
-  if (!head.empty() && head.size() < detail::kMcapMagic.size() && detail::kMcapMagic.substr(0, head.size()) == head)
+  if (!head.empty() && head.size() < detail::ros2::kMcapMagic.size() &&
+      detail::ros2::kMcapMagic.substr(0, head.size()) == head)
     throw InputError(path.string(), 0, 0, "an MCAP file cut inside its 8-byte magic: nothing to read");
   if (path.filename() == "metadata.yaml" && head.find("rosbag2_bagfile_information") != std::string_view::npos)
     return LogFormat::kRosbag2;
@@ -231,7 +233,7 @@ bool cr_only_line_ends(std::string_view data) {
   if (head.find('\r') == std::string_view::npos || head.find('\n') != std::string_view::npos) return false;
   if (head.find('\0') != std::string_view::npos || detail::looks_like_novatel(head)) return false;
   return !(head.size() >= 8 && std::memcmp(head.data(), detail::kBinaryMagic, 8) == 0) &&
-         head.substr(0, 8) != "#ROSBAG " && head.substr(0, detail::kMcapMagic.size()) != detail::kMcapMagic;
+         head.substr(0, 8) != "#ROSBAG " && head.substr(0, detail::ros2::kMcapMagic.size()) != detail::ros2::kMcapMagic;
 }
 
 }  // namespace

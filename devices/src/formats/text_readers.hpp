@@ -8,10 +8,6 @@
 
 namespace inswb::detail {
 
-/// The first bytes of an MCAP file (mcap.dev/spec §Magic) and of an SQLite database (sqlite.org/fileformat.html §1.3).
-inline constexpr std::string_view kMcapMagic{"\x89MCAP0\r\n", 8};
-inline constexpr std::string_view kSqliteMagic{"SQLite format 3\0", 16};
-
 /// `copy` (MappedText::copier), when given, reads the body in pieces instead of through the mapping.
 void read_csv(const std::filesystem::path& path, std::string_view data, const ReadOptions& options, ReadResult& out,
               const TextCopy& copy = {});

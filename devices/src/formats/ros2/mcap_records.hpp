@@ -11,10 +11,12 @@
 #include <utility>
 #include <vector>
 
+#include "message_source.hpp"
+
 namespace inswb::detail::ros2::mcap {
 
 /// mcap.dev/spec §Magic: 0x89 "MCAP" major version '0' "\r\n", at the start and at the end.
-inline constexpr std::string_view kMagic{"\x89MCAP0\r\n", 8};
+inline constexpr std::string_view kMagic = kMcapMagic;
 /// opcode (1) + content length (8): mcap.dev/spec §Records.
 inline constexpr std::uint64_t kRecordHeaderBytes = 9;
 /// channel_id, sequence, log_time, publish_time before a Message's data (§Message).

@@ -13,6 +13,11 @@
 
 namespace inswb::detail::ros2 {
 
+/// The first bytes of the files a ROS 2 bag is made of.
+inline constexpr std::string_view kMcapMagic{"\x89MCAP0\r\n", 8};         // mcap.dev/spec §Magic
+inline constexpr std::string_view kSqliteMagic{"SQLite format 3\0", 16};  // sqlite.org/fileformat.html §1.3.1
+inline constexpr std::string_view kZstdMagic{"\x28\xB5\x2F\xFD", 4};      // RFC 8878 §3.1.1 (FILE compression)
+
 struct Topic {
   std::string name;                 // "/imu"
   std::string type;                 // "sensor_msgs/msg/Imu": MCAP schema name, rosbag2 topics.type

@@ -26,10 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kNoTopic = static_cast<std::size_t>(-1);     // a file's topic that metadata.yaml omits
-constexpr std::string_view kSqliteMagic("SQLite format 3\0", 16);  // sqlite.org/fileformat.html §1.3.1
-constexpr std::string_view kMcapMagic("\x89MCAP0\r\n", 8);         // mcap.dev/spec §Magic
-constexpr std::string_view kZstdMagic("\x28\xB5\x2F\xFD", 4);      // RFC 8878 §3.1.1
+constexpr std::size_t kNoTopic = static_cast<std::size_t>(-1);  // a file's topic that metadata.yaml omits
 
 [[noreturn]] void refuse(const fs::path& file, const std::string& why) { throw InputError(file.string(), 0, 0, why); }
 
