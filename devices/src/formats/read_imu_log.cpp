@@ -214,6 +214,22 @@ LogFormat guess_from_head(const std::filesystem::path& path, std::string_view he
   throw InputError(path.string(), 0, 0, "the file holds no data lines");
 }
 
+// The formats whose readers open the file themselves (mapped, indexed, a database): why a stream
+// cannot be one, or nullptr for the text formats, read from the bytes in memory.
+const char* read_by_path(LogFormat f) {
+  switch (f) {
+    case LogFormat::kBinary:
+      return "a binary log must be a file (it is memory-mapped), not standard input or a pipe";
+    case LogFormat::kRosbag:
+      return "a ROS bag must be a file (it is indexed), not standard input or a pipe";
+    case LogFormat::kRosbag2:
+    case LogFormat::kMcap:
+      return "a ROS 2 bag must be a file or a bag folder, not standard input or a pipe";
+    default:
+      return nullptr;
+  }
+}
+
 // A folder is a log only as a rosbag2 bag (its metadata.yaml lists the files).
 LogFormat folder_format(const std::filesystem::path& path, const ReadOptions& options) {
   if (options.format && *options.format != LogFormat::kRosbag2)
@@ -290,25 +306,14 @@ ReadResult read_imu_log_lenient(const std::filesystem::path& path, const ReadOpt
   if (options.novatel_imu && result.format != LogFormat::kNovatel)
     throw InputError(path.string(), 0, 0,
                      std::string("--imu-type is for NovAtel logs; this log is ") + format_name(result.format));
-  if (result.format == LogFormat::kRosbag2 || result.format == LogFormat::kMcap) {
-    if (is_stream_source(path))
-      throw InputError(path.string(), 0, 0, "a ROS 2 bag must be a file or a bag folder, not standard input or a pipe");
-    detail::read_ros2(path, options, result);
-    result.log.source = path.string();
-    return result;
-  }
-  if (result.format == LogFormat::kRosbag) {
-    if (is_stream_source(path))
-      throw InputError(path.string(), 0, 0, "a ROS bag must be a file (it is indexed), not standard input or a pipe");
-    detail::read_rosbag(path, options, result);
-    result.log.source = path.string();
-    return result;
-  }
-  if (result.format == LogFormat::kBinary) {
-    if (is_stream_source(path))
-      throw InputError(path.string(), 0, 0,
-                       "a binary log must be a file (it is memory-mapped), not standard input or a pipe");
-    detail::read_binary(path, options, result);
+  if (const char* must_be_a_file = read_by_path(result.format)) {
+    if (is_stream_source(path)) throw InputError(path.string(), 0, 0, must_be_a_file);
+    if (result.format == LogFormat::kBinary)
+      detail::read_binary(path, options, result);
+    else if (result.format == LogFormat::kRosbag)
+      detail::read_rosbag(path, options, result);
+    else
+      detail::read_ros2(path, options, result);
     result.log.source = path.string();
     return result;
   }
