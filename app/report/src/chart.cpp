@@ -47,7 +47,11 @@ std::array<unsigned char, 3> palette(int i) {
 }
 
 ChartRenderer::ChartRenderer(int w, int h, int dpi, const std::string& backend)
-    : window_(make_offscreen_window(w, h, backend)), width_(w), height_(h), scale_(dpi / 100.0) {}
+    : window_(make_offscreen_window(w, h, backend)), width_(w), height_(h), scale_(dpi / 100.0) {
+  // No multisampling: llvmpipe spent 55 % of the demo report's time resolving 8 samples per pixel
+  // (3.7 s against 1.7 s); at 150 dpi the lines print as smooth, and FXAA cost 0.8 s more.
+  window_->SetMultiSamples(0);
+}
 
 namespace {
 
