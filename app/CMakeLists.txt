@@ -6,6 +6,7 @@ add_library(inswb_app
   src/allan_command.cpp
   src/apply_command.cpp
   src/calibrate_command.cpp
+  src/export_command.cpp
   src/thermal_command.cpp
   src/gyro_command.cpp
   src/history_command.cpp

@@ -29,6 +29,9 @@ packages=(
   python3-numpy
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools
   libvtk9-dev libegl-dev libegl-mesa0 libgl1-mesa-dri fonts-dejavu-core poppler-utils libcairo2-dev
+  # report.html: dygraphs (inlined into the page at build time: zoom and hover readout of the
+  # Allan curves), and headless Chromium with its driver for the test that opens the page
+  libjs-dygraphs chromium chromium-driver
 )
 
 missing=()

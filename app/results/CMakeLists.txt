@@ -6,6 +6,8 @@ add_library(inswb_results
   src/allan_output.cpp
   src/calibration_io.cpp
   src/digest.cpp
+  src/export_formats.cpp
+  src/export_read.cpp
   src/gyro_output.cpp
   src/history_json.cpp
   src/json_io.cpp

@@ -18,7 +18,8 @@ std::vector<std::pair<std::string, Runner>> add_commands(CLI::App& app) {
           {"allan", add_allan_command(app)},     {"calibrate", add_calibrate_command(app)},
           {"apply", add_apply_command(app)},     {"align", add_align_command(app)},
           {"report", add_report_command(app)},   {"run", add_run_command(app)},
-          {"demo", add_demo_command(app)},       {"history", add_history_command(app)}};
+          {"demo", add_demo_command(app)},       {"history", add_history_command(app)},
+          {"export", add_export_command(app)}};
 }
 
 // The project's exceptions → the documented exit codes, with one line on `err`.

@@ -21,6 +21,7 @@ Runner add_report_command(CLI::App& app);
 Runner add_run_command(CLI::App& app);
 Runner add_demo_command(CLI::App& app);
 Runner add_history_command(CLI::App& app);
+Runner add_export_command(CLI::App& app);
 
 /// One subcommand in-process, as `inswb ARGS...` would run it, with the same exit codes and
 /// messages, but without installing the interrupt handlers again (the caller holds them).

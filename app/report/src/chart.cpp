@@ -166,6 +166,7 @@ void ChartRenderer::render(const ChartSpec& spec, const std::filesystem::path& p
   ren->AddActor(actor);
   add_chart(actor->GetScene(), spec, scale_);
   write_png(png);
+  drawn_[png] = {{spec}, 1};
 }
 
 void ChartRenderer::render_grid(const std::vector<ChartSpec>& panels, int columns, const std::filesystem::path& png,
@@ -192,6 +193,12 @@ void ChartRenderer::render_grid(const std::vector<ChartSpec>& panels, int column
   }
   write_png(png);
   window_->SetSize(width_, height_);
+  drawn_[png] = {panels, cols};
+}
+
+const std::pair<std::vector<ChartSpec>, int>* ChartRenderer::drawn(const std::filesystem::path& png) const {
+  const auto it = drawn_.find(png);
+  return it == drawn_.end() ? nullptr : &it->second;
 }
 
 void ChartRenderer::write_png(const std::filesystem::path& png) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,12 @@ class ChartRenderer {
   void render_grid(const std::vector<ChartSpec>& panels, int columns, const std::filesystem::path& png,
                    int row_height_px = 0);
   int height() const { return height_; }
+  /// What was rendered into `png` (its panels and their columns), for the interactive HTML;
+  /// nullptr when nothing was.
+  const std::pair<std::vector<ChartSpec>, int>* drawn(const std::filesystem::path& png) const;
 
  private:
+  std::map<std::filesystem::path, std::pair<std::vector<ChartSpec>, int>> drawn_;
   void write_png(const std::filesystem::path& png);
   vtkSmartPointer<vtkRenderWindow> window_;
   int width_, height_;

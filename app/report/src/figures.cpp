@@ -7,6 +7,7 @@
 #include <inswb/devices/units.hpp>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "thermal_pages.hpp"
 
@@ -454,6 +455,8 @@ std::vector<Figure> render_figures(const Results& res, ChartRenderer& r, const s
   if (res.inspect && res.inspect->contains("dt_histogram")) out.push_back(dt_histogram(*res.inspect, r, dir));
   if (res.history) history_figures(*res.history, r, dir, out);
   if (res.thermal) thermal_figures(*res.thermal, r, dir, out);
+  for (Figure& fig : out)
+    if (const auto* d = r.drawn(fig.png)) std::tie(fig.charts, fig.columns) = *d;
   return out;
 }
 

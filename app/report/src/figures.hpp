@@ -13,6 +13,8 @@ struct Figure {
   std::string section;  // "characterization", "calibration", "alignment", "log", "history", "thermal:SENSOR", ...
   std::filesystem::path png;
   std::string caption;
+  std::vector<ChartSpec> charts;  // what the PNG shows, for the interactive HTML (one, or a grid's panels)
+  int columns = 1;                // the grid's panels to a row
 };
 
 /// Renders every figure the results allow into `figures_dir`; returns them in report order.

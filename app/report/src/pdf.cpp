@@ -112,8 +112,7 @@ void PdfDocument::paragraph(const std::string& text, double size, bool mono) {
   y_ += 3;
 }
 
-void PdfDocument::table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
-                        const std::vector<double>& widths) {
+void PdfDocument::table(const std::vector<std::string>& header, const Rows& rows, const std::vector<double>& widths) {
   const double size = 8.5, row_h = size * 1.55;
   const auto draw_row = [&](const std::vector<std::string>& cells, bool bold) {
     need(row_h);
@@ -138,7 +137,9 @@ void PdfDocument::table(const std::vector<std::string>& header, const std::vecto
   y_ += 8;
 }
 
-void PdfDocument::figure(const std::filesystem::path& png, const std::string& caption) {
+void PdfDocument::figure(const Figure& fig) {
+  const std::filesystem::path& png = fig.png;
+  const std::string& caption = fig.caption;
   cairo_surface_t* img = cairo_image_surface_create_from_png(png.string().c_str());
   if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(img);

@@ -5,25 +5,26 @@
 #include <string>
 #include <vector>
 
+#include "document.hpp"
+
 typedef struct _cairo_surface cairo_surface_t;
 typedef struct _cairo cairo_t;
 
 namespace inswb::report::detail {
 
-class PdfDocument {
+class PdfDocument final : public Document {
  public:
   explicit PdfDocument(const std::filesystem::path& path);
-  ~PdfDocument();
+  ~PdfDocument() override;
   PdfDocument(const PdfDocument&) = delete;
   PdfDocument& operator=(const PdfDocument&) = delete;
 
-  void title(const std::string& text);    // large, on the current page
-  void heading(const std::string& text);  // starts a section (new page if little room)
-  void paragraph(const std::string& text, double size = 9.5, bool mono = false);
-  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
-             const std::vector<double>& widths_pt);
-  void figure(const std::filesystem::path& png, const std::string& caption);
-  void new_page();
+  void title(const std::string& text) override;    // large, on the current page
+  void heading(const std::string& text) override;  // starts a section (new page if little room)
+  void paragraph(const std::string& text, double size = 9.5, bool mono = false) override;
+  void table(const std::vector<std::string>& header, const Rows& rows, const std::vector<double>& widths_pt) override;
+  void figure(const Figure& figure) override;
+  void new_page() override;
   /// Closes the file; throws std::runtime_error when cairo reports an error.
   int finish();
 

@@ -18,6 +18,7 @@
 namespace inswb::report {
 namespace {
 
+using detail::Document;
 using detail::PdfDocument;
 using detail::Results;
 using nlohmann::json;
@@ -53,7 +54,7 @@ std::string term_text(const json& t, const std::string& name, bool gyro) {
   return f("%.4g [%.4g, %.4g] ", num(t, "value") * k, num(t, "lo") * k, num(t, "hi") * k) + unit;
 }
 
-void noise_section(PdfDocument& pdf, const json& n) {
+void noise_section(Document& pdf, const json& n) {
   pdf.heading("Characterization: Allan variance (IEEE Std 952 terms)");
   pdf.paragraph(f("%.0f Hz, %.0f s of static data; ", num(n, "sample_rate_hz"), num(n, "duration_s")) +
                 n.value("statistic", std::string("oadev")) +
@@ -92,7 +93,7 @@ void noise_section(PdfDocument& pdf, const json& n) {
   }
 }
 
-void calibration_section(PdfDocument& pdf, const json& c, bool gyro) {
+void calibration_section(Document& pdf, const json& c, bool gyro) {
   pdf.heading(gyro ? "Calibration: gyroscopes" : "Calibration: accelerometers");
   pdf.paragraph(c.value("model", std::string("")) + ". " +
                 c.value("method", std::string(gyro ? "" : "Static poses of unknown orientation: |K(u − b)| = g.")));
@@ -153,7 +154,7 @@ void calibration_section(PdfDocument& pdf, const json& c, bool gyro) {
   }
 }
 
-void alignment_section(PdfDocument& pdf, const json& a) {
+void alignment_section(Document& pdf, const json& a) {
   pdf.heading("Static initial alignment");
   const json& s = a["sigma_deg"];
   const json& p = a["predicted_sigma_deg"];
@@ -226,7 +227,7 @@ std::string device_of(const Results& r) {
   return "not recorded";
 }
 
-void title_page(PdfDocument& pdf, const Results& r, const ReportOptions& o, const std::vector<std::string>& present,
+void title_page(Document& pdf, const Results& r, const ReportOptions& o, const std::vector<std::string>& present,
                 const std::vector<std::string>& missing) {
   pdf.title("INS characterization report");
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -306,7 +307,7 @@ bool has_history(const Results& r) {
   return r.history && r.history->contains("sessions") && r.history->at("sessions").size() >= 2;
 }
 
-void history_section(PdfDocument& pdf, const json& h) {
+void history_section(Document& pdf, const json& h) {
   pdf.heading("Unit history: " + h.value("serial", std::string()) + " over " + std::to_string(h.at("sessions").size()) +
               " sessions");
   Rows sessions;
@@ -404,7 +405,7 @@ ReportSummary build_report(const ReportOptions& o) {
     title_page(pdf, r, o, out.sections, out.missing);
     const auto figures_of = [&](const char* sec) {
       for (const auto& fig : figs)
-        if (fig.section == sec) pdf.figure(fig.png, fig.caption);
+        if (fig.section == sec) pdf.figure(fig);
     };
     if (r.accel || r.gyro) {
       pdf.new_page();

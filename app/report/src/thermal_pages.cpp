@@ -71,18 +71,17 @@ namespace {
 
 using Rows = std::vector<std::vector<std::string>>;
 
-void figures_of(PdfDocument& pdf, const std::vector<Figure>& figs, const std::string& section,
+void figures_of(Document& pdf, const std::vector<Figure>& figs, const std::string& section,
                 const std::string& png_part = "") {
   for (const auto& f : figs)
-    if (f.section == section && f.png.filename().string().find(png_part) != std::string::npos)
-      pdf.figure(f.png, f.caption);
+    if (f.section == section && f.png.filename().string().find(png_part) != std::string::npos) pdf.figure(f);
 }
 
-void notes(PdfDocument& pdf, const std::vector<std::string>& ns) {
+void notes(Document& pdf, const std::vector<std::string>& ns) {
   for (const auto& n : ns) pdf.paragraph("Note: " + n, 8);
 }
 
-void plateau_table(PdfDocument& pdf, const Triad& t) {
+void plateau_table(Document& pdf, const Triad& t) {
   Rows rows;
   for (const Plateau& p : t.plateaus)
     rows.push_back({tail(p.file, 42), fmt("%.2f", p.mean), fmt("%.2f to %.2f", p.min, p.max),
@@ -91,7 +90,7 @@ void plateau_table(PdfDocument& pdf, const Triad& t) {
             {222, 62, 90, 82, 47});
 }
 
-void parameter_table(PdfDocument& pdf, const Triad& t) {
+void parameter_table(Document& pdf, const Triad& t) {
   Rows rows;
   for (const Parameter& p : t.parameters) {
     const Edge e = edge(p.unit);
@@ -118,7 +117,7 @@ void parameter_table(PdfDocument& pdf, const Triad& t) {
 
 // Value − fit at each plateau in the parameter's unit, the held-out plateaus (†) against the
 // prediction; at most 8 temperatures to a table.
-void residual_table(PdfDocument& pdf, const Triad& t, const std::vector<const HeldOut*>& held) {
+void residual_table(Document& pdf, const Triad& t, const std::vector<const HeldOut*>& held) {
   struct Column {
     std::string head;
     std::size_t plateau;
@@ -159,7 +158,7 @@ void residual_table(PdfDocument& pdf, const Triad& t, const std::vector<const He
   if (!held.empty()) pdf.paragraph("† held out: the plateau's value minus the fit's prediction at its temperature.", 8);
 }
 
-void held_out_table(PdfDocument& pdf, const std::vector<const HeldOut*>& held) {
+void held_out_table(Document& pdf, const std::vector<const HeldOut*>& held) {
   Rows rows;
   for (const HeldOut* h : held) {
     const HeldOut::Value* w = nullptr;
@@ -175,7 +174,7 @@ void held_out_table(PdfDocument& pdf, const std::vector<const HeldOut*>& held) {
       8);
 }
 
-void triad_pages(PdfDocument& pdf, const Thermal& th, const Triad& t, const std::vector<Figure>& figs) {
+void triad_pages(Document& pdf, const Thermal& th, const Triad& t, const std::vector<Figure>& figs) {
   pdf.new_page();
   pdf.heading("Thermal calibration: " + triad_title(t.sensor));
   bool points = false;
@@ -216,7 +215,7 @@ void triad_pages(PdfDocument& pdf, const Thermal& th, const Triad& t, const std:
   }
 }
 
-void ramp_pages(PdfDocument& pdf, const Ramp& rp, const std::vector<Figure>& figs) {
+void ramp_pages(Document& pdf, const Ramp& rp, const std::vector<Figure>& figs) {
   pdf.new_page();
   pdf.heading("Thermal ramp: " + triad_title(rp.sensor));
   const Edge e = edge(rp.unit);
@@ -260,7 +259,7 @@ void ramp_pages(PdfDocument& pdf, const Ramp& rp, const std::vector<Figure>& fig
 
 }  // namespace
 
-void thermal_section(PdfDocument& pdf, const json& thermal, const std::vector<Figure>& figs) {
+void thermal_section(Document& pdf, const json& thermal, const std::vector<Figure>& figs) {
   const Thermal th = read_thermal(thermal, {});
   for (const Triad& t : th.triads) triad_pages(pdf, th, t, figs);
   for (const Ramp& rp : th.ramps) ramp_pages(pdf, rp, figs);

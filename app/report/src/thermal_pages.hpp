@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "chart.hpp"
+#include "document.hpp"
 #include "figures.hpp"
-#include "pdf.hpp"
 
 namespace inswb::report::detail {
 
@@ -24,6 +24,6 @@ void thermal_figures(const nlohmann::json& thermal, ChartRenderer& renderer, con
 
 /// The thermal pages: per triad its plateaus, parameters, figures, residuals and held-out check,
 /// then per ramp its table and figure.
-void thermal_section(PdfDocument& pdf, const nlohmann::json& thermal, const std::vector<Figure>& figures);
+void thermal_section(Document& pdf, const nlohmann::json& thermal, const std::vector<Figure>& figures);
 
 }  // namespace inswb::report::detail
