@@ -10,6 +10,9 @@
 namespace inswb::report::detail {
 
 struct Figure {
+  Figure() = default;
+  Figure(std::string section_, std::filesystem::path png_, std::string caption_)
+      : section(std::move(section_)), png(std::move(png_)), caption(std::move(caption_)) {}
   std::string section;  // "characterization", "calibration", "alignment", "log", "history", "thermal:SENSOR", ...
   std::filesystem::path png;
   std::string caption;

@@ -112,16 +112,48 @@ void PdfDocument::paragraph(const std::string& text, double size, bool mono) {
   y_ += 3;
 }
 
+namespace {
+
+// A verdict word in its colour (green, amber, red); other text near-black.
+void cell_colour(cairo_t* cr, const std::string& cell, bool bold) {
+  if (!bold && cell == "PASS")
+    cairo_set_source_rgb(cr, 0.05, 0.5, 0.15);
+  else if (!bold && cell == "MARGINAL")
+    cairo_set_source_rgb(cr, 0.75, 0.45, 0.0);
+  else if (!bold && cell == "FAIL")
+    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+  else
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+}
+
+}  // namespace
+
 void PdfDocument::table(const std::vector<std::string>& header, const Rows& rows, const std::vector<double>& widths) {
-  const double size = 8.5, row_h = size * 1.55;
+  const double size = 8.5, line_h = size * 1.3, pad = size * 0.25;
+  // Each cell wrapped to its column: a row is as tall as its longest cell.
   const auto draw_row = [&](const std::vector<std::string>& cells, bool bold) {
+    set_font(cr_, size, bold, false);
+    std::vector<std::vector<std::string>> lines(std::min(cells.size(), widths.size()));
+    std::size_t most = 1;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      std::string rest = cells[i];
+      while (!rest.empty()) {
+        std::string next;
+        lines[i].push_back(fit_line(cr_, rest, widths[i] - 4, &next));
+        rest = next;
+      }
+      most = std::max(most, lines[i].size());
+    }
+    const double row_h = static_cast<double>(most) * line_h + 2 * pad;
     need(row_h);
     double x = kMargin;
-    for (std::size_t i = 0; i < cells.size() && i < widths.size(); ++i) {
-      set_font(cr_, size, bold, false);
-      cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
-      cairo_move_to(cr_, x + 2, y_ + size + 2);
-      cairo_show_text(cr_, cells[i].c_str());
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      cell_colour(cr_, cells[i], bold);
+      set_font(cr_, size, bold || cells[i] == "FAIL" || cells[i] == "PASS" || cells[i] == "MARGINAL", false);
+      for (std::size_t l = 0; l < lines[i].size(); ++l) {
+        cairo_move_to(cr_, x + 2, y_ + pad + size + static_cast<double>(l) * line_h);
+        cairo_show_text(cr_, lines[i][l].c_str());
+      }
       x += widths[i];
     }
     y_ += row_h;
@@ -131,7 +163,7 @@ void PdfDocument::table(const std::vector<std::string>& header, const Rows& rows
     cairo_line_to(cr_, x, y_);
     cairo_stroke(cr_);
   };
-  need(3 * row_h);
+  need(3 * (line_h + 2 * pad));
   draw_row(header, true);
   for (const auto& r : rows) draw_row(r, false);
   y_ += 8;

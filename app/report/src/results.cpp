@@ -277,6 +277,19 @@ void check_history(const Shape& c, const json& h) {
   }
 }
 
+void check_manifest(const Shape& c, const json& m) {
+  c.member(m, "", "serial", Shape::kString);
+  const json* stages = c.member(m, "", "stages", Shape::kObject);
+  if (!stages) return;
+  for (const auto& [name, s] : stages->items()) {
+    const std::string at = "stages." + name;
+    c.is(s, at, Shape::kObject);
+    c.member(s, at, "exit_code", Shape::kNumber);
+    if (const json* t = c.member(s, at, "finished", Shape::kString); t && t->get<std::string>().size() < 16)
+      c.fail(at + ".finished", "must be a time as YYYY-MM-DDTHH:MM...");
+  }
+}
+
 // The columns each figure reads, and time that runs forward.
 void check_csv(const std::filesystem::path& file, const Csv& csv, const std::vector<std::string>& required) {
   const Shape c(file);
@@ -308,6 +321,7 @@ void validate_results(const Results& r) {
   if (r.inspect)
     check_inspect(Shape(d / "inspect.json"), *r.inspect), check_provenance(Shape(d / "inspect.json"), *r.inspect);
   if (r.history) check_history(Shape(d / "history.json"), *r.history);
+  if (r.manifest) check_manifest(Shape(d / "manifest.json"), *r.manifest);
   if (r.thermal)
     check_thermal(*r.thermal, d / "thermal_calibration.json"),
         check_provenance(Shape(d / "thermal_calibration.json"), *r.thermal);
@@ -344,6 +358,8 @@ Results load_results(const std::filesystem::path& dir) {
   r.inspect = json_if(dir / "inspect.json", r.files);
   r.history = json_if(dir / "history.json", r.files);
   r.thermal = json_if(dir / "thermal_calibration.json", r.files);
+  std::vector<std::filesystem::path> not_results;  // the manifest names the stages; it is not a result
+  r.manifest = json_if(dir / "manifest.json", not_results);
   if (r.files.empty())
     throw InputError(dir.string(), 0, 0,
                      "no result file (noise.json, allan.csv, accel_calibration.json, gyro_calibration.json, "

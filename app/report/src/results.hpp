@@ -22,8 +22,9 @@ Csv read_csv(const std::filesystem::path& path);
 struct Results {
   std::filesystem::path dir;
   std::optional<nlohmann::json> noise, accel, gyro, alignment, inspect;
-  std::optional<nlohmann::json> history;  // history.json: the unit's sessions (inswb run)
-  std::optional<nlohmann::json> thermal;  // thermal_calibration.json (inswb calibrate thermal)
+  std::optional<nlohmann::json> history;   // history.json: the unit's sessions (inswb run)
+  std::optional<nlohmann::json> thermal;   // thermal_calibration.json (inswb calibrate thermal)
+  std::optional<nlohmann::json> manifest;  // manifest.json (inswb run): the serial, each stage's exit and time
   std::optional<Csv> allan, alignment_csv, preprocessing;
   std::vector<std::filesystem::path> files;  // the result files read
 };
