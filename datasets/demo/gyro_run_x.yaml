@@ -34,3 +34,6 @@ errors:                    # the same unit in every session of the demo (dataset
     bias_ug: [150, -90, 60]
     scale_factor_ppm: [200, 150, -100]
     misalignment_arcsec: [[0, 0, 0], [45, 0, 0], [-30, 60, 0]]
+noise:                     # quieter than the spec sheet, as delivered units are (README): 70 % of it
+  gyro: {arw_deg_rth: 0.005, bias_instability_deg_h: 0.21}
+  accel: {vrw_mps_rth: 0.02, bias_instability_ug: 14}
