@@ -36,7 +36,8 @@ int run(const ReportArgs& a, std::ostream& out) {
   for (const auto& m : s.missing) out << "left out: " << m << '\n';
   char b[200];
   std::snprintf(b, sizeof b, "report: %zu figures, %d pages in %.1f s -> ", s.figures.size(), s.pages, seconds);
-  out << b << s.pdf.string() << " (figures in " << s.figures_dir.string() << ")\n";
+  out << b << s.pdf.string() << " and " << s.html.filename().string() << " (figures in " << s.figures_dir.string()
+      << ")\n";
   return kExitOk;
 }
 
@@ -45,9 +46,10 @@ int run(const ReportArgs& a, std::ostream& out) {
 Runner add_report_command(CLI::App& app) {
   auto a = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "PDF report and PNG figures from the result files of a folder, with no display needed");
+      "report",
+      "PDF report, self-contained HTML page and PNG figures from the result files of a folder, with no display needed");
   cmd->add_option("DIR", a->dir, "folder with the result files")->required();
-  cmd->add_option("-o,--output", a->pdf, "PDF file (default DIR/report.pdf)");
+  cmd->add_option("-o,--output", a->pdf, "PDF file (default DIR/report.pdf; the HTML page beside it, same name .html)");
   cmd->add_option("--backend", a->backend, "auto (X when DISPLAY is set, else EGL), egl, x");
   cmd->add_option("--device", a->device, "device name for the title page (default: the profile the results name)");
   cmd->add_option("--serial", a->serial, "serial number for the title page");

@@ -14,7 +14,7 @@ Document::Rows file_rows(const Results& r, const AppendixInfo& info) {
   std::vector<std::string> seen;
   for (const auto& file : r.files) {
     const std::string sha = info.sha256 ? info.sha256(file) : "";
-    rows.push_back({file.filename().string(), "result", sha});
+    rows.push_back({file.filename().string() + " (result)", sha});
     seen.push_back(sha);
   }
   for (const auto* j : {&r.accel, &r.gyro, &r.noise, &r.inspect, &r.alignment, &r.thermal}) {
@@ -26,7 +26,7 @@ Document::Rows file_rows(const Results& r, const AppendixInfo& info) {
       const std::string sha = hashed ? in["sha256"].get<std::string>() : "(a stream, read once: not hashed)";
       if (hashed && std::find(seen.begin(), seen.end(), sha) != seen.end()) continue;
       seen.push_back(sha);
-      rows.push_back({path, "input of " + (**j)["provenance"].value("command", std::string("?")), sha});
+      rows.push_back({path + " (input of " + (**j)["provenance"].value("command", std::string("?")) + ")", sha});
     }
   }
   return rows;
@@ -45,7 +45,7 @@ void appendix(Document& doc, const Results& r, const AppendixInfo& info) {
   doc.paragraph("SHA-256 of every result file read and of every input its provenance lists. inswb " + info.version +
                     "; report rendered with the " + info.backend + " backend at " + std::to_string(info.dpi) + " dpi.",
                 8.5);
-  doc.table({"file", "role", "SHA-256"}, file_rows(r, info), {150, 75, 278});
+  doc.table({"file", "SHA-256"}, file_rows(r, info), {168, 335});
   doc.heading("Appendix B: resolved options");
   doc.paragraph("The options each command ran with, after the profile, the session file and the defaults.", 8.5);
   for (const auto* j : {&r.accel, &r.gyro, &r.noise, &r.inspect, &r.alignment, &r.thermal}) {

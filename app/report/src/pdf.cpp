@@ -126,16 +126,24 @@ void cell_colour(cairo_t* cr, const std::string& cell, bool bold) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
 }
 
+// A digest (64 hex digits) is set in the mono face, narrow enough to stay on one line.
+bool is_digest(const std::string& cell) {
+  return cell.size() >= 40 && cell.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
 }  // namespace
 
 void PdfDocument::table(const std::vector<std::string>& header, const Rows& rows, const std::vector<double>& widths) {
   const double size = 8.5, line_h = size * 1.3, pad = size * 0.25;
   // Each cell wrapped to its column: a row is as tall as its longest cell.
   const auto draw_row = [&](const std::vector<std::string>& cells, bool bold) {
-    set_font(cr_, size, bold, false);
+    const auto cell_font = [&](const std::string& cell) {
+      set_font(cr_, size, bold || cell == "FAIL" || cell == "PASS" || cell == "MARGINAL", is_digest(cell));
+    };
     std::vector<std::vector<std::string>> lines(std::min(cells.size(), widths.size()));
     std::size_t most = 1;
     for (std::size_t i = 0; i < lines.size(); ++i) {
+      cell_font(cells[i]);
       std::string rest = cells[i];
       while (!rest.empty()) {
         std::string next;
@@ -149,7 +157,7 @@ void PdfDocument::table(const std::vector<std::string>& header, const Rows& rows
     double x = kMargin;
     for (std::size_t i = 0; i < lines.size(); ++i) {
       cell_colour(cr_, cells[i], bold);
-      set_font(cr_, size, bold || cells[i] == "FAIL" || cells[i] == "PASS" || cells[i] == "MARGINAL", false);
+      cell_font(cells[i]);
       for (std::size_t l = 0; l < lines[i].size(); ++l) {
         cairo_move_to(cr_, x + 2, y_ + pad + size + static_cast<double>(l) * line_h);
         cairo_show_text(cr_, lines[i][l].c_str());

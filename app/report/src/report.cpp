@@ -12,6 +12,7 @@
 #include "appendix.hpp"
 #include "chart.hpp"
 #include "figures.hpp"
+#include "html.hpp"
 #include "pdf.hpp"
 #include "results.hpp"
 #include "sections.hpp"
@@ -135,8 +136,9 @@ ReportSummary build_report(const ReportOptions& o) {
   detail::ChartRenderer renderer(width, height, o.dpi, o.backend);
   const std::vector<detail::Figure> figs = detail::render_figures(r, renderer, staged.path);
 
-  const std::filesystem::path tmp = out.pdf.string() + ".inswb-tmp";
-  // A failed composition leaves no half-written PDF behind.
+  out.html = std::filesystem::path(out.pdf).replace_extension(".html");
+  const std::filesystem::path tmp = out.pdf.string() + ".inswb-tmp", tmp_html = out.html.string() + ".inswb-tmp";
+  // A failed composition leaves no half-written PDF or page behind.
   struct RemoveUnlessRenamed {
     const std::filesystem::path& path;
     bool keep = false;
@@ -144,17 +146,21 @@ ReportSummary build_report(const ReportOptions& o) {
       std::error_code ec;
       if (!keep) std::filesystem::remove(path, ec);
     }
-  } guard{tmp};
+  } guard{tmp}, guard_html{tmp_html};
   {
     PdfDocument pdf(tmp);
-    Documents doc({&pdf});
+    detail::HtmlDocument html("INS characterization report: " + detail::unit_info(r, o.serial, o.device).serial);
+    Documents doc({&pdf, &html});
     write_report(doc, r, o, out, figs);
     out.pages = pdf.finish();
+    html.write(tmp_html);
   }
   throw_if_cancelled();
   install_figures(figs, out.figures_dir);
   std::filesystem::rename(tmp, out.pdf);
   guard.keep = true;
+  std::filesystem::rename(tmp_html, out.html);
+  guard_html.keep = true;
   for (const auto& fig : figs) out.figures.push_back(out.figures_dir / fig.png.filename());
   return out;
 }

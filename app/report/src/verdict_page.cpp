@@ -47,10 +47,12 @@ StageVerdict calibration_verdict(const json& c, const char* stage) {
               std::sqrt(chi2))};
   if (checks != "passed" && !checks.empty()) return {stage, "MARGINAL", "the input checks warned (" + checks + ")"};
   if (std::isfinite(chi2) && chi2 > 1.0)
-    return {stage, "PASS",
-            f("converged; the residuals scatter %.1f times the white noise (bias instability between ", std::sqrt(chi2)) +
-                "windows), and every σ is widened by as much"};
-  return {stage, "PASS", std::isfinite(chi2) ? f("converged; residuals within the noise (χ²/ν = %.2f)", chi2) : "converged"};
+    return {
+        stage, "PASS",
+        f("converged; the residuals scatter %.1f times the white noise (bias instability between ", std::sqrt(chi2)) +
+            (std::string(stage).rfind("gyro", 0) == 0 ? "windows" : "poses") + "), every σ widened by as much"};
+  return {stage, "PASS",
+          std::isfinite(chi2) ? f("converged; residuals within the noise (χ²/ν = %.2f)", chi2) : "converged"};
 }
 
 StageVerdict noise_verdict(const json& n) {

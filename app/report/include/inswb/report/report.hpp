@@ -21,6 +21,7 @@ struct ReportOptions {
 
 struct ReportSummary {
   std::filesystem::path pdf;
+  std::filesystem::path html;  // beside the PDF, its stem: one self-contained page
   std::vector<std::filesystem::path> figures;
   std::filesystem::path figures_dir;  // beside the PDF
   std::vector<std::string> sections;  // present
@@ -30,10 +31,10 @@ struct ReportSummary {
 
 /// Raised whenever ReportOptions or ReportSummary change: a module built from other sources than
 /// the executable that loads it is refused instead of being called with the wrong layout.
-inline constexpr int kModuleAbi = 1;
+inline constexpr int kModuleAbi = 2;
 
 /// InputError (devices/error.hpp) for a folder without any result file or a malformed one;
-/// the PDF and the PNGs are written to temporary names and renamed into place.
+/// the PDF, the HTML page and the PNGs are written to temporary names and renamed into place.
 ReportSummary build_report(const ReportOptions& options);
 
 }  // namespace inswb::report
