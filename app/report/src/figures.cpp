@@ -9,15 +9,13 @@
 #include <optional>
 #include <tuple>
 
+#include "text.hpp"
 #include "thermal_pages.hpp"
 
 namespace inswb::report::detail {
 namespace {
 
 using nlohmann::json;
-constexpr double kRadToDeg = units::kRadToDeg;
-constexpr double kRadSToDegH = units::rad_s_to_deg_h(1.0);
-constexpr double kMps2ToUg = units::mps2_to_ug(1.0);
 using calib::kFlickerFloor;
 const std::array<unsigned char, 3> kGray{120, 120, 120}, kBlack{30, 30, 30}, kRed{200, 20, 20};
 
@@ -76,7 +74,8 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
     tau_lo = std::min(tau_lo, tau.front());
     tau_hi = std::max(tau_hi, tau.back());
     c.series.push_back({name, tau, scaled(a.at("adev"), k), palette(i), 2.2});
-    c.series.push_back({i == 0 ? "68 % bounds" : "", tau, scaled(a.at("adev_lo"), k), palette(i), 0.8, true});
+    c.series.push_back({i == 0 ? level_text(noise) + " bounds" : "", tau, scaled(a.at("adev_lo"), k), palette(i), 0.8,
+                        true});
     c.series.push_back({"", tau, scaled(a.at("adev_hi"), k), palette(i), 0.8, true});
     std::vector<double> fit;
     for (double t : tau) fit.push_back(model(a, t) * k);
@@ -126,7 +125,7 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
   r.render(c, png);
   return {"characterization", png,
           std::string("Allan deviation of the ") + (gyro ? "gyroscopes" : "accelerometers") +
-              " with 68 % bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, "
+              " with " + level_text(noise) + " bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, "
               "and the spec sheet."};
 }
 
