@@ -74,8 +74,9 @@ TEST_F(Cli, SimulationTruthMatchesTheScenario) {
   EXPECT_EQ(t["n_samples"], 360000);
   EXPECT_NEAR(t["errors"]["gyro"]["bias"][0].get<double>(), units::deg_h_to_rad_s(0.8), 1e-18);
   EXPECT_NEAR(t["errors"]["accel"]["scale_factor"][0].get<double>(), 200e-6, 1e-18);
-  EXPECT_NEAR(t["noise"]["gyro"]["white"].get<double>(), units::deg_rth_to_rad_s_rthz(0.007),
-              1e-18);  // from the profile
+  // The scenario's own noise over the profile's: the demo unit is quieter than its sheet (0.007).
+  EXPECT_NEAR(t["noise"]["gyro"]["white"].get<double>(), units::deg_rth_to_rad_s_rthz(0.005), 1e-18);
+  EXPECT_NEAR(t["noise"]["accel"]["white"].get<double>(), 0.02 / 60.0, 1e-18);  // VRW 0.02 m/s/√h
   EXPECT_NEAR(t["segments"][0]["attitude_begin"]["yaw_deg"].get<double>(), 75.0, 1e-9);
   // Same seed, same bytes.
   const std::string again = path("static2");
