@@ -9,6 +9,7 @@
 #include <inswb/devices/parallel.hpp>
 #include <inswb/devices/units.hpp>
 #include <mutex>
+#include <stdexcept>
 #include <unsupported/Eigen/FFT>
 
 namespace inswb::calib {
@@ -266,7 +267,7 @@ std::vector<AllanPoint> curve_of(std::vector<std::vector<double>>& phases, const
     p.edf = edf[i];
     p.alpha = alpha[i];
     p.terms = total[i].terms;
-    const Interval ci = chi2_interval(p.dev, p.edf);
+    const Interval ci = chi2_interval(p.dev, p.edf, o.confidence);
     p.lo = ci.lo;
     p.hi = ci.hi;
     pts.push_back(p);
@@ -384,7 +385,9 @@ std::optional<double> spectral_line_of(const LogView& log, const double* y, cons
 // The noise model of a curve of three points or more, and the terms the options require.
 void fit_axis(const LogView& log, const double* y, bool increments, const DataCheck& c, const AllanOptions& o,
               AxisResult& a) {
-  a.fit = fit_noise_terms(a.points, o.fit);
+  NoiseFitOptions fit = o.fit;
+  fit.confidence = o.confidence;
+  a.fit = fit_noise_terms(a.points, fit);
   a.read_offs = ieee_read_offs(a.points);
   a.model_rejected = a.fit.reduced_chi2 > kPoorFitChi2;
   if (a.model_rejected && !increments) a.spectral_line_hz = spectral_line_of(log, y, c);
@@ -591,11 +594,15 @@ void add_result_notes(AllanResult& r) {
 AllanResult characterize_noise(const LogView& log, const AllanOptions& o, const std::string& source) {
   if (log.gyro_signal == Signal::kCounts || log.accel_signal == Signal::kCounts)
     throw InputError(source, 0, 0, "raw counts: give a --profile with the sensitivity, or calibrate first");
+  if (!is_confidence_level(o.confidence))
+    throw std::invalid_argument(
+        "AllanOptions.confidence must be one of kConfidenceLevels (kOneSigma, 0.9, 0.95, 0.99)");
   if (log.size < 32)
     throw InsufficientDataError("the log holds " + std::to_string(log.size) +
                                 " samples; Allan analysis needs thousands");
   AllanResult r;
   r.statistic = o.statistic;
+  r.confidence = o.confidence;
   check_timing(log, o, r.check);
   r.sample_rate_hz = 1.0 / r.check.tau0_s;
   exclude_motion(log, o, source, r.check);
@@ -671,7 +678,7 @@ std::vector<SpecLine> spec_check(const AllanResult& r, const NoiseSpec& spec) {
     for (const auto& [term, limit] : limits) {
       if (!(limit > 0.0)) continue;
       const Headline h = headline(a, term);
-      SpecLine l{axis_name(a.channel), term,  h.value,        h.lo,    h.hi, limit,
+      SpecLine l{axis_name(a.channel), term,  h.value,        h.lo,    h.hi, limit, r.confidence,
                  SpecVerdict::kFail,   false, h.identifiable, h.source};
       // An unresolved term is only bounded from above: within spec if even the bound is.
       if (h.hi <= limit)
@@ -707,6 +714,8 @@ Validation validate(const AllanOptions& o) {
   if (o.threads < 1 || o.threads > 64) return OptionProblem{"threads", "must lie in 1..64"};
   if (o.fixed_alpha && (*o.fixed_alpha < -2 || *o.fixed_alpha > 2))
     return OptionProblem{"fixed_alpha", "must lie in -2..2"};
+  if (!is_confidence_level(o.confidence))
+    return OptionProblem{"confidence", "must be one of " + confidence_levels_text() + " (0.68: 1 sigma)"};
   return check_range("gap_factor", o.gap_factor, 1.0, 1e6);
 }
 

@@ -9,6 +9,7 @@
 // are summed exactly with F = m. Checked against every Stable32 bound table in shared/data.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <inswb/calib/confidence.hpp>
 #include <limits>
 #include <map>
@@ -226,6 +227,39 @@ double chi2_quantile(double p, double dof) {
 Interval chi2_interval(double dev, double edf, double confidence) {
   const double tail = 0.5 * (1.0 - confidence);
   return {dev * std::sqrt(edf / chi2_quantile(1.0 - tail, edf)), dev * std::sqrt(edf / chi2_quantile(tail, edf))};
+}
+
+std::optional<double> confidence_level(double nominal) {
+  if (nominal == 0.68) return kOneSigma;
+  if (is_confidence_level(nominal)) return nominal;
+  return std::nullopt;
+}
+
+bool is_confidence_level(double level) {
+  for (const double l : kConfidenceLevels)
+    if (level == l) return true;
+  return false;
+}
+
+std::string confidence_levels_text() { return "0.68, 0.90, 0.95, 0.99"; }
+
+std::string confidence_label(double level) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f %%", 100.0 * level);  // kOneSigma: "68 %"
+  return b;
+}
+
+std::string confidence_word(double level) {
+  if (level == kOneSigma) return "0.68";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.15g", level);
+  return b;
+}
+
+double two_sided_z(double level) {
+  // At 1σ by definition: computing it would move the default bounds by the last bit.
+  if (level == kOneSigma) return 1.0;
+  return normal_quantile(0.5 * (1.0 + level));
 }
 
 NoiseType identify_noise(const std::vector<double>& x, std::size_t m) {

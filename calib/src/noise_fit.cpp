@@ -190,16 +190,17 @@ ModelChoice select_model(const std::vector<AllanPoint>& pts, const std::array<do
 }
 
 // The estimate of each term: from the chosen model when it supports the term, else from the full
-// fit, with `hi` then an upper bound and a note saying why.
+// fit, with `hi` then an upper bound and a note saying why; bounds z σ wide.
 void fill_terms(const std::vector<AllanPoint>& pts, const Solved& final_fit, const Solved& full_sys, const Solved& full,
-                const std::array<bool, kTermCount>& supported, NoiseFit& fit) {
+                const std::array<bool, kTermCount>& supported, double z, NoiseFit& fit) {
   for (int j = 0; j < kTermCount; ++j) {
     TermEstimate& t = fit.terms[j];
     const Solved& src = supported[j] ? final_fit : full_sys;
     t.identifiable = supported[j];
     t.value = std::sqrt(std::max(0.0, src.p[j]));
-    t.lo = std::sqrt(std::max(0.0, src.p[j] - src.sd[j]));
-    t.hi = std::sqrt(std::max(0.0, src.p[j] + src.sd[j]));
+    // The squared coefficient is Gaussian to the covariance's order: p ± z σ_p, z of the level.
+    t.lo = std::sqrt(std::max(0.0, src.p[j] - z * src.sd[j]));
+    t.hi = std::sqrt(std::max(0.0, src.p[j] + z * src.sd[j]));
     if (t.identifiable) continue;
     t.lo = 0.0;
     const bool dominant = dominates_somewhere(pts, full.p, j);
@@ -213,6 +214,8 @@ void fill_terms(const std::vector<AllanPoint>& pts, const Solved& final_fit, con
 
 NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptions& options) {
   if (pts.size() < 3) throw std::invalid_argument("fit_noise_terms: needs at least 3 deviation points");
+  if (!(options.confidence > 0.0 && options.confidence < 1.0))
+    throw std::invalid_argument("fit_noise_terms: the confidence must lie in (0, 1)");
   const std::array<double, kTermCount> scale = term_scales(pts);
   const double inflation = options.covariance_inflation > 0.0 ? options.covariance_inflation : default_inflation(pts);
   std::array<bool, kTermCount> all;
@@ -237,7 +240,7 @@ NoiseFit fit_noise_terms(const std::vector<AllanPoint>& pts, const NoiseFitOptio
   fit.solver = final_fit.summary.BriefReport();
   fit.reduced_chi2 =
       2.0 * final_fit.summary.final_cost / std::max<double>(1.0, static_cast<double>(pts.size()) - kTermCount);
-  fill_terms(pts, final_fit, full_sys, full, supported, fit);
+  fill_terms(pts, final_fit, full_sys, full, supported, two_sided_z(options.confidence), fit);
   return fit;
 }
 

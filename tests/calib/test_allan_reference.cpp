@@ -228,6 +228,40 @@ TEST(Confidence, Chi2QuantilesAndGreenhallLimits) {
 namespace inswb::calib {
 namespace {
 
+TEST(Confidence, TheIntervalAtEachLevelByHand) {
+  // EDF 10 at 95 %: χ²_{0.025}(10) = 3.247, χ²_{0.975}(10) = 20.483 (A&S Table 26.8, to the table's
+  // last digit, ±0.0005: ±8e-5 and ±1.3e-5 relative in the bound through the square root).
+  const double dev = 2.0e-3;
+  const Interval i95 = chi2_interval(dev, 10.0, 0.95);
+  EXPECT_NEAR(i95.lo, dev * std::sqrt(10.0 / 20.483), dev * std::sqrt(10.0 / 20.483) * 0.5 * 0.0005 / 20.483);
+  EXPECT_NEAR(i95.hi, dev * std::sqrt(10.0 / 3.247), dev * std::sqrt(10.0 / 3.247) * 0.5 * 0.0005 / 3.247);
+  // 99 % at EDF 10: χ²_{0.005} = 2.156, χ²_{0.995} = 25.188 (same table).
+  const Interval i99 = chi2_interval(dev, 10.0, 0.99);
+  EXPECT_NEAR(i99.lo, dev * std::sqrt(10.0 / 25.188), dev * std::sqrt(10.0 / 25.188) * 0.5 * 0.0005 / 25.188);
+  EXPECT_NEAR(i99.hi, dev * std::sqrt(10.0 / 2.156), dev * std::sqrt(10.0 / 2.156) * 0.5 * 0.0005 / 2.156);
+  // The default is the 1σ level, bit for bit.
+  const Interval d = chi2_interval(dev, 10.0), s = chi2_interval(dev, 10.0, kOneSigma);
+  EXPECT_EQ(d.lo, s.lo);
+  EXPECT_EQ(d.hi, s.hi);
+  // Two-sided normal quantiles (A&S Table 26.1): 1.644854, 1.959964, 2.575829; 1 exactly at 1σ.
+  EXPECT_EQ(two_sided_z(kOneSigma), 1.0);
+  EXPECT_NEAR(two_sided_z(0.90), 1.644854, 1e-6);
+  EXPECT_NEAR(two_sided_z(0.95), 1.959964, 1e-6);
+  EXPECT_NEAR(two_sided_z(0.99), 2.575829, 1e-6);
+  // The words: 0.68 names the 1σ level; nothing else is a level.
+  EXPECT_EQ(confidence_level(0.68), kOneSigma);
+  EXPECT_EQ(confidence_level(kOneSigma), kOneSigma);
+  EXPECT_EQ(confidence_level(0.90), 0.9);
+  EXPECT_EQ(confidence_level(0.95), 0.95);
+  EXPECT_EQ(confidence_level(0.99), 0.99);
+  for (const double other : {0.5, 0.683, 0.8, 0.975, 0.999, 95.0, 1.0, 0.0})
+    EXPECT_FALSE(confidence_level(other).has_value()) << other;
+  EXPECT_EQ(confidence_label(kOneSigma), "68 %");
+  EXPECT_EQ(confidence_label(0.95), "95 %");
+  EXPECT_EQ(confidence_word(kOneSigma), "0.68");
+  EXPECT_EQ(confidence_word(0.9), "0.9");
+}
+
 TEST(Confidence, LongTauOfWhitePhaseNoiseStaysCheapAndContinuous) {
   // 24 h at 600 Hz: 51.84 M phase points. At m = 10^6 the exact sum would need 3·10^6 terms; the
   // scaled evaluation must agree with the exact one where both are affordable and be quick here.

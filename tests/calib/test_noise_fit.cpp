@@ -372,3 +372,92 @@ TEST(Repeatability, BoundsCoverTheTrueSpreadTwoThirdsOfTheTime) {
 
 }  // namespace
 }  // namespace inswb::calib
+
+namespace inswb::calib {
+namespace {
+
+// One log at each level: the estimates are the same, only the bounds move.
+std::vector<AllanResult> at_each_level(const ImuLog& log) {
+  std::vector<AllanResult> out;
+  for (const double level : kConfidenceLevels) {
+    AllanOptions o;
+    o.confidence = level;
+    out.push_back(characterize_noise(log, o));
+    EXPECT_EQ(out.back().confidence, level);
+  }
+  return out;
+}
+
+TEST(ConfidenceLevel, EveryBoundWidensFrom68To90To95To99AndNothingElseMoves) {
+  const Truth t{deg_rth_to_rad_s_rthz(0.01), deg_h_to_rad_s(1.0), 0.0};
+  const std::vector<AllanResult> r = at_each_level(one_gyro_axis(gyro_log(t, 3000.0, 20.0, 21)));
+  for (std::size_t k = 1; k < r.size(); ++k) {
+    const AxisResult &wide = r[k].axes[0], &narrow = r[k - 1].axes[0];
+    ASSERT_EQ(wide.points.size(), narrow.points.size());
+    for (std::size_t i = 0; i < wide.points.size(); ++i) {
+      const AllanPoint &p = wide.points[i], &q = narrow.points[i];
+      EXPECT_EQ(p.dev, q.dev);
+      EXPECT_EQ(p.edf, q.edf);
+      EXPECT_LT(p.lo, q.lo) << "tau " << p.tau_s << " level " << r[k].confidence;
+      EXPECT_GT(p.hi, q.hi) << "tau " << p.tau_s << " level " << r[k].confidence;
+    }
+    for (int j = 0; j < kTermCount; ++j) {
+      const TermEstimate &a = wide.fit.terms[j], &b = narrow.fit.terms[j];
+      EXPECT_EQ(a.value, b.value) << term_name(static_cast<Term>(j));
+      EXPECT_EQ(a.identifiable, b.identifiable) << "model selection keeps its own 1 sigma rule";
+      EXPECT_LE(a.lo, b.lo) << term_name(static_cast<Term>(j));  // both may be 0: clamped
+      if (b.hi > b.value) {
+        EXPECT_GT(a.hi, b.hi) << term_name(static_cast<Term>(j));
+      }
+    }
+  }
+  // The white term's upper bound is the squared coefficient + z σ: its excess over the value
+  // grows as z, 1 : 1.645 : 1.960 : 2.576 to first order in σ/p (a few % here).
+  const TermEstimate& w68 = r[0].axes[0].fit.terms[kWhite];
+  ASSERT_TRUE(w68.identifiable);
+  const double p = w68.value * w68.value, sd = w68.hi * w68.hi - p;
+  ASSERT_LT(sd / p, 0.1);
+  for (std::size_t k = 1; k < r.size(); ++k) {
+    const double z = two_sided_z(r[k].confidence);
+    EXPECT_NEAR(r[k].axes[0].fit.terms[kWhite].hi, std::sqrt(p + z * sd), 1e-12 * w68.hi) << r[k].confidence;
+  }
+}
+
+TEST(ConfidenceLevel, ATermJustUnderTheLimitPassesAt68AndIsMarginalAt95) {
+  // ARW 0.01 deg/rt-h measured on a 2000 s log, the limit 1.5 of its 1σ above the value: inside the
+  // 68 % upper bound (z = 1), short of the 90, 95 and 99 % ones (z = 1.64, 1.96, 2.58). The same
+  // distance below the value: FAIL at 68 %, MARGINAL at 95 %.
+  const double N = deg_rth_to_rad_s_rthz(0.01);
+  const std::vector<AllanResult> r = at_each_level(one_gyro_axis(gyro_log({N, 0.0, 0.0}, 2000.0, 50.0, 12)));
+  const TermEstimate& w = r[0].axes[0].fit.terms[kWhite];
+  ASSERT_TRUE(w.identifiable);
+  ASSERT_LT((w.hi - w.value) / w.value, 0.05);  // the first-order regime of p ± z σ
+  NoiseSpec spec;
+  spec.gyro_arw = w.value + 1.5 * (w.hi - w.value);
+  const SpecVerdict want_above[] = {SpecVerdict::kPass, SpecVerdict::kMarginal, SpecVerdict::kMarginal,
+                                    SpecVerdict::kMarginal};
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const SpecLine l = spec_check(r[k], spec).at(0);
+    EXPECT_EQ(l.verdict, want_above[k]) << "level " << r[k].confidence << ": [" << l.lo << ", " << l.measured_hi
+                                        << "], limit " << l.limit;
+    EXPECT_EQ(l.confidence, r[k].confidence);
+    EXPECT_EQ(l.measured, w.value);
+  }
+  spec.gyro_arw = w.value - 1.5 * (w.value - w.lo);
+  EXPECT_EQ(spec_check(r[0], spec).at(0).verdict, SpecVerdict::kFail);
+  EXPECT_EQ(spec_check(r[2], spec).at(0).verdict, SpecVerdict::kMarginal);
+}
+
+TEST(ConfidenceLevel, OnlyTheFourLevelsAreTaken) {
+  AllanOptions o;
+  EXPECT_EQ(o.confidence, kOneSigma);
+  EXPECT_FALSE(validate(o));
+  o.confidence = 0.68;  // the word, not the level: the CLI maps it (confidence_level)
+  ASSERT_TRUE(validate(o));
+  EXPECT_EQ(validate(o)->option, "confidence");
+  const ImuLog log = one_gyro_axis(gyro_log({1e-3, 0.0, 0.0}, 200.0, 50.0, 3));
+  EXPECT_THROW(characterize_noise(log, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace inswb::calib

@@ -3,6 +3,7 @@
 #include <array>
 #include <functional>
 #include <inswb/calib/allan.hpp>
+#include <inswb/calib/confidence.hpp>
 #include <inswb/calib/noise_model.hpp>
 #include <inswb/devices/device_profile.hpp>
 #include <inswb/devices/imu_log.hpp>
@@ -20,7 +21,10 @@ struct AllanOptions {
   int threads = 2;
   double gap_factor = 1.5;         // Δt > factor · median splits the log into stretches
   std::optional<int> fixed_alpha;  // else identified per τ (lag-1 ACF)
-  NoiseFitOptions fit;
+  NoiseFitOptions fit;             // its `confidence` is replaced by the one below
+  /// The two-sided level of every interval of the run: the points' χ² bounds, the fit's term
+  /// bounds, the read-offs' and so the spec check's verdicts. One of kConfidenceLevels.
+  double confidence = kOneSigma;
   std::vector<Term> required;  // terms that must be identifiable, else InsufficientDataError
   /// The channels to analyse (of those the log has); InputError when none is left.
   std::array<bool, kChannelCount> channels{true, true, true, true, true, true};
@@ -28,7 +32,8 @@ struct AllanOptions {
   std::function<void(double)> progress;
 };
 
-/// The first invalid field (grid.per_decade 1..100, threads 1..64, fixed_alpha −2..2, gap_factor > 1).
+/// The first invalid field (grid.per_decade 1..100, threads 1..64, fixed_alpha −2..2, gap_factor > 1,
+/// confidence one of kConfidenceLevels).
 Validation validate(const AllanOptions& options);
 
 struct AxisResult {
@@ -73,6 +78,7 @@ struct DataCheck {
 
 struct AllanResult {
   Statistic statistic = Statistic::kOadev;
+  double confidence = kOneSigma;  // the level of every bound in it
   double sample_rate_hz = 0.0;
   std::vector<AxisResult> axes;
   DataCheck check;
@@ -89,7 +95,7 @@ AllanResult characterize_noise(const LogView& log, const AllanOptions& options, 
 AllanResult characterize_noise(const ImuLog& log, const AllanOptions& options);
 
 /// What the headline says of a term: the fit, or (model rejected) the value read off the curve
-/// with the χ² bounds of the point it was read from.
+/// with the χ² bounds of the point it was read from; both at the run's level.
 struct Headline {
   double value = 0.0, lo = 0.0, hi = 0.0;
   bool identifiable = false;
@@ -104,9 +110,10 @@ struct SpecLine {
   std::string axis;  // "gyro_x" …
   Term term = kWhite;
   double measured = 0.0;  // SI
-  double lo = 0.0;        // 68 % bounds of the measurement
+  double lo = 0.0;        // two-sided bounds of the measurement at `confidence`
   double measured_hi = 0.0;
-  double limit = 0.0;  // SI, from the profile
+  double limit = 0.0;             // SI, from the profile
+  double confidence = kOneSigma;  // the level of the bounds, and so of the verdict
   SpecVerdict verdict = SpecVerdict::kFail;
   bool pass = false;  // verdict == kPass
   bool identifiable = false;
@@ -114,10 +121,11 @@ struct SpecLine {
   /// limit / measured − 1: how far inside (> 0) or beyond (< 0) the limit; 0 without a limit.
   double margin() const;
 };
-/// Per axis and term with a limit in the spec sheet (white, bias instability, random walk).
-/// PASS: the upper bound is within the limit; FAIL: the lower bound is beyond it; MARGINAL: the
-/// limit lies within the bounds (or above a term that is only bounded from above). Where the
-/// model is rejected, the values read off the curve are checked (B ≤ σ_min / 0.664 always).
+/// Per axis and term with a limit in the spec sheet (white, bias instability, random walk), at
+/// the result's level (AllanResult::confidence). PASS: the upper bound is within the limit; FAIL:
+/// the lower bound is beyond it; MARGINAL: the limit lies within the bounds (or above a term that is
+/// only bounded from above). Where the model is rejected, the values read off the curve are
+/// checked (B ≤ σ_min / 0.664 always).
 std::vector<SpecLine> spec_check(const AllanResult& result, const NoiseSpec& spec);
 
 /// "gyro_x", ..., "accel_z".

@@ -5,6 +5,8 @@
 // Greenhall 2004, "Power law noise identification using the lag 1 autocorrelation").
 #include <cstddef>
 #include <inswb/calib/allan.hpp>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace inswb::calib {
@@ -26,8 +28,26 @@ inline constexpr double kOneSigma = 0.682689492137086;
 struct Interval {
   double lo = 0.0, hi = 0.0;
 };
-/// σ √(edf / χ²_{(1+c)/2}) ... σ √(edf / χ²_{(1−c)/2}).
+/// σ √(edf / χ²_{(1+c)/2}) ... σ √(edf / χ²_{(1−c)/2}): the two-sided interval at level c.
 Interval chi2_interval(double dev, double edf, double confidence = kOneSigma);
+
+/// The levels a verdict may be given at (`--confidence`, `stages.allan.confidence`); the word
+/// 0.68 names the 1σ level kOneSigma.
+inline constexpr double kConfidenceLevels[] = {kOneSigma, 0.90, 0.95, 0.99};
+/// The level a user's number names: 0.68 → kOneSigma, 0.90, 0.95, 0.99 (and each level itself);
+/// nothing for any other number.
+std::optional<double> confidence_level(double nominal);
+/// One of kConfidenceLevels exactly.
+bool is_confidence_level(double level);
+/// "0.68, 0.90, 0.95, 0.99", for messages.
+std::string confidence_levels_text();
+/// How the level is named to a reader: "68 %", "90 %", "95 %", "99 %".
+std::string confidence_label(double level);
+/// The word that names the level on a command line: "0.68", "0.9", "0.95", "0.99".
+std::string confidence_word(double level);
+/// z with P(|Z| ≤ z) = level for a standard normal Z: the half-width, in σ, of a two-sided
+/// Gaussian interval at that level; exactly 1 at kOneSigma.
+double two_sided_z(double level);
 
 struct NoiseType {
   int alpha = 0;                // rounded power-law exponent of S_y

@@ -5,6 +5,7 @@
 // [rad/s or m/s²], K rate random walk [rad/s²/√Hz or m/s³/√Hz], R rate ramp [rad/s² or m/s³].
 #include <array>
 #include <cstddef>
+#include <inswb/calib/confidence.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ struct AllanPoint {
   double tau_s = 0.0;
   std::size_t m = 0;
   double dev = 0.0;           // σ(τ)
-  double lo = 0.0, hi = 0.0;  // 68.3 % bounds
+  double lo = 0.0, hi = 0.0;  // two-sided χ² bounds at the run's level (AllanOptions::confidence)
   double edf = 0.0;
   int alpha = 0;          // noise type used for the EDF
   std::size_t terms = 0;  // number of squared differences (overlapping "clusters")
@@ -29,7 +30,7 @@ const char* term_name(Term t);  // "quantization", "white", "bias_instability", 
 
 struct TermEstimate {
   double value = 0.0;         // best estimate (≥ 0)
-  double lo = 0.0, hi = 0.0;  // 68 % bounds
+  double lo = 0.0, hi = 0.0;  // two-sided bounds at NoiseFitOptions::confidence
   bool identifiable =
       false;         // false: the data cannot support it; `value` is then 0 or the fit's value and `hi` an upper bound
   std::string note;  // why, when not identifiable
@@ -39,6 +40,9 @@ struct NoiseFitOptions {
   /// Variance inflation for the correlation of neighbouring deviations; 0: the number of τ
   /// values per octave of the grid (checked by seeded Monte Carlo coverage, tests/calib).
   double covariance_inflation = 0.0;
+  /// The two-sided level of the terms' lo/hi: the squared coefficient ± z σ (two_sided_z). Model
+  /// selection keeps its own 1σ rule, so the terms chosen do not depend on it.
+  double confidence = kOneSigma;
 };
 
 struct NoiseFit {
