@@ -27,7 +27,7 @@ struct AllanArgs {
   std::string out_dir, axes, require;
   std::vector<std::string> calibrations;  // applied first (thermal ones at each sample's temperature)
   bool extrapolate = false;
-  std::optional<std::string> statistic, grid;
+  std::optional<std::string> statistic, grid, confidence;
   calib::AllanOptions options;  // numbers bound directly: the library's defaults are the CLI's
   bool fail_on_spec = false, progress = false;
 };
@@ -67,6 +67,7 @@ calib::AllanOptions options_of(const AllanArgs& a) {
   calib::AllanOptions o = a.options;
   if (a.statistic) o.statistic = pick(*a.statistic, kStats, "--statistic");
   if (a.grid) o.grid.grid = pick(*a.grid, kGrids, "--grid");
+  if (a.confidence) o.confidence = confidence_option(*a.confidence);
   std::size_t start = 0;
   while (!a.require.empty() && start <= a.require.size()) {
     const std::size_t comma = a.require.find(',', start);
@@ -126,7 +127,8 @@ int run(const AllanArgs& a, std::ostream& out, std::ostream& err) {
                   {"threads", base.threads},
                   {"axes", a.axes},
                   {"require", a.require},
-                  {"fail_on_spec", a.fail_on_spec}});
+                  {"fail_on_spec", a.fail_on_spec},
+                  {"confidence", base.confidence}});  // the level used (0.68 given: the 1σ level)
   if (base.fixed_alpha) options["alpha"] = *base.fixed_alpha;
   add_site_input(inputs, a.site);
   std::map<std::filesystem::path, std::string> digests;
@@ -167,6 +169,9 @@ Runner add_allan_command(CLI::App& app) {
       "calibration files applied first (a thermal_calibration.json corrects each sample at its temperature)");
   cmd->add_flag("--extrapolate", a->extrapolate, "use a thermal calibration beyond its valid temperature range");
   cmd->add_flag("--fail-on-spec", a->fail_on_spec, "exit with 4 when a term is outside the profile's spec sheet");
+  cmd->add_option("--confidence", a->confidence,
+                  "two-sided level of every bound and of the spec check's verdicts: 0.68 (1 sigma, default), 0.90, "
+                  "0.95, 0.99");
   cmd->add_option("--statistic", a->statistic, "oadev (default), adev, mdev, tdev, hdev, ohdev");
   cmd->add_option("--grid", a->grid, "log (default), octave, decade, all");
   cmd->add_option("--per-decade", a->options.grid.per_decade, "tau values per decade of the log grid")

@@ -102,6 +102,65 @@ TEST_F(AllanCli, FailOnSpecExitsWithFour) {
   EXPECT_TRUE(std::filesystem::exists(dir_ / "b/noise.json"));  // the results are still written
 }
 
+// docs/allan.md "Confidence of the verdict": the level chosen is the level of every bound, recorded
+// in noise.json, its spec lines and provenance, and named by every verdict of the text.
+TEST_F(AllanCli, TheConfidenceLevelIsRecordedAndNamedByEveryVerdict) {
+  const std::string profile = (testsupport::source_dir() / "devices/profiles/imu500.yaml").string();
+  const auto allan = [&](const std::string& dir, std::vector<std::string> extra) {
+    std::vector<std::string> args = {
+        "allan", (dir_ / "sim/imu.bin").string(), "--profile", profile, "--axes", "gx,ay", "-o", (dir_ / dir).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return inswb(args);
+  };
+  const CliRun d = allan("c68", {});
+  ASSERT_EQ(d.code, kExitOk) << d.err;
+  const CliRun r = allan("c95", {"--confidence", "0.95"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto j68 = nlohmann::json::parse(read(dir_ / "c68/noise.json"));
+  const auto j95 = nlohmann::json::parse(read(dir_ / "c95/noise.json"));
+  EXPECT_EQ(j68["confidence"].get<double>(), 0.682689492137086);  // the default: the 1σ level, as before
+  EXPECT_EQ(j95["confidence"].get<double>(), 0.95);
+  EXPECT_EQ(j95["provenance"]["options"]["confidence"].get<double>(), 0.95);
+  EXPECT_EQ(j68["provenance"]["options"]["confidence"].get<double>(), 0.682689492137086);
+  ASSERT_EQ(j95["spec_check"].size(), 4u);  // 2 axes x (white, bias instability)
+  for (const auto& l : j95["spec_check"]) EXPECT_EQ(l["confidence"].get<double>(), 0.95) << l["axis"];
+  for (const auto& l : j68["spec_check"]) EXPECT_EQ(l["confidence"].get<double>(), 0.682689492137086);
+  // The same curve and the same estimates, wider bounds.
+  const auto &a68 = j68["axes"]["gyro_x"], &a95 = j95["axes"]["gyro_x"];
+  EXPECT_EQ(a68["adev"], a95["adev"]);
+  EXPECT_EQ(a68["terms"]["white"]["value"], a95["terms"]["white"]["value"]);
+  for (std::size_t i = 0; i < a68["adev"].size(); ++i) {
+    EXPECT_LT(a95["adev_lo"][i].get<double>(), a68["adev_lo"][i].get<double>()) << i;
+    EXPECT_GT(a95["adev_hi"][i].get<double>(), a68["adev_hi"][i].get<double>()) << i;
+  }
+  EXPECT_GT(a95["terms"]["white"]["hi"].get<double>(), a68["terms"]["white"]["hi"].get<double>());
+  // The text: the level of the check, and of every verdict line.
+  EXPECT_THAT(r.out, HasSubstr("spec check at 95 % confidence"));
+  EXPECT_THAT(d.out, HasSubstr("spec check at 68 % confidence"));
+  std::size_t verdicts = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("    PASS ", 0) == 0 || line.rfind("    MARGINAL ", 0) == 0 || line.rfind("    FAIL ", 0) == 0) {
+      ++verdicts;
+      EXPECT_THAT(line, HasSubstr(" at 95 %: measured ")) << line;
+    }
+  EXPECT_EQ(verdicts, 4u) << r.out;
+  // 0.68 is the word for the 1σ level.
+  const CliRun w = allan("c68w", {"--confidence", "0.68"});
+  ASSERT_EQ(w.code, kExitOk) << w.err;
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "c68w/noise.json"))["confidence"].get<double>(), 0.682689492137086);
+}
+
+TEST_F(AllanCli, AConfidenceLevelOtherThanTheFourIsRefused) {
+  for (const char* bad : {"0.5", "0.683", "95", "0.975", "high", "", "0.95x"}) {
+    const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--axes", "gx", "--confidence", bad, "-o",
+                            (dir_ / "cbad").string()});
+    EXPECT_EQ(r.code, kExitBadInput) << bad << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--confidence '" + std::string(bad) + "' is not one of: 0.68, 0.90, 0.95, 0.99"));
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "cbad/noise.json")) << bad;
+  }
+}
+
 TEST_F(AllanCli, TooShortForWhatWasAskedExitsWithThreeAndSaysHowLongToRecord) {
   const CliRun r = inswb({"allan", (dir_ / "sim/imu.bin").string(), "--end", "30", "--axes", "gx", "--require",
                           "random_walk", "-o", (dir_ / "c").string()});

@@ -180,6 +180,9 @@ TEST_F(ResultFiles, TheNoiseReaderGivesBackWhatTheWriterWrote) {
       EXPECT_EQ(t.unit, w["unit"].get<std::string>());
     }
   EXPECT_EQ(n.spec.size(), j.contains("spec_check") ? j["spec_check"].size() : 0u);
+  EXPECT_EQ(n.confidence, j["confidence"].get<double>());  // the level of every bound in the file
+  for (std::size_t i = 0; i < n.spec.size(); ++i)
+    EXPECT_EQ(n.spec[i].confidence, j["spec_check"][i]["confidence"].get<double>());
   // The alignment's reading: six axes, gyro first.
   const align::MeasuredNoise m = load_noise_file(out("noise.json").string());
   ASSERT_EQ(m.axes.size(), 6u);

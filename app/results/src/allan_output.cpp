@@ -60,9 +60,9 @@ std::string num(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0, double d = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
   return buf;
 }
 
@@ -129,7 +129,8 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
                           {"pass", s.pass},
                           {"verdict", calib::spec_verdict_name(s.verdict)},
                           {"source", s.source},
-                          {"identifiable", s.identifiable}});
+                          {"identifiable", s.identifiable},
+                          {"confidence", s.confidence}});
   json stretches = json::array();
   for (const auto& s : r.check.stretches) stretches.push_back({{"begin", s.begin}, {"end", s.end}});
   json check = {{"tau0_s", r.check.tau0_s},
@@ -153,11 +154,20 @@ json noise_json(const calib::AllanResult& r, const std::vector<calib::SpecLine>&
             {"sample_rate_hz", r.sample_rate_hz},
             {"duration_s", r.check.duration_s},
             {"statistic", calib::statistic_name(r.statistic)},
-            {"confidence", 0.682689492137086},
+            {"confidence", r.confidence},  // the two-sided level of every bound in the file
             {"axes", axes},
             {"data_check", check}};
   if (!spec.empty()) j["spec_check"] = spec_lines;
   return j;
+}
+
+double confidence_option(const std::string& word, const std::string& option) {
+  double v = 0.0;
+  const auto r = std::from_chars(word.data(), word.data() + word.size(), v);
+  const bool number = r.ec == std::errc() && r.ptr == word.data() + word.size();
+  if (const auto level = number ? calib::confidence_level(v) : std::nullopt) return *level;
+  throw InputError(option + " '" + word + "' is not one of: " + calib::confidence_levels_text() +
+                   " (0.68 is the 1 sigma level, 0.682689492137086)");
 }
 
 namespace {
@@ -174,10 +184,21 @@ NoiseTermRecord term_record(const json& terms, const char* name) {
   return r;
 }
 
-SpecRecord spec_record(const json& s) {
+// A level the file states must be one inswb writes; none stated is 1σ (the files before it could be chosen).
+double level_of(const json& j, const std::filesystem::path& path, double absent) {
+  if (!j.contains("confidence")) return absent;
+  const double c = j.at("confidence").get<double>();
+  if (!calib::is_confidence_level(c))
+    throw InputError(path.string(), 0, 0,
+                     "\"confidence\" is " + num(c) + ", not one of the levels inswb writes (" +
+                         calib::confidence_levels_text() + ", 0.68 as 0.682689492137086)");
+  return c;
+}
+
+SpecRecord spec_record(const json& s, const std::filesystem::path& path, double file_level) {
   return {s.value("axis", std::string()),   s.value("term", std::string()), s.value("verdict", std::string()),
           s.value("source", std::string()), s.value("measured", 0.0),       s.value("measured_lo", 0.0),
-          s.value("measured_hi", 0.0),      s.value("limit", 0.0)};
+          s.value("measured_hi", 0.0),      s.value("limit", 0.0),          level_of(s, path, file_level)};
 }
 
 }  // namespace
@@ -187,12 +208,13 @@ NoiseRecord load_noise(const std::filesystem::path& path) {
   try {
     if (j.at("schema_version").get<int>() != 1) throw InputError(path.string(), 0, 0, "schema_version must be 1");
     NoiseRecord n;
+    n.confidence = level_of(j, path, calib::kOneSigma);
     for (const auto& [axis, a] : j.at("axes").items()) {
       const json& terms = a.at("terms");
       n.axes.push_back({axis, term_record(terms, "white"), term_record(terms, "bias_instability")});
     }
     if (j.contains("spec_check"))
-      for (const json& s : j.at("spec_check")) n.spec.push_back(spec_record(s));
+      for (const json& s : j.at("spec_check")) n.spec.push_back(spec_record(s, path, n.confidence));
     return n;
   } catch (const json::exception& e) {
     throw InputError(path.string(), 0, 0, std::string("not an inswb noise.json: ") + e.what());
@@ -246,8 +268,10 @@ std::string kalibr_yaml(const calib::AllanResult& r) {
 }
 
 void print_summary(std::ostream& out, const calib::AllanResult& r, const std::vector<calib::SpecLine>& spec) {
+  const std::string level = calib::confidence_label(r.confidence);
   out << fmt("allan: %.6g Hz, %.6g s, ", r.sample_rate_hz, r.check.duration_s) << calib::statistic_name(r.statistic)
-      << fmt(" from %.4g s to %.4g s\n", r.check.tau_min_s, r.check.tau_max_s);
+      << fmt(" from %.4g s to %.4g s", r.check.tau_min_s, r.check.tau_max_s) << "; bounds [lo, hi] at " << level
+      << " confidence\n";
   const Term shown[] = {calib::kWhite, calib::kBiasInstability, calib::kRandomWalk, calib::kQuantization};
   out << "  axis     "
       << "white (ARW/VRW)                       bias instability                      rate random walk                 "
@@ -271,15 +295,21 @@ void print_summary(std::ostream& out, const calib::AllanResult& r, const std::ve
   }
   for (const auto& n : r.check.notes) out << "  note: " << n << '\n';
   if (spec.empty()) return;
-  out << "  spec check (spec sheet against Allan result):\n";
+  // The verdict rule at the level: PASS needs the upper bound within the limit (calib::spec_check).
+  out << "  spec check at " << level << " confidence (spec sheet against the two-sided " << level
+      << " bounds of the Allan result):\n";
   for (const auto& s : spec) {
     const Edge u = edge_unit(s.term, s.axis.rfind("gyro", 0) == 0);
-    out << "    " << calib::spec_verdict_name(s.verdict) << " " << s.axis << " " << calib::term_name(s.term)
-        << fmt(": measured %.4g, limit %.4g ", s.measured * u.factor, s.limit * u.factor) << u.unit
-        << fmt(", margin %+.0f %%", 100.0 * s.margin()) << (s.identifiable ? "" : " (upper bound)")
+    const std::string at = calib::confidence_label(s.confidence);
+    out << "    " << calib::spec_verdict_name(s.verdict) << " " << s.axis << " " << calib::term_name(s.term) << " at "
+        << at
+        << fmt(": measured %.4g [%.3g, %.3g], limit %.4g ", s.measured * u.factor, s.lo * u.factor,
+               s.measured_hi * u.factor, s.limit * u.factor)
+        << u.unit << fmt(", margin %+.0f %%", 100.0 * s.margin()) << (s.identifiable ? "" : " (upper bound)")
         << (s.source == "IEEE 952 fit" ? "" : " [" + s.source + "]")
-        << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi ? " (the limit lies within the 68 % bounds)"
-                                                                          : "")
+        << (s.identifiable && s.lo <= s.limit && s.limit <= s.measured_hi
+                ? " (the limit lies within the " + at + " bounds)"
+                : std::string())
         << '\n';
   }
 }
