@@ -1,5 +1,6 @@
 // `inswb run SESSION.yaml -o DIR` and `inswb demo [-o DIR]` (docs/sessions.md): the command line
 // of the session runner (app/session), which runs each stage through the in-process CLI.
+#include <inswb/app/allan_output.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
 #include <inswb/session/run.hpp>
@@ -16,6 +17,7 @@ using session::Stage;
 
 struct RunArgs {
   std::string session, out_dir, only, from, junit, db;
+  std::optional<std::string> confidence;  // the allan stage's level over the session file's
   bool force = false, fail_on_spec = false, no_db = false;
   bool only_given = false, from_given = false;  // `--only ''` is a mistake, not "no --only"
 };
@@ -44,7 +46,9 @@ session::RunOptions run_options(const RunArgs& a) {
 int run_session(const RunArgs& a, std::ostream& out, std::ostream& err) {
   const session::RunOptions options = run_options(a);
   const fs::path dir = fs::absolute(a.out_dir).lexically_normal();
-  const session::Session s = load_session(a.session, dir);
+  SessionOverrides overrides;
+  if (a.confidence) overrides.allan_confidence = confidence_option(*a.confidence);
+  const session::Session s = load_session(a.session, dir, overrides);
   return session::run_session(s, dir, options, run_stage, out, err);
 }
 
@@ -55,6 +59,9 @@ void add_session_options(CLI::App& cmd, RunArgs& a) {
   cmd.add_option("--db", a.db,
                  "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
   cmd.add_flag("--no-db", a.no_db, "do not record the session in the history");
+  cmd.add_option("--confidence", a.confidence,
+                 "level of the allan stage's bounds and spec verdicts, over the session file's: 0.68 (1 sigma), 0.90, "
+                 "0.95, 0.99");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <inswb/app/config_yaml.hpp>
 #include <inswb/app/result_files.hpp>
+#include <inswb/calib/confidence.hpp>
 #include <inswb/devices/calibration.hpp>
 #include <inswb/devices/grade.hpp>
 #include <inswb/devices/log_io.hpp>
@@ -243,9 +244,24 @@ void add_extrapolate(const StrictMap& s, const Calibrations& cal, CommandLine& a
   args.flag("--extrapolate");
 }
 
+// `confidence: 0.95`: the level of the stage's bounds and verdicts (docs/allan.md "Confidence of
+// the verdict"), or the run's --confidence over it; nothing on the command line at the default,
+// so that a session without the key keeps its fingerprint.
+std::optional<double> allan_confidence(const StrictMap& s, std::optional<double> run_level) {
+  std::optional<double> level;
+  if (const auto v = s.number_opt("confidence")) {
+    level = calib::confidence_level(*v);
+    if (!level)
+      s.fail(s.node("confidence"), "'" + s.where("confidence") + "' is " + short_number(*v) + ", not one of: " +
+                                       calib::confidence_levels_text() + " (0.68 is the 1 sigma level)");
+  }
+  return run_level ? run_level : level;
+}
+
 // `corrected: true`: the log corrected by the session's calibrations first (`inswb apply`), then
 // characterized in SI.
-SessionStage allan_stage(const StrictMap& s, const Context& c, const Calibrations& cal) {
+SessionStage allan_stage(const StrictMap& s, const Context& c, const Calibrations& cal,
+                         std::optional<double> run_level) {
   const bool corrected = flag_of(s, "corrected");
   SessionStage st{Stage::kAllan,
                   {log_of(s, s.node("log"), c.base, c.out_dir, s.where("log"))},
@@ -272,6 +288,8 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, const Calibration
     add_input_options(s, st.commands.emplace_back(std::vector<std::string>{"allan"},
                                                   std::vector<std::string>{st.logs[0].file.string()}));
   }
+  const std::optional<double> level = allan_confidence(s, run_level);
+  if (level && *level != calib::kOneSigma) st.commands.back().option("--confidence", calib::confidence_word(*level));
   return st;
 }
 
@@ -397,7 +415,7 @@ void check_date(const StrictMap& root, const std::string& d) {
     root.fail(root.node("date"), "'date' must be a calendar date YYYY-MM-DD (ISO 8601), not '" + d.substr(0, 40) + "'");
 }
 
-Session parse(const fs::path& path, const fs::path& out_dir) {
+Session parse(const fs::path& path, const fs::path& out_dir, const SessionOverrides& overrides) {
   const YAML::Node doc = load_yaml(path);
   const StrictMap root(doc, path.string(), "",
                        {"schema_version", "description", "unit", "site", "operator", "date", "stages"});
@@ -435,7 +453,7 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
   const auto accel = stages->map_opt("accel", {"log", "plan", "robust", "input"});
   const auto gyro = stages->map_opt("gyro", {"logs", "plan", "robust", "input"});
   const auto thermal = stages->map_opt("thermal", {"plateaus", "check", "ramp", "t_ref_degC", "max_order"});
-  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate"});
+  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate", "confidence"});
   const std::optional<StrictMap> align =
       stages->has("align")
           ? std::optional<StrictMap>(StrictMap(stages->node("align"), path.string(), "stages.align", kAlignKeys))
@@ -448,7 +466,7 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
     s.stages.push_back(thermal_stage(*thermal, stages->node("thermal"), c, accel.has_value()));
     cal.thermal = s.stages.back().thermal_triads;
   }
-  if (allan) s.stages.push_back(allan_stage(*allan, c, cal));
+  if (allan) s.stages.push_back(allan_stage(*allan, c, cal, overrides.allan_confidence));
   if (align) s.stages.push_back(align_stage(*align, c, cal, allan.has_value()));
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, thermal, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
@@ -477,8 +495,9 @@ Session parse(const fs::path& path, const fs::path& out_dir) {
 
 }  // namespace
 
-Session load_session(const std::filesystem::path& path, const std::filesystem::path& out_dir) {
-  return yaml_guard(path, [&] { return parse(path, out_dir); });
+Session load_session(const std::filesystem::path& path, const std::filesystem::path& out_dir,
+                     const SessionOverrides& overrides) {
+  return yaml_guard(path, [&] { return parse(path, out_dir, overrides); });
 }
 
 }  // namespace inswb::app::detail

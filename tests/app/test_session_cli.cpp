@@ -149,6 +149,62 @@ TEST_F(SessionCli, AllanOnTheCorrectedLogWhenAsked) {
   EXPECT_EQ(count(again.out, ": skipped"), 3u) << again.out;
 }
 
+// `stages.allan.confidence` and `inswb run --confidence` (docs/sessions.md): the level reaches the
+// allan stage, changes its fingerprint, and the JUnit file and the history record it.
+TEST_F(SessionCli, TheAllanStagesConfidenceFromTheSessionFileOrTheRunIsRecordedEverywhere) {
+  std::string al = slurp(source_dir() / "datasets/demo/allan_static.yaml");
+  al = std::regex_replace(al, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
+  al = std::regex_replace(al, std::regex("duration_s: 3600"), "duration_s: 300");
+  write_text(dir_ / "allan.yaml", al);
+  const std::string head =
+      "schema_version: 1\nunit: {serial: SN-C, profile: " + (source_dir() / "devices/profiles/imu500.yaml").string() +
+      "}\nsite: {lat_deg: 23.0293, height_m: 30}\nstages:\n  report: {enabled: false}\n";
+  write_text(dir_ / "c.yaml", head + "  allan: {log: {scenario: allan.yaml}, confidence: 0.95}\n");
+  const auto run_c = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"run",     (dir_ / "c.yaml").string(), "-o",   (dir_ / "c").string(),
+                                     "--junit", (dir_ / "c.xml").string(),  "--db", (dir_ / "c.sqlite").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return inswb(args);
+  };
+  const CliRun first = run_c({});
+  ASSERT_EQ(first.code, kExitOk) << first.out << first.err;
+  auto noise = read_json(dir_ / "c/noise.json");
+  EXPECT_EQ(noise["confidence"].get<double>(), 0.95);
+  ASSERT_FALSE(noise["spec_check"].empty());
+  std::string junit = slurp(dir_ / "c.xml");
+  EXPECT_THAT(junit, HasSubstr("<property name=\"confidence\" value=\"0.95\"/>"));
+  EXPECT_EQ(count(junit, " at 95 % confidence: measured "), noise["spec_check"].size());
+  // Unchanged: skipped. The run's --confidence over the file's: a changed command line, run again.
+  EXPECT_THAT(run_c({}).out, HasSubstr("allan: unchanged"));
+  const CliRun over = run_c({"--confidence", "0.99"});
+  ASSERT_EQ(over.code, kExitOk) << over.err;
+  EXPECT_THAT(over.out, HasSubstr("allan: running"));
+  noise = read_json(dir_ / "c/noise.json");
+  EXPECT_EQ(noise["confidence"].get<double>(), 0.99);
+  EXPECT_THAT(slurp(dir_ / "c.xml"), HasSubstr("<property name=\"confidence\" value=\"0.99\"/>"));
+  // --confidence 0.68 over the file's 0.95: the default level, with no word on the command line.
+  ASSERT_EQ(run_c({"--confidence", "0.68"}).code, kExitOk);
+  EXPECT_EQ(read_json(dir_ / "c/noise.json")["confidence"].get<double>(), 0.682689492137086);
+  // The history: each session's allan stage with its level.
+  const CliRun h = inswb({"history", "SN-C", "--db", (dir_ / "c.sqlite").string(), "--json"});
+  ASSERT_EQ(h.code, kExitOk) << h.err;
+  const auto sessions = nlohmann::json::parse(h.out)["sessions"];
+  ASSERT_EQ(sessions.size(), 3u);
+  std::vector<double> levels;
+  for (const auto& s : sessions)
+    for (const auto& st : s["stages"])
+      if (st["stage"] == "allan") levels.push_back(st["confidence"].get<double>());
+  EXPECT_EQ(levels, (std::vector<double>{0.95, 0.99, 0.682689492137086}));
+  // Strict: another level is refused at its line, and so is a bad --confidence.
+  write_text(dir_ / "c.yaml", head + "  allan: {log: {scenario: allan.yaml}, confidence: 0.8}\n");
+  const CliRun bad = run_c({});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_THAT(bad.err, HasSubstr("c.yaml:6:52: 'stages.allan.confidence' is 0.8, not one of: 0.68, 0.90, 0.95, 0.99"));
+  const CliRun bad_flag = run_c({"--confidence", "0.5"});
+  EXPECT_EQ(bad_flag.code, kExitBadInput);
+  EXPECT_THAT(bad_flag.err, HasSubstr("--confidence '0.5' is not one of: 0.68, 0.90, 0.95, 0.99"));
+}
+
 // shared/data's PSINS vehicle log characterized and aligned in one session: the Allan analysis of
 // a log with people moving gives a bias instability far above the sensor's, so the heading is not
 // observable from it (exit 3 with require_heading, said); with force_heading the level is given and the heading flagged
