@@ -27,8 +27,9 @@ using testsupport::slurp;
 using testsupport::write_text;
 
 // Hand-written result files of the shape inswb writes, with figures the history picks up.
-std::string noise_json(double white) {
-  return R"j({"schema_version": 1, "axes": {"gyro_x": {"terms": {)j"
+std::string noise_json(double white, const std::string& confidence = "") {
+  return R"j({"schema_version": 1, )j" + (confidence.empty() ? "" : "\"confidence\": " + confidence + ", ") +
+         R"j("axes": {"gyro_x": {"terms": {)j"
          R"j("white": {"value": )j" +
          std::to_string(white) +
          R"j(, "lo": 1e-6, "hi": 3e-6, "identifiable": true, "unit": "rad/s/sqrt(Hz)"},)j"
@@ -260,6 +261,136 @@ TEST_F(SessionRunner, AFolderOfAnotherUnitIsRefused) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("this folder holds the results of unit SN-1, not SN-2"));
   }
+}
+
+}  // namespace
+}  // namespace inswb::session
+
+#include <sqlite3.h>
+
+#include <inswb/calib/confidence.hpp>
+#include <inswb/session/junit.hpp>
+
+namespace inswb::session {
+namespace {
+
+// Runs SQL on a database file through SQLite itself (another tool, or an older inswb).
+void sql(const fs::path& db, const std::string& statements) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.string().c_str(), &h), SQLITE_OK);
+  char* msg = nullptr;
+  const int rc = sqlite3_exec(h, statements.c_str(), nullptr, nullptr, &msg);
+  const std::string why = msg ? msg : "";
+  sqlite3_free(msg);
+  sqlite3_close(h);
+  ASSERT_EQ(rc, SQLITE_OK) << why << "\n" << statements;
+}
+std::string sql_value(const fs::path& db, const std::string& query) {
+  sqlite3* h = nullptr;
+  sqlite3_open_v2(db.string().c_str(), &h, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* st = nullptr;
+  std::string out = "<no row>";
+  if (sqlite3_prepare_v2(h, query.c_str(), -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0) ? sqlite3_column_text(st, 0)
+                                                                   : reinterpret_cast<const unsigned char*>(""));
+  sqlite3_finalize(st);
+  sqlite3_close(h);
+  return out;
+}
+
+// A history as inswb wrote it before the level was kept (schema 1, no revision): one session of
+// SN-1 with an allan stage, written by that version's own statements.
+void write_revision_1_history(const fs::path& db) {
+  sql(db,
+      "PRAGMA journal_mode=WAL;"
+      "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT);"
+      "INSERT INTO meta VALUES('schema_version', '1');"
+      "CREATE TABLE sessions(id INTEGER PRIMARY KEY AUTOINCREMENT, serial TEXT NOT NULL, name TEXT, date TEXT,"
+      " operator TEXT, recorded_at TEXT, session_file TEXT, out_dir TEXT, inswb_version TEXT, exit_code INTEGER);"
+      "CREATE INDEX sessions_serial ON sessions(serial);"
+      "CREATE TABLE stages(session_id INTEGER REFERENCES sessions(id), stage TEXT, exit_code INTEGER, verdict TEXT,"
+      " files TEXT);"
+      "CREATE TABLE figures(session_id INTEGER REFERENCES sessions(id), stage TEXT, name TEXT, unit TEXT, value REAL,"
+      " sigma REAL, bound INTEGER);"
+      "CREATE INDEX stages_session ON stages(session_id);"
+      "CREATE INDEX figures_session ON figures(session_id);"
+      "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, "
+      "exit_code) VALUES('SN-1', 'unit', '2026-01-01', '', '2026-01-01T00:00:00Z', 's.yaml', '/old', '0.1.0', 0);"
+      "INSERT INTO stages VALUES(1, 'allan', 0, 'ok', '{\"noise.json\": \"ab\"}');"
+      "INSERT INTO figures VALUES(1, 'allan', 'gyro_x.white', 'rad/s/sqrt(Hz)', 2e-6, 1e-6, 0);");
+}
+
+TEST_F(SessionRunner, AnOlderHistoryOpensAndIsUpgradedInOneTransactionAndAnOlderInswbStillWritesIt) {
+  write_revision_1_history(options_.history_db);
+  // Read as it is: the old session, no level, and the file untouched (a reader writes nothing).
+  auto old = open_sqlite_history(options_.history_db, HistoryAccess::kRead)->sessions("SN-1");
+  ASSERT_EQ(old.size(), 1u);
+  ASSERT_EQ(old[0].stages.size(), 1u);
+  EXPECT_FALSE(old[0].stages[0].confidence.has_value());
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  // A session at 95 % recorded into it: the file is upgraded (revision 2, the level's table) and
+  // holds both sessions, the old one without a level.
+  cli_.writes["allan"] = {{"noise.json", noise_json(2e-6, "0.95")}};
+  session_.date = "2026-06-01";  // after the old one: the history lists a unit's sessions by date
+  ASSERT_EQ(run(), app::kExitOk) << errors_;
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'revision'"), "2");
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'schema_version'"), "1");
+  const auto h = history();
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_FALSE(h[0].stages[0].confidence.has_value());
+  ASSERT_EQ(h[1].stages.size(), 2u);  // allan, align: the history is recorded before the report runs
+  EXPECT_EQ(h[1].stages[0].stage, "allan");
+  EXPECT_EQ(h[1].stages[0].confidence, 0.95);
+  EXPECT_FALSE(h[1].stages[1].confidence.has_value());  // align has no level
+  // The history document shows it with the stage.
+  const nlohmann::json doc = app::unit_history_json("SN-1", h);
+  EXPECT_FALSE(doc["sessions"][0]["stages"][0].contains("confidence"));
+  EXPECT_EQ(doc["sessions"][1]["stages"][0]["confidence"], 0.95);
+  // The figure's σ stays 1σ: half the 95 % interval [1, 3] µ over z = 1.96.
+  EXPECT_NEAR(h[1].figures[0].sigma, 1e-6 / calib::two_sided_z(0.95), 1e-18);
+  // An older inswb's statements still land in the upgraded file (its stages table is unchanged).
+  sql(options_.history_db,
+      "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, "
+      "exit_code) VALUES('SN-1', 'unit', '2026-01-03', '', '2026-01-03T00:00:00Z', 's.yaml', '/older', '0.1.0', 0);"
+      "INSERT INTO stages VALUES(last_insert_rowid(), 'allan', 0, 'ok', '{}');");
+  EXPECT_EQ(history().size(), 3u);
+  // Opened again, an upgraded file is left as it is (the revision never goes down).
+  sql(options_.history_db, "UPDATE meta SET value = '3' WHERE key = 'revision';");
+  open_sqlite_history(options_.history_db);
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'revision'"), "3");
+}
+
+TEST_F(SessionRunner, AnUpgradeThatFailsHalfWayLeavesTheOlderHistoryAsItWas) {
+  // A name the upgrade's index needs is taken (by another tool's table): the upgrade fails after
+  // it made the level's table, and the one transaction takes that back too.
+  write_revision_1_history(options_.history_db);
+  sql(options_.history_db, "CREATE TABLE stage_confidence_session(x);");
+  EXPECT_THROW(open_sqlite_history(options_.history_db), InputError);
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM meta WHERE key = 'revision'"), "0");
+  EXPECT_EQ(open_sqlite_history(options_.history_db, HistoryAccess::kRead)->sessions("SN-1").size(), 1u);
+}
+
+TEST(Junit, TheTestsuiteCarriesTheLevelAndEverySpecCaseNamesIt) {
+  const fs::path dir = testsupport::temp_dir("junit_level");
+  SpecOutcomes spec;
+  spec.confidence = 0.95;
+  spec.lines = {{"gyro_x", "white", "MARGINAL", "IEEE 952 fit", 2e-6, 1e-6, 3e-6, 2.5e-6, 0.95},
+                {"gyro_x", "bias_instability", "FAIL", "IEEE 952 fit", 3e-7, 2e-7, 4e-7, 1e-7, 0.95}};
+  const std::vector<StageOutcome> stages = {{Stage::kAllan, 0, "", 1.0, StageOutcome::Kind::kRan}};
+  write_junit(dir / "j.xml", "SN-1", stages, spec);
+  const std::string j = slurp(dir / "j.xml");
+  EXPECT_THAT(j, HasSubstr("<properties>\n      <property name=\"confidence\" value=\"0.95\"/>\n    </properties>"));
+  EXPECT_LT(j.find("<properties>"), j.find("<testcase "));  // first in the testsuite, as JUnit's schema has it
+  EXPECT_THAT(j, HasSubstr("MARGINAL at 95 % confidence: measured 2e-06 [1e-06, 3e-06] (95 % bounds)"));
+  EXPECT_THAT(j, HasSubstr("<failure message=\"FAIL at 95 % confidence: measured 3e-07"));
+  // The default level as noise.json holds it; no noise.json, no property.
+  spec.confidence = calib::kOneSigma;
+  write_junit(dir / "j.xml", "SN-1", stages, spec);
+  EXPECT_THAT(slurp(dir / "j.xml"), HasSubstr("<property name=\"confidence\" value=\"0.682689492137086\"/>"));
+  write_junit(dir / "j.xml", "SN-1", stages, SpecOutcomes{});
+  EXPECT_THAT(slurp(dir / "j.xml"), ::testing::Not(HasSubstr("<properties>")));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ json session_json(const HistorySession& s) {
     e["exit_code"] = st.exit_code;
     e["verdict"] = st.verdict;
     e["files"] = st.files;
+    if (st.confidence) e["confidence"] = *st.confidence;  // the allan stage's level
   }
   json figures = json::object();
   for (const auto& f : s.figures) {

@@ -8,6 +8,7 @@
 #include <inswb/app/json_io.hpp>
 #include <inswb/app/result_files.hpp>
 #include <inswb/app/thermal_io.hpp>
+#include <inswb/calib/confidence.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
 
@@ -43,14 +44,17 @@ void calibration_figures(const TriadCalibration& c, const std::string& stage, co
     }
 }
 
+// The figures' σ is 1σ whatever the level of the file's bounds: half their width over the level's
+// z (two_sided_z; 1 at the default), so that sessions at different levels scatter alike.
 void noise_figures(const NoiseRecord& n, std::vector<HistoryFigure>& out) {
+  const double z = calib::two_sided_z(n.confidence);
   for (const NoiseAxisRecord& a : n.axes)
     for (const auto& [term, t] :
          {std::pair<const char*, const NoiseTermRecord&>{"white", a.white}, {"bias_instability", a.bias_instability}}) {
       // An unresolved term enters through its upper bound, flagged as such.
       const bool resolved = t.identifiable;
       out.push_back({"allan", a.axis + "." + term, t.unit, resolved ? t.value : t.hi,
-                     resolved ? 0.5 * (t.hi - t.lo) : 0.0, !resolved});
+                     resolved ? 0.5 * (t.hi - t.lo) / z : 0.0, !resolved});
     }
 }
 

@@ -1,7 +1,10 @@
-// The SQLite history store (history.hpp). Schema version 1:
+// The SQLite history store (history.hpp). Schema version 1, revision 2:
 //   sessions(id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code)
 //   stages(session_id, stage, exit_code, verdict, files)            files: JSON {file: sha256}
 //   figures(session_id, stage, name, unit, value, sigma, bound)      SI; bound 1: an upper bound only
+//   stage_confidence(session_id, stage, confidence)                  revision 2: the allan stage's level
+// A revision only adds: a table of its own rather than a column of `stages`, so that an older inswb
+// (its INSERT INTO stages VALUES of five) still writes into an upgraded file and reads it.
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -14,8 +17,9 @@ namespace {
 
 constexpr int kBusyTimeoutMs = 30000;  // concurrent writers wait for each other this long
 
+// Created when missing, and an older file upgraded, in one transaction (record_schema): a file is
+// at revision 2 or untouched. The revision never goes down (a newer inswb's file stays its own).
 const char* kSchema =
-    "PRAGMA journal_mode=WAL;"
     "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);"
     "INSERT OR IGNORE INTO meta VALUES('schema_version', '1');"
     "CREATE TABLE IF NOT EXISTS sessions(id INTEGER PRIMARY KEY AUTOINCREMENT, serial TEXT NOT NULL, name TEXT, date "
@@ -28,7 +32,12 @@ const char* kSchema =
     "value REAL, sigma REAL,"
     " bound INTEGER);"
     "CREATE INDEX IF NOT EXISTS stages_session ON stages(session_id);"
-    "CREATE INDEX IF NOT EXISTS figures_session ON figures(session_id);";
+    "CREATE INDEX IF NOT EXISTS figures_session ON figures(session_id);"
+    "CREATE TABLE IF NOT EXISTS stage_confidence(session_id INTEGER REFERENCES sessions(id), stage TEXT,"
+    " confidence REAL);"
+    "CREATE INDEX IF NOT EXISTS stage_confidence_session ON stage_confidence(session_id);"
+    "INSERT OR IGNORE INTO meta VALUES('revision', '1');"
+    "UPDATE meta SET value = '2' WHERE key = 'revision' AND CAST(value AS INTEGER) < 2;";
 
 // The sessions of one unit: its serial as text, or as the same bytes stored as a BLOB by another
 // tool (IN keeps the serial index for both).
@@ -102,7 +111,8 @@ class SqliteHistory final : public HistoryStore {
       }
     } else {
       open(file_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-      exec(kSchema);
+      exec("PRAGMA journal_mode=WAL");  // not inside a transaction
+      record_schema();
     }
     Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
     if (!v.step() || v.column_text(0) != "1")
@@ -132,6 +142,11 @@ class SqliteHistory final : public HistoryStore {
       for (const HistoryStage& st : s.stages) {
         Statement q(db_, "INSERT INTO stages VALUES(?, ?, ?, ?, ?)", file_);
         q.integer(1, id).text(2, st.stage).integer(3, st.exit_code).text(4, st.verdict).text(5, st.files.dump()).step();
+      }
+      for (const HistoryStage& st : s.stages) {
+        if (!st.confidence) continue;
+        Statement q(db_, "INSERT INTO stage_confidence(session_id, stage, confidence) VALUES(?, ?, ?)", file_);
+        q.integer(1, id).text(2, st.stage).real(3, *st.confidence).step();
       }
       for (const HistoryFigure& f : s.figures) {
         Statement q(db_, "INSERT INTO figures VALUES(?, ?, ?, ?, ?, ?, ?)", file_);
@@ -246,6 +261,7 @@ class SqliteHistory final : public HistoryStore {
             {st.column_text(1), static_cast<int>(st.column_int(2)), st.column_text(3), std::move(files)});
       }
     }
+    load_confidence(of, serial, index, out);
     Statement f(
         db_,
         ("SELECT session_id, stage, name, unit, value, sigma, bound FROM figures" + of + " ORDER BY rowid").c_str(),
@@ -258,6 +274,37 @@ class SqliteHistory final : public HistoryStore {
                                          f.column_real(5), f.column_int(6) != 0});
     }
     return out;
+  }
+
+  // The schema, or an older file's upgrade to it, as one transaction; a concurrent opener waits.
+  void record_schema() {
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec(kSchema);
+      exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
+
+  // The levels of the selected sessions' stages; a file of revision 1 (opened to read) has none.
+  void load_confidence(const std::string& of, const std::string* serial,
+                       const std::unordered_map<long long, std::size_t>& index,
+                       std::vector<HistorySession>& out) const {
+    {
+      Statement t(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'stage_confidence'", file_);
+      if (!t.step()) return;
+    }
+    Statement c(db_, ("SELECT session_id, stage, confidence FROM stage_confidence" + of + " ORDER BY rowid").c_str(),
+                file_);
+    if (serial) c.text(1, *serial);
+    while (c.step()) {
+      const auto it = index.find(c.column_int(0));
+      if (it == index.end()) continue;
+      for (HistoryStage& st : out[it->second].stages)
+        if (st.stage == c.column_text(1)) st.confidence = c.column_real(2);
+    }
   }
 
   void exec(const char* sql) {

@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <inswb/app/json_io.hpp>
 #include <inswb/app/text.hpp>
+#include <inswb/calib/confidence.hpp>
 #include <inswb/devices/atomic_file.hpp>
 #include <inswb/session/junit.hpp>
 #include <sstream>
@@ -79,11 +80,19 @@ std::string stage_case(const std::string& serial, const StageOutcome& o) {
   return s + "</testcase>\n";
 }
 
+// The level as the file holds it: the shortest decimal that reads back (0.95, 0.682689492137086).
+std::string level_value(double level) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.15g", level);
+  return b;
+}
+
 std::string spec_case(const std::string& serial, const SpecRecord& o) {
+  const std::string level = calib::confidence_label(o.confidence);
   std::ostringstream what;
   what.precision(6);
-  what << o.verdict << ": measured " << o.measured << " [" << o.lo << ", " << o.hi << "], limit " << o.limit << " (SI; "
-       << o.source << ")";
+  what << o.verdict << " at " << level << " confidence: measured " << o.measured << " [" << o.lo << ", " << o.hi
+       << "] (" << level << " bounds), limit " << o.limit << " (SI; " << o.source << ")";
   std::string s = "    <testcase classname=\"inswb." + xml(serial) + ".spec\" name=\"" + xml(o.axis + " " + o.term) +
                   "\" time=\"0\">";
   if (o.verdict == "FAIL")
@@ -95,14 +104,16 @@ std::string spec_case(const std::string& serial, const SpecRecord& o) {
 
 }  // namespace
 
-std::vector<SpecRecord> spec_outcomes(const std::filesystem::path& noise_json) {
+SpecOutcomes spec_outcomes(const std::filesystem::path& noise_json) {
   std::error_code ec;
   if (!std::filesystem::exists(noise_json, ec)) return {};
-  return app::load_noise(noise_json).spec;
+  app::NoiseRecord n = app::load_noise(noise_json);
+  return {n.confidence, std::move(n.spec)};
 }
 
 void write_junit(const std::filesystem::path& path, const std::string& serial, const std::vector<StageOutcome>& stages,
-                 const std::vector<SpecRecord>& spec) {
+                 const SpecOutcomes& outcomes) {
+  const std::vector<SpecRecord>& spec = outcomes.lines;
   std::size_t failures = 0, skipped = 0;
   double time = 0.0;
   for (const auto& s : stages) {
@@ -118,6 +129,9 @@ void write_junit(const std::filesystem::path& path, const std::string& serial, c
              << "  <testsuite name=\"inswb session " << xml(serial) << "\" tests=\"" << stages.size() + spec.size()
              << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"" << skipped << "\" time=\"" << seconds(time)
              << "\">\n";
+  if (outcomes.confidence)  // JUnit's <properties> come first in a testsuite
+    f.stream() << "    <properties>\n      <property name=\"confidence\" value=\"" << level_value(*outcomes.confidence)
+               << "\"/>\n    </properties>\n";
   for (const auto& s : stages) f.stream() << stage_case(serial, s);
   for (const auto& s : spec) f.stream() << spec_case(serial, s);
   f.stream() << "  </testsuite>\n</testsuites>\n";

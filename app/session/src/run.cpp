@@ -129,11 +129,22 @@ class HistoryRecorder {
     h.out_dir = dir_.string();
     h.inswb_version = version();
     h.exit_code = worst_of(outcomes);
-    for (const auto& o : outcomes)
-      h.stages.push_back({stage_name(o.stage), o.code, verdict_of(o), nlohmann::json(outputs_of(manifest, o.stage))});
+    for (const auto& o : outcomes) {
+      HistoryStage st{stage_name(o.stage), o.code, verdict_of(o), nlohmann::json(outputs_of(manifest, o.stage))};
+      if (o.stage == Stage::kAllan && !outputs_of(manifest, o.stage).empty()) st.confidence = noise_level();
+      h.stages.push_back(std::move(st));
+    }
     for (HistoryFigure& f : figures_of(dir_))
       if (const auto s = stage_from_name(f.stage); s && has(changed, *s)) h.figures.push_back(std::move(f));
     return h;
+  }
+
+  // The level of the folder's noise.json, the allan stage's recorded result.
+  std::optional<double> noise_level() const {
+    const fs::path n = dir_ / app::files::kNoise;
+    std::error_code ec;
+    if (!fs::exists(n, ec)) return std::nullopt;
+    return app::load_noise(n).confidence;
   }
 
   const Session& session_;
@@ -352,10 +363,11 @@ class SessionRun {
 
   int finish() {
     int worst = worst_of(outcomes_);
-    const std::vector<SpecRecord> spec = spec_outcomes(dir_ / app::files::kNoise);
+    const SpecOutcomes outcomes = spec_outcomes(dir_ / app::files::kNoise);
+    const std::vector<SpecRecord>& spec = outcomes.lines;
     const bool spec_failed =
         std::any_of(spec.begin(), spec.end(), [](const SpecRecord& s) { return s.verdict == "FAIL"; });
-    if (!a_.junit.empty()) write_junit(a_.junit, session_.serial, outcomes_, spec);
+    if (!a_.junit.empty()) write_junit(a_.junit, session_.serial, outcomes_, outcomes);
     if (a_.fail_on_spec && spec_failed && worst == kExitOk) worst = kExitSpecFailed;
     record();
     out_ << "session " << session_.serial << ": " << (worst == kExitOk ? "ok" : "exit " + std::to_string(worst))

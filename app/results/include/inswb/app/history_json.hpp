@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,9 @@ struct HistoryStage {
   int exit_code = 0;
   std::string verdict;   // ok, failed, unchanged, ...
   nlohmann::json files;  // {file: sha256}
+  /// allan: the two-sided level of its bounds and spec verdicts (noise.json's "confidence");
+  /// none for the other stages and for sessions recorded before the level was kept.
+  std::optional<double> confidence = std::nullopt;
 };
 
 struct HistorySession {
