@@ -293,7 +293,6 @@ void HtmlDocument::figure(const Figure& fig) {
   if (fig.charts.empty()) {
     std::ifstream in(fig.png, std::ios::binary);
     const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in.good() && !in.eof()) throw std::runtime_error("cannot read the figure " + fig.png.string());
     if (png.empty()) throw std::runtime_error("cannot read the figure " + fig.png.string());
     body_ += "<figure id=\"" + id + "\" class=\"png\"><img class=\"figure\" alt=\"" + caption +
              "\" src=\"data:image/png;base64," + base64(png) + "\"><figcaption>" + caption + "</figcaption></figure>\n";
