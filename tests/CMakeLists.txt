@@ -47,6 +47,13 @@ target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp app/test_session_run.cpp app/test_result_files.cpp app/test_report_thermal.cpp app/test_session_thermal.cpp app/test_thermal_cli.cpp app/test_thermal_scenario.cpp app/test_export.cpp app/test_export_cli.cpp app/test_report_html.cpp app/test_demo_unit.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 inswb_loads_report_module(test_app)   # renders in-process
+# The HTML page's unit tests call HtmlDocument directly: its sources (hidden in the module, so the
+# two copies never meet) and the embedded dygraphs.
+target_sources(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/report/src/html.cpp ${PROJECT_SOURCE_DIR}/app/report/src/html_chart.cpp
+  ${CMAKE_BINARY_DIR}/app/report/dygraphs_embedded.cpp)
+set_source_files_properties(${CMAKE_BINARY_DIR}/app/report/dygraphs_embedded.cpp PROPERTIES GENERATED TRUE)
+target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/report/src)
+target_include_directories(test_app SYSTEM PRIVATE $<TARGET_PROPERTY:VTK::RenderingCore,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(test_app PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>")   # the tests that run real, concurrent processes
 
 # The executable itself, as a user runs it (GeographicLib's tool-test style).

@@ -470,7 +470,7 @@ Session parse(const fs::path& path, const fs::path& out_dir, const SessionOverri
   if (align) s.stages.push_back(align_stage(*align, c, cal, allan.has_value()));
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, thermal, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
-    SessionStage r{Stage::kReport, {}, {}, {}, {files::kReport}, {}};
+    SessionStage r{Stage::kReport, {}, {}, {}, {files::kReport, files::kReportHtml}, {}};
     r.commands.emplace_back(std::vector<std::string>{"report"}, std::vector<std::string>{c.out_dir.string()})
         .flag("--device=" + s.name)
         .flag("--serial=" + s.serial);

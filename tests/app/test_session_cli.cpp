@@ -305,7 +305,10 @@ TEST(SessionHistory, ConcurrentRunsOfOneUnitAllLandAndTheRepeatabilityHoldsTheTu
     std::string sc = slurp(source_dir() / "datasets/demo/accel_12pos.yaml");
     sc = std::regex_replace(sc, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
     sc = std::regex_replace(sc, std::regex("seed: 101"), "seed: " + std::to_string(300 + i));
-    sc += "noise:\n  accel: {turn_on_ug: " + std::to_string(tau_ug) + "}\n";
+    // The demo's own noise block (a quieter unit than its sheet) gains the turn-on spread.
+    const auto accel = sc.find("  accel: {vrw_mps_rth:");
+    ASSERT_NE(accel, std::string::npos) << "the demo scenario has no accel noise line";
+    sc.insert(sc.find('}', accel), ", turn_on_ug: " + std::to_string(tau_ug));
     const std::string n = std::to_string(i);
     write_text(dir / ("poses" + n + ".yaml"), sc);
     write_text(dir / ("s" + n + ".yaml"),

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "text.hpp"
+
 namespace inswb::report::detail {
 namespace {
 
@@ -19,14 +21,14 @@ Document::Rows file_rows(const Results& r, const AppendixInfo& info) {
   }
   for (const auto* j : {&r.accel, &r.gyro, &r.noise, &r.inspect, &r.alignment, &r.thermal}) {
     if (!*j || !(**j).contains("provenance")) continue;
-    const json inputs = (**j)["provenance"].value("inputs", json::array());
+    const json& inputs = arr((**j)["provenance"], "inputs");
     for (const auto& in : inputs) {
-      const std::string path = in.value("path", "");
+      const std::string path = str(in, "path");
       const bool hashed = in.contains("sha256") && in["sha256"].is_string();
       const std::string sha = hashed ? in["sha256"].get<std::string>() : "(a stream, read once: not hashed)";
       if (hashed && std::find(seen.begin(), seen.end(), sha) != seen.end()) continue;
       seen.push_back(sha);
-      rows.push_back({path + " (input of " + (**j)["provenance"].value("command", std::string("?")) + ")", sha});
+      rows.push_back({path + " (input of " + str((**j)["provenance"], "command", "?") + ")", sha});
     }
   }
   return rows;
@@ -43,7 +45,7 @@ void appendix(Document& doc, const Results& r, const AppendixInfo& info) {
   doc.new_page();
   doc.heading("Appendix A: provenance");
   doc.paragraph("SHA-256 of every result file read and of every input its provenance lists. inswb " + info.version +
-                    "; report rendered with the " + info.backend + " backend at " + std::to_string(info.dpi) + " dpi.",
+                    "; report rendered with --backend " + info.backend + " at " + std::to_string(info.dpi) + " dpi.",
                 8.5);
   doc.table({"file", "SHA-256"}, file_rows(r, info), {168, 335});
   doc.heading("Appendix B: resolved options");
@@ -52,10 +54,10 @@ void appendix(Document& doc, const Results& r, const AppendixInfo& info) {
     if (!*j || !(**j).contains("provenance")) continue;
     const json& pv = (**j)["provenance"];
     Document::Rows rows;
-    const json options = pv.value("options", json::object());
+    const json options = pv.contains("options") && pv["options"].is_object() ? pv["options"] : json::object();
     for (const auto& [key, v] : options.items()) rows.push_back({key, value_text(v)});
     if (rows.empty()) continue;
-    doc.subheading("inswb " + pv.value("command", std::string("?")));
+    doc.subheading("inswb " + str(pv, "command", "?"));
     doc.table({"option", "value"}, rows, {130, 373});
   }
 }

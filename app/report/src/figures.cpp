@@ -15,8 +15,8 @@
 namespace inswb::report::detail {
 namespace {
 
-using nlohmann::json;
 using calib::kFlickerFloor;
+using nlohmann::json;
 const std::array<unsigned char, 3> kGray{120, 120, 120}, kBlack{30, 30, 30}, kRed{200, 20, 20};
 
 double term(const json& axis, const char* name) {
@@ -74,8 +74,8 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
     tau_lo = std::min(tau_lo, tau.front());
     tau_hi = std::max(tau_hi, tau.back());
     c.series.push_back({name, tau, scaled(a.at("adev"), k), palette(i), 2.2});
-    c.series.push_back({i == 0 ? level_text(noise) + " bounds" : "", tau, scaled(a.at("adev_lo"), k), palette(i), 0.8,
-                        true});
+    c.series.push_back(
+        {i == 0 ? level_text(noise) + " bounds" : "", tau, scaled(a.at("adev_lo"), k), palette(i), 0.8, true});
     c.series.push_back({"", tau, scaled(a.at("adev_hi"), k), palette(i), 0.8, true});
     std::vector<double> fit;
     for (double t : tau) fit.push_back(model(a, t) * k);
@@ -124,8 +124,9 @@ Figure allan_figure(const json& noise, bool gyro, ChartRenderer& r, const std::f
   const auto png = dir / (gyro ? "allan_gyro.png" : "allan_accel.png");
   r.render(c, png);
   return {"characterization", png,
-          std::string("Allan deviation of the ") + (gyro ? "gyroscopes" : "accelerometers") +
-              " with " + level_text(noise) + " bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, "
+          std::string("Allan deviation of the ") + (gyro ? "gyroscopes" : "accelerometers") + " with " +
+              level_text(noise) +
+              " bounds, the fitted IEEE 952 model, the slope lines and read-off points of the first axis, "
               "and the spec sheet."};
 }
 

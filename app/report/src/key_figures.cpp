@@ -42,7 +42,7 @@ std::string bounded(double value, double lo, double hi, bool identifiable, doubl
 const json* spec_line(const json& noise, const std::string& axis, const std::string& term) {
   if (!noise.contains("spec_check")) return nullptr;
   for (const auto& c : noise["spec_check"])
-    if (c.value("axis", std::string()) == axis && c.value("term", std::string()) == term) return &c;
+    if (str(c, "axis") == axis && str(c, "term") == term) return &c;
   return nullptr;
 }
 
@@ -74,7 +74,7 @@ void noise_rows(const json& n, Rows& rows) {
         row.push_back(bounded(num(*c, "measured"), num(*c, "measured_lo"), num(*c, "measured_hi"),
                               c->value("identifiable", true), u.k));
         limit = "≤ " + f("%.3g", num(*c, "limit") * u.k);
-        const std::string v = c->value("verdict", std::string("FAIL"));
+        const std::string v = spec_verdict(*c);
         rank = std::max(rank, v == "PASS" ? 0 : v == "MARGINAL" ? 1 : 2);
       } else {
         const json& t = n["axes"][axis]["terms"][s.term];
@@ -90,7 +90,7 @@ void noise_rows(const json& n, Rows& rows) {
 }
 
 void calibration_rows(const json& c, bool gyro, Rows& rows) {
-  const bool counts = c.value("input_unit", std::string()) == "counts";
+  const bool counts = str(c, "input_unit") == "counts";
   std::vector<std::string> bias = {gyro ? (counts ? "gyro bias [counts]" : "gyro bias [°/h]")
                                         : (counts ? "accel. bias [counts]" : "accel. bias [µg]")};
   std::vector<std::string> sf = {gyro ? "gyro scale factor [ppm]" : "accel. scale factor [ppm]"};
@@ -130,10 +130,15 @@ void repeatability_rows(const json& h, Rows& rows) {
     for (const char* a : {"x", "y", "z"}) {
       const std::string key = std::string(s.key) + a;
       if (!p.contains(key) || !p[key]["repeatability"].is_number()) {
-        row.push_back(p.contains(key) ? p[key].value("note", std::string("—")) : "—");
+        row.push_back(p.contains(key) ? str(p[key], "note", "—") : "—");
         continue;
       }
       any = true;
+      // A zero scatter is below what the sessions' own σ resolve, not a perfect unit: its note says so.
+      if (!(p[key]["repeatability_hi"].get<double>() > 0.0)) {
+        row.push_back(str(p[key], "note", "below the sessions' own σ"));
+        continue;
+      }
       row.push_back(bounded(p[key]["repeatability"].get<double>(), p[key]["repeatability_lo"].get<double>(),
                             p[key]["repeatability_hi"].get<double>(), true, s.k));
     }
@@ -167,8 +172,13 @@ std::string profile_of(const Results& r) {
   return "not recorded";
 }
 
+std::string spec_verdict(const json& c) {
+  const bool pass = c.contains("pass") && c["pass"].is_boolean() && c["pass"].get<bool>();
+  return str(c, "verdict", pass ? "PASS" : "FAIL");
+}
+
 std::string spec_line_text(const json& c) {
-  const std::string axis = c.value("axis", std::string()), term = c.value("term", std::string());
+  const std::string axis = str(c, "axis"), term = str(c, "term");
   const TermUnit u = unit_of(term, axis.rfind("gyro", 0) == 0);
   return bounded(num(c, "measured"), num(c, "measured_lo"), num(c, "measured_hi"), c.value("identifiable", true), u.k) +
          " against ≤ " + f("%.3g ", num(c, "limit") * u.k) + u.unit;
@@ -176,20 +186,21 @@ std::string spec_line_text(const json& c) {
 
 StageVerdict thermal_verdict(const Results& r) {
   if (!r.thermal) return {"thermal calibration", "not run", "no thermal_calibration.json in the folder"};
-  const json held = r.thermal->value("held_out", json::array());
-  double worst = 0.0;
+  const json& held = arr(*r.thermal, "held_out");
+  double worst = -1.0;
   std::string where;
   for (const auto& h : held)
-    for (const auto& p : h.value("parameters", json::array())) {
+    for (const auto& p : arr(h, "parameters")) {
       const double z = std::abs(num(p, "normalized_residual"));
-      if (std::isfinite(z) && z > worst) worst = z, where = p.value("name", std::string());
+      if (std::isfinite(z) && z > worst) worst = z, where = str(p, "name");
     }
   if (held.empty()) return {"thermal calibration", "not judged", "no held-out plateau to check the model with"};
+  if (worst < 0.0)
+    return {"thermal calibration", "not judged", "the held-out plateaus have no residual against the model"};
   if (worst > 3.0)
     return {"thermal calibration", "FAIL", where + f(" of a held-out plateau is %.1fσ from the model", worst)};
   return {"thermal calibration", "PASS",
-          f("every held-out parameter within %.1fσ of the model", std::max(worst, 0.0)) +
-              (worst > 0.0 ? " (worst: " + where + ")" : "")};
+          f("every held-out parameter within %.1fσ of the model (worst: ", worst) + where + ")"};
 }
 
 void key_figures(Document& doc, const Results& r) {

@@ -14,6 +14,8 @@ inline constexpr double kCalibrationChi2Limit = 100.0;
 
 std::string site_of(const Results& r);     // from the stages' options: latitude, longitude, height
 std::string profile_of(const Results& r);  // the profile's file stem, or "not recorded"
+/// A spec line's verdict: its `verdict`, else (files before the MARGINAL word) its `pass`.
+std::string spec_verdict(const nlohmann::json& line);
 /// A spec line of noise.json as "measured [lo, hi] against the limit", in the units labs quote.
 std::string spec_line_text(const nlohmann::json& line);
 /// The held-out plateaus within 3σ of the model: PASS; beyond: FAIL; none held out: not judged.

@@ -112,6 +112,16 @@ ReportSummary build_report(const ReportOptions& o) {
     throw InputError(out.pdf.string(), 0, 0, "the folder of the report does not exist");
   if (std::filesystem::is_directory(out.pdf, ec))
     throw InputError(out.pdf.string(), 0, 0, "is a folder: give the PDF's file name");
+  const std::string ext = out.pdf.extension().string();
+  if (ext == ".html" || ext == ".htm")
+    throw InputError(out.pdf.string(), 0, 0, "-o names the PDF: the HTML page is written beside it (same name, .html)");
+  const std::filesystem::path html = std::filesystem::path(out.pdf).replace_extension(".html");
+  if (std::filesystem::is_directory(html, ec))
+    throw InputError(html.string(), 0, 0, "is a folder: the report's HTML page goes into a file of that name");
+  for (const auto& file : r.files)
+    for (const auto& ours : {out.pdf, html})
+      if (std::filesystem::exists(ours, ec) && std::filesystem::equivalent(file, ours, ec))
+        throw InputError(ours.string(), 0, 0, "is a result file the report reads: give -o another name");
   out.figures_dir = out_dir / "figures";
   if (std::filesystem::exists(out.figures_dir, ec) && !std::filesystem::is_directory(out.figures_dir, ec))
     throw InputError(out.figures_dir.string(), 0, 0, "is a file: the report's figures go into a folder of that name");

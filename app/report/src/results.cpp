@@ -167,7 +167,13 @@ void check_noise(const Shape& c, const json& n) {
 }
 
 void check_calibration(const Shape& c, const json& j, bool gyro) {
-  for (const char* k : {"model", "method", "input_unit"}) c.member(j, "", k, Shape::kString);
+  for (const char* k : {"model", "method", "input_unit", "solver"}) c.member(j, "", k, Shape::kString);
+  c.member(j, "", "reduced_chi2", Shape::kNumberOrNull);
+  if (const json* ic = c.member(j, "", "input_checks", Shape::kObject)) {  // the verdict page reads it
+    c.member(*ic, "input_checks", "status", Shape::kString);
+    if (const json* fs = c.member(*ic, "input_checks", "findings", Shape::kArray))
+      for (std::size_t i = 0; i < fs->size(); ++i) c.is((*fs)[i], "input_checks.findings", Shape::kObject);
+  }
   c.array(j, "", "bias", Shape::kNumber, 3);
   c.array(j, "", "scale_factor", Shape::kNumber, 3);
   check_rows3(c, *c.member(j, "", "misalignment", Shape::kArray, true), "misalignment");

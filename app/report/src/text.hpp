@@ -23,6 +23,17 @@ inline double num(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
 
+/// The string at `key`, `fallback` when absent or not a string: page 1 reads every file it is given.
+inline std::string str(const nlohmann::json& j, const char* key, const std::string& fallback = "") {
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
+}
+
+/// The array at `key`, an empty one when absent or not an array.
+inline const nlohmann::json& arr(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json kEmpty = nlohmann::json::array();
+  return j.is_object() && j.contains(key) && j[key].is_array() ? j[key] : kEmpty;
+}
+
 /// "68 %", "95 %": the level of noise.json's χ² bounds (68.27 % when the file predates the key).
 inline std::string level_text(const nlohmann::json& noise) {
   const double c = num(noise, "confidence");

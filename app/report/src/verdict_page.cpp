@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "key_figures.hpp"
 #include "text.hpp"
@@ -22,21 +23,47 @@ const json* manifest_stage(const Results& r, const char* key) {
   return s.is_object() ? &s : nullptr;
 }
 
+// The manifest's exit code of the stage's last run; 0 when it has none.
+int last_exit(const Results& r, const char* key) {
+  const json* m = manifest_stage(r, key);
+  const double code = m ? num(*m, "exit_code") : NAN;
+  return std::isfinite(code) ? static_cast<int>(code) : 0;
+}
+
+constexpr int kSpecFailedExit = 4;  // app/exit_codes.hpp: the results are written, a spec line failed
+
 StageVerdict absent(const Results& r, const char* stage, const char* key, const char* file) {
-  if (const json* m = manifest_stage(r, key)) {
-    const double code = num(*m, "exit_code");
-    if (std::isfinite(code) && code != 0)
-      return {stage, "FAIL", f("the session's stage exited with code %.0f and wrote no ", code) + file};
-  }
+  if (const int code = last_exit(r, key); code != 0)
+    return {stage, "FAIL", "the session's stage exited with code " + std::to_string(code) + " and wrote no " + file};
   return {stage, "not run", std::string("no ") + file + " in the folder"};
+}
+
+// A stage whose last run failed keeps its previous results (the session restores them): the file
+// on the page is not this run's, so the stage fails whatever the file says.
+std::optional<StageVerdict> failed_run(const Results& r, const char* stage, const char* key, const char* file) {
+  const int code = last_exit(r, key);
+  if (code == 0 || code == kSpecFailedExit) return std::nullopt;
+  return StageVerdict{stage, "FAIL",
+                      "the session's last run of the stage exited with code " + std::to_string(code) + "; the " + file +
+                          " shown is from an earlier run"};
+}
+
+// The first finding of `verdict` in a result's input checks, for the page.
+std::string finding(const json& c, const char* verdict) {
+  if (!c.contains("input_checks") || !c["input_checks"].is_object()) return "";
+  for (const auto& x : arr(c["input_checks"], "findings"))
+    if (str(x, "verdict") == verdict) return str(x, "check") + ": " + str(x, "message");
+  return "";
 }
 
 // Calibrations have no limit in a spec sheet: the verdict is the fit's own health.
 StageVerdict calibration_verdict(const json& c, const char* stage) {
-  const std::string checks = c.contains("input_checks") ? c["input_checks"].value("status", std::string()) : "";
-  const std::string solver = c.value("solver", std::string());
+  const std::string checks = c.contains("input_checks") ? str(c["input_checks"], "status") : "";
+  const std::string solver = str(c, "solver");
   const double chi2 = num(c, "reduced_chi2");
-  if (checks == "failed") return {stage, "FAIL", "the input checks failed (forced past them)"};
+  // input_options.cpp writes "passed", or "overridden" when --force ran past a failed check.
+  if (checks == "overridden" || checks == "failed")
+    return {stage, "FAIL", "forced past a failed input check (" + finding(c, "FAIL") + ")"};
   if (solver.find("Termination:") != std::string::npos && solver.find("Termination: CONVERGENCE") == std::string::npos)
     return {stage, "FAIL", "the solver did not converge: " + solver.substr(solver.find("Termination:"))};
   // σ is already scaled by max(1, χ²/ν) (docs/calibration.md): scatter beyond the white noise (bias
@@ -45,7 +72,8 @@ StageVerdict calibration_verdict(const json& c, const char* stage) {
     return {stage, "MARGINAL",
             f("the residuals are √(χ²/ν) = %.1f times what the noise explains: the model misses an error",
               std::sqrt(chi2))};
-  if (checks != "passed" && !checks.empty()) return {stage, "MARGINAL", "the input checks warned (" + checks + ")"};
+  if (const std::string w = finding(c, "WARN"); !w.empty())
+    return {stage, "MARGINAL", "an input check warned (" + w + ")"};
   if (std::isfinite(chi2) && chi2 > 1.0)
     return {
         stage, "PASS",
@@ -57,11 +85,11 @@ StageVerdict calibration_verdict(const json& c, const char* stage) {
 
 StageVerdict noise_verdict(const json& n) {
   const std::string level = level_text(n);
-  const json checks = n.value("spec_check", json::array());
+  const json& checks = arr(n, "spec_check");
   if (checks.empty()) return {"Allan characterization", "not judged", "no spec sheet to compare with (--profile)"};
   int fails = 0, marginal = 0;
   for (const auto& c : checks) {
-    const std::string v = c.value("verdict", std::string(c.value("pass", false) ? "PASS" : "FAIL"));
+    const std::string v = spec_verdict(c);
     fails += v == "FAIL";
     marginal += v == "MARGINAL";
   }
@@ -74,9 +102,11 @@ StageVerdict noise_verdict(const json& n) {
 }
 
 StageVerdict alignment_verdict(const json& a) {
-  const std::string status = a.value("status", std::string("ok"));
-  if (status != "ok") return {"static alignment", "FAIL", "status " + status};
-  const bool heading = a.value("heading_observable", true) && !(a.contains("yaw_deg") && a["yaw_deg"].is_null());
+  const std::string status = str(a, "status", "ok");
+  // align_output.cpp writes "ok", or "levelled" when the heading was not observable.
+  if (status != "ok" && status != "levelled") return {"static alignment", "FAIL", "status " + status};
+  const bool heading =
+      status == "ok" && a.value("heading_observable", true) && !(a.contains("yaw_deg") && a["yaw_deg"].is_null());
   if (a.contains("errors_vs_reference")) {
     const json& e = a["errors_vs_reference"]["final"];
     const json& s = a["sigma_deg"];
@@ -96,24 +126,25 @@ StageVerdict alignment_verdict(const json& a) {
 
 StageVerdict inspect_verdict(const json& i) {
   int fails = 0, warns = 0;
-  for (const auto& x : i.value("findings", json::array())) {
-    fails += x.value("verdict", std::string()) == "FAIL";
-    warns += x.value("verdict", std::string()) == "WARN";
+  for (const auto& x : arr(i, "findings")) {
+    fails += str(x, "verdict") == "FAIL";
+    warns += str(x, "verdict") == "WARN";
   }
   if (fails) return {"log inspection", "FAIL", std::to_string(fails) + " failed check(s)"};
   if (warns) return {"log inspection", "MARGINAL", std::to_string(warns) + " warning(s)"};
   return {"log inspection", "PASS", "time, gaps, units, saturation and motion checks passed"};
 }
 
+// The date of the tests: the session's (history.json's latest), else when its stages ran.
 std::string first_date(const Results& r) {
+  if (r.history && !r.history->at("sessions").empty())
+    return str(r.history->at("sessions").back(), "date") + " (the session's date)";
   std::string latest;
   if (r.manifest && r.manifest->contains("stages") && (*r.manifest)["stages"].is_object())
     for (const auto& [k, s] : (*r.manifest)["stages"].items())
-      if (s.is_object() && s.contains("finished") && s["finished"].is_string())
+      if (k != "report" && s.is_object() && s.contains("finished") && s["finished"].is_string())
         latest = std::max(latest, s["finished"].get<std::string>());
-  if (!latest.empty()) return latest.substr(0, 10) + " " + latest.substr(11, 5) + " UTC (the session's last stage)";
-  if (r.history && !r.history->at("sessions").empty())
-    return r.history->at("sessions").back().value("date", std::string()) + " (the unit's history)";
+  if (!latest.empty()) return latest.substr(0, 10) + " " + latest.substr(11, 5) + " UTC (processed)";
   return "not recorded (no manifest.json: run through inswb run)";
 }
 
@@ -122,11 +153,11 @@ std::string first_date(const Results& r) {
 UnitInfo unit_info(const Results& r, const std::string& serial, const std::string& device) {
   UnitInfo u;
   u.serial = serial;
-  if (u.serial.empty() && r.manifest) u.serial = r.manifest->value("serial", std::string());
-  if (u.serial.empty() && r.history) u.serial = r.history->value("serial", std::string());
+  if (u.serial.empty() && r.manifest) u.serial = str(*r.manifest, "serial");
+  if (u.serial.empty() && r.history) u.serial = str(*r.history, "serial");
   if (u.serial.empty()) u.serial = "not given (--serial)";
   u.name = device;
-  if (u.name.empty() && r.history) u.name = r.history->value("name", std::string());
+  if (u.name.empty() && r.history) u.name = str(*r.history, "name");
   u.profile = profile_of(r);
   if (u.name.empty()) u.name = u.profile;
   u.site = site_of(r);
@@ -135,16 +166,23 @@ UnitInfo unit_info(const Results& r, const std::string& serial, const std::strin
 }
 
 std::vector<StageVerdict> stage_verdicts(const Results& r) {
+  const auto one = [&r](bool have, const char* stage, const char* key, const char* file, auto judge) {
+    if (auto failed = failed_run(r, stage, key, file)) return *failed;
+    return have ? judge() : absent(r, stage, key, file);
+  };
   std::vector<StageVerdict> out;
-  out.push_back(r.accel ? calibration_verdict(*r.accel, "accelerometer calibration")
-                        : absent(r, "accelerometer calibration", "accel", "accel_calibration.json"));
-  out.push_back(r.gyro ? calibration_verdict(*r.gyro, "gyro calibration")
-                       : absent(r, "gyro calibration", "gyro", "gyro_calibration.json"));
-  if (r.thermal || manifest_stage(r, "thermal")) out.push_back(thermal_verdict(r));
-  out.push_back(r.noise ? noise_verdict(*r.noise) : absent(r, "Allan characterization", "allan", "noise.json"));
+  out.push_back(one(r.accel.has_value(), "accelerometer calibration", "accel", "accel_calibration.json",
+                    [&] { return calibration_verdict(*r.accel, "accelerometer calibration"); }));
+  out.push_back(one(r.gyro.has_value(), "gyro calibration", "gyro", "gyro_calibration.json",
+                    [&] { return calibration_verdict(*r.gyro, "gyro calibration"); }));
+  if (r.thermal || manifest_stage(r, "thermal"))
+    out.push_back(one(r.thermal.has_value(), "thermal calibration", "thermal", "thermal_calibration.json",
+                      [&] { return thermal_verdict(r); }));
+  out.push_back(one(r.noise.has_value(), "Allan characterization", "allan", "noise.json",
+                    [&] { return noise_verdict(*r.noise); }));
   if (r.inspect) out.push_back(inspect_verdict(*r.inspect));
-  out.push_back(r.alignment ? alignment_verdict(*r.alignment)
-                            : absent(r, "static alignment", "align", "alignment.json"));
+  out.push_back(one(r.alignment.has_value(), "static alignment", "align", "alignment.json",
+                    [&] { return alignment_verdict(*r.alignment); }));
   return out;
 }
 
@@ -154,18 +192,24 @@ std::vector<std::string> attention(const Results& r, const std::vector<std::stri
     if (s.verdict == "FAIL" || s.verdict == "MARGINAL")
       (s.verdict == "FAIL" ? fails : others).push_back(s.stage + ": " + s.verdict + ", " + s.why + ".");
   if (r.noise)
-    for (const auto& c : r.noise->value("spec_check", json::array())) {
-      const std::string v = c.value("verdict", std::string());
+    for (const auto& c : arr(*r.noise, "spec_check")) {
+      const std::string v = spec_verdict(c);
       if (v == "FAIL" || v == "MARGINAL")
         (v == "FAIL" ? fails : others)
-            .push_back(c.value("axis", std::string()) + " " + c.value("term", std::string()) + ": " + v + " at " +
-                       level_text(*r.noise) + " (" + spec_line_text(c) + ").");
+            .push_back(str(c, "axis") + " " + str(c, "term") + ": " + v + " at " + level_text(*r.noise) + " (" +
+                       spec_line_text(c) + ").");
     }
   if (r.inspect)
-    for (const auto& x : r.inspect->value("findings", json::array()))
-      if (x.value("verdict", std::string()) == "WARN")
-        others.push_back("log: " + x.value("check", std::string()) + ": " + x.value("message", std::string()) + ".");
-  for (const auto& m : missing) others.push_back("left out: " + m + ".");
+    for (const auto& x : arr(*r.inspect, "findings"))
+      if (str(x, "verdict") == "WARN") others.push_back("log: " + str(x, "check") + ": " + str(x, "message") + ".");
+  for (const auto* c : {&r.accel, &r.gyro})
+    if (*c && num(**c, "reduced_chi2") > 9.0)  // residuals beyond 3x the white noise: worth a look
+      others.push_back(std::string(c == &r.accel ? "accelerometer" : "gyro") +
+                       f(" calibration: the residuals scatter %.1f times the white noise; its σ are widened by as "
+                         "much (docs/calibration.md).",
+                         std::sqrt(num(**c, "reduced_chi2"))));
+  for (const auto& m : missing)  // the stages' own absences are on their lines above
+    if (m.rfind("preprocessing", 0) == 0 || m.rfind("log inspection", 0) == 0) others.push_back("left out: " + m + ".");
   fails.insert(fails.end(), others.begin(), others.end());
   return fails;
 }

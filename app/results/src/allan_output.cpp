@@ -244,8 +244,22 @@ std::string allan_csv(const calib::AllanResult& r) {
   return s;
 }
 
+namespace {
+
+// A YAML 1.1 float: PyYAML, which Kalibr reads its files with, takes 2e-05 for a string and 200 for
+// an int, so the mantissa always carries its point (2.0e-05, 200.0).
+std::string yaml_real(double v) {
+  std::string t = num(v);
+  if (t.find_first_of(".ni") != std::string::npos) return t;  // has a point, or inf/nan
+  const std::size_t e = t.find_first_of("eE");
+  return e == std::string::npos ? t + ".0" : t.insert(e, ".0");
+}
+
+}  // namespace
+
 std::string kalibr_yaml(const calib::AllanResult& r) {
   const calib::FilterNoise n = calib::filter_noise(r);
+  const auto num = yaml_real;
   const auto bound = [](bool b) { return std::string(b ? " (upper bound: not resolved by the log)" : ""); };
   std::string s =
       "# Kalibr IMU noise model written by inswb allan: continuous-time densities, the largest of the\n"

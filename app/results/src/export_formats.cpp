@@ -116,7 +116,8 @@ std::string openvins(const Inputs& in) {
   s += openvins_triad_text(in.cal.accel, "Ta", "R_IMUtoACC", files::kAccelCalibration);
   s += "  Tg:   # gravity sensitivity of the gyro: inswb models none\n" + matrix_rows("    ", Eigen::Matrix3d::Zero());
   s += "# Not mapped: the calibration's biases (OpenVINS estimates them online from its static\n"
-       "# initialization; correct the log with `inswb apply` to remove them upstream).\n";
+       "# initialization). A log corrected by `inswb apply` is already free of bias, scale factor and\n"
+       "# misalignment: with such a log set Tw and Ta to identity, or the correction is applied twice.\n";
   return s;
 }
 
@@ -211,10 +212,17 @@ std::string kfgins(const Inputs& in) {
   // KF-GINS corrects (u - b) / (1 + s) per axis (gi_engine.cpp imuCompensate): inswb's b and diag S.
   const auto init = [&s](const std::optional<TriadCalibration>& c, const char* bias_key, const char* scale_key,
                          double to_unit, const char* unit) {
-    const std::string from = c ? std::string(" from ") + fs::path(c->source).filename().string() : " (no calibration)";
-    s += kv("", bias_key, triple(c ? Eigen::Vector3d(c->bias_si() * to_unit) : Eigen::Vector3d::Zero()),
+    // A calibration of raw counts holds the ADC's zero offset in its bias: KF-GINS reads SI
+    // increments, which only `inswb apply` makes from counts (and then corrects them itself).
+    const bool counts = c && c->counts_input;
+    const bool mapped = c && !counts;
+    const std::string from = counts ? " 0: " + fs::path(c->source).filename().string() +
+                                          " is of raw counts; correct the log with inswb apply and keep 0"
+                             : c ? std::string(" from ") + fs::path(c->source).filename().string()
+                                 : " (no calibration)";
+    s += kv("", bias_key, triple(mapped ? Eigen::Vector3d(c->bias_si() * to_unit) : Eigen::Vector3d::Zero()),
             std::string("[") + unit + "]" + from);
-    s += kv("", scale_key, triple(c ? Eigen::Vector3d(c->model.scale_factor * 1e6) : Eigen::Vector3d::Zero()),
+    s += kv("", scale_key, triple(mapped ? Eigen::Vector3d(c->model.scale_factor * 1e6) : Eigen::Vector3d::Zero()),
             "[ppm]" + from);
   };
   init(in.cal.gyro, "initgyrbias", "initgyrscale", units::rad_s_to_deg_h(1.0), "deg/h");

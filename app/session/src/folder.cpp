@@ -147,7 +147,8 @@ void check_paths(const Session& s, const fs::path& dir, const fs::path& junit_ar
   for (const NamedFile& f : results)
     if (same_file(junit, f.path))
       throw InputError(given, 0, 0, "--junit would overwrite " + f.what + ": give another file name");
-  if (same_file(junit, dir / app::files::kReport) || same_file(junit.parent_path(), dir / "figures"))
+  if (same_file(junit, dir / app::files::kReport) || same_file(junit, dir / app::files::kReportHtml) ||
+      same_file(junit.parent_path(), dir / "figures"))
     throw InputError(given, 0, 0, "--junit would land among the report's files: give another file name");
   if (!db.empty())
     for (const char* suffix : {"", "-wal", "-shm", "-journal"})

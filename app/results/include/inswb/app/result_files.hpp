@@ -16,6 +16,7 @@ inline constexpr char kAlignmentSeries[] = "alignment.csv";
 inline constexpr char kPreprocessing[] = "preprocessing.csv";
 inline constexpr char kTruth[] = "truth.json";
 inline constexpr char kReport[] = "report.pdf";
+inline constexpr char kReportHtml[] = "report.html";  // beside the PDF, self-contained
 /// `inswb run`: the Allan log corrected by the session's calibrations.
 inline constexpr char kCorrectedLog[] = "allan_corrected.csv";
 inline constexpr char kManifest[] = "manifest.json";
