@@ -21,6 +21,7 @@ add_library(inswb_app
   src/scenario_yaml.cpp
   src/scenario_thermal_yaml.cpp
   src/session_yaml.cpp
+  src/session_exports_yaml.cpp
   src/session_thermal_yaml.cpp
   src/simulate_command.cpp
   src/strict_yaml.cpp

@@ -44,7 +44,7 @@ target_link_libraries(test_devices PRIVATE inswb::devices inswb::geographiclib)
 inswb_add_test(test_rotation_table rotation_table/test_table.cpp)
 target_link_libraries(test_rotation_table PRIVATE inswb::rotation_table)
 
-inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp app/test_session_run.cpp app/test_result_files.cpp app/test_report_thermal.cpp app/test_session_thermal.cpp app/test_thermal_cli.cpp app/test_thermal_scenario.cpp app/test_export.cpp app/test_export_cli.cpp app/test_report_html.cpp app/test_demo_unit.cpp)
+inswb_add_test(test_app app/test_calibration_io.cpp app/test_digest.cpp app/test_session_cli.cpp app/test_cli.cpp app/test_allan_cli.cpp app/test_align_cli.cpp app/test_gyro_cli.cpp app/test_report_cli.cpp app/test_bad_input.cpp app/test_formats_cli.cpp app/test_hostile_session.cpp app/test_hostile_history_report.cpp app/test_session_run.cpp app/test_result_files.cpp app/test_report_thermal.cpp app/test_session_thermal.cpp app/test_thermal_cli.cpp app/test_thermal_scenario.cpp app/test_export.cpp app/test_export_cli.cpp app/test_report_html.cpp app/test_demo_unit.cpp app/test_session_exports.cpp)
 target_link_libraries(test_app PRIVATE inswb::app)
 inswb_loads_report_module(test_app)   # renders in-process
 # The HTML page's unit tests call HtmlDocument directly: its sources (hidden in the module, so the

@@ -34,6 +34,12 @@ bool flag_of(const StrictMap& m, const char* key);
 session::SessionStage accel_stage(const StrictMap& s, const Context& c);
 session::SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel);
 
+/// `stages.allan.exports` (docs/sessions.md "Exports"): an `inswb export` into DIR after the stage's
+/// allan for each entry; with calibrations (`calibration_stages`, whose results the exports carry)
+/// the stage then waits for them.
+void add_exports(const StrictMap& allan, const Context& c, const std::vector<session::Stage>& calibration_stages,
+                 session::SessionStage& st);
+
 /// `stages.thermal` (docs/sessions.md "The thermal stage"): each plateau calibrated into
 /// DIR/thermal/<name>/, then `calibrate thermal` over them into DIR.
 session::SessionStage thermal_stage(const StrictMap& s, const YAML::Node& at, const Context& c, bool session_accel);

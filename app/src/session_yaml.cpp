@@ -290,6 +290,10 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, const Calibration
   }
   const std::optional<double> level = allan_confidence(s, run_level);
   if (level && *level != calib::kOneSigma) st.commands.back().option("--confidence", calib::confidence_word(*level));
+  std::vector<Stage> calibrations;
+  if (cal.accel) calibrations.push_back(Stage::kAccel);
+  if (cal.gyro) calibrations.push_back(Stage::kGyro);
+  add_exports(s, c, calibrations, st);
   return st;
 }
 
@@ -453,7 +457,7 @@ Session parse(const fs::path& path, const fs::path& out_dir, const SessionOverri
   const auto accel = stages->map_opt("accel", {"log", "plan", "robust", "input"});
   const auto gyro = stages->map_opt("gyro", {"logs", "plan", "robust", "input"});
   const auto thermal = stages->map_opt("thermal", {"plateaus", "check", "ramp", "t_ref_degC", "max_order"});
-  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate", "confidence"});
+  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate", "confidence", "exports"});
   const std::optional<StrictMap> align =
       stages->has("align")
           ? std::optional<StrictMap>(StrictMap(stages->node("align"), path.string(), "stages.align", kAlignKeys))

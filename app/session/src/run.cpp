@@ -282,7 +282,10 @@ class SessionRun {
     try {
       simulate_logs(st);
       for (const auto& command : st.commands) {
-        o.code = runner_(command.argv(), out_, stage_err);
+        const int code = runner_(command.argv(), out_, stage_err);
+        // A spec line failed (results written): the commands after it (exports) still run, and the
+        // stage keeps that exit code when they succeed.
+        o.code = code == kExitOk && o.code == kExitSpecFailed ? kExitSpecFailed : code;
         if (o.code != kExitOk && o.code != kExitSpecFailed) break;
       }
       if (o.code == kExitOk) check_thermal_models(st);
