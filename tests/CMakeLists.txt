@@ -49,7 +49,7 @@ target_link_libraries(test_app PRIVATE inswb::app)
 inswb_loads_report_module(test_app)   # renders in-process
 # The HTML page's unit tests call HtmlDocument directly: its sources (hidden in the module, so the
 # two copies never meet) and the embedded dygraphs.
-target_sources(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/report/src/html.cpp ${PROJECT_SOURCE_DIR}/app/report/src/html_chart.cpp
+target_sources(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/report/src/html.cpp ${PROJECT_SOURCE_DIR}/app/report/src/html_chart.cpp ${PROJECT_SOURCE_DIR}/app/report/src/envelope.cpp
   ${CMAKE_BINARY_DIR}/app/report/dygraphs_embedded.cpp)
 set_source_files_properties(${CMAKE_BINARY_DIR}/app/report/dygraphs_embedded.cpp PROPERTIES GENERATED TRUE)
 target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/report/src)

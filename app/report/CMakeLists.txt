@@ -17,7 +17,7 @@ add_custom_command(OUTPUT ${INSWB_DYGRAPHS_CPP}
   DEPENDS ${INSWB_DYGRAPHS_DIR}/dygraph.min.js ${INSWB_DYGRAPHS_DIR}/dygraph.min.css embed_dygraphs.cmake
   COMMENT "Embedding dygraphs for report.html")
 add_library(inswb_report MODULE src/chart.cpp src/figures.cpp src/offscreen.cpp src/pdf.cpp src/report.cpp src/results.cpp src/thermal_pages.cpp src/thermal_read.cpp src/thermal_figures.cpp
-  src/html.cpp src/html_chart.cpp src/verdict_page.cpp src/key_figures.cpp src/appendix.cpp src/sections.cpp ${INSWB_DYGRAPHS_CPP}
+  src/html.cpp src/html_chart.cpp src/envelope.cpp src/verdict_page.cpp src/key_figures.cpp src/appendix.cpp src/sections.cpp ${INSWB_DYGRAPHS_CPP}
   src/module.cpp src/glew_override.cpp)
 set_target_properties(inswb_report PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/app"   # beside inswb
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <inswb/devices/cancel.hpp>
 
+#include "envelope.hpp"
 #include "offscreen.hpp"
 
 namespace inswb::report::detail {
@@ -62,7 +63,16 @@ vtkSmartPointer<vtkTable> table_of(const ChartSpec& spec, const Series& s) {
   ys->SetName(s.name.empty() ? " " : s.name.c_str());
   ups->SetName("inswb:upper");
   const bool band = !s.y_upper.empty();
-  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  // A long line of increasing x is drawn through its envelope: the same pixels, a fraction of the work.
+  std::vector<std::size_t> keep;
+  if (n > kFigureMaxPoints && !s.points && !s.segments && std::is_sorted(s.x.begin(), s.x.begin() + n))
+    keep = envelope_indices(n,
+                            band && s.y_upper.size() >= n ? std::vector<std::vector<double>>{s.y, s.y_upper}
+                                                          : std::vector<std::vector<double>>{s.y},
+                            kFigureMaxPoints);
+  for (std::size_t k = 0; k < (keep.empty() ? n : keep.size()); ++k) {
+    const std::size_t i = keep.empty() ? k : keep[k];
     const double up = band && i < s.y_upper.size() ? s.y_upper[i] : s.y[i];
     if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(up)) continue;
     if ((spec.log_x && s.x[i] <= 0.0) || (spec.log_y && (s.y[i] <= 0.0 || up <= 0.0))) continue;

@@ -6,18 +6,9 @@
 #include <vector>
 
 #include "chart.hpp"
+#include "envelope.hpp"
 
 namespace inswb::report::detail {
-
-/// The most points the page draws of one series: the demo's preprocessing channels have 360 000.
-inline constexpr std::size_t kPageMaxPoints = 4000;
-
-/// The indices a page keeps of `n` points of the series `ys` (NaN: a point not drawn), shared by
-/// all of them so that a hover reads every series at one x: the first and last drawn point and,
-/// in each of max_points / (2 · ys.size()) stretches of consecutive indices, each series' minimum
-/// and maximum (its envelope). Ascending; all of 0..n-1 when n <= max_points.
-std::vector<std::size_t> envelope_indices(std::size_t n, const std::vector<std::vector<double>>& ys,
-                                          std::size_t max_points = kPageMaxPoints);
 
 struct ChartHtml {
   std::string html;        // the chart's div, its legend/readout and the script that draws it
