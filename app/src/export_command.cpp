@@ -1,6 +1,7 @@
 // `inswb export DIR --to openvins|vins|orbslam3|kfgins|kalibr [--inflate K] -o OUT`: noise.json
 // and the calibration files of DIR in another tool's file (docs/exports.md).
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/export_formats.hpp>
@@ -19,11 +20,11 @@ struct ExportArgs {
 
 // Parsed here rather than by CLI11 so that a bad number is bad input (exit 2), as a bad format is.
 double parse_inflate(const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
-    throw InputError("--inflate: '" + text + "' is not a number");
+  // Decimal only (std::from_chars, general format): strtod also took " 2" and 0x10.
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size())
+    throw InputError("--inflate: '" + text + "' is not a decimal number");
   return v;
 }
 

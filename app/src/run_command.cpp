@@ -73,7 +73,7 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("SESSION", a->session, "session YAML (docs/sessions.md)")->required();
   cmd->add_option("-o,--output", a->out_dir, "output folder: results, manifest.json, report.pdf")->required();
   add_session_options(*cmd, *a);
-  cmd->add_option("--only", a->only, "run only this stage (accel, gyro, thermal, allan, align, report)")
+  cmd->add_option("--only", a->only, "run only this stage (accel, gyro, thermal, allan, align, export, report)")
       ->each([a](const std::string&) { a->only_given = true; });
   cmd->add_option("--from", a->from, "run this stage and the ones after it")->each([a](const std::string&) {
     a->from_given = true;

@@ -1,5 +1,5 @@
-// `stages.allan.exports`: the noise model (and the calibrations) in the files other tools read,
-// written by the session's allan stage (docs/sessions.md "Exports", docs/exports.md).
+// `stages.export`: the noise model (and the calibrations) in the files other tools read, a stage
+// after allan (docs/sessions.md, docs/exports.md).
 #include <algorithm>
 #include <cmath>
 #include <inswb/app/export_formats.hpp>
@@ -46,15 +46,14 @@ std::string export_file(const StrictMap& e, ExportFormat format) {
 
 }  // namespace
 
-void add_exports(const StrictMap& allan, const Context& c, const std::vector<Stage>& calibration_stages,
-                 session::SessionStage& st) {
-  if (!allan.has("exports")) return;
-  const YAML::Node list = allan.node("exports");
+session::SessionStage export_stage(const StrictMap& stages, const Context& c, const std::vector<Stage>& upstream) {
+  const YAML::Node list = stages.node("export");
   if (!list.IsSequence() || list.size() == 0)
-    allan.fail(list, "'" + allan.where("exports") + "' must be a list of {to, inflate, file}");
+    stages.fail(list, "'" + stages.where("export") + "' must be a list of {to, inflate, file}");
+  session::SessionStage st{Stage::kExport, {}, {}, {}, {}, upstream};
   std::set<std::string> seen;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const StrictMap e(list[i], allan.file(), allan.where("exports") + "[" + std::to_string(i) + "]",
+    const StrictMap e(list[i], stages.file(), stages.where("export") + "[" + std::to_string(i) + "]",
                       {"to", "inflate", "file"});
     ExportFormat format{};
     try {
@@ -72,9 +71,7 @@ void add_exports(const StrictMap& allan, const Context& c, const std::vector<Sta
     cmd.output((c.out_dir / file).string());
     st.outputs.push_back(file);
   }
-  // The exports carry the calibrations' matrices: they change with them, and wait for them.
-  for (Stage s : calibration_stages)
-    if (std::find(st.upstream.begin(), st.upstream.end(), s) == st.upstream.end()) st.upstream.push_back(s);
+  return st;
 }
 
 }  // namespace inswb::app::detail

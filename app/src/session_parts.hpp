@@ -34,11 +34,10 @@ bool flag_of(const StrictMap& m, const char* key);
 session::SessionStage accel_stage(const StrictMap& s, const Context& c);
 session::SessionStage gyro_stage(const StrictMap& s, const Context& c, bool with_accel);
 
-/// `stages.allan.exports` (docs/sessions.md "Exports"): an `inswb export` into DIR after the stage's
-/// allan for each entry; with calibrations (`calibration_stages`, whose results the exports carry)
-/// the stage then waits for them.
-void add_exports(const StrictMap& allan, const Context& c, const std::vector<session::Stage>& calibration_stages,
-                 session::SessionStage& st);
+/// `stages.export` (docs/sessions.md): an `inswb export` into DIR for each entry, after the stages
+/// in `upstream` (allan, and the calibrations whose matrices the files carry).
+session::SessionStage export_stage(const StrictMap& stages, const Context& c,
+                                   const std::vector<session::Stage>& upstream);
 
 /// `stages.thermal` (docs/sessions.md "The thermal stage"): each plateau calibrated into
 /// DIR/thermal/<name>/, then `calibrate thermal` over them into DIR.

@@ -290,10 +290,6 @@ SessionStage allan_stage(const StrictMap& s, const Context& c, const Calibration
   }
   const std::optional<double> level = allan_confidence(s, run_level);
   if (level && *level != calib::kOneSigma) st.commands.back().option("--confidence", calib::confidence_word(*level));
-  std::vector<Stage> calibrations;
-  if (cal.accel) calibrations.push_back(Stage::kAccel);
-  if (cal.gyro) calibrations.push_back(Stage::kGyro);
-  add_exports(s, c, calibrations, st);
   return st;
 }
 
@@ -452,12 +448,12 @@ Session parse(const fs::path& path, const fs::path& out_dir, const SessionOverri
     if (const auto h = site->number_opt("height_m")) c.site.insert(c.site.end(), {"--height", number_word(*h)});
   }
   if (!s.profile.empty()) c.profile = {"--profile", s.profile.string()};
-  const auto stages = root.map_opt("stages", {"accel", "gyro", "thermal", "allan", "align", "report"});
+  const auto stages = root.map_opt("stages", {"accel", "gyro", "thermal", "allan", "align", "export", "report"});
   if (!stages) root.fail(doc, "missing key 'stages'");
   const auto accel = stages->map_opt("accel", {"log", "plan", "robust", "input"});
   const auto gyro = stages->map_opt("gyro", {"logs", "plan", "robust", "input"});
   const auto thermal = stages->map_opt("thermal", {"plateaus", "check", "ramp", "t_ref_degC", "max_order"});
-  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate", "confidence", "exports"});
+  const auto allan = stages->map_opt("allan", {"log", "input", "corrected", "extrapolate", "confidence"});
   const std::optional<StrictMap> align =
       stages->has("align")
           ? std::optional<StrictMap>(StrictMap(stages->node("align"), path.string(), "stages.align", kAlignKeys))
@@ -472,6 +468,15 @@ Session parse(const fs::path& path, const fs::path& out_dir, const SessionOverri
   }
   if (allan) s.stages.push_back(allan_stage(*allan, c, cal, overrides.allan_confidence));
   if (align) s.stages.push_back(align_stage(*align, c, cal, allan.has_value()));
+  if (stages->has("export")) {
+    if (!allan)
+      stages->fail(stages->node("export"), "'stages.export' writes the allan stage's noise model: add an allan stage");
+    // The files carry the calibrations' matrices too: they wait for them and change with them.
+    std::vector<Stage> upstream = {Stage::kAllan};
+    if (accel) upstream.push_back(Stage::kAccel);
+    if (gyro) upstream.push_back(Stage::kGyro);
+    s.stages.push_back(export_stage(*stages, c, upstream));
+  }
   if (s.stages.empty()) root.fail(root.node("stages"), "'stages' names no stage (accel, gyro, thermal, allan, align)");
   if (!report || flag_of(*report, "enabled") || !report->has("enabled")) {
     SessionStage r{Stage::kReport, {}, {}, {}, {files::kReport, files::kReportHtml}, {}};

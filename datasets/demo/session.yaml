@@ -15,9 +15,9 @@ stages:
     logs: [{scenario: gyro_run_z.yaml}, {scenario: gyro_run_x.yaml}, {scenario: gyro_run_y.yaml}]
   allan:
     log: {scenario: allan_static.yaml}
-    exports:                          # the noise model for the next tool (docs/exports.md)
-      - {to: openvins}                # DIR/kalibr_imu_chain.yaml, with the calibrations' intrinsics
-      - {to: kfgins}                  # DIR/kfgins_imu.yaml
   align:
     log: {scenario: imu500_static.yaml}
     reference: demo_reference.csv     # the simulated attitude (roll 1.5, pitch -0.8, yaw 75 deg)
+  export:                             # the noise model for the next tool (docs/exports.md)
+    - {to: openvins}                  # DIR/kalibr_imu_chain.yaml, with the calibrations' intrinsics
+    - {to: kfgins}                    # DIR/kfgins_imu.yaml

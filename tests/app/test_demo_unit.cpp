@@ -66,6 +66,35 @@ TEST(DemoUnit, PageOneIsTheVerdictWithoutHashes) {
   std::filesystem::remove_all(dir);
 }
 
+// A stage that failed in the latest run keeps its earlier results in the folder (the session
+// restores them): page 1 must not read them as this run's.
+TEST(DemoUnit, AStageThatFailedThisRunIsAFailOnPageOneWhateverItsOldFileSays) {
+  ::unsetenv("DISPLAY");
+  const auto dir = testsupport::temp_dir("failed_stage");
+  std::string sc = slurp(source_dir() / "datasets/demo/allan_static.yaml");
+  sc = std::regex_replace(sc, std::regex("\\.\\./\\.\\./devices/"), (source_dir() / "devices").string() + "/");
+  sc = std::regex_replace(sc, std::regex("duration_s: 3600"), "duration_s: 600");
+  write_text(dir / "static.yaml", sc);
+  const auto session = [&](const std::string& log) {
+    write_text(dir / "s.yaml",
+               "schema_version: 1\nunit: {serial: FAIL-1, name: failing unit, profile: " +
+                   (source_dir() / "devices/profiles/imu500.yaml").string() +
+                   "}\nsite: {lat_deg: 23.0293, height_m: 30}\ndate: 2026-12-01\nstages:\n  allan: {log: " + log +
+                   "}\n  export: [{to: vins}]\n");
+    return inswb({"run", (dir / "s.yaml").string(), "-o", (dir / "out").string(), "--no-db"});
+  };
+  ASSERT_EQ(session("{scenario: static.yaml}").code, kExitOk);
+  EXPECT_THAT(page_text(dir / "out/report.pdf", 1), HasSubstr("2026-12-01 (the session's date)"));
+  const CliRun r = session((dir / "gone.bin").string());  // its input is missing: the stage fails
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_THAT(r.out, HasSubstr("export: not run: the allan stage failed"));
+  const std::string p1 = page_text(dir / "out/report.pdf", 1);
+  EXPECT_TRUE(std::regex_search(p1, std::regex("Allan characterization +FAIL"))) << p1;
+  EXPECT_THAT(p1, HasSubstr("earlier run"));
+  EXPECT_THAT(p1, HasSubstr("export: not run in the session's latest run (its allan stage failed)"));
+  std::filesystem::remove_all(dir);
+}
+
 // The demo's Allan scenario without its quieter noise: the unit exactly at the IMU500's sheet.
 TEST(DemoUnit, AUnitAtTheLimitOfItsSheetIsNeverAPass) {
   const auto dir = testsupport::temp_dir("limit_unit");

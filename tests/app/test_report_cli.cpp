@@ -25,7 +25,7 @@ TEST(ReportCli, FullSessionWithoutADisplay) {
   // The demo session, as `inswb demo` runs it (its report stage renders in-process too).
   const CliRun demo = inswb({"demo", "-o", dir.string(), "--no-db"});
   ASSERT_EQ(demo.code, kExitOk) << demo.err;
-  EXPECT_THAT(demo.out, HasSubstr("[5/5] report: done"));
+  EXPECT_THAT(demo.out, HasSubstr("[6/6] report: done"));
   const CliRun r = inswb({"report", dir.string(), "--serial", "DEMO-001"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const std::string pdf = slurp(dir / "report.pdf");

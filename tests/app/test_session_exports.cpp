@@ -1,6 +1,6 @@
-// `stages.allan.exports` (docs/sessions.md): `inswb run` writes the next tools' files with the
-// allan stage, hashes them in the manifest, rewrites a deleted one, and refuses a bad entry at
-// its line.
+// `stages.export` (docs/sessions.md): `inswb run` writes the next tools' files in a stage of their
+// own after allan, hashes them in the manifest, reruns only that stage when an export changes, and
+// refuses a bad entry at its line.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ class SessionExports : public ::testing::Test {
     write_text(dir_ / "session.yaml", "schema_version: 1\nunit: {serial: EXP-1, name: export unit, profile: " +
                                           (source_dir() / "devices/profiles/imu500.yaml").string() +
                                           "}\nsite: {lat_deg: 23.0293, height_m: 30}\nstages:\n"
-                                          "  allan:\n    log: {scenario: static.yaml}\n    exports:\n" +
+                                          "  allan:\n    log: {scenario: static.yaml}\n  export:\n" +
                                           exports + "  report: {enabled: false}\n");
     return inswb({"run", (dir_ / "session.yaml").string(), "-o", (dir_ / "out").string(), "--no-db"});
   }
@@ -53,7 +53,7 @@ TEST_F(SessionExports, WrittenWithTheStageHashedAndRewrittenWhenDeleted) {
   EXPECT_THAT(ov, HasSubstr("accelerometer_noise_density:"));
   EXPECT_THAT(slurp(out / "vins_x10.yaml"), HasSubstr("--inflate 10"));
   const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));
-  const auto& outputs = manifest["stages"]["allan"]["outputs"];
+  const auto& outputs = manifest["stages"]["export"]["outputs"];
   EXPECT_TRUE(outputs.contains("kalibr_imu_chain.yaml")) << outputs.dump();
   EXPECT_TRUE(outputs.contains("vins_x10.yaml")) << outputs.dump();
   // The same densities as imu.yaml, the file the allan stage writes itself (issue 28's bar).
@@ -67,10 +67,16 @@ TEST_F(SessionExports, WrittenWithTheStageHashedAndRewrittenWhenDeleted) {
   fs::remove(out / "vins_x10.yaml");
   const CliRun again = run("      - {to: openvins}\n      - {to: vins, inflate: 10, file: vins_x10.yaml}\n");
   ASSERT_EQ(again.code, kExitOk) << again.err;
-  EXPECT_THAT(again.out, HasSubstr("allan: running"));
+  EXPECT_THAT(again.out, HasSubstr("allan: unchanged"));
+  EXPECT_THAT(again.out, HasSubstr("export: running"));
   EXPECT_TRUE(fs::exists(out / "vins_x10.yaml"));
   const CliRun third = run("      - {to: openvins}\n      - {to: vins, inflate: 10, file: vins_x10.yaml}\n");
-  EXPECT_THAT(third.out, HasSubstr("allan: unchanged"));
+  EXPECT_THAT(third.out, HasSubstr("export: unchanged"));
+  // Another inflation reruns the exports alone, never the characterization.
+  const CliRun fourth = run("      - {to: openvins}\n      - {to: vins, inflate: 12, file: vins_x10.yaml}\n");
+  EXPECT_THAT(fourth.out, HasSubstr("allan: unchanged"));
+  EXPECT_THAT(fourth.out, HasSubstr("export: running"));
+  EXPECT_THAT(slurp(out / "vins_x10.yaml"), HasSubstr("--inflate 12"));
 }
 
 TEST_F(SessionExports, ABadEntryIsRefusedAtItsLine) {
@@ -83,7 +89,7 @@ TEST_F(SessionExports, ABadEntryIsRefusedAtItsLine) {
       {"      - {to: vins, file: ../elsewhere.yaml}\n", "must be a file name inside the results folder"},
       {"      - {to: kalibr, file: noise.json}\n", "a result of the session"},
       {"      - {to: vins}\n      - {to: vins}\n", "two exports write vins_imu.yaml"},
-      {"      - {to: vins, colour: red}\n", "unknown key 'stages.allan.exports[0].colour'"},
+      {"      - {to: vins, colour: red}\n", "unknown key 'stages.export[0].colour'"},
   };
   for (const auto& c : cases) {
     const CliRun r = run(c.entry);

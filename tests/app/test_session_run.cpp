@@ -130,10 +130,10 @@ TEST(CommandLine, OptionsAddedAfterTheOutputStillComeBeforeIt) {
 TEST(Stage, NamesAreTheSessionFilesKeysInRunningOrder) {
   std::vector<std::string> names;
   for (const Stage s : kStages) names.push_back(stage_name(s));
-  EXPECT_THAT(names, ElementsAre("accel", "gyro", "thermal", "allan", "align", "report"));
+  EXPECT_THAT(names, ElementsAre("accel", "gyro", "thermal", "allan", "align", "export", "report"));
   for (const Stage s : kStages) EXPECT_EQ(stage_from_name(stage_name(s)), s);
   EXPECT_FALSE(stage_from_name("Align"));
-  EXPECT_EQ(stage_list(), "accel, gyro, thermal, allan, align, report");
+  EXPECT_EQ(stage_list(), "accel, gyro, thermal, allan, align, export, report");
 }
 
 TEST(WorstExitCode, AnInterruptionOverAFailureOverAFailedSpecOverSuccess) {

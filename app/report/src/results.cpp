@@ -291,6 +291,7 @@ void check_manifest(const Shape& c, const json& m) {
     const std::string at = "stages." + name;
     c.is(s, at, Shape::kObject);
     c.member(s, at, "exit_code", Shape::kNumber);
+    for (const char* k : {"fingerprint", "blocked_by"}) c.member(s, at, k, Shape::kString);
     if (const json* t = c.member(s, at, "finished", Shape::kString); t && t->get<std::string>().size() < 16)
       c.fail(at + ".finished", "must be a time as YYYY-MM-DDTHH:MM...");
   }

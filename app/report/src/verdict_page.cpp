@@ -38,14 +38,32 @@ StageVerdict absent(const Results& r, const char* stage, const char* key, const 
   return {stage, "not run", std::string("no ") + file + " in the folder"};
 }
 
+bool have_file(const Results& r, const std::string& key) {
+  if (key == "accel") return r.accel.has_value();
+  if (key == "gyro") return r.gyro.has_value();
+  if (key == "thermal") return r.thermal.has_value();
+  if (key == "allan") return r.noise.has_value();
+  if (key == "align") return r.alignment.has_value();
+  return false;
+}
+
 // A stage whose last run failed keeps its previous results (the session restores them): the file
 // on the page is not this run's, so the stage fails whatever the file says.
 std::optional<StageVerdict> failed_run(const Results& r, const char* stage, const char* key, const char* file) {
+  const json* rec = manifest_stage(r, key);
+  if (rec && !str(*rec, "blocked_by").empty())
+    return StageVerdict{stage, "FAIL",
+                        "not run in the session's latest run (its " + str(*rec, "blocked_by") + " stage failed)" +
+                            (have_file(r, key) ? "; the " + std::string(file) + " shown is from an earlier run" : "")};
   const int code = last_exit(r, key);
   if (code == 0 || code == kSpecFailedExit) return std::nullopt;
-  return StageVerdict{stage, "FAIL",
-                      "the session's last run of the stage exited with code " + std::to_string(code) + "; the " + file +
-                          " shown is from an earlier run"};
+  // No fingerprint: the session did not run the stage (an upstream stage or an input failed).
+  const json* m = manifest_stage(r, key);
+  const bool ran = m && !str(*m, "fingerprint").empty();
+  std::string why = ran ? "the session's last run of the stage exited with code " + std::to_string(code)
+                        : "the session's last run could not run the stage (an upstream stage or an input failed)";
+  if (have_file(r, key)) why += "; the " + std::string(file) + " shown is from an earlier run";
+  return StageVerdict{stage, "FAIL", why};
 }
 
 // The first finding of `verdict` in a result's input checks, for the page.
@@ -107,11 +125,14 @@ StageVerdict alignment_verdict(const json& a) {
   if (status != "ok" && status != "levelled") return {"static alignment", "FAIL", "status " + status};
   const bool heading =
       status == "ok" && a.value("heading_observable", true) && !(a.contains("yaw_deg") && a["yaw_deg"].is_null());
+  std::string compared;
   if (a.contains("errors_vs_reference")) {
     const json& e = a["errors_vs_reference"]["final"];
     const json& s = a["sigma_deg"];
     for (const char* ang : {"roll", "pitch", "yaw"}) {
       const double err = num(e, ang), sig = num(s, ang);
+      if (std::isfinite(err) && std::isfinite(sig))
+        compared += (compared.empty() ? "" : ", ") + std::string(std::string(ang) == "yaw" ? "heading" : ang);
       // The filter's own 3σ: a reference beyond it means the σ is not to be trusted (or the mount is off).
       if (std::isfinite(err) && std::isfinite(sig) && std::abs(err) > 3.0 * sig)
         return {"static alignment", "FAIL",
@@ -119,9 +140,10 @@ StageVerdict alignment_verdict(const json& a) {
     }
   }
   if (!heading) return {"static alignment", "MARGINAL", "levelled only: the heading is not observable here"};
+  // Consistency, not accuracy: the σ themselves are on the page (a heading σ of 2° passes 6°).
   return {"static alignment", "PASS",
-          a.contains("errors_vs_reference") ? "roll, pitch and heading within 3σ of the reference"
-                                            : "consistent filter (no reference to compare with)"};
+          !compared.empty() ? "the reference's " + compared + " within 3σ of the filter's own σ"
+                            : "consistent filter (no reference to compare with)"};
 }
 
 StageVerdict inspect_verdict(const json& i) {
@@ -135,8 +157,10 @@ StageVerdict inspect_verdict(const json& i) {
   return {"log inspection", "PASS", "time, gaps, units, saturation and motion checks passed"};
 }
 
-// The date of the tests: the session's (history.json's latest), else when its stages ran.
+// The date of the tests: the session file's (in the manifest, or history.json's latest), else when
+// its stages ran.
 std::string first_date(const Results& r) {
+  if (r.manifest && !str(*r.manifest, "date").empty()) return str(*r.manifest, "date") + " (the session's date)";
   if (r.history && !r.history->at("sessions").empty())
     return str(r.history->at("sessions").back(), "date") + " (the session's date)";
   std::string latest;
@@ -187,7 +211,7 @@ std::vector<StageVerdict> stage_verdicts(const Results& r) {
 }
 
 std::vector<std::string> attention(const Results& r, const std::vector<std::string>& missing) {
-  std::vector<std::string> fails, others;
+  std::vector<std::string> fails, others, notes;  // notes last: a PASS that is worth a look
   for (const StageVerdict& s : stage_verdicts(r))
     if (s.verdict == "FAIL" || s.verdict == "MARGINAL")
       (s.verdict == "FAIL" ? fails : others).push_back(s.stage + ": " + s.verdict + ", " + s.why + ".");
@@ -202,15 +226,19 @@ std::vector<std::string> attention(const Results& r, const std::vector<std::stri
   if (r.inspect)
     for (const auto& x : arr(*r.inspect, "findings"))
       if (str(x, "verdict") == "WARN") others.push_back("log: " + str(x, "check") + ": " + str(x, "message") + ".");
+  // The exports have no result the report reads: only the manifest tells how they went.
+  if (const auto e = failed_run(r, "export", "export", "export files"))
+    fails.push_back("export: " + e->why + " (the other tools' files in the folder are not this run's).");
   for (const auto* c : {&r.accel, &r.gyro})
     if (*c && num(**c, "reduced_chi2") > 9.0)  // residuals beyond 3x the white noise: worth a look
-      others.push_back(std::string(c == &r.accel ? "accelerometer" : "gyro") +
-                       f(" calibration: the residuals scatter %.1f times the white noise; its σ are widened by as "
-                         "much (docs/calibration.md).",
-                         std::sqrt(num(**c, "reduced_chi2"))));
+      notes.push_back("Note: " + std::string(c == &r.accel ? "accelerometer" : "gyro") +
+                      f(" calibration: the residuals scatter %.1f times the white noise; its σ are widened by as "
+                        "much (docs/calibration.md).",
+                        std::sqrt(num(**c, "reduced_chi2"))));
   for (const auto& m : missing)  // the stages' own absences are on their lines above
     if (m.rfind("preprocessing", 0) == 0 || m.rfind("log inspection", 0) == 0) others.push_back("left out: " + m + ".");
   fails.insert(fails.end(), others.begin(), others.end());
+  fails.insert(fails.end(), notes.begin(), notes.end());
   return fails;
 }
 

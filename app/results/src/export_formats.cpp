@@ -261,7 +261,7 @@ const char* export_format_name(ExportFormat format) {
 
 fs::path export_results(const fs::path& dir, const ExportOptions& o, const fs::path& out) {
   if (!std::isfinite(o.inflate) || o.inflate < 1.0)
-    throw InputError("inflate must be a finite number >= 1, not " + real(o.inflate));
+    throw InputError("inflate must be a finite number >= 1, not " + std::to_string(o.inflate));
   const fs::path noise_file = dir / files::kNoise;
   std::error_code ec;
   if (!fs::is_regular_file(noise_file, ec))

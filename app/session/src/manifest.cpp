@@ -31,7 +31,7 @@ std::string manifest_problem(const json& m) {
   if (!m.is_object()) return "not a JSON object";
   if (!m.contains("schema_version") || !m["schema_version"].is_number_integer() || m["schema_version"] != 1)
     return "'schema_version' is not 1";
-  for (const char* key : {"session", "serial", "inswb_version"})
+  for (const char* key : {"session", "serial", "inswb_version", "date", "operator"})
     if (m.contains(key) && !m[key].is_string()) return std::string("'") + key + "' is not a string";
   if (!m.contains("serial")) return "no 'serial'";
   std::string why = object_of(m, "stages", [&](const json& st) -> std::string {
@@ -82,6 +82,7 @@ StageRecord stage_record(const json& j) {
       if (c.is_array() && std::all_of(c.begin(), c.end(), [](const json& w) { return w.is_string(); }))
         r.commands.push_back(c.get<std::vector<std::string>>());
   r.outputs = member(j, "outputs", std::map<std::string, std::string>());
+  r.blocked_by = member(j, "blocked_by", std::string());
   return r;
 }
 
@@ -100,6 +101,8 @@ Manifest from_json(const json& j) {
   m.session = member(j, "session", std::string());
   m.serial = member(j, "serial", std::string());
   m.inswb_version = member(j, "inswb_version", std::string());
+  m.date = member(j, "date", std::string());
+  m.operator_name = member(j, "operator", std::string());
   const json stages = j.value("stages", json::object()),
              files = j.value("files", json::object());  // kept: items() refers to them
   for (const auto& [name, st] : stages.items()) m.stages[name] = stage_record(st);
@@ -110,8 +113,10 @@ Manifest from_json(const json& j) {
 }
 
 json to_json(const StageRecord& r) {
-  return {{"fingerprint", r.fingerprint}, {"exit_code", r.exit_code}, {"seconds", r.seconds},
-          {"finished", r.finished},       {"commands", r.commands},   {"outputs", r.outputs}};
+  json j = {{"fingerprint", r.fingerprint}, {"exit_code", r.exit_code}, {"seconds", r.seconds},
+            {"finished", r.finished},       {"commands", r.commands},   {"outputs", r.outputs}};
+  if (!r.blocked_by.empty()) j["blocked_by"] = r.blocked_by;
+  return j;
 }
 
 }  // namespace
@@ -137,9 +142,11 @@ void save_manifest(const fs::path& path, const Manifest& m) {
   json stages = json::object(), files = json::object();
   for (const auto& [name, r] : m.stages) stages[name] = to_json(r);
   for (const auto& [p, f] : m.files) files[p] = {{"size", f.size}, {"mtime", f.mtime}, {"sha256", f.sha256}};
-  const json j = {
+  json j = {
       {"schema_version", 1}, {"session", m.session},         {"serial", m.serial}, {"inswb_version", app::version()},
       {"stages", stages},    {"simulations", m.simulations}, {"files", files},     {"recorded", m.recorded}};
+  if (!m.date.empty()) j["date"] = m.date;
+  if (!m.operator_name.empty()) j["operator"] = m.operator_name;
   app::write_json(path, j);
 }
 

@@ -206,6 +206,7 @@ class SessionRun {
       o.message = std::string("not run: the ") + stage_name(*up) + " stage failed";
       o.code = code_of_[*up];
       out_ << head << o.message << '\n';
+      mark_blocked(st, stage_name(*up));
       return o;
     }
     std::string fp;
@@ -216,6 +217,7 @@ class SessionRun {
       o.message = std::string("inswb: error: ") + e.what() + "\n";
       err_ << o.message;
       out_ << head << "failed (exit 2)\n";
+      forget(st, o);
       return o;
     }
     if (unchanged(st, fp)) {
@@ -223,6 +225,10 @@ class SessionRun {
       const std::string& finished = manifest_.stages.at(st.name()).finished;
       o.message = "unchanged since " + (finished.empty() ? std::string("?") : finished) + ": skipped";
       out_ << head << o.message << '\n';
+      if (!manifest_.stages.at(st.name()).blocked_by.empty()) {  // current again: its results are this run's
+        manifest_.stages.at(st.name()).blocked_by.clear();
+        save();
+      }
       return o;
     }
     out_ << head << "running\n";
@@ -244,8 +250,25 @@ class SessionRun {
            it->second.exit_code == kExitOk && detail::outputs_intact(st, it->second, dir_);
   }
 
+  // A stage whose input is missing failed: it keeps no result in the manifest (its files are an
+  // earlier run's, which the report then says), and the next run runs it again.
+  void forget(const SessionStage& st, const StageOutcome& o) {
+    if (!manifest_.stages.count(st.name())) return;
+    remember(st, "", o);
+    save();
+  }
+
+  // A blocked stage keeps its record, so that it stays current once its upstream result is back
+  // as it was, but the record says the latest run did not run it.
+  void mark_blocked(const SessionStage& st, const char* upstream) {
+    const auto it = manifest_.stages.find(st.name());
+    if (it == manifest_.stages.end()) return;
+    it->second.blocked_by = upstream;
+    save();
+  }
+
   void remember(const SessionStage& st, const std::string& fp, const StageOutcome& o) {
-    StageRecord r{fp, o.code, o.seconds, now_iso(), {}, {}};
+    StageRecord r{fp, o.code, o.seconds, now_iso(), {}, {}, {}};
     for (const auto& c : st.commands) r.commands.push_back(c.argv());
     if (o.code == kExitOk)
       for (const auto& f : st.outputs) r.outputs[f] = sha256_file(dir_ / f);
@@ -282,13 +305,10 @@ class SessionRun {
     try {
       simulate_logs(st);
       for (const auto& command : st.commands) {
-        const int code = runner_(command.argv(), out_, stage_err);
-        // A spec line failed (results written): the commands after it (exports) still run, and the
-        // stage keeps that exit code when they succeed.
-        o.code = code == kExitOk && o.code == kExitSpecFailed ? kExitSpecFailed : code;
+        o.code = runner_(command.argv(), out_, stage_err);
         if (o.code != kExitOk && o.code != kExitSpecFailed) break;
       }
-      if (o.code == kExitOk) check_thermal_models(st);
+      if (o.code == kExitOk || o.code == kExitSpecFailed) check_thermal_models(st);
     } catch (const InputError& e) {
       stage_err << "inswb: error: " << e.what() << '\n';
       o.code = kExitBadInput;
@@ -354,6 +374,8 @@ class SessionRun {
   void save() {
     manifest_.session = session_.file.string();
     manifest_.serial = session_.serial;
+    manifest_.date = session_.date;
+    manifest_.operator_name = session_.operator_name;
     manifest_.files = hashes_.records();
     save_manifest(manifest_path_, manifest_);
   }

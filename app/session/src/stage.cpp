@@ -14,6 +14,8 @@ const char* stage_name(Stage stage) {
       return "allan";
     case Stage::kAlign:
       return "align";
+    case Stage::kExport:
+      return "export";
     case Stage::kReport:
       return "report";
   }

@@ -18,6 +18,9 @@ struct StageRecord {
   std::string finished;  // ISO 8601 UTC; empty when not known
   std::vector<std::vector<std::string>> commands;
   std::map<std::string, std::string> outputs;  // result file -> sha256; empty unless exit 0
+  /// The stage whose failure kept this one from running in the latest run (its results are then an
+  /// earlier run's: the report says so); empty when the stage ran or was unchanged.
+  std::string blocked_by;
 };
 
 /// An input file as last hashed: a file of the same size and modification time is not re-read.
@@ -32,6 +35,7 @@ using RecordedResults = std::map<std::string, std::map<std::string, std::string>
 
 struct Manifest {
   std::string session, serial, inswb_version;
+  std::string date, operator_name;                  // the session file's: the tests' date, for the report
   std::map<std::string, StageRecord> stages;        // by stage name
   std::map<std::string, std::string> simulations;   // simulated log -> fingerprint of its scenario
   std::map<std::string, FileRecord> files;          // input path -> record

@@ -10,15 +10,16 @@ namespace inswb::session {
 
 /// In running order: a stage reads only the results of the stages before it.
 /// thermal follows the calibrations at one temperature and precedes allan and align, which take its
-/// model for the triads it covers.
-enum class Stage { kAccel, kGyro, kThermal, kAllan, kAlign, kReport };
-inline constexpr std::array<Stage, 6> kStages = {Stage::kAccel, Stage::kGyro,  Stage::kThermal,
-                                                 Stage::kAllan, Stage::kAlign, Stage::kReport};
+/// model for the triads it covers; export writes the noise model (and the calibrations) into other
+/// tools' files, a stage of its own so that a changed export never reruns allan or align.
+enum class Stage { kAccel, kGyro, kThermal, kAllan, kAlign, kExport, kReport };
+inline constexpr std::array<Stage, 7> kStages = {Stage::kAccel, Stage::kGyro,   Stage::kThermal, Stage::kAllan,
+                                                 Stage::kAlign, Stage::kExport, Stage::kReport};
 
-/// accel, gyro, thermal, allan, align, report: the session file's keys and the manifest's.
+/// accel, gyro, thermal, allan, align, export, report: the session file's keys and the manifest's.
 const char* stage_name(Stage stage);
 std::optional<Stage> stage_from_name(std::string_view name);
-/// "accel, gyro, thermal, allan, align, report", for messages.
+/// "accel, gyro, thermal, allan, align, export, report", for messages.
 std::string stage_list();
 
 /// One `inswb` command line, kept in its parts so that a runner adds an option without knowing
