@@ -1,6 +1,7 @@
 // `inswb history SERIAL [--db FILE] [--json]` and `inswb history --all`: a unit's sessions, the
 // trend of every figure with its σ, and the repeatability that follows (docs/sessions.md).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/app/history_json.hpp>
@@ -81,6 +82,7 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
     std::string stages;
     for (const auto& st : s.stages)
       stages += (stages.empty() ? "" : " ") + st.stage +
+                (st.confidence ? "@" + std::to_string(static_cast<int>(std::lround(*st.confidence * 100))) + "%" : "") +
                 (st.exit_code == 0 ? "" : "(exit " + std::to_string(st.exit_code) + ")");
     std::snprintf(b, sizeof b, "  #%-4lld %-10s %-20s exit %d  ", s.id, shown(s.date).c_str(),
                   shown(s.recorded_at).c_str(), s.exit_code);
