@@ -235,8 +235,11 @@ std::vector<std::string> attention(const Results& r, const std::vector<std::stri
                       f(" calibration: the residuals scatter %.1f times the white noise; its σ are widened by as "
                         "much (docs/calibration.md).",
                         std::sqrt(num(**c, "reduced_chi2"))));
-  for (const auto& m : missing)  // the stages' own absences are on their lines above
-    if (m.rfind("preprocessing", 0) == 0 || m.rfind("log inspection", 0) == 0) others.push_back("left out: " + m + ".");
+  // The stages' own absences are on their lines above; the alignment's side files are missed only
+  // beside an alignment.
+  for (const auto& m : missing)
+    if (r.alignment && (m.rfind("preprocessing", 0) == 0 || m.rfind("log inspection", 0) == 0))
+      others.push_back("left out: " + m + ".");
   fails.insert(fails.end(), others.begin(), others.end());
   fails.insert(fails.end(), notes.begin(), notes.end());
   return fails;
