@@ -705,6 +705,10 @@ FilterNoise filter_noise(const AllanResult& r) {
     t.white_bounded = t.white_bounded || !w.identifiable;
     t.random_walk = std::max(t.random_walk, k.identifiable ? k.value : k.hi);
     t.random_walk_bounded = t.random_walk_bounded || !k.identifiable;
+    // A rejected model is indicative only: where the curve's own slopes read higher (the headline
+    // and the spec check use them), a filter given the fit would trust the sensor too much.
+    if (a.model_rejected && a.read_offs.white) t.white = std::max(t.white, *a.read_offs.white);
+    if (a.model_rejected && a.read_offs.random_walk) t.random_walk = std::max(t.random_walk, *a.read_offs.random_walk);
   }
   return out;
 }

@@ -298,6 +298,14 @@ TEST(FilterNoise, TheLargestAxisOfEachTriadAndBoundsForWhatTheLogCouldNotResolve
   EXPECT_DOUBLE_EQ(n.gyro.random_walk, 2e-7);
   EXPECT_TRUE(n.gyro.random_walk_bounded) << "gy's random walk is not resolved (hi 0 here)";
   EXPECT_DOUBLE_EQ(n.accel.white, 4e-4);
+  // A rejected model gives way to the curve's read-offs where they lead (the PSINS base's sway
+  // read 0.19 deg/rt-h off the slope against a fit of 0.085).
+  r.axes[0].model_rejected = true;
+  r.axes[0].read_offs.white = 5e-5;
+  r.axes[0].read_offs.random_walk = 1e-7;  // below the fit's: the fit stays
+  const FilterNoise rejected = filter_noise(r);
+  EXPECT_DOUBLE_EQ(rejected.gyro.white, 5e-5);
+  EXPECT_DOUBLE_EQ(rejected.gyro.random_walk, 2e-7);
   SpecLine s;
   s.measured = 0.8;
   s.limit = 1.0;

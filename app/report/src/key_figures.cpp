@@ -114,7 +114,9 @@ void alignment_rows(const json& a, Rows& rows) {
         yaw && !heading ? "not observable"
                         : f("%.4f ± %.4f", num(a, (std::string(ang) + "_deg").c_str()), num(a["sigma_deg"], ang));
     const std::string err = ref && (!yaw || heading) ? f("%+.4f", num(*ref, ang)) : "no reference";
-    rows.push_back({yaw ? "heading" : ang, est, err, f("%.4f", num(a["predicted_sigma_deg"], ang))});
+    // A levelled result has no heading: its textbook σ (hundreds of degrees) says only that.
+    const std::string limit = yaw && !heading ? "—" : f("%.4f", num(a["predicted_sigma_deg"], ang));
+    rows.push_back({yaw ? "heading" : ang, est, err, limit});
   }
 }
 

@@ -96,6 +96,13 @@ calib::AllanResult read_noise_terms(const fs::path& file) {
     axis.channel = *c;
     for (calib::Term t : {calib::kWhite, calib::kBiasInstability, calib::kRandomWalk})
       axis.fit.terms[t] = read_term(terms, t, gyro, file, prefix);
+    // A rejected model's read-offs, which filter_noise takes where they lead (as imu.yaml does).
+    const auto rejected = a.find("model_rejected");
+    axis.model_rejected = rejected != a.end() && rejected->is_boolean() && rejected->get<bool>();
+    if (const auto ro = a.find("ieee_read_offs"); ro != a.end() && ro->is_object())
+      for (auto [key, slot] : {std::pair{"white", &axis.read_offs.white}, {"random_walk", &axis.read_offs.random_walk}})
+        if (ro->contains(key) && (*ro)[key].is_number() && std::isfinite((*ro)[key].get<double>()))
+          *slot = (*ro)[key].get<double>();
     r.axes.push_back(axis);
   }
   return r;
