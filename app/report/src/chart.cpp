@@ -93,7 +93,9 @@ int marker_style(Series::Marker m) {
 // Whether the series had a point to draw.
 bool add_series(vtkChartXY* chart, const ChartSpec& spec, const Series& s, double scale) {
   const vtkSmartPointer<vtkTable> table = table_of(spec, s);
-  if (table->GetNumberOfRows() == 0) return false;
+  // A line needs two points (VTK says so on stderr otherwise); a lone point of a line, left by the
+  // log axis or a term the data cannot resolve, draws nothing.
+  if (table->GetNumberOfRows() == 0 || (!s.points && table->GetNumberOfRows() < 2)) return false;
   vtkPlot* plot = nullptr;
   if (!s.y_upper.empty()) {  // drawn in the order added: a band comes first, behind its curve
     plot = chart->AddPlot(vtkChart::AREA);
