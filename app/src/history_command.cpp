@@ -108,7 +108,7 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
 
 int run(const HistoryArgs& a, std::ostream& out) {
   if (a.all == !a.serial.empty()) throw InputError("give a SERIAL or --all");
-  const std::filesystem::path db = a.db.empty() ? session::default_history_path() : std::filesystem::path(a.db);
+  const std::filesystem::path db = session::history_file(a.db);
   std::error_code ec;
   if (!std::filesystem::exists(db, ec))
     throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");

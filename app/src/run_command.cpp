@@ -38,8 +38,8 @@ session::RunOptions run_options(const RunArgs& a) {
   o.force = a.force;
   o.fail_on_spec = a.fail_on_spec;
   o.junit = a.junit;
-  o.history_db = a.db.empty() ? session::default_history_path() : fs::path(a.db);
   o.record_history = !a.no_db;
+  if (o.record_history) o.history_db = session::history_file(a.db);
   return o;
 }
 

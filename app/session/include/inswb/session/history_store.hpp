@@ -39,6 +39,11 @@ std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& f
 /// $INSWB_HISTORY_DB, else $XDG_DATA_HOME/inswb/history.sqlite, else ~/.local/share/inswb/history.sqlite.
 std::filesystem::path default_history_path();
 
+/// The SQLite file that `--db given` (empty: default_history_path()) names. InputError (exit 2)
+/// for a URL or a libpq keyword string, which is never taken for a file path: the message names
+/// its scheme only, never the rest (a password may be in it).
+std::filesystem::path history_file(const std::string& given);
+
 /// The key figures of the result files in `dir` (calibrations, thermal_calibration.json,
 /// noise.json, alignment.json).
 std::vector<HistoryFigure> figures_of(const std::filesystem::path& dir);
