@@ -162,10 +162,11 @@ start_server() {
 do_start() {
   do_stop
   if ! bindir=$(find_bindir); then
-    local msg="no PostgreSQL server binaries (initdb): the PostgreSQL history tests will skip"
-    msg+=" (scripts/setup.sh installs postgresql)"
-    if [ "${CI:-}" = true ]; then fail "$msg; CI=true: they must run there"; fi
-    say "$msg"
+    local install="(scripts/setup.sh installs postgresql)"
+    if [ "${CI:-}" = true ]; then
+      fail "no PostgreSQL server binaries (initdb) under CI=true, where the PostgreSQL history tests must run $install"
+    fi
+    say "no PostgreSQL server binaries (initdb): the PostgreSQL history tests will skip $install"
     exit 0
   fi
   runas=""
