@@ -25,6 +25,11 @@ packages=(
   clang-format
   # the history tests write what inswb never writes (a NUL or BLOB serial) with the sqlite3 shell
   sqlite3
+  # the lab's shared history on PostgreSQL: libpq, its client library
+  libpq-dev
+  # the PostgreSQL history tests' server: a throwaway PostgreSQL 15 cluster on loopback
+  # (tests/support/pg_cluster.sh). Its main cluster on 5432 is left as the package makes it
+  postgresql
   # the benchmarks' reference (numpy's prefix-sum OADEV) and their peak-memory readings
   python3-numpy
   # report rendering: VTK with an EGL surfaceless context (no X server), fonts, PDF tools

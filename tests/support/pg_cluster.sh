@@ -94,7 +94,9 @@ kill_server() {  # SIGKILL the postmaster and its children, frozen first so it f
   pid=$(postmaster_pid)
   [ -n "$pid" ] || return 0
   kill -STOP "$pid" 2>/dev/null || true
-  children=$(ps -o pid= --ppid "$pid" 2>/dev/null | tr -s ' \n' ' ')
+  # /proc first: minimal images (Debian's docker image) have no procps.
+  children=$(cat /proc/"$pid"/task/*/children 2>/dev/null || ps -o pid= --ppid "$pid" 2>/dev/null)
+  children=$(echo "$children" | tr -s ' \n' ' ')
   # shellcheck disable=SC2086
   kill -KILL "$pid" $children 2>/dev/null || true
   # shellcheck disable=SC2086
