@@ -1,43 +1,27 @@
-// The SQLite history store (history.hpp). Schema version 1, revision 2:
-//   sessions(id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code)
+// The SQLite history store (history_store.hpp). The schema is history_schema.cpp's, version 3:
+//   schema_version(version, applied_at, inswb_version)              one row per migration applied
+//   meta(key, value)                                                 schema_version '1': older inswb's check
+//   sessions(id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code,
+//            record_key)                                             record_key unique: a push lands once
 //   stages(session_id, stage, exit_code, verdict, files)            files: JSON {file: sha256}
 //   figures(session_id, stage, name, unit, value, sigma, bound)      SI; bound 1: an upper bound only
-//   stage_confidence(session_id, stage, confidence)                  revision 2: the allan stage's level
-// A revision only adds: a table of its own rather than a column of `stages`, so that an older inswb
-// (its INSERT INTO stages VALUES of five) still writes into an upgraded file and reads it.
+//   stage_confidence(session_id, stage, confidence)                  the allan stage's level
+// A file of an inswb before schema 3 (meta.revision 1 or 2, no schema_version table) is migrated in
+// the same one transaction.
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
 #include <unordered_map>
+
+#include "history_schema.hpp"
 
 namespace inswb::session {
 namespace {
 
 constexpr int kBusyTimeoutMs = 30000;  // concurrent writers wait for each other this long
-
-// Created when missing, and an older file upgraded, in one transaction (record_schema): a file is
-// at revision 2 or untouched. The revision never goes down (a newer inswb's file stays its own).
-const char* kSchema =
-    "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT);"
-    "INSERT OR IGNORE INTO meta VALUES('schema_version', '1');"
-    "CREATE TABLE IF NOT EXISTS sessions(id INTEGER PRIMARY KEY AUTOINCREMENT, serial TEXT NOT NULL, name TEXT, date "
-    "TEXT,"
-    " operator TEXT, recorded_at TEXT, session_file TEXT, out_dir TEXT, inswb_version TEXT, exit_code INTEGER);"
-    "CREATE INDEX IF NOT EXISTS sessions_serial ON sessions(serial);"
-    "CREATE TABLE IF NOT EXISTS stages(session_id INTEGER REFERENCES sessions(id), stage TEXT, exit_code INTEGER, "
-    "verdict TEXT, files TEXT);"
-    "CREATE TABLE IF NOT EXISTS figures(session_id INTEGER REFERENCES sessions(id), stage TEXT, name TEXT, unit TEXT, "
-    "value REAL, sigma REAL,"
-    " bound INTEGER);"
-    "CREATE INDEX IF NOT EXISTS stages_session ON stages(session_id);"
-    "CREATE INDEX IF NOT EXISTS figures_session ON figures(session_id);"
-    "CREATE TABLE IF NOT EXISTS stage_confidence(session_id INTEGER REFERENCES sessions(id), stage TEXT,"
-    " confidence REAL);"
-    "CREATE INDEX IF NOT EXISTS stage_confidence_session ON stage_confidence(session_id);"
-    "INSERT OR IGNORE INTO meta VALUES('revision', '1');"
-    "UPDATE meta SET value = '2' WHERE key = 'revision' AND CAST(value AS INTEGER) < 2;";
 
 // The sessions of one unit: its serial as text, or as the same bytes stored as a BLOB by another
 // tool (IN keeps the serial index for both).
@@ -112,22 +96,32 @@ class SqliteHistory final : public HistoryStore {
     } else {
       open(file_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
       exec("PRAGMA journal_mode=WAL");  // not inside a transaction
-      record_schema();
+      migrate();
+      return;
     }
-    Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
-    if (!v.step() || v.column_text(0) != "1")
-      throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
+    std::string by;
+    version_ = stored_version(&by);
+    if (version_ > kHistorySchemaVersion)
+      throw HistoryUnavailable(file_, 0, 0, detail::newer_schema_reason(version_, by));
+    if (version_ < 1) throw InputError(file_, 0, 0, "history: not an inswb history (no sessions table)");
   }
 
  public:
-  long long record(const HistorySession& s) override {
+  int schema_version() const override { return version_; }
+
+  Recorded record(const HistorySession& s) override {
     exec("BEGIN IMMEDIATE");  // takes the write lock now: a concurrent writer waits (busy timeout), never deadlocks
     try {
+      if (const auto id = recorded_as(s.record_key)) {
+        exec("COMMIT");
+        return {*id, false};
+      }
       Statement ins(db_,
                     "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, "
-                    "inswb_version, exit_code)"
-                    " VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    "inswb_version, exit_code, record_key)"
+                    " VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                     file_);
+      if (!s.record_key.empty()) ins.text(10, s.record_key);  // unbound: NULL
       ins.text(1, s.serial)
           .text(2, s.name)
           .text(3, s.date)
@@ -160,7 +154,7 @@ class SqliteHistory final : public HistoryStore {
             .step();
       }
       exec("COMMIT");
-      return id;
+      return {id, true};
     } catch (...) {
       sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
       throw;
@@ -276,11 +270,28 @@ class SqliteHistory final : public HistoryStore {
     return out;
   }
 
-  // The schema, or an older file's upgrade to it, as one transaction; a concurrent opener waits.
-  void record_schema() {
+  // The schema created, or an older file migrated to it, in one transaction (a concurrent opener
+  // waits for it, then finds nothing to do): the file is at kHistorySchemaVersion or untouched.
+  void migrate() {
     exec("BEGIN IMMEDIATE");
     try {
-      exec(kSchema);
+      std::string by;
+      version_ = stored_version(&by);
+      if (version_ > kHistorySchemaVersion)
+        throw HistoryUnavailable(file_, 0, 0, detail::newer_schema_reason(version_, by));
+      if (version_ < 0) throw InputError(file_, 0, 0, "history: not an inswb history (it holds other tables)");
+      if (!table_exists("schema_version")) {
+        exec(
+            "CREATE TABLE schema_version(version INTEGER PRIMARY KEY, applied_at TEXT NOT NULL,"
+            " inswb_version TEXT NOT NULL)");
+        for (int v = 1; v <= version_; ++v) note_version(v, "", "before schema 3");
+      }
+      for (const detail::Migration& m : detail::history_migrations()) {
+        if (m.version <= version_) continue;
+        exec(m.sqlite);
+        note_version(m.version, app::now_iso(), app::version());
+      }
+      version_ = kHistorySchemaVersion;
       exec("COMMIT");
     } catch (...) {
       sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
@@ -288,14 +299,51 @@ class SqliteHistory final : public HistoryStore {
     }
   }
 
-  // The levels of the selected sessions' stages; a file of revision 1 (opened to read) has none.
+  // The file's version: its schema_version table's, else (inswb before schema 3) 1 or 2 as its
+  // tables say; 0 for an empty file, -1 for a SQLite file of other tables.
+  int stored_version(std::string* migrated_by) const {
+    if (table_exists("schema_version")) {
+      Statement q(db_, "SELECT version, inswb_version FROM schema_version ORDER BY version DESC LIMIT 1", file_);
+      if (!q.step()) return 0;
+      *migrated_by = q.column_text(1);
+      return static_cast<int>(q.column_int(0));
+    }
+    if (!table_exists("meta")) {
+      Statement any(db_, "SELECT count(*) FROM sqlite_master", file_);
+      any.step();
+      return any.column_int(0) == 0 ? 0 : -1;
+    }
+    Statement v(db_, "SELECT value FROM meta WHERE key = 'schema_version'", file_);
+    if (!v.step() || v.column_text(0) != "1")
+      throw InputError(file_, 0, 0, "history: not an inswb history of schema 1");
+    return table_exists("stage_confidence") ? 2 : 1;
+  }
+
+  bool table_exists(const char* name) const {
+    Statement t(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?", file_);
+    t.text(1, name);
+    return t.step();
+  }
+
+  void note_version(int v, const std::string& at, const std::string& by) {
+    Statement q(db_, "INSERT INTO schema_version VALUES(?, ?, ?)", file_);
+    q.integer(1, v).text(2, at).text(3, by).step();
+  }
+
+  // The id of the session recorded under `key` (none for an empty key).
+  std::optional<long long> recorded_as(const std::string& key) const {
+    if (key.empty()) return std::nullopt;
+    Statement q(db_, "SELECT id FROM sessions WHERE record_key = ?", file_);
+    q.text(1, key);
+    if (!q.step()) return std::nullopt;
+    return q.column_int(0);
+  }
+
+  // The levels of the selected sessions' stages; a file of schema 1 (opened to read) has none.
   void load_confidence(const std::string& of, const std::string* serial,
                        const std::unordered_map<long long, std::size_t>& index,
                        std::vector<HistorySession>& out) const {
-    {
-      Statement t(db_, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'stage_confidence'", file_);
-      if (!t.step()) return;
-    }
+    if (version_ < 2) return;
     Statement c(db_, ("SELECT session_id, stage, confidence FROM stage_confidence" + of + " ORDER BY rowid").c_str(),
                 file_);
     if (serial) c.text(1, *serial);
@@ -317,6 +365,7 @@ class SqliteHistory final : public HistoryStore {
   }
   sqlite3* db_ = nullptr;
   std::string file_;
+  int version_ = 0;
 };
 
 }  // namespace
