@@ -46,6 +46,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(inswb_lz4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(inswb_zstd REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(inswb_deflate REQUIRED IMPORTED_TARGET libdeflate)  # MCAP's CRC-32, PCLMUL-folded
+pkg_check_modules(inswb_libpq REQUIRED IMPORTED_TARGET libpq)         # the PostgreSQL history (docs/history.md)
 find_package(VTK 9.1 REQUIRED COMPONENTS       # linked by app/report only
   ChartsCore CommonCore CommonDataModel RenderingContext2D RenderingContextOpenGL2
   RenderingCore RenderingOpenGL2 RenderingFreeType IOImage)

@@ -7,10 +7,14 @@ add_library(inswb_session
   src/folder.cpp
   src/history.cpp
   src/history_sqlite.cpp
+  src/history_postgres.cpp
+  src/history_schema.cpp
+  src/history_location.cpp
+  src/recorder.cpp
   src/junit.cpp
   src/manifest.cpp
   src/run.cpp
   src/stage.cpp)
 add_library(inswb::session ALIAS inswb_session)
 target_include_directories(inswb_session PUBLIC include)
-target_link_libraries(inswb_session PUBLIC inswb::results PRIVATE SQLite::SQLite3 inswb_warnings)
+target_link_libraries(inswb_session PUBLIC inswb::results PRIVATE SQLite::SQLite3 PkgConfig::inswb_libpq inswb_warnings)

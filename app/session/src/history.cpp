@@ -1,6 +1,5 @@
 // The key figures of a session's result files, and where the history lives by default.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <inswb/app/align_output.hpp>
@@ -143,34 +142,6 @@ fs::path default_history_path() {
   if (const char* x = std::getenv("XDG_DATA_HOME"); x && *x) return fs::path(x) / "inswb/history.sqlite";
   if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".local/share/inswb/history.sqlite";
   return "inswb-history.sqlite";
-}
-
-fs::path history_file(const std::string& given) {
-  const std::string db = given.empty() ? default_history_path().string() : given;
-  const std::string from = given.empty() ? "$INSWB_HISTORY_DB" : "--db";
-  // RFC 3986 scheme then "://"; a libpq keyword string starts with one of libpq's keys (host=…).
-  const std::size_t colon = db.find("://");
-  const bool url = colon != std::string::npos && colon > 0 &&
-                   std::all_of(db.begin(), db.begin() + static_cast<long>(colon), [](char c) {
-                     return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
-                   });
-  const std::size_t eq = db.find('=');
-  const std::string key = eq == std::string::npos ? "" : db.substr(0, eq);
-  const bool keywords = key == "host" || key == "hostaddr" || key == "port" || key == "dbname" || key == "user" ||
-                        key == "service" || key == "sslmode" || key == "passfile" || key == "password";
-  if (url) {
-    const std::string scheme = db.substr(0, colon);
-    if (scheme == "postgresql" || scheme == "postgres")
-      throw InputError(from + " " + scheme +
-                       "://…: this inswb keeps its history in a SQLite file only (a PostgreSQL "
-                       "history is issue 29): give a file path, or --no-db");
-    throw InputError(from + " " + scheme + "://…: a URL, not a file; the history is a SQLite file (give its path)");
-  }
-  if (keywords)
-    throw InputError(from +
-                     " is a connection string (key=value), not a file; the history is a SQLite file (a "
-                     "PostgreSQL history is issue 29): give its path");
-  return db;
 }
 
 std::vector<HistoryFigure> figures_of(const fs::path& dir) {

@@ -32,6 +32,9 @@ struct HistorySession {
   long long id = 0;
   std::string serial, name, date, operator_name, recorded_at, session_file, out_dir, inswb_version;
   int exit_code = 0;
+  /// sha256 of the record as first made (recorder.cpp): the store writes a key once, so that a
+  /// record pushed twice or retried after a lost answer lands once. Empty: no key.
+  std::string record_key;
   std::vector<HistoryStage> stages;
   std::vector<HistoryFigure> figures;
 };
