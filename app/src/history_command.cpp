@@ -1,5 +1,6 @@
-// `inswb history SERIAL [--db FILE] [--json]` and `inswb history --all`: a unit's sessions, the
-// trend of every figure with its σ, and the repeatability that follows (docs/sessions.md).
+// `inswb history SERIAL [--db FILE|URL] [--json]` and `inswb history --all`: a unit's sessions, the
+// trend of every figure with its σ, and the repeatability that follows (docs/sessions.md);
+// `inswb history push DIR...` and `inswb history migrate` (docs/history.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <inswb/devices/error.hpp>
 #include <inswb/devices/units.hpp>
 #include <inswb/session/history_store.hpp>
+#include <inswb/session/push.hpp>
 #include <map>
 #include <memory>
 #include <ostream>
@@ -24,6 +26,8 @@ namespace {
 struct HistoryArgs {
   std::string serial, db;
   bool json = false, all = false;
+  std::vector<std::string> push_dirs;
+  CLI::App *push = nullptr, *migrate = nullptr;
 };
 
 // How a figure is shown: deg/h, µg, ppm, arcsec or deg (SI inside, these at the edge); a thermal
@@ -106,14 +110,41 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
   }
 }
 
+int push(const HistoryArgs& a, std::ostream& out) {
+  const session::HistoryLocation at = session::history_location(a.db);
+  session::PushOutcome total;
+  for (const std::string& dir : a.push_dirs) {
+    const session::PushOutcome o = session::push_unrecorded(dir, at, out);
+    total.added += o.added;
+    total.already += o.already;
+  }
+  out << "pushed: " << total.added << " recorded, " << total.already << " already held, into " << at.shown << '\n';
+  return kExitOk;
+}
+
+int migrate(const HistoryArgs& a, std::ostream& out) {
+  const session::HistoryLocation at = session::history_location(a.db);
+  const int before = session::migrate_history(at);
+  if (before == session::kHistorySchemaVersion)
+    out << at.shown << ": schema version " << before << ", this inswb's: nothing to do\n";
+  else
+    out << at.shown << ": schema version " << before << " -> " << session::kHistorySchemaVersion
+        << " (one transaction)\n";
+  return kExitOk;
+}
+
 int run(const HistoryArgs& a, std::ostream& out) {
+  if (a.push && a.push->parsed()) return push(a, out);
+  if (a.migrate && a.migrate->parsed()) return migrate(a, out);
   if (a.all == !a.serial.empty()) throw InputError("give a SERIAL or --all");
-  const std::filesystem::path db = session::history_file(a.db);
-  std::error_code ec;
-  if (!std::filesystem::exists(db, ec))
-    throw InputError(db.string(), 0, 0, "no history here yet (inswb run records into it; --db FILE)");
+  const session::HistoryLocation at = session::history_location(a.db);
+  if (!session::history_may_exist(at))
+    throw InputError(at.shown, 0, 0, "no history here yet (inswb run records into it; --db FILE or URL)");
   const std::unique_ptr<session::HistoryStore> store =
-      session::open_sqlite_history(db, session::HistoryAccess::kRead);  // a read writes nothing
+      session::open_history(at, session::HistoryAccess::kRead);  // a read writes nothing
+  if (store->schema_version() == 0)
+    throw InputError(at.shown, 0, 0, "no inswb history in this database yet (inswb run records into it)");
+  const std::string db = at.shown;
   if (a.all) {
     // One pass over the store, cut into units by serial (every byte of it: a serial with a NUL
     // or stored as a BLOB is a unit of its own, not a lookup that finds nothing).
@@ -123,11 +154,11 @@ int run(const HistoryArgs& a, std::ostream& out) {
       units.back().push_back(std::move(s));
     }
     if (a.json) {
-      dump_json(out, fleet_history_json(db.string(), units));
+      dump_json(out, fleet_history_json(db, units));
       out << '\n';
       return kExitOk;
     }
-    out << "fleet: " << units.size() << " units in " << db.string() << '\n';
+    out << "fleet: " << units.size() << " units in " << db << '\n';
     for (const auto& u : units) {
       out << '\n';
       print_unit(out, u.front().serial, u);
@@ -135,7 +166,7 @@ int run(const HistoryArgs& a, std::ostream& out) {
     return kExitOk;
   }
   const std::vector<HistorySession> sessions = store->sessions(a.serial);
-  if (sessions.empty()) throw InputError(db.string(), 0, 0, "no session of unit " + a.serial + " in this history");
+  if (sessions.empty()) throw InputError(db, 0, 0, "no session of unit " + a.serial + " in this history");
   if (a.json) {
     write_unit_history_json(out, a.serial, sessions);
     out << '\n';
@@ -152,9 +183,16 @@ Runner add_history_command(CLI::App& app) {
       "history", "a unit's sessions, the trend of every figure and its repeatability (docs/sessions.md)");
   cmd->add_option("SERIAL", a->serial, "the unit's serial number");
   cmd->add_flag("--all", a->all, "every unit of the history side by side (fleet view)");
-  cmd->add_option("--db", a->db,
-                  "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
+  const char* db_help =
+      "history: a SQLite file or a postgresql:// URL or libpq key=value string (default: $INSWB_HISTORY_DB, else "
+      "~/.local/share/inswb/history.sqlite)";
+  cmd->add_option("--db", a->db, db_help);
   cmd->add_flag("--json", a->json, "print JSON: an object with a sessions array and the parameters");
+  a->push = cmd->add_subcommand("push", "record the sessions run folders kept when their history was not there");
+  a->push->add_option("DIR", a->push_dirs, "run folders (inswb run -o DIR)")->required();
+  a->push->add_option("--db", a->db, db_help);
+  a->migrate = cmd->add_subcommand("migrate", "create or migrate the history's schema (its owner, once)");
+  a->migrate->add_option("--db", a->db, db_help);
   return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
 }
 

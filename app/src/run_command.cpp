@@ -39,7 +39,7 @@ session::RunOptions run_options(const RunArgs& a) {
   o.fail_on_spec = a.fail_on_spec;
   o.junit = a.junit;
   o.record_history = !a.no_db;
-  if (o.record_history) o.history_db = session::history_file(a.db);
+  if (o.record_history) o.history = session::history_location(a.db);
   return o;
 }
 
@@ -57,7 +57,8 @@ void add_session_options(CLI::App& cmd, RunArgs& a) {
   cmd.add_flag("--force", a.force, "re-run the selected stages even when nothing changed");
   cmd.add_option("--junit", a.junit, "write the stages' verdicts and the spec checks as JUnit XML");
   cmd.add_option("--db", a.db,
-                 "history database (default: $INSWB_HISTORY_DB, else ~/.local/share/inswb/history.sqlite)");
+                 "history: a SQLite file or a postgresql:// URL or libpq key=value string (default: $INSWB_HISTORY_DB, "
+                 "else ~/.local/share/inswb/history.sqlite)");
   cmd.add_flag("--no-db", a.no_db, "do not record the session in the history");
   cmd.add_option("--confidence", a.confidence,
                  "level of the allan stage's bounds and spec verdicts, over the session file's: 0.68 (1 sigma), 0.90, "

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <ctime>
 #include <fstream>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/atomic_file.hpp>
@@ -111,6 +112,15 @@ json temperature_json(const TemperatureSummary& T) {
 }  // namespace
 
 const char* version() { return INSWB_VERSION; }
+
+std::string now_iso() {
+  const std::time_t t = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&t, &utc);  // not std::gmtime: its one static tm is shared by every thread
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return b;
+}
 
 json json_vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 

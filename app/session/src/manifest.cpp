@@ -63,6 +63,19 @@ std::string manifest_problem(const json& m) {
         if (const std::string w = strings(outputs); !w.empty()) return "." + stage + " " + w;
       return "";
     });
+  if (why.empty())
+    why = object_of(m, "unrecorded", [&](const json& list) -> std::string {
+      if (!list.is_array()) return "is not an array";
+      for (const json& u : list) {
+        if (!u.is_object() || !u.contains("reason") || !u["reason"].is_string() || !u.contains("at") ||
+            !u["at"].is_string() || !u.contains("record") || !u["record"].is_object() || !u.contains("results") ||
+            !u["results"].is_object())
+          return "holds an entry without a reason, at, results and record";
+        for (const auto& [stage, outputs] : u["results"].items())
+          if (const std::string w = strings(outputs); !w.empty()) return ".results." + stage + " " + w;
+      }
+      return "";
+    });
   return why;
 }
 
@@ -109,6 +122,11 @@ Manifest from_json(const json& j) {
   m.simulations = member(j, "simulations", std::map<std::string, std::string>());
   for (const auto& [path, f] : files.items()) m.files[path] = file_record(f);
   m.recorded = member(j, "recorded", std::map<std::string, RecordedResults>());
+  const json unrecorded = j.value("unrecorded", json::object());  // kept: items() refers to it
+  for (const auto& [db, list] : unrecorded.items())
+    for (const json& u : list)
+      m.unrecorded[db].push_back({u.at("reason").get<std::string>(), u.at("at").get<std::string>(),
+                                  u.at("results").get<RecordedResults>(), u.at("record")});
   return m;
 }
 
@@ -147,6 +165,13 @@ void save_manifest(const fs::path& path, const Manifest& m) {
       {"stages", stages},    {"simulations", m.simulations}, {"files", files},     {"recorded", m.recorded}};
   if (!m.date.empty()) j["date"] = m.date;
   if (!m.operator_name.empty()) j["operator"] = m.operator_name;
+  json unrecorded = json::object();
+  for (const auto& [db, list] : m.unrecorded) {
+    if (list.empty()) continue;
+    for (const UnrecordedRecord& u : list)
+      unrecorded[db].push_back({{"reason", u.reason}, {"at", u.at}, {"results", u.results}, {"record", u.record}});
+  }
+  if (!unrecorded.empty()) j["unrecorded"] = unrecorded;
   app::write_json(path, j);
 }
 

@@ -21,6 +21,7 @@
 
 #include "fingerprint.hpp"
 #include "folder.hpp"
+#include "recorder.hpp"
 
 namespace inswb::session {
 namespace {
@@ -30,19 +31,13 @@ using app::kExitBadInput;
 using app::kExitInterrupted;
 using app::kExitOk;
 using app::kExitSpecFailed;
+using app::now_iso;
 using app::sha256_file;
 using app::sha256_text;
 using app::unit_history_json;
 using app::version;
 using app::write_json;
 using detail::FileHashes;
-
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return b;
-}
 
 int severity(int code) {
   return code == kExitOk ? 0 : code == kExitSpecFailed ? 1 : code == kExitInterrupted ? 9 : 2 + code;
@@ -58,99 +53,6 @@ bool selected(Stage stage, const RunOptions& a) {
   if (a.only) return stage == *a.only;
   return !a.from || stage >= *a.from;
 }
-
-const char* verdict_of(const StageOutcome& o) {
-  switch (o.kind) {
-    case StageOutcome::Kind::kUnchanged:
-      return "unchanged";
-    case StageOutcome::Kind::kBlocked:
-      return "blocked";
-    case StageOutcome::Kind::kNotSelected:
-      return "not selected";
-    case StageOutcome::Kind::kRan:
-      return o.code == kExitOk ? "ok" : o.code == kExitSpecFailed ? "spec failed" : "failed";
-  }
-  return "?";
-}
-
-bool has(const std::vector<Stage>& stages, Stage s) {
-  return std::find(stages.begin(), stages.end(), s) != stages.end();
-}
-
-// One history row per session whose results differ from the last ones recorded from this folder,
-// holding the figures of the stages whose results changed: an unchanged stage is not a new
-// measurement of the unit, and recording it again would narrow its scatter.
-class HistoryRecorder {
- public:
-  HistoryRecorder(const Session& session, const fs::path& dir, const fs::path& db)
-      : session_(session), dir_(dir), db_(db), db_key_(fs::absolute(db).string()) {}
-
-  void record(const std::vector<StageOutcome>& outcomes, Manifest& manifest, const fs::path& manifest_path,
-              std::ostream& out) const {
-    const RecordedResults before = manifest.recorded.count(db_key_) ? manifest.recorded.at(db_key_) : RecordedResults();
-    RecordedResults now;
-    std::vector<Stage> changed;
-    for (const auto& o : outcomes) {
-      const auto outputs = outputs_of(manifest, o.stage);
-      if (outputs.empty()) continue;
-      now[stage_name(o.stage)] = outputs;
-      const auto was = before.find(stage_name(o.stage));
-      if (was == before.end() || was->second != outputs) changed.push_back(o.stage);
-    }
-    if (now.empty()) {
-      out << "history: nothing recorded: no stage of this session has results\n";
-      return;
-    }
-    if (changed.empty()) {
-      out << "history: these results are already recorded in " << db_.string() << '\n';
-      return;
-    }
-    const long long id = open_sqlite_history(db_)->record(session_record(outcomes, manifest, changed));
-    manifest.recorded[db_key_] = now;
-    save_manifest(manifest_path, manifest);
-    out << "history: recorded as session #" << id << " of " << session_.serial << " in " << db_.string() << '\n';
-  }
-
- private:
-  static std::map<std::string, std::string> outputs_of(const Manifest& m, Stage s) {
-    const auto it = m.stages.find(stage_name(s));
-    return it == m.stages.end() ? std::map<std::string, std::string>() : it->second.outputs;
-  }
-
-  HistorySession session_record(const std::vector<StageOutcome>& outcomes, const Manifest& manifest,
-                                const std::vector<Stage>& changed) const {
-    HistorySession h;
-    h.serial = session_.serial;
-    h.name = session_.name;
-    h.date = session_.date;
-    h.operator_name = session_.operator_name;
-    h.recorded_at = now_iso();
-    h.session_file = session_.file.string();
-    h.out_dir = dir_.string();
-    h.inswb_version = version();
-    h.exit_code = worst_of(outcomes);
-    for (const auto& o : outcomes) {
-      HistoryStage st{stage_name(o.stage), o.code, verdict_of(o), nlohmann::json(outputs_of(manifest, o.stage))};
-      if (o.stage == Stage::kAllan && !outputs_of(manifest, o.stage).empty()) st.confidence = noise_level();
-      h.stages.push_back(std::move(st));
-    }
-    for (HistoryFigure& f : figures_of(dir_))
-      if (const auto s = stage_from_name(f.stage); s && has(changed, *s)) h.figures.push_back(std::move(f));
-    return h;
-  }
-
-  // The level of the folder's noise.json, the allan stage's recorded result.
-  std::optional<double> noise_level() const {
-    const fs::path n = dir_ / app::files::kNoise;
-    std::error_code ec;
-    if (!fs::exists(n, ec)) return std::nullopt;
-    return app::load_noise(n).confidence;
-  }
-
-  const Session& session_;
-  fs::path dir_, db_;
-  std::string db_key_;
-};
 
 // One session run: the stages in order, each skipped, blocked, failed or run, the manifest saved
 // after every stage that ran.
@@ -181,7 +83,7 @@ class SessionRun {
       SessionStage st = session_.stages[i];
       if (st.stage == Stage::kReport) {  // the history first, so that the report shows this session among the unit's
         record();
-        write_history_for_report(st);
+        if (selected(st.stage, a_)) write_history_for_report(st);
       }
       char head[64];
       std::snprintf(head, sizeof head, "[%zu/%zu] %s: ", i + 1, session_.stages.size(), st.name());
@@ -346,29 +248,48 @@ class SessionRun {
   void write_history_for_report(SessionStage& report) const {
     const fs::path file = dir_ / app::files::kHistory;
     std::error_code ec;
-    if (!a_.record_history || !fs::exists(a_.history_db, ec)) {
-      fs::remove(file, ec);  // a stale page from another history must not appear
-      return;
+    fs::remove(file, ec);  // a stale page from another history must not appear
+    if (const auto sessions = unit_sessions("the report has no unit-history page")) {
+      write_json(file, unit_history_json(session_.serial, *sessions));
+      report.inputs.push_back(file);
     }
-    write_json(file,
-               unit_history_json(session_.serial,
-                                 open_sqlite_history(a_.history_db, HistoryAccess::kRead)->sessions(session_.serial)));
-    report.inputs.push_back(file);
   }
 
   // The unit's history without this folder's own sessions (so that recording this session does not
   // change what its alignment reads), for the alignment's bias prior; nothing when there is none.
   void add_unit_history(SessionStage& align) const {
-    std::error_code ec;
-    if (!a_.record_history || !fs::exists(a_.history_db, ec)) return;
+    const auto sessions = unit_sessions("the alignment runs without the unit's bias prior");
+    if (!sessions) return;
     std::vector<HistorySession> others;
-    for (HistorySession& s : open_sqlite_history(a_.history_db, HistoryAccess::kRead)->sessions(session_.serial))
-      if (fs::path(s.out_dir) != dir_) others.push_back(std::move(s));
+    for (const HistorySession& s : *sessions)
+      if (fs::path(s.out_dir) != dir_) others.push_back(s);
     if (others.size() < 2) return;
     const fs::path file = dir_ / app::files::kUnitHistory;
     write_json(file, unit_history_json(session_.serial, others));
     align.commands.back().option("--unit-history", file.string());
     align.inputs.push_back(file);
+  }
+
+  // The unit's recorded sessions; none without a history, and none (said as a warning, with what
+  // follows from it) when the history cannot be read now: a server down never fails a stage.
+  // A server found unreachable is not asked again for reading in this run (each try may wait its
+  // connect timeout); the record is still tried at the end.
+  std::optional<std::vector<HistorySession>> unit_sessions(const char* without) const {
+    if (!a_.record_history || !history_may_exist(a_.history)) return std::nullopt;
+    if (!unreadable_.empty()) {
+      err_ << "inswb: warning: " << a_.history.shown << ": not read (" << unreadable_ << "): " << without << '\n';
+      return std::nullopt;
+    }
+    try {
+      return open_history(a_.history, HistoryAccess::kRead)->sessions(session_.serial);
+    } catch (const HistoryUnavailable& e) {
+      unreadable_ = e.reason();
+    } catch (const InputError& e) {
+      if (a_.history.kind == HistoryLocation::Kind::kSqlite) throw;  // a file that is no history: say so
+      unreadable_ = e.reason();
+    }
+    err_ << "inswb: warning: " << a_.history.shown << ": " << unreadable_ << ": " << without << '\n';
+    return std::nullopt;
   }
 
   void save() {
@@ -383,7 +304,7 @@ class SessionRun {
   void record() {
     if (!a_.record_history || recorded_) return;
     recorded_ = true;
-    HistoryRecorder(session_, dir_, a_.history_db).record(outcomes_, manifest_, manifest_path_, out_);
+    detail::HistoryRecorder(session_, dir_, a_.history).record(outcomes_, manifest_, manifest_path_, out_, err_);
   }
 
   int finish() {
@@ -409,6 +330,7 @@ class SessionRun {
   std::vector<StageOutcome> outcomes_;
   std::map<Stage, int> code_of_;
   bool recorded_ = false;
+  mutable std::string unreadable_;  // why the history could not be read in this run
   std::ostream &out_, &err_;
 };
 
@@ -438,7 +360,10 @@ void check_selection(const RunOptions& a, const Session& s) {
 int run_session(const Session& session, const fs::path& dir, const RunOptions& options, const StageRunner& runner,
                 std::ostream& out, std::ostream& err) {
   check_selection(options, session);
-  detail::check_paths(session, dir, options.junit, options.record_history ? options.history_db : fs::path());
+  detail::check_paths(session, dir, options.junit,
+                      options.record_history && options.history.kind == HistoryLocation::Kind::kSqlite
+                          ? options.history.file
+                          : fs::path());
   create_output_folder(dir);
   const detail::FolderLock lock(dir);  // before the manifest is read: the run that holds it owns the folder
   return SessionRun(session, dir, options, runner, out, err).run();

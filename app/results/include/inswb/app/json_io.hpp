@@ -14,6 +14,8 @@
 namespace inswb::app {
 
 const char* version();
+/// The time now as ISO 8601 UTC to the second (2026-12-24T18:00:00Z).
+std::string now_iso();
 /// [x, y, z] and [[row], [row], [row]]: how every result file writes vectors and matrices.
 nlohmann::json json_vec(const Eigen::Vector3d& v);
 nlohmann::json json_mat(const Eigen::Matrix3d& m);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -33,13 +34,23 @@ struct FileRecord {
 /// Per stage, the result files (-> sha256) recorded in one history database.
 using RecordedResults = std::map<std::string, std::map<std::string, std::string>>;
 
+/// A record the history could not take when the session ran (docs/history.md "When the server is
+/// not there"): kept here until `inswb history push` or the next run writes it.
+struct UnrecordedRecord {
+  std::string reason;       // why it could not be written (libpq's or SQLite's words; never a password)
+  std::string at;           // ISO 8601 UTC
+  RecordedResults results;  // what the history holds once it is written
+  nlohmann::json record;    // the session's record (recorder.hpp: record_json)
+};
+
 struct Manifest {
   std::string session, serial, inswb_version;
   std::string date, operator_name;                  // the session file's: the tests' date, for the report
   std::map<std::string, StageRecord> stages;        // by stage name
   std::map<std::string, std::string> simulations;   // simulated log -> fingerprint of its scenario
   std::map<std::string, FileRecord> files;          // input path -> record
-  std::map<std::string, RecordedResults> recorded;  // history database (absolute) -> what it holds
+  std::map<std::string, RecordedResults> recorded;  // history (HistoryLocation::shown) -> what it holds
+  std::map<std::string, std::vector<UnrecordedRecord>> unrecorded;  // history -> records waiting, oldest first
 };
 
 /// The previous run's manifest, or an empty one (every stage runs again) when there is none or

@@ -4,6 +4,7 @@
 // recorded, a JUnit file, one exit code for the session (docs/sessions.md).
 #include <filesystem>
 #include <functional>
+#include <inswb/session/history_store.hpp>
 #include <inswb/session/session.hpp>
 #include <iosfwd>
 #include <optional>
@@ -20,13 +21,13 @@ namespace inswb::session {
 using StageRunner = std::function<int(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err)>;
 
 struct RunOptions {
-  std::optional<Stage> only;         // run this stage alone
-  std::optional<Stage> from;         // run this stage and the ones after it
-  bool force = false;                // re-run selected stages even when nothing changed
-  bool fail_on_spec = false;         // a failed spec check makes the session exit 4
-  std::filesystem::path junit;       // empty: no JUnit file
-  std::filesystem::path history_db;  // the history database
-  bool record_history = true;        // false: --no-db, the history is neither read nor written
+  std::optional<Stage> only;    // run this stage alone
+  std::optional<Stage> from;    // run this stage and the ones after it
+  bool force = false;           // re-run selected stages even when nothing changed
+  bool fail_on_spec = false;    // a failed spec check makes the session exit 4
+  std::filesystem::path junit;  // empty: no JUnit file
+  HistoryLocation history;      // the history (history_location())
+  bool record_history = true;   // false: --no-db, the history is neither read nor written
 };
 
 /// InputError when `only` or `from` name a stage the session does not have, or both are given.
