@@ -1,10 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(inswb_testsupport STATIC support/shared_data.cpp support/allan_reference.cpp)
+add_library(inswb_testsupport STATIC support/shared_data.cpp support/allan_reference.cpp support/pg_server.cpp)
 add_library(inswb::testsupport ALIAS inswb_testsupport)
 target_include_directories(inswb_testsupport PUBLIC support)
-target_link_libraries(inswb_testsupport PUBLIC inswb::devices GTest::gtest PRIVATE inswb_warnings)
+target_link_libraries(inswb_testsupport PUBLIC inswb::devices GTest::gtest PRIVATE PkgConfig::inswb_libpq inswb_warnings)
 target_compile_definitions(inswb_testsupport PUBLIC
   INSWB_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
   INSWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -72,12 +72,29 @@ set_tests_properties(cli.demo_scenario_simulates PROPERTIES PASS_REGULAR_EXPRESS
 inswb_add_test(test_calib calib/reference_data.cpp calib/test_allan_reference.cpp calib/test_allan_kernels.cpp calib/test_noise_fit.cpp calib/test_accel_calibration.cpp calib/test_gyro_calibration.cpp calib/test_gyro_stage.cpp calib/test_allan_motion.cpp calib/test_fit_covariance.cpp calib/test_thermal.cpp calib/test_thermal_ramp.cpp)
 target_link_libraries(test_calib PRIVATE inswb::calib ZLIB::ZLIB)
 
+# The history stores against both backends. PostgreSQL: a throwaway cluster on loopback that ctest
+# starts before these tests and stops after them, also when they fail (tests/support/pg_cluster.sh).
+add_test(NAME pg.start COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/pg_cluster.sh start ${CMAKE_CURRENT_BINARY_DIR}/pg)
+set_tests_properties(pg.start PROPERTIES FIXTURES_SETUP pg)
+add_test(NAME pg.stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/pg_cluster.sh stop ${CMAKE_CURRENT_BINARY_DIR}/pg)
+set_tests_properties(pg.stop PROPERTIES FIXTURES_CLEANUP pg)
+add_executable(test_history history/test_history_store.cpp history/test_history_server_cli.cpp history/test_history_offline.cpp history/test_pg_support.cpp)
+target_include_directories(test_history PRIVATE ${PROJECT_SOURCE_DIR}/app/src)   # the in-process stage runner and session parser
+target_link_libraries(test_history PRIVATE inswb::testsupport inswb::app GTest::gmock_main PkgConfig::inswb_libpq SQLite::SQLite3 inswb_warnings)
+target_compile_definitions(test_history PRIVATE INSWB_EXE="$<TARGET_FILE:inswb>"
+  INSWB_PG_CLUSTER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/support/pg_cluster.sh")
+gtest_discover_tests(test_history DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED pg
+  ENVIRONMENT "INSWB_TEST_PG_DIR=${CMAKE_CURRENT_BINARY_DIR}/pg")
+
 # Benchmarks: built by `cmake --build build --target inswb_bench`, run by tests/bench/run_allan_bench.sh.
 add_executable(inswb_bench EXCLUDE_FROM_ALL bench/allan_bench.cpp)
 target_link_libraries(inswb_bench PRIVATE inswb::app inswb::calib Ceres::ceres inswb_warnings)
 find_package(benchmark REQUIRED)
 add_executable(inswb_align_bench EXCLUDE_FROM_ALL bench/align_bench.cpp)
 target_link_libraries(inswb_align_bench PRIVATE inswb::align benchmark::benchmark inswb_warnings)
+# Recording into the history from 8 writers, SQLite and PostgreSQL side by side (tests/bench/run_history_bench.sh).
+add_executable(inswb_history_bench EXCLUDE_FROM_ALL bench/history_bench.cpp)
+target_link_libraries(inswb_history_bench PRIVATE inswb::app benchmark::benchmark inswb_warnings)
 add_test(NAME cli.allan_ctrl_c_leaves_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/interrupt_test.sh $<TARGET_FILE:inswb> ${CMAKE_CURRENT_BINARY_DIR}/interrupt_work)
 

@@ -108,7 +108,8 @@ TEST_F(HostileHistory, AReadOnlyDatabaseIsRead) {
   EXPECT_THAT(slurp(out), HasSubstr("unit SN-A (unit a): 1 sessions"));
   EXPECT_EQ(sh(as_nobody + "--all --json --db " + db().string() + " > " + out + " 2>&1"), 0) << slurp(out);
   EXPECT_EQ(json::parse(slurp(out))["units"].size(), 1u);
-  // Nothing was written beside it, and a write is still refused with the file's name.
+  // Nothing was written beside it, and a write is still refused with the file's name: the
+  // session's stages exit as they do, and its record waits in its folder (docs/history.md).
   EXPECT_FALSE(fs::exists(db().string() + "-shm"));
   fs::create_directories(dir_ / "elsewhere");
   fs::permissions(dir_ / "elsewhere", fs::perms::all);
@@ -116,8 +117,11 @@ TEST_F(HostileHistory, AReadOnlyDatabaseIsRead) {
                (dir_ / "s.yaml").string() + " -o " + (dir_ / "elsewhere").string() + " --db " + db().string() + " > " +
                out + " 2>&1") /
                 256,
-            kExitBadInput)
+            kExitOk)
       << slurp(out);
+  EXPECT_THAT(slurp(out), HasSubstr("inswb: warning: " + db().string() + ": history: "));
+  EXPECT_THAT(slurp(out), HasSubstr("readonly database"));
+  EXPECT_THAT(slurp(dir_ / "elsewhere/manifest.json"), HasSubstr("\"unrecorded\""));
 }
 
 // 7. The cost of a unit's history grows with its sessions, not with their square. A bench, not a

@@ -296,9 +296,9 @@ namespace {
 // Six sessions of one unit whose accelerometers turn on τ = 200 µg apart (the simulator's turn-on
 // repeatability, one draw per session), run as six concurrent processes on one history file: all
 // six land, and the repeatability the history derives holds τ.
-// A URL or a libpq connection string given for the history is refused by name (exit 2), never
-// made into a SQLite file at a relative path such as ./postgresql:/inswb@host:5432/lab, and its
-// password is never echoed.
+// A postgresql:// URL or a libpq connection string given for the history is a server (docs/history.md),
+// never made into a SQLite file at a relative path such as ./postgresql:/inswb@host:5432/lab; any
+// other URL is refused by its scheme (exit 2); no password is ever echoed.
 TEST(SessionHistory, AUrlOrConnectionStringIsNeverTakenForAFile) {
   const fs::path dir = testsupport::temp_dir("history_url");
   write_text(dir / "s.yaml",
@@ -307,21 +307,21 @@ TEST(SessionHistory, AUrlOrConnectionStringIsNeverTakenForAFile) {
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);  // where a relative "postgresql:/…" file would land
   const CliRun pg = inswb({"run", (dir / "s.yaml").string(), "-o", (dir / "out").string(), "--db",
-                           "postgresql://inswb:s3cret@127.0.0.1:5/lab"});
+                           "postgresql://inswb:s3cret@127.0.0.1:1/lab"});
   const CliRun other = inswb({"history", "URL-1", "--db", "mysql://root:s3cret@db/lab"});
-  ::setenv("INSWB_HISTORY_DB", "host=127.0.0.1 dbname=lab password=s3cret", 1);
+  ::setenv("INSWB_HISTORY_DB", "host=127.0.0.1 port=1 dbname=lab password=s3cret", 1);
   const CliRun keywords = inswb({"history", "URL-1"});
   ::unsetenv("INSWB_HISTORY_DB");
   fs::current_path(cwd);
-  EXPECT_EQ(pg.code, kExitBadInput);
-  EXPECT_THAT(pg.err, HasSubstr("--db postgresql://…: this inswb keeps its history in a SQLite file only"));
+  EXPECT_EQ(pg.code, kExitBadInput) << "its allan log is missing";
+  EXPECT_THAT(pg.err, HasSubstr("missing.bin"));
   EXPECT_EQ(other.code, kExitBadInput);
-  EXPECT_THAT(other.err, HasSubstr("--db mysql://…: a URL, not a file"));
+  EXPECT_THAT(other.err, HasSubstr("--db mysql://…: a URL of no history inswb keeps"));
   EXPECT_EQ(keywords.code, kExitBadInput);
-  EXPECT_THAT(keywords.err, HasSubstr("$INSWB_HISTORY_DB is a connection string"));
-  for (const CliRun* r : {&pg, &other, &keywords}) EXPECT_THAT(r->err, ::testing::Not(HasSubstr("s3cret")));
+  EXPECT_THAT(keywords.err, HasSubstr("postgresql://127.0.0.1:1/lab: history: cannot connect: connection to server"));
+  for (const CliRun* r : {&pg, &other, &keywords}) EXPECT_THAT(r->err + r->out, ::testing::Not(HasSubstr("s3cret")));
   EXPECT_FALSE(fs::exists(dir / "postgresql:"));
-  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing ran";
+  EXPECT_FALSE(fs::exists(dir / "mysql:"));
   fs::remove_all(dir);
 }
 

@@ -94,7 +94,7 @@ class SessionRunner : public ::testing::Test {
     cli_.writes["allan"] = {{"noise.json", noise_json(2e-6)}};
     cli_.writes["align"] = {{"alignment.json", alignment_json(1.0)}};
     cli_.writes["report"] = {{"report.pdf", "%PDF-1.5 fake"}};
-    options_.history_db = dir_ / "history.sqlite";
+    options_.history = session::history_location((dir_ / "history.sqlite").string());
   }
 
   int run() {
@@ -106,7 +106,7 @@ class SessionRunner : public ::testing::Test {
     return code;
   }
   std::vector<HistorySession> history() const {
-    return open_sqlite_history(options_.history_db, HistoryAccess::kRead)->sessions("SN-1");
+    return open_sqlite_history(options_.history.file, HistoryAccess::kRead)->sessions("SN-1");
   }
 
   fs::path dir_, out_;
@@ -321,20 +321,20 @@ void write_revision_1_history(const fs::path& db) {
 }
 
 TEST_F(SessionRunner, AnOlderHistoryOpensAndIsUpgradedInOneTransactionAndAnOlderInswbStillWritesIt) {
-  write_revision_1_history(options_.history_db);
+  write_revision_1_history(options_.history.file);
   // Read as it is: the old session, no level, and the file untouched (a reader writes nothing).
-  auto old = open_sqlite_history(options_.history_db, HistoryAccess::kRead)->sessions("SN-1");
+  auto old = open_sqlite_history(options_.history.file, HistoryAccess::kRead)->sessions("SN-1");
   ASSERT_EQ(old.size(), 1u);
   ASSERT_EQ(old[0].stages.size(), 1u);
   EXPECT_FALSE(old[0].stages[0].confidence.has_value());
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
   // A session at 95 % recorded into it: the file is upgraded (revision 2, the level's table) and
   // holds both sessions, the old one without a level.
   cli_.writes["allan"] = {{"noise.json", noise_json(2e-6, "0.95")}};
   session_.date = "2026-06-01";  // after the old one: the history lists a unit's sessions by date
   ASSERT_EQ(run(), app::kExitOk) << errors_;
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'revision'"), "2");
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'schema_version'"), "1");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT value FROM meta WHERE key = 'revision'"), "2");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT value FROM meta WHERE key = 'schema_version'"), "1");
   const auto h = history();
   ASSERT_EQ(h.size(), 2u);
   EXPECT_FALSE(h[0].stages[0].confidence.has_value());
@@ -349,26 +349,26 @@ TEST_F(SessionRunner, AnOlderHistoryOpensAndIsUpgradedInOneTransactionAndAnOlder
   // The figure's σ stays 1σ: half the 95 % interval [1, 3] µ over z = 1.96.
   EXPECT_NEAR(h[1].figures[0].sigma, 1e-6 / calib::two_sided_z(0.95), 1e-18);
   // An older inswb's statements still land in the upgraded file (its stages table is unchanged).
-  sql(options_.history_db,
+  sql(options_.history.file,
       "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, "
       "exit_code) VALUES('SN-1', 'unit', '2026-01-03', '', '2026-01-03T00:00:00Z', 's.yaml', '/older', '0.1.0', 0);"
       "INSERT INTO stages VALUES(last_insert_rowid(), 'allan', 0, 'ok', '{}');");
   EXPECT_EQ(history().size(), 3u);
   // Opened again, an upgraded file is left as it is (the revision never goes down).
-  sql(options_.history_db, "UPDATE meta SET value = '3' WHERE key = 'revision';");
-  open_sqlite_history(options_.history_db);
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT value FROM meta WHERE key = 'revision'"), "3");
+  sql(options_.history.file, "UPDATE meta SET value = '3' WHERE key = 'revision';");
+  open_sqlite_history(options_.history.file);
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT value FROM meta WHERE key = 'revision'"), "3");
 }
 
 TEST_F(SessionRunner, AnUpgradeThatFailsHalfWayLeavesTheOlderHistoryAsItWas) {
   // A name the upgrade's index needs is taken (by another tool's table): the upgrade fails after
   // it made the level's table, and the one transaction takes that back too.
-  write_revision_1_history(options_.history_db);
-  sql(options_.history_db, "CREATE TABLE stage_confidence_session(x);");
-  EXPECT_THROW(open_sqlite_history(options_.history_db), InputError);
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
-  EXPECT_EQ(sql_value(options_.history_db, "SELECT count(*) FROM meta WHERE key = 'revision'"), "0");
-  EXPECT_EQ(open_sqlite_history(options_.history_db, HistoryAccess::kRead)->sessions("SN-1").size(), 1u);
+  write_revision_1_history(options_.history.file);
+  sql(options_.history.file, "CREATE TABLE stage_confidence_session(x);");
+  EXPECT_THROW(open_sqlite_history(options_.history.file), InputError);
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM meta WHERE key = 'revision'"), "0");
+  EXPECT_EQ(open_sqlite_history(options_.history.file, HistoryAccess::kRead)->sessions("SN-1").size(), 1u);
 }
 
 TEST(Junit, TheTestsuiteCarriesTheLevelAndEverySpecCaseNamesIt) {

@@ -1,0 +1,130 @@
+// The shared lab history on a real PostgreSQL 15 as a user meets it (issue 29's bar): eight
+// `inswb run` at once into one server, `inswb history` of the unit from it, the tables there and
+// no file named after the URL; what a server that is not there, or a password, does to messages.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <inswb/app/exit_codes.hpp>
+#include <string>
+
+#include "../app/cli_runner.hpp"
+#include "pg_server.hpp"
+#include "shared_data.hpp"
+
+namespace inswb::app {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using testsupport::slurp;
+
+// Every name under `dir` that holds `what` (a file named after a URL, in any folder).
+std::vector<std::string> names_holding(const fs::path& dir, const std::string& what) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(what) != std::string::npos) out.push_back(e.path().string());
+  return out;
+}
+
+// One full demo session and seven of its allan stage alone, at once, from the working folder where
+// a file named after the URL would land: eight sessions of DEMO-001 in the server with the
+// repeatability of every Allan figure over the eight; SQLite stays the default without --db.
+TEST(HistoryServerBar, EightConcurrentRunsOfTheDemoMeetInOneServer) {
+  testsupport::PgServer pg;
+  INSWB_REQUIRE_PG(pg);
+  const std::string db = testsupport::create_pg_database(pg, "bar");
+  const std::string url = pg.url(pg.admin_user, db);
+  const fs::path dir = testsupport::temp_dir("history_bar");
+  const fs::path session = testsupport::source_dir() / "datasets/demo/session.yaml";
+  std::string script = "cd " + dir.string() + "; ";
+  for (int i = 0; i < 8; ++i)
+    script += std::string(INSWB_EXE) + " run " + session.string() + " -o out" + std::to_string(i) +
+              (i ? " --only allan" : "") + " --db " + url + " > log" + std::to_string(i) + " 2>&1 & ";
+  script += "wait";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  for (int i = 0; i < 8; ++i) {
+    const std::string log = slurp(dir / ("log" + std::to_string(i)));
+    EXPECT_THAT(log, HasSubstr("session DEMO-001: ok")) << log;
+    EXPECT_THAT(log, HasSubstr("history: recorded as session #")) << log;
+    EXPECT_THAT(log, HasSubstr("of DEMO-001 in " + url)) << log;
+    EXPECT_THAT(log, Not(HasSubstr("inswb: warning"))) << log;
+  }
+  EXPECT_TRUE(names_holding(dir, "postgres").empty()) << names_holding(dir, "postgres")[0];
+  // The tables are in the server, with exactly the eight sessions.
+  for (const char* table : {"schema_version", "sessions", "stages", "figures", "stage_confidence"})
+    EXPECT_EQ(testsupport::pg_value(pg, db, std::string("SELECT to_regclass('") + table + "') IS NOT NULL"), "t")
+        << table;
+  EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(*) FROM sessions"), "8");
+  EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(DISTINCT record_key) FROM sessions"), "8");
+  EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT max(version) FROM schema_version"), "3");
+  const CliRun h = inswb({"history", "DEMO-001", "--db", url, "--json"});
+  ASSERT_EQ(h.code, kExitOk) << h.err;
+  const nlohmann::json j = nlohmann::json::parse(h.out);
+  ASSERT_EQ(j["sessions"].size(), 8u);
+  const nlohmann::json& white = j["parameters"]["allan.gyro_x.white"];
+  EXPECT_EQ(white["n"], 8);
+  ASSERT_TRUE(white.contains("repeatability")) << white.dump();
+  EXPECT_EQ(white["values"].size(), 8u);
+  // The full session's calibration figures are there once (the seven ran allan alone).
+  EXPECT_EQ(j["parameters"]["accel.bias_x"]["n"], 1);
+  // SQLite is still the default: no --db, no $INSWB_HISTORY_DB.
+  const char* had = std::getenv("INSWB_HISTORY_DB");
+  const std::string kept = had ? had : "";
+  ::unsetenv("INSWB_HISTORY_DB");
+  ::setenv("XDG_DATA_HOME", (dir / "xdg").c_str(), 1);
+  const CliRun local = inswb({"run", session.string(), "-o", (dir / "local").string(), "--only", "allan"});
+  const CliRun read = inswb({"history", "DEMO-001", "--json"});
+  ::unsetenv("XDG_DATA_HOME");
+  if (had) ::setenv("INSWB_HISTORY_DB", kept.c_str(), 1);
+  ASSERT_EQ(local.code, kExitOk) << local.err;
+  EXPECT_THAT(local.out, HasSubstr("in " + (dir / "xdg/inswb/history.sqlite").string()));
+  ASSERT_EQ(read.code, kExitOk) << read.err;
+  EXPECT_EQ(nlohmann::json::parse(read.out)["sessions"].size(), 1u);
+  fs::remove_all(dir);
+}
+
+// `inswb history` against a server that does not answer fails with libpq's reason, exit 2; so does
+// one whose password is wrong, and no message, manifest or result file ever holds a password.
+TEST(HistoryServer, AnUnreachableServerOrAWrongPasswordIsExit2WithLibpqsReasonAndNoPassword) {
+  testsupport::PgServer pg;
+  INSWB_REQUIRE_PG(pg);
+  const CliRun down = inswb({"history", "X-1", "--db", "postgresql://inswb:s3cret-down@127.0.0.1:1/lab"});
+  EXPECT_EQ(down.code, kExitBadInput);
+  EXPECT_THAT(down.err, HasSubstr("connection to server at \"127.0.0.1\", port 1 failed: Connection refused"));
+  EXPECT_THAT(down.err, HasSubstr("postgresql://inswb@127.0.0.1:1/lab"));
+  const std::string db = testsupport::create_pg_database(pg, "pw");
+  testsupport::create_pg_role(pg, "inswb_pw_test", "right-s3cret");
+  testsupport::pg_exec(pg, db, "GRANT ALL ON SCHEMA public TO inswb_pw_test");
+  const std::string at = "host=127.0.0.1 port=" + pg.port + " dbname=" + db + " user=inswb_pw_test password=";
+  const CliRun wrong = inswb({"history", "X-1", "--db", at + "wrong-s3cret"});
+  EXPECT_EQ(wrong.code, kExitBadInput);
+  EXPECT_THAT(wrong.err, HasSubstr("password authentication failed for user \"inswb_pw_test\""));
+  // The right one, in the string (the worst place for it): a session runs and records; nothing
+  // it wrote or said holds the password.
+  const fs::path dir = testsupport::temp_dir("history_pw");
+  const fs::path session = testsupport::source_dir() / "datasets/demo/session.yaml";
+  const CliRun run = inswb({"run", session.string(), "-o", (dir / "out").string(), "--only", "allan", "--junit",
+                            (dir / "j.xml").string(), "--db", at + "right-s3cret"});
+  ASSERT_EQ(run.code, kExitOk) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("in postgresql://inswb_pw_test@127.0.0.1:" + pg.port + "/" + db));
+  ::setenv("PGPASSWORD", "right-s3cret", 1);  // libpq's own mechanism
+  const CliRun read = inswb({"history", "DEMO-001", "--db", pg.url("inswb_pw_test", db)});
+  ::unsetenv("PGPASSWORD");
+  EXPECT_EQ(read.code, kExitOk) << read.err;
+  for (const CliRun* r : {&down, &wrong, &run, &read}) {
+    EXPECT_THAT(r->out + r->err, Not(HasSubstr("s3cret")));
+  }
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) EXPECT_THAT(slurp(e.path()), Not(HasSubstr("s3cret"))) << e.path();
+  // A string libpq cannot read is refused without quoting it (libpq's message would).
+  const CliRun bad = inswb({"history", "X-1", "--db", "host=127.0.0.1 password='s3cret"});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_THAT(bad.err, HasSubstr("not a connection URL or key=value string libpq can read"));
+  EXPECT_THAT(bad.err, Not(HasSubstr("s3cret")));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace inswb::app
