@@ -327,7 +327,8 @@ TEST_F(SessionRunner, AnOlderHistoryOpensAndIsUpgradedInOneTransactionAndAnOlder
   ASSERT_EQ(old.size(), 1u);
   ASSERT_EQ(old[0].stages.size(), 1u);
   EXPECT_FALSE(old[0].stages[0].confidence.has_value());
-  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"),
+            "0");
   // A session at 95 % recorded into it: the file is upgraded (revision 2, the level's table) and
   // holds both sessions, the old one without a level.
   cli_.writes["allan"] = {{"noise.json", noise_json(2e-6, "0.95")}};
@@ -366,7 +367,8 @@ TEST_F(SessionRunner, AnUpgradeThatFailsHalfWayLeavesTheOlderHistoryAsItWas) {
   write_revision_1_history(options_.history.file);
   sql(options_.history.file, "CREATE TABLE stage_confidence_session(x);");
   EXPECT_THROW(open_sqlite_history(options_.history.file), InputError);
-  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"), "0");
+  EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM sqlite_master WHERE name = 'stage_confidence'"),
+            "0");
   EXPECT_EQ(sql_value(options_.history.file, "SELECT count(*) FROM meta WHERE key = 'revision'"), "0");
   EXPECT_EQ(open_sqlite_history(options_.history.file, HistoryAccess::kRead)->sessions("SN-1").size(), 1u);
 }

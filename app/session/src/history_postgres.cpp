@@ -70,7 +70,9 @@ class Connection {
  public:
   Connection(const std::string& conninfo, const std::string& shown) : shown_(shown) {
     // Our defaults first, so that the user's string (dbname, expanded) and environment win over them.
-    std::vector<const char*> keys = {"fallback_application_name"}, values = {"inswb"};
+    // A network cut mid-transaction fails the send within 30 s (tcp_user_timeout) instead of TCP's
+    // retransmission limit of about 15 minutes; a record's transaction takes milliseconds.
+    std::vector<const char*> keys = {"fallback_application_name", "tcp_user_timeout"}, values = {"inswb", "30000"};
     if (!std::getenv("PGCONNECT_TIMEOUT")) {
       keys.push_back("connect_timeout");  // a server that does not answer is "unreachable" within 10 s
       values.push_back("10");
