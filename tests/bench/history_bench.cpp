@@ -103,10 +103,16 @@ HistorySession demo_record(const std::string& serial, std::uint64_t writer) {
   return s;
 }
 
-// The SQLite file, in a folder made for this process and removed at its exit.
+// The SQLite file, in a folder made for this process and removed at its exit. Made here, once: the
+// writers that create a file at the same instant may meet "database is locked" from its switch to
+// WAL, which the busy timeout does not cover, and this measures recording.
 struct SqliteFolder {
   fs::path dir = fs::temp_directory_path() / ("inswb-history-bench." + hex64(kNonce, 0, 0, 0).substr(0, 16));
-  SqliteFolder() { fs::create_directories(dir); }
+  fs::path file = dir / "history.sqlite";
+  SqliteFolder() {
+    fs::create_directories(dir);
+    open_history(history_location(file.string()), HistoryAccess::kWrite);
+  }
   ~SqliteFolder() {
     std::error_code ec;
     fs::remove_all(dir, ec);
@@ -119,7 +125,7 @@ std::string location_of(Backend backend) {
     return url ? url : "";
   }
   static const SqliteFolder folder;
-  return (folder.dir / "history.sqlite").string();
+  return folder.file.string();
 }
 
 // Shared by one run's writers: each writes its slot before the start barrier and counts inside the
@@ -129,14 +135,14 @@ std::array<std::string, 64> g_serials;
 std::atomic<long long> g_added{0}, g_writers{0};
 std::atomic<bool> g_failed{false};
 
-// Thread 0, once every writer is done: the store must hold each recorded session whole.
+// Thread 0, once every writer is done: the store must hold each session recorded, whole.
 void check_stored(benchmark::State& state, HistoryStore& store, const std::string& shown) {
   const long long recorded = g_added.load(), iterations = static_cast<long long>(state.iterations()) * state.threads();
   long long stored = 0;
   for (int t = 0; t < state.threads(); ++t)
     for (const HistorySession& s : store.sessions(g_serials[static_cast<std::size_t>(t)]))
       stored += s.stages.size() == kStages && s.figures.size() == kFigures;
-  if (stored != recorded || (!g_failed && recorded != iterations)) {
+  if (stored != recorded || recorded != iterations) {
     std::fprintf(stderr, "history_bench: %s holds %lld whole sessions of the %lld recorded in %lld iterations\n",
                  shown.c_str(), stored, recorded, iterations);
     std::abort();
@@ -148,10 +154,10 @@ void BM_Record(benchmark::State& state, Backend backend) {
   const std::uint64_t writer = static_cast<std::uint64_t>(++g_writers);
   const std::string serial = "BENCH-" + hex64(kNonce, 0, 0, 0).substr(0, 8) + "-" + std::to_string(writer);
   g_serials[static_cast<std::size_t>(state.thread_index())] = serial;
-  const std::string given = location_of(backend);
-  std::string shown = given;
+  std::string shown = backend == Backend::kSqlite ? "the SQLite history" : "$INSWB_BENCH_PG";
   std::unique_ptr<HistoryStore> store;
   try {  // a writer process's connection, made before it records
+    const std::string given = location_of(backend);
     if (given.empty()) throw std::runtime_error("INSWB_BENCH_PG not set");
     const HistoryLocation at = history_location(given);
     shown = at.shown;
@@ -174,7 +180,7 @@ void BM_Record(benchmark::State& state, Backend backend) {
   }
   state.SetItemsProcessed(state.iterations());
   if (state.thread_index() != 0) return;
-  if (store) check_stored(state, *store, shown);
+  if (store && !g_failed) check_stored(state, *store, shown);  // a failed run says so already
   g_added = 0;
   g_failed = false;
 }

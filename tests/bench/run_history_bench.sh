@@ -36,6 +36,24 @@ level = ["OFF", "NORMAL", "FULL", "EXTRA"][c.execute("PRAGMA synchronous").fetch
 print(f"SQLite {sqlite3.sqlite_version}: WAL, synchronous={level}")
 ' "$work/probe.sqlite")
 echo "$sqlite_sync (the system libsqlite3 inswb links, no PRAGMA synchronous in inswb)"
+# Both durable stores wait for the disk at each commit: how long it takes now (other work on the
+# machine's disk moves it, and with it those figures).
+disk_sync() {
+  python3 -c '
+import os, statistics, sys, time
+fd = os.open(sys.argv[1], os.O_WRONLY | os.O_CREAT)
+os.write(fd, bytes(4096 * 200))  # written once first: the WALs also overwrite blocks a file already has
+os.fsync(fd)
+ms = []
+for i in range(200):
+    os.pwrite(fd, os.urandom(4096), 4096 * i)
+    t = time.perf_counter()
+    os.fdatasync(fd)
+    ms.append(1e3 * (time.perf_counter() - t))
+print(f"{statistics.median(ms):.2f} ms (median of 200 fdatasync of 4 KiB rewritten)")
+' "$work/probe.sync"
+}
+echo "disk under /tmp: $(df --output=source,fstype /tmp | tail -1 | tr -s ' '), a write synced in $(disk_sync)"
 
 bash tests/support/pg_cluster.sh start "$cluster"
 pg_url=""
@@ -75,6 +93,7 @@ if [ -n "$pg_url" ]; then
     -c "SELECT source FROM pg_settings WHERE name = 'fsync'") wins): restarting the server with fsync=on"
   durable_restart
   [ "$(pg_setting fsync)" = on ] || { echo "run_history_bench: fsync is still off after the restart" >&2; exit 1; }
+  echo "disk: a write synced in $(disk_sync)"
   echo "== pass 2: PostgreSQL with fsync=$(pg_setting fsync), synchronous_commit=$(pg_setting synchronous_commit)," \
     "wal_sync_method=$(pg_setting wal_sync_method) =="
   INSWB_BENCH_PG="$pg_url" "$bench" --benchmark_filter=postgres --benchmark_counters_tabular=true \
