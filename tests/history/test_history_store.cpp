@@ -260,6 +260,30 @@ TEST_P(Stores, EightConcurrentWritersNeitherLoseNorDuplicateARecord) {
   EXPECT_NEAR(r.std, std::sqrt(ss / static_cast<double>(odd.size() - 1)), 1e-9);
 }
 
+// Eight first writers of a store that does not exist yet, released at once: one makes the schema
+// (SQLite's switch to WAL, the server's migration under its advisory lock), the others wait for
+// it, and every record lands.
+TEST_P(Stores, EightFirstWritersOfAnEmptyStoreAllLand) {
+  constexpr int kWriters = 8;
+  std::atomic<int> ready{0}, landed{0};
+  std::vector<std::thread> writers;
+  for (int w = 0; w < kWriters; ++w)
+    writers.emplace_back([&, w] {
+      ++ready;
+      while (ready < kWriters) std::this_thread::yield();
+      try {
+        if (open_history(at_, HistoryAccess::kWrite)->record(a_session("SN-1", "first" + std::to_string(w), w)).added)
+          ++landed;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << e.what();
+      }
+    });
+  for (auto& t : writers) t.join();
+  EXPECT_EQ(landed, kWriters);
+  EXPECT_EQ(open_history(at_, HistoryAccess::kRead)->sessions("SN-1").size(), static_cast<std::size_t>(kWriters));
+  EXPECT_EQ(value("SELECT count(*) FROM schema_version"), "3");
+}
+
 TEST_P(Stores, ASchemaNewerThanThisInswbIsRefusedNamingBothVersions) {
   open_history(at_, HistoryAccess::kWrite)->record(a_session("SN-1", "k", 1.0));
   sql("INSERT INTO schema_version VALUES(4, '2027-01-01T00:00:00Z', '9.9.9')");

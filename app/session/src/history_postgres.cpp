@@ -5,6 +5,7 @@
 // and libpq's or the server's reason.
 #include <libpq-fe.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -113,6 +114,10 @@ class Connection {
   }
 
   void rollback() const noexcept { PQclear(PQexec(conn_, "ROLLBACK")); }
+  // Best effort: a connection that is gone took the lock with it.
+  void unlock(const std::string& key) const noexcept {
+    PQclear(PQexec(conn_, ("SELECT pg_advisory_unlock(" + key + ")").c_str()));
+  }
   std::string user() const { return PQuser(conn_) ? PQuser(conn_) : ""; }
   const std::string& shown() const { return shown_; }
 
@@ -120,7 +125,7 @@ class Connection {
   std::string why(const Result& r) const {
     const char* m = PQresultErrorMessage(r.raw());
     std::string s = one_line(m && *m ? m : PQerrorMessage(conn_));
-    if (s.rfind("ERROR: ", 0) == 0) s = s.substr(7);
+    if (s.rfind("ERROR:", 0) == 0) s.erase(0, std::min(s.size(), s.find_first_not_of(' ', 6)));
     return s.empty() ? "the server gave no reason" : s;
   }
   PGconn* conn_ = nullptr;
@@ -226,13 +231,16 @@ class PostgresHistory final : public HistoryStore {
     return static_cast<int>(r.integer(0, 0));
   }
 
-  // The missing migrations in one transaction, one migrating process at a time (an advisory lock:
-  // a second first-writer waits, then finds the schema done). DDL needs the tables' owner: a
-  // role that may only insert and select is told who must migrate.
+  // The missing migrations in one transaction, one migrating process at a time: a session-level
+  // advisory lock taken before the transaction begins, so that a second first-writer, let in when
+  // the first commits, starts its transaction after that commit and sees its tables (a lock taken
+  // inside the transaction would leave it with the catalog it looked at before waiting). DDL needs
+  // the tables' owner: a role that may only insert and select is told who must migrate.
   void migrate() {
-    db_.exec("BEGIN");
+    const std::string lock = std::to_string(kMigrationLock);
+    db_.exec("SELECT pg_advisory_lock(" + lock + ")");
     try {
-      db_.exec("SELECT pg_advisory_xact_lock(" + std::to_string(kMigrationLock) + ")");
+      db_.exec("BEGIN");
       std::string by;
       version_ = stored_version(&by);
       if (version_ > kHistorySchemaVersion)
@@ -251,8 +259,10 @@ class PostgresHistory final : public HistoryStore {
       version_ = kHistorySchemaVersion;
     } catch (...) {
       db_.rollback();
+      db_.unlock(lock);
       throw;
     }
+    db_.unlock(lock);
   }
 
   void apply(const char* sql) {

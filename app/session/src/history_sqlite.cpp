@@ -10,10 +10,12 @@
 // the same one transaction.
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cstdio>
 #include <inswb/app/json_io.hpp>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
+#include <thread>
 #include <unordered_map>
 
 #include "history_schema.hpp"
@@ -95,7 +97,7 @@ class SqliteHistory final : public HistoryStore {
       }
     } else {
       open(file_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-      exec("PRAGMA journal_mode=WAL");  // not inside a transaction
+      use_wal();
       migrate();
       return;
     }
@@ -268,6 +270,21 @@ class SqliteHistory final : public HistoryStore {
                                          f.column_real(5), f.column_int(6) != 0});
     }
     return out;
+  }
+
+  // WAL mode, outside a transaction. Switching a new file to it takes an exclusive lock for which
+  // SQLite does not call the busy handler: writers creating one file at once retry here, within
+  // the same busy timeout.
+  void use_wal() {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+    for (;;) {
+      const int rc = sqlite3_exec(db_, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) return;
+      if ((rc & 0xff) != SQLITE_BUSY && (rc & 0xff) != SQLITE_LOCKED) break;
+      if (std::chrono::steady_clock::now() > deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    exec("PRAGMA journal_mode=WAL");  // says why, naming the file
   }
 
   // The schema created, or an older file migrated to it, in one transaction (a concurrent opener
