@@ -8,6 +8,7 @@ add_library(inswb_session
   src/history.cpp
   src/history_sqlite.cpp
   src/history_postgres.cpp
+  src/pg_connection.cpp
   src/history_schema.cpp
   src/history_location.cpp
   src/recorder.cpp

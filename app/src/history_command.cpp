@@ -110,16 +110,26 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
   }
 }
 
-int push(const HistoryArgs& a, std::ostream& out) {
+// Every folder is tried, whatever became of the ones before it (`push out/*`); exit 2 when one
+// could not be pushed or holds records for another history.
+int push(const HistoryArgs& a, std::ostream& out, std::ostream& err) {
   const session::HistoryLocation at = session::history_location(a.db);
   session::PushOutcome total;
-  for (const std::string& dir : a.push_dirs) {
-    const session::PushOutcome o = session::push_unrecorded(dir, at, out);
-    total.added += o.added;
-    total.already += o.already;
-  }
-  out << "pushed: " << total.added << " recorded, " << total.already << " already held, into " << at.shown << '\n';
-  return kExitOk;
+  int failed = 0;
+  for (const std::string& dir : a.push_dirs) try {
+      const session::PushOutcome o = session::push_unrecorded(dir, at, out);
+      total.added += o.added;
+      total.already += o.already;
+      total.elsewhere += o.elsewhere;
+    } catch (const InputError& e) {
+      err << "inswb: error: " << dir << ": " << e.what() << '\n';
+      ++failed;
+    }
+  out << "pushed: " << total.added << " recorded, " << total.already << " already held, into " << at.shown;
+  if (total.elsewhere) out << "; " << total.elsewhere << " wait for another history";
+  if (failed) out << "; " << failed << " of " << a.push_dirs.size() << " folders failed";
+  out << '\n';
+  return failed || total.elsewhere ? kExitBadInput : kExitOk;
 }
 
 int migrate(const HistoryArgs& a, std::ostream& out) {
@@ -133,8 +143,8 @@ int migrate(const HistoryArgs& a, std::ostream& out) {
   return kExitOk;
 }
 
-int run(const HistoryArgs& a, std::ostream& out) {
-  if (a.push && a.push->parsed()) return push(a, out);
+int run(const HistoryArgs& a, std::ostream& out, std::ostream& err) {
+  if (a.push && a.push->parsed()) return push(a, out, err);
   if (a.migrate && a.migrate->parsed()) return migrate(a, out);
   if (a.all == !a.serial.empty()) throw InputError("give a SERIAL or --all");
   const session::HistoryLocation at = session::history_location(a.db);
@@ -193,7 +203,7 @@ Runner add_history_command(CLI::App& app) {
   a->push->add_option("--db", a->db, db_help);
   a->migrate = cmd->add_subcommand("migrate", "create or migrate the history's schema (its owner, once)");
   a->migrate->add_option("--db", a->db, db_help);
-  return [a](std::ostream& out, std::ostream&) { return run(*a, out); };
+  return [a](std::ostream& out, std::ostream& err) { return run(*a, out, err); };
 }
 
 }  // namespace inswb::app::detail

@@ -318,7 +318,7 @@ TEST(SessionHistory, AUrlOrConnectionStringIsNeverTakenForAFile) {
   EXPECT_EQ(other.code, kExitBadInput);
   EXPECT_THAT(other.err, HasSubstr("--db mysql://…: a URL of no history inswb keeps"));
   EXPECT_EQ(keywords.code, kExitBadInput);
-  EXPECT_THAT(keywords.err, HasSubstr("postgresql://127.0.0.1:1/lab: history: cannot connect: connection to server"));
+  EXPECT_THAT(keywords.err, HasSubstr("@127.0.0.1:1/lab: history: cannot connect: connection to server"));
   for (const CliRun* r : {&pg, &other, &keywords}) EXPECT_THAT(r->err + r->out, ::testing::Not(HasSubstr("s3cret")));
   EXPECT_FALSE(fs::exists(dir / "postgresql:"));
   EXPECT_FALSE(fs::exists(dir / "mysql:"));

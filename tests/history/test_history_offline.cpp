@@ -3,7 +3,9 @@
 // history push`, once. And the roles of docs/history.md, created by its own SQL.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <libpq-fe.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include <inswb/session/run.hpp>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include "../app/cli_runner.hpp"
 #include "commands.hpp"
@@ -116,6 +119,41 @@ TEST_F(Offline, TheServerKilledInTheMiddleOfASessionThenPushRecordsItOnce) {
   ASSERT_EQ(j["sessions"].size(), 1u);
   EXPECT_EQ(j["parameters"]["accel.bias_x"]["n"], 1) << "the figures of both stages came with the pushed record";
   EXPECT_EQ(j["parameters"]["allan.gyro_x.white"]["n"], 1);
+}
+
+// A run killed while the server makes its INSERT wait (another session holds a lock on the table,
+// as a scheduler's time limit meets a busy server): its record was kept in the manifest before it
+// was sent, so nothing is lost; pushed once the lock is gone, it lands once.
+TEST_F(Offline, ARunKilledWhileTheServerHoldsItsRecordLosesNothing) {
+  testsupport::PgServer pg;
+  INSWB_REQUIRE_PG(pg);
+  const std::string db = testsupport::create_pg_database(pg, "killed");
+  const std::string url = pg.url(pg.admin_user, db);
+  ASSERT_EQ(inswb({"history", "migrate", "--db", url}).code, kExitOk);
+  PGconn* holder = PQconnectdb((pg.admin_conninfo() + " dbname=" + db).c_str());
+  ASSERT_EQ(PQstatus(holder), CONNECTION_OK) << PQerrorMessage(holder);
+  PQclear(PQexec(holder, "BEGIN; LOCK TABLE sessions IN SHARE MODE"));
+  const fs::path out = dir_ / "out", pid = dir_ / "pid";
+  const std::string run = std::string(INSWB_EXE) + " run " + write_session(dir_, "KILL-1").string() + " -o " +
+                          out.string() + " --db " + url + " > " + (dir_ / "log").string() + " 2>&1 & echo $! > " +
+                          pid.string();
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  bool waiting = false;
+  for (int i = 0; i < 600 && !waiting; ++i) {  // the stages take a few seconds; then the INSERT waits
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    waiting = slurp(out / "manifest.json").find("the run ended before the history answered") != std::string::npos;
+  }
+  ASSERT_TRUE(waiting) << slurp(dir_ / "log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside its INSERT by now
+  ASSERT_EQ(std::system(("kill -9 $(cat " + pid.string() + ")").c_str()), 0);
+  PQclear(PQexec(holder, "COMMIT"));
+  PQfinish(holder);
+  EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(*) FROM sessions"), "0");
+  const CliRun push = inswb({"history", "push", out.string(), "--db", url});
+  ASSERT_EQ(push.code, kExitOk) << push.err;
+  EXPECT_THAT(push.out, HasSubstr("pushed: 1 recorded"));
+  EXPECT_EQ(inswb({"history", "push", out.string(), "--db", url}).code, kExitOk);
+  EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(*) FROM sessions"), "1");
 }
 
 // The SQL of docs/history.md "Roles", run as a DBA would: the block before `\connect` on the

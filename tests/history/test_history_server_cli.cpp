@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <inswb/app/exit_codes.hpp>
+#include <inswb/session/history_store.hpp>
 #include <string>
 
 #include "../app/cli_runner.hpp"
@@ -117,13 +118,48 @@ TEST(HistoryServer, AnUnreachableServerOrAWrongPasswordIsExit2WithLibpqsReasonAn
     EXPECT_THAT(r->out + r->err, Not(HasSubstr("s3cret")));
   }
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) EXPECT_THAT(slurp(e.path()), Not(HasSubstr("s3cret"))) << e.path();
+    if (e.is_regular_file()) {
+      EXPECT_THAT(slurp(e.path()), Not(HasSubstr("s3cret"))) << e.path();
+    }
   // A string libpq cannot read is refused without quoting it (libpq's message would).
   const CliRun bad = inswb({"history", "X-1", "--db", "host=127.0.0.1 password='s3cret"});
   EXPECT_EQ(bad.code, kExitBadInput);
   EXPECT_THAT(bad.err, HasSubstr("not a connection URL or key=value string libpq can read"));
   EXPECT_THAT(bad.err, Not(HasSubstr("s3cret")));
   fs::remove_all(dir);
+}
+
+// What names a server and what is refused, without a server: a password's raw '@' or '/' (libpq
+// would read part of it as the host or the database), a URL libpq would not read as one (a
+// capital, one slash, a space before it: taken for a file, it was a SQLite file named after it),
+// and one database under two spellings is one key.
+TEST(HistoryLocationNames, APasswordIsNeverPartOfAHostAndOneDatabaseIsOneKey) {
+  using session::history_location;
+  for (const char* bad : {"postgresql://u:p@ss3cret@127.0.0.1:5432/lab", "postgresql://u:p/ss3cret@127.0.0.1/lab",
+                          "host=127.0.0.1 port=p/ss3cret dbname=lab"}) {
+    try {
+      history_location(bad);
+      ADD_FAILURE() << "taken: " << bad;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("percent-encoded")) << bad;
+      EXPECT_THAT(e.what(), Not(HasSubstr("s3cret"))) << bad;
+    }
+  }
+  for (const char* near :
+       {" postgresql://u@127.0.0.1/lab", "postgresql:/u@127.0.0.1/lab", "PostgreSQL://u@h/lab", "postgres:lab"}) {
+    EXPECT_THROW(history_location(near), InputError) << near;
+  }
+  const auto a = history_location("postgresql://writer@DB.lab:5432/lab");
+  const auto b = history_location("host=db.lab port=5432 dbname=lab user=reader");
+  EXPECT_EQ(a.key, b.key);
+  EXPECT_EQ(a.key, "postgresql://db.lab:5432/lab");
+  EXPECT_EQ(a.shown, "postgresql://writer@DB.lab:5432/lab");
+  ::setenv("PGPORT", "6543", 1);
+  const auto c = history_location("postgresql://writer@db.lab/lab");
+  ::unsetenv("PGPORT");
+  EXPECT_EQ(c.key, "postgresql://db.lab:6543/lab") << "libpq's own default, as it will connect";
+  EXPECT_EQ(history_location("postgresql://u:p%40ss@h:1/lab").shown, "postgresql://u@h:1/lab");
+  EXPECT_EQ(history_location("lab=1.sqlite").kind, session::HistoryLocation::Kind::kSqlite);
 }
 
 }  // namespace

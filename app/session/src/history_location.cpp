@@ -44,9 +44,28 @@ struct ServerNames {
   std::string shown, key;
 };
 
-// postgresql://user@host:port/dbname from libpq's parse: the password, sslpassword and every other
-// key stay out; the key leaves out the user too. libpq's parse error is not shown either: it
-// quotes the string it could not read.
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A URL whose password holds a raw '@' or '/' is split by libpq inside the password: part of it
+// would be read, and shown, as the host or the database. Refused before libpq sees it.
+void check_url_password(const std::string& url, const std::string& from) {
+  const std::size_t start = url.find("://") + 3, end = url.find_first_of("/?#", start);
+  const std::string authority = url.substr(start, end == std::string::npos ? std::string::npos : end - start);
+  const bool at_after = end != std::string::npos && url.find('@', end) != std::string::npos;
+  if (at_after || std::count(authority.begin(), authority.end(), '@') > 1)
+    throw InputError(from +
+                     ": an '@' or '/' in its user or password must be percent-encoded (%40, %2F); as it is, libpq "
+                     "would read part of it as the host or the database (and show it)");
+}
+
+// postgresql://user@host:port/dbname from libpq's parse, with libpq's defaults (PGHOST, PGPORT,
+// PGUSER, PGDATABASE, port 5432, the database named after the user) where the string is silent:
+// the password, sslpassword and every other key stay out; the key leaves out the user too and
+// writes the host in lower case, so that two spellings of one database are one key. libpq's parse
+// error is not shown either: it quotes the string it could not read.
 ServerNames server_names(const std::string& conninfo, const std::string& from) {
   char* error = nullptr;
   const std::unique_ptr<PQconninfoOption, decltype(&PQconninfoFree)> parsed(PQconninfoParse(conninfo.c_str(), &error),
@@ -58,14 +77,24 @@ ServerNames server_names(const std::string& conninfo, const std::string& from) {
                      "may quote a password); see docs/history.md");
   }
   std::map<std::string, std::string> v;
+  const std::unique_ptr<PQconninfoOption, decltype(&PQconninfoFree)> defaults(PQconndefaults(), &PQconninfoFree);
+  for (const PQconninfoOption* o = defaults.get(); o && o->keyword; ++o)
+    if (o->val && *o->val) v[o->keyword] = o->val;
   for (const PQconninfoOption* o = parsed.get(); o->keyword; ++o)
     if (o->val && *o->val) v[o->keyword] = o->val;
+  if (!v.count("dbname") && v.count("user")) v["dbname"] = v["user"];
+  for (const char* key : {"host", "hostaddr", "port", "dbname"})
+    if (v.count(key) && v[key].find('@') != std::string::npos)
+      throw InputError(from + ": its " + key +
+                       " holds an '@': a password's '@' or '/' must be percent-encoded (%40, %2F)");
+  if (v.count("port") && v["port"].find_first_not_of("0123456789,") != std::string::npos)
+    throw InputError(from + ": its port is not a number (a password's '/' or ':' must be percent-encoded: %2F, %3A)");
   const std::string host = v.count("host") ? v["host"] : v.count("hostaddr") ? v["hostaddr"] : "";
-  std::string place = host;
-  if (v.count("port")) place += ":" + v["port"];
-  place += "/" + (v.count("dbname") ? v["dbname"] : "");
+  std::string place = lower(host) + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"];
   if (v.count("service")) place += "?service=" + v["service"];
-  return {"postgresql://" + (v.count("user") ? v["user"] + "@" : "") + place, "postgresql://" + place};
+  const std::string shown_place = host + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"] +
+                                  (v.count("service") ? "?service=" + v["service"] : "");
+  return {"postgresql://" + (v.count("user") ? v["user"] + "@" : "") + shown_place, "postgresql://" + place};
 }
 
 }  // namespace
@@ -73,13 +102,24 @@ ServerNames server_names(const std::string& conninfo, const std::string& from) {
 HistoryLocation history_location(const std::string& given) {
   const std::string db = given.empty() ? default_history_path().string() : given;
   const std::string from = given.empty() ? "$INSWB_HISTORY_DB" : "--db";
+  const std::size_t first = db.find_first_not_of(" \t\r\n"), last = db.find_last_not_of(" \t\r\n");
+  const std::string trimmed = first == std::string::npos ? "" : db.substr(first, last - first + 1);
+  const std::string scheme = url_scheme(trimmed), lowered = lower(trimmed);
+  const bool pg_url = trimmed.rfind("postgresql://", 0) == 0 || trimmed.rfind("postgres://", 0) == 0;
+  // What a user meant for a PostgreSQL URL but libpq would not read as one (a capital, one slash,
+  // a space before it) is refused: taken for a file, it would be a SQLite file named after it.
+  if (!pg_url && (lowered.rfind("postgresql:", 0) == 0 || lowered.rfind("postgres:", 0) == 0))
+    throw InputError(from + " " + trimmed.substr(0, trimmed.find(':')) +
+                     ":…: not a PostgreSQL URL libpq reads (postgresql://… or postgres://…, in lower case)");
+  if ((pg_url || !scheme.empty()) && trimmed != db)
+    throw InputError(from + " " + scheme + "://…: has spaces around it: give the URL alone");
   HistoryLocation at;
-  const std::string scheme = url_scheme(db);
-  if (scheme == "postgresql" || scheme == "postgres" || (scheme.empty() && is_keyword_string(db))) {
+  if (pg_url || (scheme.empty() && is_keyword_string(db))) {
+    const std::string what = from + (scheme.empty() ? " (a key=value string)" : " " + scheme + "://…");
+    if (pg_url) check_url_password(db, what);
     at.kind = HistoryLocation::Kind::kPostgres;
     at.conninfo = db;
-    const ServerNames names =
-        server_names(db, from + (scheme.empty() ? " (a key=value string)" : " " + scheme + "://…"));
+    const ServerNames names = server_names(db, what);
     at.shown = names.shown;
     at.key = names.key;
     return at;

@@ -3,8 +3,6 @@
 // unit or many each insert their own rows; the unique record_key makes a retried record land
 // once). Every failure is HistoryUnavailable naming the location as shown (never a password)
 // and libpq's or the server's reason.
-#include <libpq-fe.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -15,27 +13,17 @@
 #include <unordered_map>
 
 #include "history_schema.hpp"
+#include "pg_connection.hpp"
 
 namespace inswb::session {
 namespace {
 
+using detail::Params;
+using detail::PgConnection;
+using detail::PgResult;
+
 // A constant of inswb's own for pg_advisory_xact_lock: one migration at a time per database.
 constexpr long long kMigrationLock = 0x696e7377623239;  // "inswb29"
-
-using Params = std::vector<std::optional<std::string>>;  // text parameters; nullopt: NULL
-
-// libpq's message on one line: its lines (a reason, then a hint) joined by "; ".
-std::string one_line(const std::string& s) {
-  std::string out, line;
-  const auto flush = [&] {
-    const std::size_t a = line.find_first_not_of(" \t"), b = line.find_last_not_of(" \t");
-    if (a != std::string::npos) out += (out.empty() ? "" : "; ") + line.substr(a, b - a + 1);
-    line.clear();
-  };
-  for (const char c : s) c == '\n' ? flush() : void(line += c);
-  flush();
-  return out;
-}
 
 std::string number(double x) {
   if (std::isnan(x)) return "NaN";
@@ -44,93 +32,6 @@ std::string number(double x) {
   const auto r = std::to_chars(b, b + sizeof b, x);  // shortest text that reads back to the same double
   return std::string(b, r.ptr);
 }
-
-class Result {
- public:
-  explicit Result(PGresult* r) : r_(r) {}
-  ~Result() { PQclear(r_); }
-  Result(Result&& o) noexcept : r_(o.r_) { o.r_ = nullptr; }
-  Result(const Result&) = delete;
-  Result& operator=(const Result&) = delete;
-  Result& operator=(Result&&) = delete;
-  int rows() const { return PQntuples(r_); }
-  std::string text(int row, int col) const {
-    if (PQgetisnull(r_, row, col)) return "";
-    return std::string(PQgetvalue(r_, row, col), static_cast<std::size_t>(PQgetlength(r_, row, col)));
-  }
-  long long integer(int row, int col) const { return std::strtoll(PQgetvalue(r_, row, col), nullptr, 10); }
-  double real(int row, int col) const { return std::strtod(PQgetvalue(r_, row, col), nullptr); }
-  bool null(int row, int col) const { return PQgetisnull(r_, row, col) != 0; }
-  PGresult* raw() const { return r_; }
-
- private:
-  PGresult* r_;
-};
-
-class Connection {
- public:
-  Connection(const std::string& conninfo, const std::string& shown) : shown_(shown) {
-    // Our defaults first, so that the user's string (dbname, expanded) and environment win over them.
-    // A network cut mid-transaction fails the send within 30 s (tcp_user_timeout) instead of TCP's
-    // retransmission limit of about 15 minutes; a record's transaction takes milliseconds.
-    std::vector<const char*> keys = {"fallback_application_name", "tcp_user_timeout"}, values = {"inswb", "30000"};
-    if (!std::getenv("PGCONNECT_TIMEOUT")) {
-      keys.push_back("connect_timeout");  // a server that does not answer is "unreachable" within 10 s
-      values.push_back("10");
-    }
-    keys.push_back("dbname");
-    values.push_back(conninfo.c_str());
-    keys.push_back(nullptr);
-    values.push_back(nullptr);
-    conn_ = PQconnectdbParams(keys.data(), values.data(), 1);
-    if (!conn_ || PQstatus(conn_) != CONNECTION_OK) {
-      const std::string why = conn_ ? one_line(PQerrorMessage(conn_)) : "out of memory";
-      PQfinish(conn_);
-      throw HistoryUnavailable(shown_, 0, 0, "history: cannot connect: " + why);
-    }
-    PQsetClientEncoding(conn_, "UTF8");
-  }
-  ~Connection() { PQfinish(conn_); }
-  Connection(const Connection&) = delete;
-  Connection& operator=(const Connection&) = delete;
-
-  Result exec(const std::string& sql, const Params& params = {}) const {
-    std::vector<const char*> p;
-    for (const auto& v : params) {
-      if (v && v->find('\0') != std::string::npos)
-        throw HistoryUnavailable(shown_, 0, 0, "history: PostgreSQL text cannot hold a NUL byte");
-      p.push_back(v ? v->c_str() : nullptr);
-    }
-    Result r(PQexecParams(conn_, sql.c_str(), static_cast<int>(p.size()), nullptr, p.data(), nullptr, nullptr, 0));
-    const ExecStatusType st = PQresultStatus(r.raw());
-    if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) throw HistoryUnavailable(shown_, 0, 0, "history: " + why(r));
-    return r;
-  }
-
-  // Statements without parameters, several at once (the migrations).
-  void run(const char* sql) const {
-    Result r(PQexec(conn_, sql));
-    if (PQresultStatus(r.raw()) != PGRES_COMMAND_OK) throw HistoryUnavailable(shown_, 0, 0, "history: " + why(r));
-  }
-
-  void rollback() const noexcept { PQclear(PQexec(conn_, "ROLLBACK")); }
-  // Best effort: a connection that is gone took the lock with it.
-  void unlock(const std::string& key) const noexcept {
-    PQclear(PQexec(conn_, ("SELECT pg_advisory_unlock(" + key + ")").c_str()));
-  }
-  std::string user() const { return PQuser(conn_) ? PQuser(conn_) : ""; }
-  const std::string& shown() const { return shown_; }
-
- private:
-  std::string why(const Result& r) const {
-    const char* m = PQresultErrorMessage(r.raw());
-    std::string s = one_line(m && *m ? m : PQerrorMessage(conn_));
-    if (s.rfind("ERROR:", 0) == 0) s.erase(0, std::min(s.size(), s.find_first_not_of(' ', 6)));
-    return s.empty() ? "the server gave no reason" : s;
-  }
-  PGconn* conn_ = nullptr;
-  std::string shown_;
-};
 
 // "INSERT INTO table(columns) VALUES ($1, ..), (..)" for `rows` rows of `width` parameters.
 std::string insert_rows(const char* table_and_columns, std::size_t rows, std::size_t width) {
@@ -160,14 +61,14 @@ class PostgresHistory final : public HistoryStore {
     db_.exec("BEGIN");
     try {
       const std::optional<std::string> key = s.record_key.empty() ? std::nullopt : std::optional(s.record_key);
-      const Result ins = db_.exec(
+      const PgResult ins = db_.exec(
           "INSERT INTO sessions(serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, "
           "exit_code, record_key) VALUES($1, $2, $3, $4, $5, $6, $7, $8, $9, $10) "
           "ON CONFLICT (record_key) DO NOTHING RETURNING id",
           {s.serial, s.name, s.date, s.operator_name, s.recorded_at, s.session_file, s.out_dir, s.inswb_version,
            std::to_string(s.exit_code), key});
       if (ins.rows() == 0) {  // recorded before under this key (a push repeated, a retry after a lost answer)
-        const Result was = db_.exec("SELECT id FROM sessions WHERE record_key = $1", {key});
+        const PgResult was = db_.exec("SELECT id FROM sessions WHERE record_key = $1", {key});
         db_.exec("COMMIT");
         return {was.integer(0, 0), false};
       }
@@ -187,7 +88,7 @@ class PostgresHistory final : public HistoryStore {
   std::vector<std::pair<std::string, std::string>> units() const override {
     std::vector<std::pair<std::string, std::string>> out;
     if (version_ == 0) return out;  // no history here yet: no tables to read
-    const Result r = db_.exec("SELECT serial, MAX(name) FROM sessions GROUP BY serial ORDER BY serial COLLATE \"C\"");
+    const PgResult r = db_.exec("SELECT serial, MAX(name) FROM sessions GROUP BY serial ORDER BY serial COLLATE \"C\"");
     for (int i = 0; i < r.rows(); ++i) out.emplace_back(r.text(i, 0), r.text(i, 1));
     return out;
   }
@@ -225,7 +126,7 @@ class PostgresHistory final : public HistoryStore {
   // 0 when the database holds no inswb history yet.
   int stored_version(std::string* migrated_by) const {
     if (db_.exec("SELECT to_regclass('schema_version') IS NULL").text(0, 0) == "t") return 0;
-    const Result r = db_.exec("SELECT version, inswb_version FROM schema_version ORDER BY version DESC LIMIT 1");
+    const PgResult r = db_.exec("SELECT version, inswb_version FROM schema_version ORDER BY version DESC LIMIT 1");
     if (r.rows() == 0) return 0;
     *migrated_by = r.text(0, 1);
     return static_cast<int>(r.integer(0, 0));
@@ -265,10 +166,13 @@ class PostgresHistory final : public HistoryStore {
     db_.unlock(lock);
   }
 
+  // A migration's statements; a role without DDL (SQLSTATE 42501) is told who must migrate.
   void apply(const char* sql) {
+    std::string sqlstate;
     try {
-      db_.run(sql);
+      db_.run(sql, &sqlstate);
     } catch (const HistoryUnavailable& e) {
+      if (sqlstate != "42501") throw;
       throw HistoryUnavailable(db_.shown(), 0, 0,
                                e.reason() + " (migrating the history to schema version " +
                                    std::to_string(kHistorySchemaVersion) + " as role " + db_.user() +
@@ -294,7 +198,7 @@ class PostgresHistory final : public HistoryStore {
   std::vector<HistorySession> load_in_snapshot(const std::string* serial) const {
     const Params p = serial ? Params{*serial} : Params{};
     const std::string where = serial ? " WHERE serial = $1" : "";
-    const Result r = db_.exec(
+    const PgResult r = db_.exec(
         "SELECT id, serial, name, date, operator, recorded_at, session_file, out_dir, inswb_version, exit_code "
         "FROM sessions" +
             where + " ORDER BY " + (serial ? "" : "serial COLLATE \"C\", ") + "date, recorded_at, id",
@@ -318,7 +222,7 @@ class PostgresHistory final : public HistoryStore {
     }
     if (out.empty()) return out;
     const std::string of = serial ? " WHERE session_id IN (SELECT id FROM sessions WHERE serial = $1)" : "";
-    const Result st =
+    const PgResult st =
         db_.exec("SELECT session_id, stage, exit_code, verdict, files FROM stages" + of + " ORDER BY row_id", p);
     for (int i = 0; i < st.rows(); ++i) {
       const auto it = index.find(st.integer(i, 0));
@@ -329,7 +233,7 @@ class PostgresHistory final : public HistoryStore {
           {st.text(i, 1), st.null(i, 2) ? 0 : static_cast<int>(st.integer(i, 2)), st.text(i, 3), std::move(files)});
     }
     if (version_ >= 2) {
-      const Result c =
+      const PgResult c =
           db_.exec("SELECT session_id, stage, confidence FROM stage_confidence" + of + " ORDER BY row_id", p);
       for (int i = 0; i < c.rows(); ++i) {
         const auto it = index.find(c.integer(i, 0));
@@ -338,7 +242,7 @@ class PostgresHistory final : public HistoryStore {
           if (x.stage == c.text(i, 1)) x.confidence = c.real(i, 2);
       }
     }
-    const Result f =
+    const PgResult f =
         db_.exec("SELECT session_id, stage, name, unit, value, sigma, bound FROM figures" + of + " ORDER BY row_id", p);
     for (int i = 0; i < f.rows(); ++i) {
       const auto it = index.find(f.integer(i, 0));
@@ -349,7 +253,7 @@ class PostgresHistory final : public HistoryStore {
     return out;
   }
 
-  Connection db_;
+  PgConnection db_;
   int version_ = 0;
 };
 

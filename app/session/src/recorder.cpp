@@ -115,7 +115,7 @@ std::string history_key(const HistoryLocation& at) {
 HistoryRecorder::HistoryRecorder(const Session& session, const fs::path& dir, const HistoryLocation& at)
     : session_(session), dir_(dir), at_(at) {}
 
-void HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest& manifest,
+bool HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest& manifest,
                              const fs::path& manifest_path, std::ostream& out, std::ostream& err) const {
   const std::string key = history_key(at_);
   LazyStore store(at_);
@@ -132,30 +132,41 @@ void HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest
   }
   if (now.empty()) {
     out << "history: nothing recorded: no stage of this session has results\n";
-    return;
+    return false;
   }
   if (changed.empty()) {
     out << "history: these results are already " << (manifest.unrecorded.count(key) ? "waiting to be " : "")
         << "recorded in " << at_.shown << '\n';
-    return;
+    return false;
   }
   HistorySession h = session_record(outcomes, manifest, changed);
-  h.record_key = app::sha256_text(record_json(h).dump());
+  // Bytes that are not UTF-8 (a folder's name) are hashed as JSON writes them: replaced.
+  h.record_key = app::sha256_text(record_json(h).dump(-1, ' ', false, json::error_handler_t::replace));
+  // Kept before it is sent: a run killed while the history takes it (a scheduler's time limit, a
+  // lock wait) leaves it waiting, and its key makes a push of a record that did land add nothing.
+  manifest.unrecorded[key].push_back(
+      {"the run ended before the history answered", app::now_iso(), now, record_json(h)});
+  save_manifest(manifest_path, manifest);
   if (HistoryStore* s = store.get()) try {
       const Recorded r = s->record(h);
+      auto& waiting = manifest.unrecorded[key];
+      waiting.pop_back();
+      if (waiting.empty()) manifest.unrecorded.erase(key);
       manifest.recorded[key] = now;
       save_manifest(manifest_path, manifest);
-      out << "history: recorded as session #" << r.id << " of " << session_.serial << " in " << at_.shown << '\n';
-      return;
+      out << "history: " << (r.added ? "recorded" : "already held") << " as session #" << r.id << " of "
+          << session_.serial << " in " << at_.shown << '\n';
+      return true;
     } catch (const InputError& e) {
       store.failed(e.reason());
     }
-  manifest.unrecorded[key].push_back({store.failure(), app::now_iso(), now, record_json(h)});
+  manifest.unrecorded[key].back().reason = store.failure();
   save_manifest(manifest_path, manifest);
   err << "inswb: warning: " << at_.shown << ": " << store.failure()
       << ": the session is not recorded; its record is kept in " << manifest_path.string()
       << " (\"unrecorded\"): `inswb history push " << dir_.string() << " --db …` records it\n";
   out << "history: not recorded (kept in the manifest for `inswb history push`)\n";
+  return false;
 }
 
 HistorySession HistoryRecorder::session_record(const std::vector<StageOutcome>& outcomes, const Manifest& manifest,
@@ -261,7 +272,10 @@ PushOutcome push_unrecorded(const std::filesystem::path& dir, const HistoryLocat
   if (waiting == m.unrecorded.end() || waiting->second.empty()) {
     std::string others;
     for (const auto& [k, list] : m.unrecorded)
-      if (!list.empty()) others += (others.empty() ? "" : ", ") + k;
+      if (!list.empty()) {
+        others += (others.empty() ? "" : ", ") + k;
+        o.elsewhere += static_cast<int>(list.size());
+      }
     out << dir.string() << ": nothing waits to be recorded in " << at.shown
         << (others.empty() ? "" : " (records wait for " + others + ": give that --db)") << '\n';
     return o;

@@ -22,7 +22,8 @@ std::string history_key(const HistoryLocation& at);
 class HistoryRecorder {
  public:
   HistoryRecorder(const Session& session, const std::filesystem::path& dir, const HistoryLocation& at);
-  void record(const std::vector<StageOutcome>& outcomes, Manifest& manifest, const std::filesystem::path& manifest_path,
+  /// True when this run's record landed in the history now.
+  bool record(const std::vector<StageOutcome>& outcomes, Manifest& manifest, const std::filesystem::path& manifest_path,
               std::ostream& out, std::ostream& err) const;
 
  private:

@@ -304,7 +304,8 @@ class SessionRun {
   void record() {
     if (!a_.record_history || recorded_) return;
     recorded_ = true;
-    detail::HistoryRecorder(session_, dir_, a_.history).record(outcomes_, manifest_, manifest_path_, out_, err_);
+    if (detail::HistoryRecorder(session_, dir_, a_.history).record(outcomes_, manifest_, manifest_path_, out_, err_))
+      unreadable_.clear();  // it answered after all: the report's page reads it
   }
 
   int finish() {

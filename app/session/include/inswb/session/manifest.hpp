@@ -49,7 +49,7 @@ struct Manifest {
   std::map<std::string, StageRecord> stages;        // by stage name
   std::map<std::string, std::string> simulations;   // simulated log -> fingerprint of its scenario
   std::map<std::string, FileRecord> files;          // input path -> record
-  std::map<std::string, RecordedResults> recorded;  // history (HistoryLocation::shown) -> what it holds
+  std::map<std::string, RecordedResults> recorded;  // history (HistoryLocation::key) -> what it holds
   std::map<std::string, std::vector<UnrecordedRecord>> unrecorded;  // history -> records waiting, oldest first
 };
 

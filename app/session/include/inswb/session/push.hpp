@@ -8,8 +8,9 @@
 namespace inswb::session {
 
 struct PushOutcome {
-  int added = 0;    // records written now
-  int already = 0;  // records the history held already (pushed before, or a lost answer): nothing added
+  int added = 0;      // records written now
+  int already = 0;    // records the history held already (pushed before, or a lost answer): nothing added
+  int elsewhere = 0;  // records that wait for another history (pushed nowhere: the user named another)
 };
 
 /// The records DIR/manifest.json keeps for `at`, written there oldest first, each marked recorded in
