@@ -146,6 +146,10 @@ TEST_F(Offline, ARunKilledWhileTheServerHoldsItsRecordLosesNothing) {
   ASSERT_TRUE(waiting) << slurp(dir_ / "log");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // inside its INSERT by now
   ASSERT_EQ(std::system(("kill -9 $(cat " + pid.string() + ")").c_str()), 0);
+  // Gone once the kernel has closed its files: its folder lock is free (a big process takes a while).
+  const std::string free = "flock -n " + (out / ".inswb-run.lock").string() + " true";
+  for (int i = 0; i < 200 && std::system(free.c_str()) != 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   PQclear(PQexec(holder, "COMMIT"));
   PQfinish(holder);
   EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(*) FROM sessions"), "0");
