@@ -102,6 +102,8 @@ void print_unit(std::ostream& out, const std::string& serial, const std::vector<
     const calib::Repeatability r = calib::repeatability(x.values, x.sigmas);
     char rep[96] = "bounds only";
     if (!x.bounds_only && !r.determined) std::snprintf(rep, sizeof rep, "(one session)");
+    if (x.repeats && !x.bounds_only && !r.determined)
+      std::snprintf(rep, sizeof rep, "(one result, %d repeats)", x.repeats);
     if (!x.bounds_only && r.determined)
       std::snprintf(rep, sizeof rep, "%.4g [%.3g, %.3g]", r.value * d.factor, r.lo * d.factor, r.hi * d.factor);
     std::snprintf(b, sizeof b, "  %-*s %11.5g %11.4g  %-26s %3zu  %s\n", width, key.c_str(), r.mean * d.factor,

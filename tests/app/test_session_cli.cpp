@@ -111,7 +111,10 @@ TEST_F(SessionCli, FirstRunComputesEveryStageAndAnUnchangedRerunSkipsThemAll) {
   ASSERT_EQ(hist["sessions"].size(), 2u);
   EXPECT_TRUE(hist["sessions"][0]["figures"].contains("accel.bias_x"));
   for (const auto& [key, f] : hist["sessions"][1]["figures"].items()) EXPECT_EQ(key.rfind("align.", 0), 0u) << key;
-  EXPECT_EQ(hist["parameters"]["align.yaw"]["n"], 2);
+  // The new alignment read the same log (only its reference changed): its attitude is the first
+  // one's to the last bit, one measurement, counted once.
+  EXPECT_EQ(hist["parameters"]["align.yaw"]["n"], 1);
+  EXPECT_EQ(hist["parameters"]["align.yaw"]["repeated"], 1);
   EXPECT_EQ(hist["parameters"]["accel.bias_x"]["n"], 1);
 }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <inswb/app/exit_codes.hpp>
 #include <inswb/session/history_store.hpp>
+#include <regex>
 #include <string>
 
 #include "../app/cli_runner.hpp"
@@ -29,9 +30,25 @@ std::vector<std::string> names_holding(const fs::path& dir, const std::string& w
   return out;
 }
 
-// One full demo session and seven of its allan stage alone, at once, from the working folder where
-// a file named after the URL would land: eight sessions of DEMO-001 in the server with the
-// repeatability of every Allan figure over the eight; SQLite stays the default without --db.
+// The demo's files in `to`, its Allan log simulated with `seed`: another static log of the unit.
+fs::path demo_copy(const fs::path& to, int seed) {
+  fs::create_directories(to);
+  const fs::path demo = testsupport::source_dir() / "datasets/demo";
+  for (const auto& e : fs::directory_iterator(demo)) {
+    std::string text = slurp(e.path());
+    text = std::regex_replace(text, std::regex("\\.\\./\\.\\./devices/"),
+                              (testsupport::source_dir() / "devices").string() + "/");
+    if (e.path().filename() == "allan_static.yaml")
+      text = std::regex_replace(text, std::regex("seed: 105"), "seed: " + std::to_string(seed));
+    testsupport::write_text(to / e.path().filename(), text);
+  }
+  return to / "session.yaml";
+}
+
+// One full demo session and seven of its allan stage alone, each on a static log of its own, at
+// once, from the working folder where a file named after the URL would land: eight sessions of
+// DEMO-001 in the server with the repeatability of every Allan figure over the eight; SQLite stays
+// the default without --db. Eight runs of one log are one measurement: counted once.
 TEST(HistoryServerBar, EightConcurrentRunsOfTheDemoMeetInOneServer) {
   testsupport::PgServer pg;
   INSWB_REQUIRE_PG(pg);
@@ -41,8 +58,10 @@ TEST(HistoryServerBar, EightConcurrentRunsOfTheDemoMeetInOneServer) {
   const fs::path session = testsupport::source_dir() / "datasets/demo/session.yaml";
   std::string script = "cd " + dir.string() + "; ";
   for (int i = 0; i < 8; ++i)
-    script += std::string(INSWB_EXE) + " run " + session.string() + " -o out" + std::to_string(i) +
-              (i ? " --only allan" : "") + " --db " + url + " > log" + std::to_string(i) + " 2>&1 & ";
+    script += std::string(INSWB_EXE) + " run " +
+              (i ? demo_copy(dir / ("demo" + std::to_string(i)), 300 + i) : session).string() + " -o out" +
+              std::to_string(i) + (i ? " --only allan" : "") + " --db " + url + " > log" + std::to_string(i) +
+              " 2>&1 & ";
   script += "wait";
   ASSERT_EQ(std::system(script.c_str()), 0);
   for (int i = 0; i < 8; ++i) {
@@ -64,10 +83,21 @@ TEST(HistoryServerBar, EightConcurrentRunsOfTheDemoMeetInOneServer) {
   ASSERT_EQ(h.code, kExitOk) << h.err;
   const nlohmann::json j = nlohmann::json::parse(h.out);
   ASSERT_EQ(j["sessions"].size(), 8u);
+  // Eight logs of one unit: the white noise scatters by its estimate's own σ alone, so the
+  // repeatability over eight is determined with bounds that hold zero (√max(0, s² − σ̄²)).
   const nlohmann::json& white = j["parameters"]["allan.gyro_x.white"];
   EXPECT_EQ(white["n"], 8);
-  ASSERT_TRUE(white.contains("repeatability")) << white.dump();
+  EXPECT_EQ(white["repeated"], 0);
+  ASSERT_FALSE(white["repeatability"].is_null()) << white.dump();
+  EXPECT_LE(white["repeatability_lo"].get<double>(), white["repeatability"].get<double>());
   EXPECT_EQ(white["values"].size(), 8u);
+  // The same log run again in another folder is the same measurement: its figures count once.
+  const CliRun again = inswb({"run", session.string(), "-o", (dir / "again").string(), "--only", "allan", "--db", url});
+  ASSERT_EQ(again.code, kExitOk) << again.err;
+  const nlohmann::json k = nlohmann::json::parse(inswb({"history", "DEMO-001", "--db", url, "--json"}).out);
+  EXPECT_EQ(k["sessions"].size(), 9u);
+  EXPECT_EQ(k["parameters"]["allan.gyro_x.white"]["n"], 8);
+  EXPECT_EQ(k["parameters"]["allan.gyro_x.white"]["repeated"], 1);
   // The full session's calibration figures are there once (the seven ran allan alone).
   EXPECT_EQ(j["parameters"]["accel.bias_x"]["n"], 1);
   // SQLite is still the default: no --db, no $INSWB_HISTORY_DB.

@@ -6,6 +6,7 @@
 #include <inswb/calib/repeatability.hpp>
 #include <inswb/devices/error.hpp>
 #include <ostream>
+#include <set>
 
 namespace inswb::app {
 namespace {
@@ -63,7 +64,12 @@ json parameters_json(const std::vector<HistorySession>& sessions) {
     p["repeatability"] = shown ? json(r.value) : json(nullptr);
     p["repeatability_lo"] = shown ? json(r.lo) : json(nullptr);
     p["repeatability_hi"] = shown ? json(r.hi) : json(nullptr);
-    p["note"] = x.bounds_only ? "upper bounds only: the logs did not resolve this term" : r.note;
+    std::string note = x.bounds_only ? "upper bounds only: the logs did not resolve this term" : r.note;
+    if (x.repeats)
+      note += (note.empty() ? "" : "; ") + std::to_string(x.repeats) +
+              " sessions repeat an earlier session's result to the last bit (one log processed again): counted once";
+    p["note"] = note;
+    p["repeated"] = x.repeats;
   }
   return params;
 }
@@ -82,9 +88,15 @@ json unit_envelope(const std::string& serial, const std::vector<HistorySession>&
 
 std::map<std::string, HistorySeries> history_series(const std::vector<HistorySession>& sessions) {
   std::map<std::string, HistorySeries> out;
+  std::map<std::string, std::set<std::pair<double, double>>> seen;
   for (const HistorySession& s : sessions)
     for (const HistoryFigure& f : s.figures) {
-      HistorySeries& x = out[f.stage + "." + f.name];
+      const std::string key = f.stage + "." + f.name;
+      HistorySeries& x = out[key];
+      if (f.sigma > 0 && !seen[key].insert({f.value, f.sigma}).second) {
+        ++x.repeats;
+        continue;
+      }
       if (x.values.empty()) x.first = f;
       x.values.push_back(f.value);
       x.sigmas.push_back(f.sigma);

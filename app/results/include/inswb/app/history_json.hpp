@@ -45,9 +45,14 @@ struct HistorySeries {
   std::vector<double> values, sigmas;
   std::vector<std::string> dates;
   bool bounds_only = false;
+  /// Sessions whose figure repeats an earlier session's to the last bit, value and σ: the same
+  /// measurement processed again (one log in several folders), counted once.
+  int repeats = 0;
 };
 
-/// Every figure of the sessions by "stage.name".
+/// Every figure of the sessions by "stage.name". A measured figure (σ > 0) bit-identical to one
+/// already in its series is not another measurement of the unit: it is left out and counted in
+/// `repeats`, so that copies of one result never narrow the scatter.
 std::map<std::string, HistorySeries> history_series(const std::vector<HistorySession>& sessions);
 
 /// The unit's history as `inswb history SERIAL --json` prints it: the sessions and, per figure,
