@@ -57,8 +57,10 @@ printf 'schema_version: 1\nunit: {serial: INT-1}\nsite: {lat_deg: 23}\nstages:\n
 DELAY=1 interrupt run "$inswb" run "$work/session.yaml" -o "$work/session" --no-db
 [ ! -e "$work/session/noise.json" ] || { echo "run: noise.json written by an interrupted stage"; exit 1; }
 
-# 1.5 s in: the module is loaded and the figures are being rendered.
-DELAY=1.5 interrupt report env -u DISPLAY "$inswb" report "$work/demo"
+# 1.5 s in: the module is loaded and the figures are being rendered. At 300 dpi the demo's report
+# takes about 4.3 s on a quiet 2-core machine; at the default 150 dpi it takes 1.6 s, so the
+# interrupt could come after the end.
+DELAY=1.5 interrupt report env -u DISPLAY "$inswb" report "$work/demo" --dpi 300
 
 after=$(cd "$work" && find out sim2 demo -type f -exec sha256sum {} + | sort)
 if [ "$before" != "$after" ]; then echo "earlier results changed:"; diff <(echo "$before") <(echo "$after"); exit 1; fi
