@@ -160,6 +160,28 @@ TEST_F(Offline, ARunKilledWhileTheServerHoldsItsRecordLosesNothing) {
   EXPECT_EQ(testsupport::pg_value(pg, db, "SELECT count(*) FROM sessions"), "1");
 }
 
+// A kept record edited by hand into something that is no record is said and left where it is:
+// it never keeps the next run's own record from landing (here in a SQLite history whose folder
+// could not be made at first).
+TEST_F(Offline, AKeptRecordThatIsNoRecordNeverBlocksTheNextOne) {
+  write_text(dir_ / "blocker", "a file where the history's folder should be");
+  const std::string db = (dir_ / "blocker/h.sqlite").string();
+  const fs::path session = write_session(dir_, "BAD-1"), out = dir_ / "out";
+  const CliRun first = inswb({"run", session.string(), "-o", out.string(), "--db", db});
+  ASSERT_EQ(first.code, kExitOk) << first.err;
+  EXPECT_THAT(first.err, HasSubstr("cannot make its folder"));
+  nlohmann::json m = read_json(out / "manifest.json");
+  ASSERT_EQ(m["unrecorded"].size(), 1u);
+  m["unrecorded"].begin()->at(0)["record"].erase("serial");
+  write_text(out / "manifest.json", m.dump());
+  fs::remove(dir_ / "blocker");
+  const CliRun second = inswb({"run", session.string(), "-o", out.string(), "--db", db, "--confidence", "0.90"});
+  ASSERT_EQ(second.code, kExitOk) << second.err;
+  EXPECT_THAT(second.err, HasSubstr("an unrecorded history record that is not one"));
+  EXPECT_THAT(second.out, HasSubstr("history: recorded as session #1 of BAD-1"));
+  EXPECT_EQ(read_json(out / "manifest.json")["unrecorded"].begin()->size(), 1u) << "the bad one is left as it is";
+}
+
 // The SQL of docs/history.md "Roles", run as a DBA would: the block before `\connect` on the
 // cluster, the rest on the new database. The owner migrates once; the writer records (INSERT and
 // SELECT only: no DDL); the reader reads and may not write: its record waits, with the server's

@@ -190,6 +190,14 @@ TEST(HistoryLocationNames, APasswordIsNeverPartOfAHostAndOneDatabaseIsOneKey) {
   EXPECT_EQ(c.key, "postgresql://db.lab:6543/lab") << "libpq's own default, as it will connect";
   EXPECT_EQ(history_location("postgresql://u:p%40ss@h:1/lab").shown, "postgresql://u@h:1/lab");
   EXPECT_EQ(history_location("lab=1.sqlite").kind, session::HistoryLocation::Kind::kSqlite);
+  // What libpq reads rightly stays: an '@' in the query, a percent-encoded user, IPv6, several
+  // hosts, a socket folder (its case kept in the key).
+  EXPECT_EQ(history_location("postgresql://u@h/db?application_name=me@lab").shown, "postgresql://u@h:5432/db");
+  EXPECT_EQ(history_location("postgresql://me%40srv:pw@srv.example.com:5432/lab").shown,
+            "postgresql://me@srv@srv.example.com:5432/lab");
+  EXPECT_EQ(history_location("postgresql://u@[::1]:5432/db").kind, session::HistoryLocation::Kind::kPostgres);
+  EXPECT_EQ(history_location("host=a,b port=1,2 dbname=db").key, "postgresql://a,b:1,2/db");
+  EXPECT_EQ(history_location("host=/tmp/PG port=5432 dbname=db").key, "postgresql:///tmp/PG:5432/db");
 }
 
 }  // namespace

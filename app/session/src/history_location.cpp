@@ -52,10 +52,12 @@ std::string lower(std::string s) {
 // A URL whose password holds a raw '@' or '/' is split by libpq inside the password: part of it
 // would be read, and shown, as the host or the database. Refused before libpq sees it.
 void check_url_password(const std::string& url, const std::string& from) {
-  const std::size_t start = url.find("://") + 3, end = url.find_first_of("/?#", start);
-  const std::string authority = url.substr(start, end == std::string::npos ? std::string::npos : end - start);
-  const bool at_after = end != std::string::npos && url.find('@', end) != std::string::npos;
-  if (at_after || std::count(authority.begin(), authority.end(), '@') > 1)
+  // libpq's authority runs to the first '/': one '@' in it at most, and none in the path (the
+  // database) after it; the query (?application_name=me@lab) is libpq's to read.
+  const std::size_t start = url.find("://") + 3, slash = url.find('/', start);
+  const std::string authority = url.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+  const std::string path = slash == std::string::npos ? "" : url.substr(slash, url.find_first_of("?#", slash) - slash);
+  if (path.find('@') != std::string::npos || std::count(authority.begin(), authority.end(), '@') > 1)
     throw InputError(from +
                      ": an '@' or '/' in its user or password must be percent-encoded (%40, %2F); as it is, libpq "
                      "would read part of it as the host or the database (and show it)");
@@ -83,14 +85,16 @@ ServerNames server_names(const std::string& conninfo, const std::string& from) {
   for (const PQconninfoOption* o = parsed.get(); o->keyword; ++o)
     if (o->val && *o->val) v[o->keyword] = o->val;
   if (!v.count("dbname") && v.count("user")) v["dbname"] = v["user"];
-  for (const char* key : {"host", "hostaddr", "port", "dbname"})
+  for (const char* key : {"host", "hostaddr", "port"})
     if (v.count(key) && v[key].find('@') != std::string::npos)
       throw InputError(from + ": its " + key +
                        " holds an '@': a password's '@' or '/' must be percent-encoded (%40, %2F)");
   if (v.count("port") && v["port"].find_first_not_of("0123456789,") != std::string::npos)
     throw InputError(from + ": its port is not a number (a password's '/' or ':' must be percent-encoded: %2F, %3A)");
   const std::string host = v.count("host") ? v["host"] : v.count("hostaddr") ? v["hostaddr"] : "";
-  std::string place = lower(host) + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"];
+  // Host names are case-blind; a socket folder's path is not.
+  std::string place =
+      (host.rfind('/', 0) == 0 ? host : lower(host)) + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"];
   if (v.count("service")) place += "?service=" + v["service"];
   const std::string shown_place = host + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"] +
                                   (v.count("service") ? "?service=" + v["service"] : "");

@@ -388,8 +388,10 @@ class SqliteHistory final : public HistoryStore {
 }  // namespace
 
 std::unique_ptr<HistoryStore> open_sqlite_history(const std::filesystem::path& file, HistoryAccess access) {
+  std::error_code ec;
   if (access == HistoryAccess::kWrite && !file.parent_path().empty())
-    std::filesystem::create_directories(file.parent_path());
+    std::filesystem::create_directories(file.parent_path(), ec);
+  if (ec) throw HistoryUnavailable(file.string(), 0, 0, "history: cannot make its folder: " + ec.message());
   return std::make_unique<SqliteHistory>(file, access);
 }
 

@@ -37,19 +37,48 @@ std::string PgResult::text(int row, int col) const {
 long long PgResult::integer(int row, int col) const { return std::strtoll(PQgetvalue(r_, row, col), nullptr, 10); }
 double PgResult::real(int row, int col) const { return std::strtod(PQgetvalue(r_, row, col), nullptr); }
 
+namespace {
+
+// True when the string names a service (or $PGSERVICE does): its file's settings then stand.
+bool uses_service(const std::string& conninfo) {
+  if (const char* e = std::getenv("PGSERVICE"); e && *e) return true;
+  char* error = nullptr;
+  PQconninfoOption* parsed = PQconninfoParse(conninfo.c_str(), &error);
+  PQfreemem(error);
+  bool service = false;
+  for (const PQconninfoOption* o = parsed; o && o->keyword; ++o)
+    if (std::string(o->keyword) == "service" && o->val && *o->val) service = true;
+  PQconninfoFree(parsed);
+  return service;
+}
+
+}  // namespace
+
 PgConnection::PgConnection(const std::string& conninfo, const std::string& shown) : shown_(shown) {
-  // Our defaults first, so that the user's string (dbname, expanded) and environment win over them:
+  // Our defaults before the user's string (dbname, expanded), so that it and the environment win;
+  // none where a service file speaks, whose settings libpq only applies to keys still unset:
   // tcp_user_timeout fails a send the network lost within 30 s, not TCP's 15 minutes; keepalives
-  // find a peer that vanished while we wait for its answer.
-  std::vector<const char*> keys = {"fallback_application_name", "tcp_user_timeout", "keepalives_idle",
-                                   "keepalives_interval", "keepalives_count"},
-                           values = {"inswb", "30000", "10", "5", "3"};
-  if (!std::getenv("PGCONNECT_TIMEOUT")) {
-    keys.push_back("connect_timeout");  // a server that does not answer is "unreachable" within 10 s
-    values.push_back("10");
+  // find a peer that vanished while we wait; the server gives up a lock or a statement before our
+  // own 60 s deadline, so that it stops too and its answer says why.
+  std::vector<const char*> keys = {"fallback_application_name"}, values = {"inswb"};
+  if (!uses_service(conninfo)) {
+    keys.insert(keys.end(), {"tcp_user_timeout", "keepalives_idle", "keepalives_interval", "keepalives_count"});
+    values.insert(values.end(), {"30000", "10", "5", "3"});
+    if (!std::getenv("PGCONNECT_TIMEOUT")) {
+      keys.push_back("connect_timeout");  // a server that does not answer is "unreachable" within 10 s
+      values.push_back("10");
+    }
+    if (!std::getenv("PGOPTIONS")) {
+      keys.push_back("options");
+      values.push_back("-c lock_timeout=45s -c statement_timeout=50s");
+    }
   }
   keys.push_back("dbname");
   values.push_back(conninfo.c_str());
+  // After the string: every text is UTF-8 both ways, set in the startup packet (no round trip
+  // without a deadline); doubles as their shortest exact text whatever the server sets (PG 12+).
+  keys.push_back("client_encoding");
+  values.push_back("UTF8");
   keys.push_back(nullptr);
   values.push_back(nullptr);
   conn_ = PQconnectdbParams(keys.data(), values.data(), 1);
@@ -59,9 +88,13 @@ PgConnection::PgConnection(const std::string& conninfo, const std::string& shown
     conn_ = nullptr;
     throw HistoryUnavailable(shown_, 0, 0, "history: cannot connect: " + why);
   }
-  PQsetClientEncoding(conn_, "UTF8");
-  // Doubles as their shortest exact text whatever the server's or role's setting (PostgreSQL 12+).
-  exec("SET extra_float_digits = 3");
+  try {
+    exec("SET extra_float_digits = 3");
+  } catch (...) {  // no destructor runs for a constructor that throws
+    PQfinish(conn_);
+    conn_ = nullptr;
+    throw;
+  }
 }
 
 void PgConnection::fail(const std::string& why) const { throw HistoryUnavailable(shown_, 0, 0, "history: " + why); }

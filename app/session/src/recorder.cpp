@@ -3,6 +3,7 @@
 #include "recorder.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <inswb/app/allan_output.hpp>
 #include <inswb/app/digest.hpp>
 #include <inswb/app/exit_codes.hpp>
@@ -13,6 +14,7 @@
 #include <inswb/session/run.hpp>
 #include <memory>
 #include <ostream>
+#include <random>
 #include <sstream>
 
 #include "folder.hpp"
@@ -83,19 +85,32 @@ class LazyStore {
 };
 
 // The records waiting for `key` written oldest first, each marked as it lands; false when the
-// history could not take one (it and those after it wait on).
+// history could not take one (it and those after it wait on, with the new reason, said on err).
+// A kept record that is not one (edited by hand) is said and left where it is: it stops the
+// flush, not the record of this run.
 bool flush(LazyStore& store, Manifest& m, const fs::path& manifest_path, const std::string& key,
-           const std::string& shown, std::ostream& out) {
+           const std::string& shown, std::ostream& out, std::ostream& err) {
   auto& waiting = m.unrecorded[key];
   while (!waiting.empty()) {
-    HistoryStore* s = store.get();
-    if (!s) return false;
+    HistorySession kept;
     try {
-      const Recorded r = s->record(record_from_json(waiting.front().record, manifest_path.string()));
+      kept = record_from_json(waiting.front().record, manifest_path.string());
+    } catch (const InputError& e) {
+      err << "inswb: warning: " << e.what() << ": left as it is\n";
+      return false;
+    }
+    HistoryStore* s = store.get();
+    try {
+      if (!s) throw HistoryUnavailable(shown, 0, 0, store.failure());
+      const Recorded r = s->record(kept);
       out << "history: " << (r.added ? "recorded" : "already held") << " the record kept since " << waiting.front().at
           << " as session #" << r.id << " in " << shown << '\n';
     } catch (const InputError& e) {  // SQLite's errors are InputError; the server's HistoryUnavailable
       store.failed(e.reason());
+      for (UnrecordedRecord& u : waiting) u.reason = e.reason();
+      save_manifest(manifest_path, m);
+      err << "inswb: warning: " << shown << ": " << e.reason() << ": " << waiting.size() << " records kept in "
+          << manifest_path.string() << " still wait\n";
       return false;
     }
     m.recorded[key] = waiting.front().results;
@@ -106,7 +121,20 @@ bool flush(LazyStore& store, Manifest& m, const fs::path& manifest_path, const s
   return true;
 }
 
+// 16 random bytes as hex: two runs that made the same record (one -o path on two machines, one
+// second) still have two keys.
+std::string nonce() {
+  std::random_device rd;
+  char b[40];
+  std::snprintf(b, sizeof b, "%08x%08x%08x%08x", rd(), rd(), rd(), rd());
+  return b;
+}
+
 }  // namespace
+
+std::string as_kept(const std::string& s) {
+  return json::parse(json(s).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
+}
 
 std::string history_key(const HistoryLocation& at) {
   return at.key.empty() ? fs::absolute(at.file).string() : at.key;  // empty: a location made by hand (tests)
@@ -119,7 +147,7 @@ bool HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest
                              const fs::path& manifest_path, std::ostream& out, std::ostream& err) const {
   const std::string key = history_key(at_);
   LazyStore store(at_);
-  if (manifest.unrecorded.count(key)) flush(store, manifest, manifest_path, key, at_.shown, out);
+  if (manifest.unrecorded.count(key)) flush(store, manifest, manifest_path, key, at_.shown, out, err);
   const RecordedResults before = held(manifest, key);
   RecordedResults now;
   std::vector<Stage> changed;
@@ -140,8 +168,7 @@ bool HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest
     return false;
   }
   HistorySession h = session_record(outcomes, manifest, changed);
-  // Bytes that are not UTF-8 (a folder's name) are hashed as JSON writes them: replaced.
-  h.record_key = app::sha256_text(record_json(h).dump(-1, ' ', false, json::error_handler_t::replace));
+  h.record_key = app::sha256_text(record_json(h).dump(-1, ' ', false, json::error_handler_t::replace) + nonce());
   // Kept before it is sent: a run killed while the history takes it (a scheduler's time limit, a
   // lock wait) leaves it waiting, and its key makes a push of a record that did land add nothing.
   manifest.unrecorded[key].push_back(
@@ -177,8 +204,8 @@ HistorySession HistoryRecorder::session_record(const std::vector<StageOutcome>& 
   h.date = session_.date;
   h.operator_name = session_.operator_name;
   h.recorded_at = app::now_iso();
-  h.session_file = session_.file.string();
-  h.out_dir = dir_.string();
+  h.session_file = as_kept(session_.file.string());
+  h.out_dir = as_kept(dir_.string());
   h.inswb_version = app::version();
   std::vector<int> codes;
   for (const auto& o : outcomes) codes.push_back(o.code);
@@ -268,16 +295,16 @@ PushOutcome push_unrecorded(const std::filesystem::path& dir, const HistoryLocat
     throw InputError(manifest_path.string(), 0, 0, "not a manifest inswb can read: " + warnings.str());
   const std::string key = detail::history_key(at);
   PushOutcome o;
+  std::string others;
+  for (const auto& [k, list] : m.unrecorded)
+    if (k != key && !list.empty()) {
+      others += (others.empty() ? "" : ", ") + k;
+      o.elsewhere += static_cast<int>(list.size());
+    }
+  if (!others.empty()) out << dir.string() << ": records wait for " << others << ": give that --db\n";
   const auto waiting = m.unrecorded.find(key);
   if (waiting == m.unrecorded.end() || waiting->second.empty()) {
-    std::string others;
-    for (const auto& [k, list] : m.unrecorded)
-      if (!list.empty()) {
-        others += (others.empty() ? "" : ", ") + k;
-        o.elsewhere += static_cast<int>(list.size());
-      }
-    out << dir.string() << ": nothing waits to be recorded in " << at.shown
-        << (others.empty() ? "" : " (records wait for " + others + ": give that --db)") << '\n';
+    out << dir.string() << ": nothing waits to be recorded in " << at.shown << '\n';
     return o;
   }
   const std::unique_ptr<HistoryStore> store = open_history(at, HistoryAccess::kWrite);

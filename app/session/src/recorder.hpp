@@ -11,6 +11,10 @@
 
 namespace inswb::session::detail {
 
+/// A string as the manifest keeps it (and the history stores it): bytes that are not UTF-8
+/// replaced by U+FFFD, so that a record sent now and one pushed later from the manifest agree.
+std::string as_kept(const std::string& s);
+
 /// The manifest's key of a history: a SQLite file's absolute path, a server as shown (no password).
 std::string history_key(const HistoryLocation& at);
 

@@ -262,7 +262,7 @@ class SessionRun {
     if (!sessions) return;
     std::vector<HistorySession> others;
     for (const HistorySession& s : *sessions)
-      if (fs::path(s.out_dir) != dir_) others.push_back(s);
+      if (s.out_dir != dir_.string() && s.out_dir != detail::as_kept(dir_.string())) others.push_back(s);
     if (others.size() < 2) return;
     const fs::path file = dir_ / app::files::kUnitHistory;
     write_json(file, unit_history_json(session_.serial, others));
