@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <inswb/devices/error.hpp>
 #include <inswb/session/history_store.hpp>
 #include <map>
@@ -79,12 +80,18 @@ ServerNames server_names(const std::string& conninfo, const std::string& from) {
                      "may quote a password); see docs/history.md");
   }
   std::map<std::string, std::string> v;
-  const std::unique_ptr<PQconninfoOption, decltype(&PQconninfoFree)> defaults(PQconndefaults(), &PQconninfoFree);
-  for (const PQconninfoOption* o = defaults.get(); o && o->keyword; ++o)
-    if (o->val && *o->val) v[o->keyword] = o->val;
   for (const PQconninfoOption* o = parsed.get(); o->keyword; ++o)
     if (o->val && *o->val) v[o->keyword] = o->val;
-  if (!v.count("dbname") && v.count("user")) v["dbname"] = v["user"];
+  const char* service_env = std::getenv("PGSERVICE");
+  if (!v.count("service") && service_env && *service_env) v["service"] = service_env;
+  // A service file fills what the string leaves unset: libpq's other defaults would name another
+  // place, so the place is then what the string says, with the service's name.
+  if (!v.count("service")) {
+    const std::unique_ptr<PQconninfoOption, decltype(&PQconninfoFree)> defaults(PQconndefaults(), &PQconninfoFree);
+    for (const PQconninfoOption* o = defaults.get(); o && o->keyword; ++o)
+      if (o->val && *o->val && !v.count(o->keyword)) v[o->keyword] = o->val;
+    if (!v.count("dbname") && v.count("user")) v["dbname"] = v["user"];
+  }
   for (const char* key : {"host", "hostaddr", "port"})
     if (v.count(key) && v[key].find('@') != std::string::npos)
       throw InputError(from + ": its " + key +
@@ -92,11 +99,12 @@ ServerNames server_names(const std::string& conninfo, const std::string& from) {
   if (v.count("port") && v["port"].find_first_not_of("0123456789,") != std::string::npos)
     throw InputError(from + ": its port is not a number (a password's '/' or ':' must be percent-encoded: %2F, %3A)");
   const std::string host = v.count("host") ? v["host"] : v.count("hostaddr") ? v["hostaddr"] : "";
+  const std::string dbname = v.count("dbname") ? v["dbname"] : "";
   // Host names are case-blind; a socket folder's path is not.
   std::string place =
-      (host.rfind('/', 0) == 0 ? host : lower(host)) + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"];
+      (host.rfind('/', 0) == 0 ? host : lower(host)) + (v.count("port") ? ":" + v["port"] : "") + "/" + dbname;
   if (v.count("service")) place += "?service=" + v["service"];
-  const std::string shown_place = host + (v.count("port") ? ":" + v["port"] : "") + "/" + v["dbname"] +
+  const std::string shown_place = host + (v.count("port") ? ":" + v["port"] : "") + "/" + dbname +
                                   (v.count("service") ? "?service=" + v["service"] : "");
   return {"postgresql://" + (v.count("user") ? v["user"] + "@" : "") + shown_place, "postgresql://" + place};
 }
