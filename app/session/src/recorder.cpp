@@ -178,6 +178,9 @@ bool HistoryRecorder::record(const std::vector<StageOutcome>& outcomes, Manifest
       const Recorded r = s->record(h);
       auto& waiting = manifest.unrecorded[key];
       waiting.pop_back();
+      // Older records still waiting (one that is no record) are older than this one: once they
+      // land, the history holds what it holds now.
+      for (UnrecordedRecord& u : waiting) u.results = now;
       if (waiting.empty()) manifest.unrecorded.erase(key);
       manifest.recorded[key] = now;
       save_manifest(manifest_path, manifest);
