@@ -84,6 +84,15 @@ class LazyStore {
   std::string failure_;
 };
 
+// The oldest record waiting for `key` has landed: the history holds its results, and the manifest
+// says so at once (a failure after it leaves only the rest waiting).
+void mark_first_recorded(Manifest& m, const std::string& key, const fs::path& manifest_path) {
+  auto& waiting = m.unrecorded[key];
+  m.recorded[key] = waiting.front().results;
+  waiting.erase(waiting.begin());
+  save_manifest(manifest_path, m);
+}
+
 // The records waiting for `key` written oldest first, each marked as it lands; false when the
 // history could not take one (it and those after it wait on, with the new reason, said on err).
 // A kept record that is not one (edited by hand) is said and left where it is: it stops the
@@ -113,9 +122,7 @@ bool flush(LazyStore& store, Manifest& m, const fs::path& manifest_path, const s
           << manifest_path.string() << " still wait\n";
       return false;
     }
-    m.recorded[key] = waiting.front().results;
-    waiting.erase(waiting.begin());
-    save_manifest(manifest_path, m);
+    mark_first_recorded(m, key, manifest_path);
   }
   m.unrecorded.erase(key);
   return true;
@@ -317,9 +324,7 @@ PushOutcome push_unrecorded(const std::filesystem::path& dir, const HistoryLocat
     (r.added ? o.added : o.already) += 1;
     out << dir.string() << ": " << (r.added ? "recorded as" : "already held as (nothing added)") << " session #" << r.id
         << " of " << m.serial << " in " << at.shown << '\n';
-    m.recorded[key] = list.front().results;
-    list.erase(list.begin());
-    save_manifest(manifest_path, m);  // each as it lands: a failure later leaves only the rest waiting
+    detail::mark_first_recorded(m, key, manifest_path);
   }
   m.unrecorded.erase(key);
   return o;
